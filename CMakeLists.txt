@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.25)
+project(alight VERSION 0.1.0 DESCRIPTION "Real-time data-flow framework and vision-based precision landing"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(ALIGHT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(ALIGHT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+set(ALIGHT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+if(ALIGHT_SANITIZE)
+  add_compile_options(-fsanitize=${ALIGHT_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${ALIGHT_SANITIZE})
+endif()
+# -Wno-restrict: GCC 12 false positives on std::string concatenation (GCC bug 105329).
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers -Wno-restrict)
+
+# One layout for the build tree and an install prefix: executables in bin/,
+# libalight.so in lib/, plugins in lib/alight/plugins/. `alight` finds its
+# plugins as <exe>/../lib/alight/plugins in both, with no environment variable.
+set(CMAKE_INSTALL_LIBDIR lib)
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(ALIGHT_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/alight/plugins)
+set(ALIGHT_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/alight/plugins)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+find_package(Threads REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# alight_add_plugin(NAME SOURCES... [LIBS...]): a plugin library NAME.so in the
+# plugin folder, exporting only its descriptor.
+function(alight_add_plugin name)
+  cmake_parse_arguments(P "" "OUTPUT_DIR" "SOURCES;LIBS" ${ARGN})
+  add_library(alight_plugin_${name} MODULE ${P_SOURCES})
+  if(NOT P_OUTPUT_DIR)
+    set(P_OUTPUT_DIR ${ALIGHT_PLUGIN_OUTPUT_DIR})
+    install(TARGETS alight_plugin_${name} LIBRARY DESTINATION ${ALIGHT_PLUGIN_INSTALL_DIR})
+  endif()
+  set_target_properties(alight_plugin_${name} PROPERTIES
+    OUTPUT_NAME ${name} PREFIX ""
+    LIBRARY_OUTPUT_DIRECTORY ${P_OUTPUT_DIR}
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+    INSTALL_RPATH "$ORIGIN/../..")
+  target_link_libraries(alight_plugin_${name} PRIVATE alight::framework ${P_LIBS})
+endfunction()
+
+add_subdirectory(framework)
+add_subdirectory(plugins)
+
+if(ALIGHT_BUILD_TESTS OR ALIGHT_BUILD_BENCHMARKS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+install(DIRECTORY graphs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/alight/graphs)

@@ -1,0 +1,165 @@
+// The `alight` command line: run, validate, plugins, and the subcommands that
+// plugins provide (render, detect, ...).
+
+#include <alight/runtime.hpp>
+
+#include "plugin_registry.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace alight::app {
+int plugins_command(const std::vector<std::string>& dirs, bool json, const std::vector<std::string>& types);
+}
+
+namespace {
+
+using alight::detail::PluginRegistry;
+
+const char* kExitCodes =
+    "Exit codes:\n"
+    "  0  success: ran to its duration, stopped by SIGINT/SIGTERM, or a stage finished the run\n"
+    "  1  invalid: the graph, a parameter, a plugin or a stage's start() has problems (listed on stderr)\n"
+    "  2  usage: the command line is wrong\n"
+    "  3  failed: a stage's error, fault or deadline-miss policy stopped the graph\n";
+
+void print_problems(const std::vector<alight::Problem>& problems) {
+  for (const alight::Problem& p : problems) std::fprintf(stderr, "%s\n", p.str().c_str());
+  std::fprintf(stderr, "%zu problem%s found\n", problems.size(), problems.size() == 1 ? "" : "s");
+}
+
+std::vector<std::string> all_dirs(const std::vector<std::string>& extra) {
+  std::vector<std::string> dirs = extra;
+  for (const std::string& d : PluginRegistry::default_dirs()) dirs.push_back(d);
+  return dirs;
+}
+
+std::string plugin_commands_help() {
+  std::vector<std::string> errors;
+  PluginRegistry::instance().load_all(PluginRegistry::default_dirs(), errors);
+  std::string s;
+  for (const auto& c : PluginRegistry::instance().commands()) {
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-12s %s (plugin %s)\n", c.command->name, c.command->doc, c.plugin->name.c_str());
+    s += line;
+  }
+  return s.empty() ? s : "Commands from plugins (alight COMMAND --help):\n" + s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Subcommands that plugins provide are dispatched before CLI11 sees them.
+  if (argc >= 2 && argv[1][0] != '-') {
+    std::string cmd = argv[1];
+    if (cmd != "run" && cmd != "validate" && cmd != "plugins") {
+      std::vector<std::string> errors;
+      PluginRegistry::instance().load_all(PluginRegistry::default_dirs(), errors);
+      if (auto c = PluginRegistry::instance().find_command(cmd)) {
+        std::string name = "alight " + cmd;
+        std::vector<char*> args{name.data()};
+        for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+        args.push_back(nullptr);
+        return c->command->main(static_cast<int>(args.size()) - 1, args.data());
+      }
+      std::fprintf(stderr, "alight: unknown command '%s' (try alight --help)\n", cmd.c_str());
+      for (const std::string& e : errors) std::fprintf(stderr, "alight: note: %s\n", e.c_str());
+      return alight::kExitUsage;
+    }
+  }
+
+  CLI::App app{"alight: a real-time data-flow runtime. Stages come from plugins; graph files wire them."};
+  app.set_version_flag("--version", "alight " ALIGHT_VERSION);
+  app.require_subcommand(1);
+  app.footer(std::string("\n") + kExitCodes + "\n" + (argc <= 2 ? plugin_commands_help() : ""));
+
+  // alight run
+  auto* run = app.add_subcommand("run", "Run a graph");
+  std::string graph_file;
+  std::string clock;
+  std::optional<double> duration;
+  std::optional<uint64_t> seed;
+  std::vector<std::string> sets, plugin_dirs;
+  std::string report, log_dir;
+  bool no_rt = false, quiet = false;
+  run->add_option("graph", graph_file, "Graph file (XML)")->required();
+  run->add_option("--clock", clock, "sim (virtual time, as fast as possible) or realtime (default: the graph's)")
+      ->check(CLI::IsMember({"sim", "realtime"}));
+  run->add_option("--duration", duration, "Seconds of clock time to run (default: the graph's, else until stopped)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--seed", seed, "Seed for every stage's random numbers (default: the graph's, else 1)");
+  run->add_option("--set", sets, "Override a parameter: stage.param=value (repeatable)");
+  run->add_option("--report", report, "Write the JSON report to FILE");
+  run->add_option("--log-dir", log_dir, "Write the deadline log (deadline.jsonl) into DIR");
+  run->add_option("--plugin-dir", plugin_dirs, "Also look for plugins in DIR (repeatable)");
+  run->add_flag("--no-rt-priorities", no_rt, "Ignore the graph's SCHED_FIFO thread priorities");
+  run->add_flag("-q,--quiet", quiet, "No summary table on stdout");
+  run->footer(kExitCodes);
+
+  // alight validate
+  auto* validate = app.add_subcommand("validate", "Check graph files; exit 0 when all are valid, 1 otherwise");
+  std::vector<std::string> graph_files;
+  validate->add_option("graphs", graph_files, "Graph files")->required();
+  validate->add_option("--set", sets, "Check with a parameter override: stage.param=value (repeatable)");
+  validate->add_option("--plugin-dir", plugin_dirs, "Also look for plugins in DIR (repeatable)");
+
+  // alight plugins
+  auto* plugins = app.add_subcommand("plugins", "List every stage type of the plugin search path with its ports and parameters");
+  bool json = false;
+  std::vector<std::string> types;
+  plugins->add_option("types", types, "Only these stage types");
+  plugins->add_option("--plugin-dir", plugin_dirs, "Also look in DIR (repeatable)");
+  plugins->add_flag("--json", json, "As JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = app.exit(e);
+    return code == 0 ? 0 : alight::kExitUsage;
+  }
+
+  alight::LoadOptions load;
+  load.sets = sets;
+  load.plugin_dirs = plugin_dirs;
+
+  if (*run) {
+    std::vector<alight::Problem> problems;
+    auto graph = alight::Graph::load(graph_file, load, problems);
+    if (!graph) {
+      print_problems(problems);
+      return alight::kExitInvalid;
+    }
+    alight::RunOptions options;
+    if (!clock.empty()) options.clock = clock == "sim" ? alight::ClockKind::kSim : alight::ClockKind::kRealtime;
+    options.duration_s = duration;
+    options.seed = seed;
+    options.report_file = report;
+    options.log_dir = log_dir;
+    options.print_summary = !quiet;
+    options.realtime_priorities = !no_rt;
+    alight::RunResult result = graph->run(options);
+    if (result.exit_code != alight::kExitOk)
+      std::fprintf(stderr, "alight: %s\n", result.stop_reason.c_str());
+    return result.exit_code;
+  }
+  if (*validate) {
+    int status = alight::kExitOk;
+    for (const std::string& f : graph_files) {
+      std::vector<alight::Problem> problems;
+      auto graph = alight::Graph::load(f, load, problems);
+      if (graph) {
+        std::printf("%s: valid\n", f.c_str());
+      } else {
+        print_problems(problems);
+        status = alight::kExitInvalid;
+      }
+    }
+    return status;
+  }
+  if (*plugins) return alight::app::plugins_command(all_dirs(plugin_dirs), json, types);
+  return alight::kExitUsage;
+}

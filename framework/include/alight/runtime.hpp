@@ -1,0 +1,91 @@
+#pragma once
+/// Loading and running graphs from C++: what the `alight` command does, for
+/// tests, benchmarks and programs that embed the runtime.
+///
+///     std::vector<alight::Problem> problems;
+///     auto graph = alight::Graph::load("graphs/tutorial.xml", {}, problems);
+///     if (!graph) { for (auto& p : problems) std::cerr << p.str() << "\n"; return 1; }
+///     alight::RunResult r = graph->run({.duration_s = 5.0});
+
+#include <alight/context.hpp>
+
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace alight {
+
+namespace detail {
+class Engine;
+}
+
+/// One problem found in a graph: where, and what is wrong.
+struct Problem {
+  std::string file;  // empty for command-line problems
+  int line = 0;
+  std::string message;
+  /// "file:line: message"
+  std::string str() const;
+};
+
+struct LoadOptions {
+  /// "stage.param=value" overrides, applied after the graph file's values.
+  std::vector<std::string> sets;
+  /// Plugin folders searched before ALIGHT_PLUGIN_PATH and the built-in folder.
+  std::vector<std::string> plugin_dirs;
+  /// Whether ALIGHT_PLUGIN_PATH and the built-in folder are searched too.
+  bool default_plugin_dirs = true;
+};
+
+struct RunOptions {
+  std::optional<ClockKind> clock;   // default: the graph's `clock`, else sim
+  std::optional<double> duration_s;  // default: the graph's `duration_s`, else until stopped
+  std::optional<uint64_t> seed;      // default: the graph's `seed`, else 1
+  std::string report_file;           // JSON report, when not empty
+  std::string log_dir;               // deadline log (deadline.jsonl), when not empty
+  bool print_summary = true;         // timing summary table on `summary_out`
+  FILE* summary_out = stdout;
+  bool realtime_priorities = true;   // apply the graph's thread priorities (realtime clock)
+  bool handle_signals = true;        // stop cleanly on SIGINT/SIGTERM
+};
+
+/// Exit codes of a run, as `alight run` returns them.
+enum ExitCode : int {
+  kExitOk = 0,          // ran to its duration, or stopped cleanly (signal, a stage finished)
+  kExitInvalid = 1,     // the graph (or a stage's start) has problems; nothing ran
+  kExitUsage = 2,       // bad command line
+  kExitStageFailed = 3, // a stage error, fault or deadline miss stopped the graph by its policy
+};
+
+struct RunResult {
+  int exit_code = kExitOk;
+  std::string stop_reason;
+  std::string report_json;  // the report, also when no report file was asked for
+};
+
+/// A loaded and validated graph, ready to run (once).
+class Graph {
+ public:
+  /// Loads and validates `path`; on failure returns nullptr with every problem found.
+  static std::unique_ptr<Graph> load(const std::string& path, const LoadOptions& options,
+                                     std::vector<Problem>& problems);
+  /// The same from XML text; `path` names it in messages and anchors relative paths.
+  static std::unique_ptr<Graph> load_string(std::string_view xml, const std::string& path,
+                                            const LoadOptions& options, std::vector<Problem>& problems);
+  ~Graph();
+
+  RunResult run(const RunOptions& options);
+
+  /// For tools: the engine behind the graph.
+  detail::Engine& engine() { return *engine_; }
+
+ private:
+  explicit Graph(std::unique_ptr<detail::Engine> engine);
+  std::unique_ptr<detail::Engine> engine_;
+};
+
+}  // namespace alight

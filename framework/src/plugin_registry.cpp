@@ -1,0 +1,158 @@
+#include "plugin_registry.hpp"
+
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <deque>
+#include <filesystem>
+#include <system_error>
+
+namespace fs = std::filesystem;
+
+namespace alight::detail {
+
+PluginRegistry& PluginRegistry::instance() {
+  static PluginRegistry registry;
+  return registry;
+}
+
+std::optional<std::string> PluginRegistry::load_file(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return "plugin file '" + path + "' not found";
+  if (!fs::is_regular_file(path, ec)) return "plugin '" + path + "' is not a file";
+  std::string canonical = fs::canonical(path, ec).string();
+  for (const LoadedPlugin& p : plugins_)
+    if (p.path == canonical) return std::nullopt;
+
+  void* handle = dlopen(canonical.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle) {
+    std::string err = dlerror();
+    if (size_t at = err.find("undefined symbol: "); at != std::string::npos) {
+      std::string symbol = err.substr(at + 18);
+      return "plugin '" + path + "' cannot load: missing symbol " + symbol +
+             " (built against another alight, or a library it needs is not linked)";
+    }
+    if (err.find("invalid ELF header") != std::string::npos || err.find("file too short") != std::string::npos)
+      return "'" + path + "' is not a shared library";
+    return "plugin '" + path + "' cannot load: " + err;
+  }
+  // A library that fails a check below stays loaded but unregistered: the
+  // messages read its descriptor, and unloading code that may have run
+  // constructors is not worth the risk.
+  using Entry = const alight_plugin_descriptor* (*)();
+  auto entry = reinterpret_cast<Entry>(dlsym(handle, ALIGHT_PLUGIN_SYMBOL));
+  if (!entry) {
+    return "'" + path + "' is not an alight plugin (it does not export " ALIGHT_PLUGIN_SYMBOL
+           "; use ALIGHT_PLUGIN in one of its sources)";
+  }
+  const alight_plugin_descriptor* d = entry();
+  if (!d || d->magic != ALIGHT_PLUGIN_MAGIC) {
+    return "'" + path + "' is not an alight plugin (bad descriptor)";
+  }
+  if (d->abi_version != ALIGHT_ABI_VERSION) {
+    return "plugin '" + path + "' was built for alight ABI " + std::to_string(d->abi_version) +
+           ", this alight has ABI " + std::to_string(ALIGHT_ABI_VERSION) + ": rebuild the plugin";
+  }
+  std::string plugin_name = d->name ? d->name : "?";
+  for (size_t i = 0; i < d->stage_count; ++i) {
+    const alight_stage_type& t = d->stages[i];
+    std::string type = t.type_name ? t.type_name : "";
+    if (type.empty() || !t.create || !t.destroy) {
+        return "plugin '" + path + "': stage entry " + std::to_string(i) + " is incomplete";
+    }
+    for (size_t j = 0; j < i; ++j)
+      if (type == d->stages[j].type_name)
+        return "plugin '" + path + "' defines stage type '" + type + "' twice";
+    if (auto existing = find(type)) {
+      return "plugin '" + path + "' defines stage type '" + type + "', already defined by plugin '" +
+             existing->plugin->name + "' (" + existing->plugin->path + ")";
+    }
+  }
+  using CommandsEntry = const alight_command_table* (*)();
+  const alight_command_table* commands = nullptr;
+  if (auto c = reinterpret_cast<CommandsEntry>(dlsym(handle, ALIGHT_COMMANDS_SYMBOL))) {
+    commands = c();
+    if (commands && commands->abi_version != ALIGHT_ABI_VERSION)
+      return "plugin '" + path + "': its commands were built for alight ABI " + std::to_string(commands->abi_version);
+    for (size_t i = 0; commands && i < commands->count; ++i)
+      if (auto existing = find_command(commands->commands[i].name))
+        return "plugin '" + path + "' defines command '" + commands->commands[i].name + "', already defined by plugin '" +
+               existing->plugin->name + "'";
+  }
+  plugins_.push_back(LoadedPlugin{canonical, plugin_name, d->version ? d->version : "", d});
+  for (size_t i = 0; i < d->stage_count; ++i) types_.push_back(StageTypeEntry{&d->stages[i], &plugins_.back()});
+  for (size_t i = 0; commands && i < commands->count; ++i)
+    commands_.push_back(CommandEntry{&commands->commands[i], &plugins_.back()});
+  return std::nullopt;
+}
+
+std::optional<std::string> PluginRegistry::load_named(const std::string& name,
+                                                      const std::vector<std::string>& dirs) {
+  for (const std::string& dir : dirs) {
+    fs::path candidate = fs::path(dir) / (name + ".so");
+    std::error_code ec;
+    if (fs::exists(candidate, ec)) return load_file(candidate.string());
+  }
+  std::string searched;
+  for (const std::string& dir : dirs) searched += (searched.empty() ? "" : ", ") + dir;
+  return "plugin '" + name + "' not found (looked for " + name + ".so in: " + searched + ")";
+}
+
+void PluginRegistry::load_all(const std::vector<std::string>& dirs, std::vector<std::string>& errors) {
+  for (const std::string& dir : dirs) {
+    std::error_code ec;
+    std::vector<fs::path> files;
+    for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec))
+      if (it->path().extension() == ".so") files.push_back(it->path());
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files)
+      if (auto err = load_file(f.string())) errors.push_back(*err);
+  }
+}
+
+std::optional<StageTypeEntry> PluginRegistry::find(std::string_view type_name) const {
+  for (const StageTypeEntry& e : types_)
+    if (type_name == e.type->type_name) return e;
+  return std::nullopt;
+}
+
+std::optional<CommandEntry> PluginRegistry::find_command(std::string_view name) const {
+  for (const CommandEntry& c : commands_)
+    if (name == c.command->name) return c;
+  return std::nullopt;
+}
+
+std::vector<StageTypeEntry> PluginRegistry::types() const {
+  std::vector<StageTypeEntry> v = types_;
+  std::sort(v.begin(), v.end(), [](const StageTypeEntry& a, const StageTypeEntry& b) {
+    return std::string_view(a.type->type_name) < b.type->type_name;
+  });
+  return v;
+}
+
+std::string PluginRegistry::builtin_dir() {
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  return (exe.parent_path().parent_path() / "lib" / "alight" / "plugins").string();
+}
+
+std::vector<std::string> PluginRegistry::default_dirs() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("ALIGHT_PLUGIN_PATH")) {
+    std::string_view rest = env;
+    while (!rest.empty()) {
+      size_t colon = rest.find(':');
+      std::string_view d = rest.substr(0, colon);
+      if (!d.empty()) dirs.emplace_back(d);
+      if (colon == std::string_view::npos) break;
+      rest.remove_prefix(colon + 1);
+    }
+  }
+  std::string builtin = builtin_dir();
+  if (!builtin.empty()) dirs.push_back(builtin);
+  return dirs;
+}
+
+}  // namespace alight::detail

@@ -1,0 +1,62 @@
+#pragma once
+// Finds, loads and checks plugin shared libraries. Plugins stay loaded for the
+// life of the process: their stages' code lives there.
+
+#include <alight/plugin.hpp>
+
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace alight::detail {
+
+struct LoadedPlugin {
+  std::string path;  // canonical
+  std::string name;
+  std::string version;
+  const alight_plugin_descriptor* descriptor = nullptr;
+};
+
+struct CommandEntry {
+  const alight_command* command = nullptr;
+  const LoadedPlugin* plugin = nullptr;
+};
+
+struct StageTypeEntry {
+  const alight_stage_type* type = nullptr;
+  const LoadedPlugin* plugin = nullptr;
+};
+
+class PluginRegistry {
+ public:
+  /// The process-wide registry.
+  static PluginRegistry& instance();
+
+  /// Loads one plugin file. Returns what is wrong, or nothing. Loading the same
+  /// file twice is not an error.
+  std::optional<std::string> load_file(const std::string& path);
+  /// Loads `<dir>/<name>.so` from the first of `dirs` that has it.
+  std::optional<std::string> load_named(const std::string& name, const std::vector<std::string>& dirs);
+  /// Loads every `*.so` in `dirs`; problems are appended to `errors`.
+  void load_all(const std::vector<std::string>& dirs, std::vector<std::string>& errors);
+
+  std::optional<StageTypeEntry> find(std::string_view type_name) const;
+  std::vector<StageTypeEntry> types() const;
+  std::optional<CommandEntry> find_command(std::string_view name) const;
+  const std::vector<CommandEntry>& commands() const { return commands_; }
+  const std::deque<LoadedPlugin>& plugins() const { return plugins_; }
+
+  /// The plugin folder of this installation or build tree: `<exe>/../lib/alight/plugins`.
+  static std::string builtin_dir();
+  /// Folders from ALIGHT_PLUGIN_PATH (colon-separated), then the built-in folder.
+  static std::vector<std::string> default_dirs();
+
+ private:
+  PluginRegistry() = default;
+  std::deque<LoadedPlugin> plugins_;  // stable addresses: entries point back here
+  std::vector<StageTypeEntry> types_;
+  std::vector<CommandEntry> commands_;
+};
+
+}  // namespace alight::detail

@@ -1,0 +1,44 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Plugins for the tests only: outside the built-in plugin folder, so that
+# `alight plugins` shows users only real stages.
+set(ALIGHT_TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/plugins)
+set(ALIGHT_BAD_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/bad_plugins)
+alight_add_plugin(testkit SOURCES plugins/testkit.cpp OUTPUT_DIR ${ALIGHT_TEST_PLUGIN_DIR})
+foreach(bad bad_abi no_descriptor duplicate missing_symbol)
+  alight_add_plugin(${bad} SOURCES plugins/${bad}.cpp OUTPUT_DIR ${ALIGHT_BAD_PLUGIN_DIR})
+endforeach()
+
+set(ALIGHT_TEST_DEFINITIONS
+  ALIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ALIGHT_BIN="$<TARGET_FILE:alight>"
+  ALIGHT_PLUGIN_DIR="${ALIGHT_PLUGIN_OUTPUT_DIR}"
+  ALIGHT_TEST_PLUGIN_DIR="${ALIGHT_TEST_PLUGIN_DIR}"
+  ALIGHT_BAD_PLUGIN_DIR="${ALIGHT_BAD_PLUGIN_DIR}")
+
+if(ALIGHT_BUILD_TESTS)
+  add_executable(framework_tests
+    framework/alloc_test.cpp
+    framework/cli_test.cpp
+    framework/connection_test.cpp
+    framework/graph_validation_test.cpp
+    framework/graphs_test.cpp
+    framework/histogram_test.cpp
+    framework/param_test.cpp
+    framework/plugin_loader_test.cpp
+    framework/realtime_test.cpp
+    framework/sim_test.cpp
+    framework/test_util.cpp
+  )
+  target_compile_definitions(framework_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS})
+  target_link_libraries(framework_tests PRIVATE alight_framework_internal alight_tutorial_algorithms
+                        nlohmann_json::nlohmann_json GTest::gtest_main)
+  add_dependencies(framework_tests alight alight_plugin_testkit alight_plugin_tutorial
+                   alight_plugin_bad_abi alight_plugin_no_descriptor alight_plugin_duplicate alight_plugin_missing_symbol)
+  gtest_discover_tests(framework_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS framework TIMEOUT 120)
+endif()
+
+if(ALIGHT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,76 @@
+// The plugin loader names what is wrong with a plugin, for each way it can be wrong.
+
+#include "plugin_registry.hpp"
+#include "test_util.hpp"
+
+#include <gtest/gtest.h>
+
+namespace {
+
+using alight::detail::PluginRegistry;
+
+std::string load_error(const std::string& file) {
+  auto err = PluginRegistry::instance().load_file(std::string(ALIGHT_BAD_PLUGIN_DIR) + "/" + file);
+  return err ? *err : "";
+}
+
+TEST(PluginLoader, MissingFile) {
+  EXPECT_NE(load_error("nope.so").find("plugin file '" ALIGHT_BAD_PLUGIN_DIR "/nope.so' not found"), std::string::npos);
+}
+
+TEST(PluginLoader, NotASharedLibrary) {
+  std::string dir = testutil::temp_dir();
+  testutil::write_file(dir + "/text.so", "this is not ELF\n");
+  auto err = PluginRegistry::instance().load_file(dir + "/text.so");
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("is not a shared library"), std::string::npos) << *err;
+}
+
+TEST(PluginLoader, NotAnAlightPlugin) {
+  std::string err = load_error("no_descriptor.so");
+  EXPECT_NE(err.find("is not an alight plugin (it does not export alight_plugin_v1"), std::string::npos) << err;
+}
+
+TEST(PluginLoader, AbiMismatch) {
+  std::string err = load_error("bad_abi.so");
+  EXPECT_NE(err.find("was built for alight ABI 42, this alight has ABI 1: rebuild the plugin"), std::string::npos) << err;
+}
+
+TEST(PluginLoader, MissingSymbol) {
+  std::string err = load_error("missing_symbol.so");
+  EXPECT_NE(err.find("cannot load: missing symbol alight_function_that_does_not_exist"), std::string::npos) << err;
+}
+
+TEST(PluginLoader, DuplicateStageType) {
+  ASSERT_FALSE(PluginRegistry::instance().load_named("testkit", {ALIGHT_TEST_PLUGIN_DIR}));
+  std::string err = load_error("duplicate.so");
+  EXPECT_NE(err.find("defines stage type 'testkit.counter', already defined by plugin 'testkit'"), std::string::npos)
+      << err;
+}
+
+TEST(PluginLoader, LoadingTheSameFileTwiceIsFine) {
+  EXPECT_FALSE(PluginRegistry::instance().load_named("testkit", {ALIGHT_TEST_PLUGIN_DIR}));
+  EXPECT_FALSE(PluginRegistry::instance().load_named("testkit", {ALIGHT_TEST_PLUGIN_DIR}));
+}
+
+TEST(PluginLoader, NamedPluginNotFoundListsWhereItLooked) {
+  auto err = PluginRegistry::instance().load_named("vision9", {"/a", "/b"});
+  ASSERT_TRUE(err);
+  EXPECT_EQ(*err, "plugin 'vision9' not found (looked for vision9.so in: /a, /b)");
+}
+
+TEST(PluginLoader, GraphReportsAPluginProblemAtItsLine) {
+  std::vector<alight::Problem> problems;
+  auto g = testutil::load(testutil::graph(R"(<plugin path=")" ALIGHT_BAD_PLUGIN_DIR R"(/bad_abi.so"/>
+<plugin name="no_such_plugin"/>
+<stage name="c" type="testkit.counter" rate_hz="1"/>)"),
+                          problems);
+  EXPECT_FALSE(g);
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_EQ(problems[0].line, 2);
+  EXPECT_NE(problems[0].message.find("ABI 42"), std::string::npos);
+  EXPECT_EQ(problems[1].line, 3);
+  EXPECT_NE(problems[1].message.find("plugin 'no_such_plugin' not found"), std::string::npos);
+}
+
+}  // namespace
