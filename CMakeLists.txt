@@ -61,6 +61,7 @@ endfunction()
 
 add_subdirectory(framework)
 add_subdirectory(plugins)
+add_subdirectory(drivers)
 
 if(ALIGHT_BUILD_TESTS OR ALIGHT_BUILD_BENCHMARKS)
   enable_testing()

@@ -1,1 +1,8 @@
 add_subdirectory(tutorial)
+add_subdirectory(common)
+# Landing plugins, each in its own folder (added as they exist).
+foreach(plugin vision exposure ptu nav control)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${plugin}/CMakeLists.txt)
+    add_subdirectory(${plugin})
+  endif()
+endforeach()

@@ -39,6 +39,15 @@ if(ALIGHT_BUILD_TESTS)
   gtest_discover_tests(framework_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS framework TIMEOUT 120)
 endif()
 
+# The landing system's suites, one folder an area (added as they exist).
+if(ALIGHT_BUILD_TESTS)
+  foreach(area common sim vision nav control dds)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+      add_subdirectory(${area})
+    endif()
+  endforeach()
+endif()
+
 if(ALIGHT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
