@@ -30,9 +30,11 @@ class Counter final : public alight::Stage {
   void declare(alight::StageSpec& spec) override {
     out_ = spec.output<Count>("out").doc("n = 0, 1, 2, ...");
     stop_after_ = spec.param<int>("stop_after", 0).at_least(0).doc("finish after this many (0: never)");
+    stamp_now_ = spec.param<bool>("stamp_now", false).doc("stamp with the clock at send, not the release time");
   }
   alight::Status process(alight::Context& ctx) override {
     Count c;
+    if (*stamp_now_) c.header.stamp = ctx.now();
     c.n = n_++;
     c.payload[0] = static_cast<double>(ctx.rng()() >> 11);
     out_.send(std::move(c));
@@ -43,6 +45,7 @@ class Counter final : public alight::Stage {
  private:
   alight::Output<Count> out_;
   alight::Param<int> stop_after_;
+  alight::Param<bool> stamp_now_;
   uint64_t n_ = 0;
 };
 
