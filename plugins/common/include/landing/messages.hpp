@@ -130,10 +130,13 @@ struct NavState {
   Eigen::Vector3d v_n = Eigen::Vector3d::Zero();  ///< [m/s]
   Eigen::Quaterniond q_n_b = Eigen::Quaterniond::Identity();
   Eigen::Vector3d accel_bias_b = Eigen::Vector3d::Zero();  ///< [m/s²]
-  Eigen::Vector3d sigma_p = Eigen::Vector3d::Zero();       ///< 1σ of p_n [m]
-  Eigen::Vector3d sigma_v = Eigen::Vector3d::Zero();       ///< 1σ of v_n [m/s]
+  Eigen::Matrix3d cov_p = Eigen::Matrix3d::Zero();         ///< covariance of p_n [m²]
+  Eigen::Matrix3d cov_v = Eigen::Matrix3d::Zero();         ///< covariance of v_n [m²/s²]
+  Eigen::Matrix3d cov_att = Eigen::Matrix3d::Zero();       ///< covariance of the attitude error ψ (n) [rad²]
   double blackout_s = 0;  ///< time since the last accepted vision update, T_bo [s]
-  double nis = 0;         ///< normalised innovation squared of the last update
+  double nis = 0;         ///< normalised innovation squared of the last vision update
+  uint32_t updates = 0;   ///< vision updates accepted since (re)initialisation
+  uint32_t rejected = 0;  ///< vision updates rejected by the consistency check
 };
 
 /// The landing controller's mode and what it aims at.

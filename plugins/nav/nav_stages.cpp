@@ -1,0 +1,167 @@
+// The navigation filter as a stage.
+
+#include <nav/eskf.hpp>
+#include <nav/prefilter.hpp>
+
+#include <landing/messages.hpp>
+
+#include <alight/alight.hpp>
+
+#include <cstdio>
+#include <optional>
+
+namespace nav {
+
+/// INS + error-state Kalman filter at its rate (the paper: 50 Hz), fed by the
+/// gyro and accelerometer streams after the 25 Hz prefilter, corrected by
+/// vision poses at their exposure times.
+/// Inputs: gyro (ImuSample, queue), accel (ImuSample, queue), vision (VisionPose, queue).
+/// Outputs: state (NavState).
+/// Graph:  <stage name="nav" type="nav.filter" rate_hz="50"/>
+class FilterStage final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override {
+    gyro_in_ = spec.input<landing::ImuSample>("gyro").doc("gyro samples (connect with a queue)");
+    accel_in_ = spec.input<landing::ImuSample>("accel").doc("accelerometer samples (connect with a queue)");
+    vision_in_ = spec.input<landing::VisionPose>("vision").optional().doc("vision poses (connect with a queue)");
+    state_out_ = spec.output<landing::NavState>("state").doc("the estimate, each run");
+
+    gyro_rate_ = spec.param<double>("gyro_rate_hz", 200.0).range(1, 1e5).unit("Hz").doc("gyro sample rate (prefilter design)");
+    accel_rate_ = spec.param<double>("accel_rate_hz", 66.0).range(1, 1e5).unit("Hz").doc("accelerometer sample rate (prefilter design)");
+    prefilter_ = spec.param<double>("prefilter_hz", 25.0).range(0, 1e4).unit("Hz").doc("prefilter cutoff (0: none)");
+    accel_noise_ = spec.param<double>("accel_noise", 0.05).at_least(1e-6).unit("m/s²/√Hz").doc("specific-force noise density");
+    gyro_noise_ = spec.param<double>("gyro_noise", 0.002).at_least(1e-8).unit("rad/s/√Hz").doc("gyro noise density incl. unmodelled bias");
+    bias_sigma_ = spec.param<double>("accel_bias_sigma", 0.1).at_least(1e-6).unit("m/s²").doc("accelerometer bias σ");
+    bias_tau_ = spec.param<double>("accel_bias_tau_s", 600.0).at_least(1).unit("s").doc("bias correlation time 1/β");
+    gate_ = spec.param<std::string>("gate", "both").one_of({"paper", "chi2", "both"}).doc("consistency check of each fix");
+    delta_max_ = spec.param<double>("delta_max_m", 1.0).at_least(0.01).unit("m").doc("Δ_max of the paper's check");
+    chi2_ = spec.param<double>("chi2_position", 16.27).at_least(0.1).doc("χ² gate, 3 dof (16.27: 99.9 %, 7.81: 95 %)");
+    chi2_pose_ = spec.param<double>("chi2_pose", 22.46).at_least(0.1).doc("χ² gate with attitude, 6 dof (22.46: 99.9 %)");
+    t_lim1_ = spec.param<double>("t_lim1_s", 2.0).at_least(0).unit("s").doc("black-out after which fixes pass unchecked");
+    t_lim2_ = spec.param<double>("t_lim2_s", 8.0).at_least(0).unit("s").doc("black-out after which the filter re-initialises");
+    fuse_attitude_ = spec.param<bool>("fuse_attitude", true).doc("also fuse the vision attitude (beyond the paper)");
+    delay_comp_ = spec.param<bool>("delay_compensation", true).doc("fuse each fix at its exposure time");
+    earth_rate_ = spec.param<bool>("earth_rate", false).doc("include the Earth-rate terms of equation 4");
+    latitude_ = spec.param<double>("latitude_deg", 58.4).range(-90, 90).unit("deg").doc("for Earth rate and gravity");
+  }
+
+  alight::Status start(alight::Context& ctx) override {
+    if (*t_lim2_ < *t_lim1_) return alight::Status::error("t_lim2_s must not be shorter than t_lim1_s");
+    for (auto [rate, name] : {std::pair{*gyro_rate_, "gyro_rate_hz"}, std::pair{*accel_rate_, "accel_rate_hz"}})
+      if (*prefilter_ > 0 && *prefilter_ >= rate / 2)
+        return alight::Status::error(std::string("prefilter_hz must be below half of ") + name);
+    EskfOptions o;
+    o.ins.earth_rate = *earth_rate_;
+    o.ins.latitude_deg = *latitude_;
+    o.accel_noise = *accel_noise_;
+    o.gyro_noise = *gyro_noise_;
+    o.accel_bias_sigma = *bias_sigma_;
+    o.accel_bias_tau_s = *bias_tau_;
+    o.gate = *gate_ == "paper" ? Gate::kPaper : *gate_ == "chi2" ? Gate::kChiSquare : Gate::kBoth;
+    o.delta_max_m = *delta_max_;
+    o.chi2_position = *chi2_;
+    o.chi2_pose = *chi2_pose_;
+    o.t_lim1_s = *t_lim1_;
+    o.t_lim2_s = *t_lim2_;
+    o.fuse_attitude = *fuse_attitude_;
+    o.delay_compensation = *delay_comp_;
+    filter_.emplace(o);
+    if (*prefilter_ > 0) {
+      gyro_filter_.emplace(*prefilter_, *gyro_rate_);
+      accel_filter_.emplace(*prefilter_, *accel_rate_);
+    }
+    name_ = ctx.stage_name();
+    return alight::Status::ok();
+  }
+
+  alight::Status process(alight::Context& ctx) override {
+    int bad = 0;
+    while (alight::Ref<landing::ImuSample> s = gyro_in_.pop()) {
+      if (!s->has_gyro) continue;
+      if (!s->gyro_b.allFinite()) {
+        ++bad;
+        continue;
+      }
+      gyro_ = gyro_filter_ ? gyro_filter_->step(s->gyro_b) : s->gyro_b;
+    }
+    while (alight::Ref<landing::ImuSample> s = accel_in_.pop()) {
+      if (!s->has_accel) continue;
+      if (!s->accel_b.allFinite()) {
+        ++bad;
+        continue;
+      }
+      accel_ = accel_filter_ ? accel_filter_->step(s->accel_b) : s->accel_b;
+    }
+    bad_samples_ += bad;
+    if (gyro_ && accel_) filter_->predict(ctx.release_time().seconds(), *gyro_, *accel_);
+
+    while (alight::Ref<landing::VisionPose> v = vision_in_.pop()) {
+      if (!v->valid) continue;
+      VisionFix fix;
+      fix.t = v->header.stamp.seconds();
+      fix.p_n = v->p_n;
+      fix.cov_p = v->cov_p;
+      fix.q_n_b = v->q_n_b;
+      fix.cov_att = v->cov_att;
+      const Eskf::Outcome o = filter_->update(fix);
+      if (o == Eskf::Outcome::kInitialised) {
+        ++initialisations_;
+        if (initialisations_ > 1) ctx.info("re-initialised from vision after a black-out");
+      }
+      if (o == Eskf::Outcome::kTooOld) ++too_old_;
+      if (o == Eskf::Outcome::kInvalid) ++bad;
+    }
+
+    landing::NavState out;
+    out.header.stamp = ctx.release_time();
+    out.valid = filter_->valid();
+    if (out.valid) {
+      const InsState& x = filter_->state();
+      const Eskf::Matrix12& P = filter_->covariance();
+      out.p_n = x.r;
+      out.v_n = x.v;
+      out.q_n_b = x.q;
+      out.accel_bias_b = x.accel_bias;
+      out.cov_p = P.block<3, 3>(0, 0);
+      out.cov_v = P.block<3, 3>(3, 3);
+      out.cov_att = P.block<3, 3>(6, 6);
+      out.blackout_s = filter_->blackout();
+      out.nis = filter_->last_nis();
+    }
+    out.updates = filter_->accepted();
+    out.rejected = filter_->rejected();
+    state_out_.send(std::move(out));
+    if (bad) return alight::Status::error(std::to_string(bad) + " IMU or vision inputs not finite, ignored");
+    return alight::Status::ok();
+  }
+
+  void report(alight::Report& r) const override {
+    if (!filter_) return;
+    char json[256];
+    std::snprintf(json, sizeof json,
+                  R"({"accepted":%u,"rejected":%u,"too_old":%u,"initialisations":%u,"resets_after_t_lim2":%u,"bad_inputs":%u})",
+                  filter_->accepted(), filter_->rejected(), too_old_, initialisations_, filter_->resets(), bad_samples_);
+    r.add_json(name_, json);
+  }
+
+ private:
+  alight::Input<landing::ImuSample> gyro_in_, accel_in_;
+  alight::Input<landing::VisionPose> vision_in_;
+  alight::Output<landing::NavState> state_out_;
+  alight::Param<double> gyro_rate_, accel_rate_, prefilter_, accel_noise_, gyro_noise_, bias_sigma_, bias_tau_,
+      delta_max_, chi2_, chi2_pose_, t_lim1_, t_lim2_, latitude_;
+  alight::Param<std::string> gate_;
+  alight::Param<bool> fuse_attitude_, delay_comp_, earth_rate_;
+
+  std::optional<Eskf> filter_;
+  std::optional<Butterworth2> gyro_filter_, accel_filter_;
+  std::optional<Eigen::Vector3d> gyro_, accel_;
+  std::string name_;
+  unsigned too_old_ = 0, initialisations_ = 0, bad_samples_ = 0;
+};
+
+}  // namespace nav
+
+ALIGHT_PLUGIN("nav", "1.0",
+              ALIGHT_STAGE(nav::FilterStage, "nav.filter",
+                           "INS mechanisation and error-state Kalman filter fusing vision (paper section 3)"))

@@ -1,0 +1,31 @@
+#include <nav/prefilter.hpp>
+
+#include <cmath>
+
+namespace nav {
+
+Butterworth2::Butterworth2(double cutoff_hz, double sample_hz) {
+  const double k = std::tan(M_PI * cutoff_hz / sample_hz);  // pre-warped analogue cutoff, normalised
+  const double norm = 1.0 / (1.0 + std::sqrt(2.0) * k + k * k);
+  b0_ = k * k * norm;
+  b1_ = 2 * b0_;
+  b2_ = b0_;
+  a1_ = 2 * (k * k - 1) * norm;
+  a2_ = (1 - std::sqrt(2.0) * k + k * k) * norm;
+}
+
+Eigen::Vector3d Butterworth2::step(const Eigen::Vector3d& x) {
+  if (!started_) {
+    x1_ = x2_ = y1_ = y2_ = x;
+    started_ = true;
+    return x;
+  }
+  Eigen::Vector3d y = b0_ * x + b1_ * x1_ + b2_ * x2_ - a1_ * y1_ - a2_ * y2_;
+  x2_ = x1_;
+  x1_ = x;
+  y2_ = y1_;
+  y1_ = y;
+  return y;
+}
+
+}  // namespace nav
