@@ -1,0 +1,226 @@
+// The landing controller and the landing report as stages.
+
+#include <control/landing_controller.hpp>
+
+#include <landing/frames.hpp>
+#include <landing/messages.hpp>
+
+#include <alight/alight.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+namespace control {
+
+constexpr double kDeg = M_PI / 180;
+
+/// The mode sequence of figure 5 with the outer loop of equation 6.
+/// Inputs: nav (NavState). Outputs: command (ControlCommand), status (LandingStatus).
+/// Graph:  <stage name="control" type="control.landing" rate_hz="50"/>
+class LandingStage final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override {
+    nav_in_ = spec.input<landing::NavState>("nav").doc("the navigation filter's estimate");
+    command_out_ = spec.output<landing::ControlCommand>("command").doc("inner-loop commands");
+    status_out_ = spec.output<landing::LandingStatus>("status").doc("mode and target");
+    touchdown_ = spec.param<std::vector<double>>("touchdown_ne_m", std::vector<double>{0, 0}).size(2).unit("m").doc("P_TD north, east of the pad centre");
+    h_d1_ = spec.param<double>("h_d1_m", 5.0).range(1, 50).unit("m").doc("approach height h_D1");
+    h_d2_ = spec.param<double>("h_d2_m", 1.0).range(0.2, 10).unit("m").doc("descend height h_D2");
+    gear_ = spec.param<double>("gear_height_m", 0.0).range(0, 5).unit("m").doc("body origin above the bottom of the skids");
+    wind_from_ = spec.param<double>("wind_from_deg", 0.0).range(-360, 360).unit("deg").doc("reported wind direction (from)");
+    wind_kmh_ = spec.param<double>("wind_kmh", 0.0).range(0, 200).unit("km/h").doc("reported wind speed");
+    sun_az_ = spec.param<double>("sun_azimuth_deg", 180.0).range(-360, 360).unit("deg").doc("sun azimuth");
+    sun_el_ = spec.param<double>("sun_elevation_deg", 40.0).range(-90, 90).unit("deg").doc("sun elevation");
+    find_timeout_ = spec.param<double>("find_timeout_s", 60.0).at_least(0).unit("s").doc("give up if the pad is not found");
+    max_retries_ = spec.param<int>("max_retries", 2).range(0, 100).doc("approaches after an abort");
+    approach_speed_ = spec.param<double>("approach_speed_mps", 0.45).range(0.05, 5).unit("m/s").doc("V_HOR in APPROACH");
+  }
+
+  alight::Status start(alight::Context& ctx) override {
+    ControllerOptions o;
+    o.touchdown_ne = {(*touchdown_)[0], (*touchdown_)[1]};
+    o.h_d1 = *h_d1_;
+    o.h_d2 = *h_d2_;
+    if (o.h_d2 >= o.h_d1) return alight::Status::error("h_d2_m must be below h_d1_m");
+    o.gear_height = *gear_;
+    o.wind_from_deg = *wind_from_;
+    o.wind_kmh = *wind_kmh_;
+    o.sun_azimuth_deg = *sun_az_;
+    o.sun_elevation_deg = *sun_el_;
+    o.find_timeout_s = *find_timeout_;
+    o.max_retries = *max_retries_;
+    o.approach_speed = *approach_speed_;
+    controller_.emplace(o);
+    name_ = ctx.stage_name();
+    return alight::Status::ok();
+  }
+
+  alight::Status process(alight::Context& ctx) override {
+    NavInput in;
+    in.t = ctx.release_time().seconds();
+    if (const landing::NavState* n = nav_in_.latest()) {
+      in.valid = n->valid;
+      in.p = n->p_n;
+      in.v = n->v_n;
+      in.yaw = landing::euler_from_q(n->q_n_b).yaw;
+      in.blackout = n->blackout_s;
+    }
+    const Mode before = controller_->mode();
+    const Command c = controller_->step(in);
+    if (controller_->mode() != before) {
+      char line[96];
+      std::snprintf(line, sizeof line, "mode %s", mode_name(controller_->mode()));
+      ctx.info(line);
+    }
+    landing::ControlCommand cmd;
+    cmd.pitch_rad = c.pitch;
+    cmd.roll_rad = c.roll;
+    cmd.yaw_rate_rad_s = c.yaw_rate;
+    cmd.vz_mps = c.vz;
+    cmd.throttle = c.throttle;
+    cmd.engine_on = c.engine_on;
+    command_out_.send(std::move(cmd));
+    landing::LandingStatus st;
+    st.mode = static_cast<int>(controller_->mode());
+    st.target_n = controller_->target();
+    st.target_heading_rad = controller_->target_heading();
+    st.touched_down = !c.engine_on;
+    status_out_.send(std::move(st));
+    return alight::Status::ok();
+  }
+
+  void report(alight::Report& r) const override {
+    if (!controller_) return;
+    nlohmann::json modes = nlohmann::json::array();
+    for (auto [m, t] : controller_->timeline()) modes.push_back({{"mode", mode_name(m)}, {"t_s", t}});
+    r.add_json(name_, nlohmann::json{{"modes", modes},
+                                     {"retries", controller_->retries()},
+                                     {"touchdown_heading_deg", controller_->touchdown_heading() / kDeg}}
+                          .dump());
+  }
+
+ private:
+  alight::Input<landing::NavState> nav_in_;
+  alight::Output<landing::ControlCommand> command_out_;
+  alight::Output<landing::LandingStatus> status_out_;
+  alight::Param<std::vector<double>> touchdown_;
+  alight::Param<double> h_d1_, h_d2_, gear_, wind_from_, wind_kmh_, sun_az_, sun_el_, find_timeout_, approach_speed_;
+  alight::Param<int> max_retries_;
+  std::optional<LandingController> controller_;
+  std::string name_;
+};
+
+/// Judges a simulated landing against the truth, in the form of the paper's
+/// figure 10, and ends the run once the vehicle rests with its engine off.
+/// Inputs: truth (VehicleTruth, connect with a queue: every world step counts),
+/// status (LandingStatus). The report gains "landing": {...}.
+/// Graph:  <stage name="judge" type="control.landing_report" trigger="truth"/>
+class LandingReportStage final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override {
+    truth_in_ = spec.input<landing::VehicleTruth>("truth").doc("ground truth, every step");
+    status_in_ = spec.input<landing::LandingStatus>("status").doc("the controller's mode");
+    touchdown_ = spec.param<std::vector<double>>("touchdown_ne_m", std::vector<double>{0, 0}).size(2).unit("m").doc("target touch-down point");
+    settle_ = spec.param<double>("settle_s", 1.0).at_least(0).unit("s").doc("at rest this long after shut-off ends the run");
+    max_error_ = spec.param<double>("success_radius_m", 0.5).at_least(0).unit("m").doc("success: touch-down within this of the target");
+    finish_ = spec.param<bool>("finish_run", true).doc("end the run when the landing is over");
+  }
+
+  alight::Status process(alight::Context& ctx) override {
+    if (const landing::LandingStatus* s = status_in_.latest()) {
+      if (modes_.empty() || modes_.back().first != s->mode) modes_.emplace_back(s->mode, s->header.stamp.seconds());
+      target_heading_ = s->target_heading_rad;
+      shut_off_ = s->touched_down;
+    }
+    while (alight::Ref<landing::VehicleTruth> t = truth_in_.pop()) {
+      wind_sum_ += t->wind_n.head<2>().norm();
+      ++wind_n_;
+      if (!t->on_ground) airborne_ = true;
+      if (airborne_ && t->on_ground && !touchdown_truth_) touchdown_truth_ = *t;
+      if (touchdown_truth_) max_contact_n_ = std::max(max_contact_n_, t->contact_force_n);
+      const bool at_rest = t->on_ground && t->v_n.norm() < 0.02 && !t->engine_on;
+      if (!at_rest) rest_since_ = -1;
+      else if (rest_since_ < 0) rest_since_ = t->header.stamp.seconds();
+      last_ = *t;
+    }
+    if (*finish_ && touchdown_truth_ && shut_off_ && rest_since_ >= 0 &&
+        ctx.release_time().seconds() - rest_since_ >= *settle_)
+      return alight::Status::finished("landed");
+    return alight::Status::ok();
+  }
+
+  void report(alight::Report& r) const override {
+    static const char* names[] = {"READY", "AIM", "APPROACH", "ALIGN", "DESCEND", "TOUCH_DOWN", "SHUT_OFF", "ABORT", "FAILED"};
+    nlohmann::json modes = nlohmann::json::array();
+    for (auto [m, t] : modes_) modes.push_back({{"mode", m >= 0 && m < 9 ? names[m] : "?"}, {"t_s", t}});
+    nlohmann::json j;
+    j["modes"] = modes;
+    j["wind_kmh"] = wind_n_ ? wind_sum_ / wind_n_ * 3.6 : 0.0;
+    const Eigen::Vector2d target((*touchdown_)[0], (*touchdown_)[1]);
+    j["target_ne_m"] = {target.x(), target.y()};
+    std::string text = "landing: no touch-down";
+    bool success = false;
+    if (touchdown_truth_) {
+      const landing::VehicleTruth& t = *touchdown_truth_;
+      const double error = (t.p_n.head<2>() - target).norm();
+      const double heading = landing::euler_from_q(t.q_n_b).yaw;
+      double heading_error = std::remainder(heading - target_heading_, 2 * M_PI) / kDeg;
+      const double vhor = t.v_n.head<2>().norm();
+      success = shut_off_ && error <= *max_error_ && std::abs(t.v_n.z()) < 1.0;
+      j["touchdown_t_s"] = t.header.stamp.seconds();
+      j["touchdown_ne_m"] = {t.p_n.x(), t.p_n.y()};
+      j["touchdown_error_m"] = error;
+      j["vz_mps"] = t.v_n.z();
+      j["v_north_mps"] = t.v_n.x();
+      j["v_east_mps"] = t.v_n.y();
+      j["vhor_mps"] = vhor;
+      j["heading_deg"] = heading / kDeg;
+      j["target_heading_deg"] = target_heading_ / kDeg;
+      j["heading_error_deg"] = heading_error;
+      j["max_contact_force_n"] = max_contact_n_;
+      j["engine_off"] = shut_off_;
+      char buf[768];
+      std::snprintf(buf, sizeof buf,
+                    "landing (as the paper's figure 10):\n"
+                    "  wind [km/h]  V_Z [cm/s]  V_N [cm/s]  V_E [cm/s]  V_HOR [cm/s]  P_TD measured [cm]  P_TD target [cm]  error [cm]  psi_TD [deg]  psi_target [deg]\n"
+                    "  %11.1f  %10.1f  %10.1f  %10.1f  %12.1f  (%7.1f,%7.1f)   (%6.1f,%6.1f)   %10.1f  %12.1f  %16.1f\n"
+                    "  %s",
+                    j["wind_kmh"].get<double>(), -t.v_n.z() * 100, t.v_n.x() * 100, t.v_n.y() * 100, vhor * 100,
+                    t.p_n.x() * 100, t.p_n.y() * 100, target.x() * 100, target.y() * 100, error * 100, heading / kDeg,
+                    target_heading_ / kDeg, success ? "success" : "FAILED");
+      text = buf;
+    }
+    j["success"] = success;
+    std::string timeline = "\n  modes:";
+    for (auto [m, t] : modes_) {
+      char item[48];
+      std::snprintf(item, sizeof item, " %s@%.1fs", m >= 0 && m < 9 ? names[m] : "?", t);
+      timeline += item;
+    }
+    r.add_json("landing", j.dump());
+    r.add_text(text + timeline);
+  }
+
+ private:
+  alight::Input<landing::VehicleTruth> truth_in_;
+  alight::Input<landing::LandingStatus> status_in_;
+  alight::Param<std::vector<double>> touchdown_;
+  alight::Param<double> settle_, max_error_;
+  alight::Param<bool> finish_;
+  std::vector<std::pair<int, double>> modes_;
+  std::optional<landing::VehicleTruth> touchdown_truth_, last_;
+  bool airborne_ = false, shut_off_ = false;
+  double target_heading_ = 0, rest_since_ = -1, wind_sum_ = 0, max_contact_n_ = 0;
+  uint64_t wind_n_ = 0;
+};
+
+}  // namespace control
+
+ALIGHT_PLUGIN("control", "1.0",
+              ALIGHT_STAGE(control::LandingStage, "control.landing",
+                           "Landing mode sequence (figure 5) and outer loop (equation 6)"),
+              ALIGHT_STAGE(control::LandingReportStage, "control.landing_report",
+                           "Judges a simulated landing against the truth (figure 10)"))

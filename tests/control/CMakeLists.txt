@@ -1,0 +1,3 @@
+add_executable(control_tests landing_controller_test.cpp)
+target_link_libraries(control_tests PRIVATE control_algorithms GTest::gtest_main)
+gtest_discover_tests(control_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
