@@ -217,10 +217,113 @@ class LandingReportStage final : public alight::Stage {
   uint64_t wind_n_ = 0;
 };
 
+/// Writes the flight's time histories to CSV: truth, estimate, mode, commands,
+/// vision — what the paper's figures 8 and 9 plot.
+/// Inputs: truth, nav, status, command, vision (optional, connect with a queue).
+/// Graph:  <stage name="recorder" type="control.flight_recorder" rate_hz="20"/>
+class FlightRecorderStage final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override {
+    truth_in_ = spec.input<landing::VehicleTruth>("truth").optional();
+    nav_in_ = spec.input<landing::NavState>("nav").optional();
+    status_in_ = spec.input<landing::LandingStatus>("status").optional();
+    command_in_ = spec.input<landing::ControlCommand>("command").optional();
+    vision_in_ = spec.input<landing::VisionPose>("vision").optional();
+    file_ = spec.param<std::string>("file", "").doc("CSV file to write (empty: record nothing)");
+  }
+  alight::Status start(alight::Context& ctx) override {
+    if (file_->empty()) return alight::Status::ok();
+    const std::string path = ctx.resolve_path(*file_);
+    out_ = std::fopen(path.c_str(), "w");
+    if (!out_) return alight::Status::error("cannot write '" + path + "'");
+    std::fprintf(out_,
+                 "t_s,true_n,true_e,true_d,true_vn,true_ve,true_vd,true_roll_deg,true_pitch_deg,true_yaw_deg,on_ground,"
+                 "nav_valid,nav_n,nav_e,nav_d,nav_vn,nav_ve,nav_vd,nav_yaw_deg,nav_sigma_d,blackout_s,mode,"
+                 "cmd_pitch_deg,cmd_roll_deg,cmd_yaw_rate_dps,cmd_vz,cmd_throttle,vision,vision_n,vision_e,vision_d\n");
+    return alight::Status::ok();
+  }
+  alight::Status process(alight::Context& ctx) override {
+    if (!out_) return alight::Status::ok();
+    bool vision = false;
+    Eigen::Vector3d vp = Eigen::Vector3d::Constant(NAN);
+    while (alight::Ref<landing::VisionPose> v = vision_in_.pop())
+      if (v->valid) vision = true, vp = v->p_n;
+    const landing::VehicleTruth* t = truth_in_.latest();
+    const landing::NavState* n = nav_in_.latest();
+    const landing::LandingStatus* s = status_in_.latest();
+    const landing::ControlCommand* c = command_in_.latest();
+    const landing::VehicleTruth tt = t ? *t : landing::VehicleTruth{};
+    const landing::NavState nn = n ? *n : landing::NavState{};
+    const landing::ControlCommand cc = c ? *c : landing::ControlCommand{};
+    const landing::Euler te = landing::euler_from_q(tt.q_n_b), ne = landing::euler_from_q(nn.q_n_b);
+    std::fprintf(out_, "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.4f,%.3f,%d,"
+                 "%.3f,%.3f,%.3f,%.4f,%.3f,%d,%.4f,%.4f,%.4f\n",
+                 ctx.release_time().seconds(), tt.p_n.x(), tt.p_n.y(), tt.p_n.z(), tt.v_n.x(), tt.v_n.y(), tt.v_n.z(),
+                 te.roll / kDeg, te.pitch / kDeg, te.yaw / kDeg, tt.on_ground ? 1 : 0, nn.valid ? 1 : 0, nn.p_n.x(),
+                 nn.p_n.y(), nn.p_n.z(), nn.v_n.x(), nn.v_n.y(), nn.v_n.z(), ne.yaw / kDeg, std::sqrt(nn.cov_p(2, 2)),
+                 nn.blackout_s, s ? s->mode : -1, cc.pitch_rad / kDeg, cc.roll_rad / kDeg, cc.yaw_rate_rad_s / kDeg,
+                 cc.vz_mps, cc.throttle, vision ? 1 : 0, vp.x(), vp.y(), vp.z());
+    if (++lines_ % 20 == 0) std::fflush(out_);
+    return alight::Status::ok();
+  }
+  void stop(alight::Context&) override {
+    if (out_) std::fclose(out_);
+    out_ = nullptr;
+  }
+  ~FlightRecorderStage() override {
+    if (out_) std::fclose(out_);
+  }
+
+ private:
+  alight::Input<landing::VehicleTruth> truth_in_;
+  alight::Input<landing::NavState> nav_in_;
+  alight::Input<landing::LandingStatus> status_in_;
+  alight::Input<landing::ControlCommand> command_in_;
+  alight::Input<landing::VisionPose> vision_in_;
+  alight::Param<std::string> file_;
+  FILE* out_ = nullptr;
+  uint64_t lines_ = 0;
+};
+
+/// Passes vision poses on, except during a chosen interval: a black-out on
+/// demand, for the paper's figure 8 and for tests.
+/// Inputs: in (VisionPose, triggers). Outputs: out (VisionPose).
+/// Graph:  <stage name="gate" type="control.vision_gate" trigger="in"/>
+class VisionGateStage final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override {
+    in_ = spec.input<landing::VisionPose>("in");
+    out_ = spec.output<landing::VisionPose>("out");
+    from_ = spec.param<double>("blackout_from_s", -1.0).doc("start of the black-out (negative: none) [s of clock time]");
+    for_ = spec.param<double>("blackout_s", 0.0).at_least(0).unit("s").doc("length of the black-out");
+    relative_ = spec.param<bool>("relative_to_first", false).doc("blackout_from_s counts from the first pose");
+  }
+  alight::Status process(alight::Context&) override {
+    while (alight::Ref<landing::VisionPose> v = in_.pop()) {
+      const double t = v->header.stamp.seconds();
+      if (first_ < 0) first_ = t;
+      const double from = *from_ + (*relative_ ? first_ : 0.0);
+      if (*from_ >= 0 && t >= from && t < from + *for_) continue;
+      out_.send(*v);
+    }
+    return alight::Status::ok();
+  }
+
+ private:
+  alight::Input<landing::VisionPose> in_;
+  alight::Output<landing::VisionPose> out_;
+  alight::Param<double> from_, for_;
+  alight::Param<bool> relative_;
+  double first_ = -1;
+};
+
 }  // namespace control
 
 ALIGHT_PLUGIN("control", "1.0",
               ALIGHT_STAGE(control::LandingStage, "control.landing",
                            "Landing mode sequence (figure 5) and outer loop (equation 6)"),
               ALIGHT_STAGE(control::LandingReportStage, "control.landing_report",
-                           "Judges a simulated landing against the truth (figure 10)"))
+                           "Judges a simulated landing against the truth (figure 10)"),
+              ALIGHT_STAGE(control::FlightRecorderStage, "control.flight_recorder",
+                           "Writes truth, estimate, mode and commands to CSV (figures 8, 9)"),
+              ALIGHT_STAGE(control::VisionGateStage, "control.vision_gate", "Drops vision poses during a chosen black-out"))
