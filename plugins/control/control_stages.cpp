@@ -285,25 +285,34 @@ class FlightRecorderStage final : public alight::Stage {
   uint64_t lines_ = 0;
 };
 
-/// Passes vision poses on, except during a chosen interval: a black-out on
-/// demand, for the paper's figure 8 and for tests.
-/// Inputs: in (VisionPose, triggers). Outputs: out (VisionPose).
+/// Passes vision poses on, except during a chosen black-out: from
+/// `blackout_from_s` of clock time, or `after_s` after the controller enters
+/// `mode` — for the paper's figure 8 and for tests.
+/// Inputs: in (VisionPose, triggers), status (LandingStatus, optional). Outputs: out (VisionPose).
 /// Graph:  <stage name="gate" type="control.vision_gate" trigger="in"/>
 class VisionGateStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
     in_ = spec.input<landing::VisionPose>("in");
+    status_in_ = spec.input<landing::LandingStatus>("status").optional().doc("for a black-out tied to a mode");
     out_ = spec.output<landing::VisionPose>("out");
-    from_ = spec.param<double>("blackout_from_s", -1.0).doc("start of the black-out (negative: none) [s of clock time]");
+    from_ = spec.param<double>("blackout_from_s", -1.0).unit("s").doc("start of the black-out in clock time (negative: none)");
+    mode_ = spec.param<std::string>("mode", "").one_of({"", "AIM", "APPROACH", "ALIGN", "DESCEND", "TOUCH_DOWN"})
+                .doc("or: start the black-out after entering this mode");
+    after_ = spec.param<double>("after_s", 0.0).at_least(0).unit("s").doc("... this long after entering it");
     for_ = spec.param<double>("blackout_s", 0.0).at_least(0).unit("s").doc("length of the black-out");
-    relative_ = spec.param<bool>("relative_to_first", false).doc("blackout_from_s counts from the first pose");
   }
   alight::Status process(alight::Context&) override {
+    static const char* names[] = {"READY", "AIM", "APPROACH", "ALIGN", "DESCEND", "TOUCH_DOWN"};
+    if (const landing::LandingStatus* st = status_in_.latest(); st && !mode_->empty() && start_ < 0)
+      if (st->mode >= 0 && st->mode < 6 && *mode_ == names[st->mode]) start_ = st->header.stamp.seconds() + *after_;
+    const double from = mode_->empty() ? *from_ : start_;
     while (alight::Ref<landing::VisionPose> v = in_.pop()) {
       const double t = v->header.stamp.seconds();
-      if (first_ < 0) first_ = t;
-      const double from = *from_ + (*relative_ ? first_ : 0.0);
-      if (*from_ >= 0 && t >= from && t < from + *for_) continue;
+      if (from >= 0 && t >= from && t < from + *for_) {
+        ++dropped_;
+        continue;
+      }
       out_.send(*v);
     }
     return alight::Status::ok();
@@ -311,10 +320,12 @@ class VisionGateStage final : public alight::Stage {
 
  private:
   alight::Input<landing::VisionPose> in_;
+  alight::Input<landing::LandingStatus> status_in_;
   alight::Output<landing::VisionPose> out_;
-  alight::Param<double> from_, for_;
-  alight::Param<bool> relative_;
-  double first_ = -1;
+  alight::Param<double> from_, after_, for_;
+  alight::Param<std::string> mode_;
+  double start_ = -1;
+  uint64_t dropped_ = 0;
 };
 
 }  // namespace control

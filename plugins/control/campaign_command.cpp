@@ -1,0 +1,362 @@
+// `alight campaign`: Monte Carlo landings over the 20 m hemisphere, in winds to
+// 30 km/h with gusts to 45 km/h, with random sun and sensor seeds, run as
+// parallel `alight run` processes. Writes runs.csv, summary.json and plots.
+
+#include <alight/plugin.hpp>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace control {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = M_PI / 180;
+
+/// One landing's conditions, drawn from the run's seed.
+struct Scenario {
+  int index = 0;
+  uint64_t seed = 0;
+  double range_m = 0, elevation_deg = 0, azimuth_deg = 0, heading_deg = 0;
+  double wind_kmh = 0, wind_from_deg = 0, gust_kmh = 0, turbulence_kmh = 0;
+  double sun_azimuth_deg = 0, sun_elevation_deg = 0;
+  double n() const { return range_m * std::cos(elevation_deg * kDeg) * std::cos(azimuth_deg * kDeg); }
+  double e() const { return range_m * std::cos(elevation_deg * kDeg) * std::sin(azimuth_deg * kDeg); }
+  double h() const { return std::max(2.0, range_m * std::sin(elevation_deg * kDeg)); }
+};
+
+uint64_t mix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+struct Envelope {
+  double min_range = 5, max_range = 20;       // [m]
+  double min_elevation = 25, max_elevation = 80;  // [deg]
+  double max_wind = 30, max_gust = 45;        // [km/h]
+};
+
+Scenario draw(uint64_t campaign_seed, int index, const Envelope& env) {
+  std::mt19937_64 rng(mix(campaign_seed * 1000003 + static_cast<uint64_t>(index)));
+  std::uniform_real_distribution<double> u(0, 1);
+  Scenario s;
+  s.index = index;
+  s.seed = mix(campaign_seed ^ (0x5851f42d4c957f2dull * (index + 1))) >> 16;
+  // Uniform over the hemisphere's volume between the two ranges and elevations.
+  const double r3 = std::pow(env.min_range, 3) + u(rng) * (std::pow(env.max_range, 3) - std::pow(env.min_range, 3));
+  s.range_m = std::cbrt(r3);
+  s.elevation_deg = env.min_elevation + u(rng) * (env.max_elevation - env.min_elevation);
+  s.azimuth_deg = 360 * u(rng);
+  s.heading_deg = 360 * u(rng);
+  s.wind_kmh = env.max_wind * u(rng);
+  s.wind_from_deg = 360 * u(rng);
+  s.gust_kmh = s.wind_kmh + (env.max_gust - env.max_wind) * u(rng) * (s.wind_kmh / env.max_wind);
+  s.turbulence_kmh = 0.15 * s.wind_kmh;
+  s.sun_azimuth_deg = 360 * u(rng);
+  s.sun_elevation_deg = 20 + 50 * u(rng);
+  return s;
+}
+
+std::string num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
+
+/// The --set overrides that put a scenario into graphs/sim_landing.xml: the
+/// world's start and wind, the camera's sun, and what the ground station tells
+/// the controller (wind and sun).
+std::vector<std::string> scenario_sets(const Scenario& s) {
+  return {
+      "world.position_n=" + num(s.n()) + "," + num(s.e()) + "," + num(-s.h()),
+      "world.heading_deg=" + num(s.heading_deg),
+      "world.wind_mean_kmh=" + num(s.wind_kmh),
+      "world.wind_from_deg=" + num(s.wind_from_deg),
+      "world.gust_kmh=" + num(s.gust_kmh),
+      "world.turbulence_kmh=" + num(s.turbulence_kmh),
+      "camera.sun_azimuth_deg=" + num(s.sun_azimuth_deg),
+      "camera.sun_elevation_deg=" + num(s.sun_elevation_deg),
+      "control.wind_kmh=" + num(s.wind_kmh),
+      "control.wind_from_deg=" + num(s.wind_from_deg),
+      "control.sun_azimuth_deg=" + num(s.sun_azimuth_deg),
+      "control.sun_elevation_deg=" + num(s.sun_elevation_deg),
+  };
+}
+
+struct Job {
+  std::string name;
+  Scenario scenario;
+  std::vector<std::string> args;
+  std::string report, log;
+  pid_t pid = -1;
+  std::chrono::steady_clock::time_point started;
+  bool done = false, timed_out = false;
+  int exit_code = -1;
+  double cpu_s = 0, wall_s = 0;
+  nlohmann::json result;
+};
+
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  std::vector<char*> argv;
+  std::vector<std::string> storage = args;
+  storage.insert(storage.begin(), exe);
+  for (std::string& a : storage) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  int err = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return err == 0 ? pid : -1;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(pos));
+  const size_t hi = std::min(v.size() - 1, lo + 1);
+  return v[lo] + (v[hi] - v[lo]) * (pos - lo);
+}
+
+std::string mmss(double s) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%d:%02d", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  return b;
+}
+
+std::string find_plot_script() {
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  for (fs::path base = exe.parent_path(); !base.empty() && base != base.root_path(); base = base.parent_path())
+    for (auto candidate : {base / "share" / "alight" / "scripts" / "plot_campaign.py", base / "scripts" / "plot_campaign.py"})
+      if (fs::exists(candidate, ec)) return candidate.string();
+  return {};
+}
+
+int campaign_main(int argc, char** argv) {
+  CLI::App app{"Monte Carlo landings across the 20 m hemisphere, in wind, with random sun and sensor noise.\n"
+               "Each run is `alight run GRAPH` with the scenario's --set overrides, in its own process."};
+  std::string graph, out;
+  int runs = 100, jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  uint64_t seed = 1;
+  double timeout_s = 600;
+  bool plots = true, extra = true;
+  std::vector<std::string> sets;
+  Envelope env;
+  app.add_option("--graph", graph, "Landing graph (graphs/sim_landing.xml)")->required();
+  app.add_option("--runs", runs, "Number of landings")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "Campaign seed: the same seed draws the same scenarios");
+  app.add_option("--jobs", jobs, "Runs in parallel (default: the number of cores)")->check(CLI::PositiveNumber);
+  app.add_option("--out", out, "Output folder (runs.csv, summary.json, plots, runs/)")->required();
+  app.add_option("--set", sets, "Extra override for every run: stage.param=value (repeatable)");
+  app.add_option("--timeout-s", timeout_s, "Wall-clock limit of one run [s]");
+  app.add_option("--max-range", env.max_range, "Largest start distance from the pad [m]");
+  app.add_option("--min-range", env.min_range, "Smallest start distance [m]");
+  app.add_option("--max-wind", env.max_wind, "Largest mean wind [km/h]");
+  app.add_option("--max-gust", env.max_gust, "Largest gust [km/h]");
+  app.add_flag("!--no-plots", plots, "Do not draw the plots");
+  app.add_flag("!--no-extra", extra, "Skip the two extra flights recorded for the figures");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  std::error_code ec;
+  if (!fs::is_regular_file(graph, ec)) {
+    std::fprintf(stderr, "alight campaign: cannot read graph '%s'\n", graph.c_str());
+    return 1;
+  }
+  fs::create_directories(fs::path(out) / "runs", ec);
+  if (ec) {
+    std::fprintf(stderr, "alight campaign: cannot create '%s': %s\n", out.c_str(), ec.message().c_str());
+    return 1;
+  }
+  const std::string exe = fs::read_symlink("/proc/self/exe", ec).string();
+  const std::string abs_out = fs::absolute(out).string();
+
+  auto make_job = [&](const std::string& name, const Scenario& s, std::vector<std::string> more) {
+    Job j;
+    j.name = name;
+    j.scenario = s;
+    j.report = abs_out + "/runs/" + name + ".json";
+    j.log = abs_out + "/runs/" + name + ".log";
+    j.args = {"run", graph, "--seed", std::to_string(s.seed), "--report", j.report, "--quiet"};
+    for (const std::string& x : scenario_sets(s)) j.args.insert(j.args.end(), {"--set", x});
+    for (const std::string& x : more) j.args.insert(j.args.end(), {"--set", x});
+    for (const std::string& x : sets) j.args.insert(j.args.end(), {"--set", x});
+    return j;
+  };
+  std::vector<Job> all;
+  for (int i = 0; i < runs; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "run_%04d", i);
+    all.push_back(make_job(name, draw(seed, i, env), i == 0 ? std::vector<std::string>{"recorder.file=" + abs_out + "/history.csv"}
+                                                            : std::vector<std::string>{}));
+  }
+  if (extra) {
+    // Figure 8: a calm landing from the default start with 5 s without vision during the descent.
+    Scenario b;
+    b.index = -1;
+    b.seed = seed;
+    b.range_m = 17;
+    b.elevation_deg = 28;
+    b.azimuth_deg = 180;
+    b.sun_azimuth_deg = 135;
+    b.sun_elevation_deg = 45;
+    all.push_back(make_job("blackout", b,
+                           {"gate.mode=DESCEND", "gate.after_s=3", "gate.blackout_s=5",
+                            "recorder.file=" + abs_out + "/blackout.csv"}));
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  size_t next = 0, finished = 0, failures = 0, running = 0;
+  const bool tty = isatty(STDERR_FILENO);
+  auto progress = [&](bool final) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double left = finished ? elapsed / finished * (all.size() - finished) : 0;
+    std::fprintf(stderr, "%s[%4zu/%zu] %zu failed, %s elapsed, ~%s left%s", tty ? "\r" : "", finished, all.size(),
+                 failures, mmss(elapsed).c_str(), mmss(left).c_str(), tty && !final ? "   " : "\n");
+    std::fflush(stderr);
+  };
+  std::map<pid_t, Job*> by_pid;
+  while (finished < all.size()) {
+    while (running < static_cast<size_t>(jobs) && next < all.size()) {
+      Job& j = all[next++];
+      j.started = std::chrono::steady_clock::now();
+      j.pid = spawn(exe, j.args, j.log);
+      if (j.pid < 0) {
+        j.done = true;
+        ++finished, ++failures;
+        continue;
+      }
+      by_pid[j.pid] = &j;
+      ++running;
+    }
+    int status = 0;
+    rusage ru{};
+    pid_t pid = wait4(-1, &status, WNOHANG, &ru);
+    if (pid > 0 && by_pid.count(pid)) {
+      Job& j = *by_pid[pid];
+      by_pid.erase(pid);
+      --running;
+      j.done = true;
+      j.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      j.cpu_s = ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6 + ru.ru_stime.tv_sec + ru.ru_stime.tv_usec * 1e-6;
+      j.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - j.started).count();
+      std::ifstream in(j.report);
+      if (in) j.result = nlohmann::json::parse(in, nullptr, false);
+      const bool ok = j.result.is_object() && j.result.contains("landing") && j.result["landing"].value("success", false);
+      ++finished;
+      if (!ok && j.scenario.index >= 0) ++failures;
+      if (tty || finished % std::max<size_t>(1, all.size() / 20) == 0 || finished == all.size()) progress(false);
+      continue;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    for (auto& [p, j] : by_pid)
+      if (!j->timed_out && std::chrono::duration<double>(now - j->started).count() > timeout_s) {
+        kill(p, SIGKILL);
+        j->timed_out = true;
+      }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  progress(true);
+
+  // runs.csv: one row per run, the columns of the paper's figure 10 and more.
+  std::ofstream csv(abs_out + "/runs.csv");
+  csv << "run,seed,start_n_m,start_e_m,start_h_m,range_m,elevation_deg,azimuth_deg,wind_kmh,wind_from_deg,gust_kmh,"
+         "sun_azimuth_deg,sun_elevation_deg,success,vz_cms,v_north_cms,v_east_cms,vhor_cms,td_n_cm,td_e_cm,target_n_cm,"
+         "target_e_cm,error_cm,heading_deg,target_heading_deg,sim_s,cpu_s,exit_code\n";
+  std::vector<double> errors, vz, vhor;
+  double sim_total = 0, cpu_total = 0;
+  int counted = 0, successes = 0;
+  for (const Job& j : all) {
+    if (j.scenario.index < 0) continue;  // the extra flights are not statistics
+    const Scenario& s = j.scenario;
+    const nlohmann::json& l = j.result.is_object() && j.result.contains("landing") ? j.result["landing"] : nlohmann::json();
+    const bool ok = l.is_object() && l.value("success", false);
+    const bool touched = l.is_object() && l.contains("touchdown_error_m");
+    auto get = [&](const char* k, double scale) { return touched && l.contains(k) ? num(l[k].get<double>() * scale) : std::string(); };
+    auto pair = [&](const char* k, int i, double scale) {
+      return touched && l.contains(k) ? num(l[k][i].get<double>() * scale) : std::string();
+    };
+    csv << s.index << "," << s.seed << "," << num(s.n()) << "," << num(s.e()) << "," << num(s.h()) << "," << num(s.range_m)
+        << "," << num(s.elevation_deg) << "," << num(s.azimuth_deg) << "," << num(s.wind_kmh) << "," << num(s.wind_from_deg)
+        << "," << num(s.gust_kmh) << "," << num(s.sun_azimuth_deg) << "," << num(s.sun_elevation_deg) << "," << (ok ? 1 : 0)
+        << "," << get("vz_mps", 100) << "," << get("v_north_mps", 100) << "," << get("v_east_mps", 100) << ","
+        << get("vhor_mps", 100) << "," << pair("touchdown_ne_m", 0, 100) << "," << pair("touchdown_ne_m", 1, 100) << ","
+        << (l.is_object() && l.contains("target_ne_m") ? num(l["target_ne_m"][0].get<double>() * 100) : "") << ","
+        << (l.is_object() && l.contains("target_ne_m") ? num(l["target_ne_m"][1].get<double>() * 100) : "") << ","
+        << get("touchdown_error_m", 100) << "," << get("heading_deg", 1) << "," << get("target_heading_deg", 1) << ","
+        << (j.result.is_object() ? num(j.result.value("duration_s", 0.0)) : "") << "," << num(j.cpu_s) << ","
+        << j.exit_code << "\n";
+    ++counted;
+    successes += ok;
+    if (touched) {
+      errors.push_back(l["touchdown_error_m"].get<double>());
+      vz.push_back(l["vz_mps"].get<double>());
+      vhor.push_back(l["vhor_mps"].get<double>());
+    }
+    if (j.result.is_object()) sim_total += j.result.value("duration_s", 0.0), cpu_total += j.cpu_s;
+  }
+  csv.close();
+  auto mean = [](const std::vector<double>& v) { return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size(); };
+  auto maxv = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); };
+  auto minv = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); };
+  nlohmann::ordered_json summary;
+  summary["runs"] = counted;
+  summary["success_rate"] = counted ? static_cast<double>(successes) / counted : 0.0;
+  summary["touchdown_error_m"] = {{"mean", mean(errors)}, {"p95", percentile(errors, 0.95)}, {"max", maxv(errors)}};
+  summary["vz_mps"] = {{"min", minv(vz)}, {"max", maxv(vz)}};
+  summary["vhor_mps"] = {{"mean", mean(vhor)}, {"max", maxv(vhor)}};
+  summary["realtime_factor"] = cpu_total > 0 ? sim_total / cpu_total : 0.0;  // simulated seconds per CPU second
+  summary["seed"] = seed;
+  summary["graph"] = graph;
+  summary["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ofstream(abs_out + "/summary.json") << summary.dump(2) << "\n";
+  std::printf("%s\n", summary.dump(2).c_str());
+
+  if (plots) {
+    const std::string script = find_plot_script();
+    if (script.empty()) {
+      std::fprintf(stderr, "alight campaign: plot_campaign.py not found; no plots\n");
+    } else {
+      const std::string cmd = "/usr/bin/python3 '" + script + "' '" + abs_out + "'";
+      if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "alight campaign: plotting failed (%s)\n", cmd.c_str());
+    }
+  }
+  return failures == 0 ? 0 : 3;
+}
+
+}  // namespace
+}  // namespace control
+
+ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("campaign", "Monte Carlo landings across the 20 m hemisphere in wind",
+                                      &control::campaign_main))
