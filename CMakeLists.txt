@@ -41,6 +41,8 @@ find_package(Threads REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(AlightIdl)
 
 # alight_add_plugin(NAME SOURCES... [LIBS...]): a plugin library NAME.so in the
 # plugin folder, exporting only its descriptor.
@@ -62,6 +64,7 @@ endfunction()
 add_subdirectory(framework)
 add_subdirectory(plugins)
 add_subdirectory(drivers)
+add_subdirectory(ground)
 
 if(ALIGHT_BUILD_TESTS OR ALIGHT_BUILD_BENCHMARKS)
   enable_testing()

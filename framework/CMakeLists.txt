@@ -1,4 +1,26 @@
+# DDS: the framework's own message types (msg/), generated at build time, and what
+# the onboard taps and the ground tool share (dds/).
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+alight_add_idl(alight_framework_idl ROOT ${CMAKE_CURRENT_SOURCE_DIR}/msg
+               PACKAGES builtin_interfaces std_msgs diagnostic_msgs alight_msgs)
+set(ALIGHT_FRAMEWORK_MSG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/msg CACHE INTERNAL "")
+alight_idl_schemas(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/framework_schemas.cpp FUNCTION alight_framework_schema
+                   ROOTS ${CMAKE_CURRENT_SOURCE_DIR}/msg
+                   TYPES diagnostic_msgs/msg/DiagnosticArray alight_msgs/msg/TimingEvent alight_msgs/msg/TypeSchema
+                         std_msgs/msg/Header)
+add_library(alight_dds_common STATIC dds/dds_common.cpp ${CMAKE_CURRENT_BINARY_DIR}/framework_schemas.cpp)
+set_target_properties(alight_dds_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(alight_dds_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
+target_link_libraries(alight_dds_common PUBLIC fastrtps fastcdr alight_framework_idl)
+
+# The Fast DDS profiles files of docs/ground.md, beside the binaries as an install has them.
+add_custom_target(alight_dds_profiles ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/dds/profiles ${PROJECT_BINARY_DIR}/share/alight/dds)
+install(DIRECTORY dds/profiles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/alight/dds)
+
 add_library(alight_framework SHARED
+  src/dds_taps.cpp
   src/describe.cpp
   src/engine.cpp
   src/executor.cpp
@@ -17,7 +39,8 @@ add_library(alight::framework ALIAS alight_framework)
 set_target_properties(alight_framework PROPERTIES OUTPUT_NAME alight VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(alight_framework PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(alight_framework PUBLIC Threads::Threads PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_link_libraries(alight_framework PUBLIC Threads::Threads
+                      PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json alight_dds_common ${CMAKE_DL_LIBS})
 install(TARGETS alight_framework LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/alight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
@@ -25,6 +48,8 @@ install(DIRECTORY include/alight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 add_library(alight_framework_internal INTERFACE)
 target_include_directories(alight_framework_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(alight_framework_internal INTERFACE alight_framework)
+
+add_dependencies(alight_framework alight_dds_profiles)
 
 add_executable(alight apps/alight_main.cpp apps/plugins_command.cpp)
 target_compile_definitions(alight PRIVATE ALIGHT_VERSION="${PROJECT_VERSION}")

@@ -6,6 +6,13 @@ include(GoogleTest)
 set(ALIGHT_TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/plugins)
 set(ALIGHT_BAD_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/bad_plugins)
 alight_add_plugin(testkit SOURCES plugins/testkit.cpp OUTPUT_DIR ${ALIGHT_TEST_PLUGIN_DIR})
+# Tap codecs for the testkit's messages (DDS taps in the tests).
+alight_add_idl(testkit_idl ROOT ${CMAKE_CURRENT_SOURCE_DIR}/plugins/msg PACKAGES testkit_msgs
+               INCLUDE_ROOTS ${ALIGHT_FRAMEWORK_MSG_DIR} LINK alight_framework_idl)
+alight_idl_schemas(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/testkit_schemas.cpp FUNCTION testkit_schema
+                   ROOTS ${CMAKE_CURRENT_SOURCE_DIR}/plugins/msg ${ALIGHT_FRAMEWORK_MSG_DIR} TYPES testkit_msgs/msg/Count)
+alight_add_plugin(testkit_codecs SOURCES plugins/testkit_codecs.cpp ${CMAKE_CURRENT_BINARY_DIR}/testkit_schemas.cpp
+                  LIBS testkit_idl OUTPUT_DIR ${ALIGHT_TEST_PLUGIN_DIR})
 foreach(bad bad_abi no_descriptor duplicate missing_symbol)
   alight_add_plugin(${bad} SOURCES plugins/${bad}.cpp OUTPUT_DIR ${ALIGHT_BAD_PLUGIN_DIR})
 endforeach()
@@ -34,7 +41,7 @@ if(ALIGHT_BUILD_TESTS)
   target_compile_definitions(framework_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS})
   target_link_libraries(framework_tests PRIVATE alight_framework_internal alight_tutorial_algorithms
                         nlohmann_json::nlohmann_json GTest::gtest_main)
-  add_dependencies(framework_tests alight alight_plugin_testkit alight_plugin_tutorial
+  add_dependencies(framework_tests alight alight_plugin_testkit alight_plugin_testkit_codecs alight_plugin_tutorial
                    alight_plugin_bad_abi alight_plugin_no_descriptor alight_plugin_duplicate alight_plugin_missing_symbol)
   gtest_discover_tests(framework_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS framework TIMEOUT 120)
 endif()

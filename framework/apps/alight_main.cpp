@@ -98,6 +98,16 @@ int main(int argc, char** argv) {
   run->add_option("--plugin-dir", plugin_dirs, "Also look for plugins in DIR (repeatable)");
   run->add_flag("--no-rt-priorities", no_rt, "Ignore the graph's SCHED_FIFO thread priorities");
   run->add_flag("-q,--quiet", quiet, "No summary table on stdout");
+  std::string dds, dds_profile;
+  std::optional<int> dds_domain;
+  run->add_option("--dds", dds, "Publish the taps and the timing monitor on DDS: on or off (default: the graph's "
+                                "`dds`, auto: when it has taps)")
+      ->check(CLI::IsMember({"on", "off"}));
+  run->add_option("--dds-domain", dds_domain, "DDS domain id (default: the graph's dds_domain, else 0)")
+      ->check(CLI::Range(0, 232));
+  run->add_option("--dds-profile", dds_profile,
+                  "loopback, or a Fast DDS XML profiles file (default: the graph's dds_profile, else "
+                  "FASTRTPS_DEFAULT_PROFILES_FILE, else loopback)");
   run->footer(kExitCodes);
 
   // alight validate
@@ -141,6 +151,10 @@ int main(int argc, char** argv) {
     options.log_dir = log_dir;
     options.print_summary = !quiet;
     options.realtime_priorities = !no_rt;
+    if (dds == "on") options.dds = true;
+    else if (dds == "off") options.dds = false;
+    options.dds_domain = dds_domain;
+    options.dds_profile = dds_profile;
     alight::RunResult result = graph->run(options);
     if (result.exit_code != alight::kExitOk)
       std::fprintf(stderr, "alight: %s\n", result.stop_reason.c_str());

@@ -9,6 +9,7 @@
 
 #include <alight/plugin.hpp>
 #include <alight/stage.hpp>
+#include <alight/tap.hpp>
 
 #include <atomic>
 #include <memory>
@@ -24,6 +25,7 @@ struct StageRuntime;
 class OutputPortImpl;
 class InputPortImpl;
 class Engine;
+class TapChannel;
 
 enum class QueuePolicy { kLatest, kDropOldest, kDropNewest };
 enum class MissPolicy { kLog, kDisable, kStop };
@@ -118,6 +120,7 @@ class OutputPortImpl final : public OutputPort {
   MessagePool pool;
   std::vector<Connection*> connections;
   bool tapped = false;
+  TapChannel* tap = nullptr;  // while DDS taps publish: the first tap of this port
   uint64_t seq = 0;
 };
 
@@ -263,7 +266,19 @@ struct TapConfig {
   std::string topic;
   std::string qos;
   std::optional<double> rate_hz;
+  std::optional<double> deadline_ms;  // offered DDS deadline; default from the rates
+  size_t queue = 256;                 // hand-off ring to the publishing thread [messages]
+  const alight_tap_codec* codec = nullptr;
+  std::string codec_plugin;
   Location where;
+};
+
+/// The graph's DDS settings (docs/ground.md); the command line overrides them.
+struct DdsConfig {
+  std::string mode = "auto";  // auto (on when the graph has taps) | on | off
+  int domain = 0;
+  std::string profile;        // "", "loopback" or a Fast DDS XML profiles file (resolved path)
+  double timing_hz = 1.0;     // rate of the timing statistics topic
 };
 
 /// A loaded, validated graph.
@@ -283,6 +298,7 @@ class Engine {
   std::vector<std::unique_ptr<PathRuntime>> paths;
   std::vector<ThreadConfig> threads;  // [0] is the default thread "main"
   std::vector<TapConfig> taps;
+  DdsConfig dds;
 
   Scheduler* scheduler = nullptr;
   RunControl control;

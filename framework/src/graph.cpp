@@ -3,6 +3,7 @@
 
 #include <alight/runtime.hpp>
 
+#include "dds_taps.hpp"
 #include "graph_builder.hpp"
 #include "monitor_output.hpp"
 #include "schedulers.hpp"
@@ -200,6 +201,24 @@ RunResult Graph::run(const RunOptions& options) {
     return result;
   }
 
+  // DDS taps: publish from here on; a failure to start is one warning, and the graph flies on.
+  std::unique_ptr<detail::DdsTaps> taps;
+  const bool dds_on = options.dds ? *options.dds : (e.dds.mode == "on" || (e.dds.mode == "auto" && !e.taps.empty()));
+  if (dds_on) {
+    detail::DdsSettings ds;
+    ds.domain = options.dds_domain.value_or(e.dds.domain);
+    ds.profile = options.dds_profile.empty() ? e.dds.profile : options.dds_profile;
+    ds.timing_hz = e.dds.timing_hz;
+    ds.clock = clock;
+    taps = std::make_unique<detail::DdsTaps>(e, ds);
+    if (!taps->active()) {
+      std::fprintf(stderr, "alight: warning: DDS taps off: %s; the graph runs without them\n", taps->warning().c_str());
+    } else {
+      log.on_event = [t = taps.get()](const detail::Event& ev, const std::string& line) { t->event(ev, line); };
+      taps->start();
+    }
+  }
+
   log.write_start(clock_name(clock));
   Time started, ended;
   {
@@ -233,8 +252,14 @@ RunResult Graph::run(const RunOptions& options) {
   }
   stop_all();
   log.write_stop(ended.ns, reason);
+  if (taps) taps->stop();
+  log.on_event = nullptr;
 
   ReportCollector collector;
+  if (taps) {
+    collector.add_json("dds", taps->report_json());
+    collector.add_text(taps->summary_text());
+  }
   for (auto& s : e.stages) {
     try {
       s->stage->report(collector);

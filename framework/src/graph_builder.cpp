@@ -164,6 +164,22 @@ class Builder {
       else engine_->seed = static_cast<uint64_t>(*s);
     }
     if (auto b = number<bool>(root, "lock_memory", "graph: ")) engine_->lock_memory = *b;
+    if (auto m = choice<std::string_view>(root, "dds", "graph: ", {{"auto", "auto"}, {"on", "on"}, {"off", "off"}}))
+      engine_->dds.mode = *m;
+    if (auto d = number<int64_t>(root, "dds_domain", "graph: ")) {
+      if (*d < 0 || *d > 232) problem(root, "graph: attribute dds_domain: " + std::to_string(*d) + " is out of range [0, 232]");
+      else engine_->dds.domain = static_cast<int>(*d);
+    }
+    if (const std::string* p = root.attr("dds_profile")) {
+      if (*p == "loopback" || p->empty()) {
+        engine_->dds.profile = *p;
+      } else {
+        fs::path f = *p;
+        if (f.is_relative()) f = fs::path(root.dir) / f;
+        engine_->dds.profile = f.lexically_normal().string();
+      }
+    }
+    if (auto r = positive(root, "dds_timing_hz", "graph: ")) engine_->dds.timing_hz = *r;
   }
 
   void plugin_dirs() {
@@ -236,6 +252,16 @@ class Builder {
       registry.load_all(dirs_, scan_errors_);
     }
     return registry.find(type);
+  }
+
+  std::optional<TapCodecEntry> find_codec(const std::string& type) {
+    PluginRegistry& registry = PluginRegistry::instance();
+    if (auto c = registry.find_codec(type)) return c;
+    if (!scanned_) {
+      scanned_ = true;
+      registry.load_all(dirs_, scan_errors_);
+    }
+    return registry.find_codec(type);
   }
 
   void stage(const XmlElement& e) {
@@ -685,13 +711,34 @@ class Builder {
     if (!topic_ok) problem(e, ctx + "topic '" + topic + "' must be [A-Za-z0-9_/]+ without leading or trailing '/'");
     for (auto& other : engine_->taps)
       if (other.topic == topic) problem(e, ctx + "topic '" + topic + "' is already tapped at line " + std::to_string(other.where.line));
+    if (topic == "rt/alight/schema" || topic == "rt/alight/timing" || topic == "rt/alight/events")
+      problem(e, ctx + "topic '" + topic + "' is the timing monitor's own");
     t.qos = "telemetry";
     if (auto q = choice<std::string_view>(e, "qos", ctx, {{"telemetry", "telemetry"}, {"events", "events"}})) t.qos = *q;
     t.rate_hz = positive(e, "rate_hz", ctx);
+    t.deadline_ms = positive(e, "deadline_ms", ctx);
+    if (auto q = number<int64_t>(e, "queue", ctx)) {
+      if (*q < 1 || *q > 65536) problem(e, ctx + "attribute queue: " + std::to_string(*q) + " is out of range [1, 65536]");
+      else t.queue = static_cast<size_t>(*q);
+    }
     auto ep = endpoint(e, port, ctx);
     if (!ep) return;
     t.output = output_port(e, *ep, ctx);
     if (!t.output) return;
+    auto codec = find_codec(t.output->type_name);
+    if (!codec) {
+      problem(e, ctx + "no tap codec for message type '" + t.output->type_name + "' (the type of '" + port +
+                     "'): a plugin must provide one (ALIGHT_PLUGIN_TAP_CODECS, alight/tap.hpp)");
+      return;
+    }
+    if (codec->codec->message_size != t.output->type.size) {
+      problem(e, ctx + "the tap codec for '" + t.output->type_name + "' (plugin " + codec->plugin->name + ") is for a " +
+                     std::to_string(codec->codec->message_size) + "-byte type, the port's is " +
+                     std::to_string(t.output->type.size) + " bytes: rebuild the plugins");
+      return;
+    }
+    t.codec = codec->codec;
+    t.codec_plugin = codec->plugin->name;
     t.output->tapped = true;
     engine_->taps.push_back(std::move(t));
   }

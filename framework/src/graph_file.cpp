@@ -38,12 +38,13 @@ const std::vector<ElementSchema>& schema() {
         "sim_exec_ms"}},
       {"connect", {"from", "to"}, {"queue", "full", "delay"}},
       {"path", {"name", "from", "to"}, {"budget_ms"}},
-      {"tap", {"port", "topic"}, {"rate_hz", "qos"}},
+      {"tap", {"port", "topic"}, {"rate_hz", "qos", "deadline_ms", "queue"}},
   };
   return s;
 }
 
-const std::vector<std::string_view> kRootAttrs = {"name", "clock", "duration_s", "seed", "lock_memory"};
+const std::vector<std::string_view> kRootAttrs = {"name", "clock", "duration_s", "seed", "lock_memory",
+                                                  "dds", "dds_domain", "dds_profile", "dds_timing_hz"};
 
 std::string join(const std::vector<std::string_view>& v) {
   std::string s;

@@ -61,6 +61,8 @@ std::string ms_text(int64_t ns) {
   return buf;
 }
 
+}  // namespace
+
 int64_t event_time(const Event& e) {
   switch (e.kind) {
     case EventKind::kError:
@@ -68,8 +70,6 @@ int64_t event_time(const Event& e) {
     default: return e.end_ns ? e.end_ns : e.start_ns;
   }
 }
-
-}  // namespace
 
 LogWriter::LogWriter(Engine& engine, const std::string& dir) : engine_(engine) {
   lost_reported_.assign(engine.stages.size(), 0);
@@ -154,7 +154,11 @@ size_t LogWriter::drain() {
     while (s->events.pop(e)) batch_.push_back(e);
   std::stable_sort(batch_.begin(), batch_.end(),
                    [](const Event& a, const Event& b) { return event_time(a) < event_time(b); });
-  for (const Event& ev : batch_) line(format(ev));
+  for (const Event& ev : batch_) {
+    std::string text = format(ev);
+    if (on_event) on_event(ev, text);
+    line(text);
+  }
   for (auto& s : engine_.stages) {
     uint64_t lost = s->stats.events_lost.load(std::memory_order_relaxed);
     if (lost != lost_reported_[s->index]) {

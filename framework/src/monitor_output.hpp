@@ -5,6 +5,7 @@
 #include "engine.hpp"
 
 #include <cstdio>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -34,6 +35,9 @@ class LogWriter {
   /// Drains every `interval` on a background thread (realtime runs).
   void start_thread(Duration interval);
   void stop_thread();
+  /// Called by drain() for every event, in time order, with its log line (e.g. to
+  /// publish it on DDS). Set before the run.
+  std::function<void(const Event&, const std::string& line)> on_event;
 
  private:
   void line(const std::string& text);
@@ -60,6 +64,9 @@ struct RunFacts {
   std::vector<std::pair<std::string, std::string>> sections;  // from Stage::report()
   std::vector<std::string> texts;
 };
+
+/// The clock time [ns] an event happened at.
+int64_t event_time(const Event& e);
 
 std::string build_report(const Engine& engine, const RunFacts& facts);
 void print_summary(FILE* out, const Engine& engine, const RunFacts& facts);

@@ -42,6 +42,9 @@ std::optional<std::string> PluginRegistry::load_file(const std::string& path) {
   // constructors is not worth the risk.
   using Entry = const alight_plugin_descriptor* (*)();
   auto entry = reinterpret_cast<Entry>(dlsym(handle, ALIGHT_PLUGIN_SYMBOL));
+  using CodecsEntry = const alight_tap_codec_table* (*)();
+  auto codecs_entry = reinterpret_cast<CodecsEntry>(dlsym(handle, ALIGHT_TAP_CODECS_SYMBOL));
+  if (!entry && codecs_entry) return load_codecs_only(canonical, path, codecs_entry());
   if (!entry) {
     return "'" + path + "' is not an alight plugin (it does not export " ALIGHT_PLUGIN_SYMBOL
            "; use ALIGHT_PLUGIN in one of its sources)";
@@ -80,10 +83,46 @@ std::optional<std::string> PluginRegistry::load_file(const std::string& path) {
         return "plugin '" + path + "' defines command '" + commands->commands[i].name + "', already defined by plugin '" +
                existing->plugin->name + "'";
   }
+  const alight_tap_codec_table* codecs = codecs_entry ? codecs_entry() : nullptr;
+  if (auto err = check_codecs(path, codecs)) return err;
   plugins_.push_back(LoadedPlugin{canonical, plugin_name, d->version ? d->version : "", d});
   for (size_t i = 0; i < d->stage_count; ++i) types_.push_back(StageTypeEntry{&d->stages[i], &plugins_.back()});
   for (size_t i = 0; commands && i < commands->count; ++i)
     commands_.push_back(CommandEntry{&commands->commands[i], &plugins_.back()});
+  for (size_t i = 0; codecs && i < codecs->count; ++i) codecs_.push_back(TapCodecEntry{&codecs->codecs[i], &plugins_.back()});
+  return std::nullopt;
+}
+
+std::optional<std::string> PluginRegistry::check_codecs(const std::string& path, const alight_tap_codec_table* t) const {
+  if (!t) return std::nullopt;
+  if (t->abi_version != ALIGHT_ABI_VERSION)
+    return "plugin '" + path + "': its tap codecs were built for alight ABI " + std::to_string(t->abi_version);
+  for (size_t i = 0; i < t->count; ++i) {
+    const alight_tap_codec& c = t->codecs[i];
+    if (!c.message_type || !*c.message_type || !c.schema_name || !c.schema_idl || !c.serialize)
+      return "plugin '" + path + "': tap codec " + std::to_string(i) + " is incomplete";
+    for (size_t j = 0; j < i; ++j)
+      if (std::string_view(c.message_type) == t->codecs[j].message_type)
+        return "plugin '" + path + "' has two tap codecs for message type '" + c.message_type + "'";
+    if (auto existing = find_codec(c.message_type))
+      return "plugin '" + path + "' has a tap codec for message type '" + c.message_type +
+             "', already provided by plugin '" + existing->plugin->name + "' (" + existing->plugin->path + ")";
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> PluginRegistry::load_codecs_only(const std::string& canonical, const std::string& path,
+                                                            const alight_tap_codec_table* t) {
+  if (!t) return "'" + path + "' is not an alight plugin (its tap codec table is empty)";
+  if (auto err = check_codecs(path, t)) return err;
+  plugins_.push_back(LoadedPlugin{canonical, t->plugin ? t->plugin : "?", "", nullptr});
+  for (size_t i = 0; i < t->count; ++i) codecs_.push_back(TapCodecEntry{&t->codecs[i], &plugins_.back()});
+  return std::nullopt;
+}
+
+std::optional<TapCodecEntry> PluginRegistry::find_codec(std::string_view message_type) const {
+  for (const TapCodecEntry& c : codecs_)
+    if (message_type == c.codec->message_type) return c;
   return std::nullopt;
 }
 

@@ -3,6 +3,7 @@
 // life of the process: their stages' code lives there.
 
 #include <alight/plugin.hpp>
+#include <alight/tap.hpp>
 
 #include <deque>
 #include <optional>
@@ -15,11 +16,16 @@ struct LoadedPlugin {
   std::string path;  // canonical
   std::string name;
   std::string version;
-  const alight_plugin_descriptor* descriptor = nullptr;
+  const alight_plugin_descriptor* descriptor = nullptr;  // nullptr for a plugin of tap codecs only
 };
 
 struct CommandEntry {
   const alight_command* command = nullptr;
+  const LoadedPlugin* plugin = nullptr;
+};
+
+struct TapCodecEntry {
+  const alight_tap_codec* codec = nullptr;
   const LoadedPlugin* plugin = nullptr;
 };
 
@@ -45,6 +51,9 @@ class PluginRegistry {
   std::vector<StageTypeEntry> types() const;
   std::optional<CommandEntry> find_command(std::string_view name) const;
   const std::vector<CommandEntry>& commands() const { return commands_; }
+  /// The tap codec for message type `message_type` (its kType), if a loaded plugin has one.
+  std::optional<TapCodecEntry> find_codec(std::string_view message_type) const;
+  const std::vector<TapCodecEntry>& codecs() const { return codecs_; }
   const std::deque<LoadedPlugin>& plugins() const { return plugins_; }
 
   /// The plugin folder of this installation or build tree: `<exe>/../lib/alight/plugins`.
@@ -54,9 +63,13 @@ class PluginRegistry {
 
  private:
   PluginRegistry() = default;
+  std::optional<std::string> check_codecs(const std::string& path, const alight_tap_codec_table* table) const;
+  std::optional<std::string> load_codecs_only(const std::string& canonical, const std::string& path,
+                                              const alight_tap_codec_table* table);
   std::deque<LoadedPlugin> plugins_;  // stable addresses: entries point back here
   std::vector<StageTypeEntry> types_;
   std::vector<CommandEntry> commands_;
+  std::vector<TapCodecEntry> codecs_;
 };
 
 }  // namespace alight::detail

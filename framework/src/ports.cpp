@@ -1,6 +1,7 @@
 // Ports, connections and what a stage declares.
 
 #include "engine.hpp"
+#include "tap_channel.hpp"
 
 #include <cassert>
 #include <cctype>
@@ -138,6 +139,7 @@ void OutputPortImpl::publish_impl(EnvelopeBase* e) {
     e->release();
     return;
   }
+  for (TapChannel* t = tap; t; t = t->next) t->offer(e);
   s.engine->scheduler->deliver(*this, e);
 }
 

@@ -1,6 +1,8 @@
 // Stages for the framework's tests and benchmarks: counters, relays, sinks, and
 // a workload that sleeps, overruns, fails, throws or crashes on cue.
 
+#include "testkit_messages.hpp"
+
 #include <alight/alight.hpp>
 
 #include <chrono>
@@ -10,19 +12,6 @@
 #include <thread>
 
 namespace testkit {
-
-struct Count {
-  static constexpr std::string_view kType = "testkit.Count";
-  alight::Header header;
-  uint64_t n = 0;
-  double payload[4] = {};
-};
-
-struct Value {
-  static constexpr std::string_view kType = "testkit.Value";
-  alight::Header header;
-  double v = 0;
-};
 
 /// Periodic source of increasing counts.
 class Counter final : public alight::Stage {

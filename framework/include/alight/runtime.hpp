@@ -51,6 +51,11 @@ struct RunOptions {
   FILE* summary_out = stdout;
   bool realtime_priorities = true;   // apply the graph's thread priorities (realtime clock)
   bool handle_signals = true;        // stop cleanly on SIGINT/SIGTERM
+  // DDS taps (docs/ground.md); each overrides the graph's attribute of the same name.
+  std::optional<bool> dds;            // publish taps and timing: default the graph's `dds` (auto: when it has taps)
+  std::optional<int> dds_domain;      // DDS domain id, 0..232 (default: the graph's, else 0)
+  std::string dds_profile;            // "loopback" or a Fast DDS XML profiles file (default: the graph's, else
+                                      // FASTRTPS_DEFAULT_PROFILES_FILE when set, else loopback)
 };
 
 /// Exit codes of a run, as `alight run` returns them.

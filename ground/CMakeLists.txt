@@ -1,0 +1,1 @@
+# alight-ground (added below)
