@@ -110,7 +110,8 @@ DomainParticipant* create_participant(const ParticipantSetup& setup, DomainParti
             "): no usable network transport?";
     return nullptr;
   }
-  if (listener) p->set_listener(listener, StatusMask::all());
+  // The participant's listener gets discovery only: with data statuses in its mask,
+  // its on_data_on_readers would take the readers' on_data_available.
   return p;
 }
 
@@ -184,24 +185,28 @@ DataWriterQos writer_qos(const DataWriterQos& base, const WriterOptions& o) {
   return q;
 }
 
-DataReaderQos reader_qos_for(const DataReaderQos& base, const eprosima::fastrtps::rtps::WriterProxyData& w, int depth) {
+WriterQosInfo writer_qos_info(const eprosima::fastrtps::rtps::WriterProxyData& w) {
+  WriterQosInfo i;
+  i.reliable = w.m_qos.m_reliability.kind == RELIABLE_RELIABILITY_QOS;
+  i.transient_local = w.m_qos.m_durability.kind != VOLATILE_DURABILITY_QOS;
+  i.deadline = w.m_qos.m_deadline.period;
+  i.liveliness = w.m_qos.m_liveliness.kind;
+  i.lease = w.m_qos.m_liveliness.lease_duration;
+  return i;
+}
+
+DataReaderQos reader_qos_for(const DataReaderQos& base, const WriterQosInfo& w, int depth) {
   DataReaderQos q = base;
-  q.reliability().kind = w.m_qos.m_reliability.kind == RELIABLE_RELIABILITY_QOS ? RELIABLE_RELIABILITY_QOS
-                                                                                : BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = w.m_qos.m_durability.kind == VOLATILE_DURABILITY_QOS ? VOLATILE_DURABILITY_QOS
-                                                                              : TRANSIENT_LOCAL_DURABILITY_QOS;
+  q.reliability().kind = w.reliable ? RELIABLE_RELIABILITY_QOS : BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = w.transient_local ? TRANSIENT_LOCAL_DURABILITY_QOS : VOLATILE_DURABILITY_QOS;
   q.history().kind = KEEP_LAST_HISTORY_QOS;
   q.history().depth = depth;
-  q.deadline().period = w.m_qos.m_deadline.period;
-  q.liveliness().kind = w.m_qos.m_liveliness.kind;
-  q.liveliness().lease_duration = w.m_qos.m_liveliness.lease_duration;
+  q.deadline().period = w.deadline;
+  q.liveliness().kind = w.liveliness;
+  q.liveliness().lease_duration = w.lease;
   q.data_sharing().off();
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   return q;
-}
-
-std::string qos_class_name(const eprosima::fastrtps::rtps::WriterProxyData& w) {
-  return w.m_qos.m_reliability.kind == RELIABLE_RELIABILITY_QOS ? "events" : "telemetry";
 }
 
 }  // namespace alight::dds

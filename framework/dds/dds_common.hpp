@@ -82,14 +82,22 @@ eprosima::fastdds::dds::DataWriterQos writer_qos(const eprosima::fastdds::dds::D
 /// Liveliness lease of every alight writer [s]: a reader notices a dead vehicle within it.
 inline constexpr double kLivelinessLeaseS = 2.0;
 
+/// What a reader needs of a discovered writer's QoS.
+struct WriterQosInfo {
+  bool reliable = false;
+  bool transient_local = false;
+  eprosima::fastrtps::Duration_t deadline = eprosima::fastrtps::c_TimeInfinite;
+  eprosima::fastdds::dds::LivelinessQosPolicyKind liveliness = eprosima::fastdds::dds::AUTOMATIC_LIVELINESS_QOS;
+  eprosima::fastrtps::Duration_t lease = eprosima::fastrtps::c_TimeInfinite;
+  /// "telemetry" or "events", for messages and recordings.
+  std::string qos_class() const { return reliable ? "events" : "telemetry"; }
+};
+WriterQosInfo writer_qos_info(const eprosima::fastrtps::rtps::WriterProxyData& writer);
+
 /// The reader QoS that matches a discovered writer with its own reliability,
 /// durability, deadline and liveliness (so deadline misses and lost liveliness of
 /// that writer are reported), keeping `depth` samples.
 eprosima::fastdds::dds::DataReaderQos reader_qos_for(const eprosima::fastdds::dds::DataReaderQos& base,
-                                                     const eprosima::fastrtps::rtps::WriterProxyData& writer,
-                                                     int depth);
-
-/// "telemetry" or "events" for a discovered writer's QoS, for messages and recordings.
-std::string qos_class_name(const eprosima::fastrtps::rtps::WriterProxyData& writer);
+                                                     const WriterQosInfo& writer, int depth);
 
 }  // namespace alight::dds

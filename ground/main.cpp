@@ -1,0 +1,519 @@
+// alight-ground: watch, record and replay a flight from a ground laptop (docs/ground.md).
+// Needs no graph: it learns the topics and their schemas from the domain.
+
+#include "foxglove.hpp"
+#include "ground.hpp"
+#include "mcap.hpp"
+
+#include "alight_msgs/msg/TypeSchema.h"
+
+#include <alight/tap.hpp>
+
+#include <CLI/CLI.hpp>
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cinttypes>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <thread>
+
+namespace {
+
+using namespace alight::ground;
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+struct Common {
+  int domain = 0;
+  std::string profile;
+};
+
+bool elapsed(Clock::time_point start, double seconds) {
+  return seconds > 0 && Clock::now() - start >= std::chrono::duration<double>(seconds);
+}
+
+void sleep_ms(int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); }
+
+int open_or_fail(Ground& g, const Common& c) {
+  if (auto err = g.open(c.domain, c.profile)) {
+    std::fprintf(stderr, "alight-ground: %s\n", err->c_str());
+    return 1;
+  }
+  return 0;
+}
+
+// ---- list ---------------------------------------------------------------------------------
+
+int cmd_list(const Common& c, double wait_s, bool json) {
+  Ground g;
+  if (int rc = open_or_fail(g, c)) return rc;
+  const auto start = Clock::now();
+  while (!elapsed(start, wait_s) && !g_stop.load()) sleep_ms(50);
+  auto topics = g.topics();
+  if (json) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (auto& t : topics) {
+      if (t.writers == 0) continue;
+      auto s = g.schema(t.dds_type);
+      a.push_back({{"topic", t.topic}, {"dds_type", t.dds_type}, {"schema", s ? s->schema_name : ""},
+                   {"qos", t.qos}, {"writers", t.writers},
+                   {"deadline_ms", t.deadline_ns ? nlohmann::ordered_json(t.deadline_ns * 1e-6) : nlohmann::ordered_json()}});
+    }
+    std::printf("%s\n", a.dump(2).c_str());
+    return 0;
+  }
+  size_t w = 5;
+  for (auto& t : topics) w = std::max(w, t.topic.size());
+  std::printf("%-*s  %-45s %-9s %7s %s\n", static_cast<int>(w), "topic", "type", "qos", "writers", "deadline");
+  int n = 0;
+  for (auto& t : topics) {
+    if (t.writers == 0) continue;
+    ++n;
+    auto s = g.schema(t.dds_type);
+    std::string deadline = t.deadline_ns ? std::to_string(t.deadline_ns / 1'000'000) + " ms" : "-";
+    std::printf("%-*s  %-45s %-9s %7d %s%s\n", static_cast<int>(w), t.topic.c_str(),
+                (s ? s->schema_name : t.dds_type).c_str(), t.qos.c_str(), t.writers, deadline.c_str(),
+                s || t.topic == alight::dds::kSchemaTopic ? "" : "  (no schema)");
+  }
+  if (n == 0) std::printf("(no topics on domain %d after %.1f s)\n", c.domain, wait_s);
+  return 0;
+}
+
+// ---- echo ----------------------------------------------------------------------------------
+
+struct Queue {
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::deque<Sample> samples;
+  void push(Sample&& s) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (samples.size() > 100000) samples.pop_front();
+      samples.push_back(std::move(s));
+    }
+    cv.notify_one();
+  }
+  std::vector<Sample> pop_all(int wait_ms) {
+    std::unique_lock<std::mutex> lock(mutex);
+    cv.wait_for(lock, std::chrono::milliseconds(wait_ms), [&] { return !samples.empty(); });
+    std::vector<Sample> v(std::make_move_iterator(samples.begin()), std::make_move_iterator(samples.end()));
+    samples.clear();
+    return v;
+  }
+};
+
+int cmd_echo(const Common& c, const std::string& topic, bool json, int64_t count, double timeout_s, size_t max_bytes) {
+  Ground g;
+  if (int rc = open_or_fail(g, c)) return rc;
+  Queue q;
+  g.subscribe({topic}, [&q](Sample&& s) { q.push(std::move(s)); });
+  const auto start = Clock::now();
+  int64_t printed = 0;
+  std::deque<Sample> waiting;  // for their schema
+  while (!g_stop.load() && (count <= 0 || printed < count)) {
+    g.poll();
+    for (Sample& s : q.pop_all(50)) waiting.push_back(std::move(s));
+    while (!waiting.empty() && (count <= 0 || printed < count)) {
+      Sample& s = waiting.front();
+      auto schema = g.schema(s.dds_type);
+      if (!schema && !elapsed(start, 2.0)) break;  // schemas arrive shortly after discovery
+      nlohmann::ordered_json out;
+      if (schema && schema->parsed) {
+        try {
+          out = schema->parsed->decode(schema->schema_name, s.data.data(), s.data.size(), max_bytes);
+        } catch (const std::exception& e) {
+          out = {{"error", std::string("cannot decode: ") + e.what()}};
+        }
+      } else {
+        out = {{"bytes", s.data.size()}, {"type", s.dds_type},
+               {"error", schema ? "schema does not parse: " + schema->problem : "no schema for this type"}};
+      }
+      if (json) {
+        nlohmann::ordered_json line{{"topic", s.topic}, {"recv_ns", s.recv_ns}, {"source_ns", s.source_ns}, {"msg", out}};
+        std::printf("%s\n", line.dump().c_str());
+      } else {
+        std::printf("--- %s (%s)\n%s\n", s.topic.c_str(), schema ? schema->schema_name.c_str() : s.dds_type.c_str(),
+                    out.dump(2).c_str());
+      }
+      std::fflush(stdout);
+      ++printed;
+      waiting.pop_front();
+    }
+    if (timeout_s > 0 && elapsed(start, timeout_s)) break;
+  }
+  g.close();
+  if (count > 0 && printed < count) {
+    std::fprintf(stderr, "alight-ground echo: %" PRId64 " of %" PRId64 " samples of %s within %.1f s\n", printed, count,
+                 topic.c_str(), timeout_s);
+    return 1;
+  }
+  return 0;
+}
+
+// ---- stats ---------------------------------------------------------------------------------
+
+struct TopicStats {
+  uint64_t count = 0;
+  int64_t first = 0, last = 0;
+  std::vector<int64_t> intervals;  // [ns]
+  std::vector<int64_t> latencies;  // [ns], wall-clock stamps only
+  bool sim_stamps = false;
+  bool has_stamps = false;
+};
+
+double quantile(std::vector<int64_t> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  size_t i = static_cast<size_t>(std::ceil(q * v.size()));
+  return static_cast<double>(v[std::clamp<size_t>(i, 1, v.size()) - 1]);
+}
+
+nlohmann::ordered_json stats_json(const TopicStats& s, const TopicHealth& h) {
+  nlohmann::ordered_json j;
+  j["count"] = s.count;
+  const double span = (s.last - s.first) * 1e-9;
+  j["rate_hz"] = s.count > 1 && span > 0 ? (s.count - 1) / span : 0.0;
+  const double median = quantile(s.intervals, 0.5);
+  uint64_t gaps = 0;
+  for (int64_t i : s.intervals)
+    if (median > 0 && i > 3 * median) ++gaps;
+  j["max_gap_ms"] = s.intervals.empty() ? 0.0 : *std::max_element(s.intervals.begin(), s.intervals.end()) * 1e-6;
+  j["gaps"] = gaps;
+  if (!s.latencies.empty()) {
+    j["clock"] = "wall";
+    j["latency_ms"] = {{"p50", quantile(s.latencies, 0.5) * 1e-6}, {"p99", quantile(s.latencies, 0.99) * 1e-6},
+                       {"max", quantile(s.latencies, 1.0) * 1e-6}};
+  } else {
+    j["clock"] = s.sim_stamps ? "sim" : "none";
+    j["latency_ms"] = nullptr;
+  }
+  j["deadline_missed"] = h.deadline_missed;
+  j["liveliness_lost"] = h.liveliness_lost;
+  return j;
+}
+
+int cmd_stats(const Common& c, std::vector<std::string> topics, double duration_s, double interval_s, bool json) {
+  Ground g;
+  if (int rc = open_or_fail(g, c)) return rc;
+  Queue q;
+  g.subscribe(std::set<std::string>(topics.begin(), topics.end()), [&q](Sample&& s) { q.push(std::move(s)); });
+  std::map<std::string, TopicStats> stats;
+  const auto start = Clock::now();
+  auto next_print = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(interval_s));
+  auto print = [&] {
+    std::printf("%-28s %8s %9s %9s %6s %10s %10s %10s\n", "topic", "count", "rate/Hz", "maxgap/ms", "gaps", "lat p50/ms",
+                "p99", "max");
+    for (auto& [t, s] : stats) {
+      auto j = stats_json(s, g.health(t));
+      if (j["latency_ms"].is_null())
+        std::printf("%-28s %8" PRIu64 " %9.2f %9.1f %6" PRIu64 " %10s\n", t.c_str(), s.count, j["rate_hz"].get<double>(),
+                    j["max_gap_ms"].get<double>(), j["gaps"].get<uint64_t>(), s.sim_stamps ? "(sim clock)" : "-");
+      else
+        std::printf("%-28s %8" PRIu64 " %9.2f %9.1f %6" PRIu64 " %10.3f %10.3f %10.3f\n", t.c_str(), s.count,
+                    j["rate_hz"].get<double>(), j["max_gap_ms"].get<double>(), j["gaps"].get<uint64_t>(),
+                    j["latency_ms"]["p50"].get<double>(), j["latency_ms"]["p99"].get<double>(),
+                    j["latency_ms"]["max"].get<double>());
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  };
+  while (!g_stop.load() && !elapsed(start, duration_s)) {
+    g.poll();
+    for (Sample& s : q.pop_all(50)) {
+      TopicStats& st = stats[s.topic];
+      if (st.count) st.intervals.push_back(s.recv_ns - st.last);
+      else st.first = s.recv_ns;
+      st.last = s.recv_ns;
+      ++st.count;
+      if (auto schema = g.schema(s.dds_type); schema && schema->parsed) {
+        if (auto stamp = schema->parsed->stamp_ns(schema->schema_name, s.data.data(), s.data.size())) {
+          st.has_stamps = true;
+          const int64_t lat = s.recv_ns - *stamp;
+          // Sim runs stamp with run time from 0: not comparable with a wall clock.
+          if (std::llabs(lat) < 86'400'000'000'000LL) st.latencies.push_back(lat);
+          else st.sim_stamps = true;
+        }
+      }
+    }
+    if (!json && interval_s > 0 && Clock::now() >= next_print) {
+      print();
+      next_print += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(interval_s));
+    }
+  }
+  if (json) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::object();
+    for (auto& [t, s] : stats) out[t] = stats_json(s, g.health(t));
+    std::printf("%s\n", out.dump(2).c_str());
+  } else {
+    print();
+  }
+  g.close();
+  return 0;
+}
+
+// ---- record --------------------------------------------------------------------------------
+
+int cmd_record(const Common& c, const std::string& file, std::vector<std::string> topics, double duration_s,
+               const std::string& compression) {
+  mcap::Writer w;
+  if (auto err = w.open(file, compression == "none" ? "" : compression)) {
+    std::fprintf(stderr, "alight-ground record: %s\n", err->c_str());
+    return 1;
+  }
+  Ground g;
+  if (int rc = open_or_fail(g, c)) return rc;
+  Queue q;
+  g.subscribe(std::set<std::string>(topics.begin(), topics.end()), [&q](Sample&& s) { q.push(std::move(s)); });
+  std::map<std::string, uint16_t> schema_ids;   // by DDS type
+  std::map<std::string, uint16_t> channel_ids;  // by topic
+  std::map<std::string, uint32_t> sequences;
+  std::map<std::string, std::deque<Sample>> pending;  // waiting for their schema
+  std::map<std::string, std::string> qos_of;
+  auto channel_for = [&](const Sample& s, bool schemaless_ok) -> uint16_t {
+    if (auto it = channel_ids.find(s.topic); it != channel_ids.end()) return it->second;
+    auto schema = g.schema(s.dds_type);
+    if (!schema && !schemaless_ok) return 0;
+    uint16_t sid = 0;
+    if (schema) {
+      auto it = schema_ids.find(s.dds_type);
+      if (it == schema_ids.end()) it = schema_ids.emplace(s.dds_type, w.add_schema(schema->schema_name, "omgidl", schema->text)).first;
+      sid = it->second;
+    }
+    if (qos_of.empty() || !qos_of.count(s.topic))
+      for (auto& t : g.topics()) qos_of[t.topic] = t.qos;
+    uint16_t id = w.add_channel(sid, s.topic, "cdr", {{"dds_type", s.dds_type}, {"qos", qos_of[s.topic]}});
+    channel_ids[s.topic] = id;
+    return id;
+  };
+  auto write = [&](Sample& s, uint16_t ch) {
+    mcap::Message m;
+    m.channel_id = ch;
+    m.sequence = ++sequences[s.topic];
+    m.log_time = static_cast<uint64_t>(s.recv_ns);
+    m.publish_time = static_cast<uint64_t>(s.source_ns);
+    m.data.assign(reinterpret_cast<const char*>(s.data.data()), s.data.size());
+    w.write(m);
+  };
+  std::fprintf(stderr, "alight-ground record: recording %s to %s (Ctrl-C to stop)\n",
+               topics.empty() ? "every topic" : "the topics named", file.c_str());
+  const auto start = Clock::now();
+  auto drain = [&](bool final) {
+    for (auto& [topic, list] : pending) {
+      while (!list.empty()) {
+        uint16_t ch = channel_for(list.front(), final);
+        if (!ch) break;
+        write(list.front(), ch);
+        list.pop_front();
+      }
+    }
+  };
+  while (!g_stop.load() && !elapsed(start, duration_s)) {
+    g.poll();
+    for (Sample& s : q.pop_all(50)) pending[s.topic].push_back(std::move(s));
+    drain(elapsed(start, 5.0));  // after 5 s, a topic still without schema is recorded without one
+  }
+  g.close();
+  for (Sample& s : q.pop_all(0)) pending[s.topic].push_back(std::move(s));
+  drain(true);
+  uint64_t n = w.message_count();
+  if (auto err = w.close()) {
+    std::fprintf(stderr, "alight-ground record: %s\n", err->c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "alight-ground record: %" PRIu64 " messages on %zu topics in %s\n", n, channel_ids.size(),
+               file.c_str());
+  return 0;
+}
+
+// ---- replay --------------------------------------------------------------------------------
+
+template <class T>
+bool serialize_cdr(const T& d, std::vector<unsigned char>& buf) {
+  buf.resize(T::getCdrSerializedSize(d) + 4);
+  eprosima::fastcdr::FastBuffer fb(reinterpret_cast<char*>(buf.data()), buf.size());
+  eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS, eprosima::fastcdr::Cdr::DDS_CDR);
+  try {
+    cdr.serialize_encapsulation();
+    d.serialize(cdr);
+  } catch (...) {
+    return false;
+  }
+  buf.resize(cdr.getSerializedDataLength());
+  return true;
+}
+
+int cmd_replay(const Common& c, const std::string& file, double rate, double start_delay_s) {
+  mcap::Contents contents;
+  if (auto err = mcap::read(file, contents)) {
+    std::fprintf(stderr, "alight-ground replay: %s\n", err->c_str());
+    return 1;
+  }
+  alight::dds::ParticipantSetup setup{c.domain, c.profile, "alight-ground replay"};
+  std::string error, description;
+  fdds::DomainParticipant* p = alight::dds::create_participant(setup, nullptr, error, description);
+  if (!p) {
+    std::fprintf(stderr, "alight-ground replay: %s\n", error.c_str());
+    return 1;
+  }
+  fdds::Publisher* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  std::map<std::string, bool> registered;
+  auto writer = [&](const std::string& topic, const std::string& type, alight::dds::WriterOptions o) -> fdds::DataWriter* {
+    if (!registered[type]) {
+      fdds::TypeSupport ts(new alight::dds::RawType(type, 1024));
+      ts.register_type(p);
+      registered[type] = true;
+    }
+    fdds::Topic* t = p->create_topic(topic, type, fdds::TOPIC_QOS_DEFAULT);
+    return t ? pub->create_datawriter(t, alight::dds::writer_qos(pub->get_default_datawriter_qos(), o)) : nullptr;
+  };
+  // The schemas again, so that a ground tool decodes the replay as it would the flight.
+  alight::dds::WriterOptions sch{alight::dds::QosClass::kEvents, std::max<int>(1, static_cast<int>(contents.schemas.size())), std::nullopt};
+  fdds::DataWriter* schema_writer = writer(alight::dds::kSchemaTopic, alight::ros2_dds_type_name("alight_msgs::msg::TypeSchema"), sch);
+  std::map<uint16_t, fdds::DataWriter*> writers;
+  std::map<uint16_t, std::string> dds_types;
+  for (auto& [id, ch] : contents.channels) {
+    if (ch.message_encoding != "cdr") continue;
+    std::string type = ch.metadata.count("dds_type") ? ch.metadata.at("dds_type") : "";
+    if (type.empty() && contents.schemas.count(ch.schema_id)) type = alight::ros2_dds_type_name(contents.schemas[ch.schema_id].name);
+    if (type.empty()) continue;
+    dds_types[id] = type;
+    alight::dds::WriterOptions o;
+    o.qos = ch.metadata.count("qos") && ch.metadata.at("qos") == "events" ? alight::dds::QosClass::kEvents
+                                                                          : alight::dds::QosClass::kTelemetry;
+    writers[id] = writer(ch.topic, type, o);
+  }
+  std::vector<unsigned char> buf;
+  for (auto& [id, ch] : contents.channels) {
+    if (!contents.schemas.count(ch.schema_id) || !dds_types.count(id)) continue;
+    const mcap::Schema& s = contents.schemas[ch.schema_id];
+    alight_msgs::msg::TypeSchema ts;
+    ts.dds_type(dds_types[id]);
+    ts.schema_name(s.name);
+    ts.encoding(s.encoding);
+    ts.text(s.data);
+    alight::dds::RawSample raw;
+    if (schema_writer && serialize_cdr(ts, buf)) {
+      raw.view = buf.data();
+      raw.view_size = buf.size();
+      schema_writer->write(&raw);
+    }
+  }
+  std::sort(contents.messages.begin(), contents.messages.end(),
+            [](const mcap::Message& a, const mcap::Message& b) { return a.log_time < b.log_time; });
+  std::fprintf(stderr, "alight-ground replay: %zu messages on %zu topics from %s\n", contents.messages.size(),
+               writers.size(), file.c_str());
+  // Let subscribers discover the writers before the first sample.
+  const auto wait_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(start_delay_s));
+  while (Clock::now() < wait_until && !g_stop.load()) sleep_ms(20);
+  uint64_t sent = 0;
+  if (!contents.messages.empty()) {
+    const auto t0 = Clock::now();
+    const uint64_t first = contents.messages.front().log_time;
+    for (const mcap::Message& m : contents.messages) {
+      if (g_stop.load()) break;
+      auto it = writers.find(m.channel_id);
+      if (it == writers.end() || !it->second) continue;
+      const auto due = t0 + std::chrono::nanoseconds(static_cast<int64_t>((m.log_time - first) / rate));
+      std::this_thread::sleep_until(due);
+      alight::dds::RawSample raw;
+      raw.view = reinterpret_cast<const unsigned char*>(m.data.data());
+      raw.view_size = m.data.size();
+      if (it->second->write(&raw)) ++sent;
+    }
+  }
+  sleep_ms(200);  // let the last samples (and reliable resends) go out
+  alight::dds::delete_participant(p);
+  std::fprintf(stderr, "alight-ground replay: sent %" PRIu64 " messages\n", sent);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"alight-ground: watch, record and replay a flight's DDS topics from a ground station (docs/ground.md)"};
+  app.require_subcommand(1);
+  Common c;
+  app.add_option("--domain", c.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
+  app.add_option("--profile", c.profile,
+                 "loopback, or a Fast DDS XML profiles file (default: FASTRTPS_DEFAULT_PROFILES_FILE, else loopback)");
+
+  auto* list = app.add_subcommand("list", "Topics on the domain, with their types and QoS");
+  double wait_s = 2.0;
+  bool json = false;
+  list->add_option("--wait", wait_s, "Seconds of discovery before listing (default 2)");
+  list->add_flag("--json", json, "As JSON");
+
+  auto* echo = app.add_subcommand("echo", "Print the samples of a topic, decoded with its schema");
+  std::string topic;
+  int64_t count = 0;
+  double timeout_s = 0;
+  size_t max_bytes = 64;
+  echo->add_option("topic", topic, "Topic, e.g. rt/landing/nav_state")->required();
+  echo->add_flag("--json", json, "One JSON object a line");
+  echo->add_option("--count", count, "Stop after N samples");
+  echo->add_option("--timeout", timeout_s, "Give up after S seconds (exit 1 if --count was not reached)");
+  echo->add_option("--max-bytes", max_bytes, "Print byte arrays up to this length, summarise longer ones (default 64)");
+
+  auto* stats = app.add_subcommand("stats", "Per topic: rate, gaps, and latency from the message stamps to reception");
+  std::vector<std::string> topics;
+  double duration_s = 0, interval_s = 1.0;
+  stats->add_option("topics", topics, "Topics (default: all)");
+  stats->add_option("--duration", duration_s, "Seconds to measure (default: until Ctrl-C)");
+  stats->add_option("--interval", interval_s, "Seconds between printed tables (default 1)");
+  stats->add_flag("--json", json, "One JSON object at the end");
+
+  auto* record = app.add_subcommand("record", "Record topics to an MCAP file (opens in Foxglove)");
+  std::string file, compression = "zstd";
+  record->add_option("file", file, "MCAP file to write")->required();
+  record->add_option("topics", topics, "Topics (default: all)");
+  record->add_option("--duration", duration_s, "Seconds to record (default: until Ctrl-C)");
+  record->add_option("--compression", compression, "zstd (default) or none")->check(CLI::IsMember({"zstd", "none"}));
+
+  auto* replay = app.add_subcommand("replay", "Publish an MCAP recording again, with its original timing");
+  double rate = 1.0, start_delay_s = 1.0;
+  replay->add_option("file", file, "MCAP file")->required();
+  replay->add_option("--rate", rate, "Speed factor (default 1)")->check(CLI::PositiveNumber);
+  replay->add_option("--start-delay", start_delay_s, "Seconds for subscribers to discover the writers (default 1)");
+
+  auto* fox = app.add_subcommand("foxglove", "Relay the live topics to Foxglove (WebSocket, foxglove.websocket.v1)");
+  FoxgloveOptions fo;
+  fox->add_option("--port", fo.port, "TCP port (default 8765; 0: any free port)");
+  fox->add_option("--address", fo.address, "Address to listen on (default 127.0.0.1)");
+  fox->add_option("--duration", fo.duration_s, "Seconds to run (default: until Ctrl-C)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  if (*list) return cmd_list(c, wait_s, json);
+  if (*echo) return cmd_echo(c, topic, json, count, timeout_s, max_bytes);
+  if (*stats) return cmd_stats(c, topics, duration_s, interval_s, json);
+  if (*record) return cmd_record(c, file, topics, duration_s, compression);
+  if (*replay) return cmd_replay(c, file, rate, start_delay_s);
+  if (*fox) {
+    Ground g;
+    if (int rc = open_or_fail(g, c)) return rc;
+    return run_foxglove(g, fo, g_stop);
+  }
+  return 2;
+}

@@ -1,0 +1,94 @@
+#pragma once
+// MCAP files (https://mcap.dev/spec), written and read to the specification: magic,
+// header, schemas (OMG IDL, encoding "omgidl"), channels (message encoding "cdr"),
+// messages in chunks (uncompressed or zstd) each followed by its message indexes,
+// a chunk index, statistics and the other summary records, summary offsets, footer.
+
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace alight::ground::mcap {
+
+struct Schema {
+  uint16_t id = 0;
+  std::string name, encoding;
+  std::string data;
+};
+
+struct Channel {
+  uint16_t id = 0;
+  uint16_t schema_id = 0;
+  std::string topic, message_encoding;
+  std::map<std::string, std::string> metadata;
+};
+
+struct Message {
+  uint16_t channel_id = 0;
+  uint32_t sequence = 0;
+  uint64_t log_time = 0;      // [ns since the Unix epoch]: when it was received
+  uint64_t publish_time = 0;  // [ns]: when it was sent (the writer's source timestamp)
+  std::string data;
+};
+
+class Writer {
+ public:
+  /// `compression`: "" or "zstd". `chunk_size`: uncompressed bytes a chunk.
+  Writer() = default;
+  ~Writer();
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  /// Opens `path` and writes magic and header. Returns the problem, or nothing.
+  std::optional<std::string> open(const std::string& path, const std::string& compression = "zstd",
+                                  size_t chunk_size = 1 << 20);
+  uint16_t add_schema(const std::string& name, const std::string& encoding, const std::string& data);
+  uint16_t add_channel(uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
+                       const std::map<std::string, std::string>& metadata);
+  void write(const Message& m);
+  /// Flushes the last chunk, writes the summary and footer, closes. Returns the problem, or nothing.
+  std::optional<std::string> close();
+  uint64_t message_count() const { return message_count_; }
+
+ private:
+  void flush_chunk();
+  void put(const std::string& bytes);
+
+  FILE* file_ = nullptr;
+  std::string path_;
+  std::string compression_;
+  size_t chunk_size_ = 0;
+  uint64_t offset_ = 0;  // bytes written to the file
+  bool failed_ = false;
+  std::vector<Schema> schemas_;
+  std::vector<Channel> channels_;
+  std::vector<bool> schema_in_chunk_, channel_in_chunk_;  // by id - 1: written in the current chunk
+  // The open chunk.
+  std::string chunk_;
+  uint64_t chunk_start_ = 0, chunk_end_ = 0;
+  std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>> chunk_index_;  // channel -> (log_time, offset)
+  // For the summary.
+  std::string chunk_indexes_;
+  uint32_t chunk_count_ = 0;
+  uint64_t message_count_ = 0, start_ = UINT64_MAX, end_ = 0;
+  std::map<uint16_t, uint64_t> per_channel_;
+};
+
+/// Everything of a file, in file order.
+struct Contents {
+  std::map<uint16_t, Schema> schemas;
+  std::map<uint16_t, Channel> channels;
+  std::vector<Message> messages;
+  std::string profile, library;
+};
+
+/// Reads every record of `path` (chunks decompressed and their CRCs checked).
+/// Returns the problem, or nothing.
+std::optional<std::string> read(const std::string& path, Contents& out);
+
+uint32_t crc32(const void* data, size_t size, uint32_t crc = 0);
+
+}  // namespace alight::ground::mcap
