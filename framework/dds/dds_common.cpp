@@ -11,7 +11,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <mutex>
+#include <regex>
 
 namespace alight::dds {
 
@@ -53,6 +55,21 @@ void apply_loopback(DomainParticipantQos& q) {
   builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(1, 0);
 }
 
+// The profile_name of the <participant> marked is_default_profile="true", or "".
+std::string default_participant_profile(const std::string& path) {
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  static const std::regex participant(R"re(<participant\b([^>]*)>)re");
+  static const std::regex name(R"re(profile_name\s*=\s*"([^"]*)")re");
+  static const std::regex is_default(R"re(is_default_profile\s*=\s*"true")re");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), participant); it != std::sregex_iterator(); ++it) {
+    const std::string attrs = (*it)[1];
+    std::smatch m;
+    if (std::regex_search(attrs, is_default) && std::regex_search(attrs, m, name)) return m[1];
+  }
+  return {};
+}
+
 bool readable(const std::string& path) {
   std::ifstream in(path);
   return static_cast<bool>(in);
@@ -78,7 +95,10 @@ DomainParticipant* create_participant(const ParticipantSetup& setup, DomainParti
       error = "cannot read the Fast DDS profiles file '" + file + "' (FASTRTPS_DEFAULT_PROFILES_FILE)";
       return nullptr;
     }
-    if (factory->load_profiles() != ReturnCode_t::RETCODE_OK) {
+    // load_profiles() says OK even when the file did not parse (then Fast DDS's own
+    // defaults, multicast on every interface, would be used): load it explicitly.
+    if (factory->load_profiles() != ReturnCode_t::RETCODE_OK ||
+        factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
       error = "the Fast DDS profiles file '" + file + "' (FASTRTPS_DEFAULT_PROFILES_FILE) is not valid";
       return nullptr;
     }
@@ -99,7 +119,13 @@ DomainParticipant* create_participant(const ParticipantSetup& setup, DomainParti
       error = "the Fast DDS profiles file '" + profile + "' is not valid (malformed XML or unknown elements)";
       return nullptr;
     }
-    qos = factory->get_default_participant_qos();
+    // The factory's default QoS follows only the profiles loaded at its start
+    // (FASTRTPS_DEFAULT_PROFILES_FILE): take the file's default participant profile by name.
+    std::string name = default_participant_profile(profile);
+    if (name.empty() || factory->get_participant_qos_from_profile(name, qos) != ReturnCode_t::RETCODE_OK) {
+      error = "the Fast DDS profiles file '" + profile + "' has no participant profile with is_default_profile=\"true\"";
+      return nullptr;
+    }
     description = "profiles file " + profile;
   }
   if (!setup.name.empty()) qos.name(setup.name);
