@@ -74,8 +74,8 @@ bool to_dds(const NavState& m, const alight_tap_context& c, landing_msgs::msg::N
   point(out.velocity(), m.v_n);
   quaternion(out.orientation(), m.q_n_b);
   point(out.accel_bias(), m.accel_bias_b);
-  point(out.sigma_position(), m.sigma_p);
-  point(out.sigma_velocity(), m.sigma_v);
+  point(out.sigma_position(), m.cov_p.diagonal().cwiseMax(0).cwiseSqrt());
+  point(out.sigma_velocity(), m.cov_v.diagonal().cwiseMax(0).cwiseSqrt());
   out.blackout_s(m.blackout_s);
   out.nis(m.nis);
   return true;

@@ -173,7 +173,9 @@ TEST(DdsTaps, EchoDecodesSamplesAndSimRunsAreStampedWithSimTime) {
     EXPECT_LT(m["header"]["stamp"]["sec"].get<int64_t>(), 10);
     const uint64_t seq = m["seq"].get<uint64_t>();
     EXPECT_EQ(m["n"].get<uint64_t>() + 1, seq);
-    if (n) EXPECT_EQ(seq, last_seq + 10) << "decimated to every 10th of 100 Hz";
+    if (n) {
+      EXPECT_EQ(seq, last_seq + 10) << "decimated to every 10th of 100 Hz";
+    }
     last_seq = seq;
     ++n;
   }
@@ -415,7 +417,7 @@ TEST(LandingCodecs, MessagesDecodeWithTheirPublishedIdl) {
   nav.p_n = {1, -2, -3};
   nav.v_n = {0.1, 0.2, 0.3};
   nav.q_n_b = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
-  nav.sigma_p = {0.01, 0.02, 0.03};
+  nav.cov_p.diagonal() << 0.01 * 0.01, 0.02 * 0.02, 0.03 * 0.03;
   nav.blackout_s = 0.25;
   nav.nis = 3.5;
   json j = decode("landing_msgs::msg::NavState", serialize<landing::NavState, landing_msgs::msg::NavState>(nav, ctx));

@@ -13,4 +13,5 @@ out="$("$work/prefix/bin/alight" run "$work/myplugin/mine.xml")"
 echo "$out"
 grep -q "^gain " <<<"$out"                                # the stage's timing row
 grep -q "check: 500 samples, RMS error 0.0000 V (pass)" <<<"$out"
-"$work/prefix/bin/alight" plugins --plugin-dir "$work/myplugin/build" myplugin.scale | grep -q "param gain"
+listing="$("$work/prefix/bin/alight" plugins --plugin-dir "$work/myplugin/build" myplugin.scale)"
+grep -q "param gain" <<<"$listing"
