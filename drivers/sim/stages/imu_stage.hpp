@@ -1,0 +1,144 @@
+#pragma once
+// sim.imu: one inertial sensor triad (gyros or accelerometers) of the Yamaha
+// attitude sensor, sampling the truth at the stage's rate.
+
+#include <landing/messages.hpp>
+#include <sim/imu_model.hpp>
+#include <sim/units.hpp>
+
+#include <alight/alight.hpp>
+
+#include <cmath>
+#include <optional>
+#include <string>
+
+namespace sim {
+
+/// Gyros (angular rate, body) or accelerometers (specific force, body) with
+/// white noise, turn-on bias, bias random walk, scale factor, misalignment,
+/// quantisation and range (ImuSensorModel). Run one stage per triad at its
+/// rate: the paper's YAS gives gyros at 200 Hz and accelerometers at 66 Hz.
+/// A sample holds for the run's release time and reads the newest truth (at
+/// most one world period older). The first run only notes the time: the noise
+/// of a sample depends on the interval since the previous one.
+/// Inputs:  truth (landing::VehicleTruth, latest).
+/// Outputs: imu (landing::ImuSample, has_gyro or has_accel).
+/// Graph:   <stage name="gyro" type="sim.imu" rate_hz="200"><param name="sensor" value="gyro"/></stage>
+///          <stage name="accel" type="sim.imu" rate_hz="66"><param name="sensor" value="accel"/></stage>
+class ImuStage final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override {
+    using namespace tactical;
+    truth_ = spec.input<landing::VehicleTruth>("truth").doc("true angular rate and specific force");
+    imu_ = spec.output<landing::ImuSample>("imu").doc("one measurement of the triad a run");
+    sensor_ = spec.param<std::string>("sensor", "gyro").one_of({"gyro", "accel"}).doc("which triad this stage is");
+
+    gyro_arw_ = spec.param<double>("gyro_arw_deg_rth", kGyroArw).range(0, 1e3).unit("deg/√h").doc("gyro angle random walk (white noise)");
+    gyro_bias_ = spec.param<double>("gyro_bias_deg_h", kGyroBias).range(0, 1e5).unit("deg/h").doc("gyro turn-on bias, 1σ per axis");
+    gyro_bias_rw_ = spec.param<double>("gyro_bias_rw_deg_h_rth", kGyroBiasRw).range(0, 1e5).unit("deg/h/√h")
+                        .doc("gyro bias random walk (bias instability)");
+    gyro_scale_ = spec.param<double>("gyro_scale_ppm", kGyroScale).range(0, 1e5).unit("ppm").doc("gyro scale-factor error, 1σ");
+    gyro_misalign_ = spec.param<double>("gyro_misalign_mrad", kGyroMisalign).range(0, 100).unit("mrad").doc("gyro axis misalignment, 1σ");
+    gyro_resolution_ = spec.param<double>("gyro_resolution_deg_s", kGyroResolution).range(0, 10).unit("deg/s").doc("gyro output step (0: none)");
+    gyro_range_ = spec.param<double>("gyro_range_deg_s", kGyroRange).range(0, 1e4).unit("deg/s").doc("gyro measuring range (0: unlimited)");
+    earth_rate_ = spec.param<bool>("earth_rate", false).doc("gyros also sense the Earth's rotation at latitude_deg");
+    latitude_ = spec.param<double>("latitude_deg", 58.4).range(-90, 90).unit("deg").doc("latitude for earth_rate (Linköping)");
+
+    accel_vrw_ = spec.param<double>("accel_vrw_mps_rth", kAccelVrw).range(0, 1e3).unit("m/s/√h").doc("accelerometer velocity random walk (white noise)");
+    accel_bias_ = spec.param<double>("accel_bias_mg", kAccelBias).range(0, 1e4).unit("mg").doc("accelerometer turn-on bias, 1σ per axis");
+    accel_bias_rw_ = spec.param<double>("accel_bias_rw_mg_rth", kAccelBiasRw).range(0, 1e4).unit("mg/√h")
+                         .doc("accelerometer bias random walk (bias instability)");
+    accel_scale_ = spec.param<double>("accel_scale_ppm", kAccelScale).range(0, 1e5).unit("ppm").doc("accelerometer scale-factor error, 1σ");
+    accel_misalign_ = spec.param<double>("accel_misalign_mrad", kAccelMisalign).range(0, 100).unit("mrad").doc("accelerometer axis misalignment, 1σ");
+    accel_resolution_ = spec.param<double>("accel_resolution_mg", kAccelResolution).range(0, 1e3).unit("mg").doc("accelerometer output step (0: none)");
+    accel_range_ = spec.param<double>("accel_range_g", kAccelRange).range(0, 1e3).unit("g").doc("accelerometer measuring range (0: unlimited)");
+  }
+
+  alight::Status start(alight::Context& ctx) override {
+    using namespace tactical;
+    gyro_ = *sensor_ == "gyro";
+    // A parameter of the other triad has no effect here: say so rather than ignore it.
+    std::string unused;
+    auto check = [&](const alight::Param<double>& p, double def, const char* name) {
+      if (*p != def) unused += std::string(unused.empty() ? "" : ", ") + name;
+    };
+    if (gyro_) {
+      check(accel_vrw_, kAccelVrw, "accel_vrw_mps_rth");
+      check(accel_bias_, kAccelBias, "accel_bias_mg");
+      check(accel_bias_rw_, kAccelBiasRw, "accel_bias_rw_mg_rth");
+      check(accel_scale_, kAccelScale, "accel_scale_ppm");
+      check(accel_misalign_, kAccelMisalign, "accel_misalign_mrad");
+      check(accel_resolution_, kAccelResolution, "accel_resolution_mg");
+      check(accel_range_, kAccelRange, "accel_range_g");
+    } else {
+      check(gyro_arw_, kGyroArw, "gyro_arw_deg_rth");
+      check(gyro_bias_, kGyroBias, "gyro_bias_deg_h");
+      check(gyro_bias_rw_, kGyroBiasRw, "gyro_bias_rw_deg_h_rth");
+      check(gyro_scale_, kGyroScale, "gyro_scale_ppm");
+      check(gyro_misalign_, kGyroMisalign, "gyro_misalign_mrad");
+      check(gyro_resolution_, kGyroResolution, "gyro_resolution_deg_s");
+      check(gyro_range_, kGyroRange, "gyro_range_deg_s");
+      if (*earth_rate_) unused += std::string(unused.empty() ? "" : ", ") + "earth_rate";
+    }
+    if (!unused.empty())
+      return alight::Status::error("sensor is '" + *sensor_ + "', so these parameters have no effect: " + unused);
+
+    ImuErrorParams p;
+    if (gyro_) {
+      p = gyro_errors(*gyro_arw_, *gyro_bias_, *gyro_bias_rw_, *gyro_scale_, *gyro_misalign_, *gyro_resolution_,
+                      *gyro_range_);
+      const double lat = deg_to_rad(*latitude_);
+      earth_rate_n_ = *earth_rate_ ? Eigen::Vector3d(kEarthRate * std::cos(lat), 0, -kEarthRate * std::sin(lat))
+                                   : Eigen::Vector3d::Zero();
+    } else {
+      p = accel_errors(*accel_vrw_, *accel_bias_, *accel_bias_rw_, *accel_scale_, *accel_misalign_,
+                       *accel_resolution_, *accel_range_);
+    }
+    model_.emplace(p, ctx.seed());
+    return alight::Status::ok();
+  }
+
+  alight::Status process(alight::Context& ctx) override {
+    const alight::Time now = ctx.release_time();
+    const landing::VehicleTruth* truth = truth_.latest();
+    if (!truth) return alight::Status::ok();  // the world has not spoken yet
+    if (!last_) {
+      last_ = now;
+      return alight::Status::ok();
+    }
+    const double dt = alight::seconds(now - *last_);
+    last_ = now;
+    if (!(dt > 0)) return alight::Status::ok();
+    landing::ImuSample s;
+    s.header.stamp = now;
+    if (gyro_) {
+      const Eigen::Vector3d w = truth->omega_b + truth->q_n_b.conjugate() * earth_rate_n_;
+      if (!w.allFinite()) return alight::Status::error("truth: angular rate is not finite");
+      s.has_gyro = true;
+      s.gyro_b = model_->sample(w, dt);
+    } else {
+      if (!truth->specific_force_b.allFinite()) return alight::Status::error("truth: specific force is not finite");
+      s.has_accel = true;
+      s.accel_b = model_->sample(truth->specific_force_b, dt);
+    }
+    imu_.send(std::move(s));
+    return alight::Status::ok();
+  }
+
+ private:
+  alight::Input<landing::VehicleTruth> truth_;
+  alight::Output<landing::ImuSample> imu_;
+  alight::Param<std::string> sensor_;
+  alight::Param<double> gyro_arw_, gyro_bias_, gyro_bias_rw_, gyro_scale_, gyro_misalign_, gyro_resolution_,
+      gyro_range_, latitude_;
+  alight::Param<double> accel_vrw_, accel_bias_, accel_bias_rw_, accel_scale_, accel_misalign_, accel_resolution_,
+      accel_range_;
+  alight::Param<bool> earth_rate_;
+
+  bool gyro_ = true;
+  Eigen::Vector3d earth_rate_n_ = Eigen::Vector3d::Zero();
+  std::optional<ImuSensorModel> model_;
+  std::optional<alight::Time> last_;
+};
+
+}  // namespace sim
