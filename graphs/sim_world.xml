@@ -10,19 +10,22 @@
 <graph name="sim_world" clock="sim" duration_s="30" seed="1">
   <plugin name="sim"/>
 
+  <!-- The gyro shares the world's thread so that it samples each new truth at
+       once under the realtime clock too. -->
   <thread name="world"/>
   <thread name="sensors"/>
 
   <stage name="world" type="sim.world" rate_hz="200" deadline_ms="2" thread="world">
     <param name="position_n" value="-15, 0, -8"/>
     <param name="heading_deg" value="0"/>
-    <param name="wind_mean_kmh" value="0"/>
-    <param name="wind_from_deg" value="0"/>
+    <!-- A light south-westerly breeze with its standard turbulence. -->
+    <param name="wind_mean_kmh" value="10"/>
+    <param name="wind_from_deg" value="225"/>
     <param name="gust_kmh" value="0"/>
-    <param name="turbulence_kmh" value="0"/>
+    <param name="turbulence_kmh" value="10"/>
   </stage>
 
-  <stage name="gyro" type="sim.imu" rate_hz="200" deadline_ms="2" thread="sensors">
+  <stage name="gyro" type="sim.imu" rate_hz="200" deadline_ms="2" thread="world">
     <param name="sensor" value="gyro"/>
   </stage>
   <stage name="accel" type="sim.imu" rate_hz="66" deadline_ms="5" thread="sensors">
@@ -43,6 +46,8 @@
   <connect from="hover.command" to="world.command" delay="true"/>
   <connect from="hover.ptu_command" to="ptu.command"/>
 
-  <path name="truth_to_gyro" from="world" to="gyro" budget_ms="5"/>
-  <path name="truth_to_accel" from="world" to="accel" budget_ms="10"/>
+  <!-- How old the truth is when a sensor samples it: at most one world period,
+       plus run time (the accelerometer's 66 Hz does not divide the world's 200 Hz). -->
+  <path name="truth_to_gyro" from="world" to="gyro" budget_ms="7"/>
+  <path name="truth_to_accel" from="world" to="accel" budget_ms="7"/>
 </graph>

@@ -38,9 +38,11 @@ void PtuModel::command(double t, double pan, double tilt) {
 void PtuModel::move(PtuAxis& x, double h, double lo, double hi) const {
   const double a = params_.max_accel, v_max = params_.max_rate;
   const double error = x.target - x.position;
-  // The fastest speed from which the axis can still stop on the target, and no
-  // faster than reaches it within this substep.
-  const double reach = std::min({v_max, std::sqrt(2 * a * std::abs(error)), std::abs(error) / h});
+  // The fastest speed from which the axis still stops on the target, braking by
+  // a·h a substep: n·a·h travels a·h²·n(n+1)/2, so n = √(1/4 + 2|e|/(a h²)) − 1/2
+  // (→ √(2a|e|) for h → 0); and no faster than reaches the target in this substep.
+  const double n = std::sqrt(0.25 + 2 * std::abs(error) / (a * h * h)) - 0.5;
+  const double reach = std::min({v_max, n * a * h, std::abs(error) / h});
   const double v_wanted = std::copysign(reach, error);
   x.velocity += std::clamp(v_wanted - x.velocity, -a * h, a * h);
   x.position += x.velocity * h;

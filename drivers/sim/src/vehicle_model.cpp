@@ -16,7 +16,7 @@ void require(bool ok, const char* what) {
 /// x + h·k, the state an RK4 stage is evaluated at.
 VehicleState advanced(const VehicleState& x, double h, const Eigen::Vector3d& p_dot,
                       const Eigen::Vector3d& v_dot, const Eigen::Vector4d& q_dot,
-                      const Eigen::Vector3d& omega_dot, const std::array<double, kContactPoints>& gear_dot) {
+                      const Eigen::Vector3d& omega_dot) {
   VehicleState y;
   y.p_n = x.p_n + h * p_dot;
   y.v_n = x.v_n + h * v_dot;
@@ -25,7 +25,6 @@ VehicleState advanced(const VehicleState& x, double h, const Eigen::Vector3d& p_
   q.normalize();
   y.q_n_b = Eigen::Quaterniond(q(0), q(1), q(2), q(3));
   y.omega_b = x.omega_b + h * omega_dot;
-  for (int i = 0; i < kContactPoints; ++i) y.gear[i] = std::max(0.0, x.gear[i] + h * gear_dot[i]);
   return y;
 }
 
@@ -54,6 +53,7 @@ VehicleModel::VehicleModel(const VehicleParams& p) : params_(p) {
               p.skids.tangential_stiffness > 0,
           "skid stiffness and damping must be positive");
   inertia_inv_ = p.inertia.cwiseInverse();
+  series_stiffness_ = 1.0 / (1.0 / p.skids.gear_stiffness + 1.0 / p.skids.ground_stiffness);
   const SkidParams& k = p.skids;
   // Left skid front, rear; right skid front, rear.
   points_b_ = {Eigen::Vector3d(k.half_length, -k.half_track, k.height),
@@ -66,7 +66,6 @@ VehicleModel::VehicleModel(const VehicleParams& p) : params_(p) {
 void VehicleModel::reset(const VehicleState& s) {
   state_ = s;
   state_.q_n_b.normalize();
-  for (double& g : state_.gear) g = std::max(0.0, g);
   const Eigen::Matrix3d R = state_.q_n_b.toRotationMatrix();
   for (int i = 0; i < kContactPoints; ++i) anchors_[i] = (state_.p_n + R * points_b_[i]).head<2>();
   counters_ = {};
@@ -85,9 +84,9 @@ void VehicleModel::reset_on_ground(double north, double east, double heading) {
   const double load = params_.mass * params_.gravity / kContactPoints;  // per point [N]
   VehicleState s;
   s.q_n_b = quaternion_from_euler(0, 0, heading);
-  for (double& g : s.gear) g = load / k.gear_stiffness;
-  // Each foot rests `load / k_g` below the surface with its gear deflected by `load / k_s`.
-  s.p_n = Eigen::Vector3d(north, east, -k.height + load / k.gear_stiffness + load / k.ground_stiffness);
+  // Each skid point is `load / k` below the surface: its gear deflected by
+  // load / k_s, its foot pressed load / k_g into the ground.
+  s.p_n = Eigen::Vector3d(north, east, -k.height + load / series_stiffness_);
   reset(s);
 }
 
@@ -159,7 +158,7 @@ VehicleModel::Deriv VehicleModel::derivative(const VehicleState& s, const Vehicl
                                       .cwiseProduct(air_b);
   force_n += R * drag_b;
 
-  // Skids: gear spring-damper in series with the ground spring, friction springs.
+  // Skids: gear spring-damper on the ground spring, friction springs.
   Deriv d;
   Eigen::Vector3d contact_torque_b = Eigen::Vector3d::Zero();
   double contact_total = 0;
@@ -167,18 +166,18 @@ VehicleModel::Deriv VehicleModel::derivative(const VehicleState& s, const Vehicl
   for (int i = 0; i < kContactPoints; ++i) {
     const Eigen::Vector3d arm_n = R * points_b_[i];
     const Eigen::Vector3d pos = s.p_n + arm_n;
-    const double delta = s.gear[i];
-    const double penetration = pos.z() - delta;  // of the foot below z = 0
-    const double normal = K.ground_stiffness * std::max(penetration, 0.0);
-    double gear_dot = (normal - K.gear_stiffness * delta) / K.gear_damping;
-    if (delta <= 0 && gear_dot < 0) gear_dot = 0;
-    d.gear_dot[i] = gear_dot;
+    const double approach = pos.z();  // of the undeformed skid point below z = 0
+    double normal = 0;
+    Eigen::Vector3d vel;
+    if (approach > 0) {
+      vel = s.v_n + omega_n.cross(arm_n);
+      normal = std::max(0.0, series_stiffness_ * approach + K.gear_damping * vel.z());
+    }
     if (out) {
       out->point_force[i] = normal;
-      out->penetration[i] = std::max(penetration, 0.0);
+      out->penetration[i] = normal / K.ground_stiffness;
     }
     if (normal <= 0) continue;
-    const Eigen::Vector3d vel = s.v_n + omega_n.cross(arm_n);
     Eigen::Vector2d tangential =
         -K.tangential_stiffness * (pos.head<2>() - anchors_[i]) - K.tangential_damping * vel.head<2>();
     const double cap = K.friction_coefficient * normal;
@@ -214,18 +213,13 @@ VehicleModel::Deriv VehicleModel::derivative(const VehicleState& s, const Vehicl
 void VehicleModel::rk4(double h, const VehicleCommand& c, const Eigen::Vector3d& w) {
   const VehicleState& x = state_;
   const Deriv k1 = derivative(x, c, w, nullptr);
-  const Deriv k2 =
-      derivative(advanced(x, h / 2, k1.p_dot, k1.v_dot, k1.q_dot, k1.omega_dot, k1.gear_dot), c, w, nullptr);
-  const Deriv k3 =
-      derivative(advanced(x, h / 2, k2.p_dot, k2.v_dot, k2.q_dot, k2.omega_dot, k2.gear_dot), c, w, nullptr);
-  const Deriv k4 = derivative(advanced(x, h, k3.p_dot, k3.v_dot, k3.q_dot, k3.omega_dot, k3.gear_dot), c, w, nullptr);
-  std::array<double, kContactPoints> gear_dot;
-  for (int i = 0; i < kContactPoints; ++i)
-    gear_dot[i] = (k1.gear_dot[i] + 2 * k2.gear_dot[i] + 2 * k3.gear_dot[i] + k4.gear_dot[i]) / 6;
+  const Deriv k2 = derivative(advanced(x, h / 2, k1.p_dot, k1.v_dot, k1.q_dot, k1.omega_dot), c, w, nullptr);
+  const Deriv k3 = derivative(advanced(x, h / 2, k2.p_dot, k2.v_dot, k2.q_dot, k2.omega_dot), c, w, nullptr);
+  const Deriv k4 = derivative(advanced(x, h, k3.p_dot, k3.v_dot, k3.q_dot, k3.omega_dot), c, w, nullptr);
   state_ = advanced(x, h, (k1.p_dot + 2 * k2.p_dot + 2 * k3.p_dot + k4.p_dot) / 6,
                     (k1.v_dot + 2 * k2.v_dot + 2 * k3.v_dot + k4.v_dot) / 6,
                     (k1.q_dot + 2 * k2.q_dot + 2 * k3.q_dot + k4.q_dot) / 6,
-                    (k1.omega_dot + 2 * k2.omega_dot + 2 * k3.omega_dot + k4.omega_dot) / 6, gear_dot);
+                    (k1.omega_dot + 2 * k2.omega_dot + 2 * k3.omega_dot + k4.omega_dot) / 6);
 }
 
 void VehicleModel::update_friction_anchors() {
@@ -237,14 +231,14 @@ void VehicleModel::update_friction_anchors() {
   for (int i = 0; i < kContactPoints; ++i) {
     const Eigen::Vector3d arm_n = R * points_b_[i];
     const Eigen::Vector3d pos = state_.p_n + arm_n;
-    const double penetration = pos.z() - state_.gear[i];
-    if (penetration <= 0) {
+    const Eigen::Vector3d vel3 = state_.v_n + omega_n.cross(arm_n);
+    const double normal =
+        pos.z() > 0 ? std::max(0.0, series_stiffness_ * pos.z() + K.gear_damping * vel3.z()) : 0.0;
+    if (normal <= 0) {
       anchors_[i] = pos.head<2>();
-      if (state_.gear[i] < 1e-9) state_.gear[i] = 0;  // relaxed
       continue;
     }
-    const double normal = K.ground_stiffness * penetration;
-    const Eigen::Vector2d vel = (state_.v_n + omega_n.cross(arm_n)).head<2>();
+    const Eigen::Vector2d vel = vel3.head<2>();
     const Eigen::Vector2d trial =
         -K.tangential_stiffness * (pos.head<2>() - anchors_[i]) - K.tangential_damping * vel;
     const double cap = K.friction_coefficient * normal;
@@ -257,8 +251,6 @@ void VehicleModel::update_friction_anchors() {
 }
 
 bool VehicleModel::near_ground(double dt) const {
-  for (double g : state_.gear)
-    if (g > 0) return true;
   const Eigen::Matrix3d R = state_.q_n_b.toRotationMatrix();
   // Reach: what the lowest point can travel down in this step, plus a margin.
   const double reach = 0.05 + 2.0 * std::max(state_.v_n.z(), 0.0) * dt + params_.gravity * dt * dt;

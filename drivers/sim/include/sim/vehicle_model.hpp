@@ -5,11 +5,10 @@
 /// (YACS), which takes pitch angle, roll angle, yaw rate and vertical speed
 /// commands (the paper's equation 6 outputs). docs/sim.md derives every equation.
 ///
-/// State x = (p_n, v_n, q_n_b, ω_b, δ_1..4): body-origin (= centre of mass)
-/// position and velocity in `n` [m, m/s], attitude body FRD → NED, body angular
-/// rate [rad/s], and the deflection of each of the four skid contact springs [m].
+/// State x = (p_n, v_n, q_n_b, ω_b): body-origin (= centre of mass) position and
+/// velocity in `n` [m, m/s], attitude body FRD → NED, body angular rate [rad/s].
 /// Integrated with classical 4th-order Runge–Kutta in fixed substeps; the skid
-/// friction anchors are updated between substeps.
+/// friction anchors (stick–slip state) are updated between substeps.
 ///
 ///     sim::VehicleModel heli(sim::VehicleParams{});
 ///     heli.reset_airborne({-15, 0, -8}, 0.0);
@@ -46,16 +45,18 @@ struct InnerLoopParams {
 };
 
 /// Two skids, each touching the ground at a front and a rear point. Each point
-/// is a gear spring-damper (k_s, c_s: the skid's compliance, ~7 Hz with the
-/// vehicle's mass) in series with a stiff ground spring (k_g); the tangential
-/// force is a stick–slip friction spring (k_t, c_t) capped at μ times the normal
-/// force.
+/// is the skid's gear spring (k_s) in series with a stiff ground spring (k_g),
+/// with the gear's damper (c_s) across both: for an approach d > 0 of the
+/// undeformed point below the surface, N = max(0, k d + c_s ḋ) with
+/// k = k_s k_g / (k_s + k_g); the foot sinks N / k_g into the ground (its own
+/// dynamics, time constant c_s / k_g < 1 ms, are taken as instantaneous). The
+/// tangential force is a stick–slip friction spring (k_t, c_t) capped at μ N.
 struct SkidParams {
   double half_length = 0.55;            ///< contact points at body x = ±this [m]
   double half_track = 0.38;             ///< skids at body y = ±this [m]
   double height = 0.70;                 ///< skid bottom below the centre of mass (body z) [m]
-  double gear_stiffness = 5.0e4;        ///< k_s per point [N/m]
-  double gear_damping = 650.0;          ///< c_s per point [N s/m]
+  double gear_stiffness = 3.0e4;        ///< k_s per point [N/m] (5.7 Hz on four points)
+  double gear_damping = 500.0;          ///< c_s per point [N s/m] (damping ratio 0.3)
   double ground_stiffness = 1.0e6;      ///< k_g per point [N/m]
   double friction_coefficient = 0.5;    ///< μ, skid on grass [1]
   double tangential_stiffness = 1.0e5;  ///< k_t per point [N/m]
@@ -98,7 +99,6 @@ struct VehicleState {
   Eigen::Vector3d v_n = Eigen::Vector3d::Zero();               ///< [m/s]
   Eigen::Quaterniond q_n_b = Eigen::Quaterniond::Identity();   ///< body → NED
   Eigen::Vector3d omega_b = Eigen::Vector3d::Zero();           ///< body rate [rad/s]
-  std::array<double, kContactPoints> gear{};                   ///< skid spring deflections δ_i ≥ 0 [m]
 };
 
 /// What the last step ended with (evaluated at the final state).
@@ -111,7 +111,7 @@ struct VehicleOutputs {
   Eigen::Vector3d control_torque_b = Eigen::Vector3d::Zero();  ///< inner-loop torque [N m]
   double contact_force = 0;            ///< total ground normal force [N]
   std::array<double, kContactPoints> point_force{};         ///< normal force of each point [N]
-  std::array<double, kContactPoints> penetration{};         ///< skid foot below the ground surface [m]
+  std::array<double, kContactPoints> penetration{};         ///< skid foot pressed into the ground, N / k_g [m]
   bool on_ground = false;              ///< any skid point carries load
 };
 
@@ -156,7 +156,6 @@ class VehicleModel {
     Eigen::Vector3d p_dot, v_dot;
     Eigen::Vector4d q_dot;  // (w, x, y, z)
     Eigen::Vector3d omega_dot;
-    std::array<double, kContactPoints> gear_dot;
   };
   Deriv derivative(const VehicleState& s, const VehicleCommand& c, const Eigen::Vector3d& wind_n,
                    VehicleOutputs* out) const;
@@ -166,6 +165,7 @@ class VehicleModel {
 
   VehicleParams params_;
   Eigen::Vector3d inertia_inv_;
+  double series_stiffness_ = 0;  // k_s k_g / (k_s + k_g) [N/m]
   std::array<Eigen::Vector3d, kContactPoints> points_b_;
   VehicleState state_;
   std::array<Eigen::Vector2d, kContactPoints> anchors_{};  // stick points of the friction springs, n x-y [m]
