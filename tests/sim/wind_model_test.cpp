@@ -42,6 +42,12 @@ TEST(WindModel, DrydenScalesFollowTheLowAltitudeSpecification) {
   EXPECT_NEAR(low.L_w, 10.0, 1e-9);
   EXPECT_GT(low.sigma_u, 1.8 * low.sigma_w);
   EXPECT_GT(low.L_u, 5 * low.L_w);
+  // At 100 ft (MIL-F-8785C by hand): σ_u/σ_w = 0.2593^−0.4 = 1.716, L_u = 100 ft / 0.2593^1.2 = 505.2 ft.
+  const sim::DrydenScales mid = sim::dryden_low_altitude(sim::feet_to_m(100), w20);
+  EXPECT_NEAR(mid.sigma_u / mid.sigma_w, 1.7158, 1e-3);
+  EXPECT_NEAR(sim::m_to_feet(mid.L_u), 505.17, 0.05);
+  EXPECT_NEAR(mid.L_v, mid.L_u, 1e-9);
+  EXPECT_NEAR(sim::m_to_feet(mid.L_w), 100.0, 1e-9);
   // Below 10 ft the scales stay at their 10 ft values.
   const sim::DrydenScales ground = sim::dryden_low_altitude(0.0, w20);
   EXPECT_NEAR(ground.L_w, sim::feet_to_m(10), 1e-9);
@@ -87,6 +93,38 @@ TEST(WindModel, TurbulenceHasTheConfiguredMeanIntensitiesAndCorrelationTime) {
   for (size_t k = 0; k + lag < n; ++k) c += u[k] * u[k + lag];
   c /= static_cast<double>(n - lag) * rms(u) * rms(u);
   EXPECT_NEAR(c, std::exp(-1.0), kCorrelationTolerance);
+  // v and w are second order: R(ξ) = σ²(1 − ξ/2L)e^{−ξ/L}, 0.184 at one scale and 0 at two.
+  auto correlation = [&](const std::vector<double>& x, double scale, double lags) {
+    const size_t l = static_cast<size_t>(std::lround(lags * scale / p.mean_speed / dt));
+    double a = 0;
+    for (size_t k = 0; k + l < n; ++k) a += x[k] * x[k + l];
+    return a / (static_cast<double>(n - l) * rms(x) * rms(x));
+  };
+  EXPECT_NEAR(correlation(w, s.L_w, 1), 0.5 * std::exp(-1.0), kCorrelationTolerance / 2);
+  EXPECT_NEAR(correlation(w, s.L_w, 2), 0.0, kCorrelationTolerance / 2);
+  EXPECT_NEAR(correlation(v, s.L_v, 1), 0.5 * std::exp(-1.0), kCorrelationTolerance);
+  EXPECT_NEAR(correlation(v, s.L_v, 2), 0.0, kCorrelationTolerance);
+}
+
+TEST(WindModel, TurbulenceIntensityIsExactForAnyStepLength) {
+  // The filters are discretised exactly: even steps as long as the correlation
+  // time keep the stationary intensities.
+  constexpr double kTolerance = 0.03;  // relative; 200 000 nearly independent samples
+  const double altitude = 10, dt = 1.0;
+  const WindParams p{.mean_speed = sim::kmh_to_mps(30), .turbulence_w20 = sim::kmh_to_mps(30)};
+  const sim::DrydenScales s = sim::dryden_low_altitude(altitude, p.turbulence_w20);
+  ASSERT_GT(p.mean_speed * dt / s.L_w, 0.5);  // a = V dt / L_w: a coarse step
+  WindModel wind(p, 17);
+  Eigen::Vector3d sum2 = Eigen::Vector3d::Zero();
+  const int n = 200000;
+  for (int k = 0; k < n; ++k) {
+    wind.step(dt, altitude, kHovering);
+    sum2 += wind.turbulence_uvw().cwiseAbs2();
+  }
+  const Eigen::Vector3d rms = (sum2 / n).cwiseSqrt();
+  EXPECT_NEAR(rms.x(), s.sigma_u, kTolerance * s.sigma_u);
+  EXPECT_NEAR(rms.y(), s.sigma_v, kTolerance * s.sigma_v);
+  EXPECT_NEAR(rms.z(), s.sigma_w, kTolerance * s.sigma_w);
 }
 
 TEST(WindModel, GustsPeakAtTheirConfiguredSpeed) {
