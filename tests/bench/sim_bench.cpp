@@ -99,7 +99,8 @@ void BM_ClosedLoopSimulatedSecond(benchmark::State& state) {
       heli.step(kDt, c, wind.wind_n());
       wind.step(kDt, -heli.state().p_n.z(), heli.state().v_n);
       benchmark::DoNotOptimize(gyro.sample(heli.state().omega_b, kDt));
-      if (k % 3 == 0) benchmark::DoNotOptimize(accel.sample(heli.outputs().specific_force_b, 1.0 / 66));
+      if (k % 3 == 0)
+        benchmark::DoNotOptimize(accel.sample(heli.outputs().specific_force_b, 1.0 / 66));
       t += kDt;
       if (k % 2 == 0) ptu.advance(t);
     }

@@ -10,12 +10,13 @@
 
 namespace {
 
-constexpr double kDt = 0.005;  // world step [s]
+constexpr double kDt = 0.005;     // world step [s]
 constexpr int kControlEvery = 4;  // the controller at 50 Hz
 
 /// Flies `seconds` with the controller closing the loop on the truth; returns
 /// the largest distance to the target over the last `tail` seconds.
-double fly(sim::VehicleModel& heli, sim::HoverController& hover, sim::WindModel& wind, double seconds, double tail) {
+double fly(sim::VehicleModel& heli, sim::HoverController& hover, sim::WindModel& wind,
+           double seconds, double tail) {
   sim::VehicleCommand c;
   double worst = 0;
   const int steps = static_cast<int>(seconds / kDt);
@@ -24,7 +25,8 @@ double fly(sim::VehicleModel& heli, sim::HoverController& hover, sim::WindModel&
     if (k % kControlEvery == 0) c = hover.update(kControlEvery * kDt, s.p_n, s.v_n, s.q_n_b);
     heli.step(kDt, c, wind.wind_n());
     wind.step(kDt, -heli.state().p_n.z(), heli.state().v_n);
-    if (k * kDt >= seconds - tail) worst = std::max(worst, (heli.state().p_n - hover.params().target_n).norm());
+    if (k * kDt >= seconds - tail)
+      worst = std::max(worst, (heli.state().p_n - hover.params().target_n).norm());
   }
   return worst;
 }
@@ -39,7 +41,8 @@ TEST(HoverController, ReachesAndHoldsADistantTarget) {
   sim::HoverController hover(p);
   sim::WindModel calm(sim::WindParams{}, 1);
   EXPECT_LT(fly(heli, hover, calm, 60, 10), kHoldTolerance);
-  EXPECT_NEAR(sim::euler_from_rotation(heli.state().q_n_b.toRotationMatrix()).z(), p.target_heading, 1e-3);
+  EXPECT_NEAR(sim::euler_from_rotation(heli.state().q_n_b.toRotationMatrix()).z(), p.target_heading,
+              1e-3);
 }
 
 TEST(HoverController, IntegralActionRemovesTheOffsetInASteadyWind) {
@@ -47,7 +50,8 @@ TEST(HoverController, IntegralActionRemovesTheOffsetInASteadyWind) {
   sim::VehicleModel heli{sim::VehicleParams{}};
   heli.reset_airborne(Eigen::Vector3d(-15, 0, -8), 0);
   sim::HoverController hover{sim::HoverParams{}};
-  sim::WindModel wind(sim::WindParams{.mean_speed = sim::kmh_to_mps(30), .from_direction = sim::deg_to_rad(60)}, 1);
+  sim::WindModel wind(
+      sim::WindParams{.mean_speed = sim::kmh_to_mps(30), .from_direction = sim::deg_to_rad(60)}, 1);
   EXPECT_LT(fly(heli, hover, wind, 120, 20), kHoldTolerance);
   // Holding station against the wind means leaning into it.
   const Eigen::Vector3d e = sim::euler_from_rotation(heli.state().q_n_b.toRotationMatrix());

@@ -113,8 +113,10 @@ TEST(ImuModel, TurnOnErrorsAreFixedPerSeedAndHaveTheirSpread) {
     misalign2 += E.squaredNorm() - E.diagonal().squaredNorm();
   }
   EXPECT_NEAR(std::sqrt(bias2 / (3 * units)), p.bias_sigma, kStatTolerance * p.bias_sigma);
-  EXPECT_NEAR(std::sqrt(scale2 / (3 * units)), p.scale_factor_sigma, kStatTolerance * p.scale_factor_sigma);
-  EXPECT_NEAR(std::sqrt(misalign2 / (6 * units)), p.misalignment_sigma, kStatTolerance * p.misalignment_sigma);
+  EXPECT_NEAR(std::sqrt(scale2 / (3 * units)), p.scale_factor_sigma,
+              kStatTolerance * p.scale_factor_sigma);
+  EXPECT_NEAR(std::sqrt(misalign2 / (6 * units)), p.misalignment_sigma,
+              kStatTolerance * p.misalignment_sigma);
 }
 
 TEST(ImuModel, AStaticInputReadsScaledMisalignedAndBiased) {
@@ -150,8 +152,10 @@ TEST(ImuModel, UnitConversionsMatchTheDataSheetDefinitions) {
   // 1 m/s/√h: after one hour the velocity error has σ = 1 m/s.
   EXPECT_NEAR(sim::mps_per_root_hour_to_si(1.0) * std::sqrt(3600.0), 1.0, 1e-15);
   // 1 deg/h/√h: after one hour the bias has walked σ = 1 deg/h.
-  EXPECT_NEAR(sim::deg_per_hour_root_hour_to_si(1.0) * std::sqrt(3600.0), sim::deg_per_hour_to_si(1.0), 1e-18);
-  EXPECT_NEAR(sim::milli_g_per_root_hour_to_si(1.0) * std::sqrt(3600.0), sim::milli_g_to_si(1.0), 1e-15);
+  EXPECT_NEAR(sim::deg_per_hour_root_hour_to_si(1.0) * std::sqrt(3600.0),
+              sim::deg_per_hour_to_si(1.0), 1e-18);
+  EXPECT_NEAR(sim::milli_g_per_root_hour_to_si(1.0) * std::sqrt(3600.0), sim::milli_g_to_si(1.0),
+              1e-15);
 }
 
 TEST(ImuModel, RejectsNegativeParameters) {

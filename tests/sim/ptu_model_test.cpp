@@ -51,9 +51,11 @@ TEST(PtuModel, ALongMoveRespectsTheRateAndAccelerationLimitsAndArrivesOnTime) {
     ptu.advance(k * dt);
     const double v = ptu.pan_rate();
     max_rate = std::max(max_rate, std::abs(v));
-    if (ptu.pan().position != ptu.pan().target) max_accel = std::max(max_accel, std::abs(v - last_v) / dt);
+    if (ptu.pan().position != ptu.pan().target)
+      max_accel = std::max(max_accel, std::abs(v - last_v) / dt);
     last_v = v;
-    if (arrived < 0 && k * dt > p.latency && ptu.pan().position == ptu.pan().target && v == 0) arrived = k * dt;
+    if (arrived < 0 && k * dt > p.latency && ptu.pan().position == ptu.pan().target && v == 0)
+      arrived = k * dt;
   }
   EXPECT_LE(max_rate, p.max_rate * (1 + 1e-12));
   EXPECT_GT(max_rate, 0.99 * p.max_rate);  // it does reach full speed on a long move
@@ -106,7 +108,8 @@ TEST(PtuModel, PanDoesNotWrapThroughItsStop) {
     crossed_forward = crossed_forward || std::abs(ptu.pan().position) < deg_to_rad(1);
   }
   EXPECT_TRUE(crossed_forward);  // the long way round, through 0
-  EXPECT_NEAR(ptu.pan().position, ptu.to_step(deg_to_rad(-170), p.pan_min, p.pan_max), kStepTolerance);
+  EXPECT_NEAR(ptu.pan().position, ptu.to_step(deg_to_rad(-170), p.pan_min, p.pan_max),
+              kStepTolerance);
 }
 
 TEST(PtuModel, TooManyCommandsInFlightDropTheOldest) {
@@ -116,7 +119,8 @@ TEST(PtuModel, TooManyCommandsInFlightDropTheOldest) {
   for (int k = 0; k < 40; ++k) ptu.command(k * 0.001, deg_to_rad(k), 0);
   EXPECT_EQ(ptu.dropped(), 8u);
   ptu.advance(3);
-  EXPECT_NEAR(ptu.pan().position, ptu.to_step(deg_to_rad(39), p.pan_min, p.pan_max), kStepTolerance);
+  EXPECT_NEAR(ptu.pan().position, ptu.to_step(deg_to_rad(39), p.pan_min, p.pan_max),
+              kStepTolerance);
 }
 
 TEST(PtuModel, RejectsAnEmptyRange) {

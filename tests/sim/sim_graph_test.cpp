@@ -62,7 +62,8 @@ const nlohmann::json& stage(const nlohmann::json& report, const std::string& nam
 }
 
 const std::vector<std::string> kWindy = {"world.wind_mean_kmh=20", "world.wind_from_deg=45",
-                                         "world.turbulence_kmh=20", "world.gust_kmh=30", "hover.settle_s=10"};
+                                         "world.turbulence_kmh=20", "world.gust_kmh=30",
+                                         "hover.settle_s=10"};
 
 TEST(SimWorldGraph, HoldsItsHoverTargetInWindWithEverySensorAtItsRate) {
   constexpr double kSeconds = 30;

@@ -31,8 +31,12 @@ VehicleCommand engine_off() {
   return c;
 }
 
-double yaw_of(const VehicleModel& m) { return sim::euler_from_rotation(m.state().q_n_b.toRotationMatrix()).z(); }
-double pitch_of(const VehicleModel& m) { return sim::euler_from_rotation(m.state().q_n_b.toRotationMatrix()).y(); }
+double yaw_of(const VehicleModel& m) {
+  return sim::euler_from_rotation(m.state().q_n_b.toRotationMatrix()).z();
+}
+double pitch_of(const VehicleModel& m) {
+  return sim::euler_from_rotation(m.state().q_n_b.toRotationMatrix()).y();
+}
 
 TEST(VehicleModel, FreeFallWithEngineOffFollowsTheBallisticPath) {
   constexpr double kTolerance = 1e-6;  // [m]; RK4 integrates a quadratic exactly
@@ -64,16 +68,20 @@ TEST(VehicleModel, EnergyAndAngularMomentumAreConservedWithoutDragOrThrust) {
   s.omega_b = Eigen::Vector3d(1.0, -0.5, 2.0);  // tumbling about all three axes
   m.reset(s);
   const Eigen::Vector3d J = m.params().inertia;
-  auto momentum_n = [&] { return Eigen::Vector3d(m.state().q_n_b * J.cwiseProduct(m.state().omega_b)); };
+  auto momentum_n = [&] {
+    return Eigen::Vector3d(m.state().q_n_b * J.cwiseProduct(m.state().omega_b));
+  };
   const double e0 = m.mechanical_energy();
   const Eigen::Vector3d h0 = momentum_n();
   const double rotational = 0.5 * s.omega_b.dot(J.cwiseProduct(s.omega_b));
   for (int k = 0; k < 1000; ++k) m.step(kDt, engine_off(), kNoWind);
   EXPECT_NEAR(m.mechanical_energy(), e0, kEnergyTolerance * std::abs(e0));
   EXPECT_LT((momentum_n() - h0).norm(), kMomentumTolerance * h0.norm());
-  // The body did tumble: the rates changed (intermediate-axis motion), the energy in rotation did not.
+  // The body did tumble: the rates changed (intermediate-axis motion), the energy in rotation did
+  // not.
   EXPECT_GT((m.state().omega_b - s.omega_b).norm(), 0.1);
-  EXPECT_NEAR(0.5 * m.state().omega_b.dot(J.cwiseProduct(m.state().omega_b)), rotational, 1e-6 * rotational);
+  EXPECT_NEAR(0.5 * m.state().omega_b.dot(J.cwiseProduct(m.state().omega_b)), rotational,
+              1e-6 * rotational);
 }
 
 TEST(VehicleModel, HoverTrimHoldsPositionAndAttitude) {
@@ -85,7 +93,8 @@ TEST(VehicleModel, HoverTrimHoldsPositionAndAttitude) {
   EXPECT_LT((m.state().p_n - p0).norm(), kTolerance);
   EXPECT_NEAR(yaw_of(m), sim::deg_to_rad(30), 1e-9);
   EXPECT_NEAR(m.outputs().thrust, m.params().mass * m.params().gravity, 1e-6);
-  EXPECT_LT((m.outputs().specific_force_b - Eigen::Vector3d(0, 0, -m.params().gravity)).norm(), 1e-9);
+  EXPECT_LT((m.outputs().specific_force_b - Eigen::Vector3d(0, 0, -m.params().gravity)).norm(),
+            1e-9);
   EXPECT_FALSE(m.outputs().on_ground);
 }
 
@@ -105,7 +114,8 @@ TEST(VehicleModel, YawRateStepFollowsTheFirstOrderTimeConstant) {
     ASSERT_NEAR(m.state().omega_b.z(), expected, kTolerance * step) << "t = " << t;
     if (std::abs(t - tau) < kDt / 2) at_tau = m.state().omega_b.z();
     // The heading is the integral: ω(t − τ(1 − e^{−t/τ})).
-    ASSERT_NEAR(yaw_of(m), sim::wrap_angle(step * (t - tau * (1 - std::exp(-t / tau)))), kTolerance * step * t + 1e-9);
+    ASSERT_NEAR(yaw_of(m), sim::wrap_angle(step * (t - tau * (1 - std::exp(-t / tau)))),
+                kTolerance * step * t + 1e-9);
   }
   EXPECT_NEAR(at_tau / step, 1 - std::exp(-1.0), kTolerance);
 }
@@ -114,7 +124,8 @@ TEST(VehicleModel, PitchStepFollowsTheSecondOrderResponse) {
   constexpr double kTolerance = 1e-4;  // [rad]
   VehicleModel m(no_drag());
   m.reset_airborne(Eigen::Vector3d(0, 0, -50), 0);
-  const double wn = m.params().inner.attitude_natural_frequency, zeta = m.params().inner.attitude_damping;
+  const double wn = m.params().inner.attitude_natural_frequency,
+               zeta = m.params().inner.attitude_damping;
   const double wd = wn * std::sqrt(1 - zeta * zeta);
   VehicleCommand c;
   c.pitch = sim::deg_to_rad(-5);
@@ -123,7 +134,9 @@ TEST(VehicleModel, PitchStepFollowsTheSecondOrderResponse) {
     m.step(kDt, c, kNoWind);
     const double t = k * kDt;
     const double expected =
-        c.pitch * (1 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t)));
+        c.pitch *
+        (1 - std::exp(-zeta * wn * t) *
+                 (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t)));
     ASSERT_NEAR(pitch_of(m), expected, kTolerance) << "t = " << t;
     peak = std::min(peak, pitch_of(m));
   }
@@ -165,12 +178,14 @@ TEST(VehicleModel, CommandsAreLimited) {
     max_pitch_rate = std::max(max_pitch_rate, std::abs(m.state().omega_b.y()));
   }
   EXPECT_NEAR(pitch_of(m), L.max_tilt_command, kTolerance);
-  EXPECT_LE(max_pitch_rate, L.max_tilt_rate * (1 + kTolerance) + 0.05);  // ω_y ≈ θ̇ plus the yaw coupling
+  EXPECT_LE(max_pitch_rate,
+            L.max_tilt_rate * (1 + kTolerance) + 0.05);  // ω_y ≈ θ̇ plus the yaw coupling
   EXPECT_NEAR(m.state().v_n.z(), L.max_sink_speed, kTolerance);
   // ψ̇ = (q sinφ + r cosφ)/cosθ is what is limited.
   const Eigen::Vector3d e = sim::euler_from_rotation(m.state().q_n_b.toRotationMatrix());
   const Eigen::Vector3d w = m.state().omega_b;
-  EXPECT_NEAR((w.y() * std::sin(e.x()) + w.z() * std::cos(e.x())) / std::cos(e.y()), L.max_yaw_rate, kTolerance);
+  EXPECT_NEAR((w.y() * std::sin(e.x()) + w.z() * std::cos(e.x())) / std::cos(e.y()), L.max_yaw_rate,
+              kTolerance);
 }
 
 TEST(VehicleModel, ThrottleScalesAndEngineOffRemovesThrust) {
@@ -250,18 +265,20 @@ TEST(VehicleModel, RestingOnTheGroundIsAnEquilibrium) {
   EXPECT_LT((m.state().p_n - p0).norm(), 1e-9);
   EXPECT_NEAR(m.outputs().contact_force, m.params().mass * m.params().gravity, 1e-6);
   // At rest the accelerometer reads −g along body z.
-  EXPECT_LT((m.outputs().specific_force_b - Eigen::Vector3d(0, 0, -m.params().gravity)).norm(), 1e-6);
+  EXPECT_LT((m.outputs().specific_force_b - Eigen::Vector3d(0, 0, -m.params().gravity)).norm(),
+            1e-6);
 }
 
 TEST(VehicleModel, FrictionHoldsTheLandedVehicleInStrongWind) {
-  constexpr double kGive = 2e-3;    // [m]
-  constexpr double kCreep = 1e-5;   // [m] in 15 s
+  constexpr double kGive = 2e-3;   // [m]
+  constexpr double kCreep = 1e-5;  // [m] in 15 s
   VehicleModel m{VehicleParams{}};
   m.reset_on_ground(0, 0, sim::deg_to_rad(90));  // broadside to a north wind
   const Eigen::Vector3d wind(-sim::kmh_to_mps(45), 0, 0);
   auto feet = [&] {
     std::array<Eigen::Vector3d, sim::kContactPoints> f;
-    for (int i = 0; i < sim::kContactPoints; ++i) f[i] = m.state().p_n + m.state().q_n_b * m.contact_points_b()[i];
+    for (int i = 0; i < sim::kContactPoints; ++i)
+      f[i] = m.state().p_n + m.state().q_n_b * m.contact_points_b()[i];
     return f;
   };
   const auto feet0 = feet();

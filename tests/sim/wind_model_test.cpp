@@ -18,14 +18,19 @@ const Eigen::Vector3d kHovering = Eigen::Vector3d::Zero();
 TEST(WindModel, MeanWindBlowsFromItsMeteorologicalDirection) {
   const double speed = sim::kmh_to_mps(20);
   auto mean = [&](double from_deg) {
-    return WindModel(WindParams{.mean_speed = speed, .from_direction = sim::deg_to_rad(from_deg)}, 1).mean_n();
+    return WindModel(WindParams{.mean_speed = speed, .from_direction = sim::deg_to_rad(from_deg)},
+                     1)
+        .mean_n();
   };
-  EXPECT_LT((mean(0) - Eigen::Vector3d(-speed, 0, 0)).norm(), 1e-12);   // from the north, to the south
-  EXPECT_LT((mean(90) - Eigen::Vector3d(0, -speed, 0)).norm(), 1e-12);  // from the east, to the west
+  EXPECT_LT((mean(0) - Eigen::Vector3d(-speed, 0, 0)).norm(),
+            1e-12);  // from the north, to the south
+  EXPECT_LT((mean(90) - Eigen::Vector3d(0, -speed, 0)).norm(),
+            1e-12);  // from the east, to the west
   EXPECT_LT((mean(270) - Eigen::Vector3d(0, speed, 0)).norm(), 1e-12);
   WindModel calm(WindParams{.mean_speed = speed, .from_direction = 0}, 1);
   for (int k = 0; k < 100; ++k) calm.step(0.01, 10, kHovering);
-  EXPECT_LT((calm.wind_n() - Eigen::Vector3d(-speed, 0, 0)).norm(), 1e-12);  // no turbulence, no gusts
+  EXPECT_LT((calm.wind_n() - Eigen::Vector3d(-speed, 0, 0)).norm(),
+            1e-12);  // no turbulence, no gusts
 }
 
 TEST(WindModel, DrydenScalesFollowTheLowAltitudeSpecification) {
@@ -36,13 +41,15 @@ TEST(WindModel, DrydenScalesFollowTheLowAltitudeSpecification) {
   EXPECT_NEAR(high.L_u, sim::feet_to_m(1000), 1e-6);
   EXPECT_NEAR(high.L_w, sim::feet_to_m(1000), 1e-6);
   EXPECT_NEAR(high.sigma_u, high.sigma_w, kTolerance);
-  // σ_w = 0.1 W20 at every height; the horizontal components are stronger and longer near the ground.
+  // σ_w = 0.1 W20 at every height; the horizontal components are stronger and longer near the
+  // ground.
   const sim::DrydenScales low = sim::dryden_low_altitude(10.0, w20);
   EXPECT_NEAR(low.sigma_w, 0.1 * w20, kTolerance);
   EXPECT_NEAR(low.L_w, 10.0, 1e-9);
   EXPECT_GT(low.sigma_u, 1.8 * low.sigma_w);
   EXPECT_GT(low.L_u, 5 * low.L_w);
-  // At 100 ft (MIL-F-8785C by hand): σ_u/σ_w = 0.2593^−0.4 = 1.716, L_u = 100 ft / 0.2593^1.2 = 505.2 ft.
+  // At 100 ft (MIL-F-8785C by hand): σ_u/σ_w = 0.2593^−0.4 = 1.716, L_u = 100 ft / 0.2593^1.2 =
+  // 505.2 ft.
   const sim::DrydenScales mid = sim::dryden_low_altitude(sim::feet_to_m(100), w20);
   EXPECT_NEAR(mid.sigma_u / mid.sigma_w, 1.7158, 1e-3);
   EXPECT_NEAR(sim::m_to_feet(mid.L_u), 505.17, 0.05);
@@ -54,9 +61,9 @@ TEST(WindModel, DrydenScalesFollowTheLowAltitudeSpecification) {
 }
 
 TEST(WindModel, TurbulenceHasTheConfiguredMeanIntensitiesAndCorrelationTime) {
-  constexpr double kIntensityTolerance = 0.10;  // relative, of σ
-  constexpr double kMeanTolerance = 0.1;        // of σ_u
-  constexpr double kCorrelationTolerance = 0.1; // of the autocorrelation at one correlation time
+  constexpr double kIntensityTolerance = 0.10;   // relative, of σ
+  constexpr double kMeanTolerance = 0.1;         // of σ_u
+  constexpr double kCorrelationTolerance = 0.1;  // of the autocorrelation at one correlation time
   const double altitude = 10, dt = 0.05;
   const WindParams p{.mean_speed = sim::kmh_to_mps(30),
                      .from_direction = sim::deg_to_rad(45),

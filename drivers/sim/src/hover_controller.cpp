@@ -12,7 +12,8 @@ void HoverController::set_target(const Eigen::Vector3d& target_n, double heading
   params_.target_heading = heading;
 }
 
-VehicleCommand HoverController::update(double dt, const Eigen::Vector3d& p_n, const Eigen::Vector3d& v_n,
+VehicleCommand HoverController::update(double dt, const Eigen::Vector3d& p_n,
+                                       const Eigen::Vector3d& v_n,
                                        const Eigen::Quaterniond& q_n_b) {
   const HoverParams& P = params_;
   const double yaw = euler_from_rotation(q_n_b.toRotationMatrix()).z();
@@ -42,14 +43,15 @@ VehicleCommand HoverController::update(double dt, const Eigen::Vector3d& p_n, co
     integral_z_ = std::clamp(integral_z_ + e_n.z() * dt, -limit, limit);
   }
 
-  cmd.yaw_rate = std::clamp(P.k_heading * wrap_angle(P.target_heading - yaw), -P.max_yaw_rate, P.max_yaw_rate);
+  cmd.yaw_rate =
+      std::clamp(P.k_heading * wrap_angle(P.target_heading - yaw), -P.max_yaw_rate, P.max_yaw_rate);
   cmd.throttle = 1;
   cmd.engine_on = true;
   return cmd;
 }
 
-void point_at(const Eigen::Vector3d& p_n, const Eigen::Quaterniond& q_n_b, const Eigen::Vector3d& target_n,
-              double& pan, double& tilt) {
+void point_at(const Eigen::Vector3d& p_n, const Eigen::Quaterniond& q_n_b,
+              const Eigen::Vector3d& target_n, double& pan, double& tilt) {
   const Eigen::Vector3d d_b = q_n_b.conjugate() * (target_n - p_n);
   pan = std::atan2(d_b.y(), d_b.x());
   tilt = std::atan2(d_b.z(), std::hypot(d_b.x(), d_b.y()));

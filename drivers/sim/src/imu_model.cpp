@@ -8,8 +8,8 @@
 
 namespace sim {
 
-ImuErrorParams gyro_errors(double arw, double bias, double bias_rw, double scale_ppm, double misalign_mrad,
-                           double resolution, double range) {
+ImuErrorParams gyro_errors(double arw, double bias, double bias_rw, double scale_ppm,
+                           double misalign_mrad, double resolution, double range) {
   ImuErrorParams p;
   p.noise_density = deg_per_root_hour_to_si(arw);
   p.bias_sigma = deg_per_hour_to_si(bias);
@@ -21,8 +21,8 @@ ImuErrorParams gyro_errors(double arw, double bias, double bias_rw, double scale
   return p;
 }
 
-ImuErrorParams accel_errors(double vrw, double bias, double bias_rw, double scale_ppm, double misalign_mrad,
-                            double resolution, double range) {
+ImuErrorParams accel_errors(double vrw, double bias, double bias_rw, double scale_ppm,
+                            double misalign_mrad, double resolution, double range) {
   ImuErrorParams p;
   p.noise_density = mps_per_root_hour_to_si(vrw);
   p.bias_sigma = milli_g_to_si(bias);
@@ -36,18 +36,19 @@ ImuErrorParams accel_errors(double vrw, double bias, double bias_rw, double scal
 
 ImuErrorParams tactical_gyro() {
   using namespace tactical;
-  return gyro_errors(kGyroArw, kGyroBias, kGyroBiasRw, kGyroScale, kGyroMisalign, kGyroResolution, kGyroRange);
+  return gyro_errors(kGyroArw, kGyroBias, kGyroBiasRw, kGyroScale, kGyroMisalign, kGyroResolution,
+                     kGyroRange);
 }
 
 ImuErrorParams tactical_accel() {
   using namespace tactical;
-  return accel_errors(kAccelVrw, kAccelBias, kAccelBiasRw, kAccelScale, kAccelMisalign, kAccelResolution,
-                      kAccelRange);
+  return accel_errors(kAccelVrw, kAccelBias, kAccelBiasRw, kAccelScale, kAccelMisalign,
+                      kAccelResolution, kAccelRange);
 }
 
 ImuSensorModel::ImuSensorModel(const ImuErrorParams& p, uint64_t seed) : params_(p), rng_(seed) {
-  if (p.noise_density < 0 || p.bias_sigma < 0 || p.bias_random_walk < 0 || p.scale_factor_sigma < 0 ||
-      p.misalignment_sigma < 0 || p.resolution < 0 || p.range < 0)
+  if (p.noise_density < 0 || p.bias_sigma < 0 || p.bias_random_walk < 0 ||
+      p.scale_factor_sigma < 0 || p.misalignment_sigma < 0 || p.resolution < 0 || p.range < 0)
     throw std::invalid_argument("IMU error parameters must not be negative");
   // Turn-on errors, always drawn in the same order so that one seed gives the
   // same sensor whichever terms are switched on.
@@ -66,7 +67,8 @@ Eigen::Vector3d ImuSensorModel::sample(const Eigen::Vector3d& truth, double dt) 
   for (int i = 0; i < 3; ++i) {
     y(i) += white * normal_(rng_);
     walk_(i) += walk * normal_(rng_);
-    if (params_.resolution > 0) y(i) = params_.resolution * std::nearbyint(y(i) / params_.resolution);
+    if (params_.resolution > 0)
+      y(i) = params_.resolution * std::nearbyint(y(i) / params_.resolution);
     if (params_.range > 0) y(i) = std::clamp(y(i), -params_.range, params_.range);
   }
   return y;

@@ -9,15 +9,19 @@ namespace sim {
 PtuModel::PtuModel(const PtuParams& p, double pan, double tilt) : params_(p) {
   if (!(p.pan_max > p.pan_min) || !(p.tilt_max > p.tilt_min))
     throw std::invalid_argument("PTU parameters: empty pan or tilt range");
-  if (!(p.max_rate > 0) || !(p.max_accel > 0) || !(p.resolution > 0) || !(p.substep > 0) || p.latency < 0)
-    throw std::invalid_argument("PTU parameters: rate, acceleration, resolution and substep must be positive");
+  if (!(p.max_rate > 0) || !(p.max_accel > 0) || !(p.resolution > 0) || !(p.substep > 0) ||
+      p.latency < 0)
+    throw std::invalid_argument(
+        "PTU parameters: rate, acceleration, resolution and substep must be positive");
   if (p.resolution > std::min(p.pan_max - p.pan_min, p.tilt_max - p.tilt_min))
     throw std::invalid_argument("PTU parameters: resolution larger than the range");
   pan_.position = pan_.target = to_step(pan, p.pan_min, p.pan_max);
   tilt_.position = tilt_.target = to_step(tilt, p.tilt_min, p.tilt_max);
 }
 
-double PtuModel::quantise(double a) const { return params_.resolution * std::nearbyint(a / params_.resolution); }
+double PtuModel::quantise(double a) const {
+  return params_.resolution * std::nearbyint(a / params_.resolution);
+}
 
 double PtuModel::to_step(double angle, double lo, double hi) const {
   const double r = params_.resolution;

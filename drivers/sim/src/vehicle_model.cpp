@@ -31,7 +31,8 @@ VehicleState advanced(const VehicleState& x, double h, const Eigen::Vector3d& p_
 }  // namespace
 
 Eigen::Vector3d euler_from_rotation(const Eigen::Matrix3d& R) {
-  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0))};
+  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+          std::atan2(R(1, 0), R(0, 0))};
 }
 
 Eigen::Quaterniond quaternion_from_euler(double roll, double pitch, double yaw) {
@@ -98,7 +99,8 @@ double VehicleModel::mechanical_energy() const {
 }
 
 VehicleModel::Deriv VehicleModel::derivative(const VehicleState& s, const VehicleCommand& c,
-                                             const Eigen::Vector3d& wind_n, VehicleOutputs* out) const {
+                                             const Eigen::Vector3d& wind_n,
+                                             VehicleOutputs* out) const {
   const VehicleParams& P = params_;
   const InnerLoopParams& L = P.inner;
   const SkidParams& K = P.skids;
@@ -121,13 +123,14 @@ VehicleModel::Deriv VehicleModel::derivative(const VehicleState& s, const Vehicl
   auto tilt_accel = [&](double command, double angle, double rate) {
     const double target = std::clamp(command, -L.max_tilt_command, L.max_tilt_command);
     // Unsaturated this is ω_n²(target − angle) − 2ζω_n·rate; the clamp limits the rate.
-    const double rate_demand = std::clamp(wn / (2 * zeta) * (target - angle), -L.max_tilt_rate, L.max_tilt_rate);
+    const double rate_demand =
+        std::clamp(wn / (2 * zeta) * (target - angle), -L.max_tilt_rate, L.max_tilt_rate);
     return 2 * zeta * wn * (rate_demand - rate);
   };
   const double phi_dd = tilt_accel(c.roll, phi, phi_dot);
   const double theta_dd = tilt_accel(c.pitch, theta, theta_dot);
-  const double psi_dd =
-      (std::clamp(c.yaw_rate, -L.max_yaw_rate, L.max_yaw_rate) - psi_dot) / L.yaw_rate_time_constant;
+  const double psi_dd = (std::clamp(c.yaw_rate, -L.max_yaw_rate, L.max_yaw_rate) - psi_dot) /
+                        L.yaw_rate_time_constant;
   // ω̇ = d/dt W(φ,θ)·(φ̇, θ̇, ψ̇): the body angular acceleration giving those.
   const Eigen::Vector3d omega_dot_demand(
       phi_dd - psi_dd * s_theta - psi_dot * theta_dot * c_theta,
@@ -154,8 +157,9 @@ VehicleModel::Deriv VehicleModel::derivative(const VehicleState& s, const Vehicl
   // Drag relative to the air.
   const Eigen::Vector3d air_b = R.transpose() * (s.v_n - wind_n);
   const double air_speed = air_b.norm();
-  const Eigen::Vector3d drag_b = -(0.5 * P.air_density * air_speed * P.drag_area + P.mass * P.linear_damping)
-                                      .cwiseProduct(air_b);
+  const Eigen::Vector3d drag_b =
+      -(0.5 * P.air_density * air_speed * P.drag_area + P.mass * P.linear_damping)
+           .cwiseProduct(air_b);
   force_n += R * drag_b;
 
   // Skids: gear spring-damper on the ground spring, friction springs.
@@ -178,8 +182,8 @@ VehicleModel::Deriv VehicleModel::derivative(const VehicleState& s, const Vehicl
       out->penetration[i] = normal / K.ground_stiffness;
     }
     if (normal <= 0) continue;
-    Eigen::Vector2d tangential =
-        -K.tangential_stiffness * (pos.head<2>() - anchors_[i]) - K.tangential_damping * vel.head<2>();
+    Eigen::Vector2d tangential = -K.tangential_stiffness * (pos.head<2>() - anchors_[i]) -
+                                 K.tangential_damping * vel.head<2>();
     const double cap = K.friction_coefficient * normal;
     const double magnitude = tangential.norm();
     if (magnitude > cap) tangential *= cap / magnitude;
@@ -195,8 +199,9 @@ VehicleModel::Deriv VehicleModel::derivative(const VehicleState& s, const Vehicl
   // q̇ = ½ q ⊗ (0, ω)
   const Eigen::Quaterniond& Q = s.q_n_b;
   const double wx = s.omega_b.x(), wy = s.omega_b.y(), wz = s.omega_b.z();
-  d.q_dot = 0.5 * Eigen::Vector4d(-Q.x() * wx - Q.y() * wy - Q.z() * wz, Q.w() * wx + Q.y() * wz - Q.z() * wy,
-                                  Q.w() * wy - Q.x() * wz + Q.z() * wx, Q.w() * wz + Q.x() * wy - Q.y() * wx);
+  d.q_dot = 0.5 * Eigen::Vector4d(
+                      -Q.x() * wx - Q.y() * wy - Q.z() * wz, Q.w() * wx + Q.y() * wz - Q.z() * wy,
+                      Q.w() * wy - Q.x() * wz + Q.z() * wx, Q.w() * wz + Q.x() * wy - Q.y() * wx);
   if (out) {
     out->accel_n = d.v_dot;
     out->specific_force_b = R.transpose() * (d.v_dot - Eigen::Vector3d(0, 0, P.gravity));
@@ -213,9 +218,12 @@ VehicleModel::Deriv VehicleModel::derivative(const VehicleState& s, const Vehicl
 void VehicleModel::rk4(double h, const VehicleCommand& c, const Eigen::Vector3d& w) {
   const VehicleState& x = state_;
   const Deriv k1 = derivative(x, c, w, nullptr);
-  const Deriv k2 = derivative(advanced(x, h / 2, k1.p_dot, k1.v_dot, k1.q_dot, k1.omega_dot), c, w, nullptr);
-  const Deriv k3 = derivative(advanced(x, h / 2, k2.p_dot, k2.v_dot, k2.q_dot, k2.omega_dot), c, w, nullptr);
-  const Deriv k4 = derivative(advanced(x, h, k3.p_dot, k3.v_dot, k3.q_dot, k3.omega_dot), c, w, nullptr);
+  const Deriv k2 =
+      derivative(advanced(x, h / 2, k1.p_dot, k1.v_dot, k1.q_dot, k1.omega_dot), c, w, nullptr);
+  const Deriv k3 =
+      derivative(advanced(x, h / 2, k2.p_dot, k2.v_dot, k2.q_dot, k2.omega_dot), c, w, nullptr);
+  const Deriv k4 =
+      derivative(advanced(x, h, k3.p_dot, k3.v_dot, k3.q_dot, k3.omega_dot), c, w, nullptr);
   state_ = advanced(x, h, (k1.p_dot + 2 * k2.p_dot + 2 * k3.p_dot + k4.p_dot) / 6,
                     (k1.v_dot + 2 * k2.v_dot + 2 * k3.v_dot + k4.v_dot) / 6,
                     (k1.q_dot + 2 * k2.q_dot + 2 * k3.q_dot + k4.q_dot) / 6,

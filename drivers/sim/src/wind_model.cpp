@@ -55,7 +55,8 @@ WindModel::WindModel(const WindParams& p, uint64_t seed) : params_(p), rng_(seed
     throw std::invalid_argument("wind parameters: speeds must not be negative");
   if (!(p.gust_duration > 0) || !(p.gust_interval > 0))
     throw std::invalid_argument("wind parameters: gust duration and interval must be positive");
-  if (!(p.min_airspeed > 0)) throw std::invalid_argument("wind parameters: min_airspeed must be positive");
+  if (!(p.min_airspeed > 0))
+    throw std::invalid_argument("wind parameters: min_airspeed must be positive");
   // Start in the stationary distribution (unit variance in normalised states).
   u_ = normal_(rng_);
   v_state_ = Eigen::Vector2d(normal_(rng_), normal_(rng_));

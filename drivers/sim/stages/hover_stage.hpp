@@ -30,21 +30,56 @@ class HoverStage final : public alight::Stage {
   void declare(alight::StageSpec& spec) override {
     const HoverParams kDefaults;
     truth_ = spec.input<landing::VehicleTruth>("truth").doc("the true state (this stage cheats)");
-    command_ = spec.output<landing::ControlCommand>("command").doc("inner-loop command holding the target");
-    ptu_command_ = spec.output<landing::PtuCommand>("ptu_command").doc("pan/tilt towards point_at_n");
-    target_ = spec.param<std::vector<double>>("target_n", {kDefaults.target_n.x(), kDefaults.target_n.y(), kDefaults.target_n.z()}).size(3).range(-1e5, 1e5).unit("m")
+    command_ = spec.output<landing::ControlCommand>("command").doc(
+        "inner-loop command holding the target");
+    ptu_command_ =
+        spec.output<landing::PtuCommand>("ptu_command").doc("pan/tilt towards point_at_n");
+    target_ = spec.param<std::vector<double>>(
+                      "target_n",
+                      {kDefaults.target_n.x(), kDefaults.target_n.y(), kDefaults.target_n.z()})
+                  .size(3)
+                  .range(-1e5, 1e5)
+                  .unit("m")
                   .doc("position to hold, NED from the pad centre");
-    heading_ = spec.param<double>("heading_deg", 0.0).range(-360, 360).unit("deg").doc("heading to hold");
-    kp_ = spec.param<double>("kp", kDefaults.kp).range(0, 100).unit("1/s²").doc("horizontal position gain");
-    kd_ = spec.param<double>("kd", kDefaults.kd).range(0, 100).unit("1/s").doc("horizontal velocity gain");
-    ki_ = spec.param<double>("ki", kDefaults.ki).range(0, 100).unit("1/s³").doc("horizontal integral gain");
-    kz_ = spec.param<double>("kz", kDefaults.kz).range(0, 100).unit("1/s").doc("vertical position gain");
-    kiz_ = spec.param<double>("kiz", kDefaults.kiz).range(0, 100).unit("1/s²").doc("vertical integral gain");
-    k_heading_ = spec.param<double>("k_heading", kDefaults.k_heading).range(0, 100).unit("1/s").doc("heading gain");
-    max_tilt_ = spec.param<double>("max_tilt_deg", rad_to_deg(kDefaults.max_tilt)).range(0.5, 45).unit("deg").doc("pitch and roll command limit");
-    point_at_ = spec.param<std::vector<double>>("point_at_n", {0.0, 0.0, 0.0}).size(3).range(-1e5, 1e5).unit("m")
+    heading_ =
+        spec.param<double>("heading_deg", 0.0).range(-360, 360).unit("deg").doc("heading to hold");
+    kp_ = spec.param<double>("kp", kDefaults.kp)
+              .range(0, 100)
+              .unit("1/s²")
+              .doc("horizontal position gain");
+    kd_ = spec.param<double>("kd", kDefaults.kd)
+              .range(0, 100)
+              .unit("1/s")
+              .doc("horizontal velocity gain");
+    ki_ = spec.param<double>("ki", kDefaults.ki)
+              .range(0, 100)
+              .unit("1/s³")
+              .doc("horizontal integral gain");
+    kz_ = spec.param<double>("kz", kDefaults.kz)
+              .range(0, 100)
+              .unit("1/s")
+              .doc("vertical position gain");
+    kiz_ = spec.param<double>("kiz", kDefaults.kiz)
+               .range(0, 100)
+               .unit("1/s²")
+               .doc("vertical integral gain");
+    k_heading_ = spec.param<double>("k_heading", kDefaults.k_heading)
+                     .range(0, 100)
+                     .unit("1/s")
+                     .doc("heading gain");
+    max_tilt_ = spec.param<double>("max_tilt_deg", rad_to_deg(kDefaults.max_tilt))
+                    .range(0.5, 45)
+                    .unit("deg")
+                    .doc("pitch and roll command limit");
+    point_at_ = spec.param<std::vector<double>>("point_at_n", {0.0, 0.0, 0.0})
+                    .size(3)
+                    .range(-1e5, 1e5)
+                    .unit("m")
                     .doc("where ptu_command points the camera, NED");
-    settle_ = spec.param<double>("settle_s", 5.0).range(0, 1e6).unit("s").doc("hold errors are counted after this time");
+    settle_ = spec.param<double>("settle_s", 5.0)
+                  .range(0, 1e6)
+                  .unit("s")
+                  .doc("hold errors are counted after this time");
   }
 
   alight::Status start(alight::Context& ctx) override {
@@ -84,7 +119,8 @@ class HoverStage final : public alight::Stage {
 
     if (ptu_command_.connected()) {
       landing::PtuCommand pc;
-      point_at(truth->p_n, truth->q_n_b, Eigen::Vector3d((*point_at_)[0], (*point_at_)[1], (*point_at_)[2]), pc.pan_rad,
+      point_at(truth->p_n, truth->q_n_b,
+               Eigen::Vector3d((*point_at_)[0], (*point_at_)[1], (*point_at_)[2]), pc.pan_rad,
                pc.tilt_rad);
       ptu_command_.send(std::move(pc));
     }
@@ -105,13 +141,15 @@ class HoverStage final : public alight::Stage {
     const double n = samples_ ? static_cast<double>(samples_) : 1.0;
     const double rms_h = std::sqrt(sum_h_ / n), rms_v = std::sqrt(sum_v_ / n);
     char json[256];
-    std::snprintf(json, sizeof json,
-                  R"({"samples":%llu,"rms_horizontal_m":%.6f,"max_horizontal_m":%.6f,"rms_vertical_m":%.6f,"max_vertical_m":%.6f})",
-                  static_cast<unsigned long long>(samples_), rms_h, max_h_, rms_v, max_v_);
+    std::snprintf(
+        json, sizeof json,
+        R"({"samples":%llu,"rms_horizontal_m":%.6f,"max_horizontal_m":%.6f,"rms_vertical_m":%.6f,"max_vertical_m":%.6f})",
+        static_cast<unsigned long long>(samples_), rms_h, max_h_, rms_v, max_v_);
     r.add_json(name_, json);
     char text[256];
     std::snprintf(text, sizeof text,
-                  "%s (uses truth): hold error after %.0f s: horizontal RMS %.3f m (max %.3f), vertical RMS %.3f m (max %.3f)",
+                  "%s (uses truth): hold error after %.0f s: horizontal RMS %.3f m (max %.3f), "
+                  "vertical RMS %.3f m (max %.3f)",
                   name_.c_str(), *settle_, rms_h, max_h_, rms_v, max_v_);
     r.add_text(text);
   }

@@ -23,35 +23,83 @@ namespace sim {
 /// of a sample depends on the interval since the previous one.
 /// Inputs:  truth (landing::VehicleTruth, latest).
 /// Outputs: imu (landing::ImuSample, has_gyro or has_accel).
-/// Graph:   <stage name="gyro" type="sim.imu" rate_hz="200"><param name="sensor" value="gyro"/></stage>
-///          <stage name="accel" type="sim.imu" rate_hz="66"><param name="sensor" value="accel"/></stage>
+/// Graph:   <stage name="gyro" type="sim.imu" rate_hz="200"><param name="sensor"
+/// value="gyro"/></stage>
+///          <stage name="accel" type="sim.imu" rate_hz="66"><param name="sensor"
+///          value="accel"/></stage>
 class ImuStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
     using namespace tactical;
     truth_ = spec.input<landing::VehicleTruth>("truth").doc("true angular rate and specific force");
     imu_ = spec.output<landing::ImuSample>("imu").doc("one measurement of the triad a run");
-    sensor_ = spec.param<std::string>("sensor", "gyro").one_of({"gyro", "accel"}).doc("which triad this stage is");
+    sensor_ = spec.param<std::string>("sensor", "gyro")
+                  .one_of({"gyro", "accel"})
+                  .doc("which triad this stage is");
 
-    gyro_arw_ = spec.param<double>("gyro_arw_deg_rth", kGyroArw).range(0, 1e3).unit("deg/√h").doc("gyro angle random walk (white noise)");
-    gyro_bias_ = spec.param<double>("gyro_bias_deg_h", kGyroBias).range(0, 1e5).unit("deg/h").doc("gyro turn-on bias, 1σ per axis");
-    gyro_bias_rw_ = spec.param<double>("gyro_bias_rw_deg_h_rth", kGyroBiasRw).range(0, 1e5).unit("deg/h/√h")
+    gyro_arw_ = spec.param<double>("gyro_arw_deg_rth", kGyroArw)
+                    .range(0, 1e3)
+                    .unit("deg/√h")
+                    .doc("gyro angle random walk (white noise)");
+    gyro_bias_ = spec.param<double>("gyro_bias_deg_h", kGyroBias)
+                     .range(0, 1e5)
+                     .unit("deg/h")
+                     .doc("gyro turn-on bias, 1σ per axis");
+    gyro_bias_rw_ = spec.param<double>("gyro_bias_rw_deg_h_rth", kGyroBiasRw)
+                        .range(0, 1e5)
+                        .unit("deg/h/√h")
                         .doc("gyro bias random walk (bias instability)");
-    gyro_scale_ = spec.param<double>("gyro_scale_ppm", kGyroScale).range(0, 1e5).unit("ppm").doc("gyro scale-factor error, 1σ");
-    gyro_misalign_ = spec.param<double>("gyro_misalign_mrad", kGyroMisalign).range(0, 100).unit("mrad").doc("gyro axis misalignment, 1σ");
-    gyro_resolution_ = spec.param<double>("gyro_resolution_deg_s", kGyroResolution).range(0, 10).unit("deg/s").doc("gyro output step (0: none)");
-    gyro_range_ = spec.param<double>("gyro_range_deg_s", kGyroRange).range(0, 1e4).unit("deg/s").doc("gyro measuring range (0: unlimited)");
-    earth_rate_ = spec.param<bool>("earth_rate", false).doc("gyros also sense the Earth's rotation at latitude_deg");
-    latitude_ = spec.param<double>("latitude_deg", 58.4).range(-90, 90).unit("deg").doc("latitude for earth_rate (Linköping)");
+    gyro_scale_ = spec.param<double>("gyro_scale_ppm", kGyroScale)
+                      .range(0, 1e5)
+                      .unit("ppm")
+                      .doc("gyro scale-factor error, 1σ");
+    gyro_misalign_ = spec.param<double>("gyro_misalign_mrad", kGyroMisalign)
+                         .range(0, 100)
+                         .unit("mrad")
+                         .doc("gyro axis misalignment, 1σ");
+    gyro_resolution_ = spec.param<double>("gyro_resolution_deg_s", kGyroResolution)
+                           .range(0, 10)
+                           .unit("deg/s")
+                           .doc("gyro output step (0: none)");
+    gyro_range_ = spec.param<double>("gyro_range_deg_s", kGyroRange)
+                      .range(0, 1e4)
+                      .unit("deg/s")
+                      .doc("gyro measuring range (0: unlimited)");
+    earth_rate_ = spec.param<bool>("earth_rate", false)
+                      .doc("gyros also sense the Earth's rotation at latitude_deg");
+    latitude_ = spec.param<double>("latitude_deg", 58.4)
+                    .range(-90, 90)
+                    .unit("deg")
+                    .doc("latitude for earth_rate (Linköping)");
 
-    accel_vrw_ = spec.param<double>("accel_vrw_mps_rth", kAccelVrw).range(0, 1e3).unit("m/s/√h").doc("accelerometer velocity random walk (white noise)");
-    accel_bias_ = spec.param<double>("accel_bias_mg", kAccelBias).range(0, 1e4).unit("mg").doc("accelerometer turn-on bias, 1σ per axis");
-    accel_bias_rw_ = spec.param<double>("accel_bias_rw_mg_rth", kAccelBiasRw).range(0, 1e4).unit("mg/√h")
+    accel_vrw_ = spec.param<double>("accel_vrw_mps_rth", kAccelVrw)
+                     .range(0, 1e3)
+                     .unit("m/s/√h")
+                     .doc("accelerometer velocity random walk (white noise)");
+    accel_bias_ = spec.param<double>("accel_bias_mg", kAccelBias)
+                      .range(0, 1e4)
+                      .unit("mg")
+                      .doc("accelerometer turn-on bias, 1σ per axis");
+    accel_bias_rw_ = spec.param<double>("accel_bias_rw_mg_rth", kAccelBiasRw)
+                         .range(0, 1e4)
+                         .unit("mg/√h")
                          .doc("accelerometer bias random walk (bias instability)");
-    accel_scale_ = spec.param<double>("accel_scale_ppm", kAccelScale).range(0, 1e5).unit("ppm").doc("accelerometer scale-factor error, 1σ");
-    accel_misalign_ = spec.param<double>("accel_misalign_mrad", kAccelMisalign).range(0, 100).unit("mrad").doc("accelerometer axis misalignment, 1σ");
-    accel_resolution_ = spec.param<double>("accel_resolution_mg", kAccelResolution).range(0, 1e3).unit("mg").doc("accelerometer output step (0: none)");
-    accel_range_ = spec.param<double>("accel_range_g", kAccelRange).range(0, 1e3).unit("g").doc("accelerometer measuring range (0: unlimited)");
+    accel_scale_ = spec.param<double>("accel_scale_ppm", kAccelScale)
+                       .range(0, 1e5)
+                       .unit("ppm")
+                       .doc("accelerometer scale-factor error, 1σ");
+    accel_misalign_ = spec.param<double>("accel_misalign_mrad", kAccelMisalign)
+                          .range(0, 100)
+                          .unit("mrad")
+                          .doc("accelerometer axis misalignment, 1σ");
+    accel_resolution_ = spec.param<double>("accel_resolution_mg", kAccelResolution)
+                            .range(0, 1e3)
+                            .unit("mg")
+                            .doc("accelerometer output step (0: none)");
+    accel_range_ = spec.param<double>("accel_range_g", kAccelRange)
+                       .range(0, 1e3)
+                       .unit("g")
+                       .doc("accelerometer measuring range (0: unlimited)");
   }
 
   alight::Status start(alight::Context& ctx) override {
@@ -81,15 +129,17 @@ class ImuStage final : public alight::Stage {
       if (*earth_rate_) unused += std::string(unused.empty() ? "" : ", ") + "earth_rate";
     }
     if (!unused.empty())
-      return alight::Status::error("sensor is '" + *sensor_ + "', so these parameters have no effect: " + unused);
+      return alight::Status::error("sensor is '" + *sensor_ +
+                                   "', so these parameters have no effect: " + unused);
 
     ImuErrorParams p;
     if (gyro_) {
-      p = gyro_errors(*gyro_arw_, *gyro_bias_, *gyro_bias_rw_, *gyro_scale_, *gyro_misalign_, *gyro_resolution_,
-                      *gyro_range_);
+      p = gyro_errors(*gyro_arw_, *gyro_bias_, *gyro_bias_rw_, *gyro_scale_, *gyro_misalign_,
+                      *gyro_resolution_, *gyro_range_);
       const double lat = deg_to_rad(*latitude_);
-      earth_rate_n_ = *earth_rate_ ? Eigen::Vector3d(kEarthRate * std::cos(lat), 0, -kEarthRate * std::sin(lat))
-                                   : Eigen::Vector3d::Zero();
+      earth_rate_n_ =
+          *earth_rate_ ? Eigen::Vector3d(kEarthRate * std::cos(lat), 0, -kEarthRate * std::sin(lat))
+                       : Eigen::Vector3d::Zero();
     } else {
       p = accel_errors(*accel_vrw_, *accel_bias_, *accel_bias_rw_, *accel_scale_, *accel_misalign_,
                        *accel_resolution_, *accel_range_);
@@ -117,7 +167,8 @@ class ImuStage final : public alight::Stage {
       s.has_gyro = true;
       s.gyro_b = model_->sample(w, dt);
     } else {
-      if (!truth->specific_force_b.allFinite()) return alight::Status::error("truth: specific force is not finite");
+      if (!truth->specific_force_b.allFinite())
+        return alight::Status::error("truth: specific force is not finite");
       s.has_accel = true;
       s.accel_b = model_->sample(truth->specific_force_b, dt);
     }
@@ -129,10 +180,10 @@ class ImuStage final : public alight::Stage {
   alight::Input<landing::VehicleTruth> truth_;
   alight::Output<landing::ImuSample> imu_;
   alight::Param<std::string> sensor_;
-  alight::Param<double> gyro_arw_, gyro_bias_, gyro_bias_rw_, gyro_scale_, gyro_misalign_, gyro_resolution_,
-      gyro_range_, latitude_;
-  alight::Param<double> accel_vrw_, accel_bias_, accel_bias_rw_, accel_scale_, accel_misalign_, accel_resolution_,
-      accel_range_;
+  alight::Param<double> gyro_arw_, gyro_bias_, gyro_bias_rw_, gyro_scale_, gyro_misalign_,
+      gyro_resolution_, gyro_range_, latitude_;
+  alight::Param<double> accel_vrw_, accel_bias_, accel_bias_rw_, accel_scale_, accel_misalign_,
+      accel_resolution_, accel_range_;
   alight::Param<bool> earth_rate_;
 
   bool gyro_ = true;

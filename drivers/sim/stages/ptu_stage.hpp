@@ -29,17 +29,48 @@ class PtuStage final : public alight::Stage {
     const PtuParams kDefaults;
     command_ = spec.input<landing::PtuCommand>("command").optional().doc("where to point");
     state_ = spec.output<landing::PtuState>("state").doc("measured angles and rates");
-    pan_min_ = spec.param<double>("pan_min_deg", rad_to_deg(kDefaults.pan_min)).range(-360, 360).unit("deg").doc("pan mechanical limit");
-    pan_max_ = spec.param<double>("pan_max_deg", rad_to_deg(kDefaults.pan_max)).range(-360, 360).unit("deg").doc("pan mechanical limit");
-    tilt_min_ = spec.param<double>("tilt_min_deg", rad_to_deg(kDefaults.tilt_min)).range(-180, 180).unit("deg").doc("tilt mechanical limit (up)");
-    tilt_max_ = spec.param<double>("tilt_max_deg", rad_to_deg(kDefaults.tilt_max)).range(-180, 180).unit("deg").doc("tilt mechanical limit (down)");
-    max_rate_ = spec.param<double>("max_rate_deg_s", rad_to_deg(kDefaults.max_rate)).range(0.1, 1e4).unit("deg/s").doc("axis rate limit");
-    max_accel_ = spec.param<double>("max_accel_deg_s2", rad_to_deg(kDefaults.max_accel)).range(1, 1e6).unit("deg/s²").doc("axis acceleration limit");
-    resolution_ = spec.param<double>("resolution_deg", rad_to_deg(kDefaults.resolution)).range(1e-6, 10).unit("deg").doc("one motor step");
-    latency_ = spec.param<double>("latency_ms", kDefaults.latency * 1e3).range(0, 1000).unit("ms").doc("command to start of motion");
-    initial_pan_ = spec.param<double>("initial_pan_deg", 0.0).range(-360, 360).unit("deg").doc("pan at start");
-    initial_tilt_ = spec.param<double>("initial_tilt_deg", 30.0).range(-180, 180).unit("deg").doc("tilt at start");
-    substep_ = spec.param<double>("substep_ms", kDefaults.substep * 1e3).range(0.01, 100).unit("ms").doc("integration step of the motion");
+    pan_min_ = spec.param<double>("pan_min_deg", rad_to_deg(kDefaults.pan_min))
+                   .range(-360, 360)
+                   .unit("deg")
+                   .doc("pan mechanical limit");
+    pan_max_ = spec.param<double>("pan_max_deg", rad_to_deg(kDefaults.pan_max))
+                   .range(-360, 360)
+                   .unit("deg")
+                   .doc("pan mechanical limit");
+    tilt_min_ = spec.param<double>("tilt_min_deg", rad_to_deg(kDefaults.tilt_min))
+                    .range(-180, 180)
+                    .unit("deg")
+                    .doc("tilt mechanical limit (up)");
+    tilt_max_ = spec.param<double>("tilt_max_deg", rad_to_deg(kDefaults.tilt_max))
+                    .range(-180, 180)
+                    .unit("deg")
+                    .doc("tilt mechanical limit (down)");
+    max_rate_ = spec.param<double>("max_rate_deg_s", rad_to_deg(kDefaults.max_rate))
+                    .range(0.1, 1e4)
+                    .unit("deg/s")
+                    .doc("axis rate limit");
+    max_accel_ = spec.param<double>("max_accel_deg_s2", rad_to_deg(kDefaults.max_accel))
+                     .range(1, 1e6)
+                     .unit("deg/s²")
+                     .doc("axis acceleration limit");
+    resolution_ = spec.param<double>("resolution_deg", rad_to_deg(kDefaults.resolution))
+                      .range(1e-6, 10)
+                      .unit("deg")
+                      .doc("one motor step");
+    latency_ = spec.param<double>("latency_ms", kDefaults.latency * 1e3)
+                   .range(0, 1000)
+                   .unit("ms")
+                   .doc("command to start of motion");
+    initial_pan_ =
+        spec.param<double>("initial_pan_deg", 0.0).range(-360, 360).unit("deg").doc("pan at start");
+    initial_tilt_ = spec.param<double>("initial_tilt_deg", 30.0)
+                        .range(-180, 180)
+                        .unit("deg")
+                        .doc("tilt at start");
+    substep_ = spec.param<double>("substep_ms", kDefaults.substep * 1e3)
+                   .range(0.01, 100)
+                   .unit("ms")
+                   .doc("integration step of the motion");
   }
 
   alight::Status start(alight::Context&) override {
@@ -69,8 +100,8 @@ class PtuStage final : public alight::Stage {
       if (std::isfinite(c.pan_rad) && std::isfinite(c.tilt_rad))
         ptu_->command(t, c.pan_rad, c.tilt_rad);
       else
-        status = alight::Status::error("command: pan or tilt is not finite (seq " + std::to_string(c.header.seq) +
-                                       "); ignored");
+        status = alight::Status::error("command: pan or tilt is not finite (seq " +
+                                       std::to_string(c.header.seq) + "); ignored");
     }
     ptu_->advance(t);
     landing::PtuState s;
@@ -86,8 +117,8 @@ class PtuStage final : public alight::Stage {
  private:
   alight::Input<landing::PtuCommand> command_;
   alight::Output<landing::PtuState> state_;
-  alight::Param<double> pan_min_, pan_max_, tilt_min_, tilt_max_, max_rate_, max_accel_, resolution_, latency_,
-      initial_pan_, initial_tilt_, substep_;
+  alight::Param<double> pan_min_, pan_max_, tilt_min_, tilt_max_, max_rate_, max_accel_,
+      resolution_, latency_, initial_pan_, initial_tilt_, substep_;
   std::optional<PtuModel> ptu_;
 };
 

@@ -7,11 +7,13 @@
 
 #include <alight/alight.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace sim {
 
@@ -29,43 +31,112 @@ class WorldStage final : public alight::Stage {
     const InnerLoopParams& kInner = kDefaults.inner;
     const WindParams kWind;
     command_ = spec.input<landing::ControlCommand>("command").optional().doc(
-        "inner-loop command (pitch, roll, yaw rate, vertical speed, throttle, engine); hover trim until the first");
-    truth_ = spec.output<landing::VehicleTruth>("truth").doc("true state of the vehicle and the wind at it");
+        "inner-loop command (pitch, roll, yaw rate, vertical speed, throttle, engine); hover trim "
+        "until the first");
+    truth_ = spec.output<landing::VehicleTruth>("truth").doc(
+        "true state of the vehicle and the wind at it");
 
-    position_ = spec.param<std::vector<double>>("position_n", {-15.0, 0.0, -8.0}).size(3).range(-1e5, 1e5).unit("m")
-                    .doc("initial position of the centre of mass, NED from the pad centre (z ignored on the ground)");
-    heading_ = spec.param<double>("heading_deg", 0.0).range(-360, 360).unit("deg").doc("initial heading, clockwise from north");
-    on_ground_ = spec.param<bool>("on_ground", false).doc("start at rest on the ground (ground idle) instead of hovering");
+    position_ = spec.param<std::vector<double>>("position_n", {-15.0, 0.0, -8.0})
+                    .size(3)
+                    .range(-1e5, 1e5)
+                    .unit("m")
+                    .doc(
+                        "initial position of the centre of mass, NED from the pad centre (z "
+                        "ignored on the ground)");
+    heading_ = spec.param<double>("heading_deg", 0.0)
+                   .range(-360, 360)
+                   .unit("deg")
+                   .doc("initial heading, clockwise from north");
+    on_ground_ = spec.param<bool>("on_ground", false)
+                     .doc("start at rest on the ground (ground idle) instead of hovering");
 
-    mass_ = spec.param<double>("mass_kg", kDefaults.mass).range(10, 1000).unit("kg").doc("take-off mass");
-    thrust_ratio_ = spec.param<double>("max_thrust_ratio", kDefaults.max_thrust_ratio).range(0, 5).doc("full-throttle thrust over the weight");
-    drag_area_ = spec.param<std::vector<double>>("drag_area_m2", {kDefaults.drag_area.x(), kDefaults.drag_area.y(), kDefaults.drag_area.z()}).size(3).range(0, 100).unit("m²")
+    mass_ = spec.param<double>("mass_kg", kDefaults.mass)
+                .range(10, 1000)
+                .unit("kg")
+                .doc("take-off mass");
+    thrust_ratio_ = spec.param<double>("max_thrust_ratio", kDefaults.max_thrust_ratio)
+                        .range(0, 5)
+                        .doc("full-throttle thrust over the weight");
+    drag_area_ = spec.param<std::vector<double>>("drag_area_m2",
+                                                 {kDefaults.drag_area.x(), kDefaults.drag_area.y(),
+                                                  kDefaults.drag_area.z()})
+                     .size(3)
+                     .range(0, 100)
+                     .unit("m²")
                      .doc("C_D·A along body x, y, z (drag relative to the air)");
-    attitude_wn_ = spec.param<double>("attitude_wn_rad_s", kInner.attitude_natural_frequency).range(0.1, 50).unit("rad/s")
+    attitude_wn_ = spec.param<double>("attitude_wn_rad_s", kInner.attitude_natural_frequency)
+                       .range(0.1, 50)
+                       .unit("rad/s")
                        .doc("natural frequency of the pitch and roll responses");
-    attitude_zeta_ = spec.param<double>("attitude_damping", kInner.attitude_damping).range(0.05, 5).doc("damping ratio of the pitch and roll responses");
-    yaw_tau_ = spec.param<double>("yaw_rate_tau_s", kInner.yaw_rate_time_constant).range(0.01, 10).unit("s").doc("time constant of the yaw-rate response");
-    vz_tau_ = spec.param<double>("vz_tau_s", kInner.vertical_speed_time_constant).range(0.01, 10).unit("s").doc("time constant of the vertical-speed response");
-    max_tilt_ = spec.param<double>("max_tilt_deg", rad_to_deg(kInner.max_tilt_command)).range(1, 60).unit("deg").doc("limit of commanded pitch and roll");
-    max_tilt_rate_ = spec.param<double>("max_tilt_rate_deg_s", rad_to_deg(kInner.max_tilt_rate)).range(1, 500).unit("deg/s").doc("limit of pitch and roll rates");
-    max_yaw_rate_ = spec.param<double>("max_yaw_rate_deg_s", rad_to_deg(kInner.max_yaw_rate)).range(1, 500).unit("deg/s").doc("limit of the commanded yaw rate");
-    max_climb_ = spec.param<double>("max_climb_mps", kInner.max_climb_speed).range(0.1, 20).unit("m/s").doc("limit of the commanded climb speed");
-    max_sink_ = spec.param<double>("max_sink_mps", kInner.max_sink_speed).range(0.1, 20).unit("m/s").doc("limit of the commanded sink speed");
+    attitude_zeta_ = spec.param<double>("attitude_damping", kInner.attitude_damping)
+                         .range(0.05, 5)
+                         .doc("damping ratio of the pitch and roll responses");
+    yaw_tau_ = spec.param<double>("yaw_rate_tau_s", kInner.yaw_rate_time_constant)
+                   .range(0.01, 10)
+                   .unit("s")
+                   .doc("time constant of the yaw-rate response");
+    vz_tau_ = spec.param<double>("vz_tau_s", kInner.vertical_speed_time_constant)
+                  .range(0.01, 10)
+                  .unit("s")
+                  .doc("time constant of the vertical-speed response");
+    max_tilt_ = spec.param<double>("max_tilt_deg", rad_to_deg(kInner.max_tilt_command))
+                    .range(1, 60)
+                    .unit("deg")
+                    .doc("limit of commanded pitch and roll");
+    max_tilt_rate_ = spec.param<double>("max_tilt_rate_deg_s", rad_to_deg(kInner.max_tilt_rate))
+                         .range(1, 500)
+                         .unit("deg/s")
+                         .doc("limit of pitch and roll rates");
+    max_yaw_rate_ = spec.param<double>("max_yaw_rate_deg_s", rad_to_deg(kInner.max_yaw_rate))
+                        .range(1, 500)
+                        .unit("deg/s")
+                        .doc("limit of the commanded yaw rate");
+    max_climb_ = spec.param<double>("max_climb_mps", kInner.max_climb_speed)
+                     .range(0.1, 20)
+                     .unit("m/s")
+                     .doc("limit of the commanded climb speed");
+    max_sink_ = spec.param<double>("max_sink_mps", kInner.max_sink_speed)
+                    .range(0.1, 20)
+                    .unit("m/s")
+                    .doc("limit of the commanded sink speed");
 
-    wind_mean_ = spec.param<double>("wind_mean_kmh", 0.0).range(0, 150).unit("km/h").doc("mean wind speed");
-    wind_from_ = spec.param<double>("wind_from_deg", 0.0).range(-360, 360).unit("deg")
+    wind_mean_ =
+        spec.param<double>("wind_mean_kmh", 0.0).range(0, 150).unit("km/h").doc("mean wind speed");
+    wind_from_ = spec.param<double>("wind_from_deg", 0.0)
+                     .range(-360, 360)
+                     .unit("deg")
                      .doc("direction the wind blows from, clockwise from north (meteorological)");
-    gust_ = spec.param<double>("gust_kmh", 0.0).range(0, 200).unit("km/h")
-                .doc("peak wind speed in gusts (1-cos gusts along the mean wind; not above the mean: none)");
-    gust_duration_ = spec.param<double>("gust_duration_s", kWind.gust_duration).range(0.1, 600).unit("s").doc("length of one gust");
-    gust_interval_ = spec.param<double>("gust_interval_s", kWind.gust_interval).range(0.1, 1e5).unit("s").doc("mean gap between gusts");
-    turbulence_ = spec.param<double>("turbulence_kmh", 0.0).range(0, 150).unit("km/h")
-                      .doc("W20 of the Dryden low-altitude turbulence (sigma_w = 0.1 W20); 0: none; = wind_mean_kmh: standard");
+    gust_ = spec.param<double>("gust_kmh", 0.0)
+                .range(0, 200)
+                .unit("km/h")
+                .doc(
+                    "peak wind speed in gusts (1-cos gusts along the mean wind; not above the "
+                    "mean: none)");
+    gust_duration_ = spec.param<double>("gust_duration_s", kWind.gust_duration)
+                         .range(0.1, 600)
+                         .unit("s")
+                         .doc("length of one gust");
+    gust_interval_ = spec.param<double>("gust_interval_s", kWind.gust_interval)
+                         .range(0.1, 1e5)
+                         .unit("s")
+                         .doc("mean gap between gusts");
+    turbulence_ = spec.param<double>("turbulence_kmh", 0.0)
+                      .range(0, 150)
+                      .unit("km/h")
+                      .doc(
+                          "W20 of the Dryden low-altitude turbulence (sigma_w = 0.1 W20); 0: none; "
+                          "= wind_mean_kmh: standard");
 
-    max_substep_ = spec.param<double>("max_substep_ms", kDefaults.max_substep * 1e3).range(0.01, 100).unit("ms").doc("longest integration substep in the air");
-    contact_substep_ = spec.param<double>("contact_substep_ms", kDefaults.contact_substep * 1e3).range(0.01, 10).unit("ms")
+    max_substep_ = spec.param<double>("max_substep_ms", kDefaults.max_substep * 1e3)
+                       .range(0.01, 100)
+                       .unit("ms")
+                       .doc("longest integration substep in the air");
+    contact_substep_ = spec.param<double>("contact_substep_ms", kDefaults.contact_substep * 1e3)
+                           .range(0.01, 10)
+                           .unit("ms")
                            .doc("longest integration substep near the ground");
-    record_ = spec.param<std::string>("record_file", "").doc("write the truth of every run to this CSV file");
+    record_ = spec.param<std::string>("record_file", "")
+                  .doc("write the truth of every run to this CSV file");
   }
 
   alight::Status start(alight::Context& ctx) override {
@@ -108,9 +179,10 @@ class WorldStage final : public alight::Stage {
       command_value_.throttle = 0;  // ground idle until told otherwise
       was_on_ground_ = true;
     } else {
-      if (pos[2] > -p.skids.height) return alight::Status::error(
-          "position_n: z = " + std::to_string(pos[2]) + " m puts the skids below the ground (z must be < " +
-          std::to_string(-p.skids.height) + " m, or set on_ground)");
+      if (pos[2] > -p.skids.height)
+        return alight::Status::error("position_n: z = " + std::to_string(pos[2]) +
+                                     " m puts the skids below the ground (z must be < " +
+                                     std::to_string(-p.skids.height) + " m, or set on_ground)");
       vehicle_->reset_airborne(Eigen::Vector3d(pos[0], pos[1], pos[2]), heading);
     }
     vehicle_->evaluate(command_value_, wind_->wind_n());
@@ -118,9 +190,11 @@ class WorldStage final : public alight::Stage {
       const std::string path = ctx.resolve_path(*record_);
       file_.reset(std::fopen(path.c_str(), "w"));
       if (!file_) return alight::Status::error("cannot write record_file '" + path + "'");
-      std::fprintf(file_.get(),
-                   "t_s,north_m,east_m,down_m,vn_mps,ve_mps,vd_mps,roll_rad,pitch_rad,yaw_rad,p_rad_s,q_rad_s,r_rad_s,"
-                   "wind_n_mps,wind_e_mps,wind_d_mps,contact_force_n,on_ground,throttle,engine_on\n");
+      std::fprintf(
+          file_.get(),
+          "t_s,north_m,east_m,down_m,vn_mps,ve_mps,vd_mps,roll_rad,pitch_rad,yaw_rad,p_rad_s,q_rad_"
+          "s,r_rad_s,"
+          "wind_n_mps,wind_e_mps,wind_d_mps,contact_force_n,on_ground,throttle,engine_on\n");
     }
     return alight::Status::ok();
   }
@@ -149,17 +223,19 @@ class WorldStage final : public alight::Stage {
     const VehicleState& s = vehicle_->state();
     const VehicleCounters& c = vehicle_->counters();
     char json[512];
-    std::snprintf(json, sizeof json,
-                  R"({"steps":%llu,"substeps":%llu,"contact_substeps":%llu,"final_p_n":[%.6f,%.6f,%.6f],)"
-                  R"("final_v_n":[%.6f,%.6f,%.6f],"touchdowns":%llu,"max_contact_force_n":%.3f,"max_penetration_m":%.6f})",
-                  static_cast<unsigned long long>(c.steps), static_cast<unsigned long long>(c.substeps),
-                  static_cast<unsigned long long>(c.contact_substeps), s.p_n.x(), s.p_n.y(), s.p_n.z(), s.v_n.x(),
-                  s.v_n.y(), s.v_n.z(), static_cast<unsigned long long>(touchdowns_), max_contact_force_,
-                  max_penetration_);
+    std::snprintf(
+        json, sizeof json,
+        R"({"steps":%llu,"substeps":%llu,"contact_substeps":%llu,"final_p_n":[%.6f,%.6f,%.6f],)"
+        R"("final_v_n":[%.6f,%.6f,%.6f],"touchdowns":%llu,"max_contact_force_n":%.3f,"max_penetration_m":%.6f})",
+        static_cast<unsigned long long>(c.steps), static_cast<unsigned long long>(c.substeps),
+        static_cast<unsigned long long>(c.contact_substeps), s.p_n.x(), s.p_n.y(), s.p_n.z(),
+        s.v_n.x(), s.v_n.y(), s.v_n.z(), static_cast<unsigned long long>(touchdowns_),
+        max_contact_force_, max_penetration_);
     r.add_json(name_, json);
     char text[256];
     std::snprintf(text, sizeof text,
-                  "%s: final position N %.2f E %.2f D %.2f m, speed %.2f m/s, %llu touch-downs, peak contact force %.0f N",
+                  "%s: final position N %.2f E %.2f D %.2f m, speed %.2f m/s, %llu touch-downs, "
+                  "peak contact force %.0f N",
                   name_.c_str(), s.p_n.x(), s.p_n.y(), s.p_n.z(), s.v_n.norm(),
                   static_cast<unsigned long long>(touchdowns_), max_contact_force_);
     r.add_text(text);
@@ -167,14 +243,18 @@ class WorldStage final : public alight::Stage {
 
  private:
   alight::Status take_command(const landing::ControlCommand& c) {
-    const bool finite = std::isfinite(c.pitch_rad) && std::isfinite(c.roll_rad) && std::isfinite(c.yaw_rate_rad_s) &&
-                        std::isfinite(c.vz_mps) && std::isfinite(c.throttle);
-    if (!finite) return alight::Status::error("command: not a finite number (seq " + std::to_string(c.header.seq) +
-                                              "); keeping the previous command");
+    const bool finite = std::isfinite(c.pitch_rad) && std::isfinite(c.roll_rad) &&
+                        std::isfinite(c.yaw_rate_rad_s) && std::isfinite(c.vz_mps) &&
+                        std::isfinite(c.throttle);
+    if (!finite)
+      return alight::Status::error("command: not a finite number (seq " +
+                                   std::to_string(c.header.seq) +
+                                   "); keeping the previous command");
     if (c.throttle < 0 || c.throttle > 1)
       return alight::Status::error("command: throttle " + std::to_string(c.throttle) +
                                    " is outside [0, 1]; keeping the previous command");
-    command_value_ = VehicleCommand{c.pitch_rad, c.roll_rad, c.yaw_rate_rad_s, c.vz_mps, c.throttle, c.engine_on};
+    command_value_ = VehicleCommand{c.pitch_rad, c.roll_rad, c.yaw_rate_rad_s,
+                                    c.vz_mps,    c.throttle, c.engine_on};
     return alight::Status::ok();
   }
 
@@ -201,11 +281,13 @@ class WorldStage final : public alight::Stage {
     if (file_) {
       const Eigen::Vector3d e = euler_from_rotation(s.q_n_b.toRotationMatrix());
       std::fprintf(file_.get(),
-                   "%.9f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+                   "%.9f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%."
+                   "17g,%.17g,%.17g,"
                    "%.17g,%d,%.17g,%d\n",
-                   now.seconds(), s.p_n.x(), s.p_n.y(), s.p_n.z(), s.v_n.x(), s.v_n.y(), s.v_n.z(), e.x(), e.y(),
-                   e.z(), s.omega_b.x(), s.omega_b.y(), s.omega_b.z(), m.wind_n.x(), m.wind_n.y(), m.wind_n.z(),
-                   o.contact_force, o.on_ground ? 1 : 0, m.throttle, m.engine_on ? 1 : 0);
+                   now.seconds(), s.p_n.x(), s.p_n.y(), s.p_n.z(), s.v_n.x(), s.v_n.y(), s.v_n.z(),
+                   e.x(), e.y(), e.z(), s.omega_b.x(), s.omega_b.y(), s.omega_b.z(), m.wind_n.x(),
+                   m.wind_n.y(), m.wind_n.z(), o.contact_force, o.on_ground ? 1 : 0, m.throttle,
+                   m.engine_on ? 1 : 0);
     }
     truth_.send(std::move(m));
   }
@@ -217,9 +299,10 @@ class WorldStage final : public alight::Stage {
   alight::Input<landing::ControlCommand> command_;
   alight::Output<landing::VehicleTruth> truth_;
   alight::Param<std::vector<double>> position_, drag_area_;
-  alight::Param<double> heading_, mass_, thrust_ratio_, attitude_wn_, attitude_zeta_, yaw_tau_, vz_tau_, max_tilt_,
-      max_tilt_rate_, max_yaw_rate_, max_climb_, max_sink_, wind_mean_, wind_from_, gust_, gust_duration_,
-      gust_interval_, turbulence_, max_substep_, contact_substep_;
+  alight::Param<double> heading_, mass_, thrust_ratio_, attitude_wn_, attitude_zeta_, yaw_tau_,
+      vz_tau_, max_tilt_, max_tilt_rate_, max_yaw_rate_, max_climb_, max_sink_, wind_mean_,
+      wind_from_, gust_, gust_duration_, gust_interval_, turbulence_, max_substep_,
+      contact_substep_;
   alight::Param<bool> on_ground_;
   alight::Param<std::string> record_;
 

@@ -25,15 +25,15 @@ struct HoverParams {
   double kp = 0.8;                             ///< horizontal position gain [1/s²]
   double kd = 1.5;                             ///< horizontal velocity gain [1/s]
   double ki = 0.1;                             ///< horizontal integral gain [1/s³]
-  double kz = 0.75;                            ///< vertical position gain [1/s] (the paper's 0.75 δZ)
-  double kiz = 0.05;                           ///< vertical integral gain [1/s²]
-  double k_heading = 1.0;                      ///< heading gain [1/s]
-  double max_accel = 3.0;                      ///< horizontal acceleration demand limit [m/s²]
-  double max_tilt = deg_to_rad(15);            ///< [rad]
-  double max_climb = 2.0, max_sink = 1.5;      ///< vertical speed limits [m/s]
-  double max_yaw_rate = deg_to_rad(26);        ///< [rad/s]
-  double max_integral_accel = 2.0;             ///< limit of the horizontal integral term K_i ∫e [m/s²]
-  double max_integral_vz = 0.5;                ///< limit of the vertical integral term K_iz ∫e_z [m/s]
+  double kz = 0.75;                        ///< vertical position gain [1/s] (the paper's 0.75 δZ)
+  double kiz = 0.05;                       ///< vertical integral gain [1/s²]
+  double k_heading = 1.0;                  ///< heading gain [1/s]
+  double max_accel = 3.0;                  ///< horizontal acceleration demand limit [m/s²]
+  double max_tilt = deg_to_rad(15);        ///< [rad]
+  double max_climb = 2.0, max_sink = 1.5;  ///< vertical speed limits [m/s]
+  double max_yaw_rate = deg_to_rad(26);    ///< [rad/s]
+  double max_integral_accel = 2.0;  ///< limit of the horizontal integral term K_i ∫e [m/s²]
+  double max_integral_vz = 0.5;     ///< limit of the vertical integral term K_iz ∫e_z [m/s]
   double gravity = kGravity;
 };
 
@@ -55,7 +55,7 @@ class HoverController {
 
 /// Pan and tilt [rad] (landing::R_b_c convention) that point a camera at the
 /// body origin towards `target_n`: pan = atan2(y_b, x_b), tilt = atan2(z_b, √(x_b² + y_b²)).
-void point_at(const Eigen::Vector3d& p_n, const Eigen::Quaterniond& q_n_b, const Eigen::Vector3d& target_n,
-              double& pan, double& tilt);
+void point_at(const Eigen::Vector3d& p_n, const Eigen::Quaterniond& q_n_b,
+              const Eigen::Vector3d& target_n, double& pan, double& tilt);
 
 }  // namespace sim

@@ -57,12 +57,12 @@ inline constexpr double kAccelRange = 10.0;       ///< [g]
 
 /// Gyro errors from data-sheet units: ARW [deg/√h], bias [deg/h], bias random
 /// walk [deg/h/√h], scale [ppm], misalignment [mrad], LSB and range [deg/s].
-ImuErrorParams gyro_errors(double arw, double bias, double bias_rw, double scale_ppm, double misalign_mrad,
-                           double resolution, double range);
+ImuErrorParams gyro_errors(double arw, double bias, double bias_rw, double scale_ppm,
+                           double misalign_mrad, double resolution, double range);
 /// Accelerometer errors from data-sheet units: VRW [m/s/√h], bias [mg], bias
 /// random walk [mg/√h], scale [ppm], misalignment [mrad], LSB [mg], range [g].
-ImuErrorParams accel_errors(double vrw, double bias, double bias_rw, double scale_ppm, double misalign_mrad,
-                            double resolution, double range);
+ImuErrorParams accel_errors(double vrw, double bias, double bias_rw, double scale_ppm,
+                            double misalign_mrad, double resolution, double range);
 /// The tactical:: defaults.
 ImuErrorParams tactical_gyro();
 ImuErrorParams tactical_accel();

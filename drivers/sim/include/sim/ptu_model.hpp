@@ -22,13 +22,13 @@
 namespace sim {
 
 struct PtuParams {
-  double pan_min = -kPi, pan_max = kPi;                        ///< mechanical pan range [rad]
+  double pan_min = -kPi, pan_max = kPi;                          ///< mechanical pan range [rad]
   double tilt_min = deg_to_rad(-15), tilt_max = deg_to_rad(96);  ///< mechanical tilt range [rad]
-  double max_rate = deg_to_rad(300);                           ///< [rad/s]
-  double max_accel = deg_to_rad(3000);                         ///< [rad/s²]
-  double resolution = deg_to_rad(0.051);                       ///< one motor step [rad]
-  double latency = 0.02;                                       ///< command to motion [s]
-  double substep = 0.0005;                                     ///< integration step [s]
+  double max_rate = deg_to_rad(300);                             ///< [rad/s]
+  double max_accel = deg_to_rad(3000);                           ///< [rad/s²]
+  double resolution = deg_to_rad(0.051);                         ///< one motor step [rad]
+  double latency = 0.02;                                         ///< command to motion [s]
+  double substep = 0.0005;                                       ///< integration step [s]
 };
 
 /// One axis: where it is, how fast it moves, where it goes.

@@ -16,26 +16,50 @@ inline constexpr double kAirDensity = 1.225;
 /// Earth rotation rate [rad/s] (WGS-84).
 inline constexpr double kEarthRate = 7.2921151467e-5;
 
-inline constexpr double deg_to_rad(double deg) { return deg * (kPi / 180.0); }
-inline constexpr double rad_to_deg(double rad) { return rad * (180.0 / kPi); }
+inline constexpr double deg_to_rad(double deg) {
+  return deg * (kPi / 180.0);
+}
+inline constexpr double rad_to_deg(double rad) {
+  return rad * (180.0 / kPi);
+}
 /// km/h → m/s.
-inline constexpr double kmh_to_mps(double kmh) { return kmh / 3.6; }
-inline constexpr double mps_to_kmh(double mps) { return mps * 3.6; }
-inline constexpr double feet_to_m(double ft) { return ft * 0.3048; }
-inline constexpr double m_to_feet(double m) { return m / 0.3048; }
+inline constexpr double kmh_to_mps(double kmh) {
+  return kmh / 3.6;
+}
+inline constexpr double mps_to_kmh(double mps) {
+  return mps * 3.6;
+}
+inline constexpr double feet_to_m(double ft) {
+  return ft * 0.3048;
+}
+inline constexpr double m_to_feet(double m) {
+  return m / 0.3048;
+}
 
 /// Angle random walk deg/√h → rad/√s (= rad/s/√Hz, a gyro noise density).
-inline constexpr double deg_per_root_hour_to_si(double v) { return deg_to_rad(v) / 60.0; }
+inline constexpr double deg_per_root_hour_to_si(double v) {
+  return deg_to_rad(v) / 60.0;
+}
 /// deg/h → rad/s (a gyro bias).
-inline constexpr double deg_per_hour_to_si(double v) { return deg_to_rad(v) / 3600.0; }
+inline constexpr double deg_per_hour_to_si(double v) {
+  return deg_to_rad(v) / 3600.0;
+}
 /// Rate random walk deg/h/√h → rad/s/√s (a gyro bias random walk).
-inline constexpr double deg_per_hour_root_hour_to_si(double v) { return deg_to_rad(v) / 3600.0 / 60.0; }
+inline constexpr double deg_per_hour_root_hour_to_si(double v) {
+  return deg_to_rad(v) / 3600.0 / 60.0;
+}
 /// Velocity random walk m/s/√h → m/s²/√Hz (an accelerometer noise density).
-inline constexpr double mps_per_root_hour_to_si(double v) { return v / 60.0; }
+inline constexpr double mps_per_root_hour_to_si(double v) {
+  return v / 60.0;
+}
 /// Milli-g → m/s².
-inline constexpr double milli_g_to_si(double v) { return v * 1e-3 * kGravity; }
+inline constexpr double milli_g_to_si(double v) {
+  return v * 1e-3 * kGravity;
+}
 /// mg/√h → m/s²/√s (an accelerometer bias random walk).
-inline constexpr double milli_g_per_root_hour_to_si(double v) { return milli_g_to_si(v) / 60.0; }
+inline constexpr double milli_g_per_root_hour_to_si(double v) {
+  return milli_g_to_si(v) / 60.0;
+}
 
 /// The angle `a` wrapped into (−π, π].
 inline double wrap_angle(double a) {

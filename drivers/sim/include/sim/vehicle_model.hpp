@@ -31,15 +31,15 @@ namespace sim {
 ///   ψ̈ = (ω_C − ψ̇) / τ_ψ
 ///   v̇_z = (V_ZC − v_z) / τ_z + (aerodynamic vertical force) / m
 struct InnerLoopParams {
-  double attitude_natural_frequency = 3.5;          ///< ω_n of pitch and roll [rad/s]
-  double attitude_damping = 0.75;                   ///< ζ of pitch and roll [1]
-  double max_tilt_command = deg_to_rad(20.0);       ///< limit of |θ_C| and |φ_C| [rad]
-  double max_tilt_rate = deg_to_rad(60.0);          ///< limit of |φ̇| and |θ̇| the loop commands [rad/s]
-  double yaw_rate_time_constant = 0.25;             ///< τ_ψ [s]
-  double max_yaw_rate = deg_to_rad(60.0);           ///< limit of |ω_C| [rad/s]
-  double vertical_speed_time_constant = 0.6;        ///< τ_z [s]
-  double max_climb_speed = 3.0;                     ///< limit of −V_ZC (upwards) [m/s]
-  double max_sink_speed = 2.0;                      ///< limit of V_ZC (downwards) [m/s]
+  double attitude_natural_frequency = 3.5;     ///< ω_n of pitch and roll [rad/s]
+  double attitude_damping = 0.75;              ///< ζ of pitch and roll [1]
+  double max_tilt_command = deg_to_rad(20.0);  ///< limit of |θ_C| and |φ_C| [rad]
+  double max_tilt_rate = deg_to_rad(60.0);  ///< limit of |φ̇| and |θ̇| the loop commands [rad/s]
+  double yaw_rate_time_constant = 0.25;     ///< τ_ψ [s]
+  double max_yaw_rate = deg_to_rad(60.0);   ///< limit of |ω_C| [rad/s]
+  double vertical_speed_time_constant = 0.6;  ///< τ_z [s]
+  double max_climb_speed = 3.0;               ///< limit of −V_ZC (upwards) [m/s]
+  double max_sink_speed = 2.0;                ///< limit of V_ZC (downwards) [m/s]
   /// Control torque the rotor can give about body x, y, z at full throttle [N m].
   Eigen::Vector3d max_torque{400.0, 600.0, 250.0};
 };
@@ -64,17 +64,17 @@ struct SkidParams {
 };
 
 struct VehicleParams {
-  double mass = 95.0;                                ///< take-off mass [kg]
-  Eigen::Vector3d inertia{12.0, 38.0, 32.0};         ///< principal moments about body x, y, z [kg m²]
-  double rotor_diameter = 3.1;                       ///< main rotor [m] (documentation; not in the equations)
+  double mass = 95.0;                         ///< take-off mass [kg]
+  Eigen::Vector3d inertia{12.0, 38.0, 32.0};  ///< principal moments about body x, y, z [kg m²]
+  double rotor_diameter = 3.1;  ///< main rotor [m] (documentation; not in the equations)
   /// Maximum rotor thrust at full throttle over the weight, T_max / (m g) [1].
   double max_thrust_ratio = 1.4;
   /// Quadratic drag areas C_D·A along body x, y, z [m²]: F_i = −½ρ C_D A_i |v_a| v_a,i.
   Eigen::Vector3d drag_area{0.6, 1.8, 2.0};
   /// Linear rotor damping per unit mass along body x, y, z [1/s]: F_i = −m d_i v_a,i.
   Eigen::Vector3d linear_damping{0.05, 0.05, 0.3};
-  double air_density = kAirDensity;                  ///< [kg/m³]
-  double gravity = kGravity;                         ///< [m/s²]
+  double air_density = kAirDensity;  ///< [kg/m³]
+  double gravity = kGravity;         ///< [m/s²]
   InnerLoopParams inner;
   SkidParams skids;
   /// Longest integration substep in the air, and near or on the ground [s].
@@ -95,10 +95,10 @@ struct VehicleCommand {
 inline constexpr int kContactPoints = 4;
 
 struct VehicleState {
-  Eigen::Vector3d p_n = Eigen::Vector3d::Zero();               ///< centre of mass, NED [m]
-  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();               ///< [m/s]
-  Eigen::Quaterniond q_n_b = Eigen::Quaterniond::Identity();   ///< body → NED
-  Eigen::Vector3d omega_b = Eigen::Vector3d::Zero();           ///< body rate [rad/s]
+  Eigen::Vector3d p_n = Eigen::Vector3d::Zero();              ///< centre of mass, NED [m]
+  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();              ///< [m/s]
+  Eigen::Quaterniond q_n_b = Eigen::Quaterniond::Identity();  ///< body → NED
+  Eigen::Vector3d omega_b = Eigen::Vector3d::Zero();          ///< body rate [rad/s]
 };
 
 /// What the last step ended with (evaluated at the final state).
@@ -106,13 +106,15 @@ struct VehicleOutputs {
   Eigen::Vector3d accel_n = Eigen::Vector3d::Zero();           ///< dv/dt, NED [m/s²]
   Eigen::Vector3d specific_force_b = Eigen::Vector3d::Zero();  ///< R_n_bᵀ(a − g), body [m/s²]
   Eigen::Vector3d angular_accel_b = Eigen::Vector3d::Zero();   ///< dω/dt [rad/s²]
-  Eigen::Vector3d air_velocity_b = Eigen::Vector3d::Zero();    ///< vehicle relative to the air, body [m/s]
-  double thrust = 0;                                           ///< rotor thrust along −z_b [N]
+  Eigen::Vector3d air_velocity_b =
+      Eigen::Vector3d::Zero();  ///< vehicle relative to the air, body [m/s]
+  double thrust = 0;            ///< rotor thrust along −z_b [N]
   Eigen::Vector3d control_torque_b = Eigen::Vector3d::Zero();  ///< inner-loop torque [N m]
-  double contact_force = 0;            ///< total ground normal force [N]
-  std::array<double, kContactPoints> point_force{};         ///< normal force of each point [N]
-  std::array<double, kContactPoints> penetration{};         ///< skid foot pressed into the ground, N / k_g [m]
-  bool on_ground = false;              ///< any skid point carries load
+  double contact_force = 0;                                    ///< total ground normal force [N]
+  std::array<double, kContactPoints> point_force{};            ///< normal force of each point [N]
+  std::array<double, kContactPoints>
+      penetration{};       ///< skid foot pressed into the ground, N / k_g [m]
+  bool on_ground = false;  ///< any skid point carries load
 };
 
 /// Counters of the integrator, for tests and reports.
@@ -168,7 +170,8 @@ class VehicleModel {
   double series_stiffness_ = 0;  // k_s k_g / (k_s + k_g) [N/m]
   std::array<Eigen::Vector3d, kContactPoints> points_b_;
   VehicleState state_;
-  std::array<Eigen::Vector2d, kContactPoints> anchors_{};  // stick points of the friction springs, n x-y [m]
+  std::array<Eigen::Vector2d, kContactPoints>
+      anchors_{};  // stick points of the friction springs, n x-y [m]
   VehicleOutputs out_;
   VehicleCounters counters_;
 };

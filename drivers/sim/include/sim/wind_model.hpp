@@ -70,8 +70,8 @@ class WindModel {
   std::mt19937_64 rng_, gust_rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   double t_ = 0;
-  double u_ = 0;                                          // first-order u state, unit variance
-  Eigen::Vector2d v_state_ = Eigen::Vector2d::Zero();     // (z, ż) of the v filter, unit PSD input
+  double u_ = 0;                                       // first-order u state, unit variance
+  Eigen::Vector2d v_state_ = Eigen::Vector2d::Zero();  // (z, ż) of the v filter, unit PSD input
   Eigen::Vector2d w_state_ = Eigen::Vector2d::Zero();
   double sigma_u_ = 0, sigma_v_ = 0, sigma_w_ = 0;
   double gust_ = 0, gust_start_ = 0, next_gust_ = 0;
