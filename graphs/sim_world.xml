@@ -3,10 +3,10 @@
      gyros and accelerometers, the pan/tilt unit, and a hover source that holds
      the vehicle 8 m up, 15 m south of the pad, facing it. The hover source reads
      the TRUE state: it stands in for the landing controller until that exists.
-     Run it:  alight run graphs/sim_world.xml --duration 30
-              alight run graphs/sim_world.xml - -set world.wind_mean_kmh=30 - -set world.gust_kmh=45
-                                              - -set world.turbulence_kmh=30 - -set world.wind_from_deg=0
-     (two dashes before set). -->
+     Run it:  alight run graphs/sim_world.xml
+     The paper's worst wind (30 km/h, gusts of 45 km/h), from the north: set
+     world.wind_mean_kmh=30, world.turbulence_kmh=30, world.gust_kmh=45 and
+     world.wind_from_deg=0 on the command line (set option, see alight run help). -->
 <graph name="sim_world" clock="sim" duration_s="30" seed="1">
   <plugin name="sim"/>
 
