@@ -5,3 +5,9 @@ add_executable(bench_framework bench_framework.cpp)
 target_compile_definitions(bench_framework PRIVATE ${ALIGHT_TEST_DEFINITIONS})
 target_link_libraries(bench_framework PRIVATE alight_framework nlohmann_json::nlohmann_json benchmark::benchmark)
 add_dependencies(bench_framework alight_plugin_testkit)
+
+# The simulated world (drivers/sim): world step, wind, IMU, PTU, closed loop.
+if(TARGET alight_sim_models)
+  add_executable(sim_bench sim_bench.cpp)
+  target_link_libraries(sim_bench PRIVATE alight_sim_models benchmark::benchmark)
+endif()
