@@ -207,6 +207,7 @@ struct StageRuntime {
   ErrorPolicy on_error = ErrorPolicy::kContinue;
   ErrorPolicy on_fault = ErrorPolicy::kStop;
   Duration sim_exec{0};
+  Duration sim_latency{0};  // outputs reach readers this much after the run completes (sim)
   int thread = 0;
   int rank = 0;          // topological order over undelayed connections
   uint32_t origin_id = 0;  // nonzero when a path starts here

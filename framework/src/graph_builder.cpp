@@ -382,6 +382,7 @@ class Builder {
     if (auto p = choice<ErrorPolicy>(e, "on_fault", ctx, {{"disable", ErrorPolicy::kDisable}, {"stop", ErrorPolicy::kStop}}))
       st.on_fault = *p;
     if (auto x = positive(e, "sim_exec_ms", ctx, true)) st.sim_exec = ms_to_duration(*x);
+    if (auto x = positive(e, "sim_latency_ms", ctx, true)) st.sim_latency = ms_to_duration(*x);
     if (const std::string* th = e.attr("thread")) {
       int found = -1;
       for (size_t i = 0; i < engine_->threads.size(); ++i)

@@ -35,7 +35,7 @@ const std::vector<ElementSchema>& schema() {
       {"stage",
        {"name", "type"},
        {"rate_hz", "offset_ms", "trigger", "deadline_ms", "on_miss", "on_error", "on_fault", "thread",
-        "sim_exec_ms"}},
+        "sim_exec_ms", "sim_latency_ms"}},
       {"connect", {"from", "to"}, {"queue", "full", "delay"}},
       {"path", {"name", "from", "to"}, {"budget_ms"}},
       {"tap", {"port", "topic"}, {"rate_hz", "qos", "deadline_ms", "queue"}},

@@ -30,7 +30,7 @@ class SimScheduler final : public Scheduler {
   void run(std::optional<Duration> duration, LogWriter& log);
 
  private:
-  enum class Kind : uint8_t { kRelease, kTrigger, kComplete };
+  enum class Kind : uint8_t { kRelease, kTrigger, kComplete, kDeliver };
   struct Event {
     int64_t t;
     uint32_t phase;
@@ -39,6 +39,8 @@ class SimScheduler final : public Scheduler {
     Kind kind;
     StageRuntime* stage;
     int64_t release;  // for kRelease: the release time (later than t only for a late run)
+    OutputPortImpl* out = nullptr;   // for kDeliver: a message sent `sim_latency` earlier
+    EnvelopeBase* envelope = nullptr;
   };
   struct StageState {
     int64_t k = 0;  // index of the current or next periodic release
@@ -49,7 +51,10 @@ class SimScheduler final : public Scheduler {
     std::vector<std::pair<OutputPortImpl*, EnvelopeBase*>> deferred;  // sends of a run with sim_exec
   };
 
-  void push(Kind kind, int64_t t, uint32_t phase, StageRuntime& s, int64_t release = 0);
+  void push(Kind kind, int64_t t, uint32_t phase, StageRuntime& s, int64_t release = 0,
+            OutputPortImpl* out = nullptr, EnvelopeBase* envelope = nullptr);
+  /// Delivers now, or schedules the delivery after the sender's sim_latency.
+  void deliver_after_latency(OutputPortImpl& out, EnvelopeBase* e);
   void start_run(StageRuntime& s, Time release);
   void finish_run(StageRuntime& s);
   void deliver_now(OutputPortImpl& out, EnvelopeBase* e);

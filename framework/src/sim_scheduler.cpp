@@ -17,18 +17,22 @@ struct Later {
 }  // namespace
 
 SimScheduler::SimScheduler(Engine& engine) : engine_(engine), executor_(engine), state_(engine.stages.size()) {
-  // At most one release, one trigger and one completion per stage are pending.
-  heap_.reserve(engine.stages.size() * 3 + 16);
+  // At most one release, one trigger and one completion per stage are pending,
+  // plus messages in flight through a sim_latency.
+  heap_.reserve(engine.stages.size() * 3 + 256);
   for (StageState& st : state_) st.deferred.reserve(16);
 }
 
 SimScheduler::~SimScheduler() {
   for (StageState& st : state_)
     for (auto& [out, e] : st.deferred) e->release();
+  for (Event& ev : heap_)
+    if (ev.envelope) ev.envelope->release();
 }
 
-void SimScheduler::push(Kind kind, int64_t t, uint32_t phase, StageRuntime& s, int64_t release) {
-  heap_.push_back(Event{t, phase, s.rank, seq_++, kind, &s, release});
+void SimScheduler::push(Kind kind, int64_t t, uint32_t phase, StageRuntime& s, int64_t release, OutputPortImpl* out,
+                        EnvelopeBase* envelope) {
+  heap_.push_back(Event{t, phase, s.rank, seq_++, kind, &s, release, out, envelope});
   std::push_heap(heap_.begin(), heap_.end(), Later{});
 }
 
@@ -73,6 +77,9 @@ void SimScheduler::run(std::optional<Duration> duration, LogWriter& log) {
       case Kind::kComplete:
         finish_run(s);
         break;
+      case Kind::kDeliver:
+        deliver_now(*ev.out, ev.envelope);
+        break;
     }
     if ((++handled & 1023) == 0) log.drain();  // bounded loss if the process dies
   }
@@ -93,7 +100,7 @@ void SimScheduler::start_run(StageRuntime& s, Time release) {
 
 void SimScheduler::finish_run(StageRuntime& s) {
   StageState& st = state_[s.index];
-  for (auto& [out, e] : st.deferred) deliver_now(*out, e);
+  for (auto& [out, e] : st.deferred) deliver_after_latency(*out, e);
   st.deferred.clear();
   executor_.complete(s, st.release, st.start, now_);
   st.busy = false;
@@ -122,7 +129,14 @@ void SimScheduler::deliver(OutputPortImpl& out, EnvelopeBase* e) {
     state_[out.stage->index].deferred.emplace_back(&out, e);  // visible when the run completes
     return;
   }
-  deliver_now(out, e);
+  deliver_after_latency(out, e);
+}
+
+void SimScheduler::deliver_after_latency(OutputPortImpl& out, EnvelopeBase* e) {
+  if (out.stage->sim_latency.count() > 0)
+    push(Kind::kDeliver, now_.ns + out.stage->sim_latency.count(), 0, *out.stage, 0, &out, e);
+  else
+    deliver_now(out, e);
 }
 
 void SimScheduler::deliver_now(OutputPortImpl& out, EnvelopeBase* e) {

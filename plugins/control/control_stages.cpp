@@ -23,20 +23,24 @@ constexpr double kDeg = M_PI / 180;
 class LandingStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
+    const ControllerOptions d;  // the library's defaults are the stage's
     nav_in_ = spec.input<landing::NavState>("nav").doc("the navigation filter's estimate");
     command_out_ = spec.output<landing::ControlCommand>("command").doc("inner-loop commands");
     status_out_ = spec.output<landing::LandingStatus>("status").doc("mode and target");
     touchdown_ = spec.param<std::vector<double>>("touchdown_ne_m", std::vector<double>{0, 0}).size(2).unit("m").doc("P_TD north, east of the pad centre");
-    h_d1_ = spec.param<double>("h_d1_m", 5.0).range(1, 50).unit("m").doc("approach height h_D1");
-    h_d2_ = spec.param<double>("h_d2_m", 1.0).range(0.2, 10).unit("m").doc("descend height h_D2");
-    gear_ = spec.param<double>("gear_height_m", 0.0).range(0, 5).unit("m").doc("body origin above the bottom of the skids");
+    h_d1_ = spec.param<double>("h_d1_m", d.h_d1).range(1, 50).unit("m").doc("approach height h_D1");
+    h_d2_ = spec.param<double>("h_d2_m", d.h_d2).range(0.2, 10).unit("m").doc("descend height h_D2");
+    gear_ = spec.param<double>("gear_height_m", d.gear_height).range(0, 5).unit("m").doc("body origin above the bottom of the skids");
     wind_from_ = spec.param<double>("wind_from_deg", 0.0).range(-360, 360).unit("deg").doc("reported wind direction (from)");
     wind_kmh_ = spec.param<double>("wind_kmh", 0.0).range(0, 200).unit("km/h").doc("reported wind speed");
-    sun_az_ = spec.param<double>("sun_azimuth_deg", 180.0).range(-360, 360).unit("deg").doc("sun azimuth");
-    sun_el_ = spec.param<double>("sun_elevation_deg", 40.0).range(-90, 90).unit("deg").doc("sun elevation");
-    find_timeout_ = spec.param<double>("find_timeout_s", 60.0).at_least(0).unit("s").doc("give up if the pad is not found");
-    max_retries_ = spec.param<int>("max_retries", 2).range(0, 100).doc("approaches after an abort");
-    approach_speed_ = spec.param<double>("approach_speed_mps", 0.45).range(0.05, 5).unit("m/s").doc("V_HOR in APPROACH");
+    sun_az_ = spec.param<double>("sun_azimuth_deg", d.sun_azimuth_deg).range(-360, 360).unit("deg").doc("sun azimuth");
+    sun_el_ = spec.param<double>("sun_elevation_deg", d.sun_elevation_deg).range(-90, 90).unit("deg").doc("sun elevation");
+    find_timeout_ = spec.param<double>("find_timeout_s", d.find_timeout_s).at_least(0).unit("s").doc("give up if the pad is not found");
+    max_retries_ = spec.param<int>("max_retries", d.max_retries).range(0, 100).doc("approaches after an abort");
+    approach_speed_ = spec.param<double>("approach_speed_mps", d.approach_speed).range(0.05, 5).unit("m/s").doc("V_HOR in APPROACH");
+    touchdown_vz_ = spec.param<double>("touchdown_vz_mps", d.touchdown_vz).range(0.05, 2).unit("m/s").doc("sink rate in DESCEND and TOUCH_DOWN");
+    shutoff_height_ = spec.param<double>("shutoff_height_m", d.shutoff_height).range(0, 2).unit("m").doc("TOUCH_DOWN → SHUT_OFF below this skid height");
+    throttle_ramp_ = spec.param<double>("throttle_ramp_s", d.throttle_ramp_s).range(0.05, 30).unit("s").doc("throttle from 1 to 0 in SHUT_OFF");
   }
 
   alight::Status start(alight::Context& ctx) override {
@@ -53,6 +57,10 @@ class LandingStage final : public alight::Stage {
     o.find_timeout_s = *find_timeout_;
     o.max_retries = *max_retries_;
     o.approach_speed = *approach_speed_;
+    o.descend_vz = *touchdown_vz_;
+    o.touchdown_vz = *touchdown_vz_;
+    o.shutoff_height = *shutoff_height_;
+    o.throttle_ramp_s = *throttle_ramp_;
     controller_.emplace(o);
     name_ = ctx.stage_name();
     return alight::Status::ok();
@@ -107,7 +115,8 @@ class LandingStage final : public alight::Stage {
   alight::Output<landing::ControlCommand> command_out_;
   alight::Output<landing::LandingStatus> status_out_;
   alight::Param<std::vector<double>> touchdown_;
-  alight::Param<double> h_d1_, h_d2_, gear_, wind_from_, wind_kmh_, sun_az_, sun_el_, find_timeout_, approach_speed_;
+  alight::Param<double> h_d1_, h_d2_, gear_, wind_from_, wind_kmh_, sun_az_, sun_el_, find_timeout_, approach_speed_,
+      touchdown_vz_, shutoff_height_, throttle_ramp_;
   alight::Param<int> max_retries_;
   std::optional<LandingController> controller_;
   std::string name_;

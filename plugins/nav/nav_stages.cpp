@@ -21,6 +21,7 @@ namespace nav {
 class FilterStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
+    const EskfOptions d;  // the library's defaults are the stage's
     gyro_in_ = spec.input<landing::ImuSample>("gyro").doc("gyro samples (connect with a queue)");
     accel_in_ = spec.input<landing::ImuSample>("accel").doc("accelerometer samples (connect with a queue)");
     vision_in_ = spec.input<landing::VisionPose>("vision").optional().doc("vision poses (connect with a queue)");
@@ -29,20 +30,20 @@ class FilterStage final : public alight::Stage {
     gyro_rate_ = spec.param<double>("gyro_rate_hz", 200.0).range(1, 1e5).unit("Hz").doc("gyro sample rate (prefilter design)");
     accel_rate_ = spec.param<double>("accel_rate_hz", 66.0).range(1, 1e5).unit("Hz").doc("accelerometer sample rate (prefilter design)");
     prefilter_ = spec.param<double>("prefilter_hz", 25.0).range(0, 1e4).unit("Hz").doc("prefilter cutoff (0: none)");
-    accel_noise_ = spec.param<double>("accel_noise", 0.05).at_least(1e-6).unit("m/s²/√Hz").doc("specific-force noise density");
-    gyro_noise_ = spec.param<double>("gyro_noise", 0.002).at_least(1e-8).unit("rad/s/√Hz").doc("gyro noise density incl. unmodelled bias");
-    bias_sigma_ = spec.param<double>("accel_bias_sigma", 0.1).at_least(1e-6).unit("m/s²").doc("accelerometer bias σ");
-    bias_tau_ = spec.param<double>("accel_bias_tau_s", 600.0).at_least(1).unit("s").doc("bias correlation time 1/β");
+    accel_noise_ = spec.param<double>("accel_noise", d.accel_noise).at_least(1e-6).unit("m/s²/√Hz").doc("specific-force noise density");
+    gyro_noise_ = spec.param<double>("gyro_noise", d.gyro_noise).at_least(1e-8).unit("rad/s/√Hz").doc("gyro noise density incl. unmodelled bias");
+    bias_sigma_ = spec.param<double>("accel_bias_sigma", d.accel_bias_sigma).at_least(1e-6).unit("m/s²").doc("accelerometer bias σ");
+    bias_tau_ = spec.param<double>("accel_bias_tau_s", d.accel_bias_tau_s).at_least(1).unit("s").doc("bias correlation time 1/β");
     gate_ = spec.param<std::string>("gate", "both").one_of({"paper", "chi2", "both"}).doc("consistency check of each fix");
-    delta_max_ = spec.param<double>("delta_max_m", 1.0).at_least(0.01).unit("m").doc("Δ_max of the paper's check");
-    chi2_ = spec.param<double>("chi2_position", 16.27).at_least(0.1).doc("χ² gate, 3 dof (16.27: 99.9 %, 7.81: 95 %)");
-    chi2_pose_ = spec.param<double>("chi2_pose", 22.46).at_least(0.1).doc("χ² gate with attitude, 6 dof (22.46: 99.9 %)");
-    t_lim1_ = spec.param<double>("t_lim1_s", 2.0).at_least(0).unit("s").doc("black-out after which fixes pass unchecked");
-    t_lim2_ = spec.param<double>("t_lim2_s", 8.0).at_least(0).unit("s").doc("black-out after which the filter re-initialises");
-    fuse_attitude_ = spec.param<bool>("fuse_attitude", true).doc("also fuse the vision attitude (beyond the paper)");
-    delay_comp_ = spec.param<bool>("delay_compensation", true).doc("fuse each fix at its exposure time");
-    earth_rate_ = spec.param<bool>("earth_rate", false).doc("include the Earth-rate terms of equation 4");
-    latitude_ = spec.param<double>("latitude_deg", 58.4).range(-90, 90).unit("deg").doc("for Earth rate and gravity");
+    delta_max_ = spec.param<double>("delta_max_m", d.delta_max_m).at_least(0.01).unit("m").doc("Δ_max of the paper's check");
+    chi2_ = spec.param<double>("chi2_position", d.chi2_position).at_least(0.1).doc("χ² gate, 3 dof (16.27: 99.9 %, 7.81: 95 %)");
+    chi2_pose_ = spec.param<double>("chi2_pose", d.chi2_pose).at_least(0.1).doc("χ² gate with attitude, 6 dof (22.46: 99.9 %)");
+    t_lim1_ = spec.param<double>("t_lim1_s", d.t_lim1_s).at_least(0).unit("s").doc("black-out after which fixes pass unchecked");
+    t_lim2_ = spec.param<double>("t_lim2_s", d.t_lim2_s).at_least(0).unit("s").doc("black-out after which the filter re-initialises");
+    fuse_attitude_ = spec.param<bool>("fuse_attitude", d.fuse_attitude).doc("also fuse the vision attitude (beyond the paper)");
+    delay_comp_ = spec.param<bool>("delay_compensation", d.delay_compensation).doc("fuse each fix at its exposure time");
+    earth_rate_ = spec.param<bool>("earth_rate", d.ins.earth_rate).doc("include the Earth-rate terms of equation 4");
+    latitude_ = spec.param<double>("latitude_deg", d.ins.latitude_deg).range(-90, 90).unit("deg").doc("for Earth rate and gravity");
   }
 
   alight::Status start(alight::Context& ctx) override {

@@ -17,6 +17,13 @@ using namespace control;
 
 constexpr double kDeg = M_PI / 180;
 
+/// The point model below has its body origin on the ground at touch-down.
+ControllerOptions point_model_options() {
+  ControllerOptions o;
+  o.gear_height = 0;
+  return o;
+}
+
 struct PointHeli {
   Eigen::Vector3d p{0, 0, 0}, v{0, 0, 0};
   double yaw = 0, pitch = 0, roll = 0, yaw_rate = 0;
@@ -92,7 +99,7 @@ const std::vector<Mode> kNominal = {Mode::kReady,   Mode::kAim,       Mode::kApp
                                     Mode::kDescend, Mode::kTouchDown, Mode::kShutOff};
 
 TEST(LandingController, LandsThroughEveryModeInOrder) {
-  ControllerOptions o;
+  ControllerOptions o = point_model_options();
   o.wind_from_deg = 120;
   o.wind_kmh = 15;
   Flight f(o);
@@ -112,7 +119,7 @@ TEST(LandingController, LandsInWindFromAnywhere) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0, 1);
   for (int run = 0; run < 12; ++run) {
-    ControllerOptions o;
+    ControllerOptions o = point_model_options();
     o.wind_from_deg = 360 * u(rng);
     o.wind_kmh = 30 * u(rng);
     Flight f(o);
@@ -130,7 +137,7 @@ TEST(LandingController, LandsInWindFromAnywhere) {
 
 TEST(LandingController, TransitionsHappenOnlyWhenTheirConditionsHold) {
   // Log what the controller sees at each transition and check figure 5's condition.
-  ControllerOptions o;
+  ControllerOptions o = point_model_options();
   LandingController c(o);
   PointHeli heli;
   heli.p = {8, -6, -7};
@@ -173,7 +180,7 @@ TEST(LandingController, TransitionsHappenOnlyWhenTheirConditionsHold) {
 }
 
 TEST(LandingController, ApproachesAtTheLimitedSpeed) {
-  Flight f(ControllerOptions{});
+  Flight f(point_model_options());
   f.heli.p = {-15, 0, -5};
   double max_vhor = 0;
   for (int i = 0; i < 1500; ++i) {
@@ -185,7 +192,7 @@ TEST(LandingController, ApproachesAtTheLimitedSpeed) {
 }
 
 TEST(LandingController, AbortsOnALostEstimateAndRetries) {
-  Flight f(ControllerOptions{});
+  Flight f(point_model_options());
   f.heli.p = {-10, 5, -6};
   f.fly(300, [](double t) { return t < 20 || t > 30; });  // the filter gives up for 10 s mid-approach
   std::vector<Mode> m = f.modes();
@@ -197,7 +204,7 @@ TEST(LandingController, AbortsOnALostEstimateAndRetries) {
 }
 
 TEST(LandingController, GivesUpWhenThePadIsNeverFound) {
-  ControllerOptions o;
+  ControllerOptions o = point_model_options();
   o.find_timeout_s = 10;
   Flight f(o);
   f.heli.p = {0, 0, -8};

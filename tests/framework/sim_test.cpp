@@ -72,6 +72,19 @@ TEST(Sim, SimExecDelaysOutputsByExactlyThatMuch) {
   EXPECT_EQ(report["paths"][0]["latency_ms"]["mean"], 30.0);
 }
 
+TEST(Sim, SimLatencyDelaysOutputsWithoutMakingTheStageBusy) {
+  // A 100 Hz chain through a stage with a 30 ms pipeline latency: every
+  // message still arrives (the stage is never busy), each 30 ms late.
+  auto report = testutil::run(graph(std::regex_replace(chain(R"(sim_latency_ms="30")"), std::regex(R"(rate_hz="10")"),
+                                                       R"(rate_hz="100")")),
+                              {.duration_s = 1.0});
+  EXPECT_EQ(stage_report(report, "r")["runs"], 100);
+  EXPECT_EQ(stage_report(report, "r")["overruns"], 0);
+  EXPECT_EQ(report["s"]["received"], 97) << "the last three are still in flight at the end";
+  EXPECT_EQ(report["paths"][0]["latency_ms"]["max"], 30.0);
+  EXPECT_EQ(report["paths"][0]["latency_ms"]["mean"], 30.0);
+}
+
 TEST(Sim, RunsLongerThanThePeriodOverrunAndSkipReleases) {
   auto report = testutil::run(graph(R"(
     <stage name="w" type="testkit.workload" rate_hz="100" sim_exec_ms="25" deadline_ms="10"/>)"),

@@ -3,6 +3,7 @@
 #include "hover_stage.hpp"
 #include "imu_stage.hpp"
 #include "ptu_stage.hpp"
+#include "vision_pose_stage.hpp"
 #include "world_stage.hpp"
 
 #include <alight/plugin.hpp>
@@ -15,4 +16,6 @@ ALIGHT_PLUGIN("sim", "1.0",
               ALIGHT_STAGE(sim::PtuStage, "sim.ptu",
                            "Stepper pan/tilt unit with limits, latency and resolution"),
               ALIGHT_STAGE(sim::HoverStage, "sim.hover",
-                           "Position hold from the TRUE state (demos and tests only)"))
+                           "Position hold from the TRUE state (demos and tests only)"),
+              ALIGHT_STAGE(sim::VisionPoseStage, "sim.vision_pose",
+                           "Stand-in for the vision system: the TRUE pose with noise (tests, fast studies)"))

@@ -58,8 +58,8 @@ struct ControllerOptions {
   double descend_vz = 0.2;             ///< sink rate in DESCEND [m/s]
   double touchdown_vz = 0.2;           ///< sink rate in TOUCH_DOWN [m/s]
   double shutoff_height = 0.1;         ///< TOUCH_DOWN → SHUT_OFF below this height [m]
-  double throttle_ramp_s = 1.0;        ///< throttle from 1 to 0 [s]
-  double gear_height = 0.0;            ///< body origin above the bottom of the skids [m]: h = −z − gear_height
+  double throttle_ramp_s = 1.5;        ///< throttle from 1 to 0 [s]
+  double gear_height = 0.7;            ///< body origin above the bottom of the skids [m]: h = −z − gear_height
   // Transition conditions (figure 5).
   double aim_yaw_tol_deg = 5;
   double approach_pos_tol = 2.0, approach_h_tol = 0.4, approach_vz_tol = 0.1, approach_vhor_tol = 0.3,

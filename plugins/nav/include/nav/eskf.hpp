@@ -51,8 +51,8 @@ enum class Gate {
 
 struct EskfOptions {
   InsOptions ins;
-  double accel_noise = 0.05;        ///< white noise of the prefiltered specific force [m/s²/√Hz]
-  double gyro_noise = 0.002;        ///< white noise plus unmodelled gyro bias [rad/s/√Hz]
+  double accel_noise = 0.01;        ///< white noise of the prefiltered specific force [m/s²/√Hz]
+  double gyro_noise = 0.0005;       ///< white noise plus unmodelled gyro bias [rad/s/√Hz]
   double accel_bias_sigma = 0.1;    ///< steady-state σ of the bias process [m/s²]
   double accel_bias_tau_s = 600;    ///< its correlation time 1/β [s]
   double init_sigma_v = 0.5;        ///< [m/s]
