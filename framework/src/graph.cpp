@@ -28,6 +28,11 @@ std::string Problem::str() const {
 Graph::Graph(std::unique_ptr<detail::Engine> engine) : engine_(std::move(engine)) {}
 Graph::~Graph() = default;
 
+bool Graph::has_param(std::string_view stage, std::string_view param) const {
+  const detail::StageRuntime* s = engine_->find_stage(stage);
+  return s && s->spec.find_param(param);
+}
+
 std::unique_ptr<Graph> Graph::load(const std::string& path, const LoadOptions& options,
                                    std::vector<Problem>& problems) {
   size_t before = problems.size();

@@ -3,6 +3,7 @@
 // parallel `alight run` processes. Writes runs.csv, summary.json and plots.
 
 #include <alight/plugin.hpp>
+#include <alight/runtime.hpp>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -199,6 +200,32 @@ int campaign_main(int argc, char** argv) {
     std::fprintf(stderr, "alight campaign: cannot create '%s': %s\n", out.c_str(), ec.message().c_str());
     return 1;
   }
+  // Load the graph once: it must be valid, and scenario overrides go only to the
+  // stages and parameters it has (a graph without a camera takes no sun for it).
+  std::vector<alight::Problem> problems;
+  alight::LoadOptions load;
+  load.sets = sets;
+  auto probe = alight::Graph::load(graph, load, problems);
+  if (!probe) {
+    for (const alight::Problem& p : problems) std::fprintf(stderr, "%s\n", p.str().c_str());
+    return 1;
+  }
+  for (const char* needed : {"world.position_n", "judge.touchdown_ne_m"}) {
+    std::string n = needed;
+    if (!probe->has_param(n.substr(0, n.find('.')), n.substr(n.find('.') + 1))) {
+      std::fprintf(stderr, "alight campaign: the graph needs a stage '%s' with parameter '%s'\n", n.substr(0, n.find('.')).c_str(),
+                   n.substr(n.find('.') + 1).c_str());
+      return 1;
+    }
+  }
+  auto applicable = [&](const std::vector<std::string>& overrides) {
+    std::vector<std::string> out;
+    for (const std::string& o : overrides) {
+      const size_t dot = o.find('.'), eq = o.find('=');
+      if (probe->has_param(o.substr(0, dot), o.substr(dot + 1, eq - dot - 1))) out.push_back(o);
+    }
+    return out;
+  };
   const std::string exe = fs::read_symlink("/proc/self/exe", ec).string();
   const std::string abs_out = fs::absolute(out).string();
 
@@ -209,8 +236,8 @@ int campaign_main(int argc, char** argv) {
     j.report = abs_out + "/runs/" + name + ".json";
     j.log = abs_out + "/runs/" + name + ".log";
     j.args = {"run", graph, "--seed", std::to_string(s.seed), "--report", j.report, "--quiet"};
-    for (const std::string& x : scenario_sets(s)) j.args.insert(j.args.end(), {"--set", x});
-    for (const std::string& x : more) j.args.insert(j.args.end(), {"--set", x});
+    for (const std::string& x : applicable(scenario_sets(s))) j.args.insert(j.args.end(), {"--set", x});
+    for (const std::string& x : applicable(more)) j.args.insert(j.args.end(), {"--set", x});
     for (const std::string& x : sets) j.args.insert(j.args.end(), {"--set", x});
     return j;
   };

@@ -85,6 +85,10 @@ class Graph {
 
   RunResult run(const RunOptions& options);
 
+  /// Whether the graph has a stage `stage` with a parameter `param` (tools that
+  /// build --set overrides for several graphs ask first).
+  bool has_param(std::string_view stage, std::string_view param) const;
+
   /// For tools: the engine behind the graph.
   detail::Engine& engine() { return *engine_; }
 
