@@ -179,6 +179,7 @@ struct ThreadConfig {
   std::string name;
   int priority = 0;  // SCHED_FIFO priority, 0 = normal scheduling
   int cpu = -1;
+  int spin_us = 0;   // poll this long for work before sleeping (normal-priority threads only)
   Location where;
 };
 

@@ -213,7 +213,7 @@ class Builder {
   }
 
   void threads() {
-    engine_->threads.push_back(ThreadConfig{"main", 0, -1, {doc_.root.file, doc_.root.line}});
+    engine_->threads.push_back(ThreadConfig{"main", 0, -1, 0, {doc_.root.file, doc_.root.line}});
     for (const XmlElement& e : doc_.elements) {
       if (e.tag != "thread") continue;
       const std::string& name = *e.attr("name");
@@ -227,7 +227,7 @@ class Builder {
         continue;
       }
       if (!t) {
-        engine_->threads.push_back(ThreadConfig{name, 0, -1, {}});
+        engine_->threads.push_back(ThreadConfig{name, 0, -1, 0, {}});
         t = &engine_->threads.back();
       }
       t->where = {e.file, e.line};
@@ -235,6 +235,12 @@ class Builder {
         if (*p < 0 || *p > 99) problem(e, ctx + "attribute priority: " + std::to_string(*p) + " is out of range [0, 99]");
         else t->priority = static_cast<int>(*p);
       }
+      if (auto sp = number<int64_t>(e, "spin_us", ctx)) {
+        if (*sp < 0 || *sp > 10000) problem(e, ctx + "attribute spin_us: " + std::to_string(*sp) + " is out of range [0, 10000]");
+        else t->spin_us = static_cast<int>(*sp);
+      }
+      if (t->spin_us > 0 && t->priority > 0)
+        problem(e, ctx + "spin_us needs normal scheduling: a spinning SCHED_FIFO thread could starve the others");
       if (auto c = number<int64_t>(e, "cpu", ctx)) {
         if (*c < 0 || *c > 1023) problem(e, ctx + "attribute cpu: " + std::to_string(*c) + " is out of range [0, 1023]");
         else t->cpu = static_cast<int>(*c);

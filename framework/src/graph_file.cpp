@@ -31,7 +31,7 @@ const std::vector<ElementSchema>& schema() {
       {"plugin", {}, {"name", "path"}},
       {"plugin_dir", {"path"}, {}},
       {"include", {"file"}, {}},
-      {"thread", {"name"}, {"priority", "cpu"}},
+      {"thread", {"name"}, {"priority", "cpu", "spin_us"}},
       {"stage",
        {"name", "type"},
        {"rate_hz", "offset_ms", "trigger", "deadline_ms", "on_miss", "on_error", "on_fault", "thread",

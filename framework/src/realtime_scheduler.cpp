@@ -250,6 +250,21 @@ void RealtimeScheduler::worker_main(Worker& w) {
       continue;
     }
 
+    // Optionally poll a little before sleeping: a message that follows soon is
+    // then taken without a futex wake-up (which costs tens of µs on a VM).
+    if (w.config.spin_us > 0) {
+      const int64_t until = std::min<int64_t>(next_wake, now + int64_t{w.config.spin_us} * 1000);
+      StageRuntime* got = nullptr;
+      while (!got && !stop_.load(std::memory_order_relaxed) && monotonic_now().ns < until) {
+        for (int i = 0; i < 32 && !(got = w.ready.pop()); ++i) __builtin_ia32_pause();
+      }
+      if (got) {
+        w.local_ready.push_back(got);
+        continue;
+      }
+      if (monotonic_now().ns >= next_wake) continue;
+    }
+
     // Nothing to do: sleep until the next release or a message. A stop is
     // noticed within 100 ms at the latest.
     uint32_t seen = w.wake_word.load(std::memory_order_seq_cst);

@@ -135,7 +135,8 @@ void report_latency(benchmark::State& state, const nlohmann::json& path) {
 /// (the hand-over, the wake-up of the relay's thread, and the relay's short run).
 void BM_RealtimeHop(benchmark::State& state) {
   const bool cross = state.range(0) != 0;
-  const std::string threads = R"(<thread name="a"/><thread name="b"/>)";
+  const int spin_us = static_cast<int>(state.range(1));
+  const std::string threads = R"(<thread name="a"/><thread name="b" spin_us=")" + std::to_string(spin_us) + R"("/>)";
   std::string xml = std::string("<graph>") + threads + R"(
     <stage name="c" type="testkit.counter" rate_hz="1000" thread="a"><param name="stamp_now" value="true"/></stage>
     <stage name="r0" type="testkit.relay" trigger="in" thread=")" + (cross ? "b" : "a") + R"("/>
@@ -152,7 +153,13 @@ void BM_RealtimeHop(benchmark::State& state) {
   }
   report_latency(state, report["paths"][0]);
 }
-BENCHMARK(BM_RealtimeHop)->ArgName("cross_thread")->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_RealtimeHop)
+    ->ArgNames({"cross_thread", "spin_us"})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 1100})  // the reader polls ≥ one period: it never sleeps
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 // ---- Release jitter ---------------------------------------------------------------------
 
