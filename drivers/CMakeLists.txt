@@ -1,4 +1,4 @@
-foreach(driver sim)
+foreach(driver sim sim_camera)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${driver}/CMakeLists.txt)
     add_subdirectory(${driver})
   endif()

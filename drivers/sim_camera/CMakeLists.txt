@@ -1,0 +1,27 @@
+# The simulated pan/tilt camera (docs/camera.md): a renderer of the landing pad
+# as a plain library (sim_camera_render: no framework types; tested and
+# benchmarked directly), the stage sim.camera over it, and the commands
+# `alight render` and `alight pad`.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+
+add_library(sim_camera_render STATIC
+  src/camera_pose.cpp
+  src/data_paths.cpp
+  src/exposure_model.cpp
+  src/ground_texture.cpp
+  src/helicopter_shadow.cpp
+  src/motion_blur.cpp
+  src/pad_renderer.cpp
+  src/pad_svg.cpp
+  src/ray_table.cpp
+)
+set_target_properties(sim_camera_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(sim_camera_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sim_camera_render PUBLIC landing_common)
+target_compile_definitions(sim_camera_render PRIVATE ALIGHT_SOURCE_CAMERAS_DIR="${PROJECT_SOURCE_DIR}/cameras")
+
+alight_add_plugin(sim_camera SOURCES src/camera_stage.cpp src/commands.cpp
+                  LIBS sim_camera_render opencv_imgcodecs CLI11::CLI11)
+# The hot loops call sqrt on values known to be non-negative; without errno
+# handling the compiler may inline and vectorise them.
+target_compile_options(sim_camera_render PRIVATE -fno-math-errno)

@@ -1,0 +1,111 @@
+#pragma once
+/// Renders the landing pad lying on its ground as a calibrated camera sees it.
+///
+/// Per pixel: the undistorted ray of the pixel centre (RayTable, exact through
+/// the calibration's lens distortion) meets the ground plane z_p = 0; the
+/// reflectance there is that of a black disc, a white inner code disc, the white
+/// pad square or the procedural ground. Edges are area-sampled: near the boundary
+/// of a disc, an inner disc or the square, the pixel's coverage of the shape is
+/// the exact coverage of a unit pixel square by the edge linearised at the pixel
+/// centre (signed distance in pad coordinates over the gradient of that distance
+/// in pixels, through the local ray Jacobian); circles under 3 px radius are
+/// supersampled with up to 16×16 such sub-pixels. Light: the sun (azimuth,
+/// elevation) and the sky on Lambertian surfaces, optionally minus the
+/// helicopter's shadow. The output is E·ρ [W/m²] per pixel; exposure_model.hpp
+/// turns it into grey levels. docs/camera.md has the details.
+
+#include <sim_camera/camera_pose.hpp>
+#include <sim_camera/ground_texture.hpp>
+#include <sim_camera/helicopter_shadow.hpp>
+#include <sim_camera/ray_table.hpp>
+
+#include <landing/camera_model.hpp>
+#include <landing/pad.hpp>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+namespace sim_camera {
+
+/// Sun and sky.
+struct Lighting {
+  double sun_azimuth = 135 * M_PI / 180;   ///< direction towards the sun, clockwise from north [rad]
+  double sun_elevation = 45 * M_PI / 180;  ///< above the horizon [rad]
+  double sun_irradiance = 1000;            ///< direct sunlight on a surface facing the sun [W/m²]
+  double sky_irradiance = 100;             ///< diffuse skylight on a horizontal surface [W/m²]
+
+  /// Unit vector towards the sun in the pad frame (x east, y north, z up).
+  Eigen::Vector3d to_sun_p() const;
+  /// Irradiance of a horizontal surface in full light: E_sun max(sin e, 0) + E_sky [W/m²].
+  double ground_irradiance() const;
+  /// The same in the helicopter's shadow: E_sky [W/m²].
+  double shadow_irradiance() const { return sky_irradiance; }
+};
+
+struct Scene {
+  Ground ground = Ground::kGrass;
+  uint64_t ground_seed = 1;         ///< seeds the ground texture
+  double white_reflectance = 0.8;   ///< the pad's white (matte) [0..1]
+  double black_reflectance = 0.05;  ///< the discs' black [0..1]
+  /// Sky radiance, as the E·ρ of a surface of reflectance `sky_factor` in full light.
+  double sky_factor = 1.0;
+  Lighting lighting;
+};
+
+class PadRenderer {
+ public:
+  /// Precondition: camera and pad valid (as their loaders return them).
+  PadRenderer(const landing::CameraModel& camera, const landing::Pad& pad, const Scene& scene);
+
+  /// Renders E·ρ [W/m²] into `out` (width × height floats, row-major): the mean
+  /// over `poses`, the sub-exposures of a moving camera (one pose: a still
+  /// frame). `shadow` may be null (no shadow). A camera at or below the ground
+  /// plane sees black. Precondition: out.size() == width·height, poses not empty.
+  void render(std::span<const CameraPose> poses, const ShadowCaster* shadow, std::span<float> out) const;
+  /// One still frame, no shadow.
+  std::vector<float> render(const CameraPose& pose) const;
+
+  const landing::CameraModel& camera() const { return camera_; }
+  const landing::Pad& pad() const { return pad_; }
+  const Scene& scene() const { return scene_; }
+  const GroundTexture& ground() const { return *ground_; }
+  int width() const { return camera_.width(); }
+  int height() const { return camera_.height(); }
+
+  /// Circles smaller than this radius [px] are supersampled.
+  static constexpr float kSupersampleBelowPx = 3.0f;
+
+  struct PoseConstants;  ///< internal
+
+ private:
+  struct Disc {
+    float cx, cy, r, ri;  // centre, radius, inner (white) radius [m]; ri = 0: solid
+  };
+  template <bool kAccumulate, bool kShadow>
+  void render_pose(const CameraPose& pose, const ShadowCaster* shadow, float* out) const;
+  /// Reflectance at a ground point (X, Y) [m] within the pad square's reach
+  /// (|X|, |Y| < half side + w), for pixel (u, v) of footprint bound w [m].
+  float pad_reflectance(float X, float Y, float w, float dither, const PoseConstants& k, int u, int v) const;
+
+  landing::CameraModel camera_;
+  landing::Pad pad_;
+  Scene scene_;
+  std::shared_ptr<const RayTable> rays_;
+  std::shared_ptr<const GroundTexture> ground_;
+  std::vector<Disc> discs_;
+  std::vector<uint16_t> all_discs_;
+  // Uniform grid over the pad square and one cell of margin; a cell lists the
+  // discs within one cell size of it (CSR: cell_start_, cell_discs_).
+  int grid_n_ = 0;
+  float grid_lo_ = 0, cell_ = 1, inv_cell_ = 1;
+  std::vector<uint32_t> cell_start_;
+  std::vector<uint16_t> cell_discs_;
+  float half_ = 1;  // half the square's side [m]
+  float white_ = 0.8f, black_ = 0.05f;
+};
+
+}  // namespace sim_camera

@@ -1,0 +1,233 @@
+// The plugin `sim_camera`: the simulated pan/tilt camera stage and the commands
+// `alight render` and `alight pad`.
+
+#include <sim_camera/camera_pose.hpp>
+#include <sim_camera/data_paths.hpp>
+#include <sim_camera/exposure_model.hpp>
+#include <sim_camera/fast_random.hpp>
+#include <sim_camera/helicopter_shadow.hpp>
+#include <sim_camera/motion_blur.hpp>
+#include <sim_camera/pad_renderer.hpp>
+
+#include <landing/camera_model.hpp>
+#include <landing/frames.hpp>
+#include <landing/messages.hpp>
+#include <landing/pad.hpp>
+
+#include <alight/alight.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+namespace sim_camera {
+
+int render_main(int argc, char** argv);
+int pad_main(int argc, char** argv);
+
+namespace {
+
+bool finite(const landing::VehicleTruth& t) {
+  return t.p_n.allFinite() && t.v_n.allFinite() && t.q_n_b.coeffs().allFinite() && t.omega_b.allFinite() &&
+         t.q_n_b.norm() > 0.5;
+}
+
+}  // namespace
+
+/// The simulated camera on its pan/tilt unit: renders the pad as the camera on
+/// the vehicle sees it, through the calibration's lens, with exposure, noise,
+/// motion blur, sun and the vehicle's shadow.
+/// Inputs:  truth (VehicleTruth, latest), ptu (PtuState, latest; optional:
+///          without it the camera looks straight down), exposure
+///          (ExposureCommand, latest; optional: else the shutter_ms and gain parameters).
+/// Outputs: image (Image): stamped with the middle of the exposure, which ends at
+///          the stage's release; carries the shutter and gain used.
+/// Graph:   <stage name="camera" type="sim.camera" rate_hz="20"/>
+class CameraStage final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override {
+    truth_ = spec.input<landing::VehicleTruth>("truth").doc("vehicle pose and rates (extrapolated to the exposure)");
+    ptu_ = spec.input<landing::PtuState>("ptu").optional().doc("pan/tilt angles; unconnected: straight down");
+    exposure_ = spec.input<landing::ExposureCommand>("exposure").optional().doc("shutter and gain to use");
+    image_ = spec.output<landing::Image>("image").doc("8-bit grey frame, stamped with the middle of its exposure");
+    camera_file_ = spec.param<std::string>("camera_file", "")
+                       .doc("calibration, OpenCV YAML; empty: <prefix>/share/alight/cameras/default_384x288.yaml");
+    pad_file_ = spec.param<std::string>("pad_file", "").doc("pad file; empty: the default pad (pads/witas5.xml)");
+    mount_ = spec.param<std::vector<double>>("mount_offset_m", std::vector<double>{0.3, 0.0, 0.5})
+                 .size(3)
+                 .range(-20, 20)
+                 .unit("m")
+                 .doc("camera centre in the body frame (FRD: forward, right, down)");
+    ground_ = spec.param<std::string>("ground", "grass")
+                  .one_of({"grass", "snow", "concrete"})
+                  .doc("ground texture around the pad");
+    sun_azimuth_ = spec.param<double>("sun_azimuth_deg", 135.0).range(-360, 360).unit("deg")
+                       .doc("direction towards the sun, clockwise from north");
+    sun_elevation_ = spec.param<double>("sun_elevation_deg", 45.0).range(0, 90).unit("deg").doc("sun above the horizon");
+    sun_irradiance_ = spec.param<double>("sun_irradiance_w_m2", 1000.0).range(0, 1e5).unit("W/m^2")
+                          .doc("direct sunlight on a surface facing the sun");
+    sky_irradiance_ = spec.param<double>("sky_irradiance_w_m2", 100.0).range(0, 1e5).unit("W/m^2")
+                          .doc("diffuse skylight on the ground");
+    shadow_ = spec.param<bool>("shadow", true).doc("cast the helicopter's shadow on the ground and the pad");
+    shutter_ms_ = spec.param<double>("shutter_ms", 4.0).range(0.001, 1000).unit("ms")
+                      .doc("shutter time until an exposure command arrives");
+    gain_ = spec.param<double>("gain", 1.0).range(0.001, 1000).doc("iris/gain factor until an exposure command arrives");
+    response_ = spec.param<double>("response", 50.0).range(1e-9, 1e12).unit("DN/(W/m^2*s)")
+                    .doc("radiometric constant: grey level per E*rho and second at gain 1");
+    noise_ = spec.param<bool>("noise", true).doc("photon (shot) noise and read noise");
+    full_well_ = spec.param<double>("full_well_e", 10000.0).range(255, 1e9).unit("e-").doc("electrons at 255 DN");
+    read_noise_ = spec.param<double>("read_noise_e", 15.0).range(0, 1e6).unit("e-").doc("read noise, rms");
+    blur_samples_ = spec.param<int>("blur_max_samples", 8).range(1, 64)
+                        .doc("sub-exposures at most for motion blur (1: no blur)");
+    blur_px_ = spec.param<double>("blur_px_per_sample", 1.0).range(0.05, 1000).unit("px")
+                   .doc("one sub-exposure per this much image motion during the exposure");
+    white_ = spec.param<double>("white_reflectance", 0.8).range(0, 1).doc("the pad's white");
+    black_ = spec.param<double>("black_reflectance", 0.05).range(0, 1).doc("the discs' black");
+  }
+
+  alight::Status start(alight::Context& ctx) override {
+    name_ = ctx.stage_name();
+    const std::string camera_path = camera_file_->empty() ? default_camera_path() : ctx.resolve_path(*camera_file_);
+    const std::string pad_path = pad_file_->empty() ? landing::Pad::default_path() : ctx.resolve_path(*pad_file_);
+    std::string error;
+    auto camera = landing::CameraModel::load(camera_path, error);
+    if (!camera) return alight::Status::error("camera_file: " + error);
+    auto pad = landing::Pad::load(pad_path, error);
+    if (!pad) return alight::Status::error("pad_file: " + error);
+    sensor_.response = *response_;
+    sensor_.full_well_e = *full_well_;
+    sensor_.read_noise_e = *read_noise_;
+    sensor_.noise = *noise_;
+    if (auto problem = sensor_.check()) return alight::Status::error(*problem);
+    if (*black_ >= *white_) return alight::Status::error("black_reflectance must be below white_reflectance");
+
+    Scene scene;
+    scene.ground = *parse_ground(*ground_);
+    scene.ground_seed = hash64(ctx.seed(), 0x67726f756e64ull);
+    scene.white_reflectance = *white_;
+    scene.black_reflectance = *black_;
+    scene.lighting.sun_azimuth = *sun_azimuth_ * M_PI / 180;
+    scene.lighting.sun_elevation = *sun_elevation_ * M_PI / 180;
+    scene.lighting.sun_irradiance = *sun_irradiance_;
+    scene.lighting.sky_irradiance = *sky_irradiance_;
+    renderer_ = std::make_unique<PadRenderer>(*camera, *pad, scene);
+    if (const int bad = RayTable::for_camera(*camera)->invalid_pixels())
+      ctx.warn(camera_path + ": the lens model cannot be inverted at " + std::to_string(bad) +
+               " pixels; they stay black");
+    radiance_.assign(static_cast<size_t>(camera->width()) * camera->height(), 0.0f);
+    mount_b_ = Eigen::Vector3d((*mount_)[0], (*mount_)[1], (*mount_)[2]);
+    silhouette_ = Silhouette::helicopter();
+    return alight::Status::ok();
+  }
+
+  alight::Status process(alight::Context& ctx) override {
+    const landing::VehicleTruth* truth = truth_.latest();
+    if (!truth) {
+      ++skipped_;  // nothing to see before the world's first state
+      return alight::Status::ok();
+    }
+    if (!finite(*truth)) return alight::Status::error("vehicle truth is not finite");
+    const landing::PtuState* ptu = ptu_.connected() ? ptu_.latest() : nullptr;
+    if (ptu && !(std::isfinite(ptu->pan_rad) && std::isfinite(ptu->tilt_rad) && std::isfinite(ptu->pan_rate_rad_s) &&
+                 std::isfinite(ptu->tilt_rate_rad_s)))
+      return alight::Status::error("PTU state is not finite");
+    Exposure exposure{*shutter_ms_ * 1e-3, *gain_};
+    if (const landing::ExposureCommand* cmd = exposure_.connected() ? exposure_.latest() : nullptr) {
+      if (!(std::isfinite(cmd->shutter_s) && cmd->shutter_s > 0 && std::isfinite(cmd->gain) && cmd->gain > 0))
+        return alight::Status::error("exposure command out of range (shutter " + std::to_string(cmd->shutter_s) +
+                                     " s, gain " + std::to_string(cmd->gain) + ")");
+      exposure = {cmd->shutter_s, cmd->gain};
+    }
+
+    // The exposure ends at this release; the image is stamped with its middle.
+    const alight::Time t_end = ctx.release_time();
+    const double t_open = t_end.seconds() - exposure.shutter_s;
+    const Eigen::Quaterniond q0 = truth->q_n_b.normalized();
+    auto vehicle_at = [&](double t, Eigen::Vector3d& p_n, Eigen::Quaterniond& q_n_b) {
+      const double dt = t - truth->header.stamp.seconds();
+      p_n = truth->p_n + truth->v_n * dt;
+      const Eigen::Vector3d turn = truth->omega_b * dt;
+      const double angle = turn.norm();
+      q_n_b = angle > 0 ? q0 * Eigen::Quaterniond(Eigen::AngleAxisd(angle, turn / angle)) : q0;
+    };
+    auto pose_at = [&](double fraction) {
+      const double t = t_open + fraction * exposure.shutter_s;
+      Eigen::Vector3d p_n;
+      Eigen::Quaterniond q_n_b;
+      vehicle_at(t, p_n, q_n_b);
+      double pan = 0, tilt = M_PI / 2;
+      if (ptu) {
+        const double dt = t - ptu->header.stamp.seconds();
+        pan = ptu->pan_rad + ptu->pan_rate_rad_s * dt;
+        tilt = ptu->tilt_rad + ptu->tilt_rate_rad_s * dt;
+      }
+      return camera_pose_from_vehicle(p_n, q_n_b, pan, tilt, mount_b_);
+    };
+    const std::vector<CameraPose> poses =
+        exposure_poses(pose_at, renderer_->camera(), BlurOptions{*blur_samples_, *blur_px_});
+
+    std::optional<ShadowCaster> caster;
+    if (*shadow_ && *sun_elevation_ > 0 && *sun_irradiance_ > 0) {
+      Eigen::Vector3d p_n;
+      Eigen::Quaterniond q_n_b;
+      vehicle_at(t_open + 0.5 * exposure.shutter_s, p_n, q_n_b);
+      const Eigen::Matrix3d R_p_n = landing::R_n_p().transpose();
+      caster.emplace(silhouette_, R_p_n * q_n_b.toRotationMatrix(), R_p_n * p_n,
+                     renderer_->scene().lighting.to_sun_p());
+    }
+    renderer_->render(poses, caster ? &*caster : nullptr, radiance_);
+
+    landing::Image image;
+    image.header.stamp = t_end - alight::from_seconds(0.5 * exposure.shutter_s);
+    image.width = renderer_->width();
+    image.height = renderer_->height();
+    image.pixels.resize(radiance_.size());
+    expose(radiance_, sensor_, exposure, hash64(ctx.seed(), frame_), image.pixels);
+    image.shutter_s = exposure.shutter_s;
+    image.gain = exposure.gain;
+    image.frame = frame_++;
+    sub_exposures_ += poses.size();
+    if (poses.size() > 1) ++blurred_;
+    image_.send(std::move(image));
+    return alight::Status::ok();
+  }
+
+  void report(alight::Report& r) const override {
+    char json[256];
+    std::snprintf(json, sizeof json, R"({"frames":%llu,"skipped_no_truth":%llu,"blurred":%llu,"sub_exposures":%llu})",
+                  static_cast<unsigned long long>(frame_), static_cast<unsigned long long>(skipped_),
+                  static_cast<unsigned long long>(blurred_), static_cast<unsigned long long>(sub_exposures_));
+    r.add_json(name_, json);
+  }
+
+ private:
+  alight::Input<landing::VehicleTruth> truth_;
+  alight::Input<landing::PtuState> ptu_;
+  alight::Input<landing::ExposureCommand> exposure_;
+  alight::Output<landing::Image> image_;
+  alight::Param<std::string> camera_file_, pad_file_, ground_;
+  alight::Param<std::vector<double>> mount_;
+  alight::Param<double> sun_azimuth_, sun_elevation_, sun_irradiance_, sky_irradiance_, shutter_ms_, gain_, response_,
+      full_well_, read_noise_, blur_px_, white_, black_;
+  alight::Param<bool> shadow_, noise_;
+  alight::Param<int> blur_samples_;
+
+  std::string name_;
+  std::unique_ptr<PadRenderer> renderer_;
+  SensorModel sensor_;
+  Silhouette silhouette_;
+  Eigen::Vector3d mount_b_ = Eigen::Vector3d::Zero();
+  std::vector<float> radiance_;
+  uint64_t frame_ = 0, skipped_ = 0, blurred_ = 0, sub_exposures_ = 0;
+};
+
+}  // namespace sim_camera
+
+ALIGHT_PLUGIN("sim_camera", "1.0",
+              ALIGHT_STAGE(sim_camera::CameraStage, "sim.camera",
+                           "Simulated pan/tilt camera: renders the landing pad from the vehicle's pose"))
+
+ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("render", "render one camera frame of the pad from a pose (PNG)",
+                                      &sim_camera::render_main),
+                       ALIGHT_COMMAND("pad", "write the pad as a printable 1:1 SVG drawing", &sim_camera::pad_main))

@@ -1,0 +1,126 @@
+#include <sim_camera/fast_random.hpp>
+#include <sim_camera/ground_texture.hpp>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <map>
+#include <mutex>
+
+namespace sim_camera {
+
+std::optional<Ground> parse_ground(std::string_view name) {
+  if (name == "grass") return Ground::kGrass;
+  if (name == "snow") return Ground::kSnow;
+  if (name == "concrete") return Ground::kConcrete;
+  return std::nullopt;
+}
+
+std::string_view ground_name(Ground ground) {
+  switch (ground) {
+    case Ground::kGrass: return "grass";
+    case Ground::kSnow: return "snow";
+    case Ground::kConcrete: return "concrete";
+  }
+  return "?";
+}
+
+namespace {
+
+/// One octave of periodic value noise on an n×n tile: uniform random values in
+/// [−1, 1] on a lattice of cells × cells (cells divides n), smoothly
+/// interpolated, times `amplitude`; added to `tile`.
+void add_value_noise(std::vector<float>& tile, int n, int cells, float amplitude, FastRandom& rng) {
+  std::vector<float> lattice(static_cast<size_t>(cells) * cells);
+  for (float& v : lattice) v = static_cast<float>(2 * rng.uniform() - 1);
+  if (cells == n) {
+    for (size_t i = 0; i < tile.size(); ++i) tile[i] += amplitude * lattice[i];
+    return;
+  }
+  const int per_cell = n / cells;
+  std::vector<float> weight(per_cell);
+  for (int i = 0; i < per_cell; ++i) {
+    const float t = static_cast<float>(i) / per_cell;
+    weight[i] = t * t * (3 - 2 * t);
+  }
+  for (int y = 0; y < n; ++y) {
+    const int y0 = y / per_cell, y1 = (y0 + 1) % cells;
+    const float sy = weight[y % per_cell];
+    for (int x = 0; x < n; ++x) {
+      const int x0 = x / per_cell, x1 = (x0 + 1) % cells;
+      const float sx = weight[x % per_cell];
+      const float a = lattice[y0 * cells + x0], b = lattice[y0 * cells + x1];
+      const float c = lattice[y1 * cells + x0], d = lattice[y1 * cells + x1];
+      const float top = a + (b - a) * sx, bottom = c + (d - c) * sx;
+      tile[static_cast<size_t>(y) * n + x] += amplitude * (top + (bottom - top) * sy);
+    }
+  }
+}
+
+/// Mean reflectance, limits and octaves (lattice cells a side of the 15.36 m
+/// tile, amplitude) of each ground.
+struct Recipe {
+  float mean, lo, hi;
+  std::vector<std::pair<int, float>> octaves;
+};
+
+Recipe recipe(Ground g) {
+  switch (g) {
+    case Ground::kGrass:  // dark and busy: blades, tufts, patches of a few metres
+      return {0.14f, 0.03f, 0.40f,
+              {{1024, 0.05f}, {512, 0.04f}, {256, 0.03f}, {64, 0.02f}, {16, 0.02f}, {4, 0.02f}}};
+    case Ground::kSnow:  // bright and smooth: drifts
+      return {0.85f, 0.60f, 0.94f, {{1024, 0.008f}, {256, 0.01f}, {32, 0.02f}, {8, 0.02f}, {2, 0.02f}}};
+    case Ground::kConcrete:  // mid grey: fine grain and stains
+      return {0.36f, 0.15f, 0.60f,
+              {{1024, 0.035f}, {512, 0.02f}, {128, 0.015f}, {32, 0.03f}, {8, 0.02f}, {4, 0.03f}}};
+  }
+  return {};
+}
+
+}  // namespace
+
+GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
+  const Recipe r = recipe(kind);
+  FastRandom rng(hash64(seed, static_cast<uint64_t>(kind) + 0x67726f756e64ull));
+  std::vector<float> tile(static_cast<size_t>(kSize) * kSize, r.mean);
+  for (auto [cells, amplitude] : r.octaves) add_value_noise(tile, kSize, cells, amplitude, rng);
+  for (float& v : tile) v = std::clamp(v, r.lo, r.hi);
+
+  // Mip levels by 2 × 2 box filtering, down to 4 × 4; beyond, the mean.
+  int n = kSize;
+  for (int32_t l = 0; l < kLevels; ++l) {
+    Level level;
+    level.mask = static_cast<uint32_t>(n - 1);
+    level.shift = static_cast<uint32_t>(std::countr_zero(static_cast<unsigned>(n)));
+    level.texels = tile;
+    levels_.push_back(std::move(level));
+    const int m = n / 2;
+    std::vector<float> half(static_cast<size_t>(m) * m);
+    for (int y = 0; y < m; ++y)
+      for (int x = 0; x < m; ++x) {
+        const size_t s = static_cast<size_t>(2 * y) * n + 2 * x;
+        half[static_cast<size_t>(y) * m + x] = 0.25f * (tile[s] + tile[s + 1] + tile[s + n] + tile[s + n + 1]);
+      }
+    tile = std::move(half);
+    n = m;
+  }
+  double sum = 0;
+  for (float v : tile) sum += v;
+  mean_ = sum / static_cast<double>(tile.size());
+  mean_f_ = static_cast<float>(mean_);
+}
+
+std::shared_ptr<const GroundTexture> GroundTexture::shared(Ground kind, uint64_t seed) {
+  static std::mutex mutex;
+  static std::map<std::pair<int, uint64_t>, std::weak_ptr<const GroundTexture>> cache;
+  const std::pair<int, uint64_t> key{static_cast<int>(kind), seed};
+  std::lock_guard lock(mutex);
+  if (auto it = cache.find(key); it != cache.end())
+    if (auto texture = it->second.lock()) return texture;
+  auto texture = std::make_shared<const GroundTexture>(kind, seed);
+  cache[key] = texture;
+  return texture;
+}
+
+}  // namespace sim_camera

@@ -1,0 +1,119 @@
+#include <sim_camera/helicopter_shadow.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace sim_camera {
+
+Silhouette Silhouette::helicopter() {
+  Silhouette s;
+  s.ellipsoids = {{{0.1, 0, 0}, {1.35, 0.45, 0.5}},   // fuselage
+                  {{-3.0, 0, -0.05}, {0.2, 0.03, 0.35}}};  // fin
+  s.capsules = {{{-1.1, 0, -0.15}, {-3.0, 0, -0.3}, 0.09}};  // tail boom
+  for (double y : {-0.6, 0.6}) {
+    const double strut_y = y > 0 ? 0.35 : -0.35;
+    s.capsules.push_back({{-0.9, y, 1.0}, {1.0, y, 1.0}, 0.025});                   // skid
+    s.capsules.push_back({{0.45, y, 1.0}, {0.4, strut_y, 0.45}, 0.02});             // front strut
+    s.capsules.push_back({{-0.45, y, 1.0}, {-0.4, strut_y, 0.45}, 0.02});           // rear strut
+  }
+  return s;
+}
+
+ShadowCaster::ShadowCaster(const Silhouette& silhouette, const Eigen::Matrix3d& R_p_b, const Eigen::Vector3d& p_p_b,
+                           const Eigen::Vector3d& to_sun_p)
+    : sun_(to_sun_p.normalized().cast<float>()) {
+  if (!(to_sun_p.z() > 1e-6)) return;  // sun at or below the horizon: no shadow cast on the ground
+  const Eigen::Vector3d s = to_sun_p.normalized();
+  // Where the sun's ray through x_p meets the ground, widened by `reach`.
+  auto extend = [&](Box& box, const Eigen::Vector3d& x_p, double reach) {
+    const Eigen::Vector3d g = x_p - (x_p.z() / s.z()) * s;
+    box.lo_x = std::min(box.lo_x, static_cast<float>(g.x() - reach));
+    box.hi_x = std::max(box.hi_x, static_cast<float>(g.x() + reach));
+    box.lo_y = std::min(box.lo_y, static_cast<float>(g.y() - reach));
+    box.hi_y = std::max(box.hi_y, static_cast<float>(g.y() + reach));
+  };
+  // Room for the soft edge: the penumbra at the part's height, and a generous pixel footprint.
+  auto widen = [&](Box& box, double height) {
+    const float margin = static_cast<float>(std::max(height, 0.0) / s.z()) * kSunAngularRadius + 0.25f;
+    box.lo_x -= margin;
+    box.lo_y -= margin;
+    box.hi_x += margin;
+    box.hi_y += margin;
+    lo_x_ = std::min(lo_x_, box.lo_x);
+    hi_x_ = std::max(hi_x_, box.hi_x);
+    lo_y_ = std::min(lo_y_, box.lo_y);
+    hi_y_ = std::max(hi_y_, box.hi_y);
+  };
+  lo_x_ = lo_y_ = INFINITY;
+  hi_x_ = hi_y_ = -INFINITY;
+  for (const auto& e : silhouette.ellipsoids) {
+    PlacedEllipsoid p;
+    const Eigen::Matrix3d M = e.semi_axes.cwiseInverse().asDiagonal() * R_p_b.transpose();
+    p.M = M.cast<float>();
+    p.A = e.semi_axes.cast<float>();
+    p.c = (p_p_b + R_p_b * e.center_b).cast<float>();
+    p.dq = (M * s).cast<float>();
+    p.dq2 = p.dq.squaredNorm();
+    double height = -INFINITY;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d k(corner & 1 ? 1 : -1, corner & 2 ? 1 : -1, corner & 4 ? 1 : -1);
+      const Eigen::Vector3d x = p_p_b + R_p_b * (e.center_b + k.cwiseProduct(e.semi_axes));
+      extend(p.box, x, 0);
+      height = std::max(height, x.z());
+    }
+    widen(p.box, height);
+    ellipsoids_.push_back(p);
+  }
+  for (const auto& c : silhouette.capsules) {
+    PlacedCapsule p;
+    const Eigen::Vector3d a = p_p_b + R_p_b * c.a_b, b = p_p_b + R_p_b * c.b_b;
+    p.a = a.cast<float>();
+    p.v = (b - a).cast<float>();
+    p.vv = std::max(p.v.squaredNorm(), 1e-12f);
+    p.uv = sun_.dot(p.v);
+    p.radius = static_cast<float>(c.radius);
+    extend(p.box, a, c.radius / s.z());
+    extend(p.box, b, c.radius / s.z());
+    widen(p.box, std::max(a.z(), b.z()) + c.radius);
+    capsules_.push_back(p);
+  }
+}
+
+float ShadowCaster::fraction(float x, float y, float footprint) const {
+  const Eigen::Vector3f P(x, y, 0);
+  float hidden = 0;
+  for (const PlacedEllipsoid& e : ellipsoids_) {
+    if (!e.box.contains(x, y)) continue;
+    const Eigen::Vector3f o = e.M * (P - e.c);
+    const float od = o.dot(e.dq);
+    const float lambda = -od / e.dq2;  // along the sun ray [m]
+    if (lambda <= 0) continue;         // the body is not between the ground and the sun
+    const Eigen::Vector3f q = o + lambda * e.dq;
+    const float dn = q.norm();
+    // Metric distance outside the surface, along the closest approach.
+    const float a_eff = dn > 1e-6f ? e.A.cwiseProduct(q).norm() / dn : e.A.minCoeff();
+    const float margin = (dn - 1.0f) * a_eff;
+    const float soft = std::max(lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
+    hidden = std::max(hidden, std::clamp((soft - margin) / (2 * soft), 0.0f, 1.0f));
+  }
+  for (const PlacedCapsule& c : capsules_) {
+    if (!c.box.contains(x, y)) continue;
+    // Closest points of the sun ray P + λ s (λ ≥ 0) and the segment a + μ v (μ ∈ [0, 1]).
+    const Eigen::Vector3f w = P - c.a;
+    const float d = sun_.dot(w), e = c.v.dot(w);
+    const float denom = c.vv - c.uv * c.uv;
+    float mu = denom > 1e-9f ? (e - c.uv * d) / denom : 0.0f;
+    mu = std::clamp(mu, 0.0f, 1.0f);
+    float lambda = mu * c.uv - d;
+    if (lambda < 0) {
+      lambda = 0;
+      mu = std::clamp(e / c.vv, 0.0f, 1.0f);
+    }
+    const float dist = (w + lambda * sun_ - mu * c.v).norm();
+    const float soft = std::max(lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
+    hidden = std::max(hidden, std::clamp((c.radius + soft - dist) / (2 * soft), 0.0f, 1.0f));
+  }
+  return hidden;
+}
+
+}  // namespace sim_camera

@@ -1,0 +1,374 @@
+#include <sim_camera/pad_renderer.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sim_camera {
+
+Eigen::Vector3d Lighting::to_sun_p() const {
+  const double c = std::cos(sun_elevation);
+  return {std::sin(sun_azimuth) * c, std::cos(sun_azimuth) * c, std::sin(sun_elevation)};
+}
+
+double Lighting::ground_irradiance() const {
+  return sun_irradiance * std::max(std::sin(sun_elevation), 0.0) + sky_irradiance;
+}
+
+namespace {
+
+constexpr int kGridCells = 64;  // a side, over the pad square
+constexpr float kMinDownward = 1e-4f;  // rays flatter than this (|d_z| of (x, y, 1) turned) see the horizon
+
+/// 4 × 4 ordered (Bayer) dither thresholds in [0, 1), for the texture's level of detail.
+constexpr float kDither[4][4] = {{0.5f / 16, 8.5f / 16, 2.5f / 16, 10.5f / 16},
+                                 {12.5f / 16, 4.5f / 16, 14.5f / 16, 6.5f / 16},
+                                 {3.5f / 16, 11.5f / 16, 1.5f / 16, 9.5f / 16},
+                                 {15.5f / 16, 7.5f / 16, 13.5f / 16, 5.5f / 16}};
+
+/// Coverage of the unit pixel square [−½, ½]² by the half-plane n·x < t, for a
+/// unit normal n with |n_x|, |n_y| sorted into p ≥ q ≥ 0: 0 below −(p+q)/2, 1
+/// above (p+q)/2, linear 0.5 + t/p in the middle band |t| ≤ (p−q)/2, quadratic
+/// (a corner cut off) between.
+inline float box_coverage(float t, float p, float q) {
+  const float b = 0.5f * (p + q);
+  if (t >= b) return 1.0f;
+  if (t <= -b) return 0.0f;
+  const float a = 0.5f * (p - q);
+  if (q < 1e-4f || (t <= a && t >= -a)) return std::clamp(0.5f + t / p, 0.0f, 1.0f);
+  if (t > a) {
+    const float e = b - t;
+    return 1.0f - e * e / (2 * p * q);
+  }
+  const float e = b + t;
+  return e * e / (2 * p * q);
+}
+
+/// Coverage given the signed distance gradient (gx, gy) in pixels: t = inside
+/// distance [m], g = ∂(distance)/∂(u, v) [m/px].
+inline float edge_coverage(float inside_m, float gx, float gy) {
+  const float ax = std::abs(gx), ay = std::abs(gy);
+  const float len = std::sqrt(ax * ax + ay * ay);
+  if (!(len > 0)) return inside_m > 0 ? 1.0f : 0.0f;
+  const float inv = 1.0f / len;
+  return box_coverage(inside_m * inv, std::max(ax, ay) * inv, std::min(ax, ay) * inv);
+}
+
+/// ∂(X, Y)/∂(u, v) of the ground point of a pixel [m/px], column-major: j[0] = ∂X/∂u,
+/// j[1] = ∂Y/∂u, j[2] = ∂X/∂v, j[3] = ∂Y/∂v.
+struct Jacobian {
+  float j[4];
+  float sigma = -1;  // largest singular value [m/px], once computed
+  float sigma_max() {
+    if (sigma < 0) {
+      const float t = j[0] * j[0] + j[1] * j[1] + j[2] * j[2] + j[3] * j[3];
+      const float det = j[0] * j[3] - j[2] * j[1];
+      sigma = std::max(std::sqrt(0.5f * (t + std::sqrt(std::max(0.0f, t * t - 4 * det * det)))), 1e-12f);
+    }
+    return sigma;
+  }
+};
+
+/// Coverage [0..1] of the disc of radius R about the origin of (ex, ey) (the
+/// pixel centre's ground point relative to the disc centre [m]).
+inline float circle_coverage(float ex, float ey, float dist, float R, float w, Jacobian& J) {
+  if (dist >= R + w) return 0.0f;
+  if (dist <= R - w) return 1.0f;
+  const float* j = J.j;
+  // w bounds the footprint: a circle of radius ≥ 3 w is ≥ 3 px, with no need for σ_max.
+  const float r_px = R >= PadRenderer::kSupersampleBelowPx * w ? PadRenderer::kSupersampleBelowPx : R / J.sigma_max();
+  if (r_px >= PadRenderer::kSupersampleBelowPx) {
+    float nx = 1, ny = 0;
+    if (dist > 1e-9f) {
+      nx = ex / dist;
+      ny = ey / dist;
+    }
+    return edge_coverage(R - dist, j[0] * nx + j[1] * ny, j[2] * nx + j[3] * ny);
+  }
+  // Small in the image: n × n sub-pixels, each area-sampled the same way.
+  const int n = std::clamp(static_cast<int>(std::ceil(4.0f / std::max(r_px, 1e-3f))), 2, 16);
+  const float step = 1.0f / static_cast<float>(n);
+  float sum = 0;
+  for (int b = 0; b < n; ++b) {
+    const float dv = (static_cast<float>(b) + 0.5f) * step - 0.5f;
+    for (int a = 0; a < n; ++a) {
+      const float du = (static_cast<float>(a) + 0.5f) * step - 0.5f;
+      const float sx = ex + j[0] * du + j[2] * dv, sy = ey + j[1] * du + j[3] * dv;
+      const float d = std::sqrt(sx * sx + sy * sy);
+      float nx = 1, ny = 0;
+      if (d > 1e-9f) {
+        nx = sx / d;
+        ny = sy / d;
+      }
+      sum += edge_coverage(R - d, (j[0] * nx + j[1] * ny) * step, (j[2] * nx + j[3] * ny) * step);
+    }
+  }
+  return sum * step * step;
+}
+
+}  // namespace
+
+/// What render_pose needs of one pose, in float.
+struct PadRenderer::PoseConstants {
+  float r[9];           // R_p_c row-major: d = R_p_c (x, y, 1)
+  float cx, cy, cz;     // camera centre, pad frame [m]
+  float footprint_k;    // footprint bound factor: max magnification / min(fx, fy)
+  const RayTable* rays;
+};
+
+namespace {
+
+/// Per-row work arrays of render_pose.
+struct RowScratch {
+  explicit RowScratch(int n)
+      : floats(6 * static_cast<size_t>(n)), ints(3 * static_cast<size_t>(n)), n(static_cast<size_t>(n)) {}
+  float* ground_x() { return floats.data(); }
+  float* ground_y() { return floats.data() + n; }
+  float* footprint() { return floats.data() + 2 * n; }
+  float* down() { return floats.data() + 3 * n; }
+  float* tx() { return floats.data() + 4 * n; }
+  float* ty() { return floats.data() + 5 * n; }
+  int32_t* level() { return ints.data(); }
+  int32_t* x0() { return ints.data() + n; }
+  int32_t* y0() { return ints.data() + 2 * n; }
+  std::vector<float> floats;
+  std::vector<int32_t> ints;
+  size_t n;
+};
+
+/// For the rays (x, y, 1) of n pixels: the ground points (X, Y), footprint
+/// bounds w, d_z of each ray turned into the pad frame (the ray meets the
+/// ground where d_z < 0) and the ground texture's coordinates there.
+/// Branch-free, so that it vectorises.
+void ground_points(const float* __restrict xs, const float* __restrict ys, const float* __restrict lengths,
+                   const float* __restrict dither, int n, const PadRenderer::PoseConstants& k,
+                   float* __restrict ground_x, float* __restrict ground_y, float* __restrict footprint,
+                   float* __restrict down, int32_t* __restrict level, int32_t* __restrict x0,
+                   int32_t* __restrict y0, float* __restrict tx, float* __restrict ty) {
+  const float r0 = k.r[0], r1 = k.r[1], r2 = k.r[2], r3 = k.r[3], r4 = k.r[4], r5 = k.r[5], r6 = k.r[6],
+              r7 = k.r[7], r8 = k.r[8];
+  const float cx = k.cx, cy = k.cy, cz = k.cz, fk = k.footprint_k;
+  for (int u = 0; u < n; ++u) {
+    const float x = xs[u], y = ys[u];
+    const float dx = r0 * x + r1 * y + r2;
+    const float dy = r3 * x + r4 * y + r5;
+    const float dz = r6 * x + r7 * y + r8;
+    const float inv = -1.0f / dz;  // > 0 for rays that meet the ground
+    const float s = cz * inv;
+    const float X = cx + s * dx, Y = cy + s * dy;
+    // Bound on the pixel's footprint on the ground [m]: s |d| |∂d| / |d_z|.
+    const float w = s * lengths[u] * inv * fk;
+    ground_x[u] = X;
+    ground_y[u] = Y;
+    footprint[u] = w;
+    down[u] = dz;
+    const GroundTexture::Coordinates c = GroundTexture::coordinates(X, Y, w, dither[u]);
+    level[u] = c.level;
+    x0[u] = c.x0;
+    y0[u] = c.y0;
+    tx[u] = c.tx;
+    ty[u] = c.ty;
+  }
+}
+
+}  // namespace
+
+PadRenderer::PadRenderer(const landing::CameraModel& camera, const landing::Pad& pad, const Scene& scene)
+    : camera_(camera),
+      pad_(pad),
+      scene_(scene),
+      rays_(RayTable::for_camera(camera)),
+      ground_(GroundTexture::shared(scene.ground, scene.ground_seed)) {
+  half_ = static_cast<float>(pad.size() / 2);
+  white_ = static_cast<float>(scene.white_reflectance);
+  black_ = static_cast<float>(scene.black_reflectance);
+  for (const landing::PadDisc& d : pad.discs())
+    discs_.push_back({static_cast<float>(d.center.x()), static_cast<float>(d.center.y()), static_cast<float>(d.radius),
+                      static_cast<float>(d.inner_radius)});
+  if (discs_.size() > 65535) throw std::invalid_argument("PadRenderer: too many discs");
+  for (size_t i = 0; i < discs_.size(); ++i) all_discs_.push_back(static_cast<uint16_t>(i));
+
+  cell_ = static_cast<float>(pad.size() / kGridCells);
+  inv_cell_ = 1.0f / cell_;
+  grid_n_ = kGridCells + 2;
+  grid_lo_ = -half_ - cell_;
+  cell_start_.assign(static_cast<size_t>(grid_n_) * grid_n_ + 1, 0);
+  for (int j = 0; j < grid_n_; ++j)
+    for (int i = 0; i < grid_n_; ++i) {
+      const double x0 = grid_lo_ + i * static_cast<double>(cell_), y0 = grid_lo_ + j * static_cast<double>(cell_);
+      for (size_t k = 0; k < discs_.size(); ++k) {
+        const Disc& d = discs_[k];
+        const double qx = std::clamp(static_cast<double>(d.cx), x0, x0 + cell_);
+        const double qy = std::clamp(static_cast<double>(d.cy), y0, y0 + cell_);
+        if (std::hypot(qx - d.cx, qy - d.cy) < d.r + 1.01 * cell_) cell_discs_.push_back(static_cast<uint16_t>(k));
+      }
+      cell_start_[static_cast<size_t>(j) * grid_n_ + i + 1] = static_cast<uint32_t>(cell_discs_.size());
+    }
+}
+
+float PadRenderer::pad_reflectance(float X, float Y, float w, float dither, const PoseConstants& k, int u,
+                                   int v) const {
+  const float ax = std::abs(X), ay = std::abs(Y);
+
+  const uint16_t* list = all_discs_.data();
+  size_t count = all_discs_.size();
+  if (w <= cell_) {
+    const int i = std::clamp(static_cast<int>((X - grid_lo_) * inv_cell_), 0, grid_n_ - 1);
+    const int j = std::clamp(static_cast<int>((Y - grid_lo_) * inv_cell_), 0, grid_n_ - 1);
+    const size_t c = static_cast<size_t>(j) * grid_n_ + i;
+    list = cell_discs_.data() + cell_start_[c];
+    count = cell_start_[c + 1] - cell_start_[c];
+  }
+  // First pass: pixels well inside or outside every shape need no footprint.
+  float black = 0;
+  bool near_edge = ax > half_ - w || ay > half_ - w;
+  for (size_t n = 0; n < count && !near_edge; ++n) {
+    const Disc& d = discs_[list[n]];
+    const float ex = X - d.cx, ey = Y - d.cy, d2 = ex * ex + ey * ey;
+    const float reach = d.r + w;
+    if (d2 >= reach * reach) continue;
+    const float dist = std::sqrt(d2);
+    if (dist > d.r - w || (d.ri > 0 && std::abs(dist - d.ri) < w)) {
+      near_edge = true;
+      break;
+    }
+    if (dist >= d.ri) black += 1;
+  }
+  if (!near_edge) return white_ + (black_ - white_) * black;
+
+  // Second pass with the pixel's footprint: ∂(X, Y)/∂(u, v) from the ray table's
+  // central differences, through the ray–plane intersection
+  // P = C − C_z d / d_z  ⇒  ∂P_xy = s (∂d_xy − d_xy ∂d_z / d_z),  s = −C_z / d_z.
+  const float* r = k.r;
+  const float* xs = k.rays->x_row(v);
+  const float* ys = k.rays->y_row(v);
+  const ptrdiff_t row = k.rays->row_stride();
+  const float dx = r[0] * xs[u] + r[1] * ys[u] + r[2];
+  const float dy = r[3] * xs[u] + r[4] * ys[u] + r[5];
+  const float dz = r[6] * xs[u] + r[7] * ys[u] + r[8];
+  const float s = -k.cz / dz;
+  const float jxu = 0.5f * (xs[u + 1] - xs[u - 1]), jyu = 0.5f * (ys[u + 1] - ys[u - 1]);
+  const float jxv = 0.5f * (xs[u + row] - xs[u - row]), jyv = 0.5f * (ys[u + row] - ys[u - row]);
+  const float dux = r[0] * jxu + r[1] * jyu, duy = r[3] * jxu + r[4] * jyu, duz = r[6] * jxu + r[7] * jyu;
+  const float dvx = r[0] * jxv + r[1] * jyv, dvy = r[3] * jxv + r[4] * jyv, dvz = r[6] * jxv + r[7] * jyv;
+  const float inv_dz = 1.0f / dz;
+  Jacobian J;
+  J.j[0] = s * (dux - dx * duz * inv_dz);
+  J.j[1] = s * (duy - dy * duz * inv_dz);
+  J.j[2] = s * (dvx - dx * dvz * inv_dz);
+  J.j[3] = s * (dvy - dy * dvz * inv_dz);
+  if (!(std::isfinite(J.j[0]) && std::isfinite(J.j[1]) && std::isfinite(J.j[2]) && std::isfinite(J.j[3]))) {
+    // Beside a pixel without a ray (outside the lens model): an isotropic footprint.
+    J.j[0] = J.j[3] = w * 0.70710678f;
+    J.j[1] = J.j[2] = 0;
+  }
+
+  black = 0;
+  for (size_t n = 0; n < count; ++n) {
+    const Disc& d = discs_[list[n]];
+    const float ex = X - d.cx, ey = Y - d.cy, d2 = ex * ex + ey * ey;
+    const float reach = d.r + w;
+    if (d2 >= reach * reach) continue;
+    const float dist = std::sqrt(d2);
+    black += circle_coverage(ex, ey, dist, d.r, w, J);
+    if (d.ri > 0) black -= circle_coverage(ex, ey, dist, d.ri, w, J);
+  }
+  float square = 1;
+  if (ax > half_ - w) square *= edge_coverage(half_ - ax, J.j[0], J.j[2]);
+  if (ay > half_ - w) square *= edge_coverage(half_ - ay, J.j[1], J.j[3]);
+  black = std::clamp(black, 0.0f, 1.0f);
+  float rho = white_ * std::max(square - black, 0.0f) + black_ * black;
+  if (square < 1) rho += (1 - square) * ground_->reflectance(X, Y, w, dither);
+  return rho;
+}
+
+template <bool kAccumulate, bool kShadow>
+void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow, float* out) const {
+  const int W = width(), H = height();
+  const Eigen::Vector3d C = pose.center_p();
+  const double E = scene_.lighting.ground_irradiance();
+  if (!(C.z() > 1e-6)) {  // at or under the ground: dark
+    if constexpr (!kAccumulate) std::fill(out, out + static_cast<size_t>(W) * H, 0.0f);
+    return;
+  }
+  PoseConstants k;
+  const Eigen::Matrix3d R_p_c = pose.R_c_p.transpose();
+  for (int i = 0; i < 9; ++i) k.r[i] = static_cast<float>(R_p_c(i / 3, i % 3));
+  k.cx = static_cast<float>(C.x());
+  k.cy = static_cast<float>(C.y());
+  k.cz = static_cast<float>(C.z());
+  k.footprint_k = static_cast<float>(1.01 * rays_->max_magnification() / std::min(camera_.fx(), camera_.fy()));
+  k.rays = rays_.get();
+  const float sky = static_cast<float>(scene_.sky_factor * E);
+  const float lit = static_cast<float>(E);
+  const float sun_part = static_cast<float>(E - scene_.lighting.shadow_irradiance());
+  const GroundTexture& ground = *ground_;
+
+  // Per row: the ground points, footprints and texture coordinates first
+  // (branch-free, vectorised), then what each pixel sees.
+  RowScratch row(W);
+  std::vector<float> dither(4 * static_cast<size_t>(W));
+  for (int j = 0; j < 4; ++j)
+    for (int u = 0; u < W; ++u) dither[static_cast<size_t>(j) * W + u] = kDither[j][u & 3];
+  const float* ground_x = row.ground_x();
+  const float* ground_y = row.ground_y();
+  const float* footprint = row.footprint();
+  const float* down = row.down();
+  const int32_t* level = row.level();
+  const int32_t* x0 = row.x0();
+  const int32_t* y0 = row.y0();
+  const float* tx = row.tx();
+  const float* ty = row.ty();
+  for (int v = 0; v < H; ++v) {
+    const float* xs = rays_->x_row(v);
+    const float* dither_row = dither.data() + static_cast<size_t>(v & 3) * W;
+    ground_points(xs, rays_->y_row(v), rays_->length_row(v), dither_row, W, k, row.ground_x(), row.ground_y(),
+                  row.footprint(), row.down(), row.level(), row.x0(), row.y0(), row.tx(), row.ty());
+    float* o = out + static_cast<size_t>(v) * W;
+    for (int u = 0; u < W; ++u) {
+      float value;
+      if (!(down[u] < -kMinDownward)) {
+        value = xs[u] == xs[u] ? sky : 0.0f;  // the sky, or a pixel without a ray
+      } else {
+        const float X = ground_x[u], Y = ground_y[u], w = footprint[u];
+        // Most pixels see only the ground; the pad's pixels take the longer way.
+        const float rho = std::abs(X) >= half_ + w || std::abs(Y) >= half_ + w
+                              ? ground.fetch(level[u], x0[u], y0[u], tx[u], ty[u])
+                              : pad_reflectance(X, Y, w, dither_row[u], k, u, v);
+        float irradiance = lit;
+        if constexpr (kShadow) {
+          if (shadow->may_shadow(X, Y)) irradiance -= sun_part * shadow->fraction(X, Y, w);
+        }
+        value = rho * irradiance;
+      }
+      if constexpr (kAccumulate) o[u] += value;
+      else o[u] = value;
+    }
+  }
+}
+
+void PadRenderer::render(std::span<const CameraPose> poses, const ShadowCaster* shadow, std::span<float> out) const {
+  if (out.size() != static_cast<size_t>(width()) * height()) throw std::invalid_argument("PadRenderer: wrong output size");
+  if (poses.empty()) throw std::invalid_argument("PadRenderer: no pose");
+  for (size_t i = 0; i < poses.size(); ++i) {
+    if (shadow) {
+      if (i == 0) render_pose<false, true>(poses[i], shadow, out.data());
+      else render_pose<true, true>(poses[i], shadow, out.data());
+    } else {
+      if (i == 0) render_pose<false, false>(poses[i], nullptr, out.data());
+      else render_pose<true, false>(poses[i], nullptr, out.data());
+    }
+  }
+  if (poses.size() > 1) {
+    const float scale = 1.0f / static_cast<float>(poses.size());
+    for (float& x : out) x *= scale;
+  }
+}
+
+std::vector<float> PadRenderer::render(const CameraPose& pose) const {
+  std::vector<float> out(static_cast<size_t>(width()) * height());
+  render(std::span<const CameraPose>(&pose, 1), nullptr, out);
+  return out;
+}
+
+}  // namespace sim_camera
