@@ -41,7 +41,7 @@ endif()
 
 # The landing system's suites, one folder an area (added as they exist).
 if(ALIGHT_BUILD_TESTS)
-  foreach(area common sim vision nav control dds)
+  foreach(area common sim sim_camera vision nav control dds)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
       add_subdirectory(${area})
     endif()

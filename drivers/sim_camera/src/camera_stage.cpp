@@ -69,6 +69,8 @@ class CameraStage final : public alight::Stage {
                           .doc("direct sunlight on a surface facing the sun");
     sky_irradiance_ = spec.param<double>("sky_irradiance_w_m2", 100.0).range(0, 1e5).unit("W/m^2")
                           .doc("diffuse skylight on the ground");
+    ground_seed_ = spec.param<int64_t>("ground_seed", int64_t{0}).at_least(0)
+                       .doc("seed of the ground texture; 0: derived from the run's seed");
     shadow_ = spec.param<bool>("shadow", true).doc("cast the helicopter's shadow on the ground and the pad");
     shutter_ms_ = spec.param<double>("shutter_ms", 4.0).range(0.001, 1000).unit("ms")
                       .doc("shutter time until an exposure command arrives");
@@ -104,7 +106,7 @@ class CameraStage final : public alight::Stage {
 
     Scene scene;
     scene.ground = *parse_ground(*ground_);
-    scene.ground_seed = hash64(ctx.seed(), 0x67726f756e64ull);
+    scene.ground_seed = *ground_seed_ > 0 ? static_cast<uint64_t>(*ground_seed_) : hash64(ctx.seed(), 0x67726f756e64ull);
     scene.white_reflectance = *white_;
     scene.black_reflectance = *black_;
     scene.lighting.sun_azimuth = *sun_azimuth_ * M_PI / 180;
@@ -212,6 +214,7 @@ class CameraStage final : public alight::Stage {
       full_well_, read_noise_, blur_px_, white_, black_;
   alight::Param<bool> shadow_, noise_;
   alight::Param<int> blur_samples_;
+  alight::Param<int64_t> ground_seed_;
 
   std::string name_;
   std::unique_ptr<PadRenderer> renderer_;

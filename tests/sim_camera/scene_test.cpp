@@ -1,0 +1,277 @@
+// The scene around the pad: ground textures, the helicopter's shadow, motion
+// blur, and the camera pose from the vehicle and its pan/tilt unit.
+
+#include "test_scenes.hpp"
+
+#include <sim_camera/camera_pose.hpp>
+#include <sim_camera/ground_texture.hpp>
+#include <sim_camera/helicopter_shadow.hpp>
+#include <sim_camera/motion_blur.hpp>
+#include <sim_camera/pad_renderer.hpp>
+#include <sim_camera/ray_table.hpp>
+
+#include <landing/frames.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace {
+
+using namespace sim_camera;
+
+double mean_of(const std::vector<float>& v, size_t from, size_t to) {
+  double s = 0;
+  for (size_t i = from; i < to; ++i) s += v[i];
+  return s / static_cast<double>(to - from);
+}
+
+double variance_of(const std::vector<float>& v, size_t from, size_t to) {
+  const double m = mean_of(v, from, to);
+  double s = 0;
+  for (size_t i = from; i < to; ++i) s += (v[i] - m) * (v[i] - m);
+  return s / static_cast<double>(to - from);
+}
+
+TEST(GroundTexture, EachGroundHasItsBrightnessAndTexture) {
+  const GroundTexture grass(Ground::kGrass, 1), snow(Ground::kSnow, 1), concrete(Ground::kConcrete, 1);
+  EXPECT_LT(grass.mean(), 0.2);
+  EXPECT_GT(concrete.mean(), 0.25);
+  EXPECT_LT(concrete.mean(), 0.5);
+  EXPECT_GT(snow.mean(), 0.75);
+  for (const GroundTexture* t : {&grass, &snow, &concrete}) {
+    double lo = 1, hi = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const float r = t->reflectance(0.0137f * i, 0.0071f * i, 0.0f, 0.5f);
+      lo = std::min<double>(lo, r);
+      hi = std::max<double>(hi, r);
+    }
+    EXPECT_GT(hi - lo, 0.02) << ground_name(t->kind());  // textured
+    EXPECT_GE(lo, 0.0);
+    EXPECT_LE(hi, 1.0);
+    // A footprint beyond the tile: the mean.
+    EXPECT_NEAR(t->reflectance(3.3f, -7.1f, 100.0f, 0.5f), t->mean(), 1e-6);
+  }
+  EXPECT_EQ(parse_ground("snow"), Ground::kSnow);
+  EXPECT_FALSE(parse_ground("mud"));
+}
+
+TEST(GroundTexture, SeededAndPeriodic) {
+  const GroundTexture a(Ground::kConcrete, 5), b(Ground::kConcrete, 5), c(Ground::kConcrete, 6);
+  int differ = 0;
+  for (int i = 0; i < 500; ++i) {
+    const float x = 0.031f * i, y = -0.017f * i;
+    EXPECT_EQ(a.reflectance(x, y, 0.02f, 0.3f), b.reflectance(x, y, 0.02f, 0.3f));
+    differ += a.reflectance(x, y, 0.02f, 0.3f) != c.reflectance(x, y, 0.02f, 0.3f);
+    // One tile is 15.36 m: no seam where it repeats.
+    EXPECT_NEAR(a.reflectance(x, y, 0.0f, 0.5f), a.reflectance(x + 15.36f, y - 15.36f, 0.0f, 0.5f), 1e-4);
+  }
+  EXPECT_GT(differ, 450);
+}
+
+TEST(GroundTexture, DistantGroundAveragesInsteadOfAliasing) {
+  // Grass seen at 45° from 3 m and from 60 m: far away each pixel covers many
+  // texels, so the frame keeps the texture's mean and loses its fine variance
+  // (a point-sampled texture would keep both variance and moiré).
+  const landing::CameraModel camera = camtest::pinhole_camera();
+  const landing::Pad pad = camtest::default_pad();
+  const PadRenderer renderer(camera, pad, Scene{});
+  const double E = renderer.scene().lighting.ground_irradiance(), mean = renderer.ground().mean() * E;
+  // Look away from the pad so that only ground is in view.
+  const std::vector<float> near = renderer.render(CameraPose::looking_at({30, 30, 3}, {33, 33, 0}));
+  const std::vector<float> far = renderer.render(CameraPose::looking_at({30, 30, 60}, {90, 90, 0}));
+  const size_t n = near.size();
+  EXPECT_NEAR(mean_of(far, n / 2, n), mean, 0.05 * mean);  // the lower half: ground only
+  EXPECT_LT(variance_of(far, n / 2, n), 0.3 * variance_of(near, 0, n));
+}
+
+TEST(GroundTexture, RendersDifferOnlyWhereTheGroundIs) {
+  // The same pose over grass and over snow: the pad's pixels are identical.
+  const landing::CameraModel camera = camtest::default_camera();
+  Scene grass, snow;
+  snow.ground = Ground::kSnow;
+  const CameraPose pose = CameraPose::looking_at({0, -2, 3}, {0, 0.2, 0});
+  const std::vector<float> a = PadRenderer(camera, camtest::default_pad(), grass).render(pose);
+  const std::vector<float> b = PadRenderer(camera, camtest::default_pad(), snow).render(pose);
+  int same = 0, differ = 0;
+  for (int v = 0; v < camera.height(); v += 3)
+    for (int u = 0; u < camera.width(); u += 3) {
+      const auto g = camtest::ground_point(camera, pose, u, v);
+      if (!g) continue;
+      const size_t i = static_cast<size_t>(v) * camera.width() + u;
+      const double reach = std::max(std::abs(g->x()), std::abs(g->y()));
+      if (reach < 1.05) {
+        EXPECT_EQ(a[i], b[i]) << u << "," << v;
+        ++same;
+      } else if (reach > 1.15) {
+        differ += b[i] > 2 * a[i];
+      }
+    }
+  EXPECT_GT(same, 1000);
+  EXPECT_GT(differ, 1000);
+}
+
+TEST(Shadow, FallsAlongTheSunAndDimsToSkylight) {
+  Scene scene;
+  scene.lighting.sun_azimuth = M_PI;         // the sun in the south …
+  scene.lighting.sun_elevation = M_PI / 3;   // … 60° up: the shadow falls to the north
+  const Eigen::Vector3d to_sun = scene.lighting.to_sun_p();
+  EXPECT_NEAR(to_sun.y(), -0.5, 1e-12);  // pad y is north
+  EXPECT_NEAR(to_sun.z(), std::sin(M_PI / 3), 1e-12);
+  // Hovering 3 m up, nose north (body x = north = pad y, body y = east = pad x, body z down).
+  Eigen::Matrix3d R_p_b;
+  R_p_b << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+  const Eigen::Vector3d body(0.9, -1.83, 3.0);
+  const ShadowCaster caster(Silhouette::helicopter(), R_p_b, body, to_sun);
+  // The fuselage centre's shadow: body − (z / s_z) s, at (0.9, 0.0): white pad.
+  const Eigen::Vector3d centre = body + R_p_b * Eigen::Vector3d(0.1, 0, 0);
+  const Eigen::Vector3d g = centre - centre.z() / to_sun.z() * to_sun;
+  EXPECT_NEAR(g.y(), 0.0, 0.1);
+  EXPECT_FLOAT_EQ(caster.fraction(g.x(), g.y(), 0.01f), 1.0f);
+  EXPECT_FLOAT_EQ(caster.fraction(g.x() + 2.0f, g.y(), 0.01f), 0.0f);   // 2 m east of it: lit
+  // Beside the point straight below (which the tail boom's shadow crosses): lit, the sun is not overhead.
+  EXPECT_FLOAT_EQ(caster.fraction(body.x() + 0.3f, body.y(), 0.01f), 0.0f);
+  EXPECT_FALSE(caster.may_shadow(-5, -5));
+  // A skid's thin shadow: 1 m below the body, 0.6 m to either side.
+  const Eigen::Vector3d skid = body + R_p_b * Eigen::Vector3d(0, 0.6, 1.0);
+  const Eigen::Vector3d gs = skid - skid.z() / to_sun.z() * to_sun;
+  EXPECT_GT(caster.fraction(gs.x(), gs.y(), 0.005f), 0.9f);
+
+  // Rendered: the white pad in the shadow has only the skylight.
+  const landing::CameraModel camera = camtest::pinhole_camera();
+  const PadRenderer renderer(camera, camtest::default_pad(), scene);
+  const CameraPose pose = CameraPose::looking_at({g.x(), g.y() - 0.5, 2.0}, {g.x(), g.y(), 0});
+  std::vector<float> lit(camera.width() * camera.height()), shaded(lit.size());
+  renderer.render(std::span<const CameraPose>(&pose, 1), nullptr, lit);
+  renderer.render(std::span<const CameraPose>(&pose, 1), &caster, shaded);
+  const auto px = camera.project(pose.R_c_p * g + pose.t_c_p);
+  ASSERT_TRUE(px);
+  const size_t i = static_cast<size_t>(std::lround(px->y())) * camera.width() + std::lround(px->x());
+  EXPECT_NEAR(lit[i], 0.8 * scene.lighting.ground_irradiance(), 1e-2);
+  EXPECT_NEAR(shaded[i], 0.8 * scene.lighting.shadow_irradiance(), 1e-2);
+  // The sun in the west instead: the shadow moves east, off that point.
+  Scene west = scene;
+  west.lighting.sun_azimuth = 1.5 * M_PI;
+  const ShadowCaster moved(Silhouette::helicopter(), R_p_b, body, west.lighting.to_sun_p());
+  EXPECT_LT(moved.fraction(g.x(), g.y(), 0.01f), 1.0f);
+}
+
+TEST(Shadow, EdgeIsSoftOverThePenumbra) {
+  // Across the fuselage shadow's edge the hidden fraction ramps smoothly over
+  // about the penumbra plus half a footprint, not in one step.
+  Eigen::Matrix3d R_p_b;
+  R_p_b << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+  const ShadowCaster caster(Silhouette::helicopter(), R_p_b, {0, 0, 3}, {0, 0, 1});  // sun overhead
+  // The fuselage's half width is 0.45 m: the edge at x = 0.45 (east).
+  int ramp = 0;
+  float last = 1;
+  for (int i = 0; i <= 100; ++i) {
+    const float x = 0.40f + 0.001f * i;
+    const float f = caster.fraction(x, 0.1f, 0.01f);
+    EXPECT_LE(f, last + 1e-6f);
+    if (f > 0.02f && f < 0.98f) ++ramp;
+    last = f;
+  }
+  EXPECT_GE(ramp, 10);
+  EXPECT_LE(ramp, 60);
+  EXPECT_FLOAT_EQ(caster.fraction(0.3f, 0.1f, 0.01f), 1.0f);
+  EXPECT_FLOAT_EQ(caster.fraction(0.53f, 0.1f, 0.01f), 0.0f);  // between the fuselage's and the skid's shadow
+}
+
+TEST(MotionBlur, SubExposuresFollowTheImageMotion) {
+  const landing::CameraModel camera = camtest::pinhole_camera();
+  // 5 m above the pad, moving 0.1 m east during the exposure: 463.5 × 0.1 / 5 = 9.3 px.
+  auto pose_at = [](double f) { return CameraPose::from_rvec_tvec({M_PI, 0, 0}, {-(-0.05 + 0.1 * f), 0, 5}); };
+  EXPECT_NEAR(image_motion_px(camera, pose_at(0), pose_at(1)), camera.fx() * 0.1 / 5, 1e-6);
+  const std::vector<CameraPose> poses = exposure_poses(pose_at, camera, BlurOptions{16, 1.0});
+  ASSERT_EQ(poses.size(), 10u);
+  EXPECT_NEAR(poses.front().center_p().x(), -0.05 + 0.1 * 0.05, 1e-12);
+  EXPECT_NEAR(poses.back().center_p().x(), -0.05 + 0.1 * 0.95, 1e-12);
+  EXPECT_EQ(exposure_poses(pose_at, camera, BlurOptions{4, 1.0}).size(), 4u);
+  EXPECT_EQ(exposure_poses(pose_at, camera, BlurOptions{1, 1.0}).size(), 1u);
+  EXPECT_EQ(exposure_poses(pose_at, camera, BlurOptions{16, 20.0}).size(), 1u);  // below the threshold: one frame
+  // A turn is motion too: 1° about the optical axis is 4 px at the corners.
+  auto turning = [](double f) {
+    CameraPose p = CameraPose::from_rvec_tvec({M_PI, 0, 0}, {0, 0, 5});
+    p.R_c_p = Eigen::AngleAxisd(f * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix() * p.R_c_p;
+    p.t_c_p = -p.R_c_p * Eigen::Vector3d(0, 0, 5);
+    return p;
+  };
+  EXPECT_GT(image_motion_px(camera, turning(0), turning(1)), 3.0);
+
+  // The blurred frame is the mean of the sub-exposures; an edge across the
+  // motion spreads over about the motion.
+  const PadRenderer renderer(camera, camtest::default_pad(), Scene{});
+  std::vector<float> blurred(camera.width() * camera.height());
+  renderer.render(poses, nullptr, blurred);
+  std::vector<float> mean(blurred.size(), 0.0f);
+  for (const CameraPose& p : poses) {
+    const std::vector<float> one = renderer.render(p);
+    for (size_t i = 0; i < mean.size(); ++i) mean[i] += one[i] / poses.size();
+  }
+  for (size_t i = 0; i < mean.size(); ++i) ASSERT_NEAR(blurred[i], mean[i], 1e-3f);
+  const std::vector<float> still = renderer.render(pose_at(0.5));
+  // Row through disc 4.1's centre (−0.64, −0.37), on the pad (u ≥ 95): count
+  // pixels between 10 % and 90 % of the edge step.
+  const int v = static_cast<int>(std::lround(camera.cy() + 0.3695 * camera.fy() / 5));
+  const double E = renderer.scene().lighting.ground_irradiance(), white = 0.8 * E, black = 0.05 * E;
+  auto transition = [&](const std::vector<float>& img) {
+    int n = 0;
+    for (int u = 95; u < 170; ++u) {
+      const double w = (white - img[static_cast<size_t>(v) * camera.width() + u]) / (white - black);
+      n += w > 0.1 && w < 0.9;
+    }
+    return n;
+  };
+  EXPECT_LE(transition(still), 4);
+  EXPECT_GE(transition(blurred), 12);  // both edges of the disc, ~7.4 px each
+}
+
+TEST(CameraPose, FromVehicleAndPanTilt) {
+  const Eigen::Vector3d mount(0.3, 0, 0.5);
+  // Hover 5.5 m above the pad, nose north, camera straight down: the camera 5 m
+  // up, 0.3 m north; image right = east, image down = south.
+  CameraPose p = camera_pose_from_vehicle({0, 0, -5.5}, Eigen::Quaterniond::Identity(), 0, M_PI / 2, mount);
+  EXPECT_NEAR((p.center_p() - Eigen::Vector3d(0, 0.3, 5.0)).norm(), 0, 1e-12);
+  Eigen::Matrix3d expected;
+  expected << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // rows: camera x, y, z in pad coordinates
+  EXPECT_NEAR((p.R_c_p - expected).norm(), 0, 1e-12);
+  // Yawed to the east: image right = south.
+  p = camera_pose_from_vehicle({0, 0, -5.5}, landing::q_from_euler({0, 0, M_PI / 2}), 0, M_PI / 2, mount);
+  EXPECT_NEAR((p.center_p() - Eigen::Vector3d(0.3, 0, 5.0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((p.R_c_p.row(0).transpose() - Eigen::Vector3d(0, -1, 0)).norm(), 0, 1e-12);
+  // 8 m south, 4 m up, pointing the PTU at the pad centre: it projects to the principal point.
+  const Eigen::Vector3d p_n(-8, 0, -4);
+  const double tilt = std::atan2(4 - 0.5, 8 - 0.3);
+  p = camera_pose_from_vehicle(p_n, Eigen::Quaterniond::Identity(), 0, tilt, mount);
+  const Eigen::Vector3d x_c = p.t_c_p;  // the pad origin in the camera
+  EXPECT_NEAR(x_c.x(), 0, 1e-12);
+  EXPECT_NEAR(x_c.y(), 0, 1e-12);
+  EXPECT_NEAR(x_c.z(), std::hypot(3.5, 7.7), 1e-12);
+  // Panning right by 10° moves the pad to the left of the frame.
+  p = camera_pose_from_vehicle(p_n, Eigen::Quaterniond::Identity(), 10 * M_PI / 180, tilt, mount);
+  EXPECT_LT(p.t_c_p.x(), -0.5);
+  // rvec/tvec round trip.
+  const CameraPose q = CameraPose::from_rvec_tvec(p.rvec(), p.t_c_p);
+  EXPECT_NEAR((q.R_c_p - p.R_c_p).norm(), 0, 1e-12);
+}
+
+TEST(RayTable, SharedPerCalibrationAndExactThroughTheLens) {
+  const landing::CameraModel camera = camtest::default_camera();
+  const auto a = RayTable::for_camera(camera), b = RayTable::for_camera(camera);
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_NE(a.get(), RayTable::for_camera(camtest::pinhole_camera()).get());
+  EXPECT_EQ(a->invalid_pixels(), 0);
+  EXPECT_GT(a->max_magnification(), 1.0);
+  for (int v : {-1, 0, 77, 287, 288})
+    for (int u : {-1, 0, 100, 383, 384}) {
+      const double x = a->x_row(v)[u], y = a->y_row(v)[u];
+      const auto px = camera.project({x, y, 1});
+      ASSERT_TRUE(px);
+      EXPECT_NEAR(px->x(), u, 1e-4);
+      EXPECT_NEAR(px->y(), v, 1e-4);
+      EXPECT_NEAR(a->length_row(v)[u], std::sqrt(x * x + y * y + 1), 1e-6);
+    }
+}
+
+}  // namespace
