@@ -104,9 +104,9 @@ TEST(Antialiasing, DiagonalEdgeCoverageIsTheBoxFilteredArea) {
   EXPECT_GT(partial, 30);  // the edge was in the block
 }
 
-TEST(Antialiasing, SubPixelDiscsKeepTheirAreaAndMoveSmoothly) {
-  // From 20 m the 2 cm discs are 0.46 px in radius: supersampled, their dark
-  // area stays the projected area at any sub-pixel position, and their centroid
+TEST(Antialiasing, WholePatternKeepsItsAreaAndCentroidAtTwentyMetres) {
+  // From 20 m the discs are 0.46 to 7.4 px in radius: the pattern's dark area
+  // stays its projected area at any sub-pixel position, and its centroid
   // follows the motion. (A pad with a wider square, so that the window sees no ground.)
   std::string error;
   const auto pad = landing::Pad::parse(R"(<pad name="wide" size_m="3.2" inner_ratios="0 0.30 0.55">
@@ -177,6 +177,39 @@ TEST(Antialiasing, DiscsSmallerThanAPixelAreSupersampled) {
       }
     EXPECT_NEAR(dark, exact, 0.01 * exact) << "shift " << i;
     EXPECT_LT(worst, 0.005) << "shift " << i;
+  }
+}
+
+TEST(Antialiasing, DiscsFarBelowAPixelKeepTheirArea) {
+  // From 60 m the 2 cm discs are 0.15 px in radius: each is drawn as a
+  // box-filtered square of its area. The dark area stays the discs' area and
+  // each pixel gets about the share of it that falls in the pixel.
+  std::string error;
+  const auto pad = landing::Pad::parse(R"(<pad name="tiny" size_m="2.0" inner_ratios="0 0.30 0.55">
+    <triplet disc_radius_m="0.02" side_m="0.08" rotation_deg="0" codes="0 1 2"/></pad>)",
+                                       "tiny.xml", error);
+  ASSERT_TRUE(pad) << error;
+  const landing::CameraModel camera = camtest::pinhole_camera();
+  const PadRenderer renderer(camera, *pad, Scene{});
+  const double E = renderer.scene().lighting.ground_irradiance();
+  const double white = 0.8 * E, black = 0.05 * E;
+  const double height = 60, px_m = height / camera.fx();
+  ASSERT_LT(0.02 / px_m, PadRenderer::kPointBelowPx);
+  double exact = 0;
+  for (const landing::PadDisc& d : pad->discs())
+    exact += M_PI * (d.radius * d.radius - d.inner_radius * d.inner_radius) / (px_m * px_m);
+  for (int i = 0; i <= 6; ++i) {
+    const Eigen::Vector2d at(0.13 * i * px_m, 0.07 * i * px_m);
+    const std::vector<float> L = renderer.render(down_at(at.x(), at.y(), height));
+    double dark = 0, worst = 0;
+    for (int v = 140; v < 148; ++v)  // the 2 m square is ±7.7 px about the centre
+      for (int u = 188; u < 196; ++u) {
+        const double w = (white - L[static_cast<size_t>(v) * camera.width() + u]) / (white - black);
+        dark += w;
+        worst = std::max(worst, std::abs(w - exact_dark(*pad, camera, at, px_m, u, v)));
+      }
+    EXPECT_NEAR(dark, exact, 0.01 * exact) << i;
+    EXPECT_LT(worst, 0.1 * exact / 3) << i;  // within a tenth of one disc's area
   }
 }
 

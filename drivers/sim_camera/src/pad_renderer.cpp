@@ -85,6 +85,20 @@ inline float circle_coverage(float ex, float ey, float dist, float R, float w, J
     }
     return edge_coverage(R - dist, j[0] * nx + j[1] * ny, j[2] * nx + j[3] * ny);
   }
+  const float det = j[0] * j[3] - j[2] * j[1];
+  if (r_px < PadRenderer::kPointBelowPx && std::abs(det) > 0) {
+    // Much smaller than the pixel: a square of the disc's area about its centre
+    // in pixel coordinates, box-filtered. Conserves the area exactly and varies
+    // continuously with the disc's position.
+    const float inv = 1.0f / det;
+    const float du = -(j[3] * ex - j[2] * ey) * inv, dv = -(j[0] * ey - j[1] * ex) * inv;  // disc centre [px]
+    const float area = static_cast<float>(M_PI) * R * R * std::abs(inv);                   // [px²]
+    const float h = 0.5f * std::sqrt(area);
+    auto overlap = [h](float c) {
+      return std::max(0.0f, std::min(c + h, 0.5f) - std::max(c - h, -0.5f)) / (2 * h);
+    };
+    return std::min(area * overlap(du) * overlap(dv), 1.0f);
+  }
   // Small in the image: n × n sub-pixels, each area-sampled the same way.
   const int n = std::clamp(static_cast<int>(std::ceil(4.0f / std::max(r_px, 1e-3f))), 2, 16);
   const float step = 1.0f / static_cast<float>(n);

@@ -9,7 +9,8 @@
 /// the exact coverage of a unit pixel square by the edge linearised at the pixel
 /// centre (signed distance in pad coordinates over the gradient of that distance
 /// in pixels, through the local ray Jacobian); circles under 3 px radius are
-/// supersampled with up to 16×16 such sub-pixels. Light: the sun (azimuth,
+/// supersampled with up to 16×16 such sub-pixels, and those under 0.25 px drawn
+/// as a box-filtered square of their projected area. Light: the sun (azimuth,
 /// elevation) and the sky on Lambertian surfaces, optionally minus the
 /// helicopter's shadow. The output is E·ρ [W/m²] per pixel; exposure_model.hpp
 /// turns it into grey levels. docs/camera.md has the details.
@@ -76,8 +77,10 @@ class PadRenderer {
   int width() const { return camera_.width(); }
   int height() const { return camera_.height(); }
 
-  /// Circles smaller than this radius [px] are supersampled.
+  /// Circles smaller than this radius [px] are supersampled (up to 16 × 16) …
   static constexpr float kSupersampleBelowPx = 3.0f;
+  /// … and below this one drawn as a box-filtered square of their area.
+  static constexpr float kPointBelowPx = 0.25f;
 
   struct PoseConstants;  ///< internal
 
