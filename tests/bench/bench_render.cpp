@@ -61,10 +61,12 @@ void BM_Render(benchmark::State& state, int width, int height) {
 void BM_RenderShadow(benchmark::State& state) {
   const PadRenderer renderer(camera_of_size(384, 288), default_pad(), Scene{});
   const Eigen::Vector3d body_p(0.3, -0.5, 3.0);
-  const CameraPose pose = CameraPose::looking_at(body_p - Eigen::Vector3d(0, 0, 0.5), {0.3, 0.2, 0});
+  const CameraPose pose =
+      CameraPose::looking_at(body_p - Eigen::Vector3d(0, 0, 0.5), {0.3, 0.2, 0});
   Eigen::Matrix3d R_p_b;  // nose north, FRD: x north, y east, z down
   R_p_b << 0, 1, 0, 1, 0, 0, 0, 0, -1;
-  const ShadowCaster shadow(Silhouette::helicopter(), R_p_b, body_p, renderer.scene().lighting.to_sun_p());
+  const ShadowCaster shadow(Silhouette::helicopter(), R_p_b, body_p,
+                            renderer.scene().lighting.to_sun_p());
   std::vector<float> radiance(384 * 288);
   std::vector<uint8_t> image(radiance.size());
   uint64_t frame = 0;
@@ -79,7 +81,8 @@ void BM_RenderShadow(benchmark::State& state) {
 void BM_RenderBlur8(benchmark::State& state) {
   const PadRenderer renderer(camera_of_size(384, 288), default_pad(), Scene{});
   std::vector<CameraPose> poses;
-  for (int i = 0; i < 8; ++i) poses.push_back(CameraPose::looking_at({0.01 * i, -3.0, 5.2}, {0, 0, 0}));
+  for (int i = 0; i < 8; ++i)
+    poses.push_back(CameraPose::looking_at({0.01 * i, -3.0, 5.2}, {0, 0, 0}));
   std::vector<float> radiance(384 * 288);
   std::vector<uint8_t> image(radiance.size());
   uint64_t frame = 0;
@@ -94,11 +97,14 @@ void BM_RenderBlur8(benchmark::State& state) {
 
 int main(int argc, char** argv) {
   for (auto [w, h] : {std::pair{384, 288}, {640, 480}, {1280, 720}, {1920, 1080}})
-    benchmark::RegisterBenchmark(("BM_Render/" + std::to_string(w) + "x" + std::to_string(h)).c_str(),
-                                 [w = w, h = h](benchmark::State& s) { BM_Render(s, w, h); })
+    benchmark::RegisterBenchmark(
+        ("BM_Render/" + std::to_string(w) + "x" + std::to_string(h)).c_str(),
+        [w = w, h = h](benchmark::State& s) { BM_Render(s, w, h); })
         ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("BM_RenderShadow/384x288", BM_RenderShadow)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("BM_RenderBlur8/384x288", BM_RenderBlur8)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_RenderShadow/384x288", BM_RenderShadow)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_RenderBlur8/384x288", BM_RenderBlur8)
+      ->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -30,16 +30,20 @@ TEST(Antialiasing, MovingEdgeChangesIntensityLinearlyWithSubPixelPosition) {
   const double E = renderer.scene().lighting.ground_irradiance();
   const double white = 0.8 * E, black = 0.05 * E;
   const double px_m = 1.0 / camera.fx();  // metres a pixel on the pad
-  const int v = 144, u0 = 186, u1 = 198;  // a window across the edge, in the row through the disc centre
+  const int v = 144, u0 = 186,
+            u1 = 198;  // a window across the edge, in the row through the disc centre
   std::vector<double> shift_px, dark_px, centre_pixel;
   for (int i = 0; i <= 40; ++i) {
     const double shift = 0.05 * i;  // the camera moves right by `shift` px: the edge moves left
-    const std::vector<float> L = renderer.render(down_at(left.x() + shift * px_m, left.y() + 0.5 * px_m, 1.0));
+    const std::vector<float> L =
+        renderer.render(down_at(left.x() + shift * px_m, left.y() + 0.5 * px_m, 1.0));
     double dark = 0;
-    for (int u = u0; u < u1; ++u) dark += (white - L[static_cast<size_t>(v) * camera.width() + u]) / (white - black);
+    for (int u = u0; u < u1; ++u)
+      dark += (white - L[static_cast<size_t>(v) * camera.width() + u]) / (white - black);
     shift_px.push_back(shift);
     dark_px.push_back(dark);
-    centre_pixel.push_back((white - L[static_cast<size_t>(v) * camera.width() + 191]) / (white - black));
+    centre_pixel.push_back((white - L[static_cast<size_t>(v) * camera.width() + 191]) /
+                           (white - black));
   }
   // The dark amount in the window grows by exactly the shift.
   for (size_t i = 0; i < shift_px.size(); ++i)
@@ -58,14 +62,15 @@ TEST(Antialiasing, MovingEdgeChangesIntensityLinearlyWithSubPixelPosition) {
 /// The exact dark area [px²] of pixel (u, v) when the image is the pad seen
 /// straight down with `at` on the principal point and `px_m` metres a pixel: the
 /// pixel square sampled 200 × 200 times against every disc (and inner disc).
-double exact_dark(const landing::Pad& pad, const landing::CameraModel& camera, const Eigen::Vector2d& at, double px_m,
-                  int u, int v) {
+double exact_dark(const landing::Pad& pad, const landing::CameraModel& camera,
+                  const Eigen::Vector2d& at, double px_m, int u, int v) {
   constexpr int kSamples = 200;
   int dark = 0;
   for (int i = 0; i < kSamples; ++i)
     for (int j = 0; j < kSamples; ++j) {
       const double pu = u + (i + 0.5) / kSamples - 0.5, pv = v + (j + 0.5) / kSamples - 0.5;
-      const Eigen::Vector2d p(at.x() + (pu - camera.cx()) * px_m, at.y() - (pv - camera.cy()) * px_m);
+      const Eigen::Vector2d p(at.x() + (pu - camera.cx()) * px_m,
+                              at.y() - (pv - camera.cy()) * px_m);
       for (const landing::PadDisc& d : pad.discs()) {
         const double r = (p - d.center).norm();
         if (r < d.radius && r >= d.inner_radius) ++dark;
@@ -87,17 +92,20 @@ TEST(Antialiasing, DiagonalEdgeCoverageIsTheBoxFilteredArea) {
   // Disc 4.1 (solid, r 0.32): its point at 135° (upper left).
   const landing::PadDisc& disc = pad.triplets()[4].discs[1];
   ASSERT_EQ(disc.inner_radius, 0);
-  const Eigen::Vector2d edge = disc.center + disc.radius * Eigen::Vector2d(-std::sqrt(0.5), std::sqrt(0.5));
+  const Eigen::Vector2d edge =
+      disc.center + disc.radius * Eigen::Vector2d(-std::sqrt(0.5), std::sqrt(0.5));
   int partial = 0;
   for (int i = 0; i <= 10; ++i) {
     const double shift = 0.15 * i;  // the camera moves inwards along the edge normal [px]
-    const Eigen::Vector2d at = edge + shift * px_m * Eigen::Vector2d(std::sqrt(0.5), -std::sqrt(0.5));
+    const Eigen::Vector2d at =
+        edge + shift * px_m * Eigen::Vector2d(std::sqrt(0.5), -std::sqrt(0.5));
     const std::vector<float> L = renderer.render(down_at(at.x(), at.y(), 1.0));
     for (int v = 141; v < 145; ++v)
       for (int u = 189; u < 193; ++u) {
-        const double rendered = (white - L[static_cast<size_t>(v) * camera.width() + u]) / (white - black);
-        EXPECT_NEAR(rendered, exact_dark(pad, camera, at, px_m, u, v), 0.005) << "shift " << shift << ", pixel " << u
-                                                                               << "," << v;
+        const double rendered =
+            (white - L[static_cast<size_t>(v) * camera.width() + u]) / (white - black);
+        EXPECT_NEAR(rendered, exact_dark(pad, camera, at, px_m, u, v), 0.005)
+            << "shift " << shift << ", pixel " << u << "," << v;
         partial += rendered > 0.02 && rendered < 0.98;
       }
   }
@@ -140,7 +148,8 @@ TEST(Antialiasing, WholePatternKeepsItsAreaAndCentroidAtTwentyMetres) {
     EXPECT_NEAR(dark, exact, 0.005 * exact) << "shift " << shift << " px";
     const double x = moment / dark;
     if (i == 0) first_x = x;
-    EXPECT_NEAR(x - first_x, -shift, 0.01) << "shift " << shift << " px";  // the camera moves right: the image left
+    EXPECT_NEAR(x - first_x, -shift, 0.01)
+        << "shift " << shift << " px";  // the camera moves right: the image left
   }
 }
 

@@ -13,18 +13,28 @@
 
 namespace camtest {
 
-Eigen::Vector3d vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+Eigen::Vector3d vec3(const std::vector<double>& v) {
+  return {v[0], v[1], v[2]};
+}
 
 /// A vehicle in uniform motion: position p0 + v t, fixed attitude and body rates.
 class TruthSource final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
     out_ = spec.output<landing::VehicleTruth>("truth");
-    position_ = spec.param<std::vector<double>>("position_n_m", std::vector<double>{0, 0, -5.5}).size(3).unit("m");
-    velocity_ = spec.param<std::vector<double>>("velocity_n_m_s", std::vector<double>{0, 0, 0}).size(3).unit("m/s");
-    euler_ = spec.param<std::vector<double>>("euler_deg", std::vector<double>{0, 0, 0}).size(3).unit("deg")
+    position_ = spec.param<std::vector<double>>("position_n_m", std::vector<double>{0, 0, -5.5})
+                    .size(3)
+                    .unit("m");
+    velocity_ = spec.param<std::vector<double>>("velocity_n_m_s", std::vector<double>{0, 0, 0})
+                    .size(3)
+                    .unit("m/s");
+    euler_ = spec.param<std::vector<double>>("euler_deg", std::vector<double>{0, 0, 0})
+                 .size(3)
+                 .unit("deg")
                  .doc("roll, pitch, yaw");
-    omega_ = spec.param<std::vector<double>>("omega_b_deg_s", std::vector<double>{0, 0, 0}).size(3).unit("deg/s");
+    omega_ = spec.param<std::vector<double>>("omega_b_deg_s", std::vector<double>{0, 0, 0})
+                 .size(3)
+                 .unit("deg/s");
     nan_at_ = spec.param<int>("nan_at", -1).doc("send a NaN position on this run");
   }
   alight::Status process(alight::Context& ctx) override {
@@ -107,9 +117,12 @@ class ImageSink final : public alight::Stage {
         return alight::Status::error("image size does not match its pixels");
       for (uint8_t p : img->pixels) hash_ = (hash_ ^ p) * 0x100000001b3ull;  // FNV-1a
       char entry[160];
-      std::snprintf(entry, sizeof entry, R"(%s{"stamp_ns":%lld,"frame":%llu,"shutter_s":%.9g,"gain":%.9g,"w":%d,"h":%d})",
-                    frames_.empty() ? "" : ",", static_cast<long long>(img->header.stamp.ns),
-                    static_cast<unsigned long long>(img->frame), img->shutter_s, img->gain, img->width, img->height);
+      std::snprintf(
+          entry, sizeof entry,
+          R"(%s{"stamp_ns":%lld,"frame":%llu,"shutter_s":%.9g,"gain":%.9g,"w":%d,"h":%d})",
+          frames_.empty() ? "" : ",", static_cast<long long>(img->header.stamp.ns),
+          static_cast<unsigned long long>(img->frame), img->shutter_s, img->gain, img->width,
+          img->height);
       frames_ += entry;
       ++count_;
       last_ = img;
@@ -127,7 +140,8 @@ class ImageSink final : public alight::Stage {
   void report(alight::Report& r) const override {
     char hash[32];
     std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(hash_));
-    r.add_json(name_, R"({"count":)" + std::to_string(count_) + R"(,"hash":")" + hash + R"(","frames":[)" + frames_ + "]}");
+    r.add_json(name_, R"({"count":)" + std::to_string(count_) + R"(,"hash":")" + hash +
+                          R"(","frames":[)" + frames_ + "]}");
   }
 
  private:
@@ -141,7 +155,8 @@ class ImageSink final : public alight::Stage {
 
 }  // namespace camtest
 
-ALIGHT_PLUGIN("camtest", "1.0", ALIGHT_STAGE(camtest::TruthSource, "camtest.truth", "vehicle in uniform motion"),
+ALIGHT_PLUGIN("camtest", "1.0",
+              ALIGHT_STAGE(camtest::TruthSource, "camtest.truth", "vehicle in uniform motion"),
               ALIGHT_STAGE(camtest::PtuSource, "camtest.ptu", "fixed pan/tilt angles"),
               ALIGHT_STAGE(camtest::ExposureSource, "camtest.exposure", "fixed exposure command"),
               ALIGHT_STAGE(camtest::ImageSink, "camtest.image_sink", "reports and saves images"))

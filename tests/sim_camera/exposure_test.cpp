@@ -83,7 +83,8 @@ TEST(Exposure, SunElevationScalesTheLight) {
     scene.lighting.sun_elevation = elevation_deg * M_PI / 180;
     const PadRenderer renderer(camera, camtest::default_pad(), scene);
     const std::vector<float> L = renderer.render(on_white);
-    EXPECT_NEAR(L[144 * 384 + 192], 0.8 * (1000 * std::sin(scene.lighting.sun_elevation) + 100), 1e-3);
+    EXPECT_NEAR(L[144 * 384 + 192], 0.8 * (1000 * std::sin(scene.lighting.sun_elevation) + 100),
+                1e-3);
   }
 }
 
@@ -91,11 +92,13 @@ TEST(Exposure, NoiseVarianceFollowsTheSignal) {
   SensorModel sensor;  // 10000 e⁻ full well (39.2 e⁻/DN), 15 e⁻ read noise
   const double e = sensor.electrons_per_dn();
   for (double level : {10.0, 40.0, 100.0, 200.0}) {
-    const std::vector<float> flat(200000, static_cast<float>(level / (50 * 0.004)));  // E·ρ giving `level` at 4 ms
+    const std::vector<float> flat(
+        200000, static_cast<float>(level / (50 * 0.004)));  // E·ρ giving `level` at 4 ms
     std::vector<uint8_t> out(flat.size());
     expose(flat, sensor, {0.004, 1}, 7, out);
     const Moments m = moments(out);
-    const double expected = level / e + (15 / e) * (15 / e) + 1.0 / 12;  // shot + read + quantisation
+    const double expected =
+        level / e + (15 / e) * (15 / e) + 1.0 / 12;  // shot + read + quantisation
     EXPECT_NEAR(m.mean, level, 0.02) << level;
     EXPECT_NEAR(m.variance, expected, 0.04 * expected) << level;
     EXPECT_NEAR(sensor.variance_dn(level) + 1.0 / 12, expected, 1e-12);

@@ -24,16 +24,17 @@ constexpr double kCentroidTolerancePx = 0.2;
 constexpr double kMinRadiusPx = 5.0;
 
 struct CentroidStats {
-  int discs = 0;            // discs measured
-  double worst_error = 0;   // rendered vs exact area centroid [px]
-  double largest_shift = 0; // exact area centroid vs projected centre [px]
-  int shift_cases = 0;      // discs whose shift exceeds twice the tolerance
+  int discs = 0;             // discs measured
+  double worst_error = 0;    // rendered vs exact area centroid [px]
+  double largest_shift = 0;  // exact area centroid vs projected centre [px]
+  int shift_cases = 0;       // discs whose shift exceeds twice the tolerance
 };
 
 /// Measures every disc over kMinRadiusPx in the frame: the intensity-weighted
 /// dark-area centroid of its pixels against the exact centroid of its projected
 /// area (a ring when it has a white inner disc).
-CentroidStats check_centroids(const landing::CameraModel& camera, const CameraPose& pose, const std::string& what) {
+CentroidStats check_centroids(const landing::CameraModel& camera, const CameraPose& pose,
+                              const std::string& what) {
   const landing::Pad pad = camtest::default_pad();
   const Scene scene;
   const PadRenderer renderer(camera, pad, scene);
@@ -45,7 +46,8 @@ CentroidStats check_centroids(const landing::CameraModel& camera, const CameraPo
   for (const landing::PadDisc& d : discs) {
     const auto outer = camtest::projected_disc(camera, pose, d.center, d.radius);
     if (!outer || std::sqrt(outer->area / M_PI) <= kMinRadiusPx) continue;
-    if ((outer->lo.array() < 3).any() || outer->hi.x() > camera.width() - 4 || outer->hi.y() > camera.height() - 4)
+    if ((outer->lo.array() < 3).any() || outer->hi.x() > camera.width() - 4 ||
+        outer->hi.y() > camera.height() - 4)
       continue;  // not wholly in the frame
     // Exact: the dark area is the disc minus its inner disc.
     double area = outer->area;
@@ -63,13 +65,16 @@ CentroidStats check_centroids(const landing::CameraModel& camera, const CameraPo
     double gap = INFINITY;
     for (const landing::PadDisc& o : discs)
       if (&o != &d) gap = std::min(gap, (o.center - d.center).norm() - o.radius - d.radius);
-    const double edge = pad.size() / 2 - std::max(std::abs(d.center.x()), std::abs(d.center.y())) - d.radius;
+    const double edge =
+        pad.size() / 2 - std::max(std::abs(d.center.x()), std::abs(d.center.y())) - d.radius;
     const double margin = std::min(0.5 * gap, edge);
     double sum = 0;
     Eigen::Vector2d weighted = Eigen::Vector2d::Zero();
     double footprint = 0;  // largest pixel footprint at the margin [m]
-    const int v0 = std::max(0, static_cast<int>(outer->lo.y()) - 4), v1 = std::min(camera.height() - 1, static_cast<int>(outer->hi.y()) + 4);
-    const int u0 = std::max(0, static_cast<int>(outer->lo.x()) - 4), u1 = std::min(camera.width() - 1, static_cast<int>(outer->hi.x()) + 4);
+    const int v0 = std::max(0, static_cast<int>(outer->lo.y()) - 4),
+              v1 = std::min(camera.height() - 1, static_cast<int>(outer->hi.y()) + 4);
+    const int u0 = std::max(0, static_cast<int>(outer->lo.x()) - 4),
+              u1 = std::min(camera.width() - 1, static_cast<int>(outer->hi.x()) + 4);
     for (int v = v0; v <= v1; ++v)
       for (int u = u0; u <= u1; ++u) {
         const auto g = camtest::ground_point(camera, pose, u, v);
@@ -77,7 +82,8 @@ CentroidStats check_centroids(const landing::CameraModel& camera, const CameraPo
         const double r = (*g - d.center).norm();
         if (r > d.radius + margin) continue;
         if (r > d.radius) {
-          const auto g1 = camtest::ground_point(camera, pose, u + 1, v), g2 = camtest::ground_point(camera, pose, u, v + 1);
+          const auto g1 = camtest::ground_point(camera, pose, u + 1, v),
+                     g2 = camtest::ground_point(camera, pose, u, v + 1);
           footprint = std::max({footprint, (*g1 - *g).norm(), (*g2 - *g).norm()});
         }
         const double w = (white - L[static_cast<size_t>(v) * camera.width() + u]) / (white - black);
@@ -92,16 +98,18 @@ CentroidStats check_centroids(const landing::CameraModel& camera, const CameraPo
     std::vector<cv::Point2d> image;
     const Eigen::Vector3d rvec = pose.rvec();
     const auto& k = camera.distortion();
-    cv::projectPoints(object, cv::Vec3d(rvec.x(), rvec.y(), rvec.z()),
-                      cv::Vec3d(pose.t_c_p.x(), pose.t_c_p.y(), pose.t_c_p.z()),
-                      cv::Matx33d(camera.fx(), 0, camera.cx(), 0, camera.fy(), camera.cy(), 0, 0, 1),
-                      std::vector<double>(k.begin(), k.end()), image);
+    cv::projectPoints(
+        object, cv::Vec3d(rvec.x(), rvec.y(), rvec.z()),
+        cv::Vec3d(pose.t_c_p.x(), pose.t_c_p.y(), pose.t_c_p.z()),
+        cv::Matx33d(camera.fx(), 0, camera.cx(), 0, camera.fy(), camera.cy(), 0, 0, 1),
+        std::vector<double>(k.begin(), k.end()), image);
     const Eigen::Vector2d projected(image[0].x, image[0].y);
 
     const double error = (measured - exact).norm(), shift = (projected - exact).norm();
-    EXPECT_LT(error, kCentroidTolerancePx) << what << ": disc " << d.triplet << "." << d.index << " radius "
-                                           << std::sqrt(outer->area / M_PI) << " px, measured " << measured.transpose()
-                                           << ", exact " << exact.transpose();
+    EXPECT_LT(error, kCentroidTolerancePx)
+        << what << ": disc " << d.triplet << "." << d.index << " radius "
+        << std::sqrt(outer->area / M_PI) << " px, measured " << measured.transpose() << ", exact "
+        << exact.transpose();
     // The dark area matches too (area sampling conserves it).
     EXPECT_NEAR(sum, area, 0.01 * area + 0.5) << what << ": disc " << d.triplet << "." << d.index;
     ++stats.discs;
@@ -109,8 +117,8 @@ CentroidStats check_centroids(const landing::CameraModel& camera, const CameraPo
     stats.largest_shift = std::max(stats.largest_shift, shift);
     if (shift > 2 * kCentroidTolerancePx && error < kCentroidTolerancePx) ++stats.shift_cases;
   }
-  std::printf("%s: %d discs, worst centroid error %.3f px, largest perspective shift %.3f px\n", what.c_str(),
-              stats.discs, stats.worst_error, stats.largest_shift);
+  std::printf("%s: %d discs, worst centroid error %.3f px, largest perspective shift %.3f px\n",
+              what.c_str(), stats.discs, stats.worst_error, stats.largest_shift);
   return stats;
 }
 
@@ -147,7 +155,8 @@ TEST(RenderGeometry, DiscCentroidsMatchTheExactProjectedAreaWithoutDistortion) {
   const landing::CameraModel camera = camtest::pinhole_camera();
   ASSERT_FALSE(camera.has_distortion());
   int discs = 0;
-  for (const ViewCase& c : kViews) discs += check_centroids(camera, CameraPose::looking_at(c.from, c.to), c.name).discs;
+  for (const ViewCase& c : kViews)
+    discs += check_centroids(camera, CameraPose::looking_at(c.from, c.to), c.name).discs;
   EXPECT_GE(discs, 30);
 }
 
@@ -155,7 +164,8 @@ TEST(RenderGeometry, DistortionMovesDiscsAsTheLensModelSays) {
   // The same pose through two lenses: the discs follow each lens. Over (0.4,
   // 0.3) at 2.5 m, the big discs lie towards the corners of the frame.
   const CameraPose pose = CameraPose::from_rvec_tvec({M_PI, 0, 0}, {-0.4, 0.3, 2.5});
-  const landing::CameraModel distorted = camtest::default_camera(), pinhole = camtest::pinhole_camera();
+  const landing::CameraModel distorted = camtest::default_camera(),
+                             pinhole = camtest::pinhole_camera();
   const landing::Pad pad = camtest::default_pad();
   double moved = 0;
   for (const landing::PadDisc& d : pad.discs()) {
@@ -170,10 +180,12 @@ TEST(RenderGeometry, DistortionMovesDiscsAsTheLensModelSays) {
 TEST(RenderGeometry, CameraBelowTheGroundSeesBlackAndTheSkyIsBright) {
   const PadRenderer renderer(camtest::default_camera(), camtest::default_pad(), Scene{});
   // rvec 0: camera z along pad z, camera 5 m below the pad.
-  const std::vector<float> under = renderer.render(CameraPose::from_rvec_tvec({0, 0, 0}, {0, 0, 5}));
+  const std::vector<float> under =
+      renderer.render(CameraPose::from_rvec_tvec({0, 0, 0}, {0, 0, 5}));
   for (float x : under) ASSERT_EQ(x, 0.0f);
   // Looking at the horizon from 2 m: the top half is sky, the bottom ground.
-  const std::vector<float> horizon = renderer.render(CameraPose::looking_at({0, -20, 2}, {0, 1000, 2}));
+  const std::vector<float> horizon =
+      renderer.render(CameraPose::looking_at({0, -20, 2}, {0, 1000, 2}));
   const double E = renderer.scene().lighting.ground_irradiance();
   EXPECT_FLOAT_EQ(horizon[10 * 384 + 100], static_cast<float>(renderer.scene().sky_factor * E));
   EXPECT_LT(horizon[280 * 384 + 100], 0.5 * E);
@@ -188,12 +200,14 @@ TEST(RenderGeometry, PoseConventionIsPadInCamera) {
   const PadRenderer renderer(camera, camtest::default_pad(), Scene{});
   const std::vector<float> L = renderer.render(pose);
   const landing::PadDisc top = camtest::default_pad().triplets()[4].discs[1];  // solid, at 210°
-  const auto px = camera.project(pose.R_c_p * Eigen::Vector3d(top.center.x(), top.center.y(), 0) + pose.t_c_p);
+  const auto px =
+      camera.project(pose.R_c_p * Eigen::Vector3d(top.center.x(), top.center.y(), 0) + pose.t_c_p);
   ASSERT_TRUE(px);
   EXPECT_LT(px->x(), camera.cx());  // 210°: left (−x) …
   EXPECT_GT(px->y(), camera.cy());  // … and down (−y) on the pad is left and down in the image
   const double E = renderer.scene().lighting.ground_irradiance();
-  EXPECT_NEAR(L[static_cast<size_t>(std::lround(px->y())) * 384 + std::lround(px->x())], 0.05 * E, 1e-3 * E);
+  EXPECT_NEAR(L[static_cast<size_t>(std::lround(px->y())) * 384 + std::lround(px->x())], 0.05 * E,
+              1e-3 * E);
 }
 
 }  // namespace

@@ -34,7 +34,8 @@ double variance_of(const std::vector<float>& v, size_t from, size_t to) {
 }
 
 TEST(GroundTexture, EachGroundHasItsBrightnessAndTexture) {
-  const GroundTexture grass(Ground::kGrass, 1), snow(Ground::kSnow, 1), concrete(Ground::kConcrete, 1);
+  const GroundTexture grass(Ground::kGrass, 1), snow(Ground::kSnow, 1),
+      concrete(Ground::kConcrete, 1);
   EXPECT_LT(grass.mean(), 0.2);
   EXPECT_GT(concrete.mean(), 0.25);
   EXPECT_LT(concrete.mean(), 0.5);
@@ -64,7 +65,8 @@ TEST(GroundTexture, SeededAndPeriodic) {
     EXPECT_EQ(a.reflectance(x, y, 0.02f, 0.3f), b.reflectance(x, y, 0.02f, 0.3f));
     differ += a.reflectance(x, y, 0.02f, 0.3f) != c.reflectance(x, y, 0.02f, 0.3f);
     // One tile is 15.36 m: no seam where it repeats.
-    EXPECT_NEAR(a.reflectance(x, y, 0.0f, 0.5f), a.reflectance(x + 15.36f, y - 15.36f, 0.0f, 0.5f), 1e-4);
+    EXPECT_NEAR(a.reflectance(x, y, 0.0f, 0.5f), a.reflectance(x + 15.36f, y - 15.36f, 0.0f, 0.5f),
+                1e-4);
   }
   EXPECT_GT(differ, 450);
 }
@@ -76,7 +78,8 @@ TEST(GroundTexture, DistantGroundAveragesInsteadOfAliasing) {
   const landing::CameraModel camera = camtest::pinhole_camera();
   const landing::Pad pad = camtest::default_pad();
   const PadRenderer renderer(camera, pad, Scene{});
-  const double E = renderer.scene().lighting.ground_irradiance(), mean = renderer.ground().mean() * E;
+  const double E = renderer.scene().lighting.ground_irradiance(),
+               mean = renderer.ground().mean() * E;
   // Look away from the pad so that only ground is in view.
   const std::vector<float> near = renderer.render(CameraPose::looking_at({30, 30, 3}, {33, 33, 0}));
   const std::vector<float> far = renderer.render(CameraPose::looking_at({30, 30, 60}, {90, 90, 0}));
@@ -113,8 +116,8 @@ TEST(GroundTexture, RendersDifferOnlyWhereTheGroundIs) {
 
 TEST(Shadow, FallsAlongTheSunAndDimsToSkylight) {
   Scene scene;
-  scene.lighting.sun_azimuth = M_PI;         // the sun in the south …
-  scene.lighting.sun_elevation = M_PI / 3;   // … 60° up: the shadow falls to the north
+  scene.lighting.sun_azimuth = M_PI;        // the sun in the south …
+  scene.lighting.sun_elevation = M_PI / 3;  // … 60° up: the shadow falls to the north
   const Eigen::Vector3d to_sun = scene.lighting.to_sun_p();
   EXPECT_NEAR(to_sun.y(), -0.5, 1e-12);  // pad y is north
   EXPECT_NEAR(to_sun.z(), std::sin(M_PI / 3), 1e-12);
@@ -128,8 +131,9 @@ TEST(Shadow, FallsAlongTheSunAndDimsToSkylight) {
   const Eigen::Vector3d g = centre - centre.z() / to_sun.z() * to_sun;
   EXPECT_NEAR(g.y(), 0.0, 0.1);
   EXPECT_FLOAT_EQ(caster.fraction(g.x(), g.y(), 0.01f), 1.0f);
-  EXPECT_FLOAT_EQ(caster.fraction(g.x() + 2.0f, g.y(), 0.01f), 0.0f);   // 2 m east of it: lit
-  // Beside the point straight below (which the tail boom's shadow crosses): lit, the sun is not overhead.
+  EXPECT_FLOAT_EQ(caster.fraction(g.x() + 2.0f, g.y(), 0.01f), 0.0f);  // 2 m east of it: lit
+  // Beside the point straight below (which the tail boom's shadow crosses): lit, the sun is not
+  // overhead.
   EXPECT_FLOAT_EQ(caster.fraction(body.x() + 0.3f, body.y(), 0.01f), 0.0f);
   EXPECT_FALSE(caster.may_shadow(-5, -5));
   // A skid's thin shadow: 1 m below the body, 0.6 m to either side.
@@ -146,7 +150,8 @@ TEST(Shadow, FallsAlongTheSunAndDimsToSkylight) {
   renderer.render(std::span<const CameraPose>(&pose, 1), &caster, shaded);
   const auto px = camera.project(pose.R_c_p * g + pose.t_c_p);
   ASSERT_TRUE(px);
-  const size_t i = static_cast<size_t>(std::lround(px->y())) * camera.width() + std::lround(px->x());
+  const size_t i =
+      static_cast<size_t>(std::lround(px->y())) * camera.width() + std::lround(px->x());
   EXPECT_NEAR(lit[i], 0.8 * scene.lighting.ground_irradiance(), 1e-2);
   EXPECT_NEAR(shaded[i], 0.8 * scene.lighting.shadow_irradiance(), 1e-2);
   // The sun in the west instead: the shadow moves east, off that point.
@@ -175,13 +180,16 @@ TEST(Shadow, EdgeIsSoftOverThePenumbra) {
   EXPECT_GE(ramp, 10);
   EXPECT_LE(ramp, 60);
   EXPECT_FLOAT_EQ(caster.fraction(0.3f, 0.1f, 0.01f), 1.0f);
-  EXPECT_FLOAT_EQ(caster.fraction(0.53f, 0.1f, 0.01f), 0.0f);  // between the fuselage's and the skid's shadow
+  EXPECT_FLOAT_EQ(caster.fraction(0.53f, 0.1f, 0.01f),
+                  0.0f);  // between the fuselage's and the skid's shadow
 }
 
 TEST(MotionBlur, SubExposuresFollowTheImageMotion) {
   const landing::CameraModel camera = camtest::pinhole_camera();
   // 5 m above the pad, moving 0.1 m east during the exposure: 463.5 × 0.1 / 5 = 9.3 px.
-  auto pose_at = [](double f) { return CameraPose::from_rvec_tvec({M_PI, 0, 0}, {-(-0.05 + 0.1 * f), 0, 5}); };
+  auto pose_at = [](double f) {
+    return CameraPose::from_rvec_tvec({M_PI, 0, 0}, {-(-0.05 + 0.1 * f), 0, 5});
+  };
   EXPECT_NEAR(image_motion_px(camera, pose_at(0), pose_at(1)), camera.fx() * 0.1 / 5, 1e-6);
   const std::vector<CameraPose> poses = exposure_poses(pose_at, camera, BlurOptions{16, 1.0});
   ASSERT_EQ(poses.size(), 10u);
@@ -189,11 +197,13 @@ TEST(MotionBlur, SubExposuresFollowTheImageMotion) {
   EXPECT_NEAR(poses.back().center_p().x(), -0.05 + 0.1 * 0.95, 1e-12);
   EXPECT_EQ(exposure_poses(pose_at, camera, BlurOptions{4, 1.0}).size(), 4u);
   EXPECT_EQ(exposure_poses(pose_at, camera, BlurOptions{1, 1.0}).size(), 1u);
-  EXPECT_EQ(exposure_poses(pose_at, camera, BlurOptions{16, 20.0}).size(), 1u);  // below the threshold: one frame
+  EXPECT_EQ(exposure_poses(pose_at, camera, BlurOptions{16, 20.0}).size(),
+            1u);  // below the threshold: one frame
   // A turn is motion too: 1° about the optical axis is 4 px at the corners.
   auto turning = [](double f) {
     CameraPose p = CameraPose::from_rvec_tvec({M_PI, 0, 0}, {0, 0, 5});
-    p.R_c_p = Eigen::AngleAxisd(f * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix() * p.R_c_p;
+    p.R_c_p =
+        Eigen::AngleAxisd(f * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix() * p.R_c_p;
     p.t_c_p = -p.R_c_p * Eigen::Vector3d(0, 0, 5);
     return p;
   };
@@ -231,13 +241,15 @@ TEST(CameraPose, FromVehicleAndPanTilt) {
   const Eigen::Vector3d mount(0.3, 0, 0.5);
   // Hover 5.5 m above the pad, nose north, camera straight down: the camera 5 m
   // up, 0.3 m north; image right = east, image down = south.
-  CameraPose p = camera_pose_from_vehicle({0, 0, -5.5}, Eigen::Quaterniond::Identity(), 0, M_PI / 2, mount);
+  CameraPose p =
+      camera_pose_from_vehicle({0, 0, -5.5}, Eigen::Quaterniond::Identity(), 0, M_PI / 2, mount);
   EXPECT_NEAR((p.center_p() - Eigen::Vector3d(0, 0.3, 5.0)).norm(), 0, 1e-12);
   Eigen::Matrix3d expected;
   expected << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // rows: camera x, y, z in pad coordinates
   EXPECT_NEAR((p.R_c_p - expected).norm(), 0, 1e-12);
   // Yawed to the east: image right = south.
-  p = camera_pose_from_vehicle({0, 0, -5.5}, landing::q_from_euler({0, 0, M_PI / 2}), 0, M_PI / 2, mount);
+  p = camera_pose_from_vehicle({0, 0, -5.5}, landing::q_from_euler({0, 0, M_PI / 2}), 0, M_PI / 2,
+                               mount);
   EXPECT_NEAR((p.center_p() - Eigen::Vector3d(0.3, 0, 5.0)).norm(), 0, 1e-12);
   EXPECT_NEAR((p.R_c_p.row(0).transpose() - Eigen::Vector3d(0, -1, 0)).norm(), 0, 1e-12);
   // 8 m south, 4 m up, pointing the PTU at the pad centre: it projects to the principal point.

@@ -39,9 +39,12 @@ struct GraphRun {
 };
 
 /// Runs `stages` (XML) in a sim graph of `duration_s` with seed `seed`.
-GraphRun run_graph(const std::string& stages, double duration_s, uint64_t seed, const std::string& dir) {
-  const std::string xml = "<graph name=\"camera_test\" clock=\"sim\">\n<plugin name=\"sim_camera\"/>\n"
-                          "<plugin name=\"camtest\"/>\n" + stages + "\n</graph>\n";
+GraphRun run_graph(const std::string& stages, double duration_s, uint64_t seed,
+                   const std::string& dir) {
+  const std::string xml =
+      "<graph name=\"camera_test\" clock=\"sim\">\n<plugin name=\"sim_camera\"/>\n"
+      "<plugin name=\"camtest\"/>\n" +
+      stages + "\n</graph>\n";
   alight::LoadOptions options;
   options.plugin_dirs = {SIM_CAMERA_TEST_PLUGIN_DIR, ALIGHT_PLUGIN_DIR};
   options.default_plugin_dirs = false;
@@ -51,8 +54,8 @@ GraphRun run_graph(const std::string& stages, double duration_s, uint64_t seed, 
   for (const auto& p : problems) all += p.str() + "\n";
   EXPECT_TRUE(graph) << all;
   if (!graph) return {};
-  const alight::RunResult r =
-      graph->run({.duration_s = duration_s, .seed = seed, .print_summary = false, .handle_signals = false});
+  const alight::RunResult r = graph->run(
+      {.duration_s = duration_s, .seed = seed, .print_summary = false, .handle_signals = false});
   return {nlohmann::json::parse(r.report_json), r.exit_code};
 }
 
@@ -63,7 +66,8 @@ const nlohmann::json& stage(const nlohmann::json& report, const std::string& nam
 }
 
 /// What the stage must have rendered: the library's frame at that pose, exposed without noise.
-cv::Mat expected_frame(const sim_camera::CameraPose& pose, double shutter_s, double gain, uint64_t ground_seed) {
+cv::Mat expected_frame(const sim_camera::CameraPose& pose, double shutter_s, double gain,
+                       uint64_t ground_seed) {
   sim_camera::Scene scene;
   scene.ground_seed = ground_seed;
   const sim_camera::PadRenderer renderer(camtest::default_camera(), camtest::default_pad(), scene);
@@ -94,7 +98,8 @@ TEST(CameraStage, LooksStraightDownWithoutAPtuAndStampsTheMiddleOfTheExposure) {
   ASSERT_EQ(sink.at("count"), 20);
   for (int i = 0; i < 20; ++i) {
     const auto& f = sink.at("frames")[i];
-    EXPECT_EQ(f.at("stamp_ns"), (5 + 50 * i) * 1000000LL - 2000000LL);  // released at 5 + 50 i ms, 4 ms shutter
+    EXPECT_EQ(f.at("stamp_ns"),
+              (5 + 50 * i) * 1000000LL - 2000000LL);  // released at 5 + 50 i ms, 4 ms shutter
     EXPECT_EQ(f.at("frame"), i);
     EXPECT_EQ(f.at("shutter_s"), 0.004);
     EXPECT_EQ(f.at("gain"), 1.0);
@@ -123,7 +128,8 @@ TEST(CameraStage, UsesThePtuAnglesAndTheExposureCommand) {
   const std::string stages = R"(
   <stage name="truth" type="camtest.truth" rate_hz="100"><param name="position_n_m" value="-8, 0, -4"/></stage>
   <stage name="ptu" type="camtest.ptu" rate_hz="100"><param name="tilt_deg" value=")" +
-                             std::to_string(tilt * 180 / M_PI) + R"("/><param name="pan_deg" value="3"/></stage>
+                             std::to_string(tilt * 180 / M_PI) +
+                             R"("/><param name="pan_deg" value="3"/></stage>
   <stage name="exposure" type="camtest.exposure" rate_hz="5"/>
   <stage name="camera" type="sim.camera" rate_hz="20" offset_ms="5">
     <param name="noise" value="false"/>
@@ -142,13 +148,14 @@ TEST(CameraStage, UsesThePtuAnglesAndTheExposureCommand) {
   for (const auto& f : frames) {
     EXPECT_EQ(f.at("shutter_s"), 0.002);
     EXPECT_EQ(f.at("gain"), 1.5);
-    EXPECT_EQ(f.at("stamp_ns").get<int64_t>() % 50000000, 4000000);  // released 5 ms after the tick, less half of 2 ms
+    EXPECT_EQ(f.at("stamp_ns").get<int64_t>() % 50000000,
+              4000000);  // released 5 ms after the tick, less half of 2 ms
   }
   const cv::Mat image = cv::imread(dir + "/last.pgm", cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(image.empty());
   const sim_camera::CameraPose pose = sim_camera::camera_pose_from_vehicle(
-      {-8, 0, -4}, Eigen::Quaterniond::Identity(), 3 * M_PI / 180, std::stod(std::to_string(tilt * 180 / M_PI)) * M_PI / 180,
-      {0.3, 0, 0.5});
+      {-8, 0, -4}, Eigen::Quaterniond::Identity(), 3 * M_PI / 180,
+      std::stod(std::to_string(tilt * 180 / M_PI)) * M_PI / 180, {0.3, 0, 0.5});
   EXPECT_EQ(cv::norm(image, expected_frame(pose, 0.002, 1.5, 9), cv::NORM_INF), 0);
   // And the pad is in view near the centre: a dark pattern about the principal point.
   const cv::Mat centre = image(cv::Rect(142, 94, 100, 100));
@@ -159,7 +166,8 @@ TEST(CameraStage, UsesThePtuAnglesAndTheExposureCommand) {
 }
 
 TEST(CameraStage, SameSeedSameImagesOtherSeedOther) {
-  const std::string stages = std::regex_replace(std::string(kHover), std::regex(R"(<param name="noise" value="false"/>)"), "");
+  const std::string stages = std::regex_replace(
+      std::string(kHover), std::regex(R"(<param name="noise" value="false"/>)"), "");
   const std::string dir = temp_dir();
   const std::string a = run_graph(stages, 0.3, 11, dir).report.at("sink").at("hash");
   const std::string b = run_graph(stages, 0.3, 11, dir).report.at("sink").at("hash");
@@ -171,8 +179,10 @@ TEST(CameraStage, SameSeedSameImagesOtherSeedOther) {
 
 TEST(CameraStage, BlursWhenTheVehicleMovesFast) {
   // 10 m/s at 5 m: 4 cm in 4 ms, 3.7 px: four sub-exposures a frame.
-  const std::string stages = std::regex_replace(std::string(kHover), std::regex(R"(<stage name="truth" type="camtest.truth" rate_hz="100"/>)"),
-                                                R"(<stage name="truth" type="camtest.truth" rate_hz="100"><param name="velocity_n_m_s" value="10, 0, 0"/></stage>)");
+  const std::string stages = std::regex_replace(
+      std::string(kHover),
+      std::regex(R"(<stage name="truth" type="camtest.truth" rate_hz="100"/>)"),
+      R"(<stage name="truth" type="camtest.truth" rate_hz="100"><param name="velocity_n_m_s" value="10, 0, 0"/></stage>)");
   const std::string dir = temp_dir();
   const GraphRun run = run_graph(stages, 0.5, 1, dir);
   ASSERT_EQ(run.exit_code, 0);
@@ -182,8 +192,10 @@ TEST(CameraStage, BlursWhenTheVehicleMovesFast) {
 }
 
 TEST(CameraStage, NonFiniteTruthIsAnErrorOfThatFrame) {
-  const std::string stages = std::regex_replace(std::string(kHover), std::regex(R"(<stage name="truth" type="camtest.truth" rate_hz="100"/>)"),
-                                                R"(<stage name="truth" type="camtest.truth" rate_hz="20"><param name="nan_at" value="3"/></stage>)");
+  const std::string stages = std::regex_replace(
+      std::string(kHover),
+      std::regex(R"(<stage name="truth" type="camtest.truth" rate_hz="100"/>)"),
+      R"(<stage name="truth" type="camtest.truth" rate_hz="20"><param name="nan_at" value="3"/></stage>)");
   const std::string dir = temp_dir();
   const GraphRun run = run_graph(stages, 0.5, 1, dir);
   EXPECT_EQ(run.exit_code, 0);  // on_error continues by default
@@ -199,7 +211,8 @@ struct Command {
 
 Command run_alight(const std::string& args, const std::string& dir) {
   const std::string err = dir + "/stderr";
-  const int status = std::system((std::string(ALIGHT_BIN) + " " + args + " >/dev/null 2>" + err).c_str());
+  const int status =
+      std::system((std::string(ALIGHT_BIN) + " " + args + " >/dev/null 2>" + err).c_str());
   std::ifstream in(err);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -209,13 +222,15 @@ Command run_alight(const std::string& args, const std::string& dir) {
 TEST(CameraStage, BadCalibrationOrPadFileFailsStartNamingTheFile) {
   const std::string dir = temp_dir();
   std::ofstream(dir + "/broken.yaml") << "%YAML:1.0\n---\nimage_width: 384\n";
-  std::ofstream(dir + "/broken_pad.xml") << "<pad name=\"x\" size_m=\"2\" inner_ratios=\"0 0.3\"></pad>\n";
+  std::ofstream(dir + "/broken_pad.xml")
+      << "<pad name=\"x\" size_m=\"2\" inner_ratios=\"0 0.3\"></pad>\n";
   auto graph = [&](const std::string& param) {
     std::ofstream(dir + "/g.xml") << R"(<graph name="bad" clock="sim" duration_s="0.2">
   <plugin name="sim_camera"/>
   <plugin name="camtest"/>
   <stage name="truth" type="camtest.truth" rate_hz="100"/>
-  <stage name="camera" type="sim.camera" rate_hz="20">)" << param << R"(</stage>
+  <stage name="camera" type="sim.camera" rate_hz="20">)"
+                                  << param << R"(</stage>
   <connect from="truth.truth" to="camera.truth"/>
 </graph>
 )";

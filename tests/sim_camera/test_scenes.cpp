@@ -21,10 +21,15 @@ static landing::CameraModel camera(const char* path) {
   return *c;
 }
 
-landing::CameraModel default_camera() { return camera(ALIGHT_SOURCE_DIR "/cameras/default_384x288.yaml"); }
-landing::CameraModel pinhole_camera() { return camera(ALIGHT_SOURCE_DIR "/cameras/pinhole_384x288.yaml"); }
+landing::CameraModel default_camera() {
+  return camera(ALIGHT_SOURCE_DIR "/cameras/default_384x288.yaml");
+}
+landing::CameraModel pinhole_camera() {
+  return camera(ALIGHT_SOURCE_DIR "/cameras/pinhole_384x288.yaml");
+}
 
-std::optional<ProjectedArea> projected_disc(const landing::CameraModel& camera, const sim_camera::CameraPose& pose,
+std::optional<ProjectedArea> projected_disc(const landing::CameraModel& camera,
+                                            const sim_camera::CameraPose& pose,
                                             const Eigen::Vector2d& center, double radius) {
   constexpr int kPoints = 4096;
   std::vector<Eigen::Vector2d> poly;
@@ -34,7 +39,8 @@ std::optional<ProjectedArea> projected_disc(const landing::CameraModel& camera, 
   out.hi.setConstant(-INFINITY);
   for (int i = 0; i < kPoints; ++i) {
     const double a = 2 * M_PI * i / kPoints;
-    const Eigen::Vector3d p(center.x() + radius * std::cos(a), center.y() + radius * std::sin(a), 0);
+    const Eigen::Vector3d p(center.x() + radius * std::cos(a), center.y() + radius * std::sin(a),
+                            0);
     const auto px = camera.project(pose.R_c_p * p + pose.t_c_p);
     if (!px) return std::nullopt;
     poly.push_back(*px);
@@ -57,8 +63,9 @@ std::optional<ProjectedArea> projected_disc(const landing::CameraModel& camera, 
   return out;
 }
 
-std::optional<Eigen::Vector2d> ground_point(const landing::CameraModel& camera, const sim_camera::CameraPose& pose,
-                                            double u, double v) {
+std::optional<Eigen::Vector2d> ground_point(const landing::CameraModel& camera,
+                                            const sim_camera::CameraPose& pose, double u,
+                                            double v) {
   const Eigen::Vector2d n = camera.unproject({u, v});
   const Eigen::Vector3d d = pose.R_c_p.transpose() * Eigen::Vector3d(n.x(), n.y(), 1);
   const Eigen::Vector3d C = pose.center_p();

@@ -19,7 +19,8 @@ Eigen::Vector3d CameraPose::rvec() const {
   return aa.angle() * aa.axis();
 }
 
-CameraPose CameraPose::looking_at(const Eigen::Vector3d& center_p, const Eigen::Vector3d& target_p) {
+CameraPose CameraPose::looking_at(const Eigen::Vector3d& center_p,
+                                  const Eigen::Vector3d& target_p) {
   const Eigen::Vector3d z = (target_p - center_p).normalized();
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   if (std::abs(z.dot(up)) > 0.999) up = Eigen::Vector3d::UnitY();
@@ -33,8 +34,8 @@ CameraPose CameraPose::looking_at(const Eigen::Vector3d& center_p, const Eigen::
   return pose;
 }
 
-CameraPose camera_pose_from_vehicle(const Eigen::Vector3d& p_n, const Eigen::Quaterniond& q_n_b, double pan,
-                                    double tilt, const Eigen::Vector3d& mount_b) {
+CameraPose camera_pose_from_vehicle(const Eigen::Vector3d& p_n, const Eigen::Quaterniond& q_n_b,
+                                    double pan, double tilt, const Eigen::Vector3d& mount_b) {
   const Eigen::Matrix3d R_n_b = q_n_b.normalized().toRotationMatrix();
   const Eigen::Matrix3d R_n_c = R_n_b * landing::R_b_c(pan, tilt);
   const Eigen::Vector3d c_n = p_n + R_n_b * mount_b;

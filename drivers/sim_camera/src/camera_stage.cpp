@@ -29,8 +29,8 @@ int pad_main(int argc, char** argv);
 namespace {
 
 bool finite(const landing::VehicleTruth& t) {
-  return t.p_n.allFinite() && t.v_n.allFinite() && t.q_n_b.coeffs().allFinite() && t.omega_b.allFinite() &&
-         t.q_n_b.norm() > 0.5;
+  return t.p_n.allFinite() && t.v_n.allFinite() && t.q_n_b.coeffs().allFinite() &&
+         t.omega_b.allFinite() && t.q_n_b.norm() > 0.5;
 }
 
 }  // namespace
@@ -47,13 +47,20 @@ bool finite(const landing::VehicleTruth& t) {
 class CameraStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
-    truth_ = spec.input<landing::VehicleTruth>("truth").doc("vehicle pose and rates (extrapolated to the exposure)");
-    ptu_ = spec.input<landing::PtuState>("ptu").optional().doc("pan/tilt angles; unconnected: straight down");
-    exposure_ = spec.input<landing::ExposureCommand>("exposure").optional().doc("shutter and gain to use");
-    image_ = spec.output<landing::Image>("image").doc("8-bit grey frame, stamped with the middle of its exposure");
+    truth_ = spec.input<landing::VehicleTruth>("truth").doc(
+        "vehicle pose and rates (extrapolated to the exposure)");
+    ptu_ = spec.input<landing::PtuState>("ptu").optional().doc(
+        "pan/tilt angles; unconnected: straight down");
+    exposure_ =
+        spec.input<landing::ExposureCommand>("exposure").optional().doc("shutter and gain to use");
+    image_ = spec.output<landing::Image>("image").doc(
+        "8-bit grey frame, stamped with the middle of its exposure");
     camera_file_ = spec.param<std::string>("camera_file", "")
-                       .doc("calibration, OpenCV YAML; empty: <prefix>/share/alight/cameras/default_384x288.yaml");
-    pad_file_ = spec.param<std::string>("pad_file", "").doc("pad file; empty: the default pad (pads/witas5.xml)");
+                       .doc(
+                           "calibration, OpenCV YAML; empty: "
+                           "<prefix>/share/alight/cameras/default_384x288.yaml");
+    pad_file_ = spec.param<std::string>("pad_file", "")
+                    .doc("pad file; empty: the default pad (pads/witas5.xml)");
     mount_ = spec.param<std::vector<double>>("mount_offset_m", std::vector<double>{0.3, 0.0, 0.5})
                  .size(3)
                  .range(-20, 20)
@@ -62,27 +69,51 @@ class CameraStage final : public alight::Stage {
     ground_ = spec.param<std::string>("ground", "grass")
                   .one_of({"grass", "snow", "concrete"})
                   .doc("ground texture around the pad");
-    sun_azimuth_ = spec.param<double>("sun_azimuth_deg", 135.0).range(-360, 360).unit("deg")
+    sun_azimuth_ = spec.param<double>("sun_azimuth_deg", 135.0)
+                       .range(-360, 360)
+                       .unit("deg")
                        .doc("direction towards the sun, clockwise from north");
-    sun_elevation_ = spec.param<double>("sun_elevation_deg", 45.0).range(0, 90).unit("deg").doc("sun above the horizon");
-    sun_irradiance_ = spec.param<double>("sun_irradiance_w_m2", 1000.0).range(0, 1e5).unit("W/m^2")
+    sun_elevation_ = spec.param<double>("sun_elevation_deg", 45.0)
+                         .range(0, 90)
+                         .unit("deg")
+                         .doc("sun above the horizon");
+    sun_irradiance_ = spec.param<double>("sun_irradiance_w_m2", 1000.0)
+                          .range(0, 1e5)
+                          .unit("W/m^2")
                           .doc("direct sunlight on a surface facing the sun");
-    sky_irradiance_ = spec.param<double>("sky_irradiance_w_m2", 100.0).range(0, 1e5).unit("W/m^2")
+    sky_irradiance_ = spec.param<double>("sky_irradiance_w_m2", 100.0)
+                          .range(0, 1e5)
+                          .unit("W/m^2")
                           .doc("diffuse skylight on the ground");
-    ground_seed_ = spec.param<int64_t>("ground_seed", int64_t{0}).at_least(0)
+    ground_seed_ = spec.param<int64_t>("ground_seed", int64_t{0})
+                       .at_least(0)
                        .doc("seed of the ground texture; 0: derived from the run's seed");
-    shadow_ = spec.param<bool>("shadow", true).doc("cast the helicopter's shadow on the ground and the pad");
-    shutter_ms_ = spec.param<double>("shutter_ms", 4.0).range(0.001, 1000).unit("ms")
+    shadow_ = spec.param<bool>("shadow", true)
+                  .doc("cast the helicopter's shadow on the ground and the pad");
+    shutter_ms_ = spec.param<double>("shutter_ms", 4.0)
+                      .range(0.001, 1000)
+                      .unit("ms")
                       .doc("shutter time until an exposure command arrives");
-    gain_ = spec.param<double>("gain", 1.0).range(0.001, 1000).doc("iris/gain factor until an exposure command arrives");
-    response_ = spec.param<double>("response", 50.0).range(1e-9, 1e12).unit("DN/(W/m^2*s)")
+    gain_ = spec.param<double>("gain", 1.0)
+                .range(0.001, 1000)
+                .doc("iris/gain factor until an exposure command arrives");
+    response_ = spec.param<double>("response", 50.0)
+                    .range(1e-9, 1e12)
+                    .unit("DN/(W/m^2*s)")
                     .doc("radiometric constant: grey level per E*rho and second at gain 1");
     noise_ = spec.param<bool>("noise", true).doc("photon (shot) noise and read noise");
-    full_well_ = spec.param<double>("full_well_e", 10000.0).range(255, 1e9).unit("e-").doc("electrons at 255 DN");
-    read_noise_ = spec.param<double>("read_noise_e", 15.0).range(0, 1e6).unit("e-").doc("read noise, rms");
-    blur_samples_ = spec.param<int>("blur_max_samples", 8).range(1, 64)
+    full_well_ = spec.param<double>("full_well_e", 10000.0)
+                     .range(255, 1e9)
+                     .unit("e-")
+                     .doc("electrons at 255 DN");
+    read_noise_ =
+        spec.param<double>("read_noise_e", 15.0).range(0, 1e6).unit("e-").doc("read noise, rms");
+    blur_samples_ = spec.param<int>("blur_max_samples", 8)
+                        .range(1, 64)
                         .doc("sub-exposures at most for motion blur (1: no blur)");
-    blur_px_ = spec.param<double>("blur_px_per_sample", 1.0).range(0.05, 1000).unit("px")
+    blur_px_ = spec.param<double>("blur_px_per_sample", 1.0)
+                   .range(0.05, 1000)
+                   .unit("px")
                    .doc("one sub-exposure per this much image motion during the exposure");
     white_ = spec.param<double>("white_reflectance", 0.8).range(0, 1).doc("the pad's white");
     black_ = spec.param<double>("black_reflectance", 0.05).range(0, 1).doc("the discs' black");
@@ -90,8 +121,10 @@ class CameraStage final : public alight::Stage {
 
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
-    const std::string camera_path = camera_file_->empty() ? default_camera_path() : ctx.resolve_path(*camera_file_);
-    const std::string pad_path = pad_file_->empty() ? landing::Pad::default_path() : ctx.resolve_path(*pad_file_);
+    const std::string camera_path =
+        camera_file_->empty() ? default_camera_path() : ctx.resolve_path(*camera_file_);
+    const std::string pad_path =
+        pad_file_->empty() ? landing::Pad::default_path() : ctx.resolve_path(*pad_file_);
     std::string error;
     auto camera = landing::CameraModel::load(camera_path, error);
     if (!camera) return alight::Status::error("camera_file: " + error);
@@ -102,11 +135,13 @@ class CameraStage final : public alight::Stage {
     sensor_.read_noise_e = *read_noise_;
     sensor_.noise = *noise_;
     if (auto problem = sensor_.check()) return alight::Status::error(*problem);
-    if (*black_ >= *white_) return alight::Status::error("black_reflectance must be below white_reflectance");
+    if (*black_ >= *white_)
+      return alight::Status::error("black_reflectance must be below white_reflectance");
 
     Scene scene;
     scene.ground = *parse_ground(*ground_);
-    scene.ground_seed = *ground_seed_ > 0 ? static_cast<uint64_t>(*ground_seed_) : hash64(ctx.seed(), 0x67726f756e64ull);
+    scene.ground_seed = *ground_seed_ > 0 ? static_cast<uint64_t>(*ground_seed_)
+                                          : hash64(ctx.seed(), 0x67726f756e64ull);
     scene.white_reflectance = *white_;
     scene.black_reflectance = *black_;
     scene.lighting.sun_azimuth = *sun_azimuth_ * M_PI / 180;
@@ -131,14 +166,17 @@ class CameraStage final : public alight::Stage {
     }
     if (!finite(*truth)) return alight::Status::error("vehicle truth is not finite");
     const landing::PtuState* ptu = ptu_.connected() ? ptu_.latest() : nullptr;
-    if (ptu && !(std::isfinite(ptu->pan_rad) && std::isfinite(ptu->tilt_rad) && std::isfinite(ptu->pan_rate_rad_s) &&
-                 std::isfinite(ptu->tilt_rate_rad_s)))
+    if (ptu && !(std::isfinite(ptu->pan_rad) && std::isfinite(ptu->tilt_rad) &&
+                 std::isfinite(ptu->pan_rate_rad_s) && std::isfinite(ptu->tilt_rate_rad_s)))
       return alight::Status::error("PTU state is not finite");
     Exposure exposure{*shutter_ms_ * 1e-3, *gain_};
-    if (const landing::ExposureCommand* cmd = exposure_.connected() ? exposure_.latest() : nullptr) {
-      if (!(std::isfinite(cmd->shutter_s) && cmd->shutter_s > 0 && std::isfinite(cmd->gain) && cmd->gain > 0))
-        return alight::Status::error("exposure command out of range (shutter " + std::to_string(cmd->shutter_s) +
-                                     " s, gain " + std::to_string(cmd->gain) + ")");
+    if (const landing::ExposureCommand* cmd =
+            exposure_.connected() ? exposure_.latest() : nullptr) {
+      if (!(std::isfinite(cmd->shutter_s) && cmd->shutter_s > 0 && std::isfinite(cmd->gain) &&
+            cmd->gain > 0))
+        return alight::Status::error("exposure command out of range (shutter " +
+                                     std::to_string(cmd->shutter_s) + " s, gain " +
+                                     std::to_string(cmd->gain) + ")");
       exposure = {cmd->shutter_s, cmd->gain};
     }
 
@@ -197,9 +235,11 @@ class CameraStage final : public alight::Stage {
 
   void report(alight::Report& r) const override {
     char json[256];
-    std::snprintf(json, sizeof json, R"({"frames":%llu,"skipped_no_truth":%llu,"blurred":%llu,"sub_exposures":%llu})",
-                  static_cast<unsigned long long>(frame_), static_cast<unsigned long long>(skipped_),
-                  static_cast<unsigned long long>(blurred_), static_cast<unsigned long long>(sub_exposures_));
+    std::snprintf(
+        json, sizeof json,
+        R"({"frames":%llu,"skipped_no_truth":%llu,"blurred":%llu,"sub_exposures":%llu})",
+        static_cast<unsigned long long>(frame_), static_cast<unsigned long long>(skipped_),
+        static_cast<unsigned long long>(blurred_), static_cast<unsigned long long>(sub_exposures_));
     r.add_json(name_, json);
   }
 
@@ -210,8 +250,8 @@ class CameraStage final : public alight::Stage {
   alight::Output<landing::Image> image_;
   alight::Param<std::string> camera_file_, pad_file_, ground_;
   alight::Param<std::vector<double>> mount_;
-  alight::Param<double> sun_azimuth_, sun_elevation_, sun_irradiance_, sky_irradiance_, shutter_ms_, gain_, response_,
-      full_well_, read_noise_, blur_px_, white_, black_;
+  alight::Param<double> sun_azimuth_, sun_elevation_, sun_irradiance_, sky_irradiance_, shutter_ms_,
+      gain_, response_, full_well_, read_noise_, blur_px_, white_, black_;
   alight::Param<bool> shadow_, noise_;
   alight::Param<int> blur_samples_;
   alight::Param<int64_t> ground_seed_;
@@ -227,10 +267,13 @@ class CameraStage final : public alight::Stage {
 
 }  // namespace sim_camera
 
-ALIGHT_PLUGIN("sim_camera", "1.0",
-              ALIGHT_STAGE(sim_camera::CameraStage, "sim.camera",
-                           "Simulated pan/tilt camera: renders the landing pad from the vehicle's pose"))
+ALIGHT_PLUGIN(
+    "sim_camera", "1.0",
+    ALIGHT_STAGE(sim_camera::CameraStage, "sim.camera",
+                 "Simulated pan/tilt camera: renders the landing pad from the vehicle's pose"))
 
-ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("render", "render one camera frame of the pad from a pose (PNG)",
+ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("render",
+                                      "render one camera frame of the pad from a pose (PNG)",
                                       &sim_camera::render_main),
-                       ALIGHT_COMMAND("pad", "write the pad as a printable 1:1 SVG drawing", &sim_camera::pad_main))
+                       ALIGHT_COMMAND("pad", "write the pad as a printable 1:1 SVG drawing",
+                                      &sim_camera::pad_main))

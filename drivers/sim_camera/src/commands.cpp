@@ -34,7 +34,8 @@ std::optional<Eigen::Vector3d> three_numbers(const std::string& text) {
     if (n == 3) return std::nullopt;
     char* end = nullptr;
     const double x = std::strtod(part.c_str(), &end);
-    if (part.empty() || end == part.c_str() || *end != '\0' || !std::isfinite(x)) return std::nullopt;
+    if (part.empty() || end == part.c_str() || *end != '\0' || !std::isfinite(x))
+      return std::nullopt;
     v[n++] = x;
   }
   if (n != 3 || text.empty() || text.back() == ',') return std::nullopt;
@@ -54,36 +55,45 @@ int parse(CLI::App& app, int argc, char** argv) {
 }  // namespace
 
 int render_main(int argc, char** argv) try {
-  CLI::App app{"Render one frame of the landing pad as the simulated camera sees it from a pose, and write it "
-               "as an image (PNG by the file's extension).",
-               "alight render"};
+  CLI::App app{
+      "Render one frame of the landing pad as the simulated camera sees it from a pose, and write "
+      "it "
+      "as an image (PNG by the file's extension).",
+      "alight render"};
   std::string camera_file, pad_file = landing::Pad::default_path(), rvec_text, tvec_text, out_file;
   std::string ground = "grass";
   double shutter_ms = 4, gain = 1, sun_azimuth = 135, sun_elevation = 45;
   uint64_t seed = 1;
   bool no_noise = false;
-  app.add_option("--camera", camera_file, "Camera calibration, OpenCV FileStorage YAML")->required();
+  app.add_option("--camera", camera_file, "Camera calibration, OpenCV FileStorage YAML")
+      ->required();
   app.add_option("--pad", pad_file, "Pad file (default: the project's default pad)");
-  app.add_option("--rvec", rvec_text, "Pad → camera rotation, Rodrigues vector RX,RY,RZ [rad] (x_cam = R x_pad + t)")
+  app.add_option("--rvec", rvec_text,
+                 "Pad → camera rotation, Rodrigues vector RX,RY,RZ [rad] (x_cam = R x_pad + t)")
       ->required();
   app.add_option("--tvec", tvec_text, "Pad origin in the camera frame TX,TY,TZ [m]")->required();
-  app.add_option("--shutter-ms", shutter_ms, "Shutter time [ms] (default 4)")->check(CLI::PositiveNumber);
+  app.add_option("--shutter-ms", shutter_ms, "Shutter time [ms] (default 4)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--gain", gain, "Iris/gain factor (default 1)")->check(CLI::PositiveNumber);
   app.add_option("--ground", ground, "Ground texture: grass, snow or concrete (default grass)")
       ->check(CLI::IsMember({"grass", "snow", "concrete"}));
-  app.add_option("--sun-azimuth-deg", sun_azimuth, "Towards the sun, clockwise from north [deg] (default 135)");
+  app.add_option("--sun-azimuth-deg", sun_azimuth,
+                 "Towards the sun, clockwise from north [deg] (default 135)");
   app.add_option("--sun-elevation-deg", sun_elevation, "Sun above the horizon [deg] (default 45)")
       ->check(CLI::Range(0.0, 90.0));
   app.add_option("--seed", seed, "Seed of the ground texture and the noise (default 1)");
   app.add_flag("--no-noise", no_noise, "Without shot and read noise");
   app.add_option("--out", out_file, "Image file to write, e.g. frame.png")->required();
-  app.footer("Exit codes: 0 written, 1 bad input (unreadable or invalid file, cannot write), 2 usage.");
+  app.footer(
+      "Exit codes: 0 written, 1 bad input (unreadable or invalid file, cannot write), 2 usage.");
   if (int code = parse(app, argc, argv); code >= 0) return code;
 
   const auto rvec = three_numbers(rvec_text), tvec = three_numbers(tvec_text);
   if (!rvec || !tvec) {
-    std::fprintf(stderr, "alight render: %s must be three numbers separated by commas, e.g. 0,0,0 (got '%s')\n",
-                 rvec ? "--tvec" : "--rvec", (rvec ? tvec_text : rvec_text).c_str());
+    std::fprintf(
+        stderr,
+        "alight render: %s must be three numbers separated by commas, e.g. 0,0,0 (got '%s')\n",
+        rvec ? "--tvec" : "--rvec", (rvec ? tvec_text : rvec_text).c_str());
     return kExitUsage;
   }
   std::string error;
@@ -113,7 +123,8 @@ int render_main(int argc, char** argv) try {
   try {
     written = cv::imwrite(out_file, image);
   } catch (const cv::Exception& e) {
-    std::fprintf(stderr, "alight render: %s: cannot write the image (%s)\n", out_file.c_str(), e.msg.c_str());
+    std::fprintf(stderr, "alight render: %s: cannot write the image (%s)\n", out_file.c_str(),
+                 e.msg.c_str());
     return kExitBadInput;
   }
   if (!written) {
@@ -127,11 +138,14 @@ int render_main(int argc, char** argv) try {
 }
 
 int pad_main(int argc, char** argv) try {
-  CLI::App app{"Write the landing pad as a printable SVG drawing at 1:1, in millimetres.", "alight pad"};
+  CLI::App app{"Write the landing pad as a printable SVG drawing at 1:1, in millimetres.",
+               "alight pad"};
   std::string pad_file = landing::Pad::default_path(), out_file;
   app.add_option("--pad", pad_file, "Pad file (default: the project's default pad)");
   app.add_option("--out", out_file, "SVG file to write, e.g. pad.svg")->required();
-  app.footer("Exit codes: 0 written, 1 bad input (unreadable or invalid pad file, cannot write), 2 usage.");
+  app.footer(
+      "Exit codes: 0 written, 1 bad input (unreadable or invalid pad file, cannot write), 2 "
+      "usage.");
   if (int code = parse(app, argc, argv); code >= 0) return code;
   std::string error;
   const auto pad = landing::Pad::load(pad_file, error);

@@ -9,7 +9,8 @@ namespace sim_camera {
 std::string default_camera_path() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  for (fs::path base = exe.parent_path(); !base.empty() && base != base.root_path(); base = base.parent_path()) {
+  for (fs::path base = exe.parent_path(); !base.empty() && base != base.root_path();
+       base = base.parent_path()) {
     const fs::path candidate = base / "share" / "alight" / "cameras" / "default_384x288.yaml";
     if (fs::exists(candidate, ec)) return candidate.string();
   }

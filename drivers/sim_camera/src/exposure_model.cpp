@@ -8,9 +8,12 @@
 namespace sim_camera {
 
 std::optional<std::string> SensorModel::check() const {
-  if (!(response > 0) || !std::isfinite(response)) return "the radiometric constant must be positive";
-  if (!(full_well_e >= 255) || !std::isfinite(full_well_e)) return "the full well must hold at least 255 electrons";
-  if (!(read_noise_e >= 0) || !std::isfinite(read_noise_e)) return "the read noise must be zero or positive";
+  if (!(response > 0) || !std::isfinite(response))
+    return "the radiometric constant must be positive";
+  if (!(full_well_e >= 255) || !std::isfinite(full_well_e))
+    return "the full well must hold at least 255 electrons";
+  if (!(read_noise_e >= 0) || !std::isfinite(read_noise_e))
+    return "the read noise must be zero or positive";
   return std::nullopt;
 }
 
@@ -23,15 +26,17 @@ double SensorModel::shutter_for(double grey_dn, double irradiance_reflectance, d
   return grey_dn / (response * irradiance_reflectance * gain);
 }
 
-void expose(std::span<const float> irradiance_reflectance, const SensorModel& sensor, const Exposure& exposure,
-            uint64_t seed, std::span<uint8_t> out) {
-  if (out.size() != irradiance_reflectance.size()) throw std::invalid_argument("expose: sizes differ");
+void expose(std::span<const float> irradiance_reflectance, const SensorModel& sensor,
+            const Exposure& exposure, uint64_t seed, std::span<uint8_t> out) {
+  if (out.size() != irradiance_reflectance.size())
+    throw std::invalid_argument("expose: sizes differ");
   const float scale = static_cast<float>(sensor.response * exposure.shutter_s * exposure.gain);
   const size_t n = out.size();
   const float* in = irradiance_reflectance.data();
   uint8_t* o = out.data();
   if (!sensor.noise) {
-    for (size_t i = 0; i < n; ++i) o[i] = static_cast<uint8_t>(std::clamp(scale * in[i] + 0.5f, 0.0f, 255.0f));
+    for (size_t i = 0; i < n; ++i)
+      o[i] = static_cast<uint8_t>(std::clamp(scale * in[i] + 0.5f, 0.0f, 255.0f));
     return;
   }
   const float inv_e = static_cast<float>(1.0 / sensor.electrons_per_dn());

@@ -18,9 +18,12 @@ std::optional<Ground> parse_ground(std::string_view name) {
 
 std::string_view ground_name(Ground ground) {
   switch (ground) {
-    case Ground::kGrass: return "grass";
-    case Ground::kSnow: return "snow";
-    case Ground::kConcrete: return "concrete";
+    case Ground::kGrass:
+      return "grass";
+    case Ground::kSnow:
+      return "snow";
+    case Ground::kConcrete:
+      return "concrete";
   }
   return "?";
 }
@@ -67,12 +70,17 @@ struct Recipe {
 Recipe recipe(Ground g) {
   switch (g) {
     case Ground::kGrass:  // dark and busy: blades, tufts, patches of a few metres
-      return {0.14f, 0.03f, 0.40f,
+      return {0.14f,
+              0.03f,
+              0.40f,
               {{1024, 0.05f}, {512, 0.04f}, {256, 0.03f}, {64, 0.02f}, {16, 0.02f}, {4, 0.02f}}};
     case Ground::kSnow:  // bright and smooth: drifts
-      return {0.85f, 0.60f, 0.94f, {{1024, 0.008f}, {256, 0.01f}, {32, 0.02f}, {8, 0.02f}, {2, 0.02f}}};
+      return {
+          0.85f, 0.60f, 0.94f, {{1024, 0.008f}, {256, 0.01f}, {32, 0.02f}, {8, 0.02f}, {2, 0.02f}}};
     case Ground::kConcrete:  // mid grey: fine grain and stains
-      return {0.36f, 0.15f, 0.60f,
+      return {0.36f,
+              0.15f,
+              0.60f,
               {{1024, 0.035f}, {512, 0.02f}, {128, 0.015f}, {32, 0.03f}, {8, 0.02f}, {4, 0.03f}}};
   }
   return {};
@@ -100,7 +108,8 @@ GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
     for (int y = 0; y < m; ++y)
       for (int x = 0; x < m; ++x) {
         const size_t s = static_cast<size_t>(2 * y) * n + 2 * x;
-        half[static_cast<size_t>(y) * m + x] = 0.25f * (tile[s] + tile[s + 1] + tile[s + n] + tile[s + n + 1]);
+        half[static_cast<size_t>(y) * m + x] =
+            0.25f * (tile[s] + tile[s + 1] + tile[s + n] + tile[s + n + 1]);
       }
     tile = std::move(half);
     n = m;

@@ -7,20 +7,20 @@ namespace sim_camera {
 
 Silhouette Silhouette::helicopter() {
   Silhouette s;
-  s.ellipsoids = {{{0.1, 0, 0}, {1.35, 0.45, 0.5}},   // fuselage
-                  {{-3.0, 0, -0.05}, {0.2, 0.03, 0.35}}};  // fin
+  s.ellipsoids = {{{0.1, 0, 0}, {1.35, 0.45, 0.5}},          // fuselage
+                  {{-3.0, 0, -0.05}, {0.2, 0.03, 0.35}}};    // fin
   s.capsules = {{{-1.1, 0, -0.15}, {-3.0, 0, -0.3}, 0.09}};  // tail boom
   for (double y : {-0.6, 0.6}) {
     const double strut_y = y > 0 ? 0.35 : -0.35;
-    s.capsules.push_back({{-0.9, y, 1.0}, {1.0, y, 1.0}, 0.025});                   // skid
-    s.capsules.push_back({{0.45, y, 1.0}, {0.4, strut_y, 0.45}, 0.02});             // front strut
-    s.capsules.push_back({{-0.45, y, 1.0}, {-0.4, strut_y, 0.45}, 0.02});           // rear strut
+    s.capsules.push_back({{-0.9, y, 1.0}, {1.0, y, 1.0}, 0.025});          // skid
+    s.capsules.push_back({{0.45, y, 1.0}, {0.4, strut_y, 0.45}, 0.02});    // front strut
+    s.capsules.push_back({{-0.45, y, 1.0}, {-0.4, strut_y, 0.45}, 0.02});  // rear strut
   }
   return s;
 }
 
-ShadowCaster::ShadowCaster(const Silhouette& silhouette, const Eigen::Matrix3d& R_p_b, const Eigen::Vector3d& p_p_b,
-                           const Eigen::Vector3d& to_sun_p)
+ShadowCaster::ShadowCaster(const Silhouette& silhouette, const Eigen::Matrix3d& R_p_b,
+                           const Eigen::Vector3d& p_p_b, const Eigen::Vector3d& to_sun_p)
     : sun_(to_sun_p.normalized().cast<float>()) {
   if (!(to_sun_p.z() > 1e-6)) return;  // sun at or below the horizon: no shadow cast on the ground
   const Eigen::Vector3d s = to_sun_p.normalized();
@@ -34,7 +34,8 @@ ShadowCaster::ShadowCaster(const Silhouette& silhouette, const Eigen::Matrix3d& 
   };
   // Room for the soft edge: the penumbra at the part's height, and a generous pixel footprint.
   auto widen = [&](Box& box, double height) {
-    const float margin = static_cast<float>(std::max(height, 0.0) / s.z()) * kSunAngularRadius + 0.25f;
+    const float margin =
+        static_cast<float>(std::max(height, 0.0) / s.z()) * kSunAngularRadius + 0.25f;
     box.lo_x -= margin;
     box.lo_y -= margin;
     box.hi_x += margin;

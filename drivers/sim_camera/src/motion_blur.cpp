@@ -5,7 +5,8 @@
 
 namespace sim_camera {
 
-double image_motion_px(const landing::CameraModel& camera, const CameraPose& a, const CameraPose& b) {
+double image_motion_px(const landing::CameraModel& camera, const CameraPose& a,
+                       const CameraPose& b) {
   const Eigen::Vector3d C = a.center_p();
   const Eigen::Matrix3d R_p_c = a.R_c_p.transpose();
   double worst = 0;
@@ -26,7 +27,8 @@ double image_motion_px(const landing::CameraModel& camera, const CameraPose& a, 
 }
 
 std::vector<CameraPose> exposure_poses(const std::function<CameraPose(double)>& pose_at,
-                                       const landing::CameraModel& camera, const BlurOptions& options) {
+                                       const landing::CameraModel& camera,
+                                       const BlurOptions& options) {
   int n = 1;
   if (options.max_samples > 1 && options.px_per_sample > 0) {
     const double motion = image_motion_px(camera, pose_at(0.0), pose_at(1.0));

@@ -18,7 +18,8 @@ double Lighting::ground_irradiance() const {
 namespace {
 
 constexpr int kGridCells = 64;  // a side, over the pad square
-constexpr float kMinDownward = 1e-4f;  // rays flatter than this (|d_z| of (x, y, 1) turned) see the horizon
+// Rays flatter than this (d_z of (x, y, 1) turned into the pad frame) see the horizon.
+constexpr float kMinDownward = 1e-4f;
 
 /// 4 × 4 ordered (Bayer) dither thresholds in [0, 1), for the texture's level of detail.
 constexpr float kDither[4][4] = {{0.5f / 16, 8.5f / 16, 2.5f / 16, 10.5f / 16},
@@ -63,7 +64,8 @@ struct Jacobian {
     if (sigma < 0) {
       const float t = j[0] * j[0] + j[1] * j[1] + j[2] * j[2] + j[3] * j[3];
       const float det = j[0] * j[3] - j[2] * j[1];
-      sigma = std::max(std::sqrt(0.5f * (t + std::sqrt(std::max(0.0f, t * t - 4 * det * det)))), 1e-12f);
+      sigma = std::max(std::sqrt(0.5f * (t + std::sqrt(std::max(0.0f, t * t - 4 * det * det)))),
+                       1e-12f);
     }
     return sigma;
   }
@@ -76,7 +78,8 @@ inline float circle_coverage(float ex, float ey, float dist, float R, float w, J
   if (dist <= R - w) return 1.0f;
   const float* j = J.j;
   // w bounds the footprint: a circle of radius ≥ 3 w is ≥ 3 px, with no need for σ_max.
-  const float r_px = R >= PadRenderer::kSupersampleBelowPx * w ? PadRenderer::kSupersampleBelowPx : R / J.sigma_max();
+  const float r_px = R >= PadRenderer::kSupersampleBelowPx * w ? PadRenderer::kSupersampleBelowPx
+                                                               : R / J.sigma_max();
   if (r_px >= PadRenderer::kSupersampleBelowPx) {
     float nx = 1, ny = 0;
     if (dist > 1e-9f) {
@@ -91,8 +94,9 @@ inline float circle_coverage(float ex, float ey, float dist, float R, float w, J
     // in pixel coordinates, box-filtered. Conserves the area exactly and varies
     // continuously with the disc's position.
     const float inv = 1.0f / det;
-    const float du = -(j[3] * ex - j[2] * ey) * inv, dv = -(j[0] * ey - j[1] * ex) * inv;  // disc centre [px]
-    const float area = static_cast<float>(M_PI) * R * R * std::abs(inv);                   // [px²]
+    const float du = -(j[3] * ex - j[2] * ey) * inv,
+                dv = -(j[0] * ey - j[1] * ex) * inv;                      // disc centre [px]
+    const float area = static_cast<float>(M_PI) * R * R * std::abs(inv);  // [px²]
     const float h = 0.5f * std::sqrt(area);
     auto overlap = [h](float c) {
       return std::max(0.0f, std::min(c + h, 0.5f) - std::max(c - h, -0.5f)) / (2 * h);
@@ -124,9 +128,9 @@ inline float circle_coverage(float ex, float ey, float dist, float R, float w, J
 
 /// What render_pose needs of one pose, in float.
 struct PadRenderer::PoseConstants {
-  float r[9];           // R_p_c row-major: d = R_p_c (x, y, 1)
-  float cx, cy, cz;     // camera centre, pad frame [m]
-  float footprint_k;    // footprint bound factor: max magnification / min(fx, fy)
+  float r[9];         // R_p_c row-major: d = R_p_c (x, y, 1)
+  float cx, cy, cz;   // camera centre, pad frame [m]
+  float footprint_k;  // footprint bound factor: max magnification / min(fx, fy)
   const RayTable* rays;
 };
 
@@ -135,7 +139,9 @@ namespace {
 /// Per-row work arrays of render_pose.
 struct RowScratch {
   explicit RowScratch(int n)
-      : floats(6 * static_cast<size_t>(n)), ints(3 * static_cast<size_t>(n)), n(static_cast<size_t>(n)) {}
+      : floats(6 * static_cast<size_t>(n)),
+        ints(3 * static_cast<size_t>(n)),
+        n(static_cast<size_t>(n)) {}
   float* ground_x() { return floats.data(); }
   float* ground_y() { return floats.data() + n; }
   float* footprint() { return floats.data() + 2 * n; }
@@ -154,13 +160,14 @@ struct RowScratch {
 /// bounds w, d_z of each ray turned into the pad frame (the ray meets the
 /// ground where d_z < 0) and the ground texture's coordinates there.
 /// Branch-free, so that it vectorises.
-void ground_points(const float* __restrict xs, const float* __restrict ys, const float* __restrict lengths,
-                   const float* __restrict dither, int n, const PadRenderer::PoseConstants& k,
-                   float* __restrict ground_x, float* __restrict ground_y, float* __restrict footprint,
-                   float* __restrict down, int32_t* __restrict level, int32_t* __restrict x0,
-                   int32_t* __restrict y0, float* __restrict tx, float* __restrict ty) {
-  const float r0 = k.r[0], r1 = k.r[1], r2 = k.r[2], r3 = k.r[3], r4 = k.r[4], r5 = k.r[5], r6 = k.r[6],
-              r7 = k.r[7], r8 = k.r[8];
+void ground_points(const float* __restrict xs, const float* __restrict ys,
+                   const float* __restrict lengths, const float* __restrict dither, int n,
+                   const PadRenderer::PoseConstants& k, float* __restrict ground_x,
+                   float* __restrict ground_y, float* __restrict footprint, float* __restrict down,
+                   int32_t* __restrict level, int32_t* __restrict x0, int32_t* __restrict y0,
+                   float* __restrict tx, float* __restrict ty) {
+  const float r0 = k.r[0], r1 = k.r[1], r2 = k.r[2], r3 = k.r[3], r4 = k.r[4], r5 = k.r[5],
+              r6 = k.r[6], r7 = k.r[7], r8 = k.r[8];
   const float cx = k.cx, cy = k.cy, cz = k.cz, fk = k.footprint_k;
   for (int u = 0; u < n; ++u) {
     const float x = xs[u], y = ys[u];
@@ -187,7 +194,8 @@ void ground_points(const float* __restrict xs, const float* __restrict ys, const
 
 }  // namespace
 
-PadRenderer::PadRenderer(const landing::CameraModel& camera, const landing::Pad& pad, const Scene& scene)
+PadRenderer::PadRenderer(const landing::CameraModel& camera, const landing::Pad& pad,
+                         const Scene& scene)
     : camera_(camera),
       pad_(pad),
       scene_(scene),
@@ -197,8 +205,8 @@ PadRenderer::PadRenderer(const landing::CameraModel& camera, const landing::Pad&
   white_ = static_cast<float>(scene.white_reflectance);
   black_ = static_cast<float>(scene.black_reflectance);
   for (const landing::PadDisc& d : pad.discs())
-    discs_.push_back({static_cast<float>(d.center.x()), static_cast<float>(d.center.y()), static_cast<float>(d.radius),
-                      static_cast<float>(d.inner_radius)});
+    discs_.push_back({static_cast<float>(d.center.x()), static_cast<float>(d.center.y()),
+                      static_cast<float>(d.radius), static_cast<float>(d.inner_radius)});
   if (discs_.size() > 65535) throw std::invalid_argument("PadRenderer: too many discs");
   for (size_t i = 0; i < discs_.size(); ++i) all_discs_.push_back(static_cast<uint16_t>(i));
 
@@ -209,19 +217,22 @@ PadRenderer::PadRenderer(const landing::CameraModel& camera, const landing::Pad&
   cell_start_.assign(static_cast<size_t>(grid_n_) * grid_n_ + 1, 0);
   for (int j = 0; j < grid_n_; ++j)
     for (int i = 0; i < grid_n_; ++i) {
-      const double x0 = grid_lo_ + i * static_cast<double>(cell_), y0 = grid_lo_ + j * static_cast<double>(cell_);
+      const double x0 = grid_lo_ + i * static_cast<double>(cell_),
+                   y0 = grid_lo_ + j * static_cast<double>(cell_);
       for (size_t k = 0; k < discs_.size(); ++k) {
         const Disc& d = discs_[k];
         const double qx = std::clamp(static_cast<double>(d.cx), x0, x0 + cell_);
         const double qy = std::clamp(static_cast<double>(d.cy), y0, y0 + cell_);
-        if (std::hypot(qx - d.cx, qy - d.cy) < d.r + 1.01 * cell_) cell_discs_.push_back(static_cast<uint16_t>(k));
+        if (std::hypot(qx - d.cx, qy - d.cy) < d.r + 1.01 * cell_)
+          cell_discs_.push_back(static_cast<uint16_t>(k));
       }
-      cell_start_[static_cast<size_t>(j) * grid_n_ + i + 1] = static_cast<uint32_t>(cell_discs_.size());
+      cell_start_[static_cast<size_t>(j) * grid_n_ + i + 1] =
+          static_cast<uint32_t>(cell_discs_.size());
     }
 }
 
-float PadRenderer::pad_reflectance(float X, float Y, float w, float dither, const PoseConstants& k, int u,
-                                   int v) const {
+float PadRenderer::pad_reflectance(float X, float Y, float w, float dither, const PoseConstants& k,
+                                   int u, int v) const {
   const float ax = std::abs(X), ay = std::abs(Y);
 
   const uint16_t* list = all_discs_.data();
@@ -263,15 +274,18 @@ float PadRenderer::pad_reflectance(float X, float Y, float w, float dither, cons
   const float s = -k.cz / dz;
   const float jxu = 0.5f * (xs[u + 1] - xs[u - 1]), jyu = 0.5f * (ys[u + 1] - ys[u - 1]);
   const float jxv = 0.5f * (xs[u + row] - xs[u - row]), jyv = 0.5f * (ys[u + row] - ys[u - row]);
-  const float dux = r[0] * jxu + r[1] * jyu, duy = r[3] * jxu + r[4] * jyu, duz = r[6] * jxu + r[7] * jyu;
-  const float dvx = r[0] * jxv + r[1] * jyv, dvy = r[3] * jxv + r[4] * jyv, dvz = r[6] * jxv + r[7] * jyv;
+  const float dux = r[0] * jxu + r[1] * jyu, duy = r[3] * jxu + r[4] * jyu,
+              duz = r[6] * jxu + r[7] * jyu;
+  const float dvx = r[0] * jxv + r[1] * jyv, dvy = r[3] * jxv + r[4] * jyv,
+              dvz = r[6] * jxv + r[7] * jyv;
   const float inv_dz = 1.0f / dz;
   Jacobian J;
   J.j[0] = s * (dux - dx * duz * inv_dz);
   J.j[1] = s * (duy - dy * duz * inv_dz);
   J.j[2] = s * (dvx - dx * dvz * inv_dz);
   J.j[3] = s * (dvy - dy * dvz * inv_dz);
-  if (!(std::isfinite(J.j[0]) && std::isfinite(J.j[1]) && std::isfinite(J.j[2]) && std::isfinite(J.j[3]))) {
+  if (!(std::isfinite(J.j[0]) && std::isfinite(J.j[1]) && std::isfinite(J.j[2]) &&
+        std::isfinite(J.j[3]))) {
     // Beside a pixel without a ray (outside the lens model): an isotropic footprint.
     J.j[0] = J.j[3] = w * 0.70710678f;
     J.j[1] = J.j[2] = 0;
@@ -297,7 +311,8 @@ float PadRenderer::pad_reflectance(float X, float Y, float w, float dither, cons
 }
 
 template <bool kAccumulate, bool kShadow>
-void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow, float* out) const {
+void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow,
+                              float* out) const {
   const int W = width(), H = height();
   const Eigen::Vector3d C = pose.center_p();
   const double E = scene_.lighting.ground_irradiance();
@@ -311,7 +326,8 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   k.cx = static_cast<float>(C.x());
   k.cy = static_cast<float>(C.y());
   k.cz = static_cast<float>(C.z());
-  k.footprint_k = static_cast<float>(1.01 * rays_->max_magnification() / std::min(camera_.fx(), camera_.fy()));
+  k.footprint_k =
+      static_cast<float>(1.01 * rays_->max_magnification() / std::min(camera_.fx(), camera_.fy()));
   k.rays = rays_.get();
   const float sky = static_cast<float>(scene_.sky_factor * E);
   const float lit = static_cast<float>(E);
@@ -336,8 +352,9 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   for (int v = 0; v < H; ++v) {
     const float* xs = rays_->x_row(v);
     const float* dither_row = dither.data() + static_cast<size_t>(v & 3) * W;
-    ground_points(xs, rays_->y_row(v), rays_->length_row(v), dither_row, W, k, row.ground_x(), row.ground_y(),
-                  row.footprint(), row.down(), row.level(), row.x0(), row.y0(), row.tx(), row.ty());
+    ground_points(xs, rays_->y_row(v), rays_->length_row(v), dither_row, W, k, row.ground_x(),
+                  row.ground_y(), row.footprint(), row.down(), row.level(), row.x0(), row.y0(),
+                  row.tx(), row.ty());
     float* o = out + static_cast<size_t>(v) * W;
     for (int u = 0; u < W; ++u) {
       float value;
@@ -355,22 +372,30 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
         }
         value = rho * irradiance;
       }
-      if constexpr (kAccumulate) o[u] += value;
-      else o[u] = value;
+      if constexpr (kAccumulate)
+        o[u] += value;
+      else
+        o[u] = value;
     }
   }
 }
 
-void PadRenderer::render(std::span<const CameraPose> poses, const ShadowCaster* shadow, std::span<float> out) const {
-  if (out.size() != static_cast<size_t>(width()) * height()) throw std::invalid_argument("PadRenderer: wrong output size");
+void PadRenderer::render(std::span<const CameraPose> poses, const ShadowCaster* shadow,
+                         std::span<float> out) const {
+  if (out.size() != static_cast<size_t>(width()) * height())
+    throw std::invalid_argument("PadRenderer: wrong output size");
   if (poses.empty()) throw std::invalid_argument("PadRenderer: no pose");
   for (size_t i = 0; i < poses.size(); ++i) {
     if (shadow) {
-      if (i == 0) render_pose<false, true>(poses[i], shadow, out.data());
-      else render_pose<true, true>(poses[i], shadow, out.data());
+      if (i == 0)
+        render_pose<false, true>(poses[i], shadow, out.data());
+      else
+        render_pose<true, true>(poses[i], shadow, out.data());
     } else {
-      if (i == 0) render_pose<false, false>(poses[i], nullptr, out.data());
-      else render_pose<true, false>(poses[i], nullptr, out.data());
+      if (i == 0)
+        render_pose<false, false>(poses[i], nullptr, out.data());
+      else
+        render_pose<true, false>(poses[i], nullptr, out.data());
     }
   }
   if (poses.size() > 1) {

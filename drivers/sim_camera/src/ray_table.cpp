@@ -10,7 +10,9 @@
 namespace sim_camera {
 
 RayTable::RayTable(const landing::CameraModel& camera)
-    : width_(camera.width()), height_(camera.height()), stride_(static_cast<size_t>(camera.width()) + 2) {
+    : width_(camera.width()),
+      height_(camera.height()),
+      stride_(static_cast<size_t>(camera.width()) + 2) {
   const size_t size = stride_ * (static_cast<size_t>(height_) + 2);
   x_.assign(size, 0.0f);
   y_.assign(size, 0.0f);
@@ -34,8 +36,8 @@ RayTable::RayTable(const landing::CameraModel& camera)
   double worst = 0;
   for (int v = 0; v < height_; ++v)
     for (int u = 0; u < width_; ++u) {
-      const float *xs = x_row(v), *ys = y_row(v), *xa = x_row(v - 1), *ya = y_row(v - 1), *xb = x_row(v + 1),
-                  *yb = y_row(v + 1);
+      const float *xs = x_row(v), *ys = y_row(v), *xa = x_row(v - 1), *ya = y_row(v - 1),
+                  *xb = x_row(v + 1), *yb = y_row(v + 1);
       const double a = 0.5 * (xs[u + 1] - xs[u - 1]), b = 0.5 * (xb[u] - xa[u]);
       const double c = 0.5 * (ys[u + 1] - ys[u - 1]), d = 0.5 * (yb[u] - ya[u]);
       const double t = a * a + b * b + c * c + d * d, det = a * d - b * c;
@@ -50,8 +52,17 @@ std::shared_ptr<const RayTable> RayTable::for_camera(const landing::CameraModel&
   static std::mutex mutex;
   static std::map<Key, std::weak_ptr<const RayTable>> cache;
   const auto& d = camera.distortion();
-  const Key key{static_cast<double>(camera.width()), static_cast<double>(camera.height()), camera.fx(), camera.fy(),
-                camera.cx(), camera.cy(), d[0], d[1], d[2], d[3], d[4]};
+  const Key key{static_cast<double>(camera.width()),
+                static_cast<double>(camera.height()),
+                camera.fx(),
+                camera.fy(),
+                camera.cx(),
+                camera.cy(),
+                d[0],
+                d[1],
+                d[2],
+                d[3],
+                d[4]};
   std::lock_guard lock(mutex);
   if (auto it = cache.find(key); it != cache.end())
     if (auto table = it->second.lock()) return table;

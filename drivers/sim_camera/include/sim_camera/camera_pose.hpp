@@ -33,7 +33,7 @@ struct CameraPose {
 /// \param q_n_b    attitude, body → NED
 /// \param pan, tilt  PTU angles [rad] (landing::R_b_c)
 /// \param mount_b  camera centre in the body frame (FRD) [m]
-CameraPose camera_pose_from_vehicle(const Eigen::Vector3d& p_n, const Eigen::Quaterniond& q_n_b, double pan,
-                                    double tilt, const Eigen::Vector3d& mount_b);
+CameraPose camera_pose_from_vehicle(const Eigen::Vector3d& p_n, const Eigen::Quaterniond& q_n_b,
+                                    double pan, double tilt, const Eigen::Vector3d& mount_b);
 
 }  // namespace sim_camera

@@ -55,7 +55,7 @@ struct SensorModel {
 /// Exposes a frame: grey levels of `irradiance_reflectance` (E·ρ per pixel
 /// [W/m²]) into `out` (same size). Noise is drawn from a generator seeded with
 /// `seed`: the same seed gives the same frame.
-void expose(std::span<const float> irradiance_reflectance, const SensorModel& sensor, const Exposure& exposure,
-            uint64_t seed, std::span<uint8_t> out);
+void expose(std::span<const float> irradiance_reflectance, const SensorModel& sensor,
+            const Exposure& exposure, uint64_t seed, std::span<uint8_t> out);
 
 }  // namespace sim_camera

@@ -50,7 +50,8 @@ class GroundTexture {
     int32_t level = static_cast<int32_t>(lod);
     level = level < 0 ? 0 : (level > kLevels ? kLevels : level);
     // Texels per metre at that level: 2^−level / kTexel, by the float's exponent.
-    const float scale = std::bit_cast<float>(static_cast<uint32_t>(127 - level) << 23) * (1.0f / kTexel);
+    const float scale =
+        std::bit_cast<float>(static_cast<uint32_t>(127 - level) << 23) * (1.0f / kTexel);
     const float fx = x * scale - 0.5f, fy = y * scale - 0.5f;
     int32_t x0 = static_cast<int32_t>(fx), y0 = static_cast<int32_t>(fy);
     x0 -= fx < static_cast<float>(x0);  // floor
@@ -62,7 +63,8 @@ class GroundTexture {
     const Level& l = levels_[level];
     const uint32_t m = l.mask, shift = l.shift;
     const uint32_t xa = static_cast<uint32_t>(x0) & m, xb = static_cast<uint32_t>(x0 + 1) & m;
-    const uint32_t ya = (static_cast<uint32_t>(y0) & m) << shift, yb = (static_cast<uint32_t>(y0 + 1) & m) << shift;
+    const uint32_t ya = (static_cast<uint32_t>(y0) & m) << shift,
+                   yb = (static_cast<uint32_t>(y0 + 1) & m) << shift;
     const float* t = l.texels.data();
     const float a = t[ya + xa], b = t[ya + xb], c = t[yb + xa], d = t[yb + xb];
     const float top = a + (b - a) * tx, bottom = c + (d - c) * tx;

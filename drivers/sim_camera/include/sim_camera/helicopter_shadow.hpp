@@ -38,11 +38,13 @@ class ShadowCaster {
  public:
   /// \param R_p_b, p_p_b  the vehicle pose: body → pad rotation, body origin in the pad frame [m]
   /// \param to_sun_p      unit vector towards the sun, pad frame (z > 0: above the horizon)
-  ShadowCaster(const Silhouette& silhouette, const Eigen::Matrix3d& R_p_b, const Eigen::Vector3d& p_p_b,
-               const Eigen::Vector3d& to_sun_p);
+  ShadowCaster(const Silhouette& silhouette, const Eigen::Matrix3d& R_p_b,
+               const Eigen::Vector3d& p_p_b, const Eigen::Vector3d& to_sun_p);
 
   /// Whether ground point (x, y) [m] may lie in the shadow at all (a bounding box).
-  bool may_shadow(float x, float y) const { return x >= lo_x_ && x <= hi_x_ && y >= lo_y_ && y <= hi_y_; }
+  bool may_shadow(float x, float y) const {
+    return x >= lo_x_ && x <= hi_x_ && y >= lo_y_ && y <= hi_y_;
+  }
   /// Hidden fraction of the sun [0..1] at ground point (x, y) [m]; `footprint` is
   /// the pixel's footprint there [m].
   float fraction(float x, float y, float footprint) const;
@@ -54,13 +56,15 @@ class ShadowCaster {
   /// A part's shadow's bounding box on the ground [m].
   struct Box {
     float lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
-    bool contains(float x, float y) const { return x >= lo_x && x <= hi_x && y >= lo_y && y <= hi_y; }
+    bool contains(float x, float y) const {
+      return x >= lo_x && x <= hi_x && y >= lo_y && y <= hi_y;
+    }
   };
   struct PlacedEllipsoid {
-    Eigen::Matrix3f M;    // pad → unit-sphere coordinates: A⁻¹ R_b_p
-    Eigen::Vector3f A;    // semi axes
-    Eigen::Vector3f c;    // centre, pad frame
-    Eigen::Vector3f dq;   // M · to_sun
+    Eigen::Matrix3f M;   // pad → unit-sphere coordinates: A⁻¹ R_b_p
+    Eigen::Vector3f A;   // semi axes
+    Eigen::Vector3f c;   // centre, pad frame
+    Eigen::Vector3f dq;  // M · to_sun
     float dq2 = 1;
     Box box;
   };

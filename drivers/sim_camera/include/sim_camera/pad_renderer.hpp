@@ -34,7 +34,7 @@ namespace sim_camera {
 
 /// Sun and sky.
 struct Lighting {
-  double sun_azimuth = 135 * M_PI / 180;   ///< direction towards the sun, clockwise from north [rad]
+  double sun_azimuth = 135 * M_PI / 180;  ///< direction towards the sun, clockwise from north [rad]
   double sun_elevation = 45 * M_PI / 180;  ///< above the horizon [rad]
   double sun_irradiance = 1000;            ///< direct sunlight on a surface facing the sun [W/m²]
   double sky_irradiance = 100;             ///< diffuse skylight on a horizontal surface [W/m²]
@@ -66,7 +66,8 @@ class PadRenderer {
   /// over `poses`, the sub-exposures of a moving camera (one pose: a still
   /// frame). `shadow` may be null (no shadow). A camera at or below the ground
   /// plane sees black. Precondition: out.size() == width·height, poses not empty.
-  void render(std::span<const CameraPose> poses, const ShadowCaster* shadow, std::span<float> out) const;
+  void render(std::span<const CameraPose> poses, const ShadowCaster* shadow,
+              std::span<float> out) const;
   /// One still frame, no shadow.
   std::vector<float> render(const CameraPose& pose) const;
 
@@ -92,7 +93,8 @@ class PadRenderer {
   void render_pose(const CameraPose& pose, const ShadowCaster* shadow, float* out) const;
   /// Reflectance at a ground point (X, Y) [m] within the pad square's reach
   /// (|X|, |Y| < half side + w), for pixel (u, v) of footprint bound w [m].
-  float pad_reflectance(float X, float Y, float w, float dither, const PoseConstants& k, int u, int v) const;
+  float pad_reflectance(float X, float Y, float w, float dither, const PoseConstants& k, int u,
+                        int v) const;
 
   landing::CameraModel camera_;
   landing::Pad pad_;

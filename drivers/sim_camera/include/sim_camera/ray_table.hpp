@@ -45,7 +45,9 @@ class RayTable {
  private:
   int width_ = 0, height_ = 0;
   size_t stride_ = 0;  // pixels a row, apron included
-  size_t index(int u, int v) const { return static_cast<size_t>(v + 1) * stride_ + static_cast<size_t>(u + 1); }
+  size_t index(int u, int v) const {
+    return static_cast<size_t>(v + 1) * stride_ + static_cast<size_t>(u + 1);
+  }
   std::vector<float> x_, y_, length_;  // planes of (width + 2) × (height + 2)
   double max_magnification_ = 1;
   int invalid_pixels_ = 0;
