@@ -42,13 +42,13 @@ void expose(std::span<const float> irradiance_reflectance, const SensorModel& se
   const float inv_e = static_cast<float>(1.0 / sensor.electrons_per_dn());
   const float read = static_cast<float>(sensor.read_noise_e / sensor.electrons_per_dn());
   const float read_var = read * read;
-  FastRandom rng(seed);
-  // Noise drawn a block at a time, so that the arithmetic below vectorises.
+  FastRandom4 rng(seed);
+  // Noise drawn a block at a time, so that both loops vectorise.
   constexpr size_t kBlock = 1024;
-  float noise[kBlock];
+  alignas(16) float noise[kBlock];
   for (size_t start = 0; start < n; start += kBlock) {
     const size_t m = std::min(kBlock, n - start);
-    for (size_t i = 0; i < m; i += 2) rng.normal_pair(noise[i], noise[i + 1]);
+    rng.normals(noise, static_cast<int>((m + 3) / 4 * 4));
     const float* x = in + start;
     uint8_t* y = o + start;
     for (size_t i = 0; i < m; ++i) {

@@ -95,14 +95,21 @@ GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
   for (auto [cells, amplitude] : r.octaves) add_value_noise(tile, kSize, cells, amplitude, rng);
   for (float& v : tile) v = std::clamp(v, r.lo, r.hi);
 
-  // Mip levels by 2 × 2 box filtering, down to 4 × 4; beyond, the mean.
-  int n = kSize;
+  // Mip levels by 2 × 2 box filtering down to 1 × 1 (the mean), into the atlas.
+  int rows = 0;
+  for (int n = kSize; n >= 1; n /= 2) rows += n + 1;
+  atlas_.assign(static_cast<size_t>(rows) * kStride, 0.0f);
+  int n = kSize, row0 = 0;
   for (int32_t l = 0; l < kLevels; ++l) {
-    Level level;
-    level.mask = static_cast<uint32_t>(n - 1);
-    level.shift = static_cast<uint32_t>(std::countr_zero(static_cast<unsigned>(n)));
-    level.texels = tile;
-    levels_.push_back(std::move(level));
+    for (int y = 0; y <= n; ++y)
+      for (int x = 0; x <= n; ++x)
+        atlas_[static_cast<size_t>(row0 + y) * kStride + x] =
+            tile[static_cast<size_t>(y % n) * n + (x % n)];
+    row0 += n + 1;
+    if (n == 1) {
+      mean_ = tile[0];
+      break;
+    }
     const int m = n / 2;
     std::vector<float> half(static_cast<size_t>(m) * m);
     for (int y = 0; y < m; ++y)
@@ -114,10 +121,6 @@ GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
     tile = std::move(half);
     n = m;
   }
-  double sum = 0;
-  for (float v : tile) sum += v;
-  mean_ = sum / static_cast<double>(tile.size());
-  mean_f_ = static_cast<float>(mean_);
 }
 
 std::shared_ptr<const GroundTexture> GroundTexture::shared(Ground kind, uint64_t seed) {

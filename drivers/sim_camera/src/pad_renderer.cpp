@@ -140,7 +140,7 @@ namespace {
 struct RowScratch {
   explicit RowScratch(int n)
       : floats(6 * static_cast<size_t>(n)),
-        ints(3 * static_cast<size_t>(n)),
+        ints(static_cast<size_t>(n)),
         n(static_cast<size_t>(n)) {}
   float* ground_x() { return floats.data(); }
   float* ground_y() { return floats.data() + n; }
@@ -148,9 +148,7 @@ struct RowScratch {
   float* down() { return floats.data() + 3 * n; }
   float* tx() { return floats.data() + 4 * n; }
   float* ty() { return floats.data() + 5 * n; }
-  int32_t* level() { return ints.data(); }
-  int32_t* x0() { return ints.data() + n; }
-  int32_t* y0() { return ints.data() + 2 * n; }
+  int32_t* texel() { return ints.data(); }
   std::vector<float> floats;
   std::vector<int32_t> ints;
   size_t n;
@@ -164,8 +162,7 @@ void ground_points(const float* __restrict xs, const float* __restrict ys,
                    const float* __restrict lengths, const float* __restrict dither, int n,
                    const PadRenderer::PoseConstants& k, float* __restrict ground_x,
                    float* __restrict ground_y, float* __restrict footprint, float* __restrict down,
-                   int32_t* __restrict level, int32_t* __restrict x0, int32_t* __restrict y0,
-                   float* __restrict tx, float* __restrict ty) {
+                   int32_t* __restrict texel, float* __restrict tx, float* __restrict ty) {
   const float r0 = k.r[0], r1 = k.r[1], r2 = k.r[2], r3 = k.r[3], r4 = k.r[4], r5 = k.r[5],
               r6 = k.r[6], r7 = k.r[7], r8 = k.r[8];
   const float cx = k.cx, cy = k.cy, cz = k.cz, fk = k.footprint_k;
@@ -183,12 +180,10 @@ void ground_points(const float* __restrict xs, const float* __restrict ys,
     ground_y[u] = Y;
     footprint[u] = w;
     down[u] = dz;
-    const GroundTexture::Coordinates c = GroundTexture::coordinates(X, Y, w, dither[u]);
-    level[u] = c.level;
-    x0[u] = c.x0;
-    y0[u] = c.y0;
-    tx[u] = c.tx;
-    ty[u] = c.ty;
+    const GroundTexture::Lookup t = GroundTexture::lookup(X, Y, w, dither[u]);
+    texel[u] = t.index;
+    tx[u] = t.tx;
+    ty[u] = t.ty;
   }
 }
 
@@ -215,6 +210,7 @@ PadRenderer::PadRenderer(const landing::CameraModel& camera, const landing::Pad&
   grid_n_ = kGridCells + 2;
   grid_lo_ = -half_ - cell_;
   cell_start_.assign(static_cast<size_t>(grid_n_) * grid_n_ + 1, 0);
+  cell_state_.assign(static_cast<size_t>(grid_n_) * grid_n_, kCellMixed);
   for (int j = 0; j < grid_n_; ++j)
     for (int i = 0; i < grid_n_; ++i) {
       const double x0 = grid_lo_ + i * static_cast<double>(cell_),
@@ -226,8 +222,21 @@ PadRenderer::PadRenderer(const landing::CameraModel& camera, const landing::Pad&
         if (std::hypot(qx - d.cx, qy - d.cy) < d.r + 1.01 * cell_)
           cell_discs_.push_back(static_cast<uint16_t>(k));
       }
-      cell_start_[static_cast<size_t>(j) * grid_n_ + i + 1] =
-          static_cast<uint32_t>(cell_discs_.size());
+      const size_t c = static_cast<size_t>(j) * grid_n_ + i;
+      cell_start_[c + 1] = static_cast<uint32_t>(cell_discs_.size());
+      // What every point within one cell of this cell sees, if that is one thing.
+      cell_state_[c] = cell_start_[c + 1] == cell_start_[c] ? kCellWhite : kCellMixed;
+      for (uint32_t n = cell_start_[c]; n < cell_start_[c + 1]; ++n) {
+        const Disc& d = discs_[cell_discs_[n]];
+        const double lo_x = x0 - cell_, hi_x = x0 + 2.0 * cell_, lo_y = y0 - cell_,
+                     hi_y = y0 + 2.0 * cell_;
+        const double far_x = std::max(std::abs(lo_x - d.cx), std::abs(hi_x - d.cx));
+        const double far_y = std::max(std::abs(lo_y - d.cy), std::abs(hi_y - d.cy));
+        const double near = std::hypot(std::clamp(static_cast<double>(d.cx), lo_x, hi_x) - d.cx,
+                                       std::clamp(static_cast<double>(d.cy), lo_y, hi_y) - d.cy);
+        if (std::hypot(far_x, far_y) < 0.999 * d.r && (d.ri == 0 || near > 1.001 * d.ri))
+          cell_state_[c] = kCellBlack;
+      }
     }
 }
 
@@ -344,17 +353,14 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   const float* ground_y = row.ground_y();
   const float* footprint = row.footprint();
   const float* down = row.down();
-  const int32_t* level = row.level();
-  const int32_t* x0 = row.x0();
-  const int32_t* y0 = row.y0();
+  const int32_t* texel = row.texel();
   const float* tx = row.tx();
   const float* ty = row.ty();
   for (int v = 0; v < H; ++v) {
     const float* xs = rays_->x_row(v);
     const float* dither_row = dither.data() + static_cast<size_t>(v & 3) * W;
     ground_points(xs, rays_->y_row(v), rays_->length_row(v), dither_row, W, k, row.ground_x(),
-                  row.ground_y(), row.footprint(), row.down(), row.level(), row.x0(), row.y0(),
-                  row.tx(), row.ty());
+                  row.ground_y(), row.footprint(), row.down(), row.texel(), row.tx(), row.ty());
     float* o = out + static_cast<size_t>(v) * W;
     for (int u = 0; u < W; ++u) {
       float value;
@@ -362,10 +368,22 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
         value = xs[u] == xs[u] ? sky : 0.0f;  // the sky, or a pixel without a ray
       } else {
         const float X = ground_x[u], Y = ground_y[u], w = footprint[u];
-        // Most pixels see only the ground; the pad's pixels take the longer way.
-        const float rho = std::abs(X) >= half_ + w || std::abs(Y) >= half_ + w
-                              ? ground.fetch(level[u], x0[u], y0[u], tx[u], ty[u])
-                              : pad_reflectance(X, Y, w, dither_row[u], k, u, v);
+        // Most pixels see only the ground, or a part of the pad that is all
+        // white or all black; the others take the longer way.
+        const float ax = std::abs(X), ay = std::abs(Y);
+        float rho;
+        if (ax >= half_ + w || ay >= half_ + w) {
+          rho = ground.fetch(texel[u], tx[u], ty[u]);
+        } else if (w <= cell_ && ax <= half_ - w && ay <= half_ - w) {
+          const int i = static_cast<int>((X - grid_lo_) * inv_cell_);
+          const int j = static_cast<int>((Y - grid_lo_) * inv_cell_);
+          const uint8_t state = cell_state_[static_cast<size_t>(j) * grid_n_ + i];
+          rho = state == kCellWhite   ? white_
+                : state == kCellBlack ? black_
+                                      : pad_reflectance(X, Y, w, dither_row[u], k, u, v);
+        } else {
+          rho = pad_reflectance(X, Y, w, dither_row[u], k, u, v);
+        }
         float irradiance = lit;
         if constexpr (kShadow) {
           if (shadow->may_shadow(X, Y)) irradiance -= sun_part * shadow->fraction(X, Y, w);

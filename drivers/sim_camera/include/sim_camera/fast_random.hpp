@@ -1,6 +1,7 @@
 #pragma once
 /// Small, fast, seeded random numbers for per-pixel noise and procedural
 /// textures (std::normal_distribution is too slow for 10⁵–10⁶ draws a frame).
+/// Our own implementations of the published algorithms.
 
 #include <cstdint>
 
@@ -40,29 +41,56 @@ class FastRandom {
   }
   /// Uniform in [0, 1).
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  /// Two approximately standard normal values from one draw: each the sum of
-  /// four independent 8-bit uniforms (Irwin–Hall, n = 4) scaled to unit
+
+ private:
+  static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  uint64_t s_[4];
+};
+
+/// Four independent xoshiro128++ generators (Blackman and Vigna) side by side,
+/// seeded through SplitMix64: standard normal values four at a time, in the
+/// compiler's portable vector types (one SSE2 register a state word).
+class FastRandom4 {
+ public:
+  explicit FastRandom4(uint64_t seed) {
+    for (int lane = 0; lane < 4; ++lane) {
+      const uint64_t a = splitmix64(seed), b = splitmix64(seed);
+      s0_[lane] = static_cast<uint32_t>(a);
+      s1_[lane] = static_cast<uint32_t>(a >> 32);
+      s2_[lane] = static_cast<uint32_t>(b);
+      s3_[lane] = static_cast<uint32_t>(b >> 32) | 1u;  // never all zero
+    }
+  }
+  /// n (a multiple of 4) approximately standard normal values: each the sum of
+  /// the four bytes of one 32-bit draw (Irwin–Hall, n = 4), scaled to unit
   /// variance. Exact mean and variance, steps of σ/148, tails ending at ±3.45σ
-  /// (kurtosis −0.3): ample for sensor noise, at a fraction of the cost of
-  /// std::normal_distribution.
-  void normal_pair(float& a, float& b) {
-    const uint64_t r = next();
-    a = irwin_hall(static_cast<uint32_t>(r));
-    b = irwin_hall(static_cast<uint32_t>(r >> 32));
+  /// (kurtosis −0.3): ample for sensor noise.
+  void normals(float* out, int n) {
+    for (int i = 0; i < n; i += 4) {
+      const U4 r = rotl(s0_ + s3_, 7) + s0_;
+      const U4 t = s1_ << 9;
+      s2_ ^= s0_;
+      s3_ ^= s1_;
+      s1_ ^= s2_;
+      s0_ ^= s3_;
+      s2_ ^= t;
+      s3_ = rotl(s3_, 11);
+      // Sum of the four bytes: pairwise in 16-bit halves, then the two halves.
+      const U4 pairs = (r & 0x00ff00ffu) + ((r >> 8) & 0x00ff00ffu);
+      const U4 sum = (pairs & 0xffffu) + (pairs >> 16);
+      // Each byte is uniform on {0..255}: mean 127.5, variance (256² − 1)/12.
+      const F4 z = (__builtin_convertvector(reinterpret_cast<const I4&>(sum), F4) - 4 * 127.5f) *
+                   (1.0f / 147.8005f);
+      for (int lane = 0; lane < 4; ++lane) out[i + lane] = z[lane];
+    }
   }
 
  private:
-  static float irwin_hall(uint32_t w) {
-    // Sum of the four bytes: pairwise in 16-bit lanes, then the two lanes.
-    const uint32_t pairs = (w & 0x00ff00ffu) + ((w >> 8) & 0x00ff00ffu);
-    const uint32_t sum = (pairs & 0xffffu) + (pairs >> 16);
-    // Each byte is uniform on {0..255}: mean 127.5, variance (256² − 1)/12.
-    constexpr float kMean = 4 * 127.5f;
-    constexpr float kInvSigma = 1.0f / 147.8005f;  // 1 / sqrt(4 (256² − 1) / 12)
-    return (static_cast<float>(sum) - kMean) * kInvSigma;
-  }
-  static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  uint64_t s_[4];
+  typedef uint32_t U4 __attribute__((vector_size(16)));
+  typedef int32_t I4 __attribute__((vector_size(16)));
+  typedef float F4 __attribute__((vector_size(16)));
+  static U4 rotl(U4 x, int k) { return (x << k) | (x >> (32 - k)); }
+  U4 s0_, s1_, s2_, s3_;
 };
 
 }  // namespace sim_camera

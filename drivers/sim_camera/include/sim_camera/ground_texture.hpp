@@ -34,39 +34,40 @@ class GroundTexture {
   /// over pixels gives trilinear filtering on average at the cost of one
   /// bilinear lookup).
   float reflectance(float x, float y, float footprint, float dither) const {
-    const Coordinates c = coordinates(x, y, footprint, dither);
-    return fetch(c.level, c.x0, c.y0, c.tx, c.ty);
+    const Lookup l = lookup(x, y, footprint, dither);
+    return fetch(l.index, l.tx, l.ty);
   }
 
   /// reflectance() in two steps, the first branch-free (it vectorises over a
-  /// row of pixels): the level and the bilinear cell of a point, then the lookup.
-  struct Coordinates {
-    int32_t level, x0, y0;  // x0, y0 not yet wrapped into the level
-    float tx, ty;           // bilinear weights [0, 1)
+  /// row of pixels): where in the texture atlas the bilinear cell of a point
+  /// is, then the lookup.
+  struct Lookup {
+    int32_t index;  // of the cell's first texel in the atlas
+    float tx, ty;   // bilinear weights [0, 1)
   };
-  static Coordinates coordinates(float x, float y, float footprint, float dither) {
-    // Level of detail: log2(footprint / texel) plus the dither, floored, in [0, kLevels].
+  static Lookup lookup(float x, float y, float footprint, float dither) {
+    // Level of detail: log2(footprint / texel) plus the dither, floored.
     const float lod = approx_log2(footprint * (1.0f / kTexel)) + dither;
     int32_t level = static_cast<int32_t>(lod);
-    level = level < 0 ? 0 : (level > kLevels ? kLevels : level);
-    // Texels per metre at that level: 2^−level / kTexel, by the float's exponent.
-    const float scale =
-        std::bit_cast<float>(static_cast<uint32_t>(127 - level) << 23) * (1.0f / kTexel);
+    level = level < 0 ? 0 : (level > kLevels - 1 ? kLevels - 1 : level);
+    // 2^−level from the float's exponent: the level's texels per metre, its
+    // size, and its first row in the atlas, Σ_{k<level} (size_k + 1).
+    const float p = std::bit_cast<float>(static_cast<uint32_t>(127 - level) << 23);
+    const float scale = p * (1.0f / kTexel);
+    const int32_t size = static_cast<int32_t>(p * kSize);
+    const int32_t row0 = static_cast<int32_t>(2.0f * kSize - 2.0f * kSize * p) + level;
     const float fx = x * scale - 0.5f, fy = y * scale - 0.5f;
     int32_t x0 = static_cast<int32_t>(fx), y0 = static_cast<int32_t>(fy);
     x0 -= fx < static_cast<float>(x0);  // floor
     y0 -= fy < static_cast<float>(y0);
-    return {level, x0, y0, fx - static_cast<float>(x0), fy - static_cast<float>(y0)};
+    const float tx = fx - static_cast<float>(x0), ty = fy - static_cast<float>(y0);
+    x0 &= size - 1;  // the tile repeats
+    y0 &= size - 1;
+    return {(row0 + y0) * kStride + x0, tx, ty};
   }
-  float fetch(int32_t level, int32_t x0, int32_t y0, float tx, float ty) const {
-    if (level >= kLevels) return mean_f_;
-    const Level& l = levels_[level];
-    const uint32_t m = l.mask, shift = l.shift;
-    const uint32_t xa = static_cast<uint32_t>(x0) & m, xb = static_cast<uint32_t>(x0 + 1) & m;
-    const uint32_t ya = (static_cast<uint32_t>(y0) & m) << shift,
-                   yb = (static_cast<uint32_t>(y0 + 1) & m) << shift;
-    const float* t = l.texels.data();
-    const float a = t[ya + xa], b = t[ya + xb], c = t[yb + xa], d = t[yb + xb];
+  float fetch(int32_t index, float tx, float ty) const {
+    const float* t = atlas_.data() + index;
+    const float a = t[0], b = t[1], c = t[kStride], d = t[kStride + 1];
     const float top = a + (b - a) * tx, bottom = c + (d - c) * tx;
     return top + (bottom - top) * ty;
   }
@@ -75,17 +76,17 @@ class GroundTexture {
   double mean() const { return mean_; }
   Ground kind() const { return kind_; }
   /// Texel size at full resolution [m], texels a side, mip levels (1024² down to
-  /// 4²; beyond them the mean).
+  /// 1², the mean).
   static constexpr float kTexel = 0.015f;
   static constexpr int kSize = 1024;
-  static constexpr int32_t kLevels = 9;
+  static constexpr int32_t kLevels = 11;
 
  private:
-  struct Level {
-    std::vector<float> texels;  // reflectance, row-major
-    uint32_t mask = 0;          // size − 1 (sizes are powers of two)
-    uint32_t shift = 0;         // log2(size)
-  };
+  /// All mip levels in one array, one under the other, each with a copy of its
+  /// first row and column after its last (so that a bilinear cell never wraps):
+  /// level l (size n = 1024 / 2^l) occupies rows Σ_{k<l} (size_k + 1) onwards,
+  /// columns 0..n.
+  static constexpr int32_t kStride = kSize + 1;
   /// log2 for the level of detail: exponent plus linear mantissa (error < 0.09).
   static float approx_log2(float x) {
     const uint32_t bits = std::bit_cast<uint32_t>(x);
@@ -95,8 +96,7 @@ class GroundTexture {
   }
 
   Ground kind_;
-  std::vector<Level> levels_;
-  float mean_f_ = 0;
+  std::vector<float> atlas_;
   double mean_ = 0;
 };
 

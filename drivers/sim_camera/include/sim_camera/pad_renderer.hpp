@@ -109,6 +109,9 @@ class PadRenderer {
   float grid_lo_ = 0, cell_ = 1, inv_cell_ = 1;
   std::vector<uint32_t> cell_start_;
   std::vector<uint16_t> cell_discs_;
+  // Whether all within one cell size of a cell is white, or black, or mixed.
+  static constexpr uint8_t kCellWhite = 0, kCellBlack = 1, kCellMixed = 2;
+  std::vector<uint8_t> cell_state_;
   float half_ = 1;  // half the square's side [m]
   float white_ = 0.8f, black_ = 0.05f;
 };
