@@ -136,8 +136,8 @@ TEST(Shadow, FallsAlongTheSunAndDimsToSkylight) {
   // overhead.
   EXPECT_FLOAT_EQ(caster.fraction(body.x() + 0.3f, body.y(), 0.01f), 0.0f);
   EXPECT_FALSE(caster.may_shadow(-5, -5));
-  // A skid's thin shadow: 1 m below the body, 0.6 m to either side.
-  const Eigen::Vector3d skid = body + R_p_b * Eigen::Vector3d(0, 0.6, 1.0);
+  // A skid's thin shadow: 0.7 m below the body, 0.38 m to either side.
+  const Eigen::Vector3d skid = body + R_p_b * Eigen::Vector3d(0, 0.38, 0.7);
   const Eigen::Vector3d gs = skid - skid.z() / to_sun.z() * to_sun;
   EXPECT_GT(caster.fraction(gs.x(), gs.y(), 0.005f), 0.9f);
 
@@ -162,26 +162,26 @@ TEST(Shadow, FallsAlongTheSunAndDimsToSkylight) {
 }
 
 TEST(Shadow, EdgeIsSoftOverThePenumbra) {
-  // Across the fuselage shadow's edge the hidden fraction ramps smoothly over
-  // about the penumbra plus half a footprint, not in one step.
-  Eigen::Matrix3d R_p_b;
-  R_p_b << 0, 1, 0, 1, 0, 0, 0, 0, -1;
-  const ShadowCaster caster(Silhouette::helicopter(), R_p_b, {0, 0, 3}, {0, 0, 1});  // sun overhead
-  // The fuselage's half width is 0.45 m: the edge at x = 0.45 (east).
+  // A ball of 0.5 m radius 3 m up, the sun overhead: across its shadow's edge
+  // the hidden fraction ramps smoothly over about the penumbra (3 m × 0.00465)
+  // plus half a footprint, not in one step.
+  Silhouette ball;
+  ball.ellipsoids = {{{0, 0, 0}, {0.5, 0.5, 0.5}}};
+  const ShadowCaster caster(ball, Eigen::Matrix3d::Identity(), {0, 0, 3}, {0, 0, 1});
   int ramp = 0;
   float last = 1;
   for (int i = 0; i <= 100; ++i) {
-    const float x = 0.40f + 0.001f * i;
-    const float f = caster.fraction(x, 0.1f, 0.01f);
+    const float x = 0.45f + 0.001f * i;
+    const float f = caster.fraction(x, 0.0f, 0.01f);
     EXPECT_LE(f, last + 1e-6f);
     if (f > 0.02f && f < 0.98f) ++ramp;
     last = f;
   }
-  EXPECT_GE(ramp, 10);
-  EXPECT_LE(ramp, 60);
-  EXPECT_FLOAT_EQ(caster.fraction(0.3f, 0.1f, 0.01f), 1.0f);
-  EXPECT_FLOAT_EQ(caster.fraction(0.53f, 0.1f, 0.01f),
-                  0.0f);  // between the fuselage's and the skid's shadow
+  EXPECT_GE(ramp, 20);  // 2 × (0.014 + 0.005) m = 38 samples
+  EXPECT_LE(ramp, 50);
+  EXPECT_FLOAT_EQ(caster.fraction(0.4f, 0.0f, 0.01f), 1.0f);
+  EXPECT_FLOAT_EQ(caster.fraction(0.6f, 0.0f, 0.01f), 0.0f);
+  EXPECT_NEAR(caster.fraction(0.5f, 0.0f, 0.01f), 0.5f, 0.05f);
 }
 
 TEST(MotionBlur, SubExposuresFollowTheImageMotion) {

@@ -7,14 +7,15 @@ namespace sim_camera {
 
 Silhouette Silhouette::helicopter() {
   Silhouette s;
-  s.ellipsoids = {{{0.1, 0, 0}, {1.35, 0.45, 0.5}},          // fuselage
+  s.ellipsoids = {{{0.1, 0, 0}, {1.35, 0.35, 0.45}},         // fuselage
                   {{-3.0, 0, -0.05}, {0.2, 0.03, 0.35}}};    // fin
   s.capsules = {{{-1.1, 0, -0.15}, {-3.0, 0, -0.3}, 0.09}};  // tail boom
-  for (double y : {-0.6, 0.6}) {
-    const double strut_y = y > 0 ? 0.35 : -0.35;
-    s.capsules.push_back({{-0.9, y, 1.0}, {1.0, y, 1.0}, 0.025});          // skid
-    s.capsules.push_back({{0.45, y, 1.0}, {0.4, strut_y, 0.45}, 0.02});    // front strut
-    s.capsules.push_back({{-0.45, y, 1.0}, {-0.4, strut_y, 0.45}, 0.02});  // rear strut
+  // Skids where docs/sim.md's vehicle touches the ground: y = ±0.38, z = 0.70.
+  for (double y : {-0.38, 0.38}) {
+    const double strut_y = y > 0 ? 0.28 : -0.28;
+    s.capsules.push_back({{-0.85, y, 0.70}, {0.95, y, 0.70}, 0.025});        // skid
+    s.capsules.push_back({{0.45, y, 0.70}, {0.40, strut_y, 0.35}, 0.02});    // front strut
+    s.capsules.push_back({{-0.45, y, 0.70}, {-0.40, strut_y, 0.35}, 0.02});  // rear strut
   }
   return s;
 }

@@ -25,8 +25,9 @@ struct Silhouette {
   std::vector<Ellipsoid> ellipsoids;
   std::vector<Capsule> capsules;
 
-  /// A Yamaha RMAX-like outline: fuselage, tail boom and fin, two skids 1.0 m
-  /// below the body origin on struts. The rotor disc casts no shadow here.
+  /// A Yamaha RMAX-like outline: fuselage (2.7 × 0.7 × 0.9 m), tail boom and
+  /// fin, two skids 0.70 m below the body origin and 0.76 m apart on struts (the
+  /// contact geometry of docs/sim.md). The rotor disc casts no shadow here.
   static Silhouette helicopter();
 };
 
