@@ -31,19 +31,20 @@ const std::vector<ElementSchema>& schema() {
       {"plugin", {}, {"name", "path"}},
       {"plugin_dir", {"path"}, {}},
       {"include", {"file"}, {}},
-      {"thread", {"name"}, {"priority", "cpu"}},
+      {"thread", {"name"}, {"priority", "cpu", "spin_us"}},
       {"stage",
        {"name", "type"},
        {"rate_hz", "offset_ms", "trigger", "deadline_ms", "on_miss", "on_error", "on_fault", "thread",
-        "sim_exec_ms"}},
+        "sim_exec_ms", "sim_latency_ms"}},
       {"connect", {"from", "to"}, {"queue", "full", "delay"}},
       {"path", {"name", "from", "to"}, {"budget_ms"}},
-      {"tap", {"port", "topic"}, {"rate_hz", "qos"}},
+      {"tap", {"port", "topic"}, {"rate_hz", "qos", "deadline_ms", "queue"}},
   };
   return s;
 }
 
-const std::vector<std::string_view> kRootAttrs = {"name", "clock", "duration_s", "seed", "lock_memory"};
+const std::vector<std::string_view> kRootAttrs = {"name", "clock", "duration_s", "seed", "lock_memory",
+                                                  "dds", "dds_domain", "dds_profile", "dds_timing_hz"};
 
 std::string join(const std::vector<std::string_view>& v) {
   std::string s;

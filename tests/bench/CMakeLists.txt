@@ -1,7 +1,19 @@
-# Google Benchmark programs (docs/performance.md). Run, e.g.:
-#   build/release/bin/bench_render --benchmark_min_time=0.05
 find_package(benchmark REQUIRED)
 
+# bench_framework: cost of the runtime itself (docs/performance.md).
+add_executable(bench_framework bench_framework.cpp)
+target_compile_definitions(bench_framework PRIVATE ${ALIGHT_TEST_DEFINITIONS})
+target_link_libraries(bench_framework PRIVATE alight_framework nlohmann_json::nlohmann_json benchmark::benchmark)
+add_dependencies(bench_framework alight_plugin_testkit)
+
+# The simulated world (drivers/sim): world step, wind, IMU, PTU, closed loop.
+if(TARGET alight_sim_models)
+  add_executable(sim_bench sim_bench.cpp)
+  target_link_libraries(sim_bench PRIVATE alight_sim_models benchmark::benchmark)
+endif()
+
+# The simulated camera (drivers/sim_camera): one rendered and exposed frame at
+# several sizes (docs/camera.md).
 if(TARGET sim_camera_render)
   add_executable(bench_render bench_render.cpp)
   target_compile_definitions(bench_render PRIVATE ALIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
