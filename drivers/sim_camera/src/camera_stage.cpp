@@ -220,6 +220,9 @@ class CameraStage final : public alight::Stage {
 
     landing::Image image;
     image.header.stamp = t_end - alight::from_seconds(0.5 * exposure.shutter_s);
+    // A zero stamp means "unset" to Output::send (it would become the release
+    // time): a mid-exposure exactly at 0 is stamped 1 ns earlier.
+    if (image.header.stamp.ns == 0) image.header.stamp.ns = -1;
     image.width = renderer_->width();
     image.height = renderer_->height();
     image.pixels.resize(radiance_.size());
