@@ -165,6 +165,21 @@ TEST(CameraStage, UsesThePtuAnglesAndTheExposureCommand) {
   fs::remove_all(dir);
 }
 
+TEST(CameraStage, AnExposureCentredOnTimeZeroKeepsItsStamp) {
+  // Released at 2 ms with a 4 ms shutter: the middle of the first exposure is
+  // t = 0, which the framework would read as "unset"; it is kept 1 ns early.
+  const std::string stages =
+      std::regex_replace(std::string(kHover), std::regex(R"(offset_ms="5")"), R"(offset_ms="2")");
+  const std::string dir = temp_dir();
+  const GraphRun run = run_graph(stages, 0.2, 3, dir);
+  ASSERT_EQ(run.exit_code, 0);
+  const auto& frames = run.report.at("sink").at("frames");
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_EQ(frames[0].at("stamp_ns"), -1);
+  EXPECT_EQ(frames[1].at("stamp_ns"), 50000000);
+  fs::remove_all(dir);
+}
+
 TEST(CameraStage, SameSeedSameImagesOtherSeedOther) {
   const std::string stages = std::regex_replace(
       std::string(kHover), std::regex(R"(<param name="noise" value="false"/>)"), "");
