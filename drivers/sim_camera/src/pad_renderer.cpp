@@ -205,37 +205,42 @@ PadRenderer::PadRenderer(const landing::CameraModel& camera, const landing::Pad&
   if (discs_.size() > 65535) throw std::invalid_argument("PadRenderer: too many discs");
   for (size_t i = 0; i < discs_.size(); ++i) all_discs_.push_back(static_cast<uint16_t>(i));
 
-  cell_ = static_cast<float>(pad.size() / kGridCells);
-  inv_cell_ = 1.0f / cell_;
-  grid_n_ = kGridCells + 2;
-  grid_lo_ = -half_ - cell_;
-  cell_start_.assign(static_cast<size_t>(grid_n_) * grid_n_ + 1, 0);
-  cell_state_.assign(static_cast<size_t>(grid_n_) * grid_n_, kCellMixed);
-  for (int j = 0; j < grid_n_; ++j)
-    for (int i = 0; i < grid_n_; ++i) {
-      const double x0 = grid_lo_ + i * static_cast<double>(cell_),
-                   y0 = grid_lo_ + j * static_cast<double>(cell_);
-      for (size_t k = 0; k < discs_.size(); ++k) {
-        const Disc& d = discs_[k];
-        const double qx = std::clamp(static_cast<double>(d.cx), x0, x0 + cell_);
-        const double qy = std::clamp(static_cast<double>(d.cy), y0, y0 + cell_);
-        if (std::hypot(qx - d.cx, qy - d.cy) < d.r + 1.01 * cell_)
-          cell_discs_.push_back(static_cast<uint16_t>(k));
+  coarse_.build(discs_, half_, kGridCells);
+  fine_.build(discs_, half_, 4 * kGridCells);
+}
+
+void PadRenderer::DiscGrid::build(const std::vector<Disc>& all, float half, int cells) {
+  cell = 2 * half / static_cast<float>(cells);
+  inv_cell = 1.0f / cell;
+  n = cells + 2;
+  lo = -half - cell;
+  start.assign(static_cast<size_t>(n) * n + 1, 0);
+  state.assign(static_cast<size_t>(n) * n, kMixed);
+  discs.clear();
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x0 = lo + i * static_cast<double>(cell), y0 = lo + j * static_cast<double>(cell);
+      for (size_t k = 0; k < all.size(); ++k) {
+        const Disc& d = all[k];
+        const double qx = std::clamp(static_cast<double>(d.cx), x0, x0 + cell);
+        const double qy = std::clamp(static_cast<double>(d.cy), y0, y0 + cell);
+        if (std::hypot(qx - d.cx, qy - d.cy) < d.r + 1.01 * cell)
+          discs.push_back(static_cast<uint16_t>(k));
       }
-      const size_t c = static_cast<size_t>(j) * grid_n_ + i;
-      cell_start_[c + 1] = static_cast<uint32_t>(cell_discs_.size());
+      const size_t c = static_cast<size_t>(j) * n + i;
+      start[c + 1] = static_cast<uint32_t>(discs.size());
       // What every point within one cell of this cell sees, if that is one thing.
-      cell_state_[c] = cell_start_[c + 1] == cell_start_[c] ? kCellWhite : kCellMixed;
-      for (uint32_t n = cell_start_[c]; n < cell_start_[c + 1]; ++n) {
-        const Disc& d = discs_[cell_discs_[n]];
-        const double lo_x = x0 - cell_, hi_x = x0 + 2.0 * cell_, lo_y = y0 - cell_,
-                     hi_y = y0 + 2.0 * cell_;
+      state[c] = start[c + 1] == start[c] ? kWhite : kMixed;
+      for (uint32_t m = start[c]; m < start[c + 1]; ++m) {
+        const Disc& d = all[discs[m]];
+        const double lo_x = x0 - cell, hi_x = x0 + 2.0 * cell, lo_y = y0 - cell,
+                     hi_y = y0 + 2.0 * cell;
         const double far_x = std::max(std::abs(lo_x - d.cx), std::abs(hi_x - d.cx));
         const double far_y = std::max(std::abs(lo_y - d.cy), std::abs(hi_y - d.cy));
         const double near = std::hypot(std::clamp(static_cast<double>(d.cx), lo_x, hi_x) - d.cx,
                                        std::clamp(static_cast<double>(d.cy), lo_y, hi_y) - d.cy);
         if (std::hypot(far_x, far_y) < 0.999 * d.r && (d.ri == 0 || near > 1.001 * d.ri))
-          cell_state_[c] = kCellBlack;
+          state[c] = kBlack;
       }
     }
 }
@@ -246,12 +251,10 @@ float PadRenderer::pad_reflectance(float X, float Y, float w, float dither, cons
 
   const uint16_t* list = all_discs_.data();
   size_t count = all_discs_.size();
-  if (w <= cell_) {
-    const int i = std::clamp(static_cast<int>((X - grid_lo_) * inv_cell_), 0, grid_n_ - 1);
-    const int j = std::clamp(static_cast<int>((Y - grid_lo_) * inv_cell_), 0, grid_n_ - 1);
-    const size_t c = static_cast<size_t>(j) * grid_n_ + i;
-    list = cell_discs_.data() + cell_start_[c];
-    count = cell_start_[c + 1] - cell_start_[c];
+  if (const DiscGrid* grid = grid_for(w)) {
+    const size_t c = grid->index(X, Y);
+    list = grid->discs.data() + grid->start[c];
+    count = grid->start[c + 1] - grid->start[c];
   }
   // First pass: pixels well inside or outside every shape need no footprint.
   float black = 0;
@@ -374,13 +377,12 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
         float rho;
         if (ax >= half_ + w || ay >= half_ + w) {
           rho = ground.fetch(texel[u], tx[u], ty[u]);
-        } else if (w <= cell_ && ax <= half_ - w && ay <= half_ - w) {
-          const int i = static_cast<int>((X - grid_lo_) * inv_cell_);
-          const int j = static_cast<int>((Y - grid_lo_) * inv_cell_);
-          const uint8_t state = cell_state_[static_cast<size_t>(j) * grid_n_ + i];
-          rho = state == kCellWhite   ? white_
-                : state == kCellBlack ? black_
-                                      : pad_reflectance(X, Y, w, dither_row[u], k, u, v);
+        } else if (const DiscGrid* grid =
+                       ax <= half_ - w && ay <= half_ - w ? grid_for(w) : nullptr) {
+          const uint8_t state = grid->state[grid->index(X, Y)];
+          rho = state == DiscGrid::kWhite   ? white_
+                : state == DiscGrid::kBlack ? black_
+                                            : pad_reflectance(X, Y, w, dither_row[u], k, u, v);
         } else {
           rho = pad_reflectance(X, Y, w, dither_row[u], k, u, v);
         }

@@ -25,6 +25,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -103,16 +104,30 @@ class PadRenderer {
   std::shared_ptr<const GroundTexture> ground_;
   std::vector<Disc> discs_;
   std::vector<uint16_t> all_discs_;
-  // Uniform grid over the pad square and one cell of margin; a cell lists the
-  // discs within one cell size of it (CSR: cell_start_, cell_discs_).
-  int grid_n_ = 0;
-  float grid_lo_ = 0, cell_ = 1, inv_cell_ = 1;
-  std::vector<uint32_t> cell_start_;
-  std::vector<uint16_t> cell_discs_;
-  // Whether all within one cell size of a cell is white, or black, or mixed.
-  static constexpr uint8_t kCellWhite = 0, kCellBlack = 1, kCellMixed = 2;
-  std::vector<uint8_t> cell_state_;
-  float half_ = 1;  // half the square's side [m]
+  /// A uniform grid over the pad square and one cell of margin. A cell lists the
+  /// discs within one cell size of it (CSR: start, discs) and says whether all
+  /// within one cell size of it is white, or black, or mixed: valid for pixel
+  /// footprints up to a cell.
+  struct DiscGrid {
+    static constexpr uint8_t kWhite = 0, kBlack = 1, kMixed = 2;
+    int n = 0;  // cells a side
+    float lo = 0, cell = 1, inv_cell = 1;
+    std::vector<uint32_t> start;
+    std::vector<uint16_t> discs;
+    std::vector<uint8_t> state;
+    void build(const std::vector<Disc>& all, float half, int cells);
+    size_t index(float X, float Y) const {
+      const int i = std::clamp(static_cast<int>((X - lo) * inv_cell), 0, n - 1);
+      const int j = std::clamp(static_cast<int>((Y - lo) * inv_cell), 0, n - 1);
+      return static_cast<size_t>(j) * n + i;
+    }
+  };
+  /// The finest grid whose cells hold a footprint of w [m], or null.
+  const DiscGrid* grid_for(float w) const {
+    return w <= fine_.cell ? &fine_ : (w <= coarse_.cell ? &coarse_ : nullptr);
+  }
+  DiscGrid coarse_, fine_;  // 64 and 256 cells a side
+  float half_ = 1;          // half the square's side [m]
   float white_ = 0.8f, black_ = 0.05f;
 };
 
