@@ -11,3 +11,11 @@ if(TARGET alight_sim_models)
   add_executable(sim_bench sim_bench.cpp)
   target_link_libraries(sim_bench PRIVATE alight_sim_models benchmark::benchmark)
 endif()
+
+# The simulated camera (drivers/sim_camera): one rendered and exposed frame at
+# several sizes (docs/camera.md).
+if(TARGET sim_camera_render)
+  add_executable(bench_render bench_render.cpp)
+  target_compile_definitions(bench_render PRIVATE ALIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(bench_render PRIVATE sim_camera_render benchmark::benchmark)
+endif()

@@ -1,0 +1,103 @@
+#pragma once
+/// Procedural ground around the pad: grass, snow or concrete, as a reflectance
+/// map on the ground plane. Seeded; built once as a periodic mip-mapped tile of
+/// 1024 × 1024 texels of 1.5 cm (15.36 m, from fine grain to patches of metres),
+/// then sampled with the pixel's footprint so that distant ground averages
+/// instead of aliasing.
+
+#include <bit>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sim_camera {
+
+enum class Ground { kGrass, kSnow, kConcrete };
+
+/// "grass", "snow", "concrete".
+std::optional<Ground> parse_ground(std::string_view name);
+std::string_view ground_name(Ground ground);
+
+class GroundTexture {
+ public:
+  GroundTexture(Ground kind, uint64_t seed);
+  /// The texture of (kind, seed), built once and shared while in use. Thread-safe.
+  static std::shared_ptr<const GroundTexture> shared(Ground kind, uint64_t seed);
+
+  /// Diffuse reflectance [0..1] at ground point (x, y) [m, pad frame], averaged
+  /// over a footprint about `footprint` metres wide: bilinear in the mip level
+  /// whose texels are as wide as the footprint. Between two levels the level is
+  /// chosen by comparing the fraction with `dither` ∈ [0, 1) (an ordered dither
+  /// over pixels gives trilinear filtering on average at the cost of one
+  /// bilinear lookup).
+  float reflectance(float x, float y, float footprint, float dither) const {
+    const Lookup l = lookup(x, y, footprint, dither);
+    return fetch(l.index, l.tx, l.ty);
+  }
+
+  /// reflectance() in two steps, the first branch-free (it vectorises over a
+  /// row of pixels): where in the texture atlas the bilinear cell of a point
+  /// is, then the lookup.
+  struct Lookup {
+    int32_t index;  // of the cell's first texel in the atlas
+    float tx, ty;   // bilinear weights [0, 1)
+  };
+  static Lookup lookup(float x, float y, float footprint, float dither) {
+    // Level of detail: log2(footprint / texel) plus the dither, floored.
+    const float lod = approx_log2(footprint * (1.0f / kTexel)) + dither;
+    int32_t level = static_cast<int32_t>(lod);
+    level = level < 0 ? 0 : (level > kLevels - 1 ? kLevels - 1 : level);
+    // 2^−level from the float's exponent: the level's texels per metre, its
+    // size, and its first row in the atlas, Σ_{k<level} (size_k + 1).
+    const float p = std::bit_cast<float>(static_cast<uint32_t>(127 - level) << 23);
+    const float scale = p * (1.0f / kTexel);
+    const int32_t size = static_cast<int32_t>(p * kSize);
+    const int32_t row0 = static_cast<int32_t>(2.0f * kSize - 2.0f * kSize * p) + level;
+    const float fx = x * scale - 0.5f, fy = y * scale - 0.5f;
+    int32_t x0 = static_cast<int32_t>(fx), y0 = static_cast<int32_t>(fy);
+    x0 -= fx < static_cast<float>(x0);  // floor
+    y0 -= fy < static_cast<float>(y0);
+    const float tx = fx - static_cast<float>(x0), ty = fy - static_cast<float>(y0);
+    x0 &= size - 1;  // the tile repeats
+    y0 &= size - 1;
+    return {(row0 + y0) * kStride + x0, tx, ty};
+  }
+  float fetch(int32_t index, float tx, float ty) const {
+    const float* t = atlas_.data() + index;
+    const float a = t[0], b = t[1], c = t[kStride], d = t[kStride + 1];
+    const float top = a + (b - a) * tx, bottom = c + (d - c) * tx;
+    return top + (bottom - top) * ty;
+  }
+
+  /// Mean reflectance of the whole texture.
+  double mean() const { return mean_; }
+  Ground kind() const { return kind_; }
+  /// Texel size at full resolution [m], texels a side, mip levels (1024² down to
+  /// 1², the mean).
+  static constexpr float kTexel = 0.015f;
+  static constexpr int kSize = 1024;
+  static constexpr int32_t kLevels = 11;
+
+ private:
+  /// All mip levels in one array, one under the other, each with a copy of its
+  /// first row and column after its last (so that a bilinear cell never wraps):
+  /// level l (size n = 1024 / 2^l) occupies rows Σ_{k<l} (size_k + 1) onwards,
+  /// columns 0..n.
+  static constexpr int32_t kStride = kSize + 1;
+  /// log2 for the level of detail: exponent plus linear mantissa (error < 0.09).
+  static float approx_log2(float x) {
+    const uint32_t bits = std::bit_cast<uint32_t>(x);
+    const float exponent = static_cast<float>(static_cast<int32_t>(bits >> 23) - 127);
+    const float mantissa = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u);  // [1, 2)
+    return exponent + (mantissa - 1.0f);
+  }
+
+  Ground kind_;
+  std::vector<float> atlas_;
+  double mean_ = 0;
+};
+
+}  // namespace sim_camera
