@@ -38,17 +38,20 @@ std::unique_ptr<alight::Graph> load(const std::string& xml) {
 
 /// counter → relay × hops → sink, all on one thread; `queue` connections.
 std::string chain_xml(int hops, const std::string& extra_threads = "", bool alternate = false) {
-  std::string xml = "<graph>" + extra_threads + R"(<stage name="c" type="testkit.counter" rate_hz="1000")" +
+  std::string xml = "<graph>" + extra_threads +
+                    R"(<stage name="c" type="testkit.counter" rate_hz="1000")" +
                     (alternate ? R"( thread="a")" : "") + "/>";
   std::string prev = "c";
   for (int i = 0; i < hops; ++i) {
     std::string name = "r" + std::to_string(i);
     xml += R"(<stage name=")" + name + R"(" type="testkit.relay" trigger="in")" +
-           (alternate ? std::string(R"( thread=")") + (i % 2 ? "a" : "b") + "\"" : std::string()) + "/>";
+           (alternate ? std::string(R"( thread=")") + (i % 2 ? "a" : "b") + "\"" : std::string()) +
+           "/>";
     xml += R"(<connect from=")" + prev + R"(.out" to=")" + name + R"(.in" queue="64"/>)";
     prev = name;
   }
-  xml += R"(<stage name="s" type="testkit.sink" trigger="in"/><connect from=")" + prev + R"(.out" to="s.in" queue="64"/>)";
+  xml += R"(<stage name="s" type="testkit.sink" trigger="in"/><connect from=")" + prev +
+         R"(.out" to="s.in" queue="64"/>)";
   if (hops > 0) xml += R"(<path name="hop" from="c" to="r0"/>)";
   return xml + "</graph>";
 }
@@ -68,8 +71,8 @@ void BM_SimChain(benchmark::State& state) {
   }
   const double messages = kSimSeconds * 1000;
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * messages));
-  state.counters["ns_per_message"] =
-      benchmark::Counter(messages, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_message"] = benchmark::Counter(
+      messages, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_SimChain)->Arg(0)->Arg(1)->Arg(4)->Arg(16)->Unit(benchmark::kMillisecond);
 
@@ -104,7 +107,8 @@ void BM_DirectChain(benchmark::State& state) {
   const int hops = static_cast<int>(state.range(0));
   std::vector<RelayHop> relays(hops);
   SinkHop sink;
-  for (int i = 0; i < hops; ++i) relays[i].next = i + 1 < hops ? static_cast<Hop*>(&relays[i + 1]) : &sink;
+  for (int i = 0; i < hops; ++i)
+    relays[i].next = i + 1 < hops ? static_cast<Hop*>(&relays[i + 1]) : &sink;
   Hop* first = hops ? static_cast<Hop*>(&relays[0]) : &sink;
   const int messages = static_cast<int>(kSimSeconds * 1000);
   for (auto _ : state) {
@@ -116,8 +120,8 @@ void BM_DirectChain(benchmark::State& state) {
     benchmark::DoNotOptimize(sink.last);
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * messages));
-  state.counters["ns_per_message"] =
-      benchmark::Counter(messages, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_message"] = benchmark::Counter(
+      messages, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_DirectChain)->Arg(0)->Arg(1)->Arg(4)->Arg(16);
 
@@ -136,10 +140,12 @@ void report_latency(benchmark::State& state, const nlohmann::json& path) {
 void BM_RealtimeHop(benchmark::State& state) {
   const bool cross = state.range(0) != 0;
   const int spin_us = static_cast<int>(state.range(1));
-  const std::string threads = R"(<thread name="a"/><thread name="b" spin_us=")" + std::to_string(spin_us) + R"("/>)";
+  const std::string threads =
+      R"(<thread name="a"/><thread name="b" spin_us=")" + std::to_string(spin_us) + R"("/>)";
   std::string xml = std::string("<graph>") + threads + R"(
     <stage name="c" type="testkit.counter" rate_hz="1000" thread="a"><param name="stamp_now" value="true"/></stage>
-    <stage name="r0" type="testkit.relay" trigger="in" thread=")" + (cross ? "b" : "a") + R"("/>
+    <stage name="r0" type="testkit.relay" trigger="in" thread=")" +
+                    (cross ? "b" : "a") + R"("/>
     <stage name="s" type="testkit.sink" trigger="in" thread="a"/>
     <connect from="c.out" to="r0.in" queue="64"/>
     <connect from="r0.out" to="s.in" queue="64"/>
@@ -147,7 +153,9 @@ void BM_RealtimeHop(benchmark::State& state) {
   nlohmann::json report;
   for (auto _ : state) {
     auto g = load(xml);
-    auto r = g->run({.clock = alight::ClockKind::kRealtime, .duration_s = 3.0, .print_summary = false,
+    auto r = g->run({.clock = alight::ClockKind::kRealtime,
+                     .duration_s = 3.0,
+                     .print_summary = false,
                      .handle_signals = false});
     report = nlohmann::json::parse(r.report_json);
   }
@@ -167,7 +175,9 @@ void BM_ReleaseJitterAlight(benchmark::State& state) {
   nlohmann::json report;
   for (auto _ : state) {
     auto g = load(R"(<graph><stage name="c" type="testkit.counter" rate_hz="1000"/></graph>)");
-    auto r = g->run({.clock = alight::ClockKind::kRealtime, .duration_s = 3.0, .print_summary = false,
+    auto r = g->run({.clock = alight::ClockKind::kRealtime,
+                     .duration_s = 3.0,
+                     .print_summary = false,
                      .handle_signals = false});
     report = nlohmann::json::parse(r.report_json);
   }
@@ -194,13 +204,16 @@ void BM_ReleaseJitterBareSleep(benchmark::State& state) {
     const int64_t t0 = monotonic_ns() + 20'000'000;
     for (int k = 0; k < 3000; ++k) {
       const int64_t release = t0 + k * 1'000'000LL;
-      timespec ts{static_cast<time_t>(release / 1'000'000'000), static_cast<long>(release % 1'000'000'000)};
+      timespec ts{static_cast<time_t>(release / 1'000'000'000),
+                  static_cast<long>(release % 1'000'000'000)};
       clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
       jitter.push_back(monotonic_ns() - release);
     }
   }
   std::sort(jitter.begin(), jitter.end());
-  auto q = [&](double p) { return jitter[std::min(jitter.size() - 1, static_cast<size_t>(p * jitter.size()))] * 1e-3; };
+  auto q = [&](double p) {
+    return jitter[std::min(jitter.size() - 1, static_cast<size_t>(p * jitter.size()))] * 1e-3;
+  };
   state.counters["releases"] = static_cast<double>(jitter.size());
   state.counters["p50_us"] = q(0.5);
   state.counters["p99_us"] = q(0.99);
