@@ -1,0 +1,23 @@
+# The vision system (paper section 2, figure 3): a plain algorithm library,
+# tested and benchmarked directly, and the plugin whose stages adapt it.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(Ceres REQUIRED)
+
+add_library(landing_vision STATIC
+  src/conic.cpp
+  src/contour_extractor.cpp
+  src/ellipse_fit.cpp
+  src/intensity.cpp
+  src/pad_detector.cpp
+  src/pad_identifier.cpp
+  src/pose_estimator.cpp
+  src/undistortion_map.cpp
+  src/vehicle_pose.cpp)
+set_target_properties(landing_vision PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(landing_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(landing_vision PUBLIC landing_common Eigen3::Eigen PRIVATE Ceres::ceres)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vision_stages.cpp)
+alight_add_plugin(vision SOURCES vision_stages.cpp detect_command.cpp
+                  LIBS landing_vision opencv_imgcodecs opencv_core nlohmann_json::nlohmann_json)
+endif()

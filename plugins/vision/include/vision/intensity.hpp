@@ -1,0 +1,39 @@
+#pragma once
+/// The two intensity analyses of the paper's section 2: before the pad is
+/// found, the pad's background is taken to be the brightest large surface of
+/// the image; once found, the background (white) and black levels are
+/// measured on the pattern itself, and the binarisation threshold is midway
+/// between them.
+
+#include <vision/image_view.hpp>
+
+#include <Eigen/Core>
+
+#include <span>
+
+namespace landing::vision {
+
+struct SurfaceLevels {
+  double white = 0;      ///< level of the brightest large surface [grey levels]
+  double dark = 0;       ///< level of the darkest `dark_fraction` of the image
+  double threshold = 0;  ///< midway between them
+};
+
+struct BrightestSurfaceOptions {
+  double top_fraction = 0.005;  ///< a surface is large when it covers this fraction of the image
+  double dark_fraction = 0.02;
+  int max_samples = 20000;      ///< pixels looked at (a regular subsample)
+};
+
+/// The levels from a subsampled histogram: white is the level that the
+/// brightest `top_fraction` of the pixels reach (so small specular spots do not
+/// count), dark the `dark_fraction` quantile.
+SurfaceLevels brightest_surface(const GreyView& image, const BrightestSurfaceOptions& options = {});
+
+/// Bilinearly interpolated grey level at pixel coordinates p (clamped to the image).
+double sample(const GreyView& image, const Eigen::Vector2d& p);
+
+/// The median of `values` (reordered). Precondition: not empty.
+double median(std::span<double> values);
+
+}  // namespace landing::vision

@@ -1,0 +1,106 @@
+#pragma once
+/// The vision pipeline of the paper's figure 3, image → pad pose:
+///
+///   threshold (pattern levels, else brightest surface)
+///   → contours (crack follower, edge strength)
+///   → subpixel edge points → undistorted (ideal pixels)
+///   → ellipse fit + rejection
+///   → pad identification (triplets, codes, hypotheses checked against the pad)
+///   → coarse pose → Levenberg–Marquardt → covariance
+///   → pattern levels for the next frame's threshold.
+///
+/// In `kPaper` mode the pose uses the identified triplet's three ellipses and
+/// the paper's 12 residuals (u_e, v_e, l_a, l_b); in `kFull` mode every matched
+/// circle (inner discs and other triplets too) with the full shape and a Huber
+/// loss.
+
+#include <landing/camera_model.hpp>
+#include <landing/pad.hpp>
+#include <vision/contour_extractor.hpp>
+#include <vision/ellipse_fit.hpp>
+#include <vision/image_view.hpp>
+#include <vision/intensity.hpp>
+#include <vision/noise_model.hpp>
+#include <vision/pad_identifier.hpp>
+#include <vision/pose_estimator.hpp>
+#include <vision/undistortion_map.hpp>
+
+#include <optional>
+#include <vector>
+
+namespace landing::vision {
+
+enum class DetectorMode { kPaper, kFull };
+
+struct DetectorOptions {
+  DetectorMode mode = DetectorMode::kFull;
+  ContourExtractorOptions contours;
+  EllipseFitOptions fit;
+  IdentifierOptions identify;
+  NoiseModel noise;
+  BrightestSurfaceOptions surface;
+  double huber = 3.0;             ///< Huber scale of the full mode [σ]
+  double fixed_threshold = 0;     ///< > 0: always binarise at this level [grey levels]
+  int hold_frames = 10;           ///< keep the pattern's threshold this many frames after losing the pad
+  double rethreshold = 0.05;      ///< re-sample edges when the pattern threshold moved by this fraction of white − black
+  double min_pattern_contrast = 20;  ///< white − black below this: the levels are not trusted [grey levels]
+};
+
+/// What one frame gave.
+struct DetectionResult {
+  bool found = false;
+  int triplet = -1;
+  PoseResult pose;               ///< pad in camera
+  int ellipses_used = 0;         ///< conics in the final pose
+  Eigen::Vector2d center_px{0, 0};  ///< the pad origin in the (distorted) image [px]
+  double background = 0;         ///< the pad's white level (found), else the brightest surface's
+  double black = 0;              ///< the pad's black level (found)
+  double threshold = 0;          ///< the binarisation threshold used
+  int contours = 0;              ///< contours kept
+  int ellipses = 0;              ///< ellipses fitted
+  int hypotheses = 0;            ///< identification poses tried
+};
+
+class PadDetector {
+ public:
+  PadDetector(const CameraModel& camera, const Pad& pad, DetectorOptions options = {});
+
+  /// Processes one frame. Precondition: the image has the camera's size.
+  DetectionResult detect(const GreyView& image);
+  /// Forgets the pattern levels of earlier frames.
+  void reset();
+
+  const CameraModel& camera() const { return camera_; }
+  const Pad& pad() const { return pad_; }
+  const DetectorOptions& options() const { return options_; }
+  /// The ellipses of the last frame (ideal pixels), for tools and tests.
+  const std::vector<MeasuredEllipse>& ellipses() const { return ellipses_; }
+  const ContourSet& contours() const { return contours_; }
+
+ private:
+  struct LevelSample {
+    Eigen::Vector2d p;  // on the pad [m]
+    double clearance;   // to the nearest edge of another colour [m]
+    bool black;
+  };
+  void fit_contours(const GreyView& image, double threshold);
+  std::optional<MeasuredEllipse> measure(const GreyView& image, const Contour& c, double threshold);
+  bool pattern_levels(const GreyView& image, const PadPose& pose, double& white, double& black);
+  std::optional<PoseResult> final_pose(const Identification& id, const std::vector<MeasuredEllipse>& ellipses,
+                                       const PadPose& initial, int& used) const;
+
+  CameraModel camera_;
+  Pad pad_;
+  DetectorOptions options_;
+  UndistortionMap undistort_;
+  ContourExtractor extractor_;
+  ContourSet contours_;
+  std::vector<MeasuredEllipse> ellipses_;
+  std::vector<Eigen::Vector2d> points_;
+  std::vector<LevelSample> level_samples_;
+  std::vector<double> white_values_, black_values_;
+  std::optional<double> pattern_threshold_;
+  int frames_lost_ = 0;
+};
+
+}  // namespace landing::vision

@@ -1,0 +1,204 @@
+#include <vision/contour_extractor.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace landing::vision {
+namespace {
+
+// Headings in image coordinates (y down): 0 east, 1 south, 2 west, 3 north.
+// A right turn is +1, a left turn −1 (mod 4).
+constexpr int kDx[4] = {1, 0, -1, 0};
+constexpr int kDy[4] = {0, 1, 0, -1};
+// The pixels ahead-left and ahead-right of a vertex (vx, vy) for each heading,
+// as offsets from the vertex (pixel (x, y) has corners (x, y) and (x+1, y+1)).
+constexpr int kAheadLeftX[4] = {0, 0, -1, -1};
+constexpr int kAheadLeftY[4] = {-1, 0, 0, -1};
+constexpr int kAheadRightX[4] = {0, -1, -1, 0};
+constexpr int kAheadRightY[4] = {0, 0, -1, -1};
+
+}  // namespace
+
+void ContourExtractor::extract(const GreyView& image, double threshold, ContourSet& out) {
+  out.cracks.clear();
+  out.contours.clear();
+  out.threshold = threshold;
+  out.traced = 0;
+  if (image.empty()) return;
+  const int W = image.width, H = image.height;
+  // dark ⇔ level < T ⇔ level < ceil(T) for integer levels.
+  const int t_int = static_cast<int>(std::ceil(threshold));
+  if (t_int <= 0) return;  // nothing is dark
+  const int t_cmp = std::min(t_int, 256);
+
+  if (marks_width_ != W + 1 || marks_height_ != H) {
+    marks_.assign(static_cast<size_t>(W + 1) * H, 0);
+    marks_width_ = W + 1;
+    marks_height_ = H;
+    stamp_ = 0;
+  }
+  if (++stamp_ == 0) {  // wrapped: forget every old stamp
+    std::fill(marks_.begin(), marks_.end(), 0);
+    stamp_ = 1;
+  }
+  const uint16_t stamp = stamp_;
+  const int mw = marks_width_;
+
+  auto level = [&](int x, int y) -> int { return image.data[y * image.stride + x]; };
+  auto dark = [&](int x, int y) -> bool {
+    return x >= 0 && y >= 0 && x < W && y < H && image.data[y * image.stride + x] < t_cmp;
+  };
+  const double min_edge = options_.min_edge_strength;
+
+  // Follows the contour through the vertical crack at (cx, cy) (between pixels
+  // cx − 1 and cx of row cy), whose dark side is east when `dark_east`.
+  auto trace = [&](int cx, int cy, bool dark_east) {
+    ++out.traced;
+    const uint32_t begin = static_cast<uint32_t>(out.cracks.size());
+    const uint32_t cap = options_.max_length;
+    uint32_t length = 0;
+    int vx = cx, vy = dark_east ? cy : cy + 1;
+    int h = dark_east ? 1 : 3;
+    const int vx0 = vx, vy0 = vy, h0 = h;
+    long long twice_area = 0;  // Σ vx·dy over vertical moves (negated at the end)
+    double contrast_sum = 0;
+    uint32_t inner_cracks = 0;
+    bool border = false;
+    int min_x = W, min_y = H, max_x = -1, max_y = -1;
+    do {
+      // Traverse the crack ahead and note it.
+      Crack c;
+      int dark_x, dark_y, light_x, light_y;
+      bool on_border;
+      if (h == 1 || h == 3) {
+        const int row = (h == 1) ? vy : vy - 1;
+        c = Crack{static_cast<uint16_t>(vx), static_cast<uint16_t>(row), 1};
+        marks_[static_cast<size_t>(row) * mw + vx] = stamp;
+        twice_area += (h == 1) ? vx : -vx;
+        dark_x = (h == 1) ? vx : vx - 1;
+        light_x = (h == 1) ? vx - 1 : vx;
+        dark_y = light_y = row;
+        on_border = vx == 0 || vx == W;
+      } else {
+        const int col = (h == 0) ? vx : vx - 1;
+        c = Crack{static_cast<uint16_t>(col), static_cast<uint16_t>(vy), 0};
+        dark_x = light_x = col;
+        dark_y = (h == 0) ? vy - 1 : vy;
+        light_y = (h == 0) ? vy : vy - 1;
+        on_border = vy == 0 || vy == H;
+      }
+      if (on_border) {
+        border = true;
+      } else {
+        contrast_sum += level(light_x, light_y) - level(dark_x, dark_y);
+        ++inner_cracks;
+      }
+      min_x = std::min(min_x, dark_x);
+      max_x = std::max(max_x, dark_x);
+      min_y = std::min(min_y, dark_y);
+      max_y = std::max(max_y, dark_y);
+      if (length < cap) out.cracks.push_back(c);
+      ++length;
+      vx += kDx[h];
+      vy += kDy[h];
+      // Dark stays on the left; diagonal dark neighbours are connected.
+      const bool ahead_right = dark(vx + kAheadRightX[h], vy + kAheadRightY[h]);
+      if (ahead_right) {
+        h = (h + 1) & 3;
+      } else if (!dark(vx + kAheadLeftX[h], vy + kAheadLeftY[h])) {
+        h = (h + 3) & 3;
+      }
+    } while (vx != vx0 || vy != vy0 || h != h0);
+
+    const double mean_contrast = inner_cracks ? contrast_sum / inner_cracks : 0.0;
+    const bool keep = length >= options_.min_length && length <= cap && mean_contrast >= min_edge &&
+                      (options_.keep_border_contours || !border);
+    if (!keep) {
+      out.cracks.resize(begin);
+      return;
+    }
+    Contour k;
+    k.begin = begin;
+    k.end = static_cast<uint32_t>(out.cracks.size());
+    k.area = -static_cast<double>(twice_area);
+    k.mean_contrast = static_cast<float>(mean_contrast);
+    k.touches_border = border;
+    k.min_x = min_x;
+    k.min_y = min_y;
+    k.max_x = max_x;
+    k.max_y = max_y;
+    out.contours.push_back(k);
+  };
+
+  // A vertical crack at column x of row y: start a trace there unless visited
+  // or too weak.
+  auto candidate = [&](const uint8_t* row, int x, int y) {
+    if (marks_[static_cast<size_t>(y) * mw + x] == stamp) return;
+    const bool dark_west = x > 0 && row[x - 1] < t_cmp;
+    const bool dark_east = x < W && row[x] < t_cmp;
+    if (dark_west == dark_east) return;
+    if (x > 0 && x < W && std::abs(int(row[x]) - int(row[x - 1])) < min_edge) return;
+    trace(x, y, dark_east);
+  };
+
+  for (int y = 0; y < H; ++y) {
+    const uint8_t* row = image.row(y);
+    candidate(row, 0, y);
+    int x = 1;
+#if defined(__SSE2__)
+    if (t_cmp <= 255) {
+      const __m128i flip = _mm_set1_epi8(static_cast<char>(0x80));
+      const __m128i thr = _mm_set1_epi8(static_cast<char>(t_cmp ^ 0x80));
+      for (; x + 16 <= W; x += 16) {
+        const __m128i a = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x - 1)), flip);
+        const __m128i b = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x)), flip);
+        unsigned m = static_cast<unsigned>(
+            _mm_movemask_epi8(_mm_xor_si128(_mm_cmplt_epi8(a, thr), _mm_cmplt_epi8(b, thr))));
+        while (m) {
+          candidate(row, x + __builtin_ctz(m), y);
+          m &= m - 1;
+        }
+      }
+    }
+#endif
+    for (; x < W; ++x)
+      if ((row[x - 1] < t_cmp) != (row[x] < t_cmp)) candidate(row, x, y);
+    candidate(row, W, y);
+  }
+}
+
+void edge_points(const GreyView& image, const ContourSet& set, const Contour& contour, double threshold,
+                 std::vector<Eigen::Vector2d>& out) {
+  const int W = image.width, H = image.height;
+  // The crossing of `threshold` between levels a (at 0) and b (at 1), if any.
+  auto crossing = [threshold](int a, int b, double& f) {
+    if ((a < threshold) == (b < threshold)) return false;
+    f = (a - threshold) / static_cast<double>(a - b);
+    return true;
+  };
+  for (uint32_t i = contour.begin; i < contour.end; ++i) {
+    const Crack& c = set.cracks[i];
+    double f;
+    if (c.vertical) {
+      const int x = c.x, y = c.y;
+      if (x <= 0 || x >= W) continue;
+      const uint8_t* row = image.row(y);
+      if (crossing(row[x - 1], row[x], f)) out.emplace_back(x - 1 + f, y);
+      else if (x >= 2 && crossing(row[x - 2], row[x - 1], f)) out.emplace_back(x - 2 + f, y);
+      else if (x + 1 < W && crossing(row[x], row[x + 1], f)) out.emplace_back(x + f, y);
+    } else {
+      const int x = c.x, y = c.y;
+      if (y <= 0 || y >= H) continue;
+      if (crossing(image.at(x, y - 1), image.at(x, y), f)) out.emplace_back(x, y - 1 + f);
+      else if (y >= 2 && crossing(image.at(x, y - 2), image.at(x, y - 1), f)) out.emplace_back(x, y - 2 + f);
+      else if (y + 1 < H && crossing(image.at(x, y), image.at(x, y + 1), f)) out.emplace_back(x, y + f);
+    }
+  }
+}
+
+}  // namespace landing::vision

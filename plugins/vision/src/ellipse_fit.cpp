@@ -1,0 +1,133 @@
+#include <vision/ellipse_fit.hpp>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+
+namespace landing::vision {
+
+std::optional<Eigen::Matrix3d> fit_conic(std::span<const Eigen::Vector2d> points) {
+  const size_t n = points.size();
+  if (n < 5) return std::nullopt;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(n);
+  double sq = 0;
+  for (const auto& p : points) sq += (p - mean).squaredNorm();
+  if (!(sq > 0)) return std::nullopt;
+  const double s = std::sqrt(2.0 * static_cast<double>(n) / sq);
+
+  // Scatter matrices from the monomials of the normalised points.
+  double m[5][5] = {};  // m[i][j] = Σ xⁱ yʲ, i + j ≤ 4
+  for (const auto& p : points) {
+    const double x = s * (p.x() - mean.x()), y = s * (p.y() - mean.y());
+    const double x2 = x * x, y2 = y * y, xy = x * y;
+    m[0][0] += 1;
+    m[1][0] += x;
+    m[0][1] += y;
+    m[2][0] += x2;
+    m[1][1] += xy;
+    m[0][2] += y2;
+    m[3][0] += x2 * x;
+    m[2][1] += x2 * y;
+    m[1][2] += x * y2;
+    m[0][3] += y2 * y;
+    m[4][0] += x2 * x2;
+    m[3][1] += x2 * xy;
+    m[2][2] += x2 * y2;
+    m[1][3] += xy * y2;
+    m[0][4] += y2 * y2;
+  }
+  // Exponents of D₁ = [x² xy y²] and D₂ = [x y 1].
+  static constexpr int e1[3][2] = {{2, 0}, {1, 1}, {0, 2}};
+  static constexpr int e2[3][2] = {{1, 0}, {0, 1}, {0, 0}};
+  Eigen::Matrix3d S1, S2, S3;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      S1(i, j) = m[e1[i][0] + e1[j][0]][e1[i][1] + e1[j][1]];
+      S2(i, j) = m[e1[i][0] + e2[j][0]][e1[i][1] + e2[j][1]];
+      S3(i, j) = m[e2[i][0] + e2[j][0]][e2[i][1] + e2[j][1]];
+    }
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(S3);
+  if (!lu.isInvertible()) return std::nullopt;
+  const Eigen::Matrix3d T = -lu.solve(S2.transpose());
+  const Eigen::Matrix3d M = S1 + S2 * T;
+  Eigen::Matrix3d Mc;  // C₁⁻¹ M with C₁ = [[0, 0, 2], [0, −1, 0], [2, 0, 0]]
+  Mc.row(0) = M.row(2) / 2;
+  Mc.row(1) = -M.row(1);
+  Mc.row(2) = M.row(0) / 2;
+  const Eigen::EigenSolver<Eigen::Matrix3d> es(Mc);
+  if (es.info() != Eigen::Success) return std::nullopt;
+  int best = -1;
+  double best_cond = 0;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(es.eigenvalues()[k].imag()) > 1e-9 * (1 + std::abs(es.eigenvalues()[k].real()))) continue;
+    const Eigen::Vector3d v = es.eigenvectors().col(k).real();
+    const double cond = 4 * v[0] * v[2] - v[1] * v[1];
+    if (cond > best_cond) {
+      best_cond = cond;
+      best = k;
+    }
+  }
+  if (best < 0) return std::nullopt;
+  const Eigen::Vector3d a1 = es.eigenvectors().col(best).real();
+  const Eigen::Vector3d a2 = T * a1;
+  Eigen::Matrix3d Cn;
+  Cn << a1[0], a1[1] / 2, a2[0] / 2, a1[1] / 2, a1[2], a2[1] / 2, a2[0] / 2, a2[1] / 2, a2[2];
+  // Back to pixels: x̃ₙ = N x̃, C = Nᵀ Cₙ N.
+  Eigen::Matrix3d N;
+  N << s, 0, -s * mean.x(), 0, s, -s * mean.y(), 0, 0, 1;
+  Eigen::Matrix3d C = N.transpose() * Cn * N;
+  C /= C.norm();
+  if (C(0, 0) + C(1, 1) < 0) C = -C;
+  if (!C.allFinite() || C(0, 0) * C(1, 1) - C(0, 1) * C(0, 1) <= 0) return std::nullopt;
+  return C;
+}
+
+double rms_sampson_distance(std::span<const Eigen::Vector2d> points, const Eigen::Matrix3d& C) {
+  if (points.empty()) return 0;
+  double sum = 0;
+  for (const auto& p : points) {
+    const Eigen::Vector3d x(p.x(), p.y(), 1);
+    const Eigen::Vector3d g = C * x;
+    const double q = x.dot(g);
+    const double grad2 = 4 * (g[0] * g[0] + g[1] * g[1]);
+    sum += grad2 > 0 ? q * q / grad2 : 0;
+  }
+  return std::sqrt(sum / static_cast<double>(points.size()));
+}
+
+std::optional<FittedEllipse> fit_ellipse(std::span<const Eigen::Vector2d> points, const EllipseFitOptions& o,
+                                         bool ordered, FitRejection* why) {
+  auto reject = [why](FitRejection r) -> std::optional<FittedEllipse> {
+    if (why) *why = r;
+    return std::nullopt;
+  };
+  if (why) *why = FitRejection::kNone;
+  if (static_cast<int>(points.size()) < std::max(o.min_points, 5)) return reject(FitRejection::kTooFewPoints);
+  const auto C = fit_conic(points);
+  if (!C) return reject(FitRejection::kNotAnEllipse);
+  const auto e = ellipse_from_conic(*C);
+  if (!e) return reject(FitRejection::kNotAnEllipse);
+  if (e->b < o.min_semi_minor) return reject(FitRejection::kTooSmall);
+  if (e->a > o.max_semi_major) return reject(FitRejection::kTooLarge);
+  if (e->b < o.min_axis_ratio * e->a) return reject(FitRejection::kTooFlat);
+  const double rms = rms_sampson_distance(points, *C);
+  if (!(rms <= o.max_residual + o.max_relative_residual * e->b)) return reject(FitRejection::kResidual);
+  if (ordered) {
+    double twice = 0;
+    for (size_t i = 0, j = points.size() - 1; i < points.size(); j = i++)
+      twice += points[j].x() * points[i].y() - points[i].x() * points[j].y();
+    const double ratio = 0.5 * std::abs(twice) / e->area();
+    if (!(std::abs(ratio - 1) <= o.max_area_error)) return reject(FitRejection::kArea);
+  }
+  FittedEllipse f;
+  f.conic = *C;
+  f.ellipse = *e;
+  f.rms_residual = rms;
+  f.points = static_cast<int>(points.size());
+  return f;
+}
+
+}  // namespace landing::vision

@@ -1,0 +1,198 @@
+#include <vision/pad_detector.hpp>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+
+namespace landing::vision {
+namespace {
+
+/// The colour of the pad at p (true: black) and how far p is from an edge
+/// between colours (disc and inner-disc boundaries, the square's border) [m].
+bool pad_colour(const Pad& pad, const Eigen::Vector2d& p, double& clearance) {
+  bool black = false;
+  clearance = pad.size() / 2 - std::max(std::abs(p.x()), std::abs(p.y()));
+  for (const PadDisc& d : pad.discs()) {
+    const double r = (p - d.center).norm();
+    clearance = std::min(clearance, std::abs(r - d.radius));
+    if (d.inner_radius > 0) clearance = std::min(clearance, std::abs(r - d.inner_radius));
+    if (r < d.radius && r >= d.inner_radius) black = true;
+  }
+  return black;
+}
+
+}  // namespace
+
+PadDetector::PadDetector(const CameraModel& camera, const Pad& pad, DetectorOptions options)
+    : camera_(camera), pad_(pad), options_(options), undistort_(camera), extractor_(options.contours) {
+  // Where to read the pattern's black and white levels: points well inside
+  // one colour, around every disc.
+  for (const PadDisc& d : pad_.discs()) {
+    std::vector<Eigen::Vector2d> candidates;
+    if (d.inner_radius > 0) {
+      candidates.push_back(d.center);
+      for (int i = 0; i < 8; ++i) {
+        const double a = i * M_PI / 4;
+        candidates.push_back(d.center + 0.5 * (d.radius + d.inner_radius) * Eigen::Vector2d(std::cos(a), std::sin(a)));
+      }
+    } else {
+      candidates.push_back(d.center);
+      for (int i = 0; i < 6; ++i) {
+        const double a = i * M_PI / 3;
+        candidates.push_back(d.center + 0.45 * d.radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
+      }
+    }
+    for (int i = 0; i < 8; ++i) {
+      const double a = (i + 0.5) * M_PI / 4;
+      candidates.push_back(d.center + 1.45 * d.radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    }
+    for (const Eigen::Vector2d& p : candidates) {
+      double clearance;
+      const bool black = pad_colour(pad_, p, clearance);
+      if (clearance >= 0.2 * d.radius) level_samples_.push_back(LevelSample{p, clearance, black});
+    }
+  }
+  contours_.cracks.reserve(1 << 16);
+}
+
+void PadDetector::reset() {
+  pattern_threshold_.reset();
+  frames_lost_ = 0;
+}
+
+std::optional<MeasuredEllipse> PadDetector::measure(const GreyView& image, const Contour& c, double threshold) {
+  points_.clear();
+  edge_points(image, contours_, c, threshold, points_);
+  for (Eigen::Vector2d& p : points_) p = undistort_(p);
+  auto fit = fit_ellipse(points_, options_.fit);
+  if (!fit) return std::nullopt;
+  MeasuredEllipse m;
+  m.fit = *fit;
+  m.hole = c.is_hole();
+  m.sigma_center = options_.noise.sigma_center(fit->rms_residual, fit->points);
+  m.sigma_axis = options_.noise.sigma_axis(fit->rms_residual, fit->points);
+  return m;
+}
+
+void PadDetector::fit_contours(const GreyView& image, double threshold) {
+  extractor_.extract(image, threshold, contours_);
+  ellipses_.clear();
+  for (size_t i = 0; i < contours_.contours.size(); ++i) {
+    const Contour& c = contours_.contours[i];
+    // A contour shorter than its bounding box's perimeter allows is not closed
+    // around a convex blob; one with a tiny area is a line.
+    if (std::abs(c.area) < 4) continue;
+    auto m = measure(image, c, threshold);
+    if (!m) continue;
+    m->contour = static_cast<int>(i);
+    ellipses_.push_back(*m);
+  }
+}
+
+bool PadDetector::pattern_levels(const GreyView& image, const PadPose& pose, double& white, double& black) {
+  const Eigen::Matrix3d R = pose.R();
+  const double f = std::sqrt(camera_.fx() * camera_.fy());
+  white_values_.clear();
+  black_values_.clear();
+  for (const LevelSample& s : level_samples_) {
+    const Eigen::Vector3d pc = R * Eigen::Vector3d(s.p.x(), s.p.y(), 0) + pose.t;
+    if (pc.z() <= 0) continue;
+    // Clearance in pixels, shrunk by the foreshortening of the pad plane.
+    const double incidence = std::abs(R.col(2).dot(pc.normalized()));
+    if (s.clearance * f / pc.z() * incidence < 1.5) continue;
+    const auto px = camera_.project(pc);
+    if (!px || px->x() < 1 || px->y() < 1 || px->x() > image.width - 2 || px->y() > image.height - 2) continue;
+    (s.black ? black_values_ : white_values_).push_back(sample(image, *px));
+  }
+  if (white_values_.size() < 3 || black_values_.size() < 3) return false;
+  white = median(white_values_);
+  black = median(black_values_);
+  return white - black >= options_.min_pattern_contrast;
+}
+
+std::optional<PoseResult> PadDetector::final_pose(const Identification& id,
+                                                  const std::vector<MeasuredEllipse>& ellipses,
+                                                  const PadPose& initial, int& used) const {
+  std::vector<CircleObservation> obs;
+  PoseOptions po;
+  if (options_.mode == DetectorMode::kPaper) {
+    po.residuals = PoseResiduals::kPaper;
+    for (const PadMatch& m : id.matches)
+      if (m.triplet == id.triplet && !m.inner && m.ellipse >= 0) obs.push_back(observation(pad_, m, ellipses[m.ellipse]));
+  } else {
+    po.residuals = PoseResiduals::kShape;
+    po.huber = options_.huber;
+    for (const PadMatch& m : id.matches)
+      if (m.ellipse >= 0) obs.push_back(observation(pad_, m, ellipses[m.ellipse]));
+  }
+  used = static_cast<int>(obs.size());
+  return refine_pose(camera_.K(), obs, initial, po);
+}
+
+DetectionResult PadDetector::detect(const GreyView& image) {
+  DetectionResult out;
+  const SurfaceLevels surface = brightest_surface(image, options_.surface);
+  double threshold = surface.threshold;
+  if (options_.fixed_threshold > 0) threshold = options_.fixed_threshold;
+  else if (pattern_threshold_ && frames_lost_ <= options_.hold_frames) threshold = *pattern_threshold_;
+  out.threshold = threshold;
+  out.background = surface.white;
+
+  fit_contours(image, threshold);
+  out.contours = static_cast<int>(contours_.contours.size());
+  out.ellipses = static_cast<int>(ellipses_.size());
+
+  auto id = identify_pad(ellipses_, pad_, camera_, options_.identify);
+  if (!id) {
+    ++frames_lost_;
+    return out;
+  }
+  out.hypotheses = id->hypotheses;
+  int used = 0;
+  auto pose = final_pose(*id, ellipses_, id->pose.pose, used);
+  if (!pose) {
+    ++frames_lost_;
+    return out;
+  }
+
+  // The pattern's own levels: the threshold for the next frame, and for this
+  // one if it moved enough to shift the edges.
+  double white = 0, black = 0;
+  if (options_.fixed_threshold <= 0 && pattern_levels(image, pose->pose, white, black)) {
+    const double mid = 0.5 * (white + black);
+    if (std::abs(mid - threshold) > options_.rethreshold * (white - black)) {
+      std::vector<MeasuredEllipse> refitted = ellipses_;
+      Identification kept = *id;
+      kept.matches.clear();
+      for (const PadMatch& m : id->matches) {
+        const Contour& c = contours_.contours[ellipses_[m.ellipse].contour];
+        if (auto e = measure(image, c, mid)) {
+          e->contour = ellipses_[m.ellipse].contour;
+          refitted[m.ellipse] = *e;
+          kept.matches.push_back(m);
+        }
+      }
+      int used2 = 0;
+      auto pose2 = final_pose(kept, refitted, pose->pose, used2);
+      if (pose2) {
+        pose = pose2;
+        used = used2;
+        ellipses_ = std::move(refitted);
+        out.threshold = mid;
+      }
+    }
+    pattern_threshold_ = mid;
+    out.background = white;
+    out.black = black;
+  }
+  frames_lost_ = 0;
+  out.found = true;
+  out.triplet = id->triplet;
+  out.pose = *pose;
+  out.ellipses_used = used;
+  if (auto c = camera_.project(pose->pose.t)) out.center_px = *c;
+  return out;
+}
+
+}  // namespace landing::vision

@@ -1,0 +1,313 @@
+#include <vision/pad_identifier.hpp>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+
+namespace landing::vision {
+namespace {
+
+struct Disc {
+  int ellipse = -1;
+  int hole = -1;       // attached hole ellipse
+  double ratio = 0;    // √(area of hole / area of disc)
+  uint32_t codes = 0;  // bit c: code c is possible
+  bool certain = false;
+};
+
+struct Triple {
+  std::array<int, 3> disc;  // indices into `discs`, in the pad's counter-clockwise order
+  double size = 0;
+};
+
+bool resolvable(double ratio, double semi_minor, const IdentifierOptions& o) {
+  return ratio * semi_minor >= o.min_hole_px && (1 - ratio) * semi_minor >= o.min_ring_px;
+}
+
+double ratio_tolerance(double semi_minor) { return 0.07 + 0.5 / std::max(semi_minor, 1.0); }
+
+/// The codes a disc may carry given what is seen inside it.
+void read_codes(Disc& d, const std::span<const MeasuredEllipse> ellipses, const Pad& pad,
+                const IdentifierOptions& o) {
+  const Ellipse& e = ellipses[d.ellipse].fit.ellipse;
+  const auto& ratios = pad.inner_ratios();
+  d.codes = 0;
+  if (d.hole >= 0) {
+    for (size_t c = 1; c < ratios.size(); ++c)
+      if (std::abs(d.ratio - ratios[c]) <= ratio_tolerance(e.b)) d.codes |= 1u << c;
+  } else {
+    d.codes = 1;  // solid
+    for (size_t c = 1; c < ratios.size(); ++c)
+      if (!resolvable(ratios[c], e.b, o)) d.codes |= 1u << c;
+  }
+  d.certain = d.codes != 0 && (d.codes & (d.codes - 1)) == 0;
+}
+
+/// Whether the pad circle (c, r) appears entirely inside the image.
+bool in_image(const CameraModel& cam, const PadPose& pose, const Eigen::Matrix3d& R, const Eigen::Vector2d& c,
+              double r, int margin) {
+  for (int i = 0; i < 12; ++i) {
+    const double a = i * M_PI / 6;
+    const Eigen::Vector3d p = R * Eigen::Vector3d(c.x() + r * std::cos(a), c.y() + r * std::sin(a), 0) + pose.t;
+    const auto px = cam.project(p);
+    if (!px || px->x() < margin || px->y() < margin || px->x() > cam.width() - 1 - margin ||
+        px->y() > cam.height() - 1 - margin)
+      return false;
+  }
+  return true;
+}
+
+struct Evaluation {
+  bool valid = false;
+  double score = 0;
+  int expected = 0, matched = 0, missed = 0, contradictions = 0;
+  std::vector<PadMatch> matches;
+};
+
+}  // namespace
+
+CircleObservation observation(const Pad& pad, const PadMatch& m, const MeasuredEllipse& e) {
+  const PadDisc& d = pad.triplets()[m.triplet].discs[m.disc];
+  CircleObservation o;
+  o.center_p = d.center;
+  o.radius = m.inner ? d.inner_radius : d.radius;
+  o.measured = e.fit.ellipse;
+  o.sigma_center = e.sigma_center;
+  o.sigma_axis = e.sigma_axis;
+  return o;
+}
+
+std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> ellipses, const Pad& pad,
+                                           const CameraModel& camera, const IdentifierOptions& o) {
+  // Dark discs, largest first, each with its concentric hole if any.
+  std::vector<Disc> discs;
+  for (size_t i = 0; i < ellipses.size(); ++i)
+    if (!ellipses[i].hole) discs.push_back(Disc{static_cast<int>(i)});
+  std::sort(discs.begin(), discs.end(), [&](const Disc& a, const Disc& b) {
+    return ellipses[a.ellipse].fit.ellipse.a > ellipses[b.ellipse].fit.ellipse.a;
+  });
+  if (static_cast<int>(discs.size()) > o.max_candidates) discs.resize(o.max_candidates);
+  if (discs.size() < 3) return std::nullopt;
+  for (size_t i = 0; i < ellipses.size(); ++i) {
+    if (!ellipses[i].hole) continue;
+    const Ellipse& h = ellipses[i].fit.ellipse;
+    for (Disc& d : discs) {
+      const Ellipse& e = ellipses[d.ellipse].fit.ellipse;
+      if ((h.center - e.center).norm() > 0.6 + 0.15 * e.b || h.a > 0.9 * e.a) continue;
+      const double ratio = std::sqrt(h.a * h.b / (e.a * e.b));
+      if (d.hole < 0 || ratio > d.ratio) {
+        d.hole = static_cast<int>(i);
+        d.ratio = ratio;
+      }
+    }
+  }
+  for (Disc& d : discs) read_codes(d, ellipses, pad, o);
+  uint32_t all_codes = 0;
+  for (const PadTriplet& t : pad.triplets())
+    for (int c : t.codes) all_codes |= 1u << c;
+
+  // The normalised circumradii R_k / r_k of the pad's triplets.
+  std::vector<double> shapes;
+  for (const PadTriplet& t : pad.triplets()) {
+    const double s = t.circumradius / t.disc_radius;
+    if (std::none_of(shapes.begin(), shapes.end(), [&](double x) { return std::abs(x - s) < 1e-6; }))
+      shapes.push_back(s);
+  }
+
+  // Candidate triples.
+  std::vector<Triple> triples;
+  const auto& E = [&](int d) -> const Ellipse& { return ellipses[discs[d].ellipse].fit.ellipse; };
+  const int n = static_cast<int>(discs.size());
+  for (int i = 0; i < n; ++i) {
+    if (!(discs[i].codes & all_codes)) continue;
+    for (int j = i + 1; j < n && E(i).a <= o.max_size_ratio * E(j).a; ++j) {
+      if (!(discs[j].codes & all_codes)) continue;
+      const double dij = (E(i).center - E(j).center).norm() / (0.5 * (E(i).a + E(j).a));
+      if (dij < 1.2 || dij > 6) continue;
+      for (int k = j + 1; k < n && E(i).a <= o.max_size_ratio * E(k).a; ++k) {
+        if (!(discs[k].codes & all_codes)) continue;
+        const std::array<int, 3> idx{i, j, k};
+        const Eigen::Matrix2d S = (E(i).shape() + E(j).shape() + E(k).shape()) / 3;
+        const Eigen::Matrix2d Si = S.inverse();
+        const Eigen::Vector2d cm = (E(i).center + E(j).center + E(k).center) / 3;
+        std::array<Eigen::Vector2d, 3> p;
+        bool ok = true;
+        for (int m = 0; m < 3 && ok; ++m) {
+          p[m] = Si * (E(idx[m]).center - cm);
+          ok = (Si * E(idx[m]).shape() - Eigen::Matrix2d::Identity()).norm() <= o.shape_tolerance;
+        }
+        if (!ok) continue;
+        bool shape_ok = false;
+        for (double s : shapes) {
+          bool all = true;
+          for (int m = 0; m < 3; ++m) all = all && std::abs(p[m].norm() / s - 1) <= o.triangle_tolerance;
+          shape_ok = shape_ok || all;
+        }
+        if (!shape_ok) continue;
+        for (int m = 0; m < 3 && ok; ++m) {
+          const Eigen::Vector2d& a = p[m];
+          const Eigen::Vector2d& b = p[(m + 1) % 3];
+          const double ang = std::acos(std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0));
+          ok = std::abs(ang - 2 * M_PI / 3) <= o.angle_tolerance;
+        }
+        if (!ok) continue;
+        Triple t;
+        t.disc = idx;
+        // Counter-clockwise on the pad ⇔ negative cross product in (u, v).
+        const Eigen::Vector2d u = E(j).center - E(i).center, v = E(k).center - E(i).center;
+        if (u.x() * v.y() - u.y() * v.x() > 0) std::swap(t.disc[1], t.disc[2]);
+        t.size = E(i).a + E(j).a + E(k).a;
+        triples.push_back(t);
+      }
+    }
+  }
+  std::stable_sort(triples.begin(), triples.end(), [](const Triple& a, const Triple& b) { return a.size > b.size; });
+
+  const Eigen::Matrix3d K = camera.K();
+  const auto& ratios = pad.inner_ratios();
+  int hypotheses = 0;
+
+  // Checks a pose against every other circle of the pad.
+  auto evaluate = [&](const PadPose& pose, int triplet, int rotation, const Triple& tr, bool certain) {
+    Evaluation ev;
+    const Eigen::Matrix3d R = pose.R();
+    std::vector<char> used(ellipses.size(), 0);
+    for (int m = 0; m < 3; ++m) {
+      const int e = discs[tr.disc[m]].ellipse;
+      used[e] = 1;
+      ev.matches.push_back(PadMatch{triplet, (m + rotation) % 3, false, e});
+    }
+    auto find = [&](const Ellipse& p, bool hole) {
+      int best = -1;
+      double best_d = 0;
+      for (size_t i = 0; i < ellipses.size(); ++i) {
+        if (used[i] || ellipses[i].hole != hole) continue;
+        const Ellipse& q = ellipses[i].fit.ellipse;
+        const double d = (q.center - p.center).norm();
+        if (d > 0.6 + o.match_center * p.b) continue;
+        if (std::abs(q.a - p.a) > 0.6 + o.match_size * p.a || std::abs(q.b - p.b) > 0.6 + o.match_size * p.b)
+          continue;
+        if (best < 0 || d < best_d) {
+          best = static_cast<int>(i);
+          best_d = d;
+        }
+      }
+      return best;
+    };
+    for (const PadTriplet& t : pad.triplets())
+      for (const PadDisc& d : t.discs) {
+        const bool base = t.id == triplet;
+        int outer = -1;
+        std::optional<Ellipse> pe;
+        if (base) {
+          for (const PadMatch& m : ev.matches)
+            if (m.disc == d.index && !m.inner) outer = m.ellipse;
+          pe = ellipses[outer].fit.ellipse;
+        } else {
+          pe = predict_ellipse(K, pose, d.center, d.radius);
+          if (!pe || pe->b < o.min_disc_px || !in_image(camera, pose, R, d.center, d.radius, o.border_margin))
+            continue;
+          ++ev.expected;
+          outer = find(*pe, false);
+          if (outer < 0) {
+            ++ev.missed;
+            continue;
+          }
+          ++ev.matched;
+          used[outer] = 1;
+          ev.matches.push_back(PadMatch{t.id, d.index, false, outer});
+        }
+        // What is inside the disc must be what the pad has there.
+        int seen_hole = -1;
+        for (const Disc& x : discs)
+          if (x.ellipse == outer) seen_hole = x.hole;
+        if (d.code == 0) {
+          if (seen_hole >= 0) ++ev.contradictions;
+          continue;
+        }
+        const double ratio = ratios[d.code];
+        if (seen_hole >= 0) {
+          const Ellipse& h = ellipses[seen_hole].fit.ellipse;
+          const Ellipse& e = ellipses[outer].fit.ellipse;
+          if (std::abs(std::sqrt(h.a * h.b / (e.a * e.b)) - ratio) > ratio_tolerance(e.b)) {
+            ++ev.contradictions;
+            continue;
+          }
+        }
+        if (!resolvable(ratio, pe->b, o)) continue;
+        const auto pi = predict_ellipse(K, pose, d.center, d.inner_radius);
+        if (!pi) continue;
+        if (!base) ++ev.expected;
+        const int inner = seen_hole >= 0 && !used[seen_hole] ? seen_hole : find(*pi, true);
+        if (inner < 0) {
+          if (!base) ++ev.missed;
+          continue;
+        }
+        if (!base) ++ev.matched;
+        used[inner] = 1;
+        ev.matches.push_back(PadMatch{t.id, d.index, true, inner});
+      }
+    const double allowed = (certain ? o.max_missed_certain : o.max_missed) * ev.expected;
+    ev.valid = ev.contradictions == 0 && ev.missed <= allowed;
+    ev.score = ev.matched - 2.0 * ev.missed;
+    return ev;
+  };
+
+  PoseOptions paper;
+  paper.residuals = PoseResiduals::kPaper;
+  for (const Triple& tr : triples) {
+    if (hypotheses >= o.max_hypotheses) break;
+    const bool certain =
+        discs[tr.disc[0]].certain && discs[tr.disc[1]].certain && discs[tr.disc[2]].certain;
+    struct Candidate {
+      int triplet, rotation;
+      PoseResult pose;
+      Evaluation ev;
+    };
+    std::vector<Candidate> survivors;
+    for (const PadTriplet& t : pad.triplets()) {
+      for (int rot = 0; rot < 3; ++rot) {
+        bool fits = true;
+        for (int m = 0; m < 3; ++m) fits = fits && (discs[tr.disc[m]].codes >> t.codes[(m + rot) % 3]) & 1u;
+        if (!fits) continue;
+        if (hypotheses >= o.max_hypotheses) break;
+        ++hypotheses;
+        std::array<CircleObservation, 3> obs;
+        for (int m = 0; m < 3; ++m)
+          obs[m] = observation(pad, PadMatch{t.id, (m + rot) % 3, false, 0}, ellipses[discs[tr.disc[m]].ellipse]);
+        const auto coarse = coarse_pose(K, obs);
+        if (!coarse) continue;
+        std::optional<PoseResult> best;
+        for (const PadPose& init : {*coarse, mirrored_tilt(*coarse)}) {
+          auto r = refine_pose(K, obs, init, paper);
+          if (r && r->pose.t.z() > 0 && (!best || r->cost < best->cost)) best = r;
+        }
+        if (!best) continue;
+        if (best->rms_whitened > o.max_rms_whitened && best->rms_px > o.max_rms_px) continue;
+        // The printed face must be towards the camera.
+        if (best->pose.R().col(2).dot(best->pose.t) >= 0) continue;
+        Evaluation ev = evaluate(best->pose, t.id, rot, tr, certain);
+        if (ev.valid) survivors.push_back(Candidate{t.id, rot, *best, std::move(ev)});
+      }
+    }
+    if (survivors.empty()) continue;
+    std::sort(survivors.begin(), survivors.end(),
+              [](const Candidate& a, const Candidate& b) { return a.ev.score > b.ev.score; });
+    if (survivors.size() > 1 && survivors[1].ev.score > survivors[0].ev.score - o.ambiguity_margin) continue;
+    const Candidate& c = survivors[0];
+    Identification id;
+    id.triplet = c.triplet;
+    for (int m = 0; m < 3; ++m) id.discs[(m + c.rotation) % 3] = discs[tr.disc[m]].ellipse;
+    id.pose = c.pose;
+    id.matches = c.ev.matches;
+    id.expected = c.ev.expected;
+    id.matched = c.ev.matched;
+    id.missed = c.ev.missed;
+    id.hypotheses = hypotheses;
+    return id;
+  }
+  return std::nullopt;
+}
+
+}  // namespace landing::vision

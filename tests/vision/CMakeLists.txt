@@ -1,0 +1,16 @@
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+
+# TEST ONLY: synthetic frames until the simulated camera renderer exists.
+add_library(vision_synthetic STATIC synthetic_image.cpp)
+set_target_properties(vision_synthetic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(vision_synthetic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vision_synthetic PUBLIC landing_vision opencv_core opencv_imgproc)
+
+add_executable(vision_tests
+  contour_extractor_test.cpp
+  ellipse_fit_test.cpp
+  conic_test.cpp
+)
+target_compile_definitions(vision_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS})
+target_link_libraries(vision_tests PRIVATE vision_synthetic opencv_calib3d GTest::gtest_main)
+gtest_discover_tests(vision_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 300)
