@@ -1,7 +1,7 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 
 # TEST ONLY: synthetic frames until the simulated camera renderer exists.
-add_library(vision_synthetic STATIC synthetic_image.cpp)
+add_library(vision_synthetic STATIC synthetic_image.cpp pose_grid.cpp)
 set_target_properties(vision_synthetic PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(vision_synthetic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vision_synthetic PUBLIC landing_vision opencv_core opencv_imgproc)

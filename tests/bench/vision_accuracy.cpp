@@ -1,0 +1,75 @@
+// Accuracy of the vision pipeline on synthetic frames over the landing
+// envelope (1–20 m, elevations 25–90°, all azimuths), for docs/vision.md.
+//
+//   build/release/bin/vision_accuracy [--mode paper|full] [--size WxH] [--verbose]
+
+#include "pose_grid.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+int main(int argc, char** argv) {
+  landing::vision::DetectorOptions options;
+  int width = 384, height = 288;
+  bool verbose = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--mode" && i + 1 < argc) {
+      const std::string m = argv[++i];
+      options.mode = m == "paper" ? landing::vision::DetectorMode::kPaper : landing::vision::DetectorMode::kFull;
+    } else if (a == "--size" && i + 1 < argc) {
+      if (std::sscanf(argv[++i], "%dx%d", &width, &height) != 2) return 2;
+    } else if (a == "--verbose") {
+      verbose = true;
+    } else {
+      std::fprintf(stderr, "usage: vision_accuracy [--mode paper|full] [--size WxH] [--verbose]\n");
+      return 2;
+    }
+  }
+  std::string error;
+  auto pad = landing::Pad::load(landing::Pad::default_path(), error);
+  if (!pad) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 1;
+  }
+  const auto camera = synth::scaled_camera(width, height);
+  const double deg = M_PI / 180;
+  std::vector<double> azimuths;
+  for (int a = 0; a < 360; a += 30) azimuths.push_back((a + 7) * deg);
+  const std::vector<double> distances{1, 1.5, 2, 3, 4, 5, 7, 10, 14, 20};
+  const std::vector<double> elevations{25 * deg, 35 * deg, 45 * deg, 60 * deg, 75 * deg, 90 * deg};
+  synth::Scene scene;
+  std::printf("%-8s %-6s %6s %6s %8s %10s %10s %9s %9s\n", "dist_m", "cases", "inview", "found", "wrong",
+              "med_pos_%", "p95_pos_%", "med_att", "p95_att");
+  std::vector<synth::Outcome> all;
+  for (double d : distances) {
+    std::vector<synth::Outcome> out;
+    const auto s = synth::evaluate(camera, *pad, synth::grid({d}, elevations, azimuths), options, scene, &out);
+    std::printf("%-8.1f %-6d %6d %6d %8d %10.3f %10.3f %9.3f %9.3f\n", d, s.cases, s.in_view, s.found_in_view, s.wrong,
+                100 * s.median_position, 100 * s.p95_position, s.median_attitude / deg, s.p95_attitude / deg);
+    if (verbose)
+      for (const auto& o : out)
+        std::printf("   d %.1f el %.0f az %.0f view %d found %d k %d pos %.3f%% att %.3f rms %.3f%s\n", o.view.distance,
+                    o.view.elevation / deg, o.view.azimuth / deg, o.triplet_in_view, o.found, o.triplet,
+                    100 * o.position_error, o.attitude_error / deg, o.rms_px, o.wrong ? " WRONG" : "");
+    all.insert(all.end(), out.begin(), out.end());
+  }
+  std::vector<double> pos, att;
+  int in_view = 0, found = 0, wrong = 0;
+  for (const auto& o : all) {
+    in_view += o.triplet_in_view;
+    found += o.found && o.triplet_in_view;
+    wrong += o.wrong;
+    if (o.found) {
+      pos.push_back(o.position_error);
+      att.push_back(o.attitude_error);
+    }
+  }
+  std::printf("all: %zu cases, detection %.1f %% of %d in view, %d wrong, position error median %.3f %% p95 %.3f %%, "
+              "attitude median %.3f° p95 %.3f°\n",
+              all.size(), 100.0 * found / std::max(in_view, 1), in_view, wrong, 100 * synth::quantile(pos, 0.5),
+              100 * synth::quantile(pos, 0.95), synth::quantile(att, 0.5) / deg, synth::quantile(att, 0.95) / deg);
+  return 0;
+}
