@@ -67,13 +67,23 @@ Poly circle(const landing::CameraModel& cam, const Eigen::Matrix3d& R, const Eig
   return poly;
 }
 
-Poly polygon(const landing::CameraModel& cam, const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const Poly& corners) {
+Poly polygon(const landing::CameraModel& cam, const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const Poly& in) {
+  // Keep the part of the polygon (pad plane) in front of the camera:
+  // z_c = R(2,0) x + R(2,1) y + t_z ≥ z_near, then densify and project.
+  constexpr double kNear = 0.05;
+  auto depth = [&](const Eigen::Vector2d& p) { return R(2, 0) * p.x() + R(2, 1) * p.y() + t.z(); };
+  Poly corners;
+  for (size_t i = 0; i < in.size(); ++i) {
+    const Eigen::Vector2d& a = in[(i + in.size() - 1) % in.size()];
+    const Eigen::Vector2d& b = in[i];
+    const double da = depth(a) - kNear, db = depth(b) - kNear;
+    if ((da >= 0) != (db >= 0)) corners.push_back(a + (b - a) * (da / (da - db)));
+    if (db >= 0) corners.push_back(b);
+  }
   Poly poly;
   for (size_t i = 0; i < corners.size(); ++i) {
     const Eigen::Vector2d& a = corners[i];
     const Eigen::Vector2d& b = corners[(i + 1) % corners.size()];
-    const Eigen::Vector3d pa = R * Eigen::Vector3d(a.x(), a.y(), 0) + t;
-    if (pa.z() <= 1e-3) return {};
     const int n = 256;
     for (int k = 0; k < n; ++k) {
       const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / n);

@@ -27,18 +27,8 @@ SurfaceLevels brightest_surface(const GreyView& image, const BrightestSurfaceOpt
     }
     return 0;
   };
-  const auto quantile_from_bottom = [&](double fraction) {
-    const double want = fraction * total;
-    double seen = 0;
-    for (int v = 0; v < 256; ++v) {
-      seen += hist[v];
-      if (seen >= want) return v;
-    }
-    return 255;
-  };
   s.white = quantile_from_top(o.top_fraction);
-  s.dark = std::min<double>(quantile_from_bottom(o.dark_fraction), s.white);
-  s.threshold = 0.5 * (s.white + s.dark);
+  s.threshold = o.threshold_ratio * s.white;
   return s;
 }
 

@@ -118,8 +118,7 @@ std::optional<PoseResult> PadDetector::final_pose(const Identification& id,
   PoseOptions po;
   if (options_.mode == DetectorMode::kPaper) {
     po.residuals = PoseResiduals::kPaper;
-    for (const PadMatch& m : id.matches)
-      if (m.triplet == id.triplet && !m.inner && m.ellipse >= 0) obs.push_back(observation(pad_, m, ellipses[m.ellipse]));
+    for (const PadMatch& m : id.base) obs.push_back(observation(pad_, m, ellipses[m.ellipse]));
   } else {
     po.residuals = PoseResiduals::kShape;
     po.huber = options_.huber;
@@ -165,16 +164,20 @@ DetectionResult PadDetector::detect(const GreyView& image) {
       std::vector<MeasuredEllipse> refitted = ellipses_;
       Identification kept = *id;
       kept.matches.clear();
+      bool base_ok = true;
       for (const PadMatch& m : id->matches) {
         const Contour& c = contours_.contours[ellipses_[m.ellipse].contour];
         if (auto e = measure(image, c, mid)) {
           e->contour = ellipses_[m.ellipse].contour;
           refitted[m.ellipse] = *e;
           kept.matches.push_back(m);
+        } else {
+          for (const PadMatch& b : id->base) base_ok = base_ok && b.ellipse != m.ellipse;
         }
       }
+      if (!base_ok) kept.matches.clear();
       int used2 = 0;
-      auto pose2 = final_pose(kept, refitted, pose->pose, used2);
+      auto pose2 = kept.matches.empty() ? std::nullopt : final_pose(kept, refitted, pose->pose, used2);
       if (pose2) {
         pose = pose2;
         used = used2;

@@ -12,6 +12,8 @@ namespace {
 
 struct Disc {
   int ellipse = -1;
+  Ellipse geometry;    // of the black disc (scaled from the hole for stand-ins)
+  bool stand_in = false;  // a hole seen without its disc
   int hole = -1;       // attached hole ellipse
   double ratio = 0;    // √(area of hole / area of disc)
   uint32_t codes = 0;  // bit c: code c is possible
@@ -30,10 +32,10 @@ bool resolvable(double ratio, double semi_minor, const IdentifierOptions& o) {
 double ratio_tolerance(double semi_minor) { return 0.07 + 0.5 / std::max(semi_minor, 1.0); }
 
 /// The codes a disc may carry given what is seen inside it.
-void read_codes(Disc& d, const std::span<const MeasuredEllipse> ellipses, const Pad& pad,
-                const IdentifierOptions& o) {
-  const Ellipse& e = ellipses[d.ellipse].fit.ellipse;
+void read_codes(Disc& d, const Pad& pad, const IdentifierOptions& o) {
+  const Ellipse& e = d.geometry;
   const auto& ratios = pad.inner_ratios();
+  if (d.stand_in) return;
   d.codes = 0;
   if (d.hole >= 0) {
     for (size_t c = 1; c < ratios.size(); ++c)
@@ -83,28 +85,49 @@ CircleObservation observation(const Pad& pad, const PadMatch& m, const MeasuredE
 std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> ellipses, const Pad& pad,
                                            const CameraModel& camera, const IdentifierOptions& o) {
   // Dark discs, largest first, each with its concentric hole if any.
+  const auto& ratios = pad.inner_ratios();
   std::vector<Disc> discs;
   for (size_t i = 0; i < ellipses.size(); ++i)
-    if (!ellipses[i].hole) discs.push_back(Disc{static_cast<int>(i)});
-  std::sort(discs.begin(), discs.end(), [&](const Disc& a, const Disc& b) {
-    return ellipses[a.ellipse].fit.ellipse.a > ellipses[b.ellipse].fit.ellipse.a;
-  });
-  if (static_cast<int>(discs.size()) > o.max_candidates) discs.resize(o.max_candidates);
-  if (discs.size() < 3) return std::nullopt;
+    if (!ellipses[i].hole) {
+      Disc d;
+      d.ellipse = static_cast<int>(i);
+      d.geometry = ellipses[i].fit.ellipse;
+      discs.push_back(d);
+    }
+  std::vector<char> attached(ellipses.size(), 0);
   for (size_t i = 0; i < ellipses.size(); ++i) {
     if (!ellipses[i].hole) continue;
     const Ellipse& h = ellipses[i].fit.ellipse;
     for (Disc& d : discs) {
-      const Ellipse& e = ellipses[d.ellipse].fit.ellipse;
+      const Ellipse& e = d.geometry;
       if ((h.center - e.center).norm() > 0.6 + 0.15 * e.b || h.a > 0.9 * e.a) continue;
       const double ratio = std::sqrt(h.a * h.b / (e.a * e.b));
+      attached[i] = 1;
       if (d.hole < 0 || ratio > d.ratio) {
         d.hole = static_cast<int>(i);
         d.ratio = ratio;
       }
     }
   }
-  for (Disc& d : discs) read_codes(d, ellipses, pad, o);
+  for (Disc& d : discs) read_codes(d, pad, o);
+  // Holes without a disc stand in for the disc of each code they may carry.
+  for (size_t i = 0; i < ellipses.size(); ++i) {
+    if (!ellipses[i].hole || attached[i]) continue;
+    for (size_t c = 1; c < ratios.size(); ++c) {
+      Disc d;
+      d.ellipse = static_cast<int>(i);
+      d.stand_in = true;
+      d.geometry = ellipses[i].fit.ellipse;
+      d.geometry.a /= ratios[c];
+      d.geometry.b /= ratios[c];
+      d.codes = 1u << c;
+      d.certain = true;
+      discs.push_back(d);
+    }
+  }
+  std::sort(discs.begin(), discs.end(), [](const Disc& a, const Disc& b) { return a.geometry.a > b.geometry.a; });
+  if (static_cast<int>(discs.size()) > o.max_candidates) discs.resize(o.max_candidates);
+  if (discs.size() < 3) return std::nullopt;
   uint32_t all_codes = 0;
   for (const PadTriplet& t : pad.triplets())
     for (int c : t.codes) all_codes |= 1u << c;
@@ -119,7 +142,7 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
 
   // Candidate triples.
   std::vector<Triple> triples;
-  const auto& E = [&](int d) -> const Ellipse& { return ellipses[discs[d].ellipse].fit.ellipse; };
+  const auto& E = [&](int d) -> const Ellipse& { return discs[d].geometry; };
   const int n = static_cast<int>(discs.size());
   for (int i = 0; i < n; ++i) {
     if (!(discs[i].codes & all_codes)) continue;
@@ -127,8 +150,10 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
       if (!(discs[j].codes & all_codes)) continue;
       const double dij = (E(i).center - E(j).center).norm() / (0.5 * (E(i).a + E(j).a));
       if (dij < 1.2 || dij > 6) continue;
+      if (discs[i].ellipse == discs[j].ellipse) continue;
       for (int k = j + 1; k < n && E(i).a <= o.max_size_ratio * E(k).a; ++k) {
         if (!(discs[k].codes & all_codes)) continue;
+        if (discs[k].ellipse == discs[i].ellipse || discs[k].ellipse == discs[j].ellipse) continue;
         const std::array<int, 3> idx{i, j, k};
         const Eigen::Matrix2d S = (E(i).shape() + E(j).shape() + E(k).shape()) / 3;
         const Eigen::Matrix2d Si = S.inverse();
@@ -174,7 +199,6 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
   std::stable_sort(triples.begin(), triples.end(), [](const Triple& a, const Triple& b) { return a.size > b.size; });
 
   const Eigen::Matrix3d K = camera.K();
-  const auto& ratios = pad.inner_ratios();
   int hypotheses = 0;
 
   // Checks a pose against every other circle of the pad.
@@ -183,9 +207,9 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
     const Eigen::Matrix3d R = pose.R();
     std::vector<char> used(ellipses.size(), 0);
     for (int m = 0; m < 3; ++m) {
-      const int e = discs[tr.disc[m]].ellipse;
-      used[e] = 1;
-      ev.matches.push_back(PadMatch{triplet, (m + rotation) % 3, false, e});
+      const Disc& d = discs[tr.disc[m]];
+      used[d.ellipse] = 1;
+      ev.matches.push_back(PadMatch{triplet, (m + rotation) % 3, d.stand_in, d.ellipse});
     }
     auto find = [&](const Ellipse& p, bool hole) {
       int best = -1;
@@ -212,6 +236,7 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
         if (base) {
           for (const PadMatch& m : ev.matches)
             if (m.triplet == t.id && m.disc == d.index && !m.inner) outer = m.ellipse;
+          if (outer < 0) continue;  // only its inner disc was seen, and it is matched
           pe = ellipses[outer].fit.ellipse;
         } else {
           pe = predict_ellipse(K, pose, d.center, d.radius);
@@ -287,8 +312,10 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
         if (hypotheses >= o.max_hypotheses) break;
         ++hypotheses;
         std::array<CircleObservation, 3> obs;
-        for (int m = 0; m < 3; ++m)
-          obs[m] = observation(pad, PadMatch{t.id, (m + rot) % 3, false, 0}, ellipses[discs[tr.disc[m]].ellipse]);
+        for (int m = 0; m < 3; ++m) {
+          const Disc& d = discs[tr.disc[m]];
+          obs[m] = observation(pad, PadMatch{t.id, (m + rot) % 3, d.stand_in, d.ellipse}, ellipses[d.ellipse]);
+        }
         const auto coarse = coarse_pose(K, obs);
         if (!coarse) continue;
         std::optional<PoseResult> best;
@@ -317,7 +344,10 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
     const Candidate& c = survivors[0];
     Identification id;
     id.triplet = c.triplet;
-    for (int m = 0; m < 3; ++m) id.discs[(m + c.rotation) % 3] = discs[tr.disc[m]].ellipse;
+    for (int m = 0; m < 3; ++m) {
+      const Disc& d = discs[tr.disc[m]];
+      id.base[(m + c.rotation) % 3] = PadMatch{c.triplet, (m + c.rotation) % 3, d.stand_in, d.ellipse};
+    }
     id.pose = c.pose;
     id.matches = c.ev.matches;
     id.expected = c.ev.expected;

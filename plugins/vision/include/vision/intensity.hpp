@@ -15,19 +15,22 @@ namespace landing::vision {
 
 struct SurfaceLevels {
   double white = 0;      ///< level of the brightest large surface [grey levels]
-  double dark = 0;       ///< level of the darkest `dark_fraction` of the image
-  double threshold = 0;  ///< midway between them
+  double threshold = 0;  ///< `threshold_ratio` × white
 };
 
 struct BrightestSurfaceOptions {
   double top_fraction = 0.005;  ///< a surface is large when it covers this fraction of the image
-  double dark_fraction = 0.02;
+  /// The pattern's black over its white, as the camera sees them (matte print:
+  /// about 0.1), midway: (1 + 0.1) / 2. Not the image's darkest level: the
+  /// ground around the pad is darker than the white but much lighter than the
+  /// black, and a threshold between ground and white would swallow thin white gaps.
+  double threshold_ratio = 0.56;
   int max_samples = 20000;      ///< pixels looked at (a regular subsample)
 };
 
 /// The levels from a subsampled histogram: white is the level that the
 /// brightest `top_fraction` of the pixels reach (so small specular spots do not
-/// count), dark the `dark_fraction` quantile.
+/// count).
 SurfaceLevels brightest_surface(const GreyView& image, const BrightestSurfaceOptions& options = {});
 
 /// Bilinearly interpolated grey level at pixel coordinates p (clamped to the image).

@@ -12,7 +12,10 @@
 ///    front view, whatever the azimuth, roll or elevation.
 /// 3. Codes: each disc's concentric hole, if any, and its size ratio give the
 ///    codes it may have. A solid-looking disc may still carry a hole too small
-///    to resolve; that disc then allows those codes too.
+///    to resolve; that disc then allows those codes too. A hole with no disc
+///    around it stands in for the disc of each code it could belong to (scaled
+///    by 1 / ratio): at long range the outer discs touch the pad's border, and
+///    on dark ground their outline merges with the ground's.
 /// 4. Hypotheses: every (triplet, disc 0) that the codes allow. Each gets a pose
 ///    from its three discs, and is then checked against every other circle of
 ///    the pad that this pose puts entirely in the image and large enough to be
@@ -71,7 +74,10 @@ struct PadMatch {
 
 struct Identification {
   int triplet = -1;                   ///< the triplet identified (the largest accepted)
-  std::array<int, 3> discs{-1, -1, -1};  ///< ellipse of disc j of `triplet`
+  /// The three circles the identification rests on, disc j of `triplet` at j:
+  /// the black disc, or its inner disc where only that was seen (a disc that
+  /// merged with a dark ground beyond the pad's narrow white margin).
+  std::array<PadMatch, 3> base{};
   PoseResult pose;                    ///< from its three discs (paper residuals)
   std::vector<PadMatch> matches;      ///< every circle matched under that pose, the three included
   int expected = 0, matched = 0, missed = 0;  ///< of the other circles
