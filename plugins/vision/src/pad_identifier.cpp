@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 namespace landing::vision {
 namespace {
@@ -164,21 +162,14 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
           p[m] = Si * (E(idx[m]).center - cm);
           ok = (Si * E(idx[m]).shape() - Eigen::Matrix2d::Identity()).norm() <= o.shape_tolerance;
         }
-        if (!ok) {
-          if (std::getenv("VISION_DEBUG")) std::fprintf(stderr, "shape fail %d %d %d\n", i, j, k);
-          continue;
-        }
+        if (!ok) continue;
         bool shape_ok = false;
         for (double s : shapes) {
           bool all = true;
           for (int m = 0; m < 3; ++m) all = all && std::abs(p[m].norm() / s - 1) <= o.triangle_tolerance;
           shape_ok = shape_ok || all;
         }
-        if (!shape_ok) {
-          if (std::getenv("VISION_DEBUG"))
-            std::fprintf(stderr, "triangle fail %d %d %d: %.2f %.2f %.2f\n", i, j, k, p[0].norm(), p[1].norm(), p[2].norm());
-          continue;
-        }
+        if (!shape_ok) continue;
         for (int m = 0; m < 3 && ok; ++m) {
           const Eigen::Vector2d& a = p[m];
           const Eigen::Vector2d& b = p[(m + 1) % 3];
@@ -257,10 +248,7 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
         for (const Disc& x : discs)
           if (x.ellipse == outer) seen_hole = x.hole;
         if (d.code == 0) {
-          if (seen_hole >= 0) {
-            ++ev.contradictions;
-            if (std::getenv("VISION_DEBUG")) std::fprintf(stderr, "   contra solid k%d j%d\n", t.id, d.index);
-          }
+          if (seen_hole >= 0) ++ev.contradictions;
           continue;
         }
         const double ratio = ratios[d.code];
@@ -268,7 +256,6 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
           const Ellipse& h = ellipses[seen_hole].fit.ellipse;
           const Ellipse& e = ellipses[outer].fit.ellipse;
           if (std::abs(std::sqrt(h.a * h.b / (e.a * e.b)) - ratio) > ratio_tolerance(e.b)) {
-            if (std::getenv("VISION_DEBUG")) std::fprintf(stderr, "   contra ratio k%d j%d %.3f\n", t.id, d.index, std::sqrt(h.a * h.b / (e.a * e.b)));
             ++ev.contradictions;
             continue;
           }
@@ -318,22 +305,19 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
         }
         const auto coarse = coarse_pose(K, obs);
         if (!coarse) continue;
+        // Both tilts of a distant target: the coarse pose's may be the wrong one.
         std::optional<PoseResult> best;
         for (const PadPose& init : {*coarse, mirrored_tilt(*coarse)}) {
           auto r = refine_pose(K, obs, init, paper);
           if (r && r->pose.t.z() > 0 && (!best || r->cost < best->cost)) best = r;
+          if (best && best->rms_whitened < o.unambiguous_rms) break;
         }
         if (!best) continue;
-        if (std::getenv("VISION_DEBUG"))
-          std::fprintf(stderr, "triple size %.1f hyp k%d rot%d rmsw %.2f rmspx %.3f\n", tr.size, t.id, rot,
-                       best->rms_whitened, best->rms_px);
         if (best->rms_whitened > o.max_rms_whitened && best->rms_px > o.max_rms_px) continue;
         // The printed face must be towards the camera.
         if (best->pose.R().col(2).dot(best->pose.t) >= 0) continue;
         Evaluation ev = evaluate(best->pose, t.id, rot, tr, certain);
-        if (std::getenv("VISION_DEBUG"))
-          std::fprintf(stderr, "  exp %d match %d miss %d contra %d valid %d\n", ev.expected, ev.matched, ev.missed,
-                       ev.contradictions, ev.valid);
+
         if (ev.valid) survivors.push_back(Candidate{t.id, rot, *best, std::move(ev)});
       }
     }

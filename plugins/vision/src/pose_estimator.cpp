@@ -88,6 +88,7 @@ std::optional<PoseResult> solve(const Eigen::Matrix3d& K, std::span<const Circle
   double t[3] = {initial.t.x(), initial.t.y(), initial.t.z()};
   ceres::Problem::Options po;
   po.enable_fast_removal = false;
+  po.disable_all_safety_checks = true;
   ceres::Problem problem(po);
   std::vector<const CircleCost<kN>*> costs;
   for (const CircleObservation& o : obs) {
@@ -103,9 +104,11 @@ std::optional<PoseResult> solve(const Eigen::Matrix3d& K, std::span<const Circle
   so.num_threads = 1;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
-  so.function_tolerance = 1e-12;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-12;
+  // Far below the noise: a relative cost change of 1e-9 moves the pose by
+  // ~1e-5 of its σ.
+  so.function_tolerance = 1e-9;
+  so.gradient_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-10;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   if (!summary.IsSolutionUsable() || !std::isfinite(summary.final_cost)) return std::nullopt;

@@ -55,6 +55,9 @@ struct IdentifierOptions {
   double min_disc_px = 2.5;         ///< an outer disc needs this semi-minor axis to be expected [px]
   double max_rms_whitened = 8;      ///< gate on the three-disc fit (σ units) …
   double max_rms_px = 0.6;          ///< … or on its pixel RMS, whichever is looser
+  /// The coarse pose's tilt is kept without trying the mirrored one when its
+  /// fit is this good (σ units); the two differ by far more at short range.
+  double unambiguous_rms = 1.5;
   double match_center = 0.2;        ///< centre tolerance: 0.6 px + this × l_b
   double match_size = 0.2;          ///< semi-axis tolerance: 0.6 px + this × the axis
   double max_missed_certain = 0.5;  ///< misses allowed (fraction of expected) when the codes were read for sure
