@@ -131,6 +131,31 @@ Poly clip(const Poly& in, double x0, double y0, double x1, double y1) {
   return poly;
 }
 
+/// cv::fillPoly fills every pixel from round(x_left) to round(x_right)
+/// inclusive, i.e. half a pixel beyond each edge: move the edges in by half a
+/// (supersampled) pixel so that the filled area is the polygon's.
+Poly shrink(const Poly& in, double by) {
+  if (in.size() < 3) return in;
+  double twice = 0;
+  for (size_t i = 0, j = in.size() - 1; i < in.size(); j = i++) twice += in[j].x() * in[i].y() - in[i].x() * in[j].y();
+  const double side = twice > 0 ? 1 : -1;
+  Poly out(in.size());
+  for (size_t i = 0; i < in.size(); ++i) {
+    const Eigen::Vector2d& prev = in[(i + in.size() - 1) % in.size()];
+    const Eigen::Vector2d& next = in[(i + 1) % in.size()];
+    Eigen::Vector2d d = next - prev;
+    const double n = d.norm();
+    if (n == 0) {
+      out[i] = in[i];
+      continue;
+    }
+    d /= n;
+    // Inward normal: left of the direction of travel for a positively oriented polygon.
+    out[i] = in[i] + side * by * Eigen::Vector2d(-d.y(), d.x());
+  }
+  return out;
+}
+
 bool contains(const Poly& poly, const Eigen::Vector2d& p) {
   bool in = false;
   for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
@@ -216,7 +241,7 @@ cv::Mat render(const landing::CameraModel& cam, const landing::Pad& pad, const P
       const double lo_x = x0 - 1.0, lo_y = y0 - 1.0, hi_x = x0 + kTile + 0.0, hi_y = y0 + kTile + 0.0;
       for (const Shape& s : shapes) {
         if (s.x1 < lo_x || s.x0 > hi_x || s.y1 < lo_y || s.y0 > hi_y) continue;
-        const Poly c = clip(s.points, lo_x, lo_y, hi_x, hi_y);
+        const Poly c = clip(shrink(s.points, 0.5 / S), lo_x, lo_y, hi_x, hi_y);
         if (c.size() < 3) continue;
         std::vector<cv::Point> pts;
         pts.reserve(c.size());

@@ -67,6 +67,14 @@ std::optional<MeasuredEllipse> PadDetector::measure(const GreyView& image, const
   for (Eigen::Vector2d& p : points_) p = undistort_(p);
   auto fit = fit_ellipse(points_, options_.fit);
   if (!fit) return std::nullopt;
+  if (options_.curvature_bias != 0) {
+    Ellipse& e = fit->ellipse;
+    const double a = e.a, b = e.b;
+    e.a = a + options_.curvature_bias * a / (b * b);
+    e.b = b + options_.curvature_bias * b / (a * a);
+    fit->conic = conic_from_ellipse(e);
+    fit->conic /= fit->conic.norm();
+  }
   MeasuredEllipse m;
   m.fit = *fit;
   m.hole = c.is_hole();
@@ -149,6 +157,7 @@ DetectionResult PadDetector::detect(const GreyView& image) {
   }
   out.hypotheses = id->hypotheses;
   int used = 0;
+  std::vector<PadMatch> matches = id->matches;
   auto pose = final_pose(*id, ellipses_, id->pose.pose, used);
   if (!pose) {
     ++frames_lost_;
@@ -181,6 +190,7 @@ DetectionResult PadDetector::detect(const GreyView& image) {
       if (pose2) {
         pose = pose2;
         used = used2;
+        matches = kept.matches;
         ellipses_ = std::move(refitted);
         out.threshold = mid;
       }
@@ -194,6 +204,8 @@ DetectionResult PadDetector::detect(const GreyView& image) {
   out.triplet = id->triplet;
   out.pose = *pose;
   out.ellipses_used = used;
+  if (options_.mode == DetectorMode::kPaper) out.matches.assign(id->base.begin(), id->base.end());
+  else out.matches = std::move(matches);
   if (auto c = camera_.project(pose->pose.t)) out.center_px = *c;
   return out;
 }

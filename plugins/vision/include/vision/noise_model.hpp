@@ -15,8 +15,8 @@
 namespace landing::vision {
 
 struct NoiseModel {
-  double center_gain = 1.9;      ///< g_c, measured
-  double axis_gain = 2.3;        ///< g_l, measured
+  double center_gain = 1.6;      ///< g_c, measured
+  double axis_gain = 2.55;       ///< g_l, measured
   double min_edge_sigma = 0.04;  ///< least σ_p [px]
   double floor = 0.004;          ///< added in quadrature: what no edge statistics show [px]
 

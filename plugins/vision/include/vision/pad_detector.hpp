@@ -44,6 +44,13 @@ struct DetectorOptions {
   int hold_frames = 10;           ///< keep the pattern's threshold this many frames after losing the pad
   double rethreshold = 0.05;      ///< re-sample edges when the pattern threshold moved by this fraction of white − black
   double min_pattern_contrast = 20;  ///< white − black below this: the levels are not trusted [grey levels]
+  /// Curvature bias of the threshold crossing [px²]: the camera's blur spreads
+  /// a curved edge so that the mid-level crossing lies inside the shape by
+  /// κ × curvature, for dark discs and light holes alike. The fitted semi-axes
+  /// are corrected by κ a/b² and κ b/a² (the curvatures at their vertices).
+  /// 0.075 was measured on area-sampled frames (docs/vision.md); about σ²/2
+  /// of the point-spread function plus the interpolation's share.
+  double curvature_bias = 0.075;
 };
 
 /// What one frame gave.
@@ -59,6 +66,7 @@ struct DetectionResult {
   int contours = 0;              ///< contours kept
   int ellipses = 0;              ///< ellipses fitted
   int hypotheses = 0;            ///< identification poses tried
+  std::vector<PadMatch> matches; ///< the circles in the final pose (ellipse: index into ellipses())
 };
 
 class PadDetector {
