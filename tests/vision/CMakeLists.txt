@@ -10,7 +10,12 @@ add_executable(vision_tests
   contour_extractor_test.cpp
   ellipse_fit_test.cpp
   conic_test.cpp
-)
+  pad_identifier_test.cpp
+  pose_estimator_test.cpp
+  pad_detector_test.cpp
+  noise_model_test.cpp
+  false_positive_test.cpp
+  vehicle_pose_test.cpp)
 target_compile_definitions(vision_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS})
 target_link_libraries(vision_tests PRIVATE vision_synthetic opencv_calib3d GTest::gtest_main)
 gtest_discover_tests(vision_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 300)

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 namespace synth {
 namespace {
@@ -313,6 +314,16 @@ bool triplet_in_view(const landing::CameraModel& cam, const landing::Pad& pad, c
         return false;
     }
   return true;
+}
+
+const landing::Pad& default_pad() {
+  static const landing::Pad pad = [] {
+    std::string error;
+    auto p = landing::Pad::load(landing::Pad::default_path(), error);
+    if (!p) throw std::runtime_error(error);
+    return *p;
+  }();
+  return pad;
 }
 
 double rotation_error(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {

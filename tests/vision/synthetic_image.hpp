@@ -7,6 +7,7 @@
 
 #include <landing/camera_model.hpp>
 #include <landing/pad.hpp>
+#include <vision/image_view.hpp>
 #include <vision/pose_estimator.hpp>
 
 #include <opencv2/core.hpp>
@@ -67,5 +68,13 @@ bool triplet_in_view(const landing::CameraModel& camera, const landing::Pad& pad
 
 /// Rotation angle between two rotations [rad].
 double rotation_error(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);
+
+/// The project's default pad (pads/witas5.xml), loaded once.
+const landing::Pad& default_pad();
+
+/// A view of an 8-bit image.
+inline landing::vision::GreyView view(const cv::Mat& m) {
+  return {m.data, m.cols, m.rows, static_cast<ptrdiff_t>(m.step)};
+}
 
 }  // namespace synth

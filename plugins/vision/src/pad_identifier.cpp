@@ -266,14 +266,31 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
         if (!base) ++ev.expected;
         const int inner = seen_hole >= 0 && !used[seen_hole] ? seen_hole : find(*pi, true);
         if (inner < 0) {
-          if (!base) ++ev.missed;
+          // A disc seen whole without the hole it must have: unless the hole is
+          // near the limit of what can be seen, that is no occlusion.
+          if (ratio * pe->b >= 1.5 * o.min_hole_px && (1 - ratio) * pe->b >= 1.5 * o.min_ring_px) ++ev.contradictions;
+          else if (!base) ++ev.missed;
           continue;
         }
         if (!base) ++ev.matched;
         used[inner] = 1;
         ev.matches.push_back(PadMatch{t.id, d.index, true, inner});
       }
-    const double allowed = (certain ? o.max_missed_certain : o.max_missed) * ev.expected;
+    // A coded disc as large as the triple's own, near the pad and not part of
+    // it: the pad has none such (the triple must be a smaller triplet than
+    // supposed, seen closer).
+    if (const auto extent = predict_ellipse(K, pose, Eigen::Vector2d::Zero(), pad.extent())) {
+      const Eigen::Matrix2d Si = extent->shape().inverse();
+      double smallest = 1e30;
+      for (int m = 0; m < 3; ++m) smallest = std::min(smallest, discs[tr.disc[m]].geometry.a);
+      for (const Disc& x : discs) {
+        if (x.stand_in || x.hole < 0 || used[x.ellipse] || x.geometry.a < 0.8 * smallest) continue;
+        if ((x.codes & ~1u) == 0) continue;  // its hole is no code of the pad
+        if ((Si * (x.geometry.center - extent->center)).norm() <= 3) ++ev.contradictions;
+      }
+    }
+    // Some misses are occlusion (the landing gear, a shadow); one is always allowed.
+    const double allowed = std::max(1.0, (certain ? o.max_missed_certain : o.max_missed) * ev.expected);
     ev.valid = ev.contradictions == 0 && ev.missed <= allowed;
     ev.score = ev.matched - 2.0 * ev.missed;
     return ev;
@@ -281,6 +298,10 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
 
   PoseOptions paper;
   paper.residuals = PoseResiduals::kPaper;
+  // Centres of larger triples that fit the pad's geometry but contradicted its
+  // codes under every hypothesis: evidence against a smaller triple that would
+  // put the pad around them (a mirror image, a look-alike).
+  std::vector<Eigen::Vector2d> conflicts;
   for (const Triple& tr : triples) {
     if (hypotheses >= o.max_hypotheses) break;
     const bool certain =
@@ -291,6 +312,7 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
       Evaluation ev;
     };
     std::vector<Candidate> survivors;
+    bool contradicted = false;
     for (const PadTriplet& t : pad.triplets()) {
       for (int rot = 0; rot < 3; ++rot) {
         bool fits = true;
@@ -317,15 +339,29 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
         // The printed face must be towards the camera.
         if (best->pose.R().col(2).dot(best->pose.t) >= 0) continue;
         Evaluation ev = evaluate(best->pose, t.id, rot, tr, certain);
-
+        contradicted = contradicted || ev.contradictions > 0;
         if (ev.valid) survivors.push_back(Candidate{t.id, rot, *best, std::move(ev)});
       }
     }
-    if (survivors.empty()) continue;
+    const Eigen::Vector2d centre = (E(tr.disc[0]).center + E(tr.disc[1]).center + E(tr.disc[2]).center) / 3;
+    if (survivors.empty()) {
+      if (contradicted) conflicts.push_back(centre);
+      continue;
+    }
     std::sort(survivors.begin(), survivors.end(),
               [](const Candidate& a, const Candidate& b) { return a.ev.score > b.ev.score; });
     if (survivors.size() > 1 && survivors[1].ev.score > survivors[0].ev.score - o.ambiguity_margin) continue;
     const Candidate& c = survivors[0];
+    if (!conflicts.empty()) {
+      const auto extent = predict_ellipse(K, c.pose.pose, Eigen::Vector2d::Zero(), pad.extent());
+      bool conflict = !extent;
+      for (const Eigen::Vector2d& p : conflicts) {
+        if (conflict) break;
+        const Eigen::Vector2d q = extent->shape().inverse() * (p - extent->center);
+        conflict = q.norm() <= 1;
+      }
+      if (conflict) return std::nullopt;
+    }
     Identification id;
     id.triplet = c.triplet;
     for (int m = 0; m < 3; ++m) {

@@ -31,8 +31,15 @@ struct CircleCost {
     m_[0] = o.measured.center.x();
     m_[1] = o.measured.center.y();
     if constexpr (kN == 4) {
-      m_[2] = o.measured.a;
-      m_[3] = o.measured.b;
+      // Through the same smoothed formula as the prediction, so that exact
+      // ellipses give zero residuals.
+      const Eigen::Matrix3d C = conic_from_ellipse(o.measured);
+      double c[9];
+      for (int i = 0; i < 9; ++i) c[i] = C(i / 3, i % 3);
+      ConicFeatures<double> f;
+      const bool ok = conic_features(c, f, kSmoothing);
+      m_[2] = ok ? f.la : o.measured.a;
+      m_[3] = ok ? f.lb : o.measured.b;
     } else {
       m_[2] = S(0, 0);
       m_[3] = std::sqrt(2.0) * S(0, 1);

@@ -53,18 +53,18 @@ struct IdentifierOptions {
   double min_hole_px = 1.3;         ///< a hole needs this semi-minor axis to be seen [px]
   double min_ring_px = 1.0;         ///< and a ring at least this thick around it [px]
   double min_disc_px = 2.5;         ///< an outer disc needs this semi-minor axis to be expected [px]
-  double max_rms_whitened = 8;      ///< gate on the three-disc fit (σ units) …
-  double max_rms_px = 0.6;          ///< … or on its pixel RMS, whichever is looser
+  double max_rms_whitened = 5;      ///< gate on the three-disc fit (σ units) …
+  double max_rms_px = 0.15;         ///< … or on its pixel RMS, whichever is looser [px]
   /// The coarse pose's tilt is kept without trying the mirrored one when its
   /// fit is this good (σ units); the two differ by far more at short range.
   double unambiguous_rms = 1.5;
   double match_center = 0.2;        ///< centre tolerance: 0.6 px + this × l_b
   double match_size = 0.2;          ///< semi-axis tolerance: 0.6 px + this × the axis
-  double max_missed_certain = 0.5;  ///< misses allowed (fraction of expected) when the codes were read for sure
-  double max_missed = 0.2;          ///< otherwise
+  double max_missed_certain = 0.5;  ///< misses allowed (fraction of expected, at least one) when the codes were read for sure
+  double max_missed = 0.34;         ///< otherwise
   double ambiguity_margin = 2;      ///< score lead the best hypothesis needs over the next
   int max_candidates = 40;          ///< largest dark ellipses considered
-  int max_hypotheses = 24;          ///< poses tried per frame
+  int max_hypotheses = 40;          ///< poses tried per frame
   int border_margin = 2;            ///< predicted circles this close to the border are not expected [px]
 };
 

@@ -1,0 +1,108 @@
+// The whole pipeline on synthetic frames against ground truth.
+
+#include "pose_grid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+namespace {
+
+using namespace landing::vision;
+using synth::default_pad;
+
+constexpr double kDeg = M_PI / 180;
+
+std::vector<synth::Viewpoint> envelope() {
+  // 1–20 m, 25–90° elevation, azimuths all round (a subset of the bench tool's grid).
+  return synth::grid({1, 2, 3.5, 6, 10, 15, 20}, {25 * kDeg, 45 * kDeg, 70 * kDeg, 90 * kDeg},
+                     {15 * kDeg, 105 * kDeg, 200 * kDeg, 290 * kDeg});
+}
+
+void expect_targets(const synth::Summary& s) {
+  EXPECT_EQ(s.in_view, s.cases);
+  EXPECT_GE(s.detection_rate(), 0.95);
+  EXPECT_EQ(s.wrong, 0);
+  EXPECT_LE(s.median_position, 0.005);
+  EXPECT_LE(s.p95_position, 0.02);
+  EXPECT_LE(s.median_attitude, 0.5 * kDeg);
+}
+
+TEST(PadDetector, MeetsTheAccuracyTargetsOverTheEnvelopeInFullMode) {
+  DetectorOptions o;
+  const auto s = synth::evaluate(synth::scaled_camera(384, 288), default_pad(), envelope(), o, synth::Scene{});
+  expect_targets(s);
+  RecordProperty("median_position_percent", std::to_string(100 * s.median_position));
+}
+
+TEST(PadDetector, MeetsTheAccuracyTargetsOverTheEnvelopeInPaperMode) {
+  DetectorOptions o;
+  o.mode = DetectorMode::kPaper;
+  const auto s = synth::evaluate(synth::scaled_camera(384, 288), default_pad(), envelope(), o, synth::Scene{});
+  expect_targets(s);
+}
+
+TEST(PadDetector, FullModeUsesMoreConicsAndPaperModeThree) {
+  const auto cam = synth::scaled_camera(384, 288);
+  const cv::Mat img = synth::render(cam, default_pad(), synth::look_at(5, 60 * kDeg, 0.3), synth::Scene{});
+  DetectorOptions paper;
+  paper.mode = DetectorMode::kPaper;
+  PadDetector a(cam, default_pad(), paper), b(cam, default_pad());
+  const auto ra = a.detect(synth::view(img));
+  const auto rb = b.detect(synth::view(img));
+  ASSERT_TRUE(ra.found && rb.found);
+  EXPECT_EQ(ra.ellipses_used, 3);
+  EXPECT_EQ(ra.pose.residuals, 12);
+  EXPECT_GT(rb.ellipses_used, 10);
+  // The full pose is the more certain one.
+  EXPECT_LT(rb.pose.covariance.trace(), ra.pose.covariance.trace());
+}
+
+TEST(PadDetector, ThresholdComesFromTheBrightestSurfaceThenFromThePattern) {
+  const auto cam = synth::scaled_camera(384, 288);
+  for (double gain : {1.0, 0.45}) {
+    synth::Scene scene;
+    scene.white = 210 * gain;
+    scene.black = 20 * gain;
+    scene.ground = 95 * gain;
+    const cv::Mat img = synth::render(cam, default_pad(), synth::look_at(7, 50 * kDeg, 1.2), scene);
+    PadDetector det(cam, default_pad());
+    const auto first = det.detect(synth::view(img));
+    ASSERT_TRUE(first.found) << gain;
+    // Before: 0.56 of the brightest large surface (the pad's white).
+    EXPECT_NEAR(first.background, scene.white, 3) << gain;
+    EXPECT_NEAR(first.black, scene.black, 3) << gain;
+    // After: midway between the pattern's levels, kept for the next frame.
+    const auto second = det.detect(synth::view(img));
+    ASSERT_TRUE(second.found);
+    EXPECT_NEAR(second.threshold, 0.5 * (scene.white + scene.black), 3) << gain;
+    EXPECT_NEAR((first.pose.pose.t - second.pose.pose.t).norm(), 0, 1e-3 * 7);
+  }
+}
+
+TEST(PadDetector, ReportsThePadCentreInPixelsAndAConsistentCovariance) {
+  const auto cam = synth::scaled_camera(640, 480);
+  const PadPose truth = synth::look_at(8, 40 * kDeg, 2.0, 0, Eigen::Vector3d(0.5, -0.3, 0));
+  const cv::Mat img = synth::render(cam, default_pad(), truth, synth::Scene{});
+  PadDetector det(cam, default_pad());
+  const auto r = det.detect(synth::view(img));
+  ASSERT_TRUE(r.found);
+  EXPECT_LT((r.center_px - *cam.project(truth.t)).norm(), 0.2);
+  // The error is plausible for the covariance (a loose 4σ check per axis).
+  const Eigen::Vector3d dt = r.pose.pose.t - truth.t;
+  for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(dt[i]), 4 * std::sqrt(r.pose.covariance(3 + i, 3 + i)) + 1e-3);
+  EXPECT_GT(r.pose.covariance.determinant(), 0);
+}
+
+TEST(PadDetector, WorksAtEveryBenchmarkResolution) {
+  for (auto [w, h] : {std::pair{640, 480}, {1280, 720}, {1920, 1080}}) {
+    const auto cam = synth::scaled_camera(w, h);
+    const auto s = synth::evaluate(cam, default_pad(), synth::grid({2, 8, 20}, {35 * kDeg, 80 * kDeg}, {0.5}),
+                                   DetectorOptions{}, synth::Scene{});
+    EXPECT_EQ(s.found_in_view, s.in_view) << w;
+    EXPECT_EQ(s.wrong, 0) << w;
+    EXPECT_LE(s.median_position, 0.003) << w;
+  }
+}
+
+}  // namespace
