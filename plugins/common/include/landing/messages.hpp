@@ -108,6 +108,8 @@ struct PadDetection {
   Eigen::Vector2d center_px = Eigen::Vector2d::Zero();  ///< the pad centre in the image [px]
   double background = 0;        ///< pad background grey level [0..255]
   double threshold = 0;         ///< binarisation threshold used [0..255]
+  double shutter_s = 0;         ///< exposure time of the image [s] (copied from Image, for exposure control)
+  double gain = 1;              ///< iris/gain factor of the image [1]
 };
 
 /// The vehicle pose measured by vision, in the navigation frame.

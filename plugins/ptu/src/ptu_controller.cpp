@@ -1,0 +1,61 @@
+#include <algorithm>
+#include <cmath>
+
+#include <ptu/ptu_controller.hpp>
+
+#include <landing/frames.hpp>
+
+namespace ptu {
+namespace {
+
+double wrap(double a) { return std::remainder(a, 2 * M_PI); }
+
+}  // namespace
+
+std::optional<const char*> PtuOptions::validate() const {
+  if (!(gain > 0 && gain <= 1)) return "gain must be in (0, 1]";
+  if (!(min_pan < max_pan) || !(min_tilt < max_tilt)) return "need min < max for pan and tilt";
+  if (!(hold_s >= 0) || !(search_rate >= 0) || !(search_amplitude >= 0)) return "hold_s, search_rate, search_amplitude must be >= 0";
+  if (search_tilt < min_tilt || search_tilt > max_tilt) return "search_tilt must lie within the tilt limits";
+  return std::nullopt;
+}
+
+PanTilt PtuController::limit(PanTilt p) const {
+  p.pan = std::clamp(wrap(p.pan), options_.min_pan, options_.max_pan);
+  p.tilt = std::clamp(p.tilt, options_.min_tilt, options_.max_tilt);
+  return p;
+}
+
+PanTilt PtuController::centring(const Eigen::Vector2d& pixel, const PanTilt& at) const {
+  const Eigen::Vector2d n = camera_.unproject(pixel);
+  const Eigen::Vector3d d = landing::R_b_c(at.pan, at.tilt) * Eigen::Vector3d(n.x(), n.y(), 1).normalized();
+  return PanTilt{std::atan2(d.y(), d.x()), std::atan2(d.z(), std::hypot(d.x(), d.y()))};
+}
+
+PanTilt PtuController::found(double t, const Eigen::Vector2d& pixel, const PanTilt& at) {
+  const PanTilt want = centring(pixel, at);
+  PanTilt c;
+  c.pan = at.pan + options_.gain * wrap(want.pan - at.pan);
+  c.tilt = at.tilt + options_.gain * (want.tilt - at.tilt);
+  c = limit(c);
+  last_command_ = c;
+  last_seen_ = t;
+  searching_ = false;
+  return c;
+}
+
+PanTilt PtuController::lost(double t, const PanTilt& current) {
+  if (t - last_seen_ <= options_.hold_s) return last_command_ ? *last_command_ : limit(current);
+  if (!searching_) {
+    searching_ = true;
+    search_start_ = t;
+    search_centre_ = last_command_ ? last_command_->pan : current.pan;
+  }
+  const double phase = options_.search_amplitude > 0
+                           ? options_.search_rate * (t - search_start_) / options_.search_amplitude
+                           : 0.0;
+  PanTilt c{search_centre_ + options_.search_amplitude * std::sin(phase), options_.search_tilt};
+  return limit(c);
+}
+
+}  // namespace ptu

@@ -1,0 +1,143 @@
+// alight detect --camera CAM.yaml [--pad FILE] [--mode paper|full] IMAGE...
+//
+// For each image one JSON object on one line of stdout. Unreadable images are
+// reported on stderr and skipped; the exit code is 1 if any image or file
+// failed, 2 for a wrong command line, 0 otherwise.
+
+#include <landing/camera_model.hpp>
+#include <landing/pad.hpp>
+#include <vision/pad_detector.hpp>
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace {
+
+const char* kUsage =
+    "usage: alight detect --camera CAM.yaml [--pad FILE] [--mode paper|full] IMAGE...\n"
+    "  Finds the landing pad in each image and prints one JSON line per image:\n"
+    "  image, found, and when found triplet, rvec, tvec (pad in camera, m),\n"
+    "  camera_position_m (camera in the pad frame), rms_px; and time_ms.\n"
+    "  Exit codes: 0 all processed, 1 a file could not be read, 2 usage.\n";
+
+int usage(const char* problem) {
+  if (problem) std::fprintf(stderr, "alight detect: %s\n", problem);
+  std::fputs(kUsage, stderr);
+  return 2;
+}
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+int run(int argc, char** argv) {
+  std::string camera_path, pad_path, mode = "full";
+  std::vector<std::string> images;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](std::string& out) {
+      if (i + 1 >= argc) return false;
+      out = argv[++i];
+      return true;
+    };
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (a == "--camera") {
+      if (!value(camera_path)) return usage("--camera needs a file");
+    } else if (a == "--pad") {
+      if (!value(pad_path)) return usage("--pad needs a file");
+    } else if (a == "--mode") {
+      if (!value(mode) || (mode != "paper" && mode != "full")) return usage("--mode is paper or full");
+    } else if (a.size() > 1 && a[0] == '-') {
+      return usage(("unknown option " + a).c_str());
+    } else {
+      images.push_back(a);
+    }
+  }
+  if (camera_path.empty()) return usage("--camera is required");
+  if (images.empty()) return usage("no images given");
+
+  std::string error;
+  auto camera = landing::CameraModel::load(camera_path, error);
+  if (!camera) {
+    std::fprintf(stderr, "alight detect: %s\n", error.c_str());
+    return 1;
+  }
+  if (pad_path.empty()) pad_path = landing::Pad::default_path();
+  auto pad = landing::Pad::load(pad_path, error);
+  if (!pad) {
+    std::fprintf(stderr, "alight detect: %s\n", error.c_str());
+    return 1;
+  }
+  landing::vision::DetectorOptions options;
+  options.mode = mode == "paper" ? landing::vision::DetectorMode::kPaper : landing::vision::DetectorMode::kFull;
+  landing::vision::PadDetector detector(*camera, *pad, options);
+
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  bool failed = false;
+  for (const std::string& path : images) {
+    cv::Mat img;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      std::fprintf(stderr, "alight detect: %s: no such file\n", path.c_str());
+      failed = true;
+      continue;
+    }
+    try {
+      img = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    } catch (const cv::Exception&) {
+      img.release();
+    }
+    if (img.empty() || img.depth() != CV_8U) {
+      std::fprintf(stderr, "alight detect: %s: cannot read image\n", path.c_str());
+      failed = true;
+      continue;
+    }
+    if (img.cols != camera->width() || img.rows != camera->height()) {
+      std::fprintf(stderr, "alight detect: %s: image is %dx%d px, the camera %s is %dx%d\n", path.c_str(), img.cols,
+                   img.rows, camera_path.c_str(), camera->width(), camera->height());
+      failed = true;
+      continue;
+    }
+    // Each image on its own: results do not depend on the order of the files.
+    detector.reset();
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = detector.detect({img.data, img.cols, img.rows, static_cast<ptrdiff_t>(img.step)});
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    nlohmann::json j;
+    j["image"] = path;
+    j["found"] = r.found;
+    if (r.found) {
+      j["triplet"] = r.triplet;
+      j["rvec"] = vec(r.pose.pose.rvec);
+      j["tvec"] = vec(r.pose.pose.t);
+      j["camera_position_m"] = vec(r.pose.pose.camera_position());
+      j["rms_px"] = r.pose.rms_px;
+      j["ellipses"] = r.ellipses_used;
+    }
+    j["time_ms"] = ms;
+    std::printf("%s\n", j.dump().c_str());
+    std::fflush(stdout);
+  }
+  return failed ? 1 : 0;
+}
+
+}  // namespace
+
+int detect_main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "alight detect: %s\n", e.what());
+    return 1;
+  }
+}

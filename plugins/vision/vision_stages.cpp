@@ -1,0 +1,194 @@
+// The vision stages: thin adapters over the vision library.
+
+#include <landing/camera_model.hpp>
+#include <landing/messages.hpp>
+#include <landing/pad.hpp>
+#include <vision/pad_detector.hpp>
+#include <vision/vehicle_pose.hpp>
+
+#include <alight/alight.hpp>
+
+#include <deque>
+#include <optional>
+#include <vector>
+
+int detect_main(int argc, char** argv);
+
+namespace landing::vision {
+
+/// Finds the pad in each image and measures its pose (paper section 2, figure 3).
+/// Inputs: image (Image, triggers). Outputs: detection (PadDetection).
+/// Graph:  <stage name="vision" type="vision.detector" trigger="image">
+///           <param name="camera_file" value="../cameras/default_384x288.yaml"/></stage>
+class Detector final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override {
+    image_ = spec.input<Image>("image").doc("8-bit grey frames");
+    detection_ = spec.output<PadDetection>("detection").doc("found, triplet, pose of the pad in the camera, levels");
+    const DetectorOptions d;
+    camera_file_ = spec.param<std::string>("camera_file", "").doc("camera calibration (OpenCV YAML), required");
+    pad_file_ = spec.param<std::string>("pad_file", "").doc("pad file; empty: the project's default pad");
+    mode_ = spec.param<std::string>("mode", "full")
+                .one_of({"paper", "full"})
+                .doc("paper: 3 ellipses, 12 residuals (eq. 3); full: every matched circle, shapes, Huber loss");
+    edge_strength_ = spec.param<double>("min_edge_strength", d.contours.min_edge_strength)
+                         .range(1, 255)
+                         .doc("least contrast across a contour [grey levels]");
+    fixed_threshold_ = spec.param<double>("fixed_threshold", 0.0)
+                           .range(0, 255)
+                           .doc("binarise at this level always; 0: from the pad's intensities [grey levels]");
+    threshold_ratio_ = spec.param<double>("search_threshold_ratio", d.surface.threshold_ratio)
+                           .range(0.05, 0.95)
+                           .doc("threshold as a fraction of the brightest surface before the pad is found");
+    min_length_ = spec.param<int>("min_contour_length", static_cast<int>(d.contours.min_length))
+                      .range(4, 100000)
+                      .doc("shortest contour kept [cracks]");
+    max_length_ = spec.param<int>("max_contour_length", static_cast<int>(d.contours.max_length))
+                      .range(4, 10000000)
+                      .doc("longest contour kept [cracks]");
+    huber_ = spec.param<double>("huber", d.huber).range(0, 100).doc("Huber loss scale in full mode [σ]; 0: none");
+    hold_frames_ = spec.param<int>("hold_frames", d.hold_frames)
+                       .range(0, 100000)
+                       .doc("keep the pattern's threshold this many frames after losing the pad");
+  }
+
+  alight::Status start(alight::Context& ctx) override {
+    if (camera_file_->empty()) return alight::Status::error("camera_file is required");
+    std::string error;
+    auto cam = CameraModel::load(ctx.resolve_path(*camera_file_), error);
+    if (!cam) return alight::Status::error(error);
+    const std::string pad_path = pad_file_->empty() ? Pad::default_path() : ctx.resolve_path(*pad_file_);
+    auto pad = Pad::load(pad_path, error);
+    if (!pad) return alight::Status::error(error);
+    DetectorOptions o;
+    o.mode = *mode_ == "paper" ? DetectorMode::kPaper : DetectorMode::kFull;
+    o.contours.min_edge_strength = *edge_strength_;
+    o.contours.min_length = static_cast<uint32_t>(*min_length_);
+    o.contours.max_length = static_cast<uint32_t>(*max_length_);
+    if (o.contours.min_length > o.contours.max_length)
+      return alight::Status::error("min_contour_length exceeds max_contour_length");
+    o.fixed_threshold = *fixed_threshold_;
+    o.surface.threshold_ratio = *threshold_ratio_;
+    o.huber = *huber_;
+    o.hold_frames = *hold_frames_;
+    detector_.emplace(*cam, *pad, o);
+    return alight::Status::ok();
+  }
+
+  alight::Status process(alight::Context&) override {
+    const Image& img = image_.get();
+    const CameraModel& cam = detector_->camera();
+    PadDetection out;
+    out.header.stamp = img.header.stamp;
+    out.shutter_s = img.shutter_s;
+    out.gain = img.gain;
+    if (img.width != cam.width() || img.height != cam.height() ||
+        img.pixels.size() != static_cast<size_t>(img.width) * static_cast<size_t>(img.height)) {
+      detection_.send(std::move(out));
+      return alight::Status::error("image of " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                                   " px (" + std::to_string(img.pixels.size()) + " bytes) for a camera of " +
+                                   std::to_string(cam.width()) + "x" + std::to_string(cam.height()));
+    }
+    const DetectionResult r = detector_->detect(GreyView{img.pixels.data(), img.width, img.height, img.width});
+    out.found = r.found;
+    out.background = r.background;
+    out.threshold = r.threshold;
+    if (r.found) {
+      out.triplet = r.triplet;
+      out.ellipses = r.ellipses_used;
+      out.rvec_c_p = r.pose.pose.rvec;
+      out.t_c_p = r.pose.pose.t;
+      out.covariance = r.pose.covariance;
+      out.rms_px = r.pose.rms_px;
+      out.center_px = r.center_px;
+    }
+    detection_.send(std::move(out));
+    return alight::Status::ok();
+  }
+
+ private:
+  alight::Input<Image> image_;
+  alight::Output<PadDetection> detection_;
+  alight::Param<std::string> camera_file_, pad_file_, mode_;
+  alight::Param<double> edge_strength_, fixed_threshold_, threshold_ratio_, huber_;
+  alight::Param<int> min_length_, max_length_, hold_frames_;
+  std::optional<PadDetector> detector_;
+};
+
+/// The vehicle's pose in the navigation frame from a detection: the pad's pose
+/// in the camera, the PTU angles interpolated at the image's exposure stamp and
+/// the camera's mount offset (see vision/vehicle_pose.hpp for the equations).
+/// Inputs: detection (PadDetection, triggers), ptu (PtuState; connect with a
+/// queue, e.g. queue="32", so that the history around each exposure is kept).
+/// Outputs: pose (VisionPose; valid = false when the pad was not found or no
+/// PTU angles cover the exposure).
+/// Graph:  <stage name="to_body" type="vision.to_body" trigger="detection"/>
+class ToBody final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override {
+    detection_ = spec.input<PadDetection>("detection").doc("pad in camera, stamped with the exposure");
+    ptu_ = spec.input<PtuState>("ptu").doc("measured pan/tilt angles (queue)");
+    pose_ = spec.output<VisionPose>("pose").doc("body position and attitude in n, with covariances");
+    offset_ = spec.param<std::vector<double>>("camera_offset_m", std::vector<double>{0.3, 0.0, 0.5})
+                  .size(3)
+                  .unit("m")
+                  .doc("camera (PTU centre) in the body frame, FRD");
+    ptu_sigma_ = spec.param<double>("ptu_sigma_rad", 5e-4).range(0, 1).unit("rad").doc("noise of each PTU angle (1σ)");
+    max_extrapolation_ = spec.param<double>("max_extrapolation_s", 0.05)
+                             .range(0, 10)
+                             .unit("s")
+                             .doc("use the newest PTU angles and rates this far beyond them");
+    history_size_ = spec.param<int>("history", 256).range(2, 100000).doc("PTU samples kept");
+  }
+
+  alight::Status process(alight::Context&) override {
+    while (alight::Ref<PtuState> s = ptu_.pop()) {
+      if (!history_.empty() && s->header.stamp.seconds() <= history_.back().stamp_s) continue;
+      history_.push_back({s->header.stamp.seconds(), s->pan_rad, s->tilt_rad, s->pan_rate_rad_s, s->tilt_rate_rad_s});
+      while (static_cast<int>(history_.size()) > *history_size_) history_.pop_front();
+    }
+    const PadDetection& d = detection_.get();
+    VisionPose out;
+    out.header.stamp = d.header.stamp;
+    if (!d.found) {
+      pose_.send(std::move(out));
+      return alight::Status::ok();
+    }
+    samples_.assign(history_.begin(), history_.end());
+    const auto at = ptu_angles_at(samples_, d.header.stamp.seconds(), *max_extrapolation_);
+    if (!at) {
+      pose_.send(std::move(out));
+      return alight::Status::error("no PTU angles around the exposure at " + std::to_string(d.header.stamp.seconds()) +
+                                   " s (" + std::to_string(history_.size()) + " samples kept)");
+    }
+    const Eigen::Vector3d offset((*offset_)[0], (*offset_)[1], (*offset_)[2]);
+    const VehiclePose v = vehicle_pose(d.rvec_c_p, d.t_c_p, d.covariance, *at, *ptu_sigma_, offset);
+    out.valid = v.p_n.allFinite() && v.cov_p.allFinite();
+    out.p_n = v.p_n;
+    out.q_n_b = v.q_n_b;
+    out.cov_p = v.cov_p;
+    out.cov_att = v.cov_att;
+    pose_.send(std::move(out));
+    return alight::Status::ok();
+  }
+
+ private:
+  alight::Input<PadDetection> detection_;
+  alight::Input<PtuState> ptu_;
+  alight::Output<VisionPose> pose_;
+  alight::Param<std::vector<double>> offset_;
+  alight::Param<double> ptu_sigma_, max_extrapolation_;
+  alight::Param<int> history_size_;
+  std::deque<PtuSample> history_;
+  std::vector<PtuSample> samples_;
+};
+
+}  // namespace landing::vision
+
+ALIGHT_PLUGIN("vision", "1.0",
+              ALIGHT_STAGE(landing::vision::Detector, "vision.detector",
+                           "Finds the pad in each image: triplet, pose in the camera, covariance"),
+              ALIGHT_STAGE(landing::vision::ToBody, "vision.to_body",
+                           "Vehicle pose in n from the pad's pose, the PTU angles at exposure and the mount"))
+
+ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("detect", "find the pad in image files, one JSON line each", &detect_main))
