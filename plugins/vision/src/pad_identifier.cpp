@@ -223,6 +223,7 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
       for (const PadDisc& d : t.discs) {
         const bool base = t.id == triplet;
         int outer = -1;
+        bool counted = false;  // expected: whole in the image and large enough to be seen
         std::optional<Ellipse> pe;
         if (base) {
           for (const PadMatch& m : ev.matches)
@@ -231,15 +232,17 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
           pe = ellipses[outer].fit.ellipse;
         } else {
           pe = predict_ellipse(K, pose, d.center, d.radius);
-          if (!pe || pe->b < o.min_disc_px || !in_image(camera, pose, R, d.center, d.radius, o.border_margin))
-            continue;
-          ++ev.expected;
+          if (!pe) continue;
+          counted = pe->b >= o.min_disc_px && in_image(camera, pose, R, d.center, d.radius, o.border_margin);
+          if (counted) ++ev.expected;
+          // Circles not expected (cut by the border, tiny) are still claimed if
+          // seen, so that they count as explained.
           outer = find(*pe, false);
           if (outer < 0) {
-            ++ev.missed;
+            if (counted) ++ev.missed;
             continue;
           }
-          ++ev.matched;
+          if (counted) ++ev.matched;
           used[outer] = 1;
           ev.matches.push_back(PadMatch{t.id, d.index, false, outer});
         }
@@ -260,19 +263,20 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
             continue;
           }
         }
-        if (!resolvable(ratio, pe->b, o)) continue;
         const auto pi = predict_ellipse(K, pose, d.center, d.inner_radius);
         if (!pi) continue;
-        if (!base) ++ev.expected;
+        const bool visible = resolvable(ratio, pe->b, o);
+        const bool inner_counted = counted && visible;
+        if (inner_counted) ++ev.expected;
         const int inner = seen_hole >= 0 && !used[seen_hole] ? seen_hole : find(*pi, true);
         if (inner < 0) {
           // A disc seen whole without the hole it must have: unless the hole is
           // near the limit of what can be seen, that is no occlusion.
           if (ratio * pe->b >= 1.5 * o.min_hole_px && (1 - ratio) * pe->b >= 1.5 * o.min_ring_px) ++ev.contradictions;
-          else if (!base) ++ev.missed;
+          else if (inner_counted) ++ev.missed;
           continue;
         }
-        if (!base) ++ev.matched;
+        if (inner_counted) ++ev.matched;
         used[inner] = 1;
         ev.matches.push_back(PadMatch{t.id, d.index, true, inner});
       }
