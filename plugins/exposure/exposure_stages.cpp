@@ -17,16 +17,29 @@ namespace exposure {
 class ExposureControl final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
-    detection_ = spec.input<landing::PadDetection>("detection").doc("background level and the image's exposure");
-    command_ = spec.output<landing::ExposureCommand>("command").doc("shutter and gain for the next frames");
+    detection_ = spec.input<landing::PadDetection>("detection")
+                     .doc("background level and the image's exposure");
+    command_ = spec.output<landing::ExposureCommand>("command").doc(
+        "shutter and gain for the next frames");
     const ExposureOptions d;
-    target_ = spec.param<double>("target", d.target).range(1, 254).doc("background level aimed at [grey levels]");
+    target_ = spec.param<double>("target", d.target)
+                  .range(1, 254)
+                  .doc("background level aimed at [grey levels]");
     low_ = spec.param<double>("low", d.low).range(1, 254).doc("dead band: no change from here …");
     high_ = spec.param<double>("high", d.high).range(1, 254).doc("… to here [grey levels]");
-    k_ = spec.param<double>("k", d.k).range(0.01, 1).doc("fraction of the log error corrected per frame");
-    max_step_ = spec.param<double>("max_step", d.max_step).range(1.01, 100).doc("largest exposure change per frame [factor]");
-    min_shutter_ = spec.param<double>("min_shutter_s", d.min_shutter_s).range(1e-7, 1).unit("s").doc("shortest shutter");
-    max_shutter_ = spec.param<double>("max_shutter_s", d.max_shutter_s).range(1e-7, 1).unit("s").doc("longest shutter (motion blur)");
+    k_ = spec.param<double>("k", d.k).range(0.01, 1).doc(
+        "fraction of the log error corrected per frame");
+    max_step_ = spec.param<double>("max_step", d.max_step)
+                    .range(1.01, 100)
+                    .doc("largest exposure change per frame [factor]");
+    min_shutter_ = spec.param<double>("min_shutter_s", d.min_shutter_s)
+                       .range(1e-7, 1)
+                       .unit("s")
+                       .doc("shortest shutter");
+    max_shutter_ = spec.param<double>("max_shutter_s", d.max_shutter_s)
+                       .range(1e-7, 1)
+                       .unit("s")
+                       .doc("longest shutter (motion blur)");
     min_gain_ = spec.param<double>("min_gain", d.min_gain).range(0.01, 1000).doc("least gain");
     max_gain_ = spec.param<double>("max_gain", d.max_gain).range(0.01, 1000).doc("largest gain");
   }
@@ -42,7 +55,8 @@ class ExposureControl final : public alight::Stage {
     o.max_shutter_s = *max_shutter_;
     o.min_gain = *min_gain_;
     o.max_gain = *max_gain_;
-    if (auto problem = o.validate()) return alight::Status::error(std::string("exposure options: ") + *problem);
+    if (auto problem = o.validate())
+      return alight::Status::error(std::string("exposure options: ") + *problem);
     controller_ = ExposureController(o);
     return alight::Status::ok();
   }
@@ -50,8 +64,10 @@ class ExposureControl final : public alight::Stage {
   alight::Status process(alight::Context&) override {
     const landing::PadDetection& d = detection_.get();
     ExposureSettings current{d.shutter_s, d.gain};
-    if (!(current.shutter_s > 0) || !(current.gain > 0)) current = controller_.split(controller_.options().min_shutter_s);
-    if (!std::isfinite(d.background)) return alight::Status::error("background level is not finite");
+    if (!(current.shutter_s > 0) || !(current.gain > 0))
+      current = controller_.split(controller_.options().min_shutter_s);
+    if (!std::isfinite(d.background))
+      return alight::Status::error("background level is not finite");
     const ExposureSettings next = controller_.update(d.background, current);
     landing::ExposureCommand c;
     c.header.stamp = d.header.stamp;
@@ -64,7 +80,8 @@ class ExposureControl final : public alight::Stage {
  private:
   alight::Input<landing::PadDetection> detection_;
   alight::Output<landing::ExposureCommand> command_;
-  alight::Param<double> target_, low_, high_, k_, max_step_, min_shutter_, max_shutter_, min_gain_, max_gain_;
+  alight::Param<double> target_, low_, high_, k_, max_step_, min_shutter_, max_shutter_, min_gain_,
+      max_gain_;
   ExposureController controller_;
 };
 

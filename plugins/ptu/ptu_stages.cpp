@@ -23,21 +23,40 @@ namespace ptu {
 class PtuControl final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
-    detection_ = spec.input<landing::PadDetection>("detection").doc("pad centre in pixels, when found");
+    detection_ =
+        spec.input<landing::PadDetection>("detection").doc("pad centre in pixels, when found");
     ptu_ = spec.input<landing::PtuState>("ptu").doc("measured pan/tilt angles (queue)");
     command_ = spec.output<landing::PtuCommand>("command").doc("where to point");
-    camera_file_ = spec.param<std::string>("camera_file", "").doc("camera calibration (OpenCV YAML)");
+    camera_file_ =
+        spec.param<std::string>("camera_file", "").doc("camera calibration (OpenCV YAML)");
     const PtuOptions d;
-    gain_ = spec.param<double>("gain", d.gain).range(0.01, 1).doc("fraction of the pointing error corrected per image");
-    min_pan_ = spec.param<double>("min_pan", d.min_pan).range(-M_PI, M_PI).unit("rad").doc("pan limit");
-    max_pan_ = spec.param<double>("max_pan", d.max_pan).range(-M_PI, M_PI).unit("rad").doc("pan limit");
-    min_tilt_ = spec.param<double>("min_tilt", d.min_tilt).range(-M_PI, M_PI).unit("rad").doc("tilt limit");
-    max_tilt_ = spec.param<double>("max_tilt", d.max_tilt).range(-M_PI, M_PI).unit("rad").doc("tilt limit");
-    hold_ = spec.param<double>("hold_s", d.hold_s).range(0, 1e6).unit("s").doc("hold after losing the pad, then search");
-    search_tilt_ = spec.param<double>("search_tilt", d.search_tilt).range(-M_PI, M_PI).unit("rad").doc("tilt while searching");
-    search_amplitude_ =
-        spec.param<double>("search_amplitude", d.search_amplitude).range(0, M_PI).unit("rad").doc("pan sweep about the last pan");
-    search_rate_ = spec.param<double>("search_rate", d.search_rate).range(0, 10).unit("rad/s").doc("speed of the sweep");
+    gain_ = spec.param<double>("gain", d.gain)
+                .range(0.01, 1)
+                .doc("fraction of the pointing error corrected per image");
+    min_pan_ =
+        spec.param<double>("min_pan", d.min_pan).range(-M_PI, M_PI).unit("rad").doc("pan limit");
+    max_pan_ =
+        spec.param<double>("max_pan", d.max_pan).range(-M_PI, M_PI).unit("rad").doc("pan limit");
+    min_tilt_ =
+        spec.param<double>("min_tilt", d.min_tilt).range(-M_PI, M_PI).unit("rad").doc("tilt limit");
+    max_tilt_ =
+        spec.param<double>("max_tilt", d.max_tilt).range(-M_PI, M_PI).unit("rad").doc("tilt limit");
+    hold_ = spec.param<double>("hold_s", d.hold_s)
+                .range(0, 1e6)
+                .unit("s")
+                .doc("hold after losing the pad, then search");
+    search_tilt_ = spec.param<double>("search_tilt", d.search_tilt)
+                       .range(-M_PI, M_PI)
+                       .unit("rad")
+                       .doc("tilt while searching");
+    search_amplitude_ = spec.param<double>("search_amplitude", d.search_amplitude)
+                            .range(0, M_PI)
+                            .unit("rad")
+                            .doc("pan sweep about the last pan");
+    search_rate_ = spec.param<double>("search_rate", d.search_rate)
+                       .range(0, 10)
+                       .unit("rad/s")
+                       .doc("speed of the sweep");
     max_extrapolation_ = spec.param<double>("max_extrapolation_s", 0.1)
                              .range(0, 10)
                              .unit("s")
@@ -59,15 +78,18 @@ class PtuControl final : public alight::Stage {
     o.search_tilt = *search_tilt_;
     o.search_amplitude = *search_amplitude_;
     o.search_rate = *search_rate_;
-    if (auto problem = o.validate()) return alight::Status::error(std::string("ptu options: ") + *problem);
+    if (auto problem = o.validate())
+      return alight::Status::error(std::string("ptu options: ") + *problem);
     controller_.emplace(*cam, o);
     return alight::Status::ok();
   }
 
   alight::Status process(alight::Context&) override {
     while (alight::Ref<landing::PtuState> s = ptu_.pop()) {
-      if (!history_.empty() && s->header.stamp.seconds() <= history_.back().stamp_s) continue;  // out of order
-      history_.push_back({s->header.stamp.seconds(), s->pan_rad, s->tilt_rad, s->pan_rate_rad_s, s->tilt_rate_rad_s});
+      if (!history_.empty() && s->header.stamp.seconds() <= history_.back().stamp_s)
+        continue;  // out of order
+      history_.push_back({s->header.stamp.seconds(), s->pan_rad, s->tilt_rad, s->pan_rate_rad_s,
+                          s->tilt_rate_rad_s});
       if (history_.size() > 256) history_.pop_front();
     }
     if (history_.empty()) return alight::Status::error("no PTU angles received yet");
@@ -77,8 +99,10 @@ class PtuControl final : public alight::Stage {
     const auto at = landing::vision::ptu_angles_at(samples_, t, *max_extrapolation_);
     const PanTilt current{history_.back().pan, history_.back().tilt};
     PanTilt next;
-    if (d.found && at) next = controller_->found(t, d.center_px, PanTilt{at->pan, at->tilt});
-    else next = controller_->lost(t, current);
+    if (d.found && at)
+      next = controller_->found(t, d.center_px, PanTilt{at->pan, at->tilt});
+    else
+      next = controller_->lost(t, current);
     landing::PtuCommand c;
     c.header.stamp = d.header.stamp;
     c.pan_rad = next.pan;
@@ -93,8 +117,8 @@ class PtuControl final : public alight::Stage {
   alight::Input<landing::PtuState> ptu_;
   alight::Output<landing::PtuCommand> command_;
   alight::Param<std::string> camera_file_;
-  alight::Param<double> gain_, min_pan_, max_pan_, min_tilt_, max_tilt_, hold_, search_tilt_, search_amplitude_,
-      search_rate_, max_extrapolation_;
+  alight::Param<double> gain_, min_pan_, max_pan_, min_tilt_, max_tilt_, hold_, search_tilt_,
+      search_amplitude_, search_rate_, max_extrapolation_;
   std::optional<PtuController> controller_;
   std::deque<landing::vision::PtuSample> history_;
   std::vector<landing::vision::PtuSample> samples_;
@@ -103,4 +127,5 @@ class PtuControl final : public alight::Stage {
 }  // namespace ptu
 
 ALIGHT_PLUGIN("ptu", "1.0",
-              ALIGHT_STAGE(ptu::PtuControl, "ptu.control", "Points the pan/tilt unit at the pad; holds, then searches"))
+              ALIGHT_STAGE(ptu::PtuControl, "ptu.control",
+                           "Points the pan/tilt unit at the pad; holds, then searches"))

@@ -36,7 +36,9 @@ int usage(const char* problem) {
   return 2;
 }
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 int run(int argc, char** argv) {
   std::string camera_path, pad_path, mode = "full";
@@ -56,7 +58,8 @@ int run(int argc, char** argv) {
     } else if (a == "--pad") {
       if (!value(pad_path)) return usage("--pad needs a file");
     } else if (a == "--mode") {
-      if (!value(mode) || (mode != "paper" && mode != "full")) return usage("--mode is paper or full");
+      if (!value(mode) || (mode != "paper" && mode != "full"))
+        return usage("--mode is paper or full");
     } else if (a.size() > 1 && a[0] == '-') {
       return usage(("unknown option " + a).c_str());
     } else {
@@ -79,7 +82,8 @@ int run(int argc, char** argv) {
     return 1;
   }
   landing::vision::DetectorOptions options;
-  options.mode = mode == "paper" ? landing::vision::DetectorMode::kPaper : landing::vision::DetectorMode::kFull;
+  options.mode = mode == "paper" ? landing::vision::DetectorMode::kPaper
+                                 : landing::vision::DetectorMode::kFull;
   landing::vision::PadDetector detector(*camera, *pad, options);
 
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
@@ -103,16 +107,19 @@ int run(int argc, char** argv) {
       continue;
     }
     if (img.cols != camera->width() || img.rows != camera->height()) {
-      std::fprintf(stderr, "alight detect: %s: image is %dx%d px, the camera %s is %dx%d\n", path.c_str(), img.cols,
-                   img.rows, camera_path.c_str(), camera->width(), camera->height());
+      std::fprintf(stderr, "alight detect: %s: image is %dx%d px, the camera %s is %dx%d\n",
+                   path.c_str(), img.cols, img.rows, camera_path.c_str(), camera->width(),
+                   camera->height());
       failed = true;
       continue;
     }
     // Each image on its own: results do not depend on the order of the files.
     detector.reset();
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = detector.detect({img.data, img.cols, img.rows, static_cast<ptrdiff_t>(img.step)});
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const auto r =
+        detector.detect({img.data, img.cols, img.rows, static_cast<ptrdiff_t>(img.step)});
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     nlohmann::json j;
     j["image"] = path;
     j["found"] = r.found;

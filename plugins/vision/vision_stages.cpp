@@ -24,29 +24,38 @@ class Detector final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
     image_ = spec.input<Image>("image").doc("8-bit grey frames");
-    detection_ = spec.output<PadDetection>("detection").doc("found, triplet, pose of the pad in the camera, levels");
+    detection_ = spec.output<PadDetection>("detection")
+                     .doc("found, triplet, pose of the pad in the camera, levels");
     const DetectorOptions d;
-    camera_file_ = spec.param<std::string>("camera_file", "").doc("camera calibration (OpenCV YAML), required");
-    pad_file_ = spec.param<std::string>("pad_file", "").doc("pad file; empty: the project's default pad");
+    camera_file_ = spec.param<std::string>("camera_file", "")
+                       .doc("camera calibration (OpenCV YAML), required");
+    pad_file_ =
+        spec.param<std::string>("pad_file", "").doc("pad file; empty: the project's default pad");
     mode_ = spec.param<std::string>("mode", "full")
                 .one_of({"paper", "full"})
-                .doc("paper: 3 ellipses, 12 residuals (eq. 3); full: every matched circle, shapes, Huber loss");
+                .doc(
+                    "paper: 3 ellipses, 12 residuals (eq. 3); full: every matched circle, shapes, "
+                    "Huber loss");
     edge_strength_ = spec.param<double>("min_edge_strength", d.contours.min_edge_strength)
                          .range(1, 255)
                          .doc("least contrast across a contour [grey levels]");
-    fixed_threshold_ = spec.param<double>("fixed_threshold", 0.0)
-                           .range(0, 255)
-                           .doc("binarise at this level always; 0: from the pad's intensities [grey levels]");
-    threshold_ratio_ = spec.param<double>("search_threshold_ratio", d.surface.threshold_ratio)
-                           .range(0.05, 0.95)
-                           .doc("threshold as a fraction of the brightest surface before the pad is found");
+    fixed_threshold_ =
+        spec.param<double>("fixed_threshold", 0.0)
+            .range(0, 255)
+            .doc("binarise at this level always; 0: from the pad's intensities [grey levels]");
+    threshold_ratio_ =
+        spec.param<double>("search_threshold_ratio", d.surface.threshold_ratio)
+            .range(0.05, 0.95)
+            .doc("threshold as a fraction of the brightest surface before the pad is found");
     min_length_ = spec.param<int>("min_contour_length", static_cast<int>(d.contours.min_length))
                       .range(4, 100000)
                       .doc("shortest contour kept [cracks]");
     max_length_ = spec.param<int>("max_contour_length", static_cast<int>(d.contours.max_length))
                       .range(4, 10000000)
                       .doc("longest contour kept [cracks]");
-    huber_ = spec.param<double>("huber", d.huber).range(0, 100).doc("Huber loss scale in full mode [σ]; 0: none");
+    huber_ = spec.param<double>("huber", d.huber)
+                 .range(0, 100)
+                 .doc("Huber loss scale in full mode [σ]; 0: none");
     hold_frames_ = spec.param<int>("hold_frames", d.hold_frames)
                        .range(0, 100000)
                        .doc("keep the pattern's threshold this many frames after losing the pad");
@@ -57,7 +66,8 @@ class Detector final : public alight::Stage {
     std::string error;
     auto cam = CameraModel::load(ctx.resolve_path(*camera_file_), error);
     if (!cam) return alight::Status::error(error);
-    const std::string pad_path = pad_file_->empty() ? Pad::default_path() : ctx.resolve_path(*pad_file_);
+    const std::string pad_path =
+        pad_file_->empty() ? Pad::default_path() : ctx.resolve_path(*pad_file_);
     auto pad = Pad::load(pad_path, error);
     if (!pad) return alight::Status::error(error);
     DetectorOptions o;
@@ -85,11 +95,13 @@ class Detector final : public alight::Stage {
     if (img.width != cam.width() || img.height != cam.height() ||
         img.pixels.size() != static_cast<size_t>(img.width) * static_cast<size_t>(img.height)) {
       detection_.send(std::move(out));
-      return alight::Status::error("image of " + std::to_string(img.width) + "x" + std::to_string(img.height) +
-                                   " px (" + std::to_string(img.pixels.size()) + " bytes) for a camera of " +
-                                   std::to_string(cam.width()) + "x" + std::to_string(cam.height()));
+      return alight::Status::error(
+          "image of " + std::to_string(img.width) + "x" + std::to_string(img.height) + " px (" +
+          std::to_string(img.pixels.size()) + " bytes) for a camera of " +
+          std::to_string(cam.width()) + "x" + std::to_string(cam.height()));
     }
-    const DetectionResult r = detector_->detect(GreyView{img.pixels.data(), img.width, img.height, img.width});
+    const DetectionResult r =
+        detector_->detect(GreyView{img.pixels.data(), img.width, img.height, img.width});
     out.found = r.found;
     out.background = r.background;
     out.threshold = r.threshold;
@@ -126,14 +138,19 @@ class Detector final : public alight::Stage {
 class ToBody final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
-    detection_ = spec.input<PadDetection>("detection").doc("pad in camera, stamped with the exposure");
+    detection_ =
+        spec.input<PadDetection>("detection").doc("pad in camera, stamped with the exposure");
     ptu_ = spec.input<PtuState>("ptu").doc("measured pan/tilt angles (queue)");
-    pose_ = spec.output<VisionPose>("pose").doc("body position and attitude in n, with covariances");
+    pose_ =
+        spec.output<VisionPose>("pose").doc("body position and attitude in n, with covariances");
     offset_ = spec.param<std::vector<double>>("camera_offset_m", std::vector<double>{0.3, 0.0, 0.5})
                   .size(3)
                   .unit("m")
                   .doc("camera (PTU centre) in the body frame, FRD");
-    ptu_sigma_ = spec.param<double>("ptu_sigma_rad", 5e-4).range(0, 1).unit("rad").doc("noise of each PTU angle (1σ)");
+    ptu_sigma_ = spec.param<double>("ptu_sigma_rad", 5e-4)
+                     .range(0, 1)
+                     .unit("rad")
+                     .doc("noise of each PTU angle (1σ)");
     max_extrapolation_ = spec.param<double>("max_extrapolation_s", 0.05)
                              .range(0, 10)
                              .unit("s")
@@ -144,7 +161,8 @@ class ToBody final : public alight::Stage {
   alight::Status process(alight::Context&) override {
     while (alight::Ref<PtuState> s = ptu_.pop()) {
       if (!history_.empty() && s->header.stamp.seconds() <= history_.back().stamp_s) continue;
-      history_.push_back({s->header.stamp.seconds(), s->pan_rad, s->tilt_rad, s->pan_rate_rad_s, s->tilt_rate_rad_s});
+      history_.push_back({s->header.stamp.seconds(), s->pan_rad, s->tilt_rad, s->pan_rate_rad_s,
+                          s->tilt_rate_rad_s});
       while (static_cast<int>(history_.size()) > *history_size_) history_.pop_front();
     }
     const PadDetection& d = detection_.get();
@@ -158,8 +176,9 @@ class ToBody final : public alight::Stage {
     const auto at = ptu_angles_at(samples_, d.header.stamp.seconds(), *max_extrapolation_);
     if (!at) {
       pose_.send(std::move(out));
-      return alight::Status::error("no PTU angles around the exposure at " + std::to_string(d.header.stamp.seconds()) +
-                                   " s (" + std::to_string(history_.size()) + " samples kept)");
+      return alight::Status::error("no PTU angles around the exposure at " +
+                                   std::to_string(d.header.stamp.seconds()) + " s (" +
+                                   std::to_string(history_.size()) + " samples kept)");
     }
     const Eigen::Vector3d offset((*offset_)[0], (*offset_)[1], (*offset_)[2]);
     const VehiclePose v = vehicle_pose(d.rvec_c_p, d.t_c_p, d.covariance, *at, *ptu_sigma_, offset);
@@ -185,10 +204,12 @@ class ToBody final : public alight::Stage {
 
 }  // namespace landing::vision
 
-ALIGHT_PLUGIN("vision", "1.0",
-              ALIGHT_STAGE(landing::vision::Detector, "vision.detector",
-                           "Finds the pad in each image: triplet, pose in the camera, covariance"),
-              ALIGHT_STAGE(landing::vision::ToBody, "vision.to_body",
-                           "Vehicle pose in n from the pad's pose, the PTU angles at exposure and the mount"))
+ALIGHT_PLUGIN(
+    "vision", "1.0",
+    ALIGHT_STAGE(landing::vision::Detector, "vision.detector",
+                 "Finds the pad in each image: triplet, pose in the camera, covariance"),
+    ALIGHT_STAGE(landing::vision::ToBody, "vision.to_body",
+                 "Vehicle pose in n from the pad's pose, the PTU angles at exposure and the mount"))
 
-ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("detect", "find the pad in image files, one JSON line each", &detect_main))
+ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("detect", "find the pad in image files, one JSON line each",
+                                      &detect_main))

@@ -30,7 +30,8 @@ Frames make_frames(const landing::Pad& pad, int width, int height) {
     for (double el : {40.0, 65.0, 85.0}) {
       synth::Scene scene;
       scene.seed = seed++;
-      f.images.push_back(synth::render(f.camera, pad, synth::look_at(d, el * deg, (17 + 40 * seed) * deg), scene));
+      f.images.push_back(
+          synth::render(f.camera, pad, synth::look_at(d, el * deg, (17 + 40 * seed) * deg), scene));
     }
   return f;
 }

@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--mode" && i + 1 < argc) {
       const std::string m = argv[++i];
-      options.mode = m == "paper" ? landing::vision::DetectorMode::kPaper : landing::vision::DetectorMode::kFull;
+      options.mode = m == "paper" ? landing::vision::DetectorMode::kPaper
+                                  : landing::vision::DetectorMode::kFull;
     } else if (a == "--size" && i + 1 < argc) {
       if (std::sscanf(argv[++i], "%dx%d", &width, &height) != 2) return 2;
     } else if (a == "--random" && i + 1 < argc) {
@@ -61,7 +62,8 @@ int main(int argc, char** argv) {
       const double el = (25 + 65 * u(rng)) * deg, az = 2 * M_PI * u(rng), roll = 2 * M_PI * u(rng);
       // Aim somewhere within ±35 % of the field of view of the pad centre.
       const double half = 0.5 * camera.width() / camera.fx();
-      const Eigen::Vector3d target((2 * u(rng) - 1) * 0.35 * half * d, (2 * u(rng) - 1) * 0.35 * half * d, 0);
+      const Eigen::Vector3d target((2 * u(rng) - 1) * 0.35 * half * d,
+                                   (2 * u(rng) - 1) * 0.35 * half * d, 0);
       const auto truth = synth::look_at(d, el, az, roll, target);
       synth::Scene s = scene;
       s.seed = 1000 + i;
@@ -72,7 +74,9 @@ int main(int argc, char** argv) {
       const auto r = detector.detect(synth::view(img));
       in_view += whole;
       if (!r.found) {
-        if (whole && verbose) std::printf("   missed d %.2f el %.0f az %.0f roll %.0f\n", d, el / deg, az / deg, roll / deg);
+        if (whole && verbose)
+          std::printf("   missed d %.2f el %.0f az %.0f roll %.0f\n", d, el / deg, az / deg,
+                      roll / deg);
         continue;
       }
       found += whole;
@@ -80,30 +84,39 @@ int main(int argc, char** argv) {
       const double a = synth::rotation_error(r.pose.pose.R(), truth.R());
       if (p > 0.1 || a > 5 * deg) {
         ++wrong;
-        if (verbose) std::printf("   WRONG d %.2f el %.0f az %.0f roll %.0f\n", d, el / deg, az / deg, roll / deg);
+        if (verbose)
+          std::printf("   WRONG d %.2f el %.0f az %.0f roll %.0f\n", d, el / deg, az / deg,
+                      roll / deg);
       }
       pos.push_back(p);
       att.push_back(a);
     }
-    std::printf("random: %d views, %d with a whole triplet, detected %.1f %%, %d wrong, position error median %.3f %% "
-                "p95 %.3f %%, attitude median %.3f° p95 %.3f°\n",
-                random, in_view, 100.0 * found / std::max(in_view, 1), wrong, 100 * synth::quantile(pos, 0.5),
-                100 * synth::quantile(pos, 0.95), synth::quantile(att, 0.5) / deg, synth::quantile(att, 0.95) / deg);
+    std::printf(
+        "random: %d views, %d with a whole triplet, detected %.1f %%, %d wrong, position error "
+        "median %.3f %% "
+        "p95 %.3f %%, attitude median %.3f° p95 %.3f°\n",
+        random, in_view, 100.0 * found / std::max(in_view, 1), wrong,
+        100 * synth::quantile(pos, 0.5), 100 * synth::quantile(pos, 0.95),
+        synth::quantile(att, 0.5) / deg, synth::quantile(att, 0.95) / deg);
     return 0;
   }
-  std::printf("%-8s %-6s %6s %6s %8s %10s %10s %9s %9s\n", "dist_m", "cases", "inview", "found", "wrong",
-              "med_pos_%", "p95_pos_%", "med_att", "p95_att");
+  std::printf("%-8s %-6s %6s %6s %8s %10s %10s %9s %9s\n", "dist_m", "cases", "inview", "found",
+              "wrong", "med_pos_%", "p95_pos_%", "med_att", "p95_att");
   std::vector<synth::Outcome> all;
   for (double d : distances) {
     std::vector<synth::Outcome> out;
-    const auto s = synth::evaluate(camera, *pad, synth::grid({d}, elevations, azimuths), options, scene, &out);
-    std::printf("%-8.1f %-6d %6d %6d %8d %10.3f %10.3f %9.3f %9.3f\n", d, s.cases, s.in_view, s.found_in_view, s.wrong,
-                100 * s.median_position, 100 * s.p95_position, s.median_attitude / deg, s.p95_attitude / deg);
+    const auto s =
+        synth::evaluate(camera, *pad, synth::grid({d}, elevations, azimuths), options, scene, &out);
+    std::printf("%-8.1f %-6d %6d %6d %8d %10.3f %10.3f %9.3f %9.3f\n", d, s.cases, s.in_view,
+                s.found_in_view, s.wrong, 100 * s.median_position, 100 * s.p95_position,
+                s.median_attitude / deg, s.p95_attitude / deg);
     if (verbose)
       for (const auto& o : out)
-        std::printf("   d %.1f el %.0f az %.0f view %d found %d k %d pos %.3f%% att %.3f rms %.3f%s\n", o.view.distance,
-                    o.view.elevation / deg, o.view.azimuth / deg, o.triplet_in_view, o.found, o.triplet,
-                    100 * o.position_error, o.attitude_error / deg, o.rms_px, o.wrong ? " WRONG" : "");
+        std::printf(
+            "   d %.1f el %.0f az %.0f view %d found %d k %d pos %.3f%% att %.3f rms %.3f%s\n",
+            o.view.distance, o.view.elevation / deg, o.view.azimuth / deg, o.triplet_in_view,
+            o.found, o.triplet, 100 * o.position_error, o.attitude_error / deg, o.rms_px,
+            o.wrong ? " WRONG" : "");
     all.insert(all.end(), out.begin(), out.end());
   }
   std::vector<double> pos, att;
@@ -117,9 +130,12 @@ int main(int argc, char** argv) {
       att.push_back(o.attitude_error);
     }
   }
-  std::printf("all: %zu cases, detection %.1f %% of %d in view, %d wrong, position error median %.3f %% p95 %.3f %%, "
-              "attitude median %.3f° p95 %.3f°\n",
-              all.size(), 100.0 * found / std::max(in_view, 1), in_view, wrong, 100 * synth::quantile(pos, 0.5),
-              100 * synth::quantile(pos, 0.95), synth::quantile(att, 0.5) / deg, synth::quantile(att, 0.95) / deg);
+  std::printf(
+      "all: %zu cases, detection %.1f %% of %d in view, %d wrong, position error median %.3f %% "
+      "p95 %.3f %%, "
+      "attitude median %.3f° p95 %.3f°\n",
+      all.size(), 100.0 * found / std::max(in_view, 1), in_view, wrong,
+      100 * synth::quantile(pos, 0.5), 100 * synth::quantile(pos, 0.95),
+      synth::quantile(att, 0.5) / deg, synth::quantile(att, 0.95) / deg);
   return 0;
 }

@@ -28,8 +28,10 @@ TEST(Conic, EllipseAndConicRoundTrip) {
     EXPECT_NEAR(es.eigenvalues()[0], e.b, kTight);
     EXPECT_NEAR(es.eigenvalues()[1], e.a, kTight);
   }
-  EXPECT_FALSE(ellipse_from_conic(Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix()));  // hyperbola
-  EXPECT_FALSE(ellipse_from_conic(Eigen::Vector3d(1, 1, 1).asDiagonal().toDenseMatrix()));    // imaginary
+  EXPECT_FALSE(
+      ellipse_from_conic(Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix()));  // hyperbola
+  EXPECT_FALSE(
+      ellipse_from_conic(Eigen::Vector3d(1, 1, 1).asDiagonal().toDenseMatrix()));  // imaginary
 }
 
 TEST(Conic, ProjectedConicHoldsEveryProjectedPointOfTheCircle) {
@@ -43,7 +45,8 @@ TEST(Conic, ProjectedConicHoldsEveryProjectedPointOfTheCircle) {
     std::vector<Eigen::Vector2d> pts;
     for (int i = 0; i < 36; ++i) {
       const double a = i * M_PI / 18;
-      const Eigen::Vector3d u = H * Eigen::Vector3d(c.x() + r * std::cos(a), c.y() + r * std::sin(a), 1);
+      const Eigen::Vector3d u =
+          H * Eigen::Vector3d(c.x() + r * std::cos(a), c.y() + r * std::sin(a), 1);
       pts.push_back(u.hnormalized());
     }
     EXPECT_LT(rms_sampson_distance(pts, C), 1e-9);
@@ -76,7 +79,8 @@ TEST(Conic, EllipseCentreIsNotTheProjectedCircleCentre) {
   const Eigen::Matrix3d K = landing::CameraModel::pinhole(384, 288, 412, 412, 191.5, 143.5).K();
   const double off = 20 * M_PI / 180;
   // Look 20° beside the disc: the target is displaced along the ground.
-  const PadPose pose = synth::look_at(2.0, 60 * M_PI / 180, 0, 0, Eigen::Vector3d(0, 2.0 * std::tan(off), 0));
+  const PadPose pose =
+      synth::look_at(2.0, 60 * M_PI / 180, 0, 0, Eigen::Vector3d(0, 2.0 * std::tan(off), 0));
   const Eigen::Matrix3d H = plane_homography(K, pose);
   const auto e = ellipse_from_conic(map_conic(circle_conic({0, 0}, 0.32), H));
   ASSERT_TRUE(e);

@@ -11,7 +11,9 @@ namespace {
 
 using namespace landing::vision;
 
-GreyView view(const cv::Mat& m) { return GreyView{m.data, m.cols, m.rows, static_cast<ptrdiff_t>(m.step)}; }
+GreyView view(const cv::Mat& m) {
+  return GreyView{m.data, m.cols, m.rows, static_cast<ptrdiff_t>(m.step)};
+}
 
 ContourExtractorOptions permissive() {
   ContourExtractorOptions o;
@@ -82,10 +84,10 @@ TEST(ContourExtractor, FindsAsManyBoundariesAsOpenCvOnRandomBlobs) {
 
 TEST(ContourExtractor, DropsBorderWeakShortAndLongContours) {
   cv::Mat img(40, 60, CV_8U, cv::Scalar(200));
-  img(cv::Rect(0, 10, 6, 6)).setTo(10);     // touches the border
-  img(cv::Rect(20, 10, 6, 6)).setTo(190);   // weak: 10 levels below the background
-  img(cv::Rect(40, 10, 2, 2)).setTo(10);    // short: 8 cracks
-  img(cv::Rect(30, 25, 8, 8)).setTo(10);    // kept: 32 cracks
+  img(cv::Rect(0, 10, 6, 6)).setTo(10);    // touches the border
+  img(cv::Rect(20, 10, 6, 6)).setTo(190);  // weak: 10 levels below the background
+  img(cv::Rect(40, 10, 2, 2)).setTo(10);   // short: 8 cracks
+  img(cv::Rect(30, 25, 8, 8)).setTo(10);   // kept: 32 cracks
   ContourExtractorOptions o;
   o.min_edge_strength = 16;
   o.min_length = 12;
@@ -112,8 +114,9 @@ TEST(ContourExtractor, SubpixelPointsLieOnASmoothDiscEdge) {
   const double cx = 40.37, cy = 31.81, r = 12.3;
   const int S = 16;
   cv::Mat big(64 * S, 80 * S, CV_8U, cv::Scalar(200)), img;
-  cv::circle(big, cv::Point(static_cast<int>(std::lround(((cx + 0.5) * S - 0.5) * 256)),
-                            static_cast<int>(std::lround(((cy + 0.5) * S - 0.5) * 256))),
+  cv::circle(big,
+             cv::Point(static_cast<int>(std::lround(((cx + 0.5) * S - 0.5) * 256)),
+                       static_cast<int>(std::lround(((cy + 0.5) * S - 0.5) * 256))),
              static_cast<int>(std::lround(r * S * 256)), cv::Scalar(20), -1, cv::LINE_8, 8);
   cv::resize(big, img, cv::Size(80, 64), 0, 0, cv::INTER_AREA);
   ContourExtractor ex;

@@ -62,7 +62,8 @@ TEST(ExposureController, UsesShutterFirstThenGain) {
 }
 
 TEST(PtuController, CentringAnglesPutTheOpticalAxisOnThePixel) {
-  const auto cam = landing::CameraModel::pinhole(384, 288, 463.5, 463.5, 191.5, 143.5, {-0.08, 0.015, 0.0005, -0.0003, 0});
+  const auto cam = landing::CameraModel::pinhole(384, 288, 463.5, 463.5, 191.5, 143.5,
+                                                 {-0.08, 0.015, 0.0005, -0.0003, 0});
   ptu::PtuController c(cam);
   const ptu::PanTilt at{0.3, 0.7};
   const Eigen::Vector3d target_b(4.0, 3.5, 6.0);  // a point in the body frame

@@ -33,7 +33,8 @@ std::string slurp(const fs::path& p) {
 
 Result alight(const std::string& args, const fs::path& dir) {
   const fs::path out = dir / "out", err = dir / "err";
-  const int status = std::system((std::string(ALIGHT_BIN) + " " + args + " >" + out.string() + " 2>" + err.string()).c_str());
+  const int status = std::system(
+      (std::string(ALIGHT_BIN) + " " + args + " >" + out.string() + " 2>" + err.string()).c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }
 
@@ -60,10 +61,12 @@ const std::string kCamera = ALIGHT_SOURCE_DIR "/cameras/default_384x288.yaml";
 TEST_F(DetectCommand, PrintsOneJsonLinePerImage) {
   const auto cam = synth::scaled_camera(384, 288);
   const synth::PadPose truth = synth::look_at(6, 1.0, 0.4);
-  cv::imwrite((dir_ / "pad.png").string(), synth::render(cam, synth::default_pad(), truth, synth::Scene{}));
+  cv::imwrite((dir_ / "pad.png").string(),
+              synth::render(cam, synth::default_pad(), truth, synth::Scene{}));
   synth::Scene empty;
   empty.draw_pad = false;
-  cv::imwrite((dir_ / "ground.png").string(), synth::render(cam, synth::default_pad(), truth, empty));
+  cv::imwrite((dir_ / "ground.png").string(),
+              synth::render(cam, synth::default_pad(), truth, empty));
   const std::string pad = (dir_ / "pad.png").string(), ground = (dir_ / "ground.png").string();
   const Result r = alight("detect --camera " + kCamera + " " + pad + " " + ground, dir_);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -74,7 +77,8 @@ TEST_F(DetectCommand, PrintsOneJsonLinePerImage) {
   EXPECT_EQ(v[0]["triplet"], 4);
   ASSERT_EQ(v[0]["tvec"].size(), 3u);
   ASSERT_EQ(v[0]["rvec"].size(), 3u);
-  const Eigen::Vector3d c(v[0]["camera_position_m"][0], v[0]["camera_position_m"][1], v[0]["camera_position_m"][2]);
+  const Eigen::Vector3d c(v[0]["camera_position_m"][0], v[0]["camera_position_m"][1],
+                          v[0]["camera_position_m"][2]);
   EXPECT_LT((c - truth.camera_position()).norm(), 0.03);
   const Eigen::Vector3d t(v[0]["tvec"][0], v[0]["tvec"][1], v[0]["tvec"][2]);
   EXPECT_LT((t - truth.t).norm(), 0.03);
@@ -91,8 +95,9 @@ TEST_F(DetectCommand, PrintsOneJsonLinePerImage) {
 
 TEST_F(DetectCommand, ReportsBadFilesAndGoesOn) {
   const auto cam = synth::scaled_camera(384, 288);
-  cv::imwrite((dir_ / "pad.png").string(),
-              synth::render(cam, synth::default_pad(), synth::look_at(4, 1.2, 2.0), synth::Scene{}));
+  cv::imwrite(
+      (dir_ / "pad.png").string(),
+      synth::render(cam, synth::default_pad(), synth::look_at(4, 1.2, 2.0), synth::Scene{}));
   std::ofstream((dir_ / "junk.png").string()) << "not an image";
   cv::imwrite((dir_ / "small.png").string(), cv::Mat(100, 100, CV_8U, cv::Scalar(128)));
   const std::string junk = (dir_ / "junk.png").string(), missing = (dir_ / "missing.png").string();
@@ -114,7 +119,8 @@ TEST_F(DetectCommand, BadCalibrationOrPadFileIsAnErrorNamingIt) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("cam.yaml: missing 'image_height'"), std::string::npos) << r.err;
   std::ofstream((dir_ / "pad.xml").string()) << "<pad name=\"x\"/>";
-  const Result p = alight("detect --camera " + kCamera + " --pad " + (dir_ / "pad.xml").string() + " x.png", dir_);
+  const Result p = alight(
+      "detect --camera " + kCamera + " --pad " + (dir_ / "pad.xml").string() + " x.png", dir_);
   EXPECT_EQ(p.exit_code, 1);
   EXPECT_NE(p.err.find("pad.xml"), std::string::npos) << p.err;
 }

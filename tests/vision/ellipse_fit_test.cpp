@@ -8,8 +8,8 @@ namespace {
 
 using namespace landing::vision;
 
-std::vector<Eigen::Vector2d> ellipse_points(const Ellipse& e, int n, double noise, std::mt19937& rng,
-                                            double arc = 2 * M_PI) {
+std::vector<Eigen::Vector2d> ellipse_points(const Ellipse& e, int n, double noise,
+                                            std::mt19937& rng, double arc = 2 * M_PI) {
   std::normal_distribution<double> g(0, noise);
   std::vector<Eigen::Vector2d> pts;
   const double c = std::cos(e.angle), s = std::sin(e.angle);

@@ -21,7 +21,8 @@ struct Tally {
   int frames = 0, found = 0, wrong = 0;
 };
 
-void run(Tally& t, const landing::CameraModel& cam, const PadPose& truth, const synth::Scene& scene) {
+void run(Tally& t, const landing::CameraModel& cam, const PadPose& truth,
+         const synth::Scene& scene) {
   PadDetector det(cam, default_pad());
   const cv::Mat img = synth::render(cam, default_pad(), truth, scene);
   // Two frames: the second at the threshold the first one learnt.
@@ -30,8 +31,11 @@ void run(Tally& t, const landing::CameraModel& cam, const PadPose& truth, const 
     ++t.frames;
     if (!r.found) continue;
     ++t.found;
-    const double pos = (r.pose.pose.camera_position() - truth.camera_position()).norm() / truth.t.norm();
-    if (!scene.draw_pad || pos > 0.05 || synth::rotation_error(r.pose.pose.R(), truth.R()) > 3 * kDeg) ++t.wrong;
+    const double pos =
+        (r.pose.pose.camera_position() - truth.camera_position()).norm() / truth.t.norm();
+    if (!scene.draw_pad || pos > 0.05 ||
+        synth::rotation_error(r.pose.pose.R(), truth.R()) > 3 * kDeg)
+      ++t.wrong;
   }
 }
 
@@ -46,7 +50,8 @@ TEST(FalsePositives, NoPadNoDetection) {
     scene.seed = 50 + i;
     // Bright patches (the brightest surface is no pad) and dark blobs.
     for (int k = 0; k < 6; ++k)
-      scene.shadows.push_back({{{u(rng), u(rng)}, {u(rng), u(rng)}, {u(rng), u(rng)}}, k % 2 ? 2.1 : 0.3});
+      scene.shadows.push_back(
+          {{{u(rng), u(rng)}, {u(rng), u(rng)}, {u(rng), u(rng)}}, k % 2 ? 2.1 : 0.3});
     run(t, cam, synth::look_at(4 + i, (30 + 5 * i) * kDeg, i), scene);
   }
   EXPECT_EQ(t.found, 0);
@@ -61,8 +66,8 @@ TEST(FalsePositives, RandomCirclesNoDetection) {
     scene.draw_pad = false;
     scene.seed = 100 + i;
     const double range = 2 + i % 8;
-    std::uniform_real_distribution<double> pos(-0.35 * range, 0.35 * range), radius(0.01 * range, 0.05 * range),
-        ratio(0.15, 0.75), level(0, 1);
+    std::uniform_real_distribution<double> pos(-0.35 * range, 0.35 * range),
+        radius(0.01 * range, 0.05 * range), ratio(0.15, 0.75), level(0, 1);
     for (int k = 0; k < 30; ++k) {
       synth::GroundDisc d;
       d.center = {pos(rng), pos(rng)};
@@ -70,7 +75,10 @@ TEST(FalsePositives, RandomCirclesNoDetection) {
       d.level = 10 + 40 * level(rng);
       // Holes, many of them at the pad's own ratios.
       const double r = level(rng);
-      d.inner_radius = r < 0.3 ? 0 : r < 0.55 ? 0.30 * d.radius : r < 0.8 ? 0.55 * d.radius : ratio(rng) * d.radius;
+      d.inner_radius = r < 0.3    ? 0
+                       : r < 0.55 ? 0.30 * d.radius
+                       : r < 0.8  ? 0.55 * d.radius
+                                  : ratio(rng) * d.radius;
       d.inner_level = 170 + 40 * level(rng);
       scene.discs.push_back(d);
     }
@@ -127,11 +135,13 @@ TEST(FalsePositives, TheHelicoptersShadowOverThePadGivesNoWrongPose) {
         synth::Scene scene;
         scene.seed = seed++;
         // A fuselage-and-rotor shadow: a long blob and a disc of shade.
-        scene.shadows.push_back({{{shift - 0.9, -0.2}, {shift + 0.9, -0.1}, {shift + 0.9, 0.25}, {shift - 0.9, 0.2}},
-                                 0.4});
+        scene.shadows.push_back(
+            {{{shift - 0.9, -0.2}, {shift + 0.9, -0.1}, {shift + 0.9, 0.25}, {shift - 0.9, 0.2}},
+             0.4});
         std::vector<Eigen::Vector2d> rotor;
         for (int i = 0; i < 24; ++i)
-          rotor.emplace_back(shift + 0.7 * std::cos(i * M_PI / 12), 0.1 + 0.7 * std::sin(i * M_PI / 12));
+          rotor.emplace_back(shift + 0.7 * std::cos(i * M_PI / 12),
+                             0.1 + 0.7 * std::sin(i * M_PI / 12));
         scene.shadows.push_back({rotor, 0.75});
         run(t, cam, synth::look_at(d, 70 * kDeg, az * kDeg), scene);
       }

@@ -32,7 +32,8 @@ TEST(NoiseModel, PredictsTheExtractorsCentreAndAxisErrors) {
         for (const PadMatch& m : r.matches) {
           const MeasuredEllipse& e = det.ellipses()[m.ellipse];
           const landing::PadDisc& pd = default_pad().triplets()[m.triplet].discs[m.disc];
-          const auto p = predict_ellipse(cam.K(), truth, pd.center, m.inner ? pd.inner_radius : pd.radius);
+          const auto p =
+              predict_ellipse(cam.K(), truth, pd.center, m.inner ? pd.inner_radius : pd.radius);
           ASSERT_TRUE(p);
           zc.push_back((e.fit.ellipse.center.x() - p->center.x()) / e.sigma_center);
           zc.push_back((e.fit.ellipse.center.y() - p->center.y()) / e.sigma_center);

@@ -30,7 +30,8 @@ void expect_targets(const synth::Summary& s) {
 
 TEST(PadDetector, MeetsTheAccuracyTargetsOverTheEnvelopeInFullMode) {
   DetectorOptions o;
-  const auto s = synth::evaluate(synth::scaled_camera(384, 288), default_pad(), envelope(), o, synth::Scene{});
+  const auto s =
+      synth::evaluate(synth::scaled_camera(384, 288), default_pad(), envelope(), o, synth::Scene{});
   expect_targets(s);
   RecordProperty("median_position_percent", std::to_string(100 * s.median_position));
 }
@@ -38,13 +39,15 @@ TEST(PadDetector, MeetsTheAccuracyTargetsOverTheEnvelopeInFullMode) {
 TEST(PadDetector, MeetsTheAccuracyTargetsOverTheEnvelopeInPaperMode) {
   DetectorOptions o;
   o.mode = DetectorMode::kPaper;
-  const auto s = synth::evaluate(synth::scaled_camera(384, 288), default_pad(), envelope(), o, synth::Scene{});
+  const auto s =
+      synth::evaluate(synth::scaled_camera(384, 288), default_pad(), envelope(), o, synth::Scene{});
   expect_targets(s);
 }
 
 TEST(PadDetector, FullModeUsesMoreConicsAndPaperModeThree) {
   const auto cam = synth::scaled_camera(384, 288);
-  const cv::Mat img = synth::render(cam, default_pad(), synth::look_at(5, 60 * kDeg, 0.3), synth::Scene{});
+  const cv::Mat img =
+      synth::render(cam, default_pad(), synth::look_at(5, 60 * kDeg, 0.3), synth::Scene{});
   DetectorOptions paper;
   paper.mode = DetectorMode::kPaper;
   PadDetector a(cam, default_pad(), paper), b(cam, default_pad());
@@ -90,15 +93,17 @@ TEST(PadDetector, ReportsThePadCentreInPixelsAndAConsistentCovariance) {
   EXPECT_LT((r.center_px - *cam.project(truth.t)).norm(), 0.2);
   // The error is plausible for the covariance (a loose 4σ check per axis).
   const Eigen::Vector3d dt = r.pose.pose.t - truth.t;
-  for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(dt[i]), 4 * std::sqrt(r.pose.covariance(3 + i, 3 + i)) + 1e-3);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_LT(std::abs(dt[i]), 4 * std::sqrt(r.pose.covariance(3 + i, 3 + i)) + 1e-3);
   EXPECT_GT(r.pose.covariance.determinant(), 0);
 }
 
 TEST(PadDetector, WorksAtEveryBenchmarkResolution) {
   for (auto [w, h] : {std::pair{640, 480}, {1280, 720}, {1920, 1080}}) {
     const auto cam = synth::scaled_camera(w, h);
-    const auto s = synth::evaluate(cam, default_pad(), synth::grid({2, 8, 20}, {35 * kDeg, 80 * kDeg}, {0.5}),
-                                   DetectorOptions{}, synth::Scene{});
+    const auto s =
+        synth::evaluate(cam, default_pad(), synth::grid({2, 8, 20}, {35 * kDeg, 80 * kDeg}, {0.5}),
+                        DetectorOptions{}, synth::Scene{});
     EXPECT_EQ(s.found_in_view, s.in_view) << w;
     EXPECT_EQ(s.wrong, 0) << w;
     EXPECT_LE(s.median_position, 0.003) << w;

@@ -15,7 +15,7 @@ using namespace landing::vision;
 using synth::default_pad;
 
 constexpr double kDeg = M_PI / 180;
-constexpr double kMaxPositionError = 0.05;     // of the range: beyond, the identification was wrong
+constexpr double kMaxPositionError = 0.05;  // of the range: beyond, the identification was wrong
 constexpr double kMaxAttitudeError = 3 * kDeg;
 
 struct Check {
@@ -61,7 +61,8 @@ TEST(PadIdentifier, TheLargestWholeTripletIsIdentifiedAtEveryScale) {
   // Close enough that triplet k is the largest entirely in the image, the
   // bigger ones cut by its border.
   const auto cam = synth::scaled_camera(384, 288);
-  const double half_height = 0.5 * cam.height() / cam.fy();  // tan of half the vertical field of view
+  const double half_height =
+      0.5 * cam.height() / cam.fy();  // tan of half the vertical field of view
   for (int k = 0; k < 5; ++k)
     for (double az : {20.0, 140.0, 260.0}) {
       const landing::PadTriplet& t = default_pad().triplets()[k];
@@ -91,7 +92,9 @@ TEST(PadIdentifier, MirroredImagesAreNotTakenForThePad) {
       for (int flip : {0, 1}) {
         synth::Scene scene;
         scene.seed = seed++;
-        cv::Mat img = synth::render(cam, default_pad(), synth::look_at(d, 60 * kDeg, az * kDeg), scene), mirrored;
+        cv::Mat img = synth::render(cam, default_pad(), synth::look_at(d, 60 * kDeg, az * kDeg),
+                                    scene),
+                mirrored;
         cv::flip(img, mirrored, flip);
         PadDetector det(cam, default_pad());
         found += det.detect(synth::view(mirrored)).found;
@@ -107,8 +110,9 @@ TEST(PadIdentifier, NeighbourTripletsAreNotConfusedAtTheImageBorder) {
   int seed = 300;
   for (double d : {8.0, 11.0, 14.0})
     for (double az : {0.0, 90.0, 180.0, 270.0})
-      for (const Eigen::Vector3d& target : {Eigen::Vector3d(0.9, 0.7, 0), Eigen::Vector3d(-0.8, 0.9, 0),
-                                            Eigen::Vector3d(1.2, -1.0, 0)}) {
+      for (const Eigen::Vector3d& target :
+           {Eigen::Vector3d(0.9, 0.7, 0), Eigen::Vector3d(-0.8, 0.9, 0),
+            Eigen::Vector3d(1.2, -1.0, 0)}) {
         synth::Scene scene;
         scene.seed = seed++;
         const PadPose truth = synth::look_at(d, 50 * kDeg, az * kDeg, 0, target);

@@ -25,7 +25,8 @@ const landing::Pad& pad() {
 }
 
 /// Exact observations of triplet k's discs (and, with `inner`, of its inner discs).
-std::vector<CircleObservation> exact(const Eigen::Matrix3d& K, const PadPose& pose, int k, bool inner = false) {
+std::vector<CircleObservation> exact(const Eigen::Matrix3d& K, const PadPose& pose, int k,
+                                     bool inner = false) {
   std::vector<CircleObservation> obs;
   for (const landing::PadDisc& d : pad().triplets()[k].discs) {
     CircleObservation o;
@@ -43,7 +44,9 @@ std::vector<CircleObservation> exact(const Eigen::Matrix3d& K, const PadPose& po
   return obs;
 }
 
-int largest_fitting_triplet(double distance) { return distance < 1.8 ? 2 : distance < 3.5 ? 3 : 4; }
+int largest_fitting_triplet(double distance) {
+  return distance < 1.8 ? 2 : distance < 3.5 ? 3 : 4;
+}
 
 TEST(PoseEstimator, CoarsePoseAloneIsCloseOverTheEnvelope) {
   const Eigen::Matrix3d K = synth::scaled_camera(384, 288, false).K();
@@ -54,8 +57,10 @@ TEST(PoseEstimator, CoarsePoseAloneIsCloseOverTheEnvelope) {
         const auto obs = exact(K, truth, largest_fitting_triplet(d));
         const auto coarse = coarse_pose(K, obs);
         ASSERT_TRUE(coarse);
-        EXPECT_LT((coarse->camera_position() - truth.camera_position()).norm() / d, 0.15) << d << " " << el;
-        EXPECT_LT(synth::rotation_error(coarse->R(), truth.R()), 12 * M_PI / 180) << d << " " << el << " " << az;
+        EXPECT_LT((coarse->camera_position() - truth.camera_position()).norm() / d, 0.15)
+            << d << " " << el;
+        EXPECT_LT(synth::rotation_error(coarse->R(), truth.R()), 12 * M_PI / 180)
+            << d << " " << el << " " << az;
       }
 }
 
@@ -76,7 +81,8 @@ TEST(PoseEstimator, RefinesExactEllipsesToTheTruthInBothModes) {
           if (r && (!best || r->cost < best->cost)) best = r;
         }
         ASSERT_TRUE(best);
-        EXPECT_LT((best->pose.camera_position() - truth.camera_position()).norm(), 1e-6 * d) << d << " " << el;
+        EXPECT_LT((best->pose.camera_position() - truth.camera_position()).norm(), 1e-6 * d)
+            << d << " " << el;
         EXPECT_LT(synth::rotation_error(best->pose.R(), truth.R()), 1e-6) << d << " " << el;
         EXPECT_LT(best->rms_px, 1e-6);
       }

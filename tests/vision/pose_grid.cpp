@@ -5,7 +5,8 @@
 
 namespace synth {
 
-std::vector<Viewpoint> grid(const std::vector<double>& distances, const std::vector<double>& elevations,
+std::vector<Viewpoint> grid(const std::vector<double>& distances,
+                            const std::vector<double>& elevations,
                             const std::vector<double>& azimuths) {
   std::vector<Viewpoint> v;
   for (double d : distances)
@@ -23,8 +24,10 @@ double quantile(std::vector<double> v, double q) {
   return v[i] + (pos - i) * (v[j] - v[i]);
 }
 
-Summary evaluate(const landing::CameraModel& camera, const landing::Pad& pad, const std::vector<Viewpoint>& views,
-                 const landing::vision::DetectorOptions& options, const Scene& base, std::vector<Outcome>* outcomes) {
+Summary evaluate(const landing::CameraModel& camera, const landing::Pad& pad,
+                 const std::vector<Viewpoint>& views,
+                 const landing::vision::DetectorOptions& options, const Scene& base,
+                 std::vector<Outcome>* outcomes) {
   Summary s;
   std::vector<double> pos, att;
   landing::vision::PadDetector detector(camera, pad, options);
@@ -35,7 +38,8 @@ Summary evaluate(const landing::CameraModel& camera, const landing::Pad& pad, co
     scene.seed = base.seed + i;
     const cv::Mat img = render(camera, pad, truth, scene);
     detector.reset();
-    const auto r = detector.detect({img.data, img.cols, img.rows, static_cast<ptrdiff_t>(img.step)});
+    const auto r =
+        detector.detect({img.data, img.cols, img.rows, static_cast<ptrdiff_t>(img.step)});
     Outcome o;
     o.view = v;
     for (int k = 0; k < static_cast<int>(pad.triplets().size()); ++k)
@@ -48,7 +52,8 @@ Summary evaluate(const landing::CameraModel& camera, const landing::Pad& pad, co
       if (o.triplet_in_view) ++s.found_in_view;
       o.triplet = r.triplet;
       o.rms_px = r.pose.rms_px;
-      o.position_error = (r.pose.pose.camera_position() - truth.camera_position()).norm() / v.distance;
+      o.position_error =
+          (r.pose.pose.camera_position() - truth.camera_position()).norm() / v.distance;
       o.attitude_error = rotation_error(r.pose.pose.R(), truth.R());
       o.wrong = o.position_error > 0.1 || o.attitude_error > 5 * M_PI / 180;
       if (o.wrong) ++s.wrong;

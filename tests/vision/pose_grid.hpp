@@ -33,16 +33,20 @@ struct Summary {
   int cases = 0, in_view = 0, found_in_view = 0, found = 0, wrong = 0;
   double median_position = 0, p95_position = 0;  ///< relative to range
   double median_attitude = 0, p95_attitude = 0;  ///< [rad]
-  double detection_rate() const { return in_view ? static_cast<double>(found_in_view) / in_view : 0; }
+  double detection_rate() const {
+    return in_view ? static_cast<double>(found_in_view) / in_view : 0;
+  }
 };
 
 /// Every combination of the given distances [m], elevations and azimuths [rad].
-std::vector<Viewpoint> grid(const std::vector<double>& distances, const std::vector<double>& elevations,
+std::vector<Viewpoint> grid(const std::vector<double>& distances,
+                            const std::vector<double>& elevations,
                             const std::vector<double>& azimuths);
 
 /// Renders each viewpoint (seed = base seed + index), detects with a fresh
 /// detector state per frame, and compares with the truth.
-Summary evaluate(const landing::CameraModel& camera, const landing::Pad& pad, const std::vector<Viewpoint>& views,
+Summary evaluate(const landing::CameraModel& camera, const landing::Pad& pad,
+                 const std::vector<Viewpoint>& views,
                  const landing::vision::DetectorOptions& options, const Scene& scene,
                  std::vector<Outcome>* outcomes = nullptr);
 

@@ -26,11 +26,13 @@ GraphRun run_graph(const std::string& body, double seconds, std::vector<std::str
   lo.default_plugin_dirs = false;
   lo.sets = std::move(sets);
   std::vector<alight::Problem> problems;
-  const std::string xml = "<graph seed=\"3\">\n<plugin name=\"vision\"/><plugin name=\"exposure\"/>"
-                          "<plugin name=\"ptu\"/><plugin name=\"vision_testkit\"/>\n" +
-                          body + "\n</graph>\n";
+  const std::string xml =
+      "<graph seed=\"3\">\n<plugin name=\"vision\"/><plugin name=\"exposure\"/>"
+      "<plugin name=\"ptu\"/><plugin name=\"vision_testkit\"/>\n" +
+      body + "\n</graph>\n";
   GraphRun r;
-  auto g = alight::Graph::load_string(xml, ALIGHT_SOURCE_DIR "/tests/vision/stages_test.xml", lo, problems);
+  auto g = alight::Graph::load_string(xml, ALIGHT_SOURCE_DIR "/tests/vision/stages_test.xml", lo,
+                                      problems);
   for (const auto& p : problems) r.problems += p.str() + "\n";
   if (!g) return r;
   auto result = g->run({.duration_s = seconds, .print_summary = false, .handle_signals = false});
@@ -48,7 +50,8 @@ const nlohmann::json& stage(const nlohmann::json& report, const std::string& nam
 
 std::string scene(const std::string& params) {
   return R"(<stage name="scene" type="vision_test.scene" rate_hz="100">
-    <param name="camera_file" value=")" + kCamera + "\"/>" + params + "</stage>\n";
+    <param name="camera_file" value=")" +
+         kCamera + "\"/>" + params + "</stage>\n";
 }
 
 const char* kDetector = R"(
@@ -73,7 +76,7 @@ TEST(VisionStages, DetectorAndToBodyGiveTheVehiclePoseAtEachExposure) {
     <connect from="to_body.pose" to="check.pose" queue="8"/>
     <connect from="scene.truth" to="check.truth" queue="16"/>
     <connect from="vision.detection" to="sink.detection" queue="8"/>)",
-                    3.0);
+                               3.0);
   ASSERT_EQ(r.exit_code, 0) << r.problems << r.stop_reason;
   const auto& check = r.report.at("check");
   EXPECT_GE(check["poses"].get<int>(), 70);
@@ -99,7 +102,7 @@ TEST(VisionStages, PaperModeRunsToo) {
     <connect from="scene.ptu" to="to_body.ptu" queue="64"/>
     <connect from="to_body.pose" to="check.pose" queue="8"/>
     <connect from="scene.truth" to="check.truth" queue="16"/>)",
-                    1.0, {"vision.mode=paper"});
+                               1.0, {"vision.mode=paper"});
   ASSERT_EQ(r.exit_code, 0) << r.problems << r.stop_reason;
   EXPECT_EQ(r.report.at("check")["valid"], r.report.at("check")["poses"]);
   EXPECT_LT(r.report.at("check")["max_position_error_m"].get<double>(), 0.05);
@@ -108,16 +111,17 @@ TEST(VisionStages, PaperModeRunsToo) {
 TEST(VisionStages, BadCalibrationStopsTheGraphBeforeTheFirstTick) {
   const GraphRun r = run_graph(scene("") + detector("/nonexistent/camera.yaml") + R"(
     <connect from="scene.image" to="vision.image"/>)",
-                    0.5);
+                               0.5);
   EXPECT_EQ(r.exit_code, alight::kExitInvalid) << r.problems;
 }
 
 TEST(VisionStages, ImagesOfTheWrongSizeAreCountedErrors) {
-  const GraphRun r = run_graph(scene("") + detector(ALIGHT_SOURCE_DIR "/tests/vision/data/camera_640x480.yaml") + R"(
+  const GraphRun r = run_graph(
+      scene("") + detector(ALIGHT_SOURCE_DIR "/tests/vision/data/camera_640x480.yaml") + R"(
     <stage name="sink" type="vision_test.detection_sink" trigger="detection"/>
     <connect from="scene.image" to="vision.image"/>
     <connect from="vision.detection" to="sink.detection" queue="8"/>)",
-                    0.5);
+      0.5);
   ASSERT_EQ(r.exit_code, 0) << r.problems << r.stop_reason;
   EXPECT_GT(stage(r.report, "vision")["errors"].get<int>(), 5);
   EXPECT_EQ(r.report.at("sink")["found"], 0);
@@ -127,7 +131,8 @@ TEST(VisionStages, ToBodyWithoutPtuAnglesReportsInvalidPoses) {
   // The PTU states never arrive (the scene's are not connected): no pose.
   const GraphRun r = run_graph(scene(R"(<param name="distance_m" value="6"/>)") + detector() + R"(
     <stage name="silent" type="vision_test.scene" rate_hz="1">
-      <param name="camera_file" value=")" + kCamera + R"("/><param name="frame_every" value="1000"/></stage>
+      <param name="camera_file" value=")" +
+                                   kCamera + R"("/><param name="frame_every" value="1000"/></stage>
     <stage name="to_body" type="vision.to_body" trigger="detection">
       <param name="max_extrapolation_s" value="0"/></stage>
     <stage name="check" type="vision_test.pose_check" trigger="pose"/>
@@ -136,7 +141,7 @@ TEST(VisionStages, ToBodyWithoutPtuAnglesReportsInvalidPoses) {
     <connect from="silent.ptu" to="to_body.ptu" queue="4"/>
     <connect from="to_body.pose" to="check.pose" queue="8"/>
     <connect from="scene.truth" to="check.truth" queue="16"/>)",
-                    0.5);
+                               0.5);
   ASSERT_EQ(r.exit_code, 0) << r.problems << r.stop_reason;
   EXPECT_GT(r.report.at("check")["poses"].get<int>(), 5);
   EXPECT_EQ(r.report.at("check")["valid"], 0);
@@ -145,8 +150,9 @@ TEST(VisionStages, ToBodyWithoutPtuAnglesReportsInvalidPoses) {
 
 TEST(ExposureStage, BringsADarkPadIntoTheTargetRange) {
   // Starts at a quarter of the light: the pad's white near 50.
-  const GraphRun r = run_graph(scene(R"(<param name="distance_m" value="6"/><param name="shutter_s" value="0.001"/>)") +
-                        detector() + R"(
+  const GraphRun r = run_graph(
+      scene(R"(<param name="distance_m" value="6"/><param name="shutter_s" value="0.001"/>)") +
+          detector() + R"(
     <stage name="exposure" type="exposure.control" trigger="detection"/>
     <stage name="sink" type="vision_test.detection_sink" trigger="detection"/>
     <stage name="commands" type="vision_test.command_sink" trigger="exposure"/>
@@ -155,7 +161,7 @@ TEST(ExposureStage, BringsADarkPadIntoTheTargetRange) {
     <connect from="exposure.command" to="scene.exposure" delay="true"/>
     <connect from="exposure.command" to="commands.exposure" queue="8"/>
     <connect from="vision.detection" to="sink.detection" queue="8"/>)",
-                    2.0);
+      2.0);
   ASSERT_EQ(r.exit_code, 0) << r.problems << r.stop_reason;
   const auto& sink = r.report.at("sink");
   EXPECT_GT(sink["background"].get<double>(), 165);
@@ -165,11 +171,13 @@ TEST(ExposureStage, BringsADarkPadIntoTheTargetRange) {
 }
 
 TEST(PtuStage, CentresThePad) {
-  const GraphRun r = run_graph(scene(R"(<param name="distance_m" value="7"/><param name="ptu_offset" value="0.2"/>)"
-                          R"(<param name="orbit_rate" value="0.1"/>)") +
-                        detector() + R"(
+  const GraphRun r = run_graph(
+      scene(R"(<param name="distance_m" value="7"/><param name="ptu_offset" value="0.2"/>)"
+            R"(<param name="orbit_rate" value="0.1"/>)") +
+          detector() + R"(
     <stage name="ptu_control" type="ptu.control" trigger="detection">
-      <param name="camera_file" value=")" + kCamera + R"("/></stage>
+      <param name="camera_file" value=")" +
+          kCamera + R"("/></stage>
     <stage name="sink" type="vision_test.detection_sink" trigger="detection"/>
     <stage name="commands" type="vision_test.command_sink" trigger="ptu"/>
     <connect from="scene.image" to="vision.image"/>
@@ -178,7 +186,7 @@ TEST(PtuStage, CentresThePad) {
     <connect from="ptu_control.command" to="scene.ptu_command" delay="true"/>
     <connect from="ptu_control.command" to="commands.ptu" queue="8"/>
     <connect from="vision.detection" to="sink.detection" queue="8"/>)",
-                    2.0);
+      2.0);
   ASSERT_EQ(r.exit_code, 0) << r.problems << r.stop_reason;
   const auto& sink = r.report.at("sink");
   EXPECT_EQ(sink["found"], sink["count"]);

@@ -39,7 +39,8 @@ Eigen::Vector2d project(const landing::CameraModel& cam, const Eigen::Vector3d& 
 }
 
 int vertices_for(double radius_px) {
-  return std::clamp(static_cast<int>(std::ceil(M_PI * std::sqrt(std::max(radius_px, 1.0) / 0.002))), 48, 8192);
+  return std::clamp(static_cast<int>(std::ceil(M_PI * std::sqrt(std::max(radius_px, 1.0) / 0.002))),
+                    48, 8192);
 }
 
 Shape make_shape(Poly pts, double value, Paint paint) {
@@ -63,12 +64,14 @@ Poly circle(const landing::CameraModel& cam, const Eigen::Matrix3d& R, const Eig
   poly.reserve(n);
   for (int i = 0; i < n; ++i) {
     const double a = 2 * M_PI * i / n;
-    poly.push_back(project(cam, R * Eigen::Vector3d(c.x() + r * std::cos(a), c.y() + r * std::sin(a), 0) + t));
+    poly.push_back(
+        project(cam, R * Eigen::Vector3d(c.x() + r * std::cos(a), c.y() + r * std::sin(a), 0) + t));
   }
   return poly;
 }
 
-Poly polygon(const landing::CameraModel& cam, const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const Poly& in) {
+Poly polygon(const landing::CameraModel& cam, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+             const Poly& in) {
   // Keep the part of the polygon (pad plane) in front of the camera:
   // z_c = R(2,0) x + R(2,1) y + t_z ≥ z_near, then densify and project.
   constexpr double kNear = 0.05;
@@ -100,19 +103,31 @@ Poly clip(const Poly& in, double x0, double y0, double x1, double y1) {
   for (int edge = 0; edge < 4 && !poly.empty(); ++edge) {
     auto inside = [&](const Eigen::Vector2d& p) {
       switch (edge) {
-        case 0: return p.x() >= x0;
-        case 1: return p.x() <= x1;
-        case 2: return p.y() >= y0;
-        default: return p.y() <= y1;
+        case 0:
+          return p.x() >= x0;
+        case 1:
+          return p.x() <= x1;
+        case 2:
+          return p.y() >= y0;
+        default:
+          return p.y() <= y1;
       }
     };
     auto cut = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
       double f;
       switch (edge) {
-        case 0: f = (x0 - a.x()) / (b.x() - a.x()); break;
-        case 1: f = (x1 - a.x()) / (b.x() - a.x()); break;
-        case 2: f = (y0 - a.y()) / (b.y() - a.y()); break;
-        default: f = (y1 - a.y()) / (b.y() - a.y()); break;
+        case 0:
+          f = (x0 - a.x()) / (b.x() - a.x());
+          break;
+        case 1:
+          f = (x1 - a.x()) / (b.x() - a.x());
+          break;
+        case 2:
+          f = (y0 - a.y()) / (b.y() - a.y());
+          break;
+        default:
+          f = (y1 - a.y()) / (b.y() - a.y());
+          break;
       }
       return Eigen::Vector2d(a + f * (b - a));
     };
@@ -138,7 +153,8 @@ Poly clip(const Poly& in, double x0, double y0, double x1, double y1) {
 Poly shrink(const Poly& in, double by) {
   if (in.size() < 3) return in;
   double twice = 0;
-  for (size_t i = 0, j = in.size() - 1; i < in.size(); j = i++) twice += in[j].x() * in[i].y() - in[i].x() * in[j].y();
+  for (size_t i = 0, j = in.size() - 1; i < in.size(); j = i++)
+    twice += in[j].x() * in[i].y() - in[i].x() * in[j].y();
   const double side = twice > 0 ? 1 : -1;
   Poly out(in.size());
   for (size_t i = 0; i < in.size(); ++i) {
@@ -162,7 +178,8 @@ bool contains(const Poly& poly, const Eigen::Vector2d& p) {
   for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
     const auto& a = poly[i];
     const auto& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
       in = !in;
   }
   return in;
@@ -170,7 +187,8 @@ bool contains(const Poly& poly, const Eigen::Vector2d& p) {
 
 }  // namespace
 
-cv::Mat render(const landing::CameraModel& cam, const landing::Pad& pad, const PadPose& pose, const Scene& scene) {
+cv::Mat render(const landing::CameraModel& cam, const landing::Pad& pad, const PadPose& pose,
+               const Scene& scene) {
   const Eigen::Matrix3d R = pose.R();
   const Eigen::Vector3d& t = pose.t;
   std::vector<Shape> shapes;
@@ -184,15 +202,18 @@ cv::Mat render(const landing::CameraModel& cam, const landing::Pad& pad, const P
       if (!scene.draw_triplet.empty() && !scene.draw_triplet[tr.id]) continue;
       for (const landing::PadDisc& d : tr.discs) {
         add(circle(cam, R, t, d.center, d.radius), scene.black, Paint::kSet);
-        if (d.inner_radius > 0) add(circle(cam, R, t, d.center, d.inner_radius), scene.white, Paint::kSet);
+        if (d.inner_radius > 0)
+          add(circle(cam, R, t, d.center, d.inner_radius), scene.white, Paint::kSet);
       }
     }
   }
   for (const GroundDisc& d : scene.discs) {
     add(circle(cam, R, t, d.center, d.radius), d.level, Paint::kSet);
-    if (d.inner_radius > 0) add(circle(cam, R, t, d.center, d.inner_radius), d.inner_level, Paint::kSet);
+    if (d.inner_radius > 0)
+      add(circle(cam, R, t, d.center, d.inner_radius), d.inner_level, Paint::kSet);
   }
-  for (const Shadow& s : scene.shadows) add(polygon(cam, R, t, s.polygon), s.factor, Paint::kMultiply);
+  for (const Shadow& s : scene.shadows)
+    add(polygon(cam, R, t, s.polygon), s.factor, Paint::kMultiply);
 
   const int W = cam.width(), H = cam.height(), S = scene.supersample;
   constexpr int kTile = 16;
@@ -211,7 +232,8 @@ cv::Mat render(const landing::CameraModel& cam, const landing::Pad& pad, const P
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             const int x = tx + dx, y = ty + dy;
-            if (x >= 0 && y >= 0 && x < tiles_x && y < tiles_y) edge_tile[static_cast<size_t>(y) * tiles_x + x] = 1;
+            if (x >= 0 && y >= 0 && x < tiles_x && y < tiles_y)
+              edge_tile[static_cast<size_t>(y) * tiles_x + x] = 1;
           }
       }
     }
@@ -227,10 +249,13 @@ cv::Mat render(const landing::CameraModel& cam, const landing::Pad& pad, const P
         const Eigen::Vector2d centre(x0 + 0.5 * (w - 1), y0 + 0.5 * (h - 1));
         double v = scene.ground, f = 1;
         for (const Shape& s : shapes) {
-          if (centre.x() < s.x0 || centre.x() > s.x1 || centre.y() < s.y0 || centre.y() > s.y1) continue;
+          if (centre.x() < s.x0 || centre.x() > s.x1 || centre.y() < s.y0 || centre.y() > s.y1)
+            continue;
           if (!contains(s.points, centre)) continue;
-          if (s.paint == Paint::kSet) v = s.value;
-          else f *= s.value;
+          if (s.paint == Paint::kSet)
+            v = s.value;
+          else
+            f *= s.value;
         }
         image(cv::Rect(x0, y0, w, h)).setTo(v * f);
         continue;
@@ -239,7 +264,8 @@ cv::Mat render(const landing::CameraModel& cam, const landing::Pad& pad, const P
       factor.setTo(1.0);
       // Output pixel u covers supersampled pixels [(u − x0) S, (u − x0) S + S − 1],
       // whose centres lie at output coordinates x0 + (X + ½)/S − ½.
-      const double lo_x = x0 - 1.0, lo_y = y0 - 1.0, hi_x = x0 + kTile + 0.0, hi_y = y0 + kTile + 0.0;
+      const double lo_x = x0 - 1.0, lo_y = y0 - 1.0, hi_x = x0 + kTile + 0.0,
+                   hi_y = y0 + kTile + 0.0;
       for (const Shape& s : shapes) {
         if (s.x1 < lo_x || s.x0 > hi_x || s.y1 < lo_y || s.y0 > hi_y) continue;
         const Poly c = clip(shrink(s.points, 0.5 / S), lo_x, lo_y, hi_x, hi_y);
@@ -247,12 +273,15 @@ cv::Mat render(const landing::CameraModel& cam, const landing::Pad& pad, const P
         std::vector<cv::Point> pts;
         pts.reserve(c.size());
         for (const auto& p : c)
-          pts.emplace_back(static_cast<int>(std::lround(((p.x() - x0 + 0.5) * S - 0.5) * (1 << kShift))),
-                           static_cast<int>(std::lround(((p.y() - y0 + 0.5) * S - 0.5) * (1 << kShift))));
+          pts.emplace_back(
+              static_cast<int>(std::lround(((p.x() - x0 + 0.5) * S - 0.5) * (1 << kShift))),
+              static_cast<int>(std::lround(((p.y() - y0 + 0.5) * S - 0.5) * (1 << kShift))));
         const cv::Point* ptr = pts.data();
         const int count = static_cast<int>(pts.size());
-        if (s.paint == Paint::kSet) cv::fillPoly(big, &ptr, &count, 1, cv::Scalar(s.value), cv::LINE_8, kShift);
-        else cv::fillPoly(factor, &ptr, &count, 1, cv::Scalar(s.value), cv::LINE_8, kShift);
+        if (s.paint == Paint::kSet)
+          cv::fillPoly(big, &ptr, &count, 1, cv::Scalar(s.value), cv::LINE_8, kShift);
+        else
+          cv::fillPoly(factor, &ptr, &count, 1, cv::Scalar(s.value), cv::LINE_8, kShift);
       }
       cv::multiply(big, factor, big);
       cv::resize(big, small, cv::Size(kTile, kTile), 0, 0, cv::INTER_AREA);
@@ -273,10 +302,12 @@ cv::Mat render(const landing::CameraModel& cam, const landing::Pad& pad, const P
   return out;
 }
 
-PadPose look_at(double distance, double elevation, double azimuth, double roll, const Eigen::Vector3d& target) {
+PadPose look_at(double distance, double elevation, double azimuth, double roll,
+                const Eigen::Vector3d& target) {
   const Eigen::Vector3d c =
       target + distance * Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
-                                          std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+                                          std::cos(elevation) * std::sin(azimuth),
+                                          std::sin(elevation));
   const Eigen::Vector3d z = (target - c).normalized();
   // Image "up" towards the far side: x_c = z × up with up = +z_p, or, looking
   // straight down, the direction the camera came from.
@@ -297,17 +328,19 @@ landing::CameraModel scaled_camera(int width, int height, bool distortion) {
   const double f = (width / 2.0) / std::tan(22.5 * M_PI / 180);
   std::array<double, 5> d{};
   if (distortion) d = {-0.08, 0.015, 0.0005, -0.0003, 0};
-  return landing::CameraModel::pinhole(width, height, f, f, (width - 1) / 2.0, (height - 1) / 2.0, d);
+  return landing::CameraModel::pinhole(width, height, f, f, (width - 1) / 2.0, (height - 1) / 2.0,
+                                       d);
 }
 
-bool triplet_in_view(const landing::CameraModel& cam, const landing::Pad& pad, const PadPose& pose, int k,
-                     double margin) {
+bool triplet_in_view(const landing::CameraModel& cam, const landing::Pad& pad, const PadPose& pose,
+                     int k, double margin) {
   const Eigen::Matrix3d R = pose.R();
   for (const landing::PadDisc& d : pad.triplets()[k].discs)
     for (int i = 0; i < 16; ++i) {
       const double a = i * M_PI / 8;
-      const Eigen::Vector3d p =
-          R * Eigen::Vector3d(d.center.x() + d.radius * std::cos(a), d.center.y() + d.radius * std::sin(a), 0) + pose.t;
+      const Eigen::Vector3d p = R * Eigen::Vector3d(d.center.x() + d.radius * std::cos(a),
+                                                    d.center.y() + d.radius * std::sin(a), 0) +
+                                pose.t;
       const auto px = cam.project(p);
       if (!px || px->x() < margin || px->y() < margin || px->x() > cam.width() - 1 - margin ||
           px->y() > cam.height() - 1 - margin)

@@ -41,9 +41,9 @@ struct Scene {
   double noise = 2.0;                           ///< σ of the added noise [grey levels]
   uint64_t seed = 1;
   int supersample = 16;
-  double blur_sigma = 0;                        ///< Gaussian blur after averaging [px], 0: none
+  double blur_sigma = 0;  ///< Gaussian blur after averaging [px], 0: none
   bool draw_pad = true;
-  std::vector<GroundDisc> discs;                ///< drawn after the pad
+  std::vector<GroundDisc> discs;  ///< drawn after the pad
   std::vector<Shadow> shadows;
   /// Per-triplet visibility: a hidden triplet is painted white (e.g. to fake a
   /// different pad). Empty: all drawn.
@@ -51,7 +51,8 @@ struct Scene {
 };
 
 /// The frame the camera sees of the pad at `pose` (x_c = R x_p + t).
-cv::Mat render(const landing::CameraModel& camera, const landing::Pad& pad, const PadPose& pose, const Scene& scene);
+cv::Mat render(const landing::CameraModel& camera, const landing::Pad& pad, const PadPose& pose,
+               const Scene& scene);
 
 /// A camera at `distance` from `target` (pad frame), seen from `elevation` above
 /// the pad plane and `azimuth` (counter-clockwise from +x, seen from above),
@@ -63,8 +64,8 @@ PadPose look_at(double distance, double elevation, double azimuth, double roll =
 landing::CameraModel scaled_camera(int width, int height, bool distortion = true);
 
 /// Whether every disc of triplet k lies inside the image (with `margin` px).
-bool triplet_in_view(const landing::CameraModel& camera, const landing::Pad& pad, const PadPose& pose, int k,
-                     double margin = 2);
+bool triplet_in_view(const landing::CameraModel& camera, const landing::Pad& pad,
+                     const PadPose& pose, int k, double margin = 2);
 
 /// Rotation angle between two rotations [rad].
 double rotation_error(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);

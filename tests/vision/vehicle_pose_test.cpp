@@ -28,18 +28,19 @@ struct Truth {
 };
 
 TEST(VehiclePose, RecoversTheVehicleFromThePadPose) {
-  const Truth truth{{-8.0, 3.0, -6.5},
-                    landing::q_from_euler({0.05, -0.08, 2.1}).toRotationMatrix(), 0.4, 0.9};
+  const Truth truth{
+      {-8.0, 3.0, -6.5}, landing::q_from_euler({0.05, -0.08, 2.1}).toRotationMatrix(), 0.4, 0.9};
   Eigen::Vector3d rvec, t;
   truth.pad_in_camera(rvec, t);
-  const auto v = vehicle_pose(rvec, t, Eigen::Matrix<double, 6, 6>::Identity() * 1e-6, {truth.pan, truth.tilt}, 0,
-                              truth.p_b_cam);
+  const auto v = vehicle_pose(rvec, t, Eigen::Matrix<double, 6, 6>::Identity() * 1e-6,
+                              {truth.pan, truth.tilt}, 0, truth.p_b_cam);
   EXPECT_LT((v.p_n - truth.p_n).norm(), 1e-9);
   EXPECT_LT(Eigen::AngleAxisd(v.q_n_b.toRotationMatrix() * truth.R_n_b.transpose()).angle(), 1e-9);
 }
 
 TEST(VehiclePose, PropagatedCovarianceMatchesMonteCarlo) {
-  const Truth truth{{5.0, -2.0, -10.0}, landing::q_from_euler({0.02, 0.03, -0.7}).toRotationMatrix(), -0.3, 1.1};
+  const Truth truth{
+      {5.0, -2.0, -10.0}, landing::q_from_euler({0.02, 0.03, -0.7}).toRotationMatrix(), -0.3, 1.1};
   Eigen::Vector3d rvec, t;
   truth.pad_in_camera(rvec, t);
   Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
@@ -57,7 +58,8 @@ TEST(VehiclePose, PropagatedCovarianceMatchesMonteCarlo) {
     for (int k = 0; k < 6; ++k) z[k] = g(rng);
     const Eigen::Matrix<double, 6, 1> x = L * z;
     const auto s = vehicle_pose(rvec + x.head<3>(), t + x.tail<3>(), cov,
-                                {truth.pan + ptu_sigma * g(rng), truth.tilt + ptu_sigma * g(rng)}, 0, truth.p_b_cam);
+                                {truth.pan + ptu_sigma * g(rng), truth.tilt + ptu_sigma * g(rng)},
+                                0, truth.p_b_cam);
     const Eigen::Vector3d dp = s.p_n - v.p_n;
     const Eigen::AngleAxisd da(s.q_n_b.toRotationMatrix() * v.q_n_b.toRotationMatrix().transpose());
     const Eigen::Vector3d dt = da.angle() * da.axis();
@@ -71,8 +73,8 @@ TEST(VehiclePose, PropagatedCovarianceMatchesMonteCarlo) {
 }
 
 TEST(VehiclePose, InterpolatesPtuAnglesAtTheExposureStamp) {
-  const std::vector<PtuSample> s{{1.00, 0.10, 0.50, 1.0, 0.0}, {1.02, 0.12, 0.52, 1.0, 1.0},
-                                 {1.04, 0.14, 0.53, 1.0, 0.5}};
+  const std::vector<PtuSample> s{
+      {1.00, 0.10, 0.50, 1.0, 0.0}, {1.02, 0.12, 0.52, 1.0, 1.0}, {1.04, 0.14, 0.53, 1.0, 0.5}};
   auto a = ptu_angles_at(s, 1.01, 0.05);
   ASSERT_TRUE(a);
   EXPECT_NEAR(a->pan, 0.11, 1e-12);

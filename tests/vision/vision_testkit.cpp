@@ -41,10 +41,13 @@ class Scene final : public alight::Stage {
     orbit_rate_ = spec.param<double>("orbit_rate", 0.2).range(-10, 10).unit("rad/s");
     nod_ = spec.param<double>("nod", 0.02).range(0, 1).unit("rad");
     frame_every_ = spec.param<int>("frame_every", 4).range(1, 1000);
-    shutter_ = spec.param<double>("shutter_s", 0.004).range(1e-6, 1).unit("s").doc("initial shutter");
+    shutter_ =
+        spec.param<double>("shutter_s", 0.004).range(1e-6, 1).unit("s").doc("initial shutter");
     ptu_rate_ = spec.param<double>("ptu_rate", 5.0).range(0, 100).unit("rad/s");
-    ptu_offset_ = spec.param<double>("ptu_offset", 0.0).range(-1, 1).unit("rad").doc("initial pan error");
-    offset_ = spec.param<std::vector<double>>("camera_offset_m", std::vector<double>{0.3, 0.0, 0.5}).size(3);
+    ptu_offset_ =
+        spec.param<double>("ptu_offset", 0.0).range(-1, 1).unit("rad").doc("initial pan error");
+    offset_ = spec.param<std::vector<double>>("camera_offset_m", std::vector<double>{0.3, 0.0, 0.5})
+                  .size(3);
   }
 
   alight::Status start(alight::Context& ctx) override {
@@ -67,7 +70,8 @@ class Scene final : public alight::Stage {
     VehicleTruth v;
     const double az = *orbit_rate_ * t;
     const double d = *distance_, el = *elevation_;
-    const Eigen::Vector3d p_p(d * std::cos(el) * std::cos(az), d * std::cos(el) * std::sin(az), d * std::sin(el));
+    const Eigen::Vector3d p_p(d * std::cos(el) * std::cos(az), d * std::cos(el) * std::sin(az),
+                              d * std::sin(el));
     v.p_n = R_n_p() * p_p;
     const double yaw = std::atan2(-v.p_n.y(), -v.p_n.x());
     v.q_n_b = q_from_euler({0.03 * std::sin(1.3 * t), 0.02 * std::cos(0.9 * t), yaw});
@@ -109,7 +113,8 @@ class Scene final : public alight::Stage {
     history_.push_back({t, *pan_, tilt_, v});
     if (history_.size() > 4) history_.pop_front();
 
-    if (ctx.run_index() % static_cast<uint64_t>(*frame_every_) != 0 || history_.size() < 2) return alight::Status::ok();
+    if (ctx.run_index() % static_cast<uint64_t>(*frame_every_) != 0 || history_.size() < 2)
+      return alight::Status::ok();
     // The exposure's middle: halfway between the last two PTU samples.
     const Sample& a = history_[history_.size() - 2];
     const Sample& b = history_.back();
@@ -123,7 +128,8 @@ class Scene final : public alight::Stage {
     const Eigen::Matrix3d R_n_c = Rnb * R_b_c(pan, tilt);
     const Eigen::Vector3d p_n_cam = vt.p_n + Rnb * offset;
     const Eigen::Matrix3d R_c_p = R_n_c.transpose() * R_n_p();
-    const synth::PadPose pose = synth::PadPose::from(R_c_p, -R_c_p * (R_n_p().transpose() * p_n_cam));
+    const synth::PadPose pose =
+        synth::PadPose::from(R_c_p, -R_c_p * (R_n_p().transpose() * p_n_cam));
     synth::Scene scene;
     const double brightness = shutter_s_ * gain_ / 0.004;
     scene.white = std::min(255.0, 200 * brightness);
@@ -184,10 +190,12 @@ class DetectionSink final : public alight::Stage {
   }
   void report(alight::Report& r) const override {
     char json[512];
-    std::snprintf(json, sizeof json,
-                  R"({"count":%llu,"found":%llu,"triplet":%d,"threshold":%.3f,"background":%.3f,"shutter_s":%.6g,"gain":%.6g,"center_offset_px":%.3f,"ellipses":%d})",
-                  static_cast<unsigned long long>(count_), static_cast<unsigned long long>(found_), last_.triplet,
-                  last_.threshold, last_.background, last_.shutter_s, last_.gain, last_center_offset_, last_.ellipses);
+    std::snprintf(
+        json, sizeof json,
+        R"({"count":%llu,"found":%llu,"triplet":%d,"threshold":%.3f,"background":%.3f,"shutter_s":%.6g,"gain":%.6g,"center_offset_px":%.3f,"ellipses":%d})",
+        static_cast<unsigned long long>(count_), static_cast<unsigned long long>(found_),
+        last_.triplet, last_.threshold, last_.background, last_.shutter_s, last_.gain,
+        last_center_offset_, last_.ellipses);
     r.add_json(name_, json);
   }
 
@@ -228,7 +236,8 @@ class PoseCheck final : public alight::Stage {
       ++valid_;
       const Eigen::Vector3d e = p->p_n - truth->p_n;
       max_position_error_ = std::max(max_position_error_, e.norm());
-      const Eigen::AngleAxisd da(p->q_n_b.toRotationMatrix() * truth->q_n_b.toRotationMatrix().transpose());
+      const Eigen::AngleAxisd da(p->q_n_b.toRotationMatrix() *
+                                 truth->q_n_b.toRotationMatrix().transpose());
       max_attitude_error_ = std::max(max_attitude_error_, da.angle());
       nees_sum_ += e.dot(p->cov_p.ldlt().solve(e));
       sigma_sum_ += std::sqrt(p->cov_p.trace());
@@ -238,11 +247,12 @@ class PoseCheck final : public alight::Stage {
   void report(alight::Report& r) const override {
     char json[512];
     const double n = std::max<double>(1, static_cast<double>(valid_));
-    std::snprintf(json, sizeof json,
-                  R"({"poses":%llu,"valid":%llu,"unmatched":%llu,"max_position_error_m":%.6g,"max_attitude_error_rad":%.6g,"mean_nees":%.4g,"mean_sigma_m":%.4g})",
-                  static_cast<unsigned long long>(poses_), static_cast<unsigned long long>(valid_),
-                  static_cast<unsigned long long>(unmatched_), max_position_error_, max_attitude_error_, nees_sum_ / n,
-                  sigma_sum_ / n);
+    std::snprintf(
+        json, sizeof json,
+        R"({"poses":%llu,"valid":%llu,"unmatched":%llu,"max_position_error_m":%.6g,"max_attitude_error_rad":%.6g,"mean_nees":%.4g,"mean_sigma_m":%.4g})",
+        static_cast<unsigned long long>(poses_), static_cast<unsigned long long>(valid_),
+        static_cast<unsigned long long>(unmatched_), max_position_error_, max_attitude_error_,
+        nees_sum_ / n, sigma_sum_ / n);
     r.add_json(name_, json);
   }
 
@@ -281,10 +291,11 @@ class CommandSink final : public alight::Stage {
   }
   void report(alight::Report& r) const override {
     char json[384];
-    std::snprintf(json, sizeof json,
-                  R"({"exposures":%llu,"shutter_s":%.6g,"gain":%.6g,"ptus":%llu,"pan":%.6g,"tilt":%.6g})",
-                  static_cast<unsigned long long>(exposures_), last_exposure_.shutter_s, last_exposure_.gain,
-                  static_cast<unsigned long long>(ptus_), last_ptu_.pan_rad, last_ptu_.tilt_rad);
+    std::snprintf(
+        json, sizeof json,
+        R"({"exposures":%llu,"shutter_s":%.6g,"gain":%.6g,"ptus":%llu,"pan":%.6g,"tilt":%.6g})",
+        static_cast<unsigned long long>(exposures_), last_exposure_.shutter_s, last_exposure_.gain,
+        static_cast<unsigned long long>(ptus_), last_ptu_.pan_rad, last_ptu_.tilt_rad);
     r.add_json(name_, json);
   }
 
@@ -300,7 +311,11 @@ class CommandSink final : public alight::Stage {
 }  // namespace vision_testkit
 
 ALIGHT_PLUGIN("vision_testkit", "1.0",
-              ALIGHT_STAGE(vision_testkit::Scene, "vision_test.scene", "synthetic frames of the pad from a known pose"),
-              ALIGHT_STAGE(vision_testkit::DetectionSink, "vision_test.detection_sink", "counts detections"),
-              ALIGHT_STAGE(vision_testkit::PoseCheck, "vision_test.pose_check", "vision poses against the truth"),
-              ALIGHT_STAGE(vision_testkit::CommandSink, "vision_test.command_sink", "records exposure and PTU commands"))
+              ALIGHT_STAGE(vision_testkit::Scene, "vision_test.scene",
+                           "synthetic frames of the pad from a known pose"),
+              ALIGHT_STAGE(vision_testkit::DetectionSink, "vision_test.detection_sink",
+                           "counts detections"),
+              ALIGHT_STAGE(vision_testkit::PoseCheck, "vision_test.pose_check",
+                           "vision poses against the truth"),
+              ALIGHT_STAGE(vision_testkit::CommandSink, "vision_test.command_sink",
+                           "records exposure and PTU commands"))

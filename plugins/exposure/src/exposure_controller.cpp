@@ -9,7 +9,8 @@ std::optional<const char*> ExposureOptions::validate() const {
   if (!(low < target && target < high)) return "need low < target < high";
   if (!(k > 0 && k <= 1)) return "k must be in (0, 1]";
   if (!(max_step > 1)) return "max_step must exceed 1";
-  if (!(min_shutter_s > 0 && min_shutter_s <= max_shutter_s)) return "need 0 < min_shutter_s <= max_shutter_s";
+  if (!(min_shutter_s > 0 && min_shutter_s <= max_shutter_s))
+    return "need 0 < min_shutter_s <= max_shutter_s";
   if (!(min_gain > 0 && min_gain <= max_gain)) return "need 0 < min_gain <= max_gain";
   if (!(high < saturation)) return "the target range must lie below saturation";
   return std::nullopt;

@@ -8,15 +8,19 @@
 namespace ptu {
 namespace {
 
-double wrap(double a) { return std::remainder(a, 2 * M_PI); }
+double wrap(double a) {
+  return std::remainder(a, 2 * M_PI);
+}
 
 }  // namespace
 
 std::optional<const char*> PtuOptions::validate() const {
   if (!(gain > 0 && gain <= 1)) return "gain must be in (0, 1]";
   if (!(min_pan < max_pan) || !(min_tilt < max_tilt)) return "need min < max for pan and tilt";
-  if (!(hold_s >= 0) || !(search_rate >= 0) || !(search_amplitude >= 0)) return "hold_s, search_rate, search_amplitude must be >= 0";
-  if (search_tilt < min_tilt || search_tilt > max_tilt) return "search_tilt must lie within the tilt limits";
+  if (!(hold_s >= 0) || !(search_rate >= 0) || !(search_amplitude >= 0))
+    return "hold_s, search_rate, search_amplitude must be >= 0";
+  if (search_tilt < min_tilt || search_tilt > max_tilt)
+    return "search_tilt must lie within the tilt limits";
   return std::nullopt;
 }
 
@@ -28,7 +32,8 @@ PanTilt PtuController::limit(PanTilt p) const {
 
 PanTilt PtuController::centring(const Eigen::Vector2d& pixel, const PanTilt& at) const {
   const Eigen::Vector2d n = camera_.unproject(pixel);
-  const Eigen::Vector3d d = landing::R_b_c(at.pan, at.tilt) * Eigen::Vector3d(n.x(), n.y(), 1).normalized();
+  const Eigen::Vector3d d =
+      landing::R_b_c(at.pan, at.tilt) * Eigen::Vector3d(n.x(), n.y(), 1).normalized();
   return PanTilt{std::atan2(d.y(), d.x()), std::atan2(d.z(), std::hypot(d.x(), d.y()))};
 }
 

@@ -38,7 +38,8 @@ Eigen::Matrix3d conic_from_ellipse(const Ellipse& e) {
   const double c = std::cos(e.angle), s = std::sin(e.angle);
   Eigen::Matrix2d R;
   R << c, -s, s, c;
-  const Eigen::Matrix2d M = R * Eigen::Vector2d(1 / (e.a * e.a), 1 / (e.b * e.b)).asDiagonal() * R.transpose();
+  const Eigen::Matrix2d M =
+      R * Eigen::Vector2d(1 / (e.a * e.a), 1 / (e.b * e.b)).asDiagonal() * R.transpose();
   const Eigen::Vector2d m = -M * e.center;
   Eigen::Matrix3d C;
   C.topLeftCorner<2, 2>() = M;

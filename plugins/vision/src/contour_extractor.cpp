@@ -155,8 +155,10 @@ void ContourExtractor::extract(const GreyView& image, double threshold, ContourS
       const __m128i flip = _mm_set1_epi8(static_cast<char>(0x80));
       const __m128i thr = _mm_set1_epi8(static_cast<char>(t_cmp ^ 0x80));
       for (; x + 16 <= W; x += 16) {
-        const __m128i a = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x - 1)), flip);
-        const __m128i b = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x)), flip);
+        const __m128i a =
+            _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x - 1)), flip);
+        const __m128i b =
+            _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x)), flip);
         unsigned m = static_cast<unsigned>(
             _mm_movemask_epi8(_mm_xor_si128(_mm_cmplt_epi8(a, thr), _mm_cmplt_epi8(b, thr))));
         while (m) {
@@ -172,8 +174,8 @@ void ContourExtractor::extract(const GreyView& image, double threshold, ContourS
   }
 }
 
-void edge_points(const GreyView& image, const ContourSet& set, const Contour& contour, double threshold,
-                 std::vector<Eigen::Vector2d>& out) {
+void edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
+                 double threshold, std::vector<Eigen::Vector2d>& out) {
   const int W = image.width, H = image.height;
   // The crossing of `threshold` between levels a (at 0) and b (at 1), if any.
   auto crossing = [threshold](int a, int b, double& f) {
@@ -188,15 +190,21 @@ void edge_points(const GreyView& image, const ContourSet& set, const Contour& co
       const int x = c.x, y = c.y;
       if (x <= 0 || x >= W) continue;
       const uint8_t* row = image.row(y);
-      if (crossing(row[x - 1], row[x], f)) out.emplace_back(x - 1 + f, y);
-      else if (x >= 2 && crossing(row[x - 2], row[x - 1], f)) out.emplace_back(x - 2 + f, y);
-      else if (x + 1 < W && crossing(row[x], row[x + 1], f)) out.emplace_back(x + f, y);
+      if (crossing(row[x - 1], row[x], f))
+        out.emplace_back(x - 1 + f, y);
+      else if (x >= 2 && crossing(row[x - 2], row[x - 1], f))
+        out.emplace_back(x - 2 + f, y);
+      else if (x + 1 < W && crossing(row[x], row[x + 1], f))
+        out.emplace_back(x + f, y);
     } else {
       const int x = c.x, y = c.y;
       if (y <= 0 || y >= H) continue;
-      if (crossing(image.at(x, y - 1), image.at(x, y), f)) out.emplace_back(x, y - 1 + f);
-      else if (y >= 2 && crossing(image.at(x, y - 2), image.at(x, y - 1), f)) out.emplace_back(x, y - 2 + f);
-      else if (y + 1 < H && crossing(image.at(x, y), image.at(x, y + 1), f)) out.emplace_back(x, y + f);
+      if (crossing(image.at(x, y - 1), image.at(x, y), f))
+        out.emplace_back(x, y - 1 + f);
+      else if (y >= 2 && crossing(image.at(x, y - 2), image.at(x, y - 1), f))
+        out.emplace_back(x, y - 2 + f);
+      else if (y + 1 < H && crossing(image.at(x, y), image.at(x, y + 1), f))
+        out.emplace_back(x, y + f);
     }
   }
 }

@@ -62,7 +62,8 @@ std::optional<Eigen::Matrix3d> fit_conic(std::span<const Eigen::Vector2d> points
   int best = -1;
   double best_cond = 0;
   for (int k = 0; k < 3; ++k) {
-    if (std::abs(es.eigenvalues()[k].imag()) > 1e-9 * (1 + std::abs(es.eigenvalues()[k].real()))) continue;
+    if (std::abs(es.eigenvalues()[k].imag()) > 1e-9 * (1 + std::abs(es.eigenvalues()[k].real())))
+      continue;
     const Eigen::Vector3d v = es.eigenvectors().col(k).real();
     const double cond = 4 * v[0] * v[2] - v[1] * v[1];
     if (cond > best_cond) {
@@ -98,14 +99,16 @@ double rms_sampson_distance(std::span<const Eigen::Vector2d> points, const Eigen
   return std::sqrt(sum / static_cast<double>(points.size()));
 }
 
-std::optional<FittedEllipse> fit_ellipse(std::span<const Eigen::Vector2d> points, const EllipseFitOptions& o,
-                                         bool ordered, FitRejection* why) {
+std::optional<FittedEllipse> fit_ellipse(std::span<const Eigen::Vector2d> points,
+                                         const EllipseFitOptions& o, bool ordered,
+                                         FitRejection* why) {
   auto reject = [why](FitRejection r) -> std::optional<FittedEllipse> {
     if (why) *why = r;
     return std::nullopt;
   };
   if (why) *why = FitRejection::kNone;
-  if (static_cast<int>(points.size()) < std::max(o.min_points, 5)) return reject(FitRejection::kTooFewPoints);
+  if (static_cast<int>(points.size()) < std::max(o.min_points, 5))
+    return reject(FitRejection::kTooFewPoints);
   const auto C = fit_conic(points);
   if (!C) return reject(FitRejection::kNotAnEllipse);
   const auto e = ellipse_from_conic(*C);
@@ -114,7 +117,8 @@ std::optional<FittedEllipse> fit_ellipse(std::span<const Eigen::Vector2d> points
   if (e->a > o.max_semi_major) return reject(FitRejection::kTooLarge);
   if (e->b < o.min_axis_ratio * e->a) return reject(FitRejection::kTooFlat);
   const double rms = rms_sampson_distance(points, *C);
-  if (!(rms <= o.max_residual + o.max_relative_residual * e->b)) return reject(FitRejection::kResidual);
+  if (!(rms <= o.max_residual + o.max_relative_residual * e->b))
+    return reject(FitRejection::kResidual);
   if (ordered) {
     double twice = 0;
     for (size_t i = 0, j = points.size() - 1; i < points.size(); j = i++)

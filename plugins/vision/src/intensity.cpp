@@ -10,7 +10,8 @@ SurfaceLevels brightest_surface(const GreyView& image, const BrightestSurfaceOpt
   SurfaceLevels s;
   if (image.empty()) return s;
   const double pixels = static_cast<double>(image.width) * image.height;
-  const int step = std::max(1, static_cast<int>(std::floor(std::sqrt(pixels / std::max(o.max_samples, 1)))));
+  const int step =
+      std::max(1, static_cast<int>(std::floor(std::sqrt(pixels / std::max(o.max_samples, 1)))));
   std::array<uint32_t, 256> hist{};
   uint32_t total = 0;
   for (int y = step / 2; y < image.height; y += step) {
@@ -33,7 +34,8 @@ SurfaceLevels brightest_surface(const GreyView& image, const BrightestSurfaceOpt
 }
 
 double sample(const GreyView& image, const Eigen::Vector2d& p) {
-  const double x = std::clamp(p.x(), 0.0, image.width - 1.0), y = std::clamp(p.y(), 0.0, image.height - 1.0);
+  const double x = std::clamp(p.x(), 0.0, image.width - 1.0),
+               y = std::clamp(p.y(), 0.0, image.height - 1.0);
   const int x0 = std::min(static_cast<int>(x), image.width - 2 < 0 ? 0 : image.width - 2);
   const int y0 = std::min(static_cast<int>(y), image.height - 2 < 0 ? 0 : image.height - 2);
   const int x1 = std::min(x0 + 1, image.width - 1), y1 = std::min(y0 + 1, image.height - 1);

@@ -25,7 +25,11 @@ bool pad_colour(const Pad& pad, const Eigen::Vector2d& p, double& clearance) {
 }  // namespace
 
 PadDetector::PadDetector(const CameraModel& camera, const Pad& pad, DetectorOptions options)
-    : camera_(camera), pad_(pad), options_(options), undistort_(camera), extractor_(options.contours) {
+    : camera_(camera),
+      pad_(pad),
+      options_(options),
+      undistort_(camera),
+      extractor_(options.contours) {
   // Where to read the pattern's black and white levels: points well inside
   // one colour, around every disc.
   for (const PadDisc& d : pad_.discs()) {
@@ -34,13 +38,15 @@ PadDetector::PadDetector(const CameraModel& camera, const Pad& pad, DetectorOpti
       candidates.push_back(d.center);
       for (int i = 0; i < 8; ++i) {
         const double a = i * M_PI / 4;
-        candidates.push_back(d.center + 0.5 * (d.radius + d.inner_radius) * Eigen::Vector2d(std::cos(a), std::sin(a)));
+        candidates.push_back(d.center + 0.5 * (d.radius + d.inner_radius) *
+                                            Eigen::Vector2d(std::cos(a), std::sin(a)));
       }
     } else {
       candidates.push_back(d.center);
       for (int i = 0; i < 6; ++i) {
         const double a = i * M_PI / 3;
-        candidates.push_back(d.center + 0.45 * d.radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
+        candidates.push_back(d.center +
+                             0.45 * d.radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
       }
     }
     for (int i = 0; i < 8; ++i) {
@@ -61,7 +67,8 @@ void PadDetector::reset() {
   frames_lost_ = 0;
 }
 
-std::optional<MeasuredEllipse> PadDetector::measure(const GreyView& image, const Contour& c, double threshold) {
+std::optional<MeasuredEllipse> PadDetector::measure(const GreyView& image, const Contour& c,
+                                                    double threshold) {
   points_.clear();
   edge_points(image, contours_, c, threshold, points_);
   for (Eigen::Vector2d& p : points_) p = undistort_(p);
@@ -98,7 +105,8 @@ void PadDetector::fit_contours(const GreyView& image, double threshold) {
   }
 }
 
-bool PadDetector::pattern_levels(const GreyView& image, const PadPose& pose, double& white, double& black) {
+bool PadDetector::pattern_levels(const GreyView& image, const PadPose& pose, double& white,
+                                 double& black) {
   const Eigen::Matrix3d R = pose.R();
   const double f = std::sqrt(camera_.fx() * camera_.fy());
   white_values_.clear();
@@ -110,7 +118,9 @@ bool PadDetector::pattern_levels(const GreyView& image, const PadPose& pose, dou
     const double incidence = std::abs(R.col(2).dot(pc.normalized()));
     if (s.clearance * f / pc.z() * incidence < 1.5) continue;
     const auto px = camera_.project(pc);
-    if (!px || px->x() < 1 || px->y() < 1 || px->x() > image.width - 2 || px->y() > image.height - 2) continue;
+    if (!px || px->x() < 1 || px->y() < 1 || px->x() > image.width - 2 ||
+        px->y() > image.height - 2)
+      continue;
     (s.black ? black_values_ : white_values_).push_back(sample(image, *px));
   }
   if (white_values_.size() < 3 || black_values_.size() < 3) return false;
@@ -141,8 +151,10 @@ DetectionResult PadDetector::detect(const GreyView& image) {
   DetectionResult out;
   const SurfaceLevels surface = brightest_surface(image, options_.surface);
   double threshold = surface.threshold;
-  if (options_.fixed_threshold > 0) threshold = options_.fixed_threshold;
-  else if (pattern_threshold_ && frames_lost_ <= options_.hold_frames) threshold = *pattern_threshold_;
+  if (options_.fixed_threshold > 0)
+    threshold = options_.fixed_threshold;
+  else if (pattern_threshold_ && frames_lost_ <= options_.hold_frames)
+    threshold = *pattern_threshold_;
   out.threshold = threshold;
   out.background = surface.white;
 
@@ -186,7 +198,8 @@ DetectionResult PadDetector::detect(const GreyView& image) {
       }
       if (!base_ok) kept.matches.clear();
       int used2 = 0;
-      auto pose2 = kept.matches.empty() ? std::nullopt : final_pose(kept, refitted, pose->pose, used2);
+      auto pose2 =
+          kept.matches.empty() ? std::nullopt : final_pose(kept, refitted, pose->pose, used2);
       if (pose2) {
         pose = pose2;
         used = used2;
@@ -204,8 +217,10 @@ DetectionResult PadDetector::detect(const GreyView& image) {
   out.triplet = id->triplet;
   out.pose = *pose;
   out.ellipses_used = used;
-  if (options_.mode == DetectorMode::kPaper) out.matches.assign(id->base.begin(), id->base.end());
-  else out.matches = std::move(matches);
+  if (options_.mode == DetectorMode::kPaper)
+    out.matches.assign(id->base.begin(), id->base.end());
+  else
+    out.matches = std::move(matches);
   if (auto c = camera_.project(pose->pose.t)) out.center_px = *c;
   return out;
 }

@@ -10,11 +10,11 @@ namespace {
 
 struct Disc {
   int ellipse = -1;
-  Ellipse geometry;    // of the black disc (scaled from the hole for stand-ins)
+  Ellipse geometry;       // of the black disc (scaled from the hole for stand-ins)
   bool stand_in = false;  // a hole seen without its disc
-  int hole = -1;       // attached hole ellipse
-  double ratio = 0;    // √(area of hole / area of disc)
-  uint32_t codes = 0;  // bit c: code c is possible
+  int hole = -1;          // attached hole ellipse
+  double ratio = 0;       // √(area of hole / area of disc)
+  uint32_t codes = 0;     // bit c: code c is possible
   bool certain = false;
 };
 
@@ -27,7 +27,9 @@ bool resolvable(double ratio, double semi_minor, const IdentifierOptions& o) {
   return ratio * semi_minor >= o.min_hole_px && (1 - ratio) * semi_minor >= o.min_ring_px;
 }
 
-double ratio_tolerance(double semi_minor) { return 0.07 + 0.5 / std::max(semi_minor, 1.0); }
+double ratio_tolerance(double semi_minor) {
+  return 0.07 + 0.5 / std::max(semi_minor, 1.0);
+}
 
 /// The codes a disc may carry given what is seen inside it.
 void read_codes(Disc& d, const Pad& pad, const IdentifierOptions& o) {
@@ -47,11 +49,12 @@ void read_codes(Disc& d, const Pad& pad, const IdentifierOptions& o) {
 }
 
 /// Whether the pad circle (c, r) appears entirely inside the image.
-bool in_image(const CameraModel& cam, const PadPose& pose, const Eigen::Matrix3d& R, const Eigen::Vector2d& c,
-              double r, int margin) {
+bool in_image(const CameraModel& cam, const PadPose& pose, const Eigen::Matrix3d& R,
+              const Eigen::Vector2d& c, double r, int margin) {
   for (int i = 0; i < 12; ++i) {
     const double a = i * M_PI / 6;
-    const Eigen::Vector3d p = R * Eigen::Vector3d(c.x() + r * std::cos(a), c.y() + r * std::sin(a), 0) + pose.t;
+    const Eigen::Vector3d p =
+        R * Eigen::Vector3d(c.x() + r * std::cos(a), c.y() + r * std::sin(a), 0) + pose.t;
     const auto px = cam.project(p);
     if (!px || px->x() < margin || px->y() < margin || px->x() > cam.width() - 1 - margin ||
         px->y() > cam.height() - 1 - margin)
@@ -80,8 +83,9 @@ CircleObservation observation(const Pad& pad, const PadMatch& m, const MeasuredE
   return o;
 }
 
-std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> ellipses, const Pad& pad,
-                                           const CameraModel& camera, const IdentifierOptions& o) {
+std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> ellipses,
+                                           const Pad& pad, const CameraModel& camera,
+                                           const IdentifierOptions& o) {
   // Dark discs, largest first, each with its concentric hole if any.
   const auto& ratios = pad.inner_ratios();
   std::vector<Disc> discs;
@@ -123,7 +127,8 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
       discs.push_back(d);
     }
   }
-  std::sort(discs.begin(), discs.end(), [](const Disc& a, const Disc& b) { return a.geometry.a > b.geometry.a; });
+  std::sort(discs.begin(), discs.end(),
+            [](const Disc& a, const Disc& b) { return a.geometry.a > b.geometry.a; });
   if (static_cast<int>(discs.size()) > o.max_candidates) discs.resize(o.max_candidates);
   if (discs.size() < 3) return std::nullopt;
   uint32_t all_codes = 0;
@@ -134,7 +139,8 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
   std::vector<double> shapes;
   for (const PadTriplet& t : pad.triplets()) {
     const double s = t.circumradius / t.disc_radius;
-    if (std::none_of(shapes.begin(), shapes.end(), [&](double x) { return std::abs(x - s) < 1e-6; }))
+    if (std::none_of(shapes.begin(), shapes.end(),
+                     [&](double x) { return std::abs(x - s) < 1e-6; }))
       shapes.push_back(s);
   }
 
@@ -166,7 +172,8 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
         bool shape_ok = false;
         for (double s : shapes) {
           bool all = true;
-          for (int m = 0; m < 3; ++m) all = all && std::abs(p[m].norm() / s - 1) <= o.triangle_tolerance;
+          for (int m = 0; m < 3; ++m)
+            all = all && std::abs(p[m].norm() / s - 1) <= o.triangle_tolerance;
           shape_ok = shape_ok || all;
         }
         if (!shape_ok) continue;
@@ -187,13 +194,15 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
       }
     }
   }
-  std::stable_sort(triples.begin(), triples.end(), [](const Triple& a, const Triple& b) { return a.size > b.size; });
+  std::stable_sort(triples.begin(), triples.end(),
+                   [](const Triple& a, const Triple& b) { return a.size > b.size; });
 
   const Eigen::Matrix3d K = camera.K();
   int hypotheses = 0;
 
   // Checks a pose against every other circle of the pad.
-  auto evaluate = [&](const PadPose& pose, int triplet, int rotation, const Triple& tr, bool certain) {
+  auto evaluate = [&](const PadPose& pose, int triplet, int rotation, const Triple& tr,
+                      bool certain) {
     Evaluation ev;
     const Eigen::Matrix3d R = pose.R();
     std::vector<char> used(ellipses.size(), 0);
@@ -210,7 +219,8 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
         const Ellipse& q = ellipses[i].fit.ellipse;
         const double d = (q.center - p.center).norm();
         if (d > 0.6 + o.match_center * p.b) continue;
-        if (std::abs(q.a - p.a) > 0.6 + o.match_size * p.a || std::abs(q.b - p.b) > 0.6 + o.match_size * p.b)
+        if (std::abs(q.a - p.a) > 0.6 + o.match_size * p.a ||
+            std::abs(q.b - p.b) > 0.6 + o.match_size * p.b)
           continue;
         if (best < 0 || d < best_d) {
           best = static_cast<int>(i);
@@ -233,7 +243,8 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
         } else {
           pe = predict_ellipse(K, pose, d.center, d.radius);
           if (!pe) continue;
-          counted = pe->b >= o.min_disc_px && in_image(camera, pose, R, d.center, d.radius, o.border_margin);
+          counted = pe->b >= o.min_disc_px &&
+                    in_image(camera, pose, R, d.center, d.radius, o.border_margin);
           if (counted) ++ev.expected;
           // Circles not expected (cut by the border, tiny) are still claimed if
           // seen, so that they count as explained.
@@ -272,8 +283,10 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
         if (inner < 0) {
           // A disc seen whole without the hole it must have: unless the hole is
           // near the limit of what can be seen, that is no occlusion.
-          if (ratio * pe->b >= 1.5 * o.min_hole_px && (1 - ratio) * pe->b >= 1.5 * o.min_ring_px) ++ev.contradictions;
-          else if (inner_counted) ++ev.missed;
+          if (ratio * pe->b >= 1.5 * o.min_hole_px && (1 - ratio) * pe->b >= 1.5 * o.min_ring_px)
+            ++ev.contradictions;
+          else if (inner_counted)
+            ++ev.missed;
           continue;
         }
         if (inner_counted) ++ev.matched;
@@ -294,7 +307,8 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
       }
     }
     // Some misses are occlusion (the landing gear, a shadow); one is always allowed.
-    const double allowed = std::max(1.0, (certain ? o.max_missed_certain : o.max_missed) * ev.expected);
+    const double allowed =
+        std::max(1.0, (certain ? o.max_missed_certain : o.max_missed) * ev.expected);
     ev.valid = ev.contradictions == 0 && ev.missed <= allowed;
     ev.score = ev.matched - 2.0 * ev.missed;
     return ev;
@@ -320,14 +334,16 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
     for (const PadTriplet& t : pad.triplets()) {
       for (int rot = 0; rot < 3; ++rot) {
         bool fits = true;
-        for (int m = 0; m < 3; ++m) fits = fits && (discs[tr.disc[m]].codes >> t.codes[(m + rot) % 3]) & 1u;
+        for (int m = 0; m < 3; ++m)
+          fits = fits && (discs[tr.disc[m]].codes >> t.codes[(m + rot) % 3]) & 1u;
         if (!fits) continue;
         if (hypotheses >= o.max_hypotheses) break;
         ++hypotheses;
         std::array<CircleObservation, 3> obs;
         for (int m = 0; m < 3; ++m) {
           const Disc& d = discs[tr.disc[m]];
-          obs[m] = observation(pad, PadMatch{t.id, (m + rot) % 3, d.stand_in, d.ellipse}, ellipses[d.ellipse]);
+          obs[m] = observation(pad, PadMatch{t.id, (m + rot) % 3, d.stand_in, d.ellipse},
+                               ellipses[d.ellipse]);
         }
         const auto coarse = coarse_pose(K, obs);
         if (!coarse) continue;
@@ -347,14 +363,16 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
         if (ev.valid) survivors.push_back(Candidate{t.id, rot, *best, std::move(ev)});
       }
     }
-    const Eigen::Vector2d centre = (E(tr.disc[0]).center + E(tr.disc[1]).center + E(tr.disc[2]).center) / 3;
+    const Eigen::Vector2d centre =
+        (E(tr.disc[0]).center + E(tr.disc[1]).center + E(tr.disc[2]).center) / 3;
     if (survivors.empty()) {
       if (contradicted) conflicts.push_back(centre);
       continue;
     }
     std::sort(survivors.begin(), survivors.end(),
               [](const Candidate& a, const Candidate& b) { return a.ev.score > b.ev.score; });
-    if (survivors.size() > 1 && survivors[1].ev.score > survivors[0].ev.score - o.ambiguity_margin) continue;
+    if (survivors.size() > 1 && survivors[1].ev.score > survivors[0].ev.score - o.ambiguity_margin)
+      continue;
     const Candidate& c = survivors[0];
     if (!conflicts.empty()) {
       const auto extent = predict_ellipse(K, c.pose.pose, Eigen::Vector2d::Zero(), pad.extent());
@@ -370,7 +388,8 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
     id.triplet = c.triplet;
     for (int m = 0; m < 3; ++m) {
       const Disc& d = discs[tr.disc[m]];
-      id.base[(m + c.rotation) % 3] = PadMatch{c.triplet, (m + c.rotation) % 3, d.stand_in, d.ellipse};
+      id.base[(m + c.rotation) % 3] =
+          PadMatch{c.triplet, (m + c.rotation) % 3, d.stand_in, d.ellipse};
     }
     id.pose = c.pose;
     id.matches = c.ev.matches;

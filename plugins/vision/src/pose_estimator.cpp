@@ -78,7 +78,8 @@ struct CircleCost {
   bool operator()(const T* rvec, const T* t, T* r) const {
     T f[kN];
     if (!features(rvec, t, f)) return false;
-    for (int i = 0; i < kN; ++i) r[i] = (f[i] - T(m_[i])) / T(i < 2 ? o_.sigma_center : o_.sigma_axis);
+    for (int i = 0; i < kN; ++i)
+      r[i] = (f[i] - T(m_[i])) / T(i < 2 ? o_.sigma_center : o_.sigma_axis);
     return true;
   }
 
@@ -172,7 +173,9 @@ std::optional<PoseResult> solve(const Eigen::Matrix3d& K, std::span<const Circle
 
 }  // namespace
 
-Eigen::Matrix3d PadPose::R() const { return rotation_from_rvec(rvec); }
+Eigen::Matrix3d PadPose::R() const {
+  return rotation_from_rvec(rvec);
+}
 
 PadPose PadPose::from(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
   const Eigen::AngleAxisd aa(R);
@@ -191,8 +194,8 @@ Eigen::Matrix3d plane_homography(const Eigen::Matrix3d& K, const PadPose& pose) 
   return K * M;
 }
 
-std::optional<Ellipse> predict_ellipse(const Eigen::Matrix3d& K, const PadPose& pose, const Eigen::Vector2d& c,
-                                       double radius) {
+std::optional<Ellipse> predict_ellipse(const Eigen::Matrix3d& K, const PadPose& pose,
+                                       const Eigen::Vector2d& c, double radius) {
   const Eigen::Matrix3d R = pose.R();
   // The whole circle in front of the camera: the nearest depth of its points.
   const Eigen::Vector3d center = R * Eigen::Vector3d(c.x(), c.y(), 0) + pose.t;
@@ -209,13 +212,15 @@ std::optional<Ellipse> predict_ellipse(const Eigen::Matrix3d& K, const PadPose& 
   return ellipse_from_conic(Cm);
 }
 
-std::optional<PadPose> coarse_pose(const Eigen::Matrix3d& K, std::span<const CircleObservation> obs) {
+std::optional<PadPose> coarse_pose(const Eigen::Matrix3d& K,
+                                   std::span<const CircleObservation> obs) {
   if (obs.size() < 3) return std::nullopt;
   const double f = std::sqrt(K(0, 0) * K(1, 1));
   const Eigen::Matrix3d Ki = K.inverse();
   std::vector<Eigen::Vector3d> X, P;
   for (const CircleObservation& o : obs) {
-    const Eigen::Vector3d ray = (Ki * Eigen::Vector3d(o.measured.center.x(), o.measured.center.y(), 1)).normalized();
+    const Eigen::Vector3d ray =
+        (Ki * Eigen::Vector3d(o.measured.center.x(), o.measured.center.y(), 1)).normalized();
     X.push_back(ray * (f * o.radius / o.measured.a));
     P.emplace_back(o.center_p.x(), o.center_p.y(), 0);
   }
@@ -229,7 +234,8 @@ std::optional<PadPose> coarse_pose(const Eigen::Matrix3d& K, std::span<const Cir
   Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
   for (size_t i = 0; i < X.size(); ++i) S += (X[i] - xm) * (P[i] - pm).transpose();
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  if (svd.singularValues()[1] <= 1e-12 * std::max(1.0, svd.singularValues()[0])) return std::nullopt;
+  if (svd.singularValues()[1] <= 1e-12 * std::max(1.0, svd.singularValues()[0]))
+    return std::nullopt;
   Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
   D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
   const Eigen::Matrix3d R = svd.matrixU() * D * svd.matrixV().transpose();
@@ -247,9 +253,11 @@ PadPose mirrored_tilt(const PadPose& pose) {
   return PadPose::from(q.toRotationMatrix() * R, pose.t);
 }
 
-std::optional<PoseResult> refine_pose(const Eigen::Matrix3d& K, std::span<const CircleObservation> observations,
+std::optional<PoseResult> refine_pose(const Eigen::Matrix3d& K,
+                                      std::span<const CircleObservation> observations,
                                       const PadPose& initial, const PoseOptions& options) {
-  if (options.residuals == PoseResiduals::kPaper) return solve<4>(K, observations, initial, options);
+  if (options.residuals == PoseResiduals::kPaper)
+    return solve<4>(K, observations, initial, options);
   return solve<5>(K, observations, initial, options);
 }
 

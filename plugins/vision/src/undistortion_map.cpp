@@ -28,7 +28,8 @@ Eigen::Vector2d UndistortionMap::operator()(const Eigen::Vector2d& p) const {
   if (i < 0 || j < 0 || i + 1 >= nx_ || j + 1 >= ny_) return camera_.to_pixel(camera_.unproject(p));
   const float fx = static_cast<float>(gx - i), fy = static_cast<float>(gy - j);
   const Eigen::Vector2f* n = &nodes_[static_cast<size_t>(j) * nx_ + i];
-  const Eigen::Vector2f d = (1 - fy) * ((1 - fx) * n[0] + fx * n[1]) + fy * ((1 - fx) * n[nx_] + fx * n[nx_ + 1]);
+  const Eigen::Vector2f d =
+      (1 - fy) * ((1 - fx) * n[0] + fx * n[1]) + fy * ((1 - fx) * n[nx_] + fx * n[nx_ + 1]);
   return p + d.cast<double>();
 }
 

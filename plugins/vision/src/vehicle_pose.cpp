@@ -20,7 +20,8 @@ Eigen::Vector3d log_so3(const Eigen::Matrix3d& R) {
 
 using Params = Eigen::Matrix<double, 8, 1>;  // rvec, t, pan, tilt
 
-void evaluate(const Params& x, const Eigen::Vector3d& p_b_cam, Eigen::Vector3d& p_n, Eigen::Matrix3d& R_n_b) {
+void evaluate(const Params& x, const Eigen::Vector3d& p_b_cam, Eigen::Vector3d& p_n,
+              Eigen::Matrix3d& R_n_b) {
   const Eigen::Matrix3d R_c_p = rotation(x.segment<3>(0));
   const Eigen::Vector3d t = x.segment<3>(3);
   const Eigen::Matrix3d Rbc = R_b_c(x[6], x[7]);
@@ -30,13 +31,15 @@ void evaluate(const Params& x, const Eigen::Vector3d& p_b_cam, Eigen::Vector3d& 
 
 }  // namespace
 
-std::optional<PtuAngles> ptu_angles_at(std::span<const PtuSample> s, double stamp, double max_extrapolation_s) {
+std::optional<PtuAngles> ptu_angles_at(std::span<const PtuSample> s, double stamp,
+                                       double max_extrapolation_s) {
   if (s.empty() || stamp < s.front().stamp_s) return std::nullopt;
   for (size_t i = 1; i < s.size(); ++i) {
     if (stamp > s[i].stamp_s) continue;
     const double dt = s[i].stamp_s - s[i - 1].stamp_s;
     const double f = dt > 0 ? (stamp - s[i - 1].stamp_s) / dt : 1.0;
-    return PtuAngles{s[i - 1].pan + f * (s[i].pan - s[i - 1].pan), s[i - 1].tilt + f * (s[i].tilt - s[i - 1].tilt)};
+    return PtuAngles{s[i - 1].pan + f * (s[i].pan - s[i - 1].pan),
+                     s[i - 1].tilt + f * (s[i].tilt - s[i - 1].tilt)};
   }
   const PtuSample& last = s.back();
   const double ahead = stamp - last.stamp_s;
@@ -44,8 +47,9 @@ std::optional<PtuAngles> ptu_angles_at(std::span<const PtuSample> s, double stam
   return PtuAngles{last.pan + ahead * last.pan_rate, last.tilt + ahead * last.tilt_rate};
 }
 
-VehiclePose vehicle_pose(const Eigen::Vector3d& rvec, const Eigen::Vector3d& t, const Eigen::Matrix<double, 6, 6>& cov,
-                         const PtuAngles& ptu, double ptu_sigma, const Eigen::Vector3d& p_b_cam) {
+VehiclePose vehicle_pose(const Eigen::Vector3d& rvec, const Eigen::Vector3d& t,
+                         const Eigen::Matrix<double, 6, 6>& cov, const PtuAngles& ptu,
+                         double ptu_sigma, const Eigen::Vector3d& p_b_cam) {
   Params x;
   x << rvec, t, ptu.pan, ptu.tilt;
   VehiclePose out;

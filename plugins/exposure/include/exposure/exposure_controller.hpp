@@ -23,11 +23,11 @@ struct ExposureSettings {
 };
 
 struct ExposureOptions {
-  double target = 190;       ///< L* [grey levels]
+  double target = 190;           ///< L* [grey levels]
   double low = 165, high = 215;  ///< dead band [grey levels]
-  double k = 0.8;            ///< fraction of the log error corrected per frame
-  double max_step = 4;       ///< largest change of E per frame [factor]
-  double saturation = 250;   ///< readings at or above are clipped [grey levels]
+  double k = 0.8;                ///< fraction of the log error corrected per frame
+  double max_step = 4;           ///< largest change of E per frame [factor]
+  double saturation = 250;       ///< readings at or above are clipped [grey levels]
   double min_shutter_s = 2e-5, max_shutter_s = 0.01;
   double min_gain = 1, max_gain = 16;
 

@@ -25,13 +25,13 @@ struct PanTilt {
 };
 
 struct PtuOptions {
-  double gain = 0.8;                      ///< fraction of the pointing error corrected per image
+  double gain = 0.8;                       ///< fraction of the pointing error corrected per image
   double min_pan = -M_PI, max_pan = M_PI;  ///< [rad]
   double min_tilt = -21 * M_PI / 180, max_tilt = 90 * M_PI / 180;  ///< 111° of tilt travel [rad]
-  double hold_s = 1.0;                    ///< hold the last command this long after losing the pad [s]
-  double search_tilt = 60 * M_PI / 180;   ///< tilt while searching [rad]
+  double hold_s = 1.0;  ///< hold the last command this long after losing the pad [s]
+  double search_tilt = 60 * M_PI / 180;       ///< tilt while searching [rad]
   double search_amplitude = 60 * M_PI / 180;  ///< pan sweep about the last pan [rad]
-  double search_rate = 0.5;               ///< of the sweep [rad/s]
+  double search_rate = 0.5;                   ///< of the sweep [rad/s]
 
   std::optional<const char*> validate() const;
 };

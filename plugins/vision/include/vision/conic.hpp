@@ -40,9 +40,9 @@ Eigen::Matrix3d map_conic(const Eigen::Matrix3d& C, const Eigen::Matrix3d& H);
 /// matrix S (see Ellipse::shape) of a conic.
 template <class T>
 struct ConicFeatures {
-  T u, v;            ///< centre [px]
-  T la, lb;          ///< semi-axes [px]
-  T s11, s12, s22;   ///< S [px]
+  T u, v;           ///< centre [px]
+  T la, lb;         ///< semi-axes [px]
+  T s11, s12, s22;  ///< S [px]
 };
 
 /// The features of the ellipse C (row-major 3×3, symmetric, any scale).

@@ -86,7 +86,7 @@ class ContourExtractor {
 /// linearly interpolated grey level equals `threshold` (which may differ from
 /// the one traced at; the crossing is then looked for one pixel either side).
 /// Appends to `out`, in contour order, in pixel coordinates.
-void edge_points(const GreyView& image, const ContourSet& set, const Contour& contour, double threshold,
-                 std::vector<Eigen::Vector2d>& out);
+void edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
+                 double threshold, std::vector<Eigen::Vector2d>& out);
 
 }  // namespace landing::vision

@@ -24,22 +24,31 @@ namespace landing::vision {
 std::optional<Eigen::Matrix3d> fit_conic(std::span<const Eigen::Vector2d> points);
 
 /// Why fit_ellipse() rejected a contour.
-enum class FitRejection { kNone, kTooFewPoints, kNotAnEllipse, kTooSmall, kTooLarge, kTooFlat, kResidual, kArea };
+enum class FitRejection {
+  kNone,
+  kTooFewPoints,
+  kNotAnEllipse,
+  kTooSmall,
+  kTooLarge,
+  kTooFlat,
+  kResidual,
+  kArea
+};
 
 struct EllipseFitOptions {
-  int min_points = 10;              ///< fewer points: not fitted
-  double min_semi_minor = 1.0;      ///< [px]
-  double max_semi_major = 5000;     ///< [px]
-  double min_axis_ratio = 0.12;     ///< l_b / l_a; 0.12 ≈ a circle seen 7° above its plane
-  double max_residual = 0.25;       ///< RMS Sampson distance of the points allowed … [px]
+  int min_points = 10;                  ///< fewer points: not fitted
+  double min_semi_minor = 1.0;          ///< [px]
+  double max_semi_major = 5000;         ///< [px]
+  double min_axis_ratio = 0.12;         ///< l_b / l_a; 0.12 ≈ a circle seen 7° above its plane
+  double max_residual = 0.25;           ///< RMS Sampson distance of the points allowed … [px]
   double max_relative_residual = 0.02;  ///< … plus this fraction of l_b
-  double max_area_error = 0.12;     ///< |polygon area / π l_a l_b − 1| allowed (ordered points only)
+  double max_area_error = 0.12;  ///< |polygon area / π l_a l_b − 1| allowed (ordered points only)
 };
 
 struct FittedEllipse {
-  Eigen::Matrix3d conic;   ///< unit Frobenius norm, positive definite quadratic part
+  Eigen::Matrix3d conic;  ///< unit Frobenius norm, positive definite quadratic part
   Ellipse ellipse;
-  double rms_residual = 0; ///< RMS Sampson (first-order geometric) distance [px]
+  double rms_residual = 0;  ///< RMS Sampson (first-order geometric) distance [px]
   int points = 0;
 };
 
@@ -47,8 +56,9 @@ struct FittedEllipse {
 /// of their polygon must match the ellipse's (a non-elliptic shape can have a
 /// small algebraic residual, never a matching area). `why`, when given, says
 /// what rejected the points.
-std::optional<FittedEllipse> fit_ellipse(std::span<const Eigen::Vector2d> points, const EllipseFitOptions& options,
-                                         bool ordered = true, FitRejection* why = nullptr);
+std::optional<FittedEllipse> fit_ellipse(std::span<const Eigen::Vector2d> points,
+                                         const EllipseFitOptions& options, bool ordered = true,
+                                         FitRejection* why = nullptr);
 
 /// RMS Sampson distance |ũᵀCũ| / ‖∇(ũᵀCũ)‖ of the points to conic C [px].
 double rms_sampson_distance(std::span<const Eigen::Vector2d> points, const Eigen::Matrix3d& C);

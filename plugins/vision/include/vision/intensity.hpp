@@ -25,7 +25,7 @@ struct BrightestSurfaceOptions {
   /// ground around the pad is darker than the white but much lighter than the
   /// black, and a threshold between ground and white would swallow thin white gaps.
   double threshold_ratio = 0.56;
-  int max_samples = 20000;      ///< pixels looked at (a regular subsample)
+  int max_samples = 20000;  ///< pixels looked at (a regular subsample)
 };
 
 /// The levels from a subsampled histogram: white is the level that the

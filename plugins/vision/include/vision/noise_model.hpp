@@ -25,10 +25,12 @@ struct NoiseModel {
     return std::max(min_edge_sigma, rms_residual * std::sqrt(n / (n - 5)));
   }
   double sigma_center(double rms_residual, int points) const {
-    return std::hypot(floor, center_gain * edge_sigma(rms_residual, points) / std::sqrt(std::max(points, 1)));
+    return std::hypot(
+        floor, center_gain * edge_sigma(rms_residual, points) / std::sqrt(std::max(points, 1)));
   }
   double sigma_axis(double rms_residual, int points) const {
-    return std::hypot(floor, axis_gain * edge_sigma(rms_residual, points) / std::sqrt(std::max(points, 1)));
+    return std::hypot(
+        floor, axis_gain * edge_sigma(rms_residual, points) / std::sqrt(std::max(points, 1)));
   }
 };
 

@@ -39,11 +39,13 @@ struct DetectorOptions {
   IdentifierOptions identify;
   NoiseModel noise;
   BrightestSurfaceOptions surface;
-  double huber = 3.0;             ///< Huber scale of the full mode [σ]
-  double fixed_threshold = 0;     ///< > 0: always binarise at this level [grey levels]
-  int hold_frames = 10;           ///< keep the pattern's threshold this many frames after losing the pad
-  double rethreshold = 0.05;      ///< re-sample edges when the pattern threshold moved by this fraction of white − black
-  double min_pattern_contrast = 20;  ///< white − black below this: the levels are not trusted [grey levels]
+  double huber = 3.0;          ///< Huber scale of the full mode [σ]
+  double fixed_threshold = 0;  ///< > 0: always binarise at this level [grey levels]
+  int hold_frames = 10;  ///< keep the pattern's threshold this many frames after losing the pad
+  double rethreshold =
+      0.05;  ///< re-sample edges when the pattern threshold moved by this fraction of white − black
+  double min_pattern_contrast =
+      20;  ///< white − black below this: the levels are not trusted [grey levels]
   /// Curvature bias of the threshold crossing [px²]: the camera's blur spreads
   /// a curved edge so that the mid-level crossing lies inside the shape by
   /// κ × curvature, for dark discs and light holes alike. The fitted semi-axes
@@ -57,16 +59,17 @@ struct DetectorOptions {
 struct DetectionResult {
   bool found = false;
   int triplet = -1;
-  PoseResult pose;               ///< pad in camera
-  int ellipses_used = 0;         ///< conics in the final pose
+  PoseResult pose;                  ///< pad in camera
+  int ellipses_used = 0;            ///< conics in the final pose
   Eigen::Vector2d center_px{0, 0};  ///< the pad origin in the (distorted) image [px]
-  double background = 0;         ///< the pad's white level (found), else the brightest surface's
-  double black = 0;              ///< the pad's black level (found)
-  double threshold = 0;          ///< the binarisation threshold used
-  int contours = 0;              ///< contours kept
-  int ellipses = 0;              ///< ellipses fitted
-  int hypotheses = 0;            ///< identification poses tried
-  std::vector<PadMatch> matches; ///< the circles in the final pose (ellipse: index into ellipses())
+  double background = 0;            ///< the pad's white level (found), else the brightest surface's
+  double black = 0;                 ///< the pad's black level (found)
+  double threshold = 0;             ///< the binarisation threshold used
+  int contours = 0;                 ///< contours kept
+  int ellipses = 0;                 ///< ellipses fitted
+  int hypotheses = 0;               ///< identification poses tried
+  std::vector<PadMatch>
+      matches;  ///< the circles in the final pose (ellipse: index into ellipses())
 };
 
 class PadDetector {
@@ -94,7 +97,8 @@ class PadDetector {
   void fit_contours(const GreyView& image, double threshold);
   std::optional<MeasuredEllipse> measure(const GreyView& image, const Contour& c, double threshold);
   bool pattern_levels(const GreyView& image, const PadPose& pose, double& white, double& black);
-  std::optional<PoseResult> final_pose(const Identification& id, const std::vector<MeasuredEllipse>& ellipses,
+  std::optional<PoseResult> final_pose(const Identification& id,
+                                       const std::vector<MeasuredEllipse>& ellipses,
                                        const PadPose& initial, int& used) const;
 
   CameraModel camera_;

@@ -39,9 +39,9 @@ namespace landing::vision {
 
 /// One fitted ellipse with what the identifier needs to know about it.
 struct MeasuredEllipse {
-  FittedEllipse fit;         ///< in ideal pixels
-  bool hole = false;         ///< boundary of a light region inside a dark one
-  int contour = -1;          ///< index in the frame's ContourSet
+  FittedEllipse fit;                              ///< in ideal pixels
+  bool hole = false;                              ///< boundary of a light region inside a dark one
+  int contour = -1;                               ///< index in the frame's ContourSet
   double sigma_center = 0.05, sigma_axis = 0.05;  ///< [px], from the NoiseModel
 };
 
@@ -52,20 +52,21 @@ struct IdentifierOptions {
   double shape_tolerance = 0.45;    ///< ‖S̄⁻¹ S − I‖ allowed per disc
   double min_hole_px = 1.3;         ///< a hole needs this semi-minor axis to be seen [px]
   double min_ring_px = 1.0;         ///< and a ring at least this thick around it [px]
-  double min_disc_px = 2.5;         ///< an outer disc needs this semi-minor axis to be expected [px]
-  double max_rms_whitened = 5;      ///< gate on the three-disc fit (σ units) …
-  double max_rms_px = 0.15;         ///< … or on its pixel RMS, whichever is looser [px]
+  double min_disc_px = 2.5;     ///< an outer disc needs this semi-minor axis to be expected [px]
+  double max_rms_whitened = 5;  ///< gate on the three-disc fit (σ units) …
+  double max_rms_px = 0.15;     ///< … or on its pixel RMS, whichever is looser [px]
   /// The coarse pose's tilt is kept without trying the mirrored one when its
   /// fit is this good (σ units); the two differ by far more at short range.
   double unambiguous_rms = 1.5;
   double match_center = 0.2;        ///< centre tolerance: 0.6 px + this × l_b
   double match_size = 0.2;          ///< semi-axis tolerance: 0.6 px + this × the axis
-  double max_missed_certain = 0.5;  ///< misses allowed (fraction of expected, at least one) when the codes were read for sure
+  double max_missed_certain = 0.5;  ///< misses allowed (fraction of expected, at least one) when
+                                    ///< the codes were read for sure
   double max_missed = 0.34;         ///< otherwise
   double ambiguity_margin = 2;      ///< score lead the best hypothesis needs over the next
   int max_candidates = 40;          ///< largest dark ellipses considered
   int max_hypotheses = 40;          ///< poses tried per frame
-  int border_margin = 2;            ///< predicted circles this close to the border are not expected [px]
+  int border_margin = 2;  ///< predicted circles this close to the border are not expected [px]
 };
 
 /// One pad circle matched to an ellipse.
@@ -76,21 +77,22 @@ struct PadMatch {
 };
 
 struct Identification {
-  int triplet = -1;                   ///< the triplet identified (the largest accepted)
+  int triplet = -1;  ///< the triplet identified (the largest accepted)
   /// The three circles the identification rests on, disc j of `triplet` at j:
   /// the black disc, or its inner disc where only that was seen (a disc that
   /// merged with a dark ground beyond the pad's narrow white margin).
   std::array<PadMatch, 3> base{};
-  PoseResult pose;                    ///< from its three discs (paper residuals)
-  std::vector<PadMatch> matches;      ///< every circle matched under that pose, the three included
+  PoseResult pose;                ///< from its three discs (paper residuals)
+  std::vector<PadMatch> matches;  ///< every circle matched under that pose, the three included
   int expected = 0, matched = 0, missed = 0;  ///< of the other circles
-  int hypotheses = 0;                 ///< poses tried
+  int hypotheses = 0;                         ///< poses tried
 };
 
 /// The largest triplet that the evidence identifies without ambiguity, or
 /// nothing. `camera` gives the image size and lens for visibility checks.
-std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> ellipses, const Pad& pad,
-                                           const CameraModel& camera, const IdentifierOptions& options);
+std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> ellipses,
+                                           const Pad& pad, const CameraModel& camera,
+                                           const IdentifierOptions& options);
 
 /// The pad circle `m` (its centre in the pad plane and radius) [m].
 CircleObservation observation(const Pad& pad, const PadMatch& m, const MeasuredEllipse& e);

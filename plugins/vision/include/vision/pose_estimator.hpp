@@ -72,17 +72,19 @@ struct PoseResult {
 Eigen::Matrix3d plane_homography(const Eigen::Matrix3d& K, const PadPose& pose);
 /// The ideal-image ellipse of a pad circle, or nothing when the circle is not
 /// entirely in front of the camera.
-std::optional<Ellipse> predict_ellipse(const Eigen::Matrix3d& K, const PadPose& pose, const Eigen::Vector2d& center_p,
-                                       double radius);
+std::optional<Ellipse> predict_ellipse(const Eigen::Matrix3d& K, const PadPose& pose,
+                                       const Eigen::Vector2d& center_p, double radius);
 /// The coarse pose from at least three non-collinear observations.
-std::optional<PadPose> coarse_pose(const Eigen::Matrix3d& K, std::span<const CircleObservation> observations);
+std::optional<PadPose> coarse_pose(const Eigen::Matrix3d& K,
+                                   std::span<const CircleObservation> observations);
 /// The other solution of a distant planar target: the plane normal mirrored
 /// about the line of sight to the pad origin (the two poses that weak
 /// perspective cannot tell apart).
 PadPose mirrored_tilt(const PadPose& pose);
 /// Levenberg–Marquardt from `initial`. Nothing when the problem is degenerate
 /// (fewer than 6 residuals) or the solver fails.
-std::optional<PoseResult> refine_pose(const Eigen::Matrix3d& K, std::span<const CircleObservation> observations,
+std::optional<PoseResult> refine_pose(const Eigen::Matrix3d& K,
+                                      std::span<const CircleObservation> observations,
                                       const PadPose& initial, const PoseOptions& options);
 
 }  // namespace landing::vision

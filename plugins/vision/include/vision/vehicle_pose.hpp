@@ -22,7 +22,7 @@ namespace landing::vision {
 
 /// One pan/tilt measurement.
 struct PtuSample {
-  double stamp_s = 0;  ///< [s]
+  double stamp_s = 0;                  ///< [s]
   double pan = 0, tilt = 0;            ///< [rad]
   double pan_rate = 0, tilt_rate = 0;  ///< [rad/s]
 };
@@ -39,17 +39,17 @@ std::optional<PtuAngles> ptu_angles_at(std::span<const PtuSample> samples, doubl
                                        double max_extrapolation_s);
 
 struct VehiclePose {
-  Eigen::Vector3d p_n = Eigen::Vector3d::Zero();                 ///< body origin, NED [m]
-  Eigen::Quaterniond q_n_b = Eigen::Quaterniond::Identity();     ///< body → NED
-  Eigen::Matrix3d cov_p = Eigen::Matrix3d::Zero();               ///< [m²]
-  Eigen::Matrix3d cov_att = Eigen::Matrix3d::Zero();             ///< [rad²], small angles in n
+  Eigen::Vector3d p_n = Eigen::Vector3d::Zero();              ///< body origin, NED [m]
+  Eigen::Quaterniond q_n_b = Eigen::Quaterniond::Identity();  ///< body → NED
+  Eigen::Matrix3d cov_p = Eigen::Matrix3d::Zero();            ///< [m²]
+  Eigen::Matrix3d cov_att = Eigen::Matrix3d::Zero();          ///< [rad²], small angles in n
 };
 
 /// The vehicle pose for a pad pose (rvec, t with covariance `cov`), PTU angles
 /// with independent noise σ `ptu_sigma` [rad] each, and the camera at
 /// `p_b_cam` [m] in the body frame.
 VehiclePose vehicle_pose(const Eigen::Vector3d& rvec, const Eigen::Vector3d& t,
-                         const Eigen::Matrix<double, 6, 6>& cov, const PtuAngles& ptu, double ptu_sigma,
-                         const Eigen::Vector3d& p_b_cam);
+                         const Eigen::Matrix<double, 6, 6>& cov, const PtuAngles& ptu,
+                         double ptu_sigma, const Eigen::Vector3d& p_b_cam);
 
 }  // namespace landing::vision
