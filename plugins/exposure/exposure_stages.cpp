@@ -64,8 +64,11 @@ class ExposureControl final : public alight::Stage {
   alight::Status process(alight::Context&) override {
     const landing::PadDetection& d = detection_.get();
     ExposureSettings current{d.shutter_s, d.gain};
-    if (!(current.shutter_s > 0) || !(current.gain > 0))
-      current = controller_.split(controller_.options().min_shutter_s);
+    // A camera that does not report its exposure: assume the commanded default.
+    if (!(current.shutter_s > 0) || !(current.gain > 0)) {
+      const landing::ExposureCommand nominal;
+      current = ExposureSettings{nominal.shutter_s, nominal.gain};
+    }
     if (!std::isfinite(d.background))
       return alight::Status::error("background level is not finite");
     const ExposureSettings next = controller_.update(d.background, current);

@@ -7,6 +7,7 @@
 
 #include <alight/alight.hpp>
 
+#include <cmath>
 #include <deque>
 #include <vector>
 
@@ -86,6 +87,11 @@ class PtuControl final : public alight::Stage {
 
   alight::Status process(alight::Context&) override {
     while (alight::Ref<landing::PtuState> s = ptu_.pop()) {
+      if (!std::isfinite(s->pan_rad) || !std::isfinite(s->tilt_rad) || !std::isfinite(s->pan_rate_rad_s) ||
+          !std::isfinite(s->tilt_rate_rad_s)) {
+        ++bad_ptu_;
+        continue;
+      }
       if (!history_.empty() && s->header.stamp.seconds() <= history_.back().stamp_s)
         continue;  // out of order
       history_.push_back({s->header.stamp.seconds(), s->pan_rad, s->tilt_rad, s->pan_rate_rad_s,
@@ -109,6 +115,10 @@ class PtuControl final : public alight::Stage {
     c.tilt_rad = next.tilt;
     command_.send(std::move(c));
     if (d.found && !at) return alight::Status::error("no PTU angles at the image's exposure");
+    if (bad_ptu_ > bad_ptu_reported_) {
+      bad_ptu_reported_ = bad_ptu_;
+      return alight::Status::error("ignored non-finite PTU states (" + std::to_string(bad_ptu_) + " so far)");
+    }
     return alight::Status::ok();
   }
 
@@ -121,6 +131,7 @@ class PtuControl final : public alight::Stage {
       search_amplitude_, search_rate_, max_extrapolation_;
   std::optional<PtuController> controller_;
   std::deque<landing::vision::PtuSample> history_;
+  uint64_t bad_ptu_ = 0, bad_ptu_reported_ = 0;
   std::vector<landing::vision::PtuSample> samples_;
 };
 

@@ -8,6 +8,7 @@
 
 #include <alight/alight.hpp>
 
+#include <cmath>
 #include <deque>
 #include <optional>
 #include <vector>
@@ -160,7 +161,12 @@ class ToBody final : public alight::Stage {
 
   alight::Status process(alight::Context&) override {
     while (alight::Ref<PtuState> s = ptu_.pop()) {
-      if (!history_.empty() && s->header.stamp.seconds() <= history_.back().stamp_s) continue;
+      if (!std::isfinite(s->pan_rad) || !std::isfinite(s->tilt_rad) || !std::isfinite(s->pan_rate_rad_s) ||
+          !std::isfinite(s->tilt_rate_rad_s)) {
+        ++bad_ptu_;
+        continue;
+      }
+      if (!history_.empty() && s->header.stamp.seconds() <= history_.back().stamp_s) continue;  // out of order
       history_.push_back({s->header.stamp.seconds(), s->pan_rad, s->tilt_rad, s->pan_rate_rad_s,
                           s->tilt_rate_rad_s});
       while (static_cast<int>(history_.size()) > *history_size_) history_.pop_front();
@@ -188,6 +194,10 @@ class ToBody final : public alight::Stage {
     out.cov_p = v.cov_p;
     out.cov_att = v.cov_att;
     pose_.send(std::move(out));
+    if (bad_ptu_ > bad_ptu_reported_) {
+      bad_ptu_reported_ = bad_ptu_;
+      return alight::Status::error("ignored non-finite PTU states (" + std::to_string(bad_ptu_) + " so far)");
+    }
     return alight::Status::ok();
   }
 
@@ -199,6 +209,7 @@ class ToBody final : public alight::Stage {
   alight::Param<double> ptu_sigma_, max_extrapolation_;
   alight::Param<int> history_size_;
   std::deque<PtuSample> history_;
+  uint64_t bad_ptu_ = 0, bad_ptu_reported_ = 0;
   std::vector<PtuSample> samples_;
 };
 

@@ -2,6 +2,7 @@
 // envelope (1–20 m, elevations 25–90°, all azimuths), for docs/vision.md.
 //
 //   build/release/bin/vision_accuracy [--mode paper|full] [--size WxH] [--verbose] [--random N]
+//                                     [--noise SIGMA] [--blur SIGMA_PX]
 //
 // --random N: N random viewpoints instead (range log-uniform in 1–20 m,
 // elevation 25–90°, any azimuth and roll, the pad anywhere in the image).
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   int width = 384, height = 288;
   bool verbose = false;
   int random = 0;
+  double noise = 2.0, blur = 0.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--mode" && i + 1 < argc) {
@@ -27,12 +29,16 @@ int main(int argc, char** argv) {
                                   : landing::vision::DetectorMode::kFull;
     } else if (a == "--size" && i + 1 < argc) {
       if (std::sscanf(argv[++i], "%dx%d", &width, &height) != 2) return 2;
+    } else if (a == "--noise" && i + 1 < argc) {
+      noise = std::atof(argv[++i]);
+    } else if (a == "--blur" && i + 1 < argc) {
+      blur = std::atof(argv[++i]);
     } else if (a == "--random" && i + 1 < argc) {
       random = std::atoi(argv[++i]);
     } else if (a == "--verbose") {
       verbose = true;
     } else {
-      std::fprintf(stderr, "usage: vision_accuracy [--mode paper|full] [--size WxH] [--verbose]\n");
+      std::fprintf(stderr, "usage: vision_accuracy [--mode paper|full] [--size WxH] [--verbose] [--random N] [--noise S] [--blur S]\n");
       return 2;
     }
   }
@@ -49,6 +55,8 @@ int main(int argc, char** argv) {
   const std::vector<double> distances{1, 1.5, 2, 3, 4, 5, 7, 10, 14, 20};
   const std::vector<double> elevations{25 * deg, 35 * deg, 45 * deg, 60 * deg, 75 * deg, 90 * deg};
   synth::Scene scene;
+  scene.noise = noise;
+  scene.blur_sigma = blur;
   if (random > 0) {
     std::mt19937 rng(42);
     std::uniform_real_distribution<double> u(0, 1);

@@ -95,8 +95,7 @@ void PadDetector::fit_contours(const GreyView& image, double threshold) {
   ellipses_.clear();
   for (size_t i = 0; i < contours_.contours.size(); ++i) {
     const Contour& c = contours_.contours[i];
-    // A contour shorter than its bounding box's perimeter allows is not closed
-    // around a convex blob; one with a tiny area is a line.
+    // Fewer than four enclosed pixels: noise, whatever its outline.
     if (std::abs(c.area) < 4) continue;
     auto m = measure(image, c, threshold);
     if (!m) continue;
