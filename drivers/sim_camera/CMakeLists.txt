@@ -6,7 +6,6 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 
 add_library(sim_camera_render STATIC
   src/camera_pose.cpp
-  src/data_paths.cpp
   src/exposure_model.cpp
   src/ground_texture.cpp
   src/helicopter_shadow.cpp
@@ -18,7 +17,7 @@ add_library(sim_camera_render STATIC
 set_target_properties(sim_camera_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(sim_camera_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sim_camera_render PUBLIC landing_common)
-target_compile_definitions(sim_camera_render PRIVATE ALIGHT_SOURCE_CAMERAS_DIR="${PROJECT_SOURCE_DIR}/cameras")
+
 
 alight_add_plugin(sim_camera SOURCES src/camera_stage.cpp src/commands.cpp
                   LIBS sim_camera_render opencv_imgcodecs CLI11::CLI11)

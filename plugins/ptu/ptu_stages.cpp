@@ -29,7 +29,7 @@ class PtuControl final : public alight::Stage {
     ptu_ = spec.input<landing::PtuState>("ptu").doc("measured pan/tilt angles (queue)");
     command_ = spec.output<landing::PtuCommand>("command").doc("where to point");
     camera_file_ =
-        spec.param<std::string>("camera_file", "").doc("camera calibration (OpenCV YAML)");
+        spec.param<std::string>("camera_file", "").doc("camera calibration (OpenCV YAML); empty: the default camera");
     const PtuOptions d;
     gain_ = spec.param<double>("gain", d.gain)
                 .range(0.01, 1)
@@ -65,9 +65,8 @@ class PtuControl final : public alight::Stage {
   }
 
   alight::Status start(alight::Context& ctx) override {
-    if (camera_file_->empty()) return alight::Status::error("camera_file is required");
     std::string error;
-    auto cam = landing::CameraModel::load(ctx.resolve_path(*camera_file_), error);
+    auto cam = landing::CameraModel::load(camera_file_->empty() ? landing::CameraModel::default_path() : ctx.resolve_path(*camera_file_), error);
     if (!cam) return alight::Status::error(error);
     PtuOptions o;
     o.gain = *gain_;

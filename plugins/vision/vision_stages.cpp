@@ -29,7 +29,7 @@ class Detector final : public alight::Stage {
                      .doc("found, triplet, pose of the pad in the camera, levels");
     const DetectorOptions d;
     camera_file_ = spec.param<std::string>("camera_file", "")
-                       .doc("camera calibration (OpenCV YAML), required");
+                       .doc("camera calibration (OpenCV YAML); empty: the default camera");
     pad_file_ =
         spec.param<std::string>("pad_file", "").doc("pad file; empty: the project's default pad");
     mode_ = spec.param<std::string>("mode", "full")
@@ -63,9 +63,8 @@ class Detector final : public alight::Stage {
   }
 
   alight::Status start(alight::Context& ctx) override {
-    if (camera_file_->empty()) return alight::Status::error("camera_file is required");
     std::string error;
-    auto cam = CameraModel::load(ctx.resolve_path(*camera_file_), error);
+    auto cam = CameraModel::load(camera_file_->empty() ? CameraModel::default_path() : ctx.resolve_path(*camera_file_), error);
     if (!cam) return alight::Status::error(error);
     const std::string pad_path =
         pad_file_->empty() ? Pad::default_path() : ctx.resolve_path(*pad_file_);

@@ -2,7 +2,6 @@
 // `alight render` and `alight pad`.
 
 #include <sim_camera/camera_pose.hpp>
-#include <sim_camera/data_paths.hpp>
 #include <sim_camera/exposure_model.hpp>
 #include <sim_camera/fast_random.hpp>
 #include <sim_camera/helicopter_shadow.hpp>
@@ -122,7 +121,7 @@ class CameraStage final : public alight::Stage {
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
     const std::string camera_path =
-        camera_file_->empty() ? default_camera_path() : ctx.resolve_path(*camera_file_);
+        camera_file_->empty() ? landing::CameraModel::default_path() : ctx.resolve_path(*camera_file_);
     const std::string pad_path =
         pad_file_->empty() ? landing::Pad::default_path() : ctx.resolve_path(*pad_file_);
     std::string error;

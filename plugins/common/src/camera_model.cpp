@@ -1,5 +1,7 @@
 #include <landing/camera_model.hpp>
 
+#include <landing/data_paths.hpp>
+
 #include <opencv2/core.hpp>
 
 #include <Eigen/Dense>
@@ -8,6 +10,8 @@
 #include <filesystem>
 
 namespace landing {
+
+std::string CameraModel::default_path() { return data_file("cameras", "default_384x288.yaml"); }
 
 CameraModel CameraModel::pinhole(int width, int height, double fx, double fy, double cx, double cy,
                                  std::array<double, 5> distortion) {

@@ -1,5 +1,7 @@
 #include <landing/pad.hpp>
 
+#include <landing/data_paths.hpp>
+
 #include <tinyxml2.h>
 
 #include <cmath>
@@ -182,17 +184,7 @@ std::optional<Pad> Pad::load(const std::string& path, std::string& error) {
   return parse(ss.str(), path, error);
 }
 
-std::string Pad::default_path() {
-  std::error_code ec;
-  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  // Installed: <prefix>/bin/alight → <prefix>/share/alight/pads; build tree: the
-  // build copies pads/ to <build>/share/alight/pads.
-  for (fs::path base = exe.parent_path(); !base.empty() && base != base.root_path(); base = base.parent_path()) {
-    fs::path candidate = base / "share" / "alight" / "pads" / "witas5.xml";
-    if (fs::exists(candidate, ec)) return candidate.string();
-  }
-  return ALIGHT_SOURCE_PADS_DIR "/witas5.xml";
-}
+std::string Pad::default_path() { return data_file("pads", "witas5.xml"); }
 
 std::vector<PadDisc> Pad::discs() const {
   std::vector<PadDisc> v;

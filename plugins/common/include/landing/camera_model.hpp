@@ -16,6 +16,8 @@ class CameraModel {
  public:
   /// Reads a calibration file; on failure returns nullopt with `error` naming the file and the problem.
   static std::optional<CameraModel> load(const std::string& path, std::string& error);
+  /// The default calibration, cameras/default_384x288.yaml (see landing::data_file).
+  static std::string default_path();
   static CameraModel pinhole(int width, int height, double fx, double fy, double cx, double cy,
                              std::array<double, 5> distortion = {});
 
