@@ -93,7 +93,15 @@ std::string num(double x) {
 /// world's start and wind, the camera's sun, and what the ground station tells
 /// the controller (wind and sun).
 std::vector<std::string> scenario_sets(const Scenario& s) {
+  // The landing mode is engaged where the pad is visible (the paper's first
+  // requirement): the pan/tilt unit starts pointed at it, from the camera's
+  // approximate place under the body.
+  const double to_pad = std::atan2(-s.e(), -s.n()) / kDeg;
+  const double pan = std::remainder(to_pad - s.heading_deg, 360.0);
+  const double tilt = std::atan2(s.h() + 0.5, std::hypot(s.n(), s.e())) / kDeg;
   return {
+      "ptu.initial_pan_deg=" + num(pan),
+      "ptu.initial_tilt_deg=" + num(tilt),
       "world.position_n=" + num(s.n()) + "," + num(s.e()) + "," + num(-s.h()),
       "world.heading_deg=" + num(s.heading_deg),
       "world.wind_mean_kmh=" + num(s.wind_kmh),

@@ -252,11 +252,11 @@ class FlightRecorderStage final : public alight::Stage {
     return alight::Status::ok();
   }
   alight::Status process(alight::Context& ctx) override {
-    if (!out_) return alight::Status::ok();
     bool vision = false;
     Eigen::Vector3d vp = Eigen::Vector3d::Constant(NAN);
-    while (alight::Ref<landing::VisionPose> v = vision_in_.pop())
+    while (alight::Ref<landing::VisionPose> v = vision_in_.pop())  // also when not recording: no queue fills
       if (v->valid) vision = true, vp = v->p_n;
+    if (!out_) return alight::Status::ok();
     const landing::VehicleTruth* t = truth_in_.latest();
     const landing::NavState* n = nav_in_.latest();
     const landing::LandingStatus* s = status_in_.latest();

@@ -125,3 +125,23 @@ TEST(Campaign, RunsLandingsInParallelAndWritesItsResults) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Landing, TheMainJobLandsThroughTheCameraAndTheVisionSystem) {
+  // graphs/sim_landing.xml from a near start: rendering, vision, exposure and
+  // pan/tilt control, filter and controller all in the loop.
+  auto r = land(ALIGHT_SOURCE_DIR "/graphs/sim_landing.xml",
+                {"world.position_n=-4,2,-6", "world.heading_deg=30", "world.wind_mean_kmh=10", "world.wind_from_deg=200",
+                 "control.wind_kmh=10", "control.wind_from_deg=200",
+                 // engaged with the pad in view: pan to the pad's bearing −26.6°, tilt 55° down
+                 "ptu.initial_pan_deg=-56.6", "ptu.initial_tilt_deg=55"});
+  expect_good_landing(r["landing"]);
+  const auto& detector = testutil::stage_report(r, "detector");
+  EXPECT_EQ(detector["errors"], 0);
+  EXPECT_GT(r["nav"]["accepted"].get<int>(), 400) << "vision fixes fused";
+  EXPECT_EQ(r["paths"][0]["name"], "vision_latency");
+  EXPECT_LT(r["paths"][0]["latency_ms"]["p99"].get<double>(), 150.0);
+}
+
+}  // namespace
