@@ -294,6 +294,11 @@ int campaign_main(int argc, char** argv) {
       }
       by_pid[j.pid] = &j;
       ++running;
+      // How to fly this run again by hand (e.g. with a recorder or a log).
+      std::ofstream cmd(abs_out + "/runs/" + j.name + ".cmd");
+      cmd << "alight";
+      for (const std::string& a : j.args) cmd << " '" << a << "'";
+      cmd << "\n";
     }
     int status = 0;
     rusage ru{};
