@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- The simulated world (docs/sim.md): the helicopter and its wind, the IMU's
-     gyros and accelerometers, the pan/tilt unit, and a hover source that holds
+     gyros and accelerometers, the pan/tilt unit and its camera, and a hover source that holds
      the vehicle 8 m up, 15 m south of the pad, facing it. The hover source reads
      the TRUE state: it stands in for the landing controller until that exists.
      Run it:  alight run graphs/sim_world.xml
@@ -9,6 +9,7 @@
      world.wind_from_deg=0 on the command line (set option, see alight run help). -->
 <graph name="sim_world" clock="sim" duration_s="30" seed="1">
   <plugin name="sim"/>
+  <plugin name="sim_camera"/>
 
   <!-- The gyro shares the world's thread so that it samples each new truth at
        once under the realtime clock too. -->
@@ -34,6 +35,10 @@
 
   <stage name="ptu" type="sim.ptu" rate_hz="100" deadline_ms="5" thread="sensors"/>
 
+  <!-- The pan/tilt camera: 384x288 frames of the pad at 20 Hz (docs/camera.md). -->
+  <thread name="camera"/>
+  <stage name="camera" type="sim.camera" rate_hz="20" deadline_ms="20" thread="camera"/>
+
   <stage name="hover" type="sim.hover" rate_hz="50" deadline_ms="5" thread="world">
     <param name="target_n" value="-15, 0, -8"/>
     <param name="heading_deg" value="0"/>
@@ -45,6 +50,8 @@
   <connect from="world.truth" to="hover.truth"/>
   <connect from="hover.command" to="world.command" delay="true"/>
   <connect from="hover.ptu_command" to="ptu.command"/>
+  <connect from="world.truth" to="camera.truth"/>
+  <connect from="ptu.state" to="camera.ptu"/>
 
   <!-- How old the truth is when a sensor samples it: at most one world period,
        plus run time (the accelerometer's 66 Hz does not divide the world's 200 Hz). -->
