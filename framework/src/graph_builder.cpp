@@ -253,6 +253,12 @@ class Builder {
   std::optional<StageTypeEntry> find_type(const std::string& type) {
     PluginRegistry& registry = PluginRegistry::instance();
     if (auto t = registry.find(type)) return t;
+    // Types are named "plugin.stage" by convention: try that plugin before
+    // opening every plugin on the path.
+    if (size_t dot = type.find('.'); dot != std::string::npos && dot > 0) {
+      if (!registry.load_named(type.substr(0, dot), dirs_))
+        if (auto t = registry.find(type)) return t;
+    }
     if (!scanned_) {
       scanned_ = true;
       registry.load_all(dirs_, scan_errors_);

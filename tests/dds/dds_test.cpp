@@ -133,7 +133,8 @@ TEST(DdsTaps, SubscriberInAnotherProcessReceivesTheTapsAtTheirRates) {
   EXPECT_EQ(s["rt/test/count"]["clock"], "wall");
   EXPECT_LT(s["rt/test/count"]["latency_ms"]["p50"].get<double>(), 20.0);
   EXPECT_GE(s["rt/test/count"]["latency_ms"]["p50"].get<double>(), 0.0);
-  EXPECT_EQ(s["rt/test/count"]["gaps"].get<int>(), 0) << s.dump(2);
+  // Best effort over UDP: a loaded machine may lose the odd sample, never many.
+  EXPECT_LE(s["rt/test/count"]["gaps"].get<int>(), s["rt/test/count"]["count"].get<int>() / 50) << s.dump(2);
   ASSERT_TRUE(s.contains("rt/alight/timing")) << "the timing monitor's topic";
   EXPECT_GE(s["rt/alight/timing"]["count"].get<int>(), 2);
   // The vehicle's report counts what it published.

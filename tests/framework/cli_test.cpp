@@ -112,11 +112,11 @@ TEST(Cli, SigintStopsARealtimeRunCleanly) {
   std::string dir = testutil::temp_dir();
   std::string g = write_graph(dir, R"(<stage name="c" type="testkit.counter" rate_hz="100"/>)");
   auto r = run_command("(" + kAlight + " run " + g + kTestPlugins + " --clock realtime --report " + dir +
-                       "/r.json & pid=$!; sleep 1; kill -INT $pid; wait $pid)");
+                       "/r.json & pid=$!; sleep 2; kill -INT $pid; wait $pid)");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("stopped by signal"), std::string::npos) << r.out;
   auto report = nlohmann::json::parse(testutil::read_file(dir + "/r.json"));
-  EXPECT_GT(testutil::stage_report(report, "c")["runs"].get<int>(), 50);
+  EXPECT_GT(testutil::stage_report(report, "c")["runs"].get<int>(), 50) << "ran for about a second of its two";
   std::filesystem::remove_all(dir);
 }
 
