@@ -84,6 +84,7 @@ class Parser {
     if (!root) return doc;
     doc.root = element_header(*root, path);
     check_attrs(*root, path, "graph", {}, kRootAttrs);
+    top_ = &doc.root;
     stack_.push_back(canonical(path));
     children(*root, path, doc.elements);
     stack_.pop_back();
@@ -223,7 +224,14 @@ class Parser {
     tinyxml2::XMLDocument xml;
     const tinyxml2::XMLElement* root = open(text, target_str, xml);
     if (!root) return;
-    check_attrs(*root, target_str, "graph (included)", {}, {"name"});
+    check_attrs(*root, target_str, "graph (included)", {}, kRootAttrs);
+    // An included graph's settings are defaults: the including graph's own win.
+    // (dds_profile is a path: only the top-level file may name one.)
+    for (const tinyxml2::XMLAttribute* a = root->FirstAttribute(); a; a = a->Next()) {
+      const std::string name = a->Name();
+      if (name == "name" || name == "dds_profile" || !top_) continue;
+      if (!top_->attr(name)) top_->attrs.emplace_back(name, a->Value());
+    }
     stack_.push_back(key);
     children(*root, target_str, out);
     stack_.pop_back();
@@ -231,6 +239,7 @@ class Parser {
 
   std::vector<Problem>& problems_;
   std::vector<std::string> stack_;  // files being read, for include cycles
+  XmlElement* top_ = nullptr;       // the top-level <graph>, which inherits included settings
 };
 
 }  // namespace
