@@ -130,6 +130,21 @@ TEST(GraphValidation, IncludesMergeStagesAndResolveRelativeToTheIncludingFile) {
   fs::remove_all(dir);
 }
 
+TEST(GraphValidation, AnIncludedGraphsSettingsAreDefaults) {
+  std::string dir = testutil::temp_dir();
+  testutil::write_file(dir + "/base.xml", R"(<graph name="base" duration_s="0.5" seed="9" clock="sim">
+    <stage name="c" type="testkit.counter" rate_hz="10"/>
+  </graph>)");
+  testutil::write_file(dir + "/top.xml", R"(<graph seed="3"><include file="base.xml"/></graph>)");
+  std::vector<alight::Problem> problems;
+  auto g = alight::Graph::load(dir + "/top.xml", testutil::load_options(), problems);
+  ASSERT_TRUE(g) << (problems.empty() ? "" : problems[0].str());
+  auto r = nlohmann::json::parse(g->run({.print_summary = false, .handle_signals = false}).report_json);
+  EXPECT_EQ(r["duration_s"], 0.5) << "from the included file";
+  EXPECT_EQ(r["seed"], 3) << "the including file's own wins";
+  fs::remove_all(dir);
+}
+
 TEST(GraphValidation, UnreadableGraphFileIsAProblemNotACrash) {
   std::vector<alight::Problem> problems;
   auto g = alight::Graph::load("/nonexistent/graph.xml", testutil::load_options(), problems);
