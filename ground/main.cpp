@@ -344,20 +344,6 @@ int cmd_record(const Common& c, const std::string& file, std::vector<std::string
 
 // ---- replay --------------------------------------------------------------------------------
 
-template <class T>
-bool serialize_cdr(const T& d, std::vector<unsigned char>& buf) {
-  buf.resize(T::getCdrSerializedSize(d) + 4);
-  eprosima::fastcdr::FastBuffer fb(reinterpret_cast<char*>(buf.data()), buf.size());
-  eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS, eprosima::fastcdr::Cdr::DDS_CDR);
-  try {
-    cdr.serialize_encapsulation();
-    d.serialize(cdr);
-  } catch (...) {
-    return false;
-  }
-  buf.resize(cdr.getSerializedDataLength());
-  return true;
-}
 
 int cmd_replay(const Common& c, const std::string& file, double rate, double start_delay_s) {
   mcap::Contents contents;
@@ -409,7 +395,7 @@ int cmd_replay(const Common& c, const std::string& file, double rate, double sta
     ts.encoding(s.encoding);
     ts.text(s.data);
     alight::dds::RawSample raw;
-    if (schema_writer && serialize_cdr(ts, buf)) {
+    if (schema_writer && alight::dds::serialize_cdr(ts, buf)) {
       raw.view = buf.data();
       raw.view_size = buf.size();
       schema_writer->write(&raw);

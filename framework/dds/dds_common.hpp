@@ -9,6 +9,9 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -99,5 +102,23 @@ WriterQosInfo writer_qos_info(const eprosima::fastrtps::rtps::WriterProxyData& w
 /// that writer are reported), keeping `depth` samples.
 eprosima::fastdds::dds::DataReaderQos reader_qos_for(const eprosima::fastdds::dds::DataReaderQos& base,
                                                      const WriterQosInfo& writer, int depth);
+
+/// Serialises a fastddsgen type `d` as CDR with its encapsulation into `buf`
+/// (grown as needed, then cut to the bytes written). False if it did not fit.
+template <class T>
+bool serialize_cdr(const T& d, std::vector<unsigned char>& buf) {
+  const size_t needed = T::getCdrSerializedSize(d) + 4;
+  if (buf.size() < needed) buf.resize(needed);
+  eprosima::fastcdr::FastBuffer fb(reinterpret_cast<char*>(buf.data()), buf.size());
+  eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS, eprosima::fastcdr::Cdr::DDS_CDR);
+  try {
+    cdr.serialize_encapsulation();
+    d.serialize(cdr);
+  } catch (...) {
+    return false;
+  }
+  buf.resize(cdr.getSerializedDataLength());
+  return true;
+}
 
 }  // namespace alight::dds

@@ -43,21 +43,6 @@ namespace {
 
 constexpr size_t kMaxSample = 64u << 20;  // a codec asking for more is broken [bytes]
 
-template <class T>
-bool serialize_cdr(const T& d, std::vector<unsigned char>& buf) {
-  const size_t needed = T::getCdrSerializedSize(d) + 4;
-  if (buf.size() < needed) buf.resize(needed);
-  eprosima::fastcdr::FastBuffer fb(reinterpret_cast<char*>(buf.data()), buf.size());
-  eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS, eprosima::fastcdr::Cdr::DDS_CDR);
-  try {
-    cdr.serialize_encapsulation();
-    d.serialize(cdr);
-  } catch (...) {
-    return false;
-  }
-  buf.resize(cdr.getSerializedDataLength());
-  return true;
-}
 
 int64_t realtime_minus_monotonic() {
   timespec rt, mono;
