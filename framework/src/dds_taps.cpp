@@ -38,6 +38,7 @@ const char* alight_framework_schema(std::string_view name);
 namespace alight::detail {
 
 namespace fdds = eprosima::fastdds::dds;
+using alight::dds::serialize_cdr;
 
 namespace {
 
