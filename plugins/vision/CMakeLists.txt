@@ -17,5 +17,5 @@ set_target_properties(landing_vision PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(landing_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(landing_vision PUBLIC landing_common Eigen3::Eigen PRIVATE Ceres::ceres)
 
-alight_add_plugin(vision SOURCES vision_stages.cpp detect_command.cpp
+alight_add_plugin(vision SOURCES vision_stages.cpp detect_command.cpp frame_writer.cpp
                   LIBS landing_vision opencv_imgcodecs opencv_core nlohmann_json::nlohmann_json)

@@ -1,4 +1,4 @@
-// alight detect --camera CAM.yaml [--pad FILE] [--mode paper|full] IMAGE...
+// alight detect --camera CAM.yaml [--pad FILE] [--mode paper|full] [--sequence] IMAGE...
 //
 // For each image one JSON object on one line of stdout. Unreadable images are
 // reported on stderr and skipped; the exit code is 1 if any image or file
@@ -24,10 +24,14 @@
 namespace {
 
 const char* kUsage =
-    "usage: alight detect --camera CAM.yaml [--pad FILE] [--mode paper|full] IMAGE...\n"
+    "usage: alight detect --camera CAM.yaml [--pad FILE] [--mode paper|full] [--sequence]\n"
+    "                     IMAGE...\n"
     "  Finds the landing pad in each image and prints one JSON line per image:\n"
     "  image, found, and when found triplet, rvec, tvec (pad in camera, m),\n"
     "  camera_position_m (camera in the pad frame), rms_px; and time_ms.\n"
+    "  Each image is processed on its own, unless --sequence: the images are\n"
+    "  consecutive frames of one camera, and the detector keeps what it learnt\n"
+    "  of the pattern's levels from one to the next, as it does in flight.\n"
     "  Exit codes: 0 all processed, 1 a file could not be read, 2 usage.\n";
 
 int usage(const char* problem) {
@@ -42,6 +46,7 @@ nlohmann::json vec(const Eigen::Vector3d& v) {
 
 int run(int argc, char** argv) {
   std::string camera_path, pad_path, mode = "full";
+  bool sequence = false;
   std::vector<std::string> images;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -60,6 +65,8 @@ int run(int argc, char** argv) {
     } else if (a == "--mode") {
       if (!value(mode) || (mode != "paper" && mode != "full"))
         return usage("--mode is paper or full");
+    } else if (a == "--sequence") {
+      sequence = true;
     } else if (a.size() > 1 && a[0] == '-') {
       return usage(("unknown option " + a).c_str());
     } else {
@@ -113,8 +120,9 @@ int run(int argc, char** argv) {
       failed = true;
       continue;
     }
-    // Each image on its own: results do not depend on the order of the files.
-    detector.reset();
+    // Each image on its own (results do not depend on the order of the
+    // files), unless they are a sequence.
+    if (!sequence) detector.reset();
     const auto t0 = std::chrono::steady_clock::now();
     const auto r =
         detector.detect({img.data, img.cols, img.rows, static_cast<ptrdiff_t>(img.step)});

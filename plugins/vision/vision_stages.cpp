@@ -6,6 +6,8 @@
 #include <vision/pad_detector.hpp>
 #include <vision/vehicle_pose.hpp>
 
+#include "frame_writer.hpp"
+
 #include <alight/alight.hpp>
 
 #include <cmath>
@@ -219,7 +221,9 @@ ALIGHT_PLUGIN(
     ALIGHT_STAGE(landing::vision::Detector, "vision.detector",
                  "Finds the pad in each image: triplet, pose in the camera, covariance"),
     ALIGHT_STAGE(landing::vision::ToBody, "vision.to_body",
-                 "Vehicle pose in n from the pad's pose, the PTU angles at exposure and the mount"))
+                 "Vehicle pose in n from the pad's pose, the PTU angles at exposure and the mount"),
+    ALIGHT_STAGE(landing::vision::FrameWriter, "vision.frame_writer",
+                 "Writes camera frames as PNG files (every n-th, between two times)"))
 
 ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("detect", "find the pad in image files, one JSON line each",
                                       &detect_main))

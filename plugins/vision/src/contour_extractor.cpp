@@ -174,39 +174,65 @@ void ContourExtractor::extract(const GreyView& image, double threshold, ContourS
   }
 }
 
+namespace {
+
+/// Subpixel points of a contour's cracks. `local`: each point where the grey
+/// level crosses the mid-level of its own neighbourhood (the darkest of the
+/// three pixels on the dark side, the lightest of the three on the light side),
+/// looked for two pixels either side; else where it crosses `threshold`, one
+/// pixel either side.
 void edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
-                 double threshold, std::vector<Eigen::Vector2d>& out) {
+                 double threshold, bool local, std::vector<Eigen::Vector2d>& out) {
   const int W = image.width, H = image.height;
-  // The crossing of `threshold` between levels a (at 0) and b (at 1), if any.
-  auto crossing = [threshold](int a, int b, double& f) {
-    if ((a < threshold) == (b < threshold)) return false;
-    f = (a - threshold) / static_cast<double>(a - b);
-    return true;
-  };
   for (uint32_t i = contour.begin; i < contour.end; ++i) {
     const Crack& c = set.cracks[i];
-    double f;
-    if (c.vertical) {
-      const int x = c.x, y = c.y;
-      if (x <= 0 || x >= W) continue;
-      const uint8_t* row = image.row(y);
-      if (crossing(row[x - 1], row[x], f))
-        out.emplace_back(x - 1 + f, y);
-      else if (x >= 2 && crossing(row[x - 2], row[x - 1], f))
-        out.emplace_back(x - 2 + f, y);
-      else if (x + 1 < W && crossing(row[x], row[x + 1], f))
-        out.emplace_back(x + f, y);
-    } else {
-      const int x = c.x, y = c.y;
-      if (y <= 0 || y >= H) continue;
-      if (crossing(image.at(x, y - 1), image.at(x, y), f))
-        out.emplace_back(x, y - 1 + f);
-      else if (y >= 2 && crossing(image.at(x, y - 2), image.at(x, y - 1), f))
-        out.emplace_back(x, y - 2 + f);
-      else if (y + 1 < H && crossing(image.at(x, y), image.at(x, y + 1), f))
-        out.emplace_back(x, y + f);
+    const int x = c.x, y = c.y;
+    // The line through the crack's two pixels: pixel k is k steps from the
+    // first (k = 0, west or north of the crack) towards the second (k = 1).
+    const int first = c.vertical ? x - 1 : y - 1, size = c.vertical ? W : H;
+    if (first < 0 || first + 1 >= size) continue;
+    auto at = [&](int k) -> int {
+      return c.vertical ? image.row(y)[first + k] : image.at(x, first + k);
+    };
+    const int lo = -first, hi = size - 1 - first;  // k within the image
+    double t = threshold;
+    if (local) {
+      const bool dark_first = at(0) < at(1);
+      int in = 255, outside = 0;
+      for (int s = 0; s < 3; ++s) {
+        const int kd = dark_first ? -s : 1 + s, kl = dark_first ? 1 + s : -s;
+        if (kd >= lo && kd <= hi) in = std::min(in, at(kd));
+        if (kl >= lo && kl <= hi) outside = std::max(outside, at(kl));
+      }
+      t = 0.5 * (in + outside);
+    }
+    const int reach = local ? 2 : 1;
+    for (int step = 0; step <= 2 * reach; ++step) {
+      // The pairs (0, 1), (−1, 0), (1, 2), (−2, −1), (2, 3): nearest first.
+      const int k = step == 0 ? 0 : (step % 2 ? -(step + 1) / 2 : step / 2);
+      if (k < lo || k + 1 > hi) continue;
+      const int a = at(k), b = at(k + 1);
+      if ((a < t) == (b < t)) continue;
+      const double f = first + k + (a - t) / static_cast<double>(a - b);
+      if (c.vertical)
+        out.emplace_back(f, y);
+      else
+        out.emplace_back(x, f);
+      break;
     }
   }
+}
+
+}  // namespace
+
+void edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
+                 double threshold, std::vector<Eigen::Vector2d>& out) {
+  edge_points(image, set, contour, threshold, false, out);
+}
+
+void local_edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
+                       std::vector<Eigen::Vector2d>& out) {
+  edge_points(image, set, contour, 0, true, out);
 }
 
 }  // namespace landing::vision

@@ -64,13 +64,17 @@ PadDetector::PadDetector(const CameraModel& camera, const Pad& pad, DetectorOpti
 
 void PadDetector::reset() {
   pattern_threshold_.reset();
+  lit_levels_.reset();
   frames_lost_ = 0;
 }
 
 std::optional<MeasuredEllipse> PadDetector::measure(const GreyView& image, const Contour& c,
-                                                    double threshold) {
+                                                    double threshold, bool local) {
   points_.clear();
-  edge_points(image, contours_, c, threshold, points_);
+  if (local)
+    local_edge_points(image, contours_, c, points_);
+  else
+    edge_points(image, contours_, c, threshold, points_);
   for (Eigen::Vector2d& p : points_) p = undistort_(p);
   auto fit = fit_ellipse(points_, options_.fit);
   if (!fit) return std::nullopt;
@@ -90,14 +94,14 @@ std::optional<MeasuredEllipse> PadDetector::measure(const GreyView& image, const
   return m;
 }
 
-void PadDetector::fit_contours(const GreyView& image, double threshold) {
+void PadDetector::fit_contours(const GreyView& image, double threshold, bool local) {
   extractor_.extract(image, threshold, contours_);
   ellipses_.clear();
   for (size_t i = 0; i < contours_.contours.size(); ++i) {
     const Contour& c = contours_.contours[i];
     // Fewer than four enclosed pixels: noise, whatever its outline.
     if (std::abs(c.area) < 4) continue;
-    auto m = measure(image, c, threshold);
+    auto m = measure(image, c, threshold, local);
     if (!m) continue;
     m->contour = static_cast<int>(i);
     ellipses_.push_back(*m);
@@ -105,7 +109,7 @@ void PadDetector::fit_contours(const GreyView& image, double threshold) {
 }
 
 bool PadDetector::pattern_levels(const GreyView& image, const PadPose& pose, double& white,
-                                 double& black) {
+                                 double& black, double& lit_black) {
   const Eigen::Matrix3d R = pose.R();
   const double f = std::sqrt(camera_.fx() * camera_.fy());
   white_values_.clear();
@@ -125,6 +129,9 @@ bool PadDetector::pattern_levels(const GreyView& image, const PadPose& pose, dou
   if (white_values_.size() < 3 || black_values_.size() < 3) return false;
   white = median(white_values_);
   black = median(black_values_);
+  // The black in full light: shadowed samples are the darker ones.
+  std::sort(black_values_.begin(), black_values_.end());
+  lit_black = black_values_[black_values_.size() * 9 / 10];
   return white - black >= options_.min_pattern_contrast;
 }
 
@@ -146,48 +153,100 @@ std::optional<PoseResult> PadDetector::final_pose(const Identification& id,
   return refine_pose(camera_.K(), obs, initial, po);
 }
 
+std::optional<PadDetector::Found> PadDetector::find(const GreyView& image, double threshold,
+                                                    bool local, DetectionResult& out) {
+  fit_contours(image, threshold, local);
+  out.threshold = threshold;
+  out.contours = static_cast<int>(contours_.contours.size());
+  out.ellipses = static_cast<int>(ellipses_.size());
+  auto id = identify_pad(ellipses_, pad_, camera_, options_.identify);
+  if (!id) return std::nullopt;
+  out.hypotheses += id->hypotheses;
+  Found f{*id, {}, 0};
+  auto pose = final_pose(f.id, ellipses_, f.id.pose.pose, f.used);
+  if (!pose) return std::nullopt;
+  f.pose = *pose;
+  return f;
+}
+
+double PadDetector::shadow_threshold(const GreyView& image, double lit_white,
+                                     double lit_black) {
+  // The emptiest level between the lit black and a shadowed white: the
+  // histogram's fullest level within the lowest `shadow_threshold` of the lit
+  // contrast above the black (the shadowed white), then its emptiest level
+  // below that, at least `shadow_margin` above the black.
+  histogram_.assign(256, 0);
+  for (int y = 0; y < image.height; ++y) {
+    const uint8_t* row = image.row(y);
+    for (int x = 0; x < image.width; ++x) ++histogram_[row[x]];
+  }
+  const int first = std::clamp(static_cast<int>(std::ceil(lit_black + options_.shadow_margin)), 1, 254);
+  const int last = std::clamp(
+      static_cast<int>(lit_black + options_.shadow_threshold * (lit_white - lit_black)), first, 255);
+  const int peak = static_cast<int>(
+      std::max_element(histogram_.begin() + first + 1, histogram_.begin() + last + 1) -
+      histogram_.begin());
+  const int best = static_cast<int>(
+      std::min_element(histogram_.begin() + first, histogram_.begin() + std::max(peak, first + 1)) -
+      histogram_.begin());
+  return best;  // levels below `best` are dark
+}
+
 DetectionResult PadDetector::detect(const GreyView& image) {
   DetectionResult out;
   const SurfaceLevels surface = brightest_surface(image, options_.surface);
   double threshold = surface.threshold;
+  const bool recent = frames_lost_ <= options_.hold_frames;
   if (options_.fixed_threshold > 0)
     threshold = options_.fixed_threshold;
-  else if (pattern_threshold_ && frames_lost_ <= options_.hold_frames)
+  else if (pattern_threshold_ && recent)
     threshold = *pattern_threshold_;
-  out.threshold = threshold;
   out.background = surface.white;
 
-  fit_contours(image, threshold);
-  out.contours = static_cast<int>(contours_.contours.size());
-  out.ellipses = static_cast<int>(ellipses_.size());
-
-  auto id = identify_pad(ellipses_, pad_, camera_, options_.identify);
-  if (!id) {
+  std::optional<Found> found = find(image, threshold, false, out);
+  bool shadow_pass = false;
+  if (!found && options_.fixed_threshold <= 0 && options_.shadow_threshold > 0 && lit_levels_ &&
+      frames_lost_ <= options_.shadow_hold_frames) {
+    // A shadow across the pattern (the helicopter's own, low over the pad) can
+    // darken its white below the threshold, so that black discs and the shadow
+    // merge into shapes that are no ellipses. The shadowed white stays lighter
+    // than the black in full light: trace just above that black, where the
+    // shadow is light and every disc dark, and place each edge point at the
+    // mid-level of its own neighbourhood.
+    const auto [lit_white, lit_black] = *lit_levels_;
+    const double low = shadow_threshold(image, lit_white, lit_black);
+    if (low < threshold) {
+      const double edge = extractor_.options().min_edge_strength;
+      extractor_.options().min_edge_strength = std::min(edge, options_.shadow_edge_strength);
+      found = find(image, low, true, out);
+      extractor_.options().min_edge_strength = edge;
+      shadow_pass = found.has_value();
+    }
+  }
+  if (!found) {
     ++frames_lost_;
     return out;
   }
-  out.hypotheses = id->hypotheses;
-  int used = 0;
+  const Identification* id = &found->id;
+  std::optional<PoseResult> pose = found->pose;
+  int used = found->used;
   std::vector<PadMatch> matches = id->matches;
-  auto pose = final_pose(*id, ellipses_, id->pose.pose, used);
-  if (!pose) {
-    ++frames_lost_;
-    return out;
-  }
+  out.shadow_pass = shadow_pass;
 
   // The pattern's own levels: the threshold for the next frame, and for this
   // one if it moved enough to shift the edges.
-  double white = 0, black = 0;
-  if (options_.fixed_threshold <= 0 && pattern_levels(image, pose->pose, white, black)) {
+  double white = 0, black = 0, lit_black = 0;
+  if (options_.fixed_threshold <= 0 &&
+      pattern_levels(image, pose->pose, white, black, lit_black)) {
     const double mid = 0.5 * (white + black);
-    if (std::abs(mid - threshold) > options_.rethreshold * (white - black)) {
+    if (!shadow_pass && std::abs(mid - threshold) > options_.rethreshold * (white - black)) {
       std::vector<MeasuredEllipse> refitted = ellipses_;
       Identification kept = *id;
       kept.matches.clear();
       bool base_ok = true;
       for (const PadMatch& m : id->matches) {
         const Contour& c = contours_.contours[ellipses_[m.ellipse].contour];
-        if (auto e = measure(image, c, mid)) {
+        if (auto e = measure(image, c, mid, false)) {
           e->contour = ellipses_[m.ellipse].contour;
           refitted[m.ellipse] = *e;
           kept.matches.push_back(m);
@@ -208,6 +267,9 @@ DetectionResult PadDetector::detect(const GreyView& image) {
       }
     }
     pattern_threshold_ = mid;
+    // The levels in full light, for a shadow pass: from frames that did not
+    // need one (a shadowed pattern's median white is no longer the lit white).
+    if (!shadow_pass) lit_levels_ = std::pair{white, lit_black};
     out.background = white;
     out.black = black;
   }

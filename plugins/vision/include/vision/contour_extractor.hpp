@@ -89,4 +89,13 @@ class ContourExtractor {
 void edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
                  double threshold, std::vector<Eigen::Vector2d>& out);
 
+/// The same, each point where the grey level crosses the mid-level of its own
+/// neighbourhood: halfway between the darkest of the three pixels on the
+/// crack's dark side and the lightest of the three on its light side, looked
+/// for two pixels either side. For contours traced at a threshold far from
+/// their own mid-level (a shape partly in a shadow, traced just above the
+/// black): the edge where the shape's own contrast puts it.
+void local_edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
+                       std::vector<Eigen::Vector2d>& out);
+
 }  // namespace landing::vision

@@ -26,6 +26,7 @@
 #include <vision/undistortion_map.hpp>
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace landing::vision {
@@ -53,6 +54,18 @@ struct DetectorOptions {
   /// 0.075 was measured on area-sampled frames (docs/vision.md); about σ²/2
   /// of the point-spread function plus the interpolation's share.
   double curvature_bias = 0.075;
+  /// Shadow pass: when a frame gives no pad at the pattern's threshold, trace
+  /// again just above the pattern's black in full light, where a shadowed
+  /// white is still light, with edge points at their local mid-levels. The
+  /// threshold is the histogram's emptiest level between `shadow_margin` grey
+  /// levels and this fraction of the lit contrast above the lit black.
+  /// 0: never.
+  double shadow_threshold = 0.12;
+  double shadow_margin = 1;          ///< [grey levels]
+  /// The lit levels serve this many frames after the pad was last found (the
+  /// exposure control keeps them where they were).
+  int shadow_hold_frames = 200;
+  double shadow_edge_strength = 4;   ///< least contrast to trace in the shadow pass [grey levels]
 };
 
 /// What one frame gave.
@@ -68,6 +81,7 @@ struct DetectionResult {
   int contours = 0;                 ///< contours kept
   int ellipses = 0;                 ///< ellipses fitted
   int hypotheses = 0;               ///< identification poses tried
+  bool shadow_pass = false;         ///< found by the shadow pass (DetectorOptions::shadow_threshold)
   std::vector<PadMatch>
       matches;  ///< the circles in the final pose (ellipse: index into ellipses())
 };
@@ -94,9 +108,25 @@ class PadDetector {
     double clearance;   // to the nearest edge of another colour [m]
     bool black;
   };
-  void fit_contours(const GreyView& image, double threshold);
-  std::optional<MeasuredEllipse> measure(const GreyView& image, const Contour& c, double threshold);
-  bool pattern_levels(const GreyView& image, const PadPose& pose, double& white, double& black);
+  /// An identification and its pose.
+  struct Found {
+    Identification id;
+    PoseResult pose;
+    int used = 0;
+  };
+  /// Contours at `threshold` (edge points at it, or at their local levels),
+  /// ellipses, identification, pose; counts into `out`.
+  std::optional<Found> find(const GreyView& image, double threshold, bool local,
+                            DetectionResult& out);
+  /// The shadow pass's threshold (DetectorOptions::shadow_threshold).
+  double shadow_threshold(const GreyView& image, double lit_white, double lit_black);
+  void fit_contours(const GreyView& image, double threshold, bool local);
+  std::optional<MeasuredEllipse> measure(const GreyView& image, const Contour& c, double threshold,
+                                         bool local);
+  /// The pattern's median white and black where the pose puts them, and its
+  /// black in full light (the 90th percentile of the black samples).
+  bool pattern_levels(const GreyView& image, const PadPose& pose, double& white, double& black,
+                      double& lit_black);
   std::optional<PoseResult> final_pose(const Identification& id,
                                        const std::vector<MeasuredEllipse>& ellipses,
                                        const PadPose& initial, int& used) const;
@@ -111,7 +141,9 @@ class PadDetector {
   std::vector<Eigen::Vector2d> points_;
   std::vector<LevelSample> level_samples_;
   std::vector<double> white_values_, black_values_;
+  std::vector<uint32_t> histogram_;
   std::optional<double> pattern_threshold_;
+  std::optional<std::pair<double, double>> lit_levels_;  // white, black in full light
   int frames_lost_ = 0;
 };
 

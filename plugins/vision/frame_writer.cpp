@@ -1,0 +1,62 @@
+// vision.frame_writer: camera frames to PNG files, for looking at what the
+// detector saw.
+
+#include "frame_writer.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <system_error>
+
+namespace landing::vision {
+
+void FrameWriter::declare(alight::StageSpec& spec) {
+  image_ = spec.input<Image>("image").doc("frames to write");
+  dir_ = spec.param<std::string>("dir", "frames").doc(
+      "folder for the PNG files (created; relative to the working directory)");
+  every_ = spec.param<int>("every", 1).at_least(1).doc("write every n-th frame");
+  from_s_ = spec.param<double>("from_s", 0.0).unit("s").doc("first frame stamp to write");
+  to_s_ = spec.param<double>("to_s", 1e9).unit("s").doc("last frame stamp to write");
+  max_frames_ = spec.param<int>("max_frames", 1000).at_least(1).doc("stop writing after this many");
+}
+
+alight::Status FrameWriter::start(alight::Context& ctx) {
+  name_ = ctx.stage_name();
+  std::error_code ec;
+  std::filesystem::create_directories(*dir_, ec);
+  if (ec) return alight::Status::error("dir '" + *dir_ + "': " + ec.message());
+  return alight::Status::ok();
+}
+
+alight::Status FrameWriter::process(alight::Context&) {
+  const Image& image = image_.get();
+  const double t = image.header.stamp.seconds();
+  if (seen_++ % static_cast<uint64_t>(*every_) != 0 || t < *from_s_ || t > *to_s_ ||
+      written_ >= static_cast<uint64_t>(*max_frames_))
+    return alight::Status::ok();
+  if (image.pixels.size() != static_cast<size_t>(image.width) * image.height)
+    return alight::Status::error("frame " + std::to_string(image.frame) + ": " +
+                                 std::to_string(image.pixels.size()) + " pixels for " +
+                                 std::to_string(image.width) + "x" + std::to_string(image.height));
+  char name[64];
+  std::snprintf(name, sizeof name, "frame_%06llu_t%09.3f.png",
+                static_cast<unsigned long long>(image.frame), t);
+  const std::string path = (std::filesystem::path(*dir_) / name).string();
+  const cv::Mat view(image.height, image.width, CV_8UC1, const_cast<uint8_t*>(image.pixels.data()));
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, view);
+  } catch (const cv::Exception& e) {
+    return alight::Status::error(path + ": " + e.what());
+  }
+  if (!ok) return alight::Status::error(path + ": cannot write");
+  ++written_;
+  return alight::Status::ok();
+}
+
+void FrameWriter::report(alight::Report& r) const {
+  r.add_json(name_, "{\"written\":" + std::to_string(written_) + "}");
+}
+
+}  // namespace landing::vision
