@@ -58,6 +58,10 @@ class PtuControl final : public alight::Stage {
                        .range(0, 10)
                        .unit("rad/s")
                        .doc("speed of the sweep");
+    nadir_zone_ = spec.param<double>("nadir_zone", d.nadir_zone)
+                      .range(0, 1.5)
+                      .unit("rad")
+                      .doc("within this of the nadir the pan holds and the tilt alone follows");
     max_extrapolation_ = spec.param<double>("max_extrapolation_s", 0.1)
                              .range(0, 10)
                              .unit("s")
@@ -78,6 +82,7 @@ class PtuControl final : public alight::Stage {
     o.search_tilt = *search_tilt_;
     o.search_amplitude = *search_amplitude_;
     o.search_rate = *search_rate_;
+    o.nadir_zone = *nadir_zone_;
     if (auto problem = o.validate())
       return alight::Status::error(std::string("ptu options: ") + *problem);
     controller_.emplace(*cam, o);
@@ -127,7 +132,7 @@ class PtuControl final : public alight::Stage {
   alight::Output<landing::PtuCommand> command_;
   alight::Param<std::string> camera_file_;
   alight::Param<double> gain_, min_pan_, max_pan_, min_tilt_, max_tilt_, hold_, search_tilt_,
-      search_amplitude_, search_rate_, max_extrapolation_;
+      search_amplitude_, search_rate_, nadir_zone_, max_extrapolation_;
   std::optional<PtuController> controller_;
   std::deque<landing::vision::PtuSample> history_;
   uint64_t bad_ptu_ = 0, bad_ptu_reported_ = 0;

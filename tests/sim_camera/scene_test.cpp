@@ -191,14 +191,17 @@ TEST(MotionBlur, SubExposuresFollowTheImageMotion) {
     return CameraPose::from_rvec_tvec({M_PI, 0, 0}, {-(-0.05 + 0.1 * f), 0, 5});
   };
   EXPECT_NEAR(image_motion_px(camera, pose_at(0), pose_at(1)), camera.fx() * 0.1 / 5, 1e-6);
-  const std::vector<CameraPose> poses = exposure_poses(pose_at, camera, BlurOptions{16, 1.0});
+  // Sub-exposures (streaks off).
+  auto poses_of = [&](int samples, double px, double streak = 0) {
+    return plan_exposure(pose_at, camera, BlurOptions{samples, px, streak}).poses;
+  };
+  const std::vector<CameraPose> poses = poses_of(16, 1.0);
   ASSERT_EQ(poses.size(), 10u);
   EXPECT_NEAR(poses.front().center_p().x(), -0.05 + 0.1 * 0.05, 1e-12);
   EXPECT_NEAR(poses.back().center_p().x(), -0.05 + 0.1 * 0.95, 1e-12);
-  EXPECT_EQ(exposure_poses(pose_at, camera, BlurOptions{4, 1.0}).size(), 4u);
-  EXPECT_EQ(exposure_poses(pose_at, camera, BlurOptions{1, 1.0}).size(), 1u);
-  EXPECT_EQ(exposure_poses(pose_at, camera, BlurOptions{16, 20.0}).size(),
-            1u);  // below the threshold: one frame
+  EXPECT_EQ(poses_of(4, 1.0).size(), 4u);
+  EXPECT_EQ(poses_of(1, 1.0).size(), 1u);
+  EXPECT_EQ(poses_of(16, 20.0).size(), 1u);  // below the threshold: one frame
   // A turn is motion too: 1° about the optical axis is 4 px at the corners.
   auto turning = [](double f) {
     CameraPose p = CameraPose::from_rvec_tvec({M_PI, 0, 0}, {0, 0, 5});
@@ -208,6 +211,21 @@ TEST(MotionBlur, SubExposuresFollowTheImageMotion) {
     return p;
   };
   EXPECT_GT(image_motion_px(camera, turning(0), turning(1)), 3.0);
+  // With streaks: the translation over flat ground moves every pixel alike (a
+  // streak of the mean motion from the mid-exposure pose); the turn does not.
+  const ExposurePlan streak = plan_exposure(pose_at, camera, BlurOptions{16, 1.0, 0.5});
+  ASSERT_EQ(streak.poses.size(), 1u);
+  EXPECT_NEAR(streak.poses[0].center_p().x(), 0.0, 1e-12);
+  ASSERT_EQ(streak.streaks.size(), 1u);
+  EXPECT_NEAR(std::abs(streak.streaks[0].x()), camera.fx() * 0.1 / 5, 1e-6);  // the scene moves west
+  EXPECT_NEAR(streak.streaks[0].y(), 0.0, 1e-6);
+  // The turn about the optical axis moves opposite corners 8 px apart, but the
+  // corners of each of 8 × 8 tiles alike within 1 px (0.84 px apart at most);
+  // within 0.05 px, not even the tiles.
+  const ExposurePlan turn = plan_exposure(turning, camera, BlurOptions{16, 1.0, 1.0});
+  EXPECT_EQ(turn.poses.size(), 1u);
+  EXPECT_EQ(turn.streaks.size(), 64u);
+  EXPECT_GT(plan_exposure(turning, camera, BlurOptions{16, 1.0, 0.05}).poses.size(), 1u);
 
   // The blurred frame is the mean of the sub-exposures; an edge across the
   // motion spreads over about the motion.
@@ -235,6 +253,24 @@ TEST(MotionBlur, SubExposuresFollowTheImageMotion) {
   };
   EXPECT_LE(transition(still), 4);
   EXPECT_GE(transition(blurred), 12);  // both edges of the disc, ~7.4 px each
+
+  // The streaked still frame is the sub-exposures' mean, to the sampling of
+  // both (ten sub-exposures a pixel apart against a continuous segment).
+  std::vector<float> streaked = still, scratch;
+  blur_streaks(streaked, camera.width(), camera.height(), streak, scratch);
+  double worst = 0, sum = 0;
+  for (size_t i = 0; i < mean.size(); ++i) {
+    const double e = std::abs(streaked[i] - mean[i]) / (white - black);
+    worst = std::max(worst, e);
+    sum += e;
+  }
+  EXPECT_LT(sum / mean.size(), 0.005);  // of the pad's contrast
+  EXPECT_LT(worst, 0.08);
+  EXPECT_GE(transition(streaked), 12);
+  // No motion, no change.
+  std::vector<float> same = still;
+  blur_streak(same, camera.width(), camera.height(), {0.05, 0}, scratch);
+  EXPECT_EQ(same, still);
 }
 
 TEST(CameraPose, FromVehicleAndPanTilt) {

@@ -193,16 +193,28 @@ TEST(CameraStage, SameSeedSameImagesOtherSeedOther) {
 }
 
 TEST(CameraStage, BlursWhenTheVehicleMovesFast) {
-  // 10 m/s at 5 m: 4 cm in 4 ms, 3.7 px: four sub-exposures a frame.
+  // 10 m/s at 5 m: 4 cm in 4 ms, 3.7 px: a streak, or four sub-exposures a frame.
   const std::string stages = std::regex_replace(
       std::string(kHover),
       std::regex(R"(<stage name="truth" type="camtest.truth" rate_hz="100"/>)"),
       R"(<stage name="truth" type="camtest.truth" rate_hz="100"><param name="velocity_n_m_s" value="10, 0, 0"/></stage>)");
   const std::string dir = temp_dir();
+  // Straight translation over flat ground moves the whole image alike: one
+  // streaked frame each.
   const GraphRun run = run_graph(stages, 0.5, 1, dir);
   ASSERT_EQ(run.exit_code, 0);
-  EXPECT_EQ(run.report.at("camera").at("blurred"), 10);
-  EXPECT_EQ(run.report.at("camera").at("sub_exposures"), 40);
+  EXPECT_EQ(run.report.at("camera").at("streaked"), 10);
+  EXPECT_EQ(run.report.at("camera").at("blurred"), 0);
+  EXPECT_EQ(run.report.at("camera").at("sub_exposures"), 10);
+  // Streaks off: sub-exposures.
+  const GraphRun subs = run_graph(
+      std::regex_replace(stages, std::regex(R"(<param name="noise" value="false"/>)"),
+                         R"(<param name="noise" value="false"/><param name="blur_streak_tolerance_px" value="0"/>)"),
+      0.5, 1, dir);
+  ASSERT_EQ(subs.exit_code, 0);
+  EXPECT_EQ(subs.report.at("camera").at("streaked"), 0);
+  EXPECT_EQ(subs.report.at("camera").at("blurred"), 10);
+  EXPECT_EQ(subs.report.at("camera").at("sub_exposures"), 40);
   fs::remove_all(dir);
 }
 

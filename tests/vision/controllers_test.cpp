@@ -118,4 +118,45 @@ TEST(PtuController, HoldsThenSearchesWhenThePadIsLost) {
   EXPECT_FALSE(c.searching());
 }
 
+TEST(PtuController, NearTheNadirThePanHoldsAndTheTiltFollows) {
+  const auto cam = landing::CameraModel::pinhole(384, 288, 463.5, 463.5, 191.5, 143.5);
+  ptu::PtuOptions o;
+  o.gain = 1.0;
+  ptu::PtuController c(cam, o);
+  // Looking straight down, the pad a little "behind": without the nadir zone,
+  // centring it would swing the pan by 180°.
+  const ptu::PanTilt at{0.5, M_PI / 2};
+  const ptu::PanTilt want = c.centring({191.5, 190.0}, at);
+  EXPECT_GT(std::abs(std::remainder(want.pan - at.pan, 2 * M_PI)), 1.0);
+  const ptu::PanTilt cmd = c.found(1.0, {191.5, 190.0}, at);
+  EXPECT_NEAR(cmd.pan, at.pan, 1e-9);
+  EXPECT_LE(cmd.tilt, o.max_tilt);
+  // The pad ahead, near the nadir: the tilt alone brings it to the centre.
+  const ptu::PanTilt ahead = c.found(2.0, {191.5, 100.0}, {0.5, 80 * M_PI / 180});
+  EXPECT_NEAR(ahead.pan, 0.5, 1e-9);
+  EXPECT_NEAR(ahead.tilt, c.centring({191.5, 100.0}, {0.5, 80 * M_PI / 180}).tilt, 1e-6);
+  // Far from the nadir, pan and tilt as before.
+  const ptu::PanTilt far = c.found(3.0, {300, 100}, {0.5, 0.5});
+  const ptu::PanTilt far_want = c.centring({300, 100}, {0.5, 0.5});
+  EXPECT_NEAR(far.pan, far_want.pan, 1e-9);
+  EXPECT_NEAR(far.tilt, far_want.tilt, 1e-9);
+}
+
+TEST(PtuController, HoldsItsFirstPointingBeforeThePadIsSeen) {
+  const auto cam = landing::CameraModel::pinhole(384, 288, 463.5, 463.5, 191.5, 143.5);
+  ptu::PtuOptions o;
+  o.hold_s = 1.0;
+  ptu::PtuController c(cam, o);
+  // The first frames, before the first detection arrives: stay put.
+  for (double t = 0; t <= 1.0; t += 0.05) {
+    const ptu::PanTilt held = c.lost(t, {0.3, 0.4});
+    EXPECT_EQ(held.pan, 0.3);
+    EXPECT_EQ(held.tilt, 0.4);
+    EXPECT_FALSE(c.searching());
+  }
+  // Still nothing: search.
+  EXPECT_EQ(c.lost(1.1, {0.3, 0.4}).tilt, o.search_tilt);
+  EXPECT_TRUE(c.searching());
+}
+
 }  // namespace

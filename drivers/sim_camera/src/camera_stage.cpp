@@ -114,6 +114,12 @@ class CameraStage final : public alight::Stage {
                    .range(0.05, 1000)
                    .unit("px")
                    .doc("one sub-exposure per this much image motion during the exposure");
+    streak_tolerance_ =
+        spec.param<double>("blur_streak_tolerance_px", 0.5)
+            .range(0, 1000)
+            .unit("px")
+            .doc("motion blur as one streaked frame when the image moves alike within this; "
+                 "0: sub-exposures always");
     white_ = spec.param<double>("white_reflectance", 0.8).range(0, 1).doc("the pad's white");
     black_ = spec.param<double>("black_reflectance", 0.05).range(0, 1).doc("the discs' black");
   }
@@ -203,8 +209,9 @@ class CameraStage final : public alight::Stage {
       }
       return camera_pose_from_vehicle(p_n, q_n_b, pan, tilt, mount_b_);
     };
-    const std::vector<CameraPose> poses =
-        exposure_poses(pose_at, renderer_->camera(), BlurOptions{*blur_samples_, *blur_px_});
+    const ExposurePlan plan = plan_exposure(
+        pose_at, renderer_->camera(), BlurOptions{*blur_samples_, *blur_px_, *streak_tolerance_});
+    const std::vector<CameraPose>& poses = plan.poses;
 
     std::optional<ShadowCaster> caster;
     if (*shadow_ && *sun_elevation_ > 0 && *sun_irradiance_ > 0) {
@@ -216,6 +223,7 @@ class CameraStage final : public alight::Stage {
                      renderer_->scene().lighting.to_sun_p());
     }
     renderer_->render(poses, caster ? &*caster : nullptr, radiance_);
+    blur_streaks(radiance_, renderer_->width(), renderer_->height(), plan, scratch_);
 
     landing::Image image;
     image.header.stamp = t_end - alight::from_seconds(0.5 * exposure.shutter_s);
@@ -231,6 +239,7 @@ class CameraStage final : public alight::Stage {
     image.frame = frame_++;
     sub_exposures_ += poses.size();
     if (poses.size() > 1) ++blurred_;
+    if (plan.streaked()) ++streaked_;
     image_.send(std::move(image));
     return alight::Status::ok();
   }
@@ -239,9 +248,10 @@ class CameraStage final : public alight::Stage {
     char json[256];
     std::snprintf(
         json, sizeof json,
-        R"({"frames":%llu,"skipped_no_truth":%llu,"blurred":%llu,"sub_exposures":%llu})",
+        R"({"frames":%llu,"skipped_no_truth":%llu,"blurred":%llu,"streaked":%llu,"sub_exposures":%llu})",
         static_cast<unsigned long long>(frame_), static_cast<unsigned long long>(skipped_),
-        static_cast<unsigned long long>(blurred_), static_cast<unsigned long long>(sub_exposures_));
+        static_cast<unsigned long long>(blurred_), static_cast<unsigned long long>(streaked_),
+        static_cast<unsigned long long>(sub_exposures_));
     r.add_json(name_, json);
   }
 
@@ -253,7 +263,7 @@ class CameraStage final : public alight::Stage {
   alight::Param<std::string> camera_file_, pad_file_, ground_;
   alight::Param<std::vector<double>> mount_;
   alight::Param<double> sun_azimuth_, sun_elevation_, sun_irradiance_, sky_irradiance_, shutter_ms_,
-      gain_, response_, full_well_, read_noise_, blur_px_, white_, black_;
+      gain_, response_, full_well_, read_noise_, blur_px_, streak_tolerance_, white_, black_;
   alight::Param<bool> shadow_, noise_;
   alight::Param<int> blur_samples_;
   alight::Param<int64_t> ground_seed_;
@@ -263,8 +273,8 @@ class CameraStage final : public alight::Stage {
   SensorModel sensor_;
   Silhouette silhouette_;
   Eigen::Vector3d mount_b_ = Eigen::Vector3d::Zero();
-  std::vector<float> radiance_;
-  uint64_t frame_ = 0, skipped_ = 0, blurred_ = 0, sub_exposures_ = 0;
+  std::vector<float> radiance_, scratch_;
+  uint64_t frame_ = 0, skipped_ = 0, blurred_ = 0, streaked_ = 0, sub_exposures_ = 0;
 };
 
 }  // namespace sim_camera

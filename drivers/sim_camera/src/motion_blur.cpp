@@ -2,43 +2,189 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace sim_camera {
 
+namespace {
+
+/// The image motion [px] from pose a to pose b of what pixel `px` sees at a:
+/// the ground, or for rays above the horizon a point 1 km away; (1e6, 1e6)
+/// for a point behind the camera at b.
+Eigen::Vector2d motion_at(const landing::CameraModel& camera, const CameraPose& a,
+                          const CameraPose& b, const Eigen::Vector2d& px) {
+  const Eigen::Vector3d C = a.center_p();
+  const Eigen::Vector2d n = camera.unproject(px);
+  const Eigen::Vector3d d = a.R_c_p.transpose() * Eigen::Vector3d(n.x(), n.y(), 1.0);
+  Eigen::Vector3d X = C + 1000.0 * d.normalized();
+  if (d.z() < -1e-9 && C.z() > 0) {
+    const double s = -C.z() / d.z();
+    if (s * d.norm() < 1000.0) X = C + s * d;
+  }
+  const auto q = camera.project(b.R_c_p * X + b.t_c_p);
+  return q ? Eigen::Vector2d(*q - px) : Eigen::Vector2d(1e6, 1e6);
+}
+
+/// The motion at the (n + 1)² corners of n × n tiles, row-major.
+std::vector<Eigen::Vector2d> motion_lattice(const landing::CameraModel& camera, const CameraPose& a,
+                                            const CameraPose& b, int n) {
+  std::vector<Eigen::Vector2d> m;
+  m.reserve(static_cast<size_t>(n + 1) * (n + 1));
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      m.push_back(motion_at(camera, a, b,
+                            {(camera.width() - 1) * i / static_cast<double>(n),
+                             (camera.height() - 1) * j / static_cast<double>(n)}));
+  return m;
+}
+
+/// The mean of `m` and the largest distance of one of them from it.
+std::pair<Eigen::Vector2d, double> mean_and_spread(std::span<const Eigen::Vector2d> m) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& v : m) mean += v / static_cast<double>(m.size());
+  double spread = 0;
+  for (const Eigen::Vector2d& v : m) spread = std::max(spread, (v - mean).norm());
+  return {mean, spread};
+}
+
+}  // namespace
+
+std::array<Eigen::Vector2d, 25> image_motion_grid(const landing::CameraModel& camera,
+                                                  const CameraPose& a, const CameraPose& b) {
+  const std::vector<Eigen::Vector2d> m = motion_lattice(camera, a, b, 4);
+  std::array<Eigen::Vector2d, 25> grid;
+  std::copy(m.begin(), m.end(), grid.begin());
+  return grid;
+}
+
 double image_motion_px(const landing::CameraModel& camera, const CameraPose& a,
                        const CameraPose& b) {
-  const Eigen::Vector3d C = a.center_p();
-  const Eigen::Matrix3d R_p_c = a.R_c_p.transpose();
   double worst = 0;
-  for (int i = 0; i < 5; ++i)
-    for (int j = 0; j < 5; ++j) {
-      const Eigen::Vector2d px((camera.width() - 1) * i / 4.0, (camera.height() - 1) * j / 4.0);
-      const Eigen::Vector2d n = camera.unproject(px);
-      const Eigen::Vector3d d = R_p_c * Eigen::Vector3d(n.x(), n.y(), 1.0);
-      Eigen::Vector3d X = C + 1000.0 * d.normalized();
-      if (d.z() < -1e-9 && C.z() > 0) {
-        const double s = -C.z() / d.z();
-        if (s * d.norm() < 1000.0) X = C + s * d;
-      }
-      const auto q = camera.project(b.R_c_p * X + b.t_c_p);
-      worst = std::max(worst, q ? (*q - px).norm() : 1e6);
-    }
+  for (const Eigen::Vector2d& m : image_motion_grid(camera, a, b)) worst = std::max(worst, m.norm());
   return worst;
 }
 
-std::vector<CameraPose> exposure_poses(const std::function<CameraPose(double)>& pose_at,
-                                       const landing::CameraModel& camera,
-                                       const BlurOptions& options) {
-  int n = 1;
-  if (options.max_samples > 1 && options.px_per_sample > 0) {
-    const double motion = image_motion_px(camera, pose_at(0.0), pose_at(1.0));
-    n = static_cast<int>(std::clamp(std::ceil(motion / options.px_per_sample), 1.0,
-                                    static_cast<double>(options.max_samples)));
+ExposurePlan plan_exposure(const std::function<CameraPose(double)>& pose_at,
+                           const landing::CameraModel& camera, const BlurOptions& options) {
+  ExposurePlan plan;
+  if (options.max_samples <= 1 || options.px_per_sample <= 0) {
+    plan.poses.push_back(pose_at(0.5));
+    return plan;
   }
-  std::vector<CameraPose> poses;
-  poses.reserve(n);
-  for (int i = 0; i < n; ++i) poses.push_back(pose_at((i + 0.5) / n));
-  return poses;
+  const CameraPose open = pose_at(0.0), close = pose_at(1.0);
+  const std::vector<Eigen::Vector2d> coarse = motion_lattice(camera, open, close, 4);
+  double worst = 0;
+  for (const Eigen::Vector2d& m : coarse) worst = std::max(worst, m.norm());
+  if (options.streak_tolerance_px > 0) {
+    const auto [mean, spread] = mean_and_spread(coarse);
+    if (spread <= options.streak_tolerance_px) {
+      plan.poses.push_back(pose_at(0.5));
+      plan.tiles = 1;
+      plan.streaks = {mean};
+      return plan;
+    }
+    // Tile by tile: each tile's corners must move alike.
+    constexpr int kTiles = 8;
+    const std::vector<Eigen::Vector2d> fine = motion_lattice(camera, open, close, kTiles);
+    std::vector<Eigen::Vector2d> streaks;
+    bool uniform = true;
+    for (int j = 0; j < kTiles && uniform; ++j)
+      for (int i = 0; i < kTiles && uniform; ++i) {
+        const int c = j * (kTiles + 1) + i;
+        const std::array<Eigen::Vector2d, 4> corners{fine[c], fine[c + 1], fine[c + kTiles + 1],
+                                                     fine[c + kTiles + 2]};
+        const auto [mean, spread] = mean_and_spread(corners);
+        uniform = spread <= options.streak_tolerance_px;
+        streaks.push_back(mean);
+      }
+    if (uniform) {
+      plan.poses.push_back(pose_at(0.5));
+      plan.tiles = kTiles;
+      plan.streaks = std::move(streaks);
+      return plan;
+    }
+  }
+  const int n = static_cast<int>(std::clamp(std::ceil(worst / options.px_per_sample), 1.0,
+                                            static_cast<double>(options.max_samples)));
+  plan.poses.reserve(n);
+  for (int i = 0; i < n; ++i) plan.poses.push_back(pose_at((i + 0.5) / n));
+  return plan;
+}
+
+namespace {
+
+/// dst over the rectangle [x0, x1) × [y0, y1) from src smeared along `streak`
+/// (the whole of src readable, edges clamped).
+void smear(const float* src, float* dst, int width, int height, int x0, int x1, int y0, int y1,
+           const Eigen::Vector2d& streak) {
+  const double length = streak.norm();
+  if (!(length >= 0.1)) {
+    for (int y = y0; y < y1; ++y)
+      std::copy(src + static_cast<size_t>(y) * width + x0, src + static_cast<size_t>(y) * width + x1,
+                dst + static_cast<size_t>(y) * width + x0);
+    return;
+  }
+  // The segment as taps a quarter pixel apart, each bilinear: a small kernel
+  // of integer offsets and weights.
+  const int taps = std::max(2, static_cast<int>(std::ceil(length / 0.25)) + 1);
+  const int reach =
+      static_cast<int>(std::ceil(0.5 * std::max(std::abs(streak.x()), std::abs(streak.y())))) + 1;
+  const int side = 2 * reach + 1;
+  std::vector<double> kernel(static_cast<size_t>(side) * side, 0.0);
+  for (int k = 0; k < taps; ++k) {
+    const Eigen::Vector2d o = streak * (static_cast<double>(k) / (taps - 1) - 0.5);
+    const double fx = std::floor(o.x()), fy = std::floor(o.y());
+    const double tx = o.x() - fx, ty = o.y() - fy;
+    const int ix = static_cast<int>(fx) + reach, iy = static_cast<int>(fy) + reach;
+    kernel[iy * side + ix] += (1 - tx) * (1 - ty);
+    kernel[iy * side + ix + 1] += tx * (1 - ty);
+    kernel[(iy + 1) * side + ix] += (1 - tx) * ty;
+    kernel[(iy + 1) * side + ix + 1] += tx * ty;
+  }
+  for (int y = y0; y < y1; ++y) std::fill(dst + static_cast<size_t>(y) * width + x0, dst + static_cast<size_t>(y) * width + x1, 0.0f);
+  for (int oy = -reach; oy <= reach; ++oy)
+    for (int ox = -reach; ox <= reach; ++ox) {
+      const float w = static_cast<float>(kernel[(oy + reach) * side + ox + reach] / taps);
+      if (w <= 0) continue;
+      // Columns whose source x + ox lies inside the image, then the clamped edges.
+      const int lo = std::clamp(-ox, x0, x1), hi = std::clamp(width - ox, lo, x1);
+      for (int y = y0; y < y1; ++y) {
+        const float* s = src + static_cast<size_t>(std::clamp(y + oy, 0, height - 1)) * width;
+        float* d = dst + static_cast<size_t>(y) * width;
+        for (int x = x0; x < lo; ++x) d[x] += w * s[0];
+        const float* shifted = s + ox;
+        for (int x = lo; x < hi; ++x) d[x] += w * shifted[x];
+        for (int x = hi; x < x1; ++x) d[x] += w * s[width - 1];
+      }
+    }
+}
+
+}  // namespace
+
+void blur_streak(std::span<float> image, int width, int height, const Eigen::Vector2d& streak,
+                 std::vector<float>& scratch) {
+  ExposurePlan plan;
+  plan.tiles = 1;
+  plan.streaks = {streak};
+  blur_streaks(image, width, height, plan, scratch);
+}
+
+void blur_streaks(std::span<float> image, int width, int height, const ExposurePlan& plan,
+                  std::vector<float>& scratch) {
+  if (image.size() != static_cast<size_t>(width) * height)
+    throw std::invalid_argument("blur_streaks: wrong image size");
+  if (!plan.streaked() || width < 1 || height < 1) return;
+  if (plan.streaks.size() != static_cast<size_t>(plan.tiles) * plan.tiles)
+    throw std::invalid_argument("blur_streaks: a streak per tile needed");
+  bool any = false;
+  for (const Eigen::Vector2d& s : plan.streaks) any = any || s.norm() >= 0.1;
+  if (!any) return;
+  scratch.assign(image.begin(), image.end());
+  const int n = plan.tiles;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      smear(scratch.data(), image.data(), width, height, width * i / n, width * (i + 1) / n,
+            height * j / n, height * (j + 1) / n, plan.streaks[static_cast<size_t>(j) * n + i]);
 }
 
 }  // namespace sim_camera

@@ -19,6 +19,7 @@ std::optional<const char*> PtuOptions::validate() const {
   if (!(min_pan < max_pan) || !(min_tilt < max_tilt)) return "need min < max for pan and tilt";
   if (!(hold_s >= 0) || !(search_rate >= 0) || !(search_amplitude >= 0))
     return "hold_s, search_rate, search_amplitude must be >= 0";
+  if (!(nadir_zone >= 0 && nadir_zone < M_PI / 2)) return "nadir_zone must be in [0, 90) deg";
   if (search_tilt < min_tilt || search_tilt > max_tilt)
     return "search_tilt must lie within the tilt limits";
   return std::nullopt;
@@ -39,9 +40,26 @@ PanTilt PtuController::centring(const Eigen::Vector2d& pixel, const PanTilt& at)
 
 PanTilt PtuController::found(double t, const Eigen::Vector2d& pixel, const PanTilt& at) {
   const PanTilt want = centring(pixel, at);
+  // Near the nadir, pan is ill-conditioned: a pad passing under the camera
+  // would swing it by up to 180° (a blurred image, the pad lost). A direction
+  // within `nadir_zone` of the nadir is also (pan + 180°, 180° − tilt), beyond
+  // the nadir: of the two, the one nearer the pan now. Within the zone the pan
+  // correction fades out, and the tilt takes the pad's direction within the
+  // plane of the pan kept (the limits clamp it at the nadir).
+  PanTilt aim = want;
+  const PanTilt beyond{wrap(want.pan + M_PI), M_PI - want.tilt};
+  if (std::abs(M_PI / 2 - beyond.tilt) <= options_.nadir_zone &&
+      std::abs(wrap(beyond.pan - at.pan)) < std::abs(wrap(want.pan - at.pan)))
+    aim = beyond;
+  const double fade =
+      options_.nadir_zone > 0
+          ? std::clamp(std::abs(M_PI / 2 - aim.tilt) / options_.nadir_zone, 0.0, 1.0)
+          : 1.0;
   PanTilt c;
-  c.pan = at.pan + options_.gain * wrap(want.pan - at.pan);
-  c.tilt = at.tilt + options_.gain * (want.tilt - at.tilt);
+  c.pan = at.pan + options_.gain * fade * wrap(aim.pan - at.pan);
+  const double along = std::cos(aim.tilt) * std::cos(aim.pan - c.pan);  // along the pan plane
+  const double tilt = std::atan2(std::sin(aim.tilt), along);
+  c.tilt = at.tilt + options_.gain * (tilt - at.tilt);
   c = limit(c);
   last_command_ = c;
   last_seen_ = t;
@@ -50,6 +68,12 @@ PanTilt PtuController::found(double t, const Eigen::Vector2d& pixel, const PanTi
 }
 
 PanTilt PtuController::lost(double t, const PanTilt& current) {
+  // Not seen yet: the unit was pointed somewhere for a reason (at the pad,
+  // where it should be); hold that, as after a loss, before searching.
+  if (!last_command_ && !searching_) {
+    if (!first_lost_) first_lost_ = t;
+    if (t - *first_lost_ <= options_.hold_s) return limit(current);
+  }
   if (t - last_seen_ <= options_.hold_s) return last_command_ ? *last_command_ : limit(current);
   if (!searching_) {
     searching_ = true;

@@ -10,7 +10,8 @@
 /// axis at (pan, tilt) is (cos t cos p, cos t sin p, sin t) in body FRD). The
 /// command moves a fraction `gain` of the way from the exposure-time angles,
 /// within the unit's limits. When the pad is lost the command holds for
-/// `hold_s`, then sweeps pan about the last heading at the search tilt.
+/// `hold_s`, then sweeps pan about the last heading at the search tilt; before
+/// it is first seen, the unit holds where it points for `hold_s` too.
 
 #include <landing/camera_model.hpp>
 
@@ -32,6 +33,8 @@ struct PtuOptions {
   double search_tilt = 60 * M_PI / 180;       ///< tilt while searching [rad]
   double search_amplitude = 60 * M_PI / 180;  ///< pan sweep about the last pan [rad]
   double search_rate = 0.5;                   ///< of the sweep [rad/s]
+  /// Within this of the nadir the pan holds and the tilt alone follows [rad].
+  double nadir_zone = 10 * M_PI / 180;
 
   std::optional<const char*> validate() const;
 };
@@ -58,6 +61,7 @@ class PtuController {
   PtuOptions options_;
   std::optional<PanTilt> last_command_;
   double last_seen_ = -1e300, search_start_ = 0, search_centre_ = 0;
+  std::optional<double> first_lost_;  // before the pad was first seen
   bool searching_ = false;
 };
 
