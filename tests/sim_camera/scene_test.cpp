@@ -161,6 +161,45 @@ TEST(Shadow, FallsAlongTheSunAndDimsToSkylight) {
   EXPECT_LT(moved.fraction(g.x(), g.y(), 0.01f), 1.0f);
 }
 
+TEST(Shadow, TileByTileTheSameShadowAsPointByPoint) {
+  // Low over the pad with a high sun, the whole helicopter's shadow in view:
+  // the renderer's tiles (culled parts, wholly hidden tiles) against the
+  // caster asked at every pixel's ground point.
+  Scene scene;
+  scene.lighting.sun_azimuth = 2.3;
+  scene.lighting.sun_elevation = 1.2;
+  Eigen::Matrix3d R_p_b;
+  R_p_b << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+  const Eigen::Vector3d body(0.2, -0.3, 2.2);
+  const ShadowCaster caster(Silhouette::helicopter(), R_p_b, body, scene.lighting.to_sun_p());
+  const landing::CameraModel camera = camtest::pinhole_camera();
+  const PadRenderer renderer(camera, camtest::default_pad(), scene);
+  const CameraPose pose = CameraPose::looking_at({0.0, -1.5, 4.0}, {0.3, 0.0, 0});
+  std::vector<float> lit(camera.width() * camera.height()), shaded(lit.size());
+  renderer.render(std::span<const CameraPose>(&pose, 1), nullptr, lit);
+  renderer.render(std::span<const CameraPose>(&pose, 1), &caster, shaded);
+  const double E = scene.lighting.ground_irradiance(), sun = E - scene.lighting.shadow_irradiance();
+  const Eigen::Vector3d C = pose.center_p();
+  int compared = 0, hidden = 0, differ = 0;
+  for (int v = 0; v < camera.height(); ++v)
+    for (int u = 0; u < camera.width(); ++u) {
+      const size_t i = static_cast<size_t>(v) * camera.width() + u;
+      if (!(lit[i] > 1)) continue;
+      const Eigen::Vector2d n = camera.unproject({u, v});
+      const Eigen::Vector3d d = pose.R_c_p.transpose() * Eigen::Vector3d(n.x(), n.y(), 1);
+      if (d.z() >= 0) continue;
+      const Eigen::Vector3d g = C - C.z() / d.z() * d;
+      const double want = caster.fraction(g.x(), g.y(), 0.002f);
+      const double got = (1 - shaded[i] / lit[i]) * E / sun;
+      ++compared;
+      hidden += want > 0.5;
+      differ += std::abs(got - want) > 0.5;
+    }
+  EXPECT_GT(compared, 100000);
+  EXPECT_GT(hidden, 5000);       // the shadow is in view …
+  EXPECT_LT(differ, 0.01 * hidden);  // … and the same, but for its edge pixels
+}
+
 TEST(Shadow, EdgeIsSoftOverThePenumbra) {
   // A ball of 0.5 m radius 3 m up, the sun overhead: across its shadow's edge
   // the hidden fraction ramps smoothly over about the penumbra (3 m × 0.00465)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace sim_camera {
 
@@ -23,6 +24,8 @@ Silhouette Silhouette::helicopter() {
 ShadowCaster::ShadowCaster(const Silhouette& silhouette, const Eigen::Matrix3d& R_p_b,
                            const Eigen::Vector3d& p_p_b, const Eigen::Vector3d& to_sun_p)
     : sun_(to_sun_p.normalized().cast<float>()) {
+  if (silhouette.ellipsoids.size() + silhouette.capsules.size() > 32)
+    throw std::invalid_argument("ShadowCaster: more than 32 parts");
   if (!(to_sun_p.z() > 1e-6)) return;  // sun at or below the horizon: no shadow cast on the ground
   const Eigen::Vector3d s = to_sun_p.normalized();
   // Where the sun's ray through x_p meets the ground, widened by `reach`.
@@ -81,11 +84,37 @@ ShadowCaster::ShadowCaster(const Silhouette& silhouette, const Eigen::Matrix3d& 
   }
 }
 
-float ShadowCaster::fraction(float x, float y, float footprint) const {
+uint32_t ShadowCaster::parts_near(float lo_x, float hi_x, float lo_y, float hi_y) const {
+  auto overlaps = [&](const Box& b) {
+    return b.lo_x <= hi_x && b.hi_x >= lo_x && b.lo_y <= hi_y && b.hi_y >= lo_y;
+  };
+  uint32_t parts = 0, bit = 1;
+  for (const PlacedEllipsoid& e : ellipsoids_) {
+    if (overlaps(e.box)) parts |= bit;
+    bit <<= 1;
+  }
+  for (const PlacedCapsule& c : capsules_) {
+    if (overlaps(c.box)) parts |= bit;
+    bit <<= 1;
+  }
+  return parts;
+}
+
+bool ShadowCaster::hides_all(uint32_t part, std::span<const Eigen::Vector2f> corners,
+                             float footprint) const {
+  for (const Eigen::Vector2f& c : corners)
+    if (fraction(c.x(), c.y(), footprint, part) < 1.0f) return false;
+  return !corners.empty();
+}
+
+float ShadowCaster::fraction(float x, float y, float footprint, uint32_t parts) const {
   const Eigen::Vector3f P(x, y, 0);
   float hidden = 0;
+  uint32_t bit = 1;
   for (const PlacedEllipsoid& e : ellipsoids_) {
-    if (!e.box.contains(x, y)) continue;
+    const bool skip = !(parts & bit) || !e.box.contains(x, y);
+    bit <<= 1;
+    if (skip) continue;
     const Eigen::Vector3f o = e.M * (P - e.c);
     const float od = o.dot(e.dq);
     const float lambda = -od / e.dq2;  // along the sun ray [m]
@@ -99,7 +128,9 @@ float ShadowCaster::fraction(float x, float y, float footprint) const {
     hidden = std::max(hidden, std::clamp((soft - margin) / (2 * soft), 0.0f, 1.0f));
   }
   for (const PlacedCapsule& c : capsules_) {
-    if (!c.box.contains(x, y)) continue;
+    const bool skip = !(parts & bit) || !c.box.contains(x, y);
+    bit <<= 1;
+    if (skip) continue;
     // Closest points of the sun ray P + λ s (λ ≥ 0) and the segment a + μ v (μ ∈ [0, 1]).
     const Eigen::Vector3f w = P - c.a;
     const float d = sun_.dot(w), e = c.v.dot(w);

@@ -1,6 +1,7 @@
 #include <sim_camera/pad_renderer.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -359,6 +360,14 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   const int32_t* texel = row.texel();
   const float* tx = row.tx();
   const float* ty = row.ty();
+  // The shadow tile by tile: which parts may shade a tile, or whether one
+  // hides the sun from all of it.
+  constexpr int kTile = 8;
+  const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
+  std::vector<uint32_t> shadow_parts;
+  std::vector<uint8_t> shadow_full;
+  if constexpr (kShadow) shadow_tiles(k, *shadow, kTile, shadow_parts, shadow_full);
+
   for (int v = 0; v < H; ++v) {
     const float* xs = rays_->x_row(v);
     const float* dither_row = dither.data() + static_cast<size_t>(v & 3) * W;
@@ -388,7 +397,11 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
         }
         float irradiance = lit;
         if constexpr (kShadow) {
-          if (shadow->may_shadow(X, Y)) irradiance -= sun_part * shadow->fraction(X, Y, w);
+          const size_t tile = static_cast<size_t>(v / kTile) * tiles_x + u / kTile;
+          if (shadow_full[tile])
+            irradiance -= sun_part;
+          else if (shadow_parts[tile] && shadow->may_shadow(X, Y))
+            irradiance -= sun_part * shadow->fraction(X, Y, w, shadow_parts[tile]);
         }
         value = rho * irradiance;
       }
@@ -398,6 +411,56 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
         o[u] = value;
     }
   }
+}
+
+void PadRenderer::shadow_tiles(const PoseConstants& k, const ShadowCaster& shadow, int tile,
+                               std::vector<uint32_t>& parts, std::vector<uint8_t>& full) const {
+  const int W = width(), H = height();
+  const int tiles_x = (W + tile - 1) / tile, tiles_y = (H + tile - 1) / tile;
+  // Ground points of the tile corners' pixel centres (the first and last pixel
+  // of each tile), with their footprints; NaN where a ray misses the ground.
+  const int nx = tiles_x + 1, ny = tiles_y + 1;
+  std::vector<Eigen::Vector3f> corner(static_cast<size_t>(nx) * ny);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int u = std::min(i * tile, W - 1), v = std::min(j * tile, H - 1);
+      const float x = k.rays->x_row(v)[u], y = k.rays->y_row(v)[u];
+      const float dx = k.r[0] * x + k.r[1] * y + k.r[2];
+      const float dy = k.r[3] * x + k.r[4] * y + k.r[5];
+      const float dz = k.r[6] * x + k.r[7] * y + k.r[8];
+      const float s = -k.cz / dz;
+      const float w = s * k.rays->length_row(v)[u] / -dz * k.footprint_k;
+      corner[static_cast<size_t>(j) * nx + i] =
+          dz < -kMinDownward && x == x ? Eigen::Vector3f(k.cx + s * dx, k.cy + s * dy, w)
+                                       : Eigen::Vector3f::Constant(NAN);
+    }
+  parts.assign(static_cast<size_t>(tiles_x) * tiles_y, ShadowCaster::kAll);
+  full.assign(parts.size(), 0);
+  for (int j = 0; j < tiles_y; ++j)
+    for (int i = 0; i < tiles_x; ++i) {
+      // A tile's corners: pixels (8i, 8j) … (8i + 8, 8j + 8), the last one
+      // the next tile's first (or the image's last pixel).
+      std::array<Eigen::Vector2f, 4> at;
+      float lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY, w = 0;
+      bool ground = true;
+      for (int c = 0; c < 4; ++c) {
+        const Eigen::Vector3f& p = corner[static_cast<size_t>(j + c / 2) * nx + i + c % 2];
+        ground = ground && p.allFinite();
+        at[c] = p.head<2>();
+        lo_x = std::min(lo_x, p.x());
+        hi_x = std::max(hi_x, p.x());
+        lo_y = std::min(lo_y, p.y());
+        hi_y = std::max(hi_y, p.y());
+        w = std::max(w, p.z());
+      }
+      if (!ground) continue;  // the horizon crosses it: pixel by pixel, every part
+      // Room for the footprints and for the lens bending the tile's edges.
+      const float margin = 2 * w;
+      const size_t t = static_cast<size_t>(j) * tiles_x + i;
+      parts[t] = shadow.parts_near(lo_x - margin, hi_x + margin, lo_y - margin, hi_y + margin);
+      for (uint32_t bits = parts[t]; bits && !full[t]; bits &= bits - 1)
+        full[t] = shadow.hides_all(bits & -bits, at, 2 * w);
+    }
 }
 
 void PadRenderer::render(std::span<const CameraPose> poses, const ShadowCaster* shadow,

@@ -6,7 +6,8 @@
 #include <Eigen/Core>
 
 #include <cmath>
-
+#include <cstdint>
+#include <span>
 #include <vector>
 
 namespace sim_camera {
@@ -48,7 +49,16 @@ class ShadowCaster {
   }
   /// Hidden fraction of the sun [0..1] at ground point (x, y) [m]; `footprint` is
   /// the pixel's footprint there [m].
-  float fraction(float x, float y, float footprint) const;
+  float fraction(float x, float y, float footprint) const { return fraction(x, y, footprint, kAll); }
+  /// The same from the parts in `parts` alone (bit i: part i, ellipsoids first).
+  float fraction(float x, float y, float footprint, uint32_t parts) const;
+  /// The parts whose shadows may reach into the ground rectangle [m].
+  uint32_t parts_near(float lo_x, float hi_x, float lo_y, float hi_y) const;
+  /// Whether one part (a single bit) hides the whole sun at every point of the
+  /// convex ground polygon with these corners, footprints up to `footprint`
+  /// [m]: it does at the corners (each part's shadow is convex).
+  bool hides_all(uint32_t part, std::span<const Eigen::Vector2f> corners, float footprint) const;
+  static constexpr uint32_t kAll = ~0u;
 
   /// The sun's angular radius [rad].
   static constexpr float kSunAngularRadius = 0.00465f;

@@ -92,6 +92,10 @@ class PadRenderer {
   };
   template <bool kAccumulate, bool kShadow>
   void render_pose(const CameraPose& pose, const ShadowCaster* shadow, float* out) const;
+  /// Per tile of tile × tile pixels: the shadow's parts that may reach it, and
+  /// whether one of them hides the sun from all of it.
+  void shadow_tiles(const PoseConstants& k, const ShadowCaster& shadow, int tile,
+                    std::vector<uint32_t>& parts, std::vector<uint8_t>& full) const;
   /// Reflectance at a ground point (X, Y) [m] within the pad square's reach
   /// (|X|, |Y| < half side + w), for pixel (u, v) of footprint bound w [m].
   float pad_reflectance(float X, float Y, float w, float dither, const PoseConstants& k, int u,
