@@ -1,6 +1,7 @@
 #include <sim_camera/helicopter_shadow.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 
@@ -59,6 +60,7 @@ ShadowCaster::ShadowCaster(const Silhouette& silhouette, const Eigen::Matrix3d& 
     p.c = (p_p_b + R_p_b * e.center_b).cast<float>();
     p.dq = (M * s).cast<float>();
     p.dq2 = p.dq.squaredNorm();
+    p.min_axis = p.A.minCoeff();
     double height = -INFINITY;
     for (int corner = 0; corner < 8; ++corner) {
       const Eigen::Vector3d k(corner & 1 ? 1 : -1, corner & 2 ? 1 : -1, corner & 4 ? 1 : -1);
@@ -105,6 +107,38 @@ bool ShadowCaster::hides_all(uint32_t part, std::span<const Eigen::Vector2f> cor
   for (const Eigen::Vector2f& c : corners)
     if (fraction(c.x(), c.y(), footprint, part) < 1.0f) return false;
   return !corners.empty();
+}
+
+bool ShadowCaster::lights_all(uint32_t part, const Eigen::Vector2f& centre, float radius,
+                              float footprint) const {
+  const Eigen::Vector3f P(centre.x(), centre.y(), 0);
+  const size_t index = static_cast<size_t>(std::countr_zero(part));
+  float clearance, lambda;
+  if (index < ellipsoids_.size()) {
+    // In the unit-sphere coordinates a metric step δ is at most δ / (smallest
+    // semi-axis): so is the change of the ray's distance from the centre.
+    const PlacedEllipsoid& e = ellipsoids_[index];
+    const Eigen::Vector3f o = e.M * (P - e.c);
+    lambda = -o.dot(e.dq) / e.dq2;
+    if (lambda <= 0) return false;
+    clearance = ((o + lambda * e.dq).norm() - 1.0f) * e.min_axis;
+  } else if (index < ellipsoids_.size() + capsules_.size()) {
+    const PlacedCapsule& c = capsules_[index - ellipsoids_.size()];
+    const Eigen::Vector3f w = P - c.a;
+    const float d = sun_.dot(w), e = c.v.dot(w);
+    const float denom = c.vv - c.uv * c.uv;
+    float mu = std::clamp(denom > 1e-9f ? (e - c.uv * d) / denom : 0.0f, 0.0f, 1.0f);
+    lambda = mu * c.uv - d;
+    if (lambda < 0) {
+      lambda = 0;
+      mu = std::clamp(e / c.vv, 0.0f, 1.0f);
+    }
+    clearance = (w + lambda * sun_ - mu * c.v).norm() - c.radius;
+  } else {
+    return true;  // no such part
+  }
+  const float soft = (lambda + radius) * kSunAngularRadius + 0.5f * footprint;
+  return clearance > radius + soft;
 }
 
 float ShadowCaster::fraction(float x, float y, float footprint, uint32_t parts) const {

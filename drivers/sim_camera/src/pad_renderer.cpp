@@ -367,7 +367,6 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   std::vector<uint32_t> shadow_parts;
   std::vector<uint8_t> shadow_full;
   if constexpr (kShadow) shadow_tiles(k, *shadow, kTile, shadow_parts, shadow_full);
-
   for (int v = 0; v < H; ++v) {
     const float* xs = rays_->x_row(v);
     const float* dither_row = dither.data() + static_cast<size_t>(v & 3) * W;
@@ -458,6 +457,15 @@ void PadRenderer::shadow_tiles(const PoseConstants& k, const ShadowCaster& shado
       const float margin = 2 * w;
       const size_t t = static_cast<size_t>(j) * tiles_x + i;
       parts[t] = shadow.parts_near(lo_x - margin, hi_x + margin, lo_y - margin, hi_y + margin);
+      // Parts whose shadow stays clear of the whole tile, and a part that
+      // hides all of it.
+      const Eigen::Vector2f centre = 0.25f * (at[0] + at[1] + at[2] + at[3]);
+      float radius = 0;
+      for (const Eigen::Vector2f& c : at) radius = std::max(radius, (c - centre).norm());
+      for (uint32_t bits = parts[t]; bits; bits &= bits - 1) {
+        const uint32_t part = bits & -bits;
+        if (shadow.lights_all(part, centre, radius + margin, 2 * w)) parts[t] &= ~part;
+      }
       for (uint32_t bits = parts[t]; bits && !full[t]; bits &= bits - 1)
         full[t] = shadow.hides_all(bits & -bits, at, 2 * w);
     }

@@ -58,6 +58,11 @@ class ShadowCaster {
   /// convex ground polygon with these corners, footprints up to `footprint`
   /// [m]: it does at the corners (each part's shadow is convex).
   bool hides_all(uint32_t part, std::span<const Eigen::Vector2f> corners, float footprint) const;
+  /// Whether one part (a single bit) leaves the whole sun to every ground
+  /// point within `radius` of `centre` [m], footprints up to `footprint` [m]:
+  /// its clearance at the centre exceeds the radius (a ground point that moves
+  /// by δ moves its sun ray by δ).
+  bool lights_all(uint32_t part, const Eigen::Vector2f& centre, float radius, float footprint) const;
   static constexpr uint32_t kAll = ~0u;
 
   /// The sun's angular radius [rad].
@@ -77,6 +82,7 @@ class ShadowCaster {
     Eigen::Vector3f c;   // centre, pad frame
     Eigen::Vector3f dq;  // M · to_sun
     float dq2 = 1;
+    float min_axis = 1;  // smallest semi-axis [m]
     Box box;
   };
   struct PlacedCapsule {
