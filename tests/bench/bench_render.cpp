@@ -6,6 +6,7 @@
 #include <sim_camera/camera_pose.hpp>
 #include <sim_camera/exposure_model.hpp>
 #include <sim_camera/helicopter_shadow.hpp>
+#include <sim_camera/motion_blur.hpp>
 #include <sim_camera/pad_renderer.hpp>
 
 #include <landing/camera_model.hpp>
@@ -93,6 +94,26 @@ void BM_RenderBlur8(benchmark::State& state) {
   }
 }
 
+/// The same motion (7 cm across the exposure, 6.2 px) as one frame smeared
+/// along it: what the camera stage does when the image moves alike.
+void BM_RenderStreak(benchmark::State& state) {
+  const PadRenderer renderer(camera_of_size(384, 288), default_pad(), Scene{});
+  const CameraPose mid = CameraPose::looking_at({0.035, -3.0, 5.2}, {0, 0, 0});
+  ExposurePlan plan;
+  plan.poses = {mid};
+  plan.tiles = 1;
+  plan.streaks = {Eigen::Vector2d(6.2, 0.0)};
+  std::vector<float> radiance(384 * 288), scratch;
+  std::vector<uint8_t> image(radiance.size());
+  uint64_t frame = 0;
+  for (auto _ : state) {
+    renderer.render(plan.poses, nullptr, radiance);
+    blur_streaks(radiance, 384, 288, plan, scratch);
+    expose(radiance, SensorModel{}, Exposure{}, ++frame, image);
+    benchmark::DoNotOptimize(image.data());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -104,6 +125,8 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("BM_RenderShadow/384x288", BM_RenderShadow)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_RenderBlur8/384x288", BM_RenderBlur8)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_RenderStreak/384x288", BM_RenderStreak)
       ->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -7,7 +7,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <filesystem>
 #include <string>
+
+#include <unistd.h>
 
 namespace {
 
@@ -91,6 +97,46 @@ TEST(VisionStages, DetectorAndToBodyGiveTheVehiclePoseAtEachExposure) {
   EXPECT_EQ(r.report.at("sink")["triplet"], 4);
   EXPECT_EQ(stage(r.report, "vision")["errors"], 0);
   EXPECT_EQ(stage(r.report, "to_body")["errors"], 0);
+}
+
+TEST(VisionStages, FrameWriterWritesTheFramesItIsAskedFor) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("alight_frames_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  // Frames every 40 ms; every second one from 0.1 s to 0.5 s.
+  const GraphRun r = run_graph(scene(R"(<param name="distance_m" value="6"/>)") + R"(
+    <stage name="frames" type="vision.frame_writer" trigger="image">
+      <param name="dir" value=")" + dir.string() + R"("/>
+      <param name="every" value="2"/><param name="from_s" value="0.1"/><param name="to_s" value="0.5"/>
+    </stage>
+    <connect from="scene.image" to="frames.image" queue="4"/>)",
+                               1.0);
+  ASSERT_EQ(r.exit_code, 0) << r.problems << r.stop_reason;
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_FALSE(files.empty());
+  EXPECT_EQ(r.report.at("frames")["written"], static_cast<int>(files.size()));
+  EXPECT_LE(files.size(), 6u);
+  for (const auto& f : files) {
+    const std::string name = f.filename().string();
+    ASSERT_EQ(name.rfind("frame_", 0), 0u) << name;
+    const double t = std::stod(name.substr(name.find("_t") + 2));
+    EXPECT_GE(t, 0.1) << name;
+    EXPECT_LE(t, 0.5) << name;
+    const cv::Mat img = cv::imread(f.string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(img.type(), CV_8UC1) << name;
+    EXPECT_EQ(img.cols, 384);
+    EXPECT_EQ(img.rows, 288);
+  }
+  // A folder it cannot create fails the start (the message, on stderr, names it).
+  const GraphRun bad = run_graph(scene("") + R"(
+    <stage name="frames" type="vision.frame_writer" trigger="image">
+      <param name="dir" value="/proc/alight_no_such_dir"/></stage>
+    <connect from="scene.image" to="frames.image"/>)",
+                                 0.2);
+  EXPECT_EQ(bad.exit_code, alight::kExitInvalid) << bad.problems;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(VisionStages, PaperModeRunsToo) {
