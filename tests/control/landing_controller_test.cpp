@@ -223,6 +223,13 @@ TEST(TouchdownHeading, HeadsIntoTheWindWithTheSunFromTheSide) {
   // and never a tail wind.
   const double h = touchdown_heading(0, 5, 225 * kDeg, 30 * kDeg);
   EXPECT_LT(std::abs(std::remainder(h, 2 * M_PI)), 60 * kDeg);
+  // A high sun behind a moderate head wind (19 km/h from 206°, sun at 30°, 67°
+  // up): straight into the wind would lay the fuselage's shadow on the pad; the
+  // sun comes from well off the nose, the wind still from ahead.
+  const double high = touchdown_heading(206 * kDeg, 19, 30 * kDeg, 67 * kDeg);
+  const double off_wind = std::abs(std::remainder(high - 206 * kDeg, 2 * M_PI));
+  EXPECT_GT(off_wind, 45 * kDeg);
+  EXPECT_LT(off_wind, 80 * kDeg);
 }
 
 }  // namespace

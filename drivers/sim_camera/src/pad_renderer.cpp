@@ -363,7 +363,7 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   // The shadow tile by tile: which parts may shade a tile, or whether one
   // hides the sun from all of it.
   constexpr int kTile = 8;
-  const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
+  const int tiles_x = (W + kTile - 1) / kTile;
   std::vector<uint32_t> shadow_parts;
   std::vector<uint8_t> shadow_full;
   if constexpr (kShadow) shadow_tiles(k, *shadow, kTile, shadow_parts, shadow_full);

@@ -50,7 +50,11 @@ const char* mode_name(Mode m) {
 
 double touchdown_heading(double wind_from, double wind_kmh, double sun_azimuth, double sun_elevation) {
   const double w = wind_kmh / 10.0;
-  const double s = std::max(0.0, std::cos(sun_elevation));
+  // The higher the sun, the closer under the vehicle its shadow falls: from
+  // ahead or behind, the fuselage's shadow lies on the pad through the whole
+  // descent (docs/landing.md).
+  const double e = std::sin(std::max(0.0, sun_elevation));
+  const double s = 0.5 + 2 * e * e;
   double best = wind_from, best_cost = INFINITY;
   for (int deg = 0; deg < 360; ++deg) {
     const double psi = deg * kDeg;

@@ -109,7 +109,8 @@ struct Command {
 
 /// The heading to land on: nose into the wind (never tail wind) and the sun from
 /// the side, weighed by wind speed and sun elevation. Minimises
-///   J(ψ) = (w/10 km/h) (1 − cos(ψ − ψ_wind)) + s cos²(ψ − ψ_sun),  s = cos(elevation).
+///   J(ψ) = (w/10 km/h) (1 − cos(ψ − ψ_wind)) + s cos²(ψ − ψ_sun),  s = 0.5 + 2 sin²(elevation):
+/// a high sun from ahead or behind puts the fuselage's shadow on the pad.
 /// Angles from north, clockwise [rad].
 double touchdown_heading(double wind_from, double wind_kmh, double sun_azimuth, double sun_elevation);
 
