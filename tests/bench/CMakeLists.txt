@@ -20,10 +20,18 @@ if(TARGET sim_camera_render)
   target_link_libraries(bench_render PRIVATE sim_camera_render benchmark::benchmark)
 endif()
 
-# The vision pipeline: speed (bench_vision) and accuracy (vision_accuracy) on synthetic frames.
+# The vision pipeline: accuracy (vision_accuracy) on synthetic frames; speed
+# (bench_vision) on rendered frames, side by side with OpenCV's contours and
+# ellipses, AprilTag 3 and ArUco (docs/performance.md).
 if(TARGET vision_synthetic)
-  add_executable(bench_vision bench_vision.cpp)
-  target_link_libraries(bench_vision PRIVATE vision_synthetic benchmark::benchmark)
   add_executable(vision_accuracy vision_accuracy.cpp)
   target_link_libraries(vision_accuracy PRIVATE vision_synthetic)
+endif()
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d aruco)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
+if(TARGET sim_camera_render AND TARGET landing_vision)
+  add_executable(bench_vision bench_vision.cpp)
+  target_link_libraries(bench_vision PRIVATE landing_vision sim_camera_render opencv_core opencv_imgproc
+                        opencv_calib3d opencv_aruco PkgConfig::APRILTAG benchmark::benchmark)
 endif()
