@@ -1,7 +1,7 @@
 add_subdirectory(tutorial)
 add_subdirectory(common)
 # Landing plugins, each in its own folder (added as they exist).
-foreach(plugin vision exposure ptu nav control landing_taps)
+foreach(plugin vision exposure ptu nav control landing_taps envelope)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${plugin}/CMakeLists.txt)
     add_subdirectory(${plugin})
   endif()
