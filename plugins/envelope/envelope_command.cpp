@@ -36,6 +36,12 @@ double quantile(std::vector<double> v, double q) {
   return v[i] + (pos - i) * (v[j] - v[i]);
 }
 
+std::string number(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
+}
+
 /// One line of progress on stderr, rewritten in place.
 class Progress {
  public:
@@ -90,9 +96,16 @@ nlohmann::json targets(const std::vector<PositionResult>& results) {
       if (r->triplet_in_view) in_view += r->n, detected += r->detected;
       w += r->wrong;
     }
-    char key[32];
-    std::snprintf(key, sizeof key, "%g", range);
-    per_range[key] = stats(p, a, in_view, detected, w);
+    per_range[number(range)] = stats(p, a, in_view, detected, w);
+    // Where in the range's ring the tail comes from.
+    std::map<double, std::vector<double>> by_elevation;
+    for (const auto* r : rs)
+      by_elevation[r->point.elevation_deg].insert(by_elevation[r->point.elevation_deg].end(),
+                                                  r->position_errors.begin(),
+                                                  r->position_errors.end());
+    for (const auto& [el, e] : by_elevation)
+      per_range[number(range)]["p95_position_pct_by_elevation_deg"][number(el)] =
+          100 * quantile(e, 0.95);
   }
   out["per_range_m"] = per_range;
   return out;
@@ -192,8 +205,9 @@ int run(int argc, char** argv) {
   csv.close();
   if (!csv) return std::fprintf(stderr, "alight envelope: %s: cannot write\n", csv_path.c_str()), 1;
 
-  nlohmann::json summary{{"camera", camera_file},
-                         {"pad", pad_file},
+  // File names only: the summary is committed with the figures.
+  nlohmann::json summary{{"camera", fs::path(camera_file).filename().string()},
+                         {"pad", fs::path(pad_file).filename().string()},
                          {"seed", seed},
                          {"samples_per_position", samples},
                          {"frames_per_position", frames},
