@@ -120,7 +120,7 @@ int run(int argc, char** argv) {
       "alight envelope"};
   std::string out = "docs/figures", camera_file = CameraModel::default_path(),
               pad_file = Pad::default_path();
-  bool quick = false, plots = true;
+  bool quick = false, no_plots = false;
   int samples = 1000, frames = 10;
   uint64_t seed = 1;
   PaperMethodOptions paper;
@@ -138,7 +138,7 @@ int run(int argc, char** argv) {
   app.add_option("--edge-rms-px", paper.edge_rms_px,
                  "Paper method: fit residual of the edge points [px] (default 0.05)")
       ->check(CLI::PositiveNumber);
-  app.add_flag("!--no-plots", plots, "Only the CSV and the summary");
+  app.add_flag("--no-plots", no_plots, "Only the CSV and the summary");
   app.footer("Exit codes: 0 done, 1 bad input, cannot write or cannot plot, 2 usage.");
   try {
     app.parse(argc, argv);
@@ -221,7 +221,7 @@ int run(int argc, char** argv) {
   std::ofstream(summary_path) << summary.dump(2) << "\n";
   std::printf("%s\n", summary.dump(2).c_str());
 
-  if (plots) {
+  if (!no_plots) {
     const std::string script = data_file("scripts", "plot_envelope.py");
     const std::string cmd = "/usr/bin/python3 '" + script + "' '" + csv_path + "' '" + out + "'";
     if (std::system(cmd.c_str()) != 0)

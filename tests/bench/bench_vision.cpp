@@ -13,9 +13,9 @@
 // Every benchmark cycles through 12 frames (3 to 16 m, elevations 40–85°) and
 // checks first that its detector finds its marker, at the right pose, in every
 // one of them (SkipWithError otherwise). The markers of AprilTag and ArUco are
-// drawn, with a white quiet zone of one cell, into E·ρ frames of the ground
-// alone rendered from the same poses, at the pad's pixel size (smaller where
-// the pad overflows the frame), through the pinhole homography of the same pose
+// drawn, with a white quiet zone (AprilTag: its own white border and one cell
+// more; ArUco: one cell), into E·ρ frames of the ground alone rendered from the
+// same poses, at the pad's pixel size (at most 75 % of the frame's height), through the pinhole homography of the same pose
 // (without the lens distortion, so their poses are solved without it), then
 // exposed like the pad frames. One core:
 // OpenCV with setNumThreads(1), AprilTag with nthreads = 1.
@@ -129,8 +129,8 @@ std::optional<Eigen::Vector2d> project(const landing::CameraModel& camera, const
 
 /// Frames of a square marker: `cells` × `cells` reflectance cells (a code with
 /// its quiet zone), centred on the pad's place, its top row towards pad +y, of
-/// the side that covers what the pad covers in the image (or, where the pad
-/// overflows the frame, 75 % of the frame's height), over the ground alone.
+/// the side that covers what the pad covers in the image (at most 75 % of the
+/// frame's height: where the pad overflows the frame), over the ground alone.
 /// `code_cells` of the cells make the black-bordered code whose side is
 /// returned as marker_side.
 std::vector<Frame> marker_frames(const Renderers& r, const landing::Pad& pad, const cv::Mat& cells,
