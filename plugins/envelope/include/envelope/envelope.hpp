@@ -29,7 +29,6 @@
 #include <Eigen/Core>
 
 #include <cstdint>
-#include <memory>
 #include <random>
 #include <vector>
 
