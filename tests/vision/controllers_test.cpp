@@ -105,12 +105,19 @@ TEST(PtuController, HoldsThenSearchesWhenThePadIsLost) {
   EXPECT_EQ(held.tilt, cmd.tilt);
   EXPECT_FALSE(c.searching());
   double min_pan = 1e9, max_pan = -1e9;
+  int at_last = 0, at_search = 0;
   for (double t = 11.1; t < 30; t += 0.1) {
     const ptu::PanTilt s = c.lost(t, held);
-    EXPECT_EQ(s.tilt, o.search_tilt);
+    // Half sweeps at the tilt the pad was last seen at and at the search tilt.
+    if (s.tilt == cmd.tilt) ++at_last;
+    else if (s.tilt == o.search_tilt) ++at_search;
+    else ADD_FAILURE() << "tilt " << s.tilt;
+    if (t < 11.1 + 0.5 * M_PI * o.search_amplitude / o.search_rate) EXPECT_EQ(s.tilt, cmd.tilt);
     min_pan = std::min(min_pan, s.pan);
     max_pan = std::max(max_pan, s.pan);
   }
+  EXPECT_GT(at_last, 40);
+  EXPECT_GT(at_search, 40);
   EXPECT_TRUE(c.searching());
   EXPECT_NEAR(max_pan - min_pan, 2 * o.search_amplitude, 0.05);
   // Found again: tracking resumes.
@@ -154,8 +161,8 @@ TEST(PtuController, HoldsItsFirstPointingBeforeThePadIsSeen) {
     EXPECT_EQ(held.tilt, 0.4);
     EXPECT_FALSE(c.searching());
   }
-  // Still nothing: search.
-  EXPECT_EQ(c.lost(1.1, {0.3, 0.4}).tilt, o.search_tilt);
+  // Still nothing: search, first at the tilt it points at.
+  EXPECT_EQ(c.lost(1.1, {0.3, 0.4}).tilt, 0.4);
   EXPECT_TRUE(c.searching());
 }
 

@@ -79,11 +79,17 @@ PanTilt PtuController::lost(double t, const PanTilt& current) {
     searching_ = true;
     search_start_ = t;
     search_centre_ = last_command_ ? last_command_->pan : current.pan;
+    search_last_tilt_ = last_command_ ? last_command_->tilt : current.tilt;
   }
   const double phase = options_.search_amplitude > 0
                            ? options_.search_rate * (t - search_start_) / options_.search_amplitude
                            : 0.0;
-  PanTilt c{search_centre_ + options_.search_amplitude * std::sin(phase), options_.search_tilt};
+  // Sweeps of half a period each, first at the tilt the pad was last seen at
+  // (it is likely still near there: under a vehicle that climbs after an
+  // abort, say), then at the search tilt, alternating.
+  const bool at_last = static_cast<long long>(std::floor(phase / M_PI)) % 2 == 0;
+  PanTilt c{search_centre_ + options_.search_amplitude * std::sin(phase),
+            at_last ? search_last_tilt_ : options_.search_tilt};
   return limit(c);
 }
 

@@ -10,7 +10,8 @@
 /// axis at (pan, tilt) is (cos t cos p, cos t sin p, sin t) in body FRD). The
 /// command moves a fraction `gain` of the way from the exposure-time angles,
 /// within the unit's limits. When the pad is lost the command holds for
-/// `hold_s`, then sweeps pan about the last heading at the search tilt; before
+/// `hold_s`, then sweeps pan about the last heading, half a period at the last
+/// tilt and half at the search tilt, alternating; before
 /// it is first seen, the unit holds where it points for `hold_s` too.
 
 #include <landing/camera_model.hpp>
@@ -60,7 +61,7 @@ class PtuController {
   landing::CameraModel camera_;
   PtuOptions options_;
   std::optional<PanTilt> last_command_;
-  double last_seen_ = -1e300, search_start_ = 0, search_centre_ = 0;
+  double last_seen_ = -1e300, search_start_ = 0, search_centre_ = 0, search_last_tilt_ = 0;
   std::optional<double> first_lost_;  // before the pad was first seen
   bool searching_ = false;
 };
