@@ -186,20 +186,31 @@ Command LandingController::step(const NavInput& nav) {
       cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), -o.descend_vz, o.descend_vz, true, dt);
       if ((nav.p.head<2>() - target_.head<2>()).norm() < o.descend_pos_tol && std::abs(h - o.h_d2) < o.descend_h_tol &&
           vhor < o.descend_vhor_tol && std::abs(nav.v.z()) < o.descend_vz_tol &&
-          nav.blackout < o.vision_valid_blackout_s)
+          nav.blackout < o.vision_valid_blackout_s) {
+        paused_s_ = 0;
         enter(Mode::kTouchDown, nav.t);
+      }
       break;
 
-    case Mode::kTouchDown:
+    case Mode::kTouchDown: {
       heading_target_ = heading_td_;
       target_ = p_td;
       cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), 0, 0, true, dt);
-      cmd.vz = o.touchdown_vz;
+      // Beyond the paper: a gust that pushes the vehicle off the point or sets
+      // it moving pauses the sink (above the last `touchdown_pause_floor`),
+      // for `touchdown_pause_max_s` at most in all, so that the skids meet the
+      // ground in a calm moment.
+      const double off = (nav.p.head<2>() - p_td.head<2>()).norm();
+      const bool unsettled = vhor > o.touchdown_pause_vhor || off > o.touchdown_pause_offset;
+      const bool pause = unsettled && h > o.touchdown_pause_floor && paused_s_ < o.touchdown_pause_max_s;
+      if (pause) paused_s_ += dt;
+      cmd.vz = pause ? 0.0 : o.touchdown_vz;
       if (h < o.shutoff_height) {
         shutoff_t0_ = nav.t;
         enter(Mode::kShutOff, nav.t);
       }
       break;
+    }
 
     case Mode::kShutOff: {
       // Throttle back down a ramp; level, no yaw; engine off once the vehicle

@@ -88,6 +88,11 @@ struct ControllerOptions {
   int max_retries = 2;
   double find_timeout_s = 60;       ///< READY this long without a valid filter: FAILED
   double touchdown_detect_s = 0.3;  ///< still on the ground this long: engine off
+  /// TOUCH_DOWN pauses its sink while the horizontal speed exceeds this [m/s] …
+  double touchdown_pause_vhor = 0.08;
+  double touchdown_pause_offset = 0.10;  ///< … or the offset from P_TD this [m] …
+  double touchdown_pause_floor = 0.12;   ///< … above this skid height [m] …
+  double touchdown_pause_max_s = 8;      ///< … for this long at most in all [s]
 };
 
 /// What the controller knows each step (from the navigation filter).
@@ -146,6 +151,7 @@ class LandingController {
   double heading_target_ = 0, heading_aim_ = 0, heading_td_ = 0;
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();  // ΣδV_X, ΣδV_Y, ΣδV_Z
   double shutoff_t0_ = 0, still_since_ = -1;
+  double paused_s_ = 0;  // TOUCH_DOWN's sink paused so far [s]
   double valid_since_ = -1;
   int retries_ = 0;
   bool engine_on_ = true;
