@@ -1,3 +1,5 @@
+// The vision library on rendered frames where the synthetic ones fall short.
+//
 // The helicopter's own shadow across the pattern, low over the pad with a high
 // sun: the case of the paper's footnote 1. The shadow darkens the pad's white
 // below the pattern's threshold, so that black discs and shadow merge; the
@@ -104,6 +106,44 @@ TEST(Shadow, TheSkidsShadowAcrossTheCentreStillGivesTheRightPose) {
   EXPECT_GE(shadowed, 3);
   EXPECT_GE(found, 5);
   EXPECT_LT(worst_cm, 2.0);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Search, TheSkyBrighterThanThePadDoesNotHideIt) {
+  // 5 m from the pad, 15° above it: the top of the frame is sky, brighter than
+  // the pad's white, and the brightest surface's threshold is too high for the
+  // discs. The search's lower thresholds find the pad; without them, nothing.
+  std::string error;
+  const auto camera = landing::CameraModel::load(landing::CameraModel::default_path(), error);
+  const auto pad = landing::Pad::load(landing::Pad::default_path(), error);
+  ASSERT_TRUE(camera && pad) << error;
+  const PadRenderer renderer(*camera, *pad, Scene{});
+  int found = 0, found_without = 0, frames = 0;
+  for (double azimuth : {0.0, 1.0, 2.0, 3.0, 4.0, 5.0}) {
+    const double el = 15 * kDeg;
+    const Eigen::Vector3d c(5 * std::cos(el) * std::cos(azimuth), 5 * std::cos(el) * std::sin(azimuth),
+                            5 * std::sin(el));
+    const Shot s{CameraPose::looking_at(c, Eigen::Vector3d::Zero()), std::nullopt};
+    const auto pixels = frame(renderer, s, false, 100 + frames);
+    landing::vision::PadDetector with(*camera, *pad), without(*camera, *pad, [] {
+      landing::vision::DetectorOptions o;
+      o.search_threshold_factors.clear();
+      return o;
+    }());
+    const auto r = with.detect(view(pixels, *camera));
+    found_without += without.detect(view(pixels, *camera)).found;
+    ++frames;
+    if (!r.found) continue;
+    ++found;
+    const Eigen::Vector3d measured = -r.pose.pose.R().transpose() * r.pose.pose.t;
+    EXPECT_LT((measured - c).norm(), 0.05) << azimuth;
+  }
+  // Measured: 6 of 6 found, 0 of 6 without the lower thresholds.
+  EXPECT_GE(found, 5);
+  EXPECT_LE(found_without, 1);
 }
 
 }  // namespace

@@ -204,6 +204,11 @@ DetectionResult PadDetector::detect(const GreyView& image) {
   out.background = surface.white;
 
   std::optional<Found> found = find(image, threshold, false, out);
+  // Searching (no pattern levels to go by): the brightest surface may not be
+  // the pad's white — the sky low over the horizon, snow. Lower thresholds then.
+  const bool searching = options_.fixed_threshold <= 0 && !(pattern_threshold_ && recent);
+  for (size_t i = 0; !found && searching && i < options_.search_threshold_factors.size(); ++i)
+    found = find(image, threshold * options_.search_threshold_factors[i], false, out);
   bool shadow_pass = false;
   if (!found && options_.fixed_threshold <= 0 && options_.shadow_threshold > 0 && lit_levels_ &&
       frames_lost_ <= options_.shadow_hold_frames) {

@@ -54,6 +54,10 @@ struct DetectorOptions {
   /// 0.075 was measured on area-sampled frames (docs/vision.md); about σ²/2
   /// of the point-spread function plus the interpolation's share.
   double curvature_bias = 0.075;
+  /// While searching (no recent pattern levels), a frame that gives no pad at
+  /// the brightest surface's threshold is traced again at these fractions of
+  /// it: the brightest surface may be the sky, or snow, not the pad's white.
+  std::vector<double> search_threshold_factors{0.8, 0.64};
   /// Shadow pass: when a frame gives no pad at the pattern's threshold, trace
   /// again just above the pattern's black in full light, where a shadowed
   /// white is still light, with edge points at their local mid-levels. The
