@@ -213,11 +213,17 @@ Command LandingController::step(const NavInput& nav) {
     }
 
     case Mode::kShutOff: {
-      // Throttle back down a ramp; level, no yaw; engine off once the vehicle
-      // has been still on the ground for a moment (or the ramp is done).
+      // Throttle back down a ramp; engine off once the vehicle has been still
+      // on the ground for a moment (or the ramp is done). Until it is still,
+      // the horizontal loop keeps holding P_TD: levelling in the air lets the
+      // wind that the vehicle was leaning into push it off at touch-down.
+      const bool still = std::abs(nav.v.z()) < 0.05 && h < 0.15;
+      if (!still) {
+        heading_target_ = heading_td_;
+        cmd = outer_loop(nav, p_td, Eigen::Vector2d::Zero(), 0, 0, true, dt);
+      }
       cmd.vz = o.touchdown_vz;
       cmd.throttle = std::max(0.0, 1.0 - (nav.t - shutoff_t0_) / o.throttle_ramp_s);
-      const bool still = std::abs(nav.v.z()) < 0.05 && h < 0.15;
       if (!still) still_since_ = -1;
       else if (still_since_ < 0) still_since_ = nav.t;
       if (cmd.throttle <= 0 || (still_since_ >= 0 && nav.t - still_since_ >= o.touchdown_detect_s)) engine_on_ = false;
