@@ -26,7 +26,8 @@ double SensorModel::shutter_for(double grey_dn, double irradiance_reflectance, d
   return grey_dn / (response * irradiance_reflectance * gain);
 }
 
-void expose(std::span<const float> irradiance_reflectance, const SensorModel& sensor,
+__attribute__((target_clones("avx2", "default"))) void expose(
+    std::span<const float> irradiance_reflectance, const SensorModel& sensor,
             const Exposure& exposure, uint64_t seed, std::span<uint8_t> out) {
   if (out.size() != irradiance_reflectance.size())
     throw std::invalid_argument("expose: sizes differ");

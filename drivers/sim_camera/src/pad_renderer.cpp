@@ -159,7 +159,7 @@ struct RowScratch {
 /// bounds w, d_z of each ray turned into the pad frame (the ray meets the
 /// ground where d_z < 0) and the ground texture's coordinates there.
 /// Branch-free, so that it vectorises.
-void ground_points(const float* __restrict xs, const float* __restrict ys,
+__attribute__((noinline, target_clones("avx2", "default"))) void ground_points(const float* __restrict xs, const float* __restrict ys,
                    const float* __restrict lengths, const float* __restrict dither, int n,
                    const PadRenderer::PoseConstants& k, float* __restrict ground_x,
                    float* __restrict ground_y, float* __restrict footprint, float* __restrict down,
