@@ -31,7 +31,7 @@ struct PointHeli {
   double gust = 0;  // [m/s] σ of a random gust
   std::mt19937_64 rng{3};
   bool on_ground = false, engine_on = true;
-  double touchdown_vz = 0;
+  double touchdown_vz = 0, touchdown_vhor = 0;
   Eigen::Vector2d touchdown_ne{0, 0};
   double touchdown_yaw = 0;
 
@@ -57,6 +57,7 @@ struct PointHeli {
     if (p.z() >= 0) {
       on_ground = true;
       touchdown_vz = v.z();
+      touchdown_vhor = v.head<2>().norm();
       touchdown_ne = p.head<2>();
       touchdown_yaw = yaw;
       p.z() = 0;
@@ -132,6 +133,9 @@ TEST(LandingController, LandsInWindFromAnywhere) {
     EXPECT_EQ(f.modes(), kNominal) << "run " << run;
     EXPECT_LT(f.heli.touchdown_ne.norm(), 0.25) << "run " << run;
     EXPECT_LT(f.heli.touchdown_vz, 0.4) << "run " << run;
+    // Holding the point through SHUT_OFF: under 2 cm/s here; levelling in
+    // the air instead let the wind push the vehicle to 26–34 cm/s.
+    EXPECT_LT(f.heli.touchdown_vhor, 0.15) << "run " << run;
   }
 }
 

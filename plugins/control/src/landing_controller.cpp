@@ -78,13 +78,13 @@ void LandingController::enter(Mode m, double t) {
 
 Command LandingController::outer_loop(const NavInput& nav, const Eigen::Vector3d& target,
                                       const Eigen::Vector2d& v_ref_ne, double vz_min, double vz_max,
-                                      bool descent_gains, double dt) {
+                                      double gain_factor, double dt) {
   const ControllerOptions& o = options_;
   const double c = std::cos(nav.yaw), s = std::sin(nav.yaw);
   auto to_heading = [&](const Eigen::Vector2d& ne) { return Eigen::Vector2d(c * ne.x() + s * ne.y(), -s * ne.x() + c * ne.y()); };
   const Eigen::Vector2d d = to_heading(target.head<2>() - nav.p.head<2>());       // δX, δY
   const Eigen::Vector2d dv = to_heading(v_ref_ne - nav.v.head<2>());              // δV_X, δV_Y
-  const double f = descent_gains ? o.descent_gain_factor : 1.0;
+  const double f = gain_factor;
   // The integral terms integrate the velocity error against a reference that
   // includes the position loop's correction (K_p/K_pv) δ, so that they remove a
   // steady position offset (wind) and not only a velocity-tracking error.
@@ -143,7 +143,7 @@ Command LandingController::step(const NavInput& nav) {
 
     case Mode::kAim:
       heading_target_ = heading_aim_;
-      cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), -o.approach_vz, o.approach_vz, false, dt);
+      cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), -o.approach_vz, o.approach_vz, 1.0, dt);
       if (std::abs(wrap(nav.yaw - heading_aim_)) < o.aim_yaw_tol_deg * kDeg) {
         approach_start_ne_ = target_.head<2>();
         approach_distance_ = (above_td(o.h_d1).head<2>() - approach_start_ne_).norm();
@@ -163,7 +163,7 @@ Command LandingController::step(const NavInput& nav) {
                                 above_td(o.h_d1).z());
       heading_target_ = heading_aim_;
       cmd = outer_loop(nav, target_, Eigen::Vector2d(dir * speed),
-                       -o.approach_vz, o.approach_vz, false, dt);
+                       -o.approach_vz, o.approach_vz, 1.0, dt);
       if (!moving && (nav.p.head<2>() - end).norm() < o.approach_pos_tol && std::abs(h - o.h_d1) < o.approach_h_tol &&
           std::abs(nav.v.z()) < o.approach_vz_tol && vhor < o.approach_vhor_tol &&
           std::abs(wrap(nav.yaw - heading_aim_)) < o.approach_yaw_tol_deg * kDeg) {
@@ -176,14 +176,14 @@ Command LandingController::step(const NavInput& nav) {
     case Mode::kAlign:
       heading_target_ = heading_td_;
       target_ = above_td(o.h_d1);
-      cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), -o.approach_vz, o.approach_vz, false, dt);
+      cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), -o.approach_vz, o.approach_vz, 1.0, dt);
       if (std::abs(wrap(nav.yaw - heading_td_)) < o.align_yaw_tol_deg * kDeg) enter(Mode::kDescend, nav.t);
       break;
 
     case Mode::kDescend:
       heading_target_ = heading_td_;
       target_ = above_td(o.h_d2);
-      cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), -o.descend_vz, o.descend_vz, true, dt);
+      cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), -o.descend_vz, o.descend_vz, o.descent_gain_factor, dt);
       if ((nav.p.head<2>() - target_.head<2>()).norm() < o.descend_pos_tol && std::abs(h - o.h_d2) < o.descend_h_tol &&
           vhor < o.descend_vhor_tol && std::abs(nav.v.z()) < o.descend_vz_tol &&
           nav.blackout < o.vision_valid_blackout_s) {
@@ -195,7 +195,7 @@ Command LandingController::step(const NavInput& nav) {
     case Mode::kTouchDown: {
       heading_target_ = heading_td_;
       target_ = p_td;
-      cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), 0, 0, true, dt);
+      cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), 0, 0, o.touchdown_gain_factor, dt);
       // Beyond the paper: a gust that pushes the vehicle off the point or sets
       // it moving pauses the sink (above the last `touchdown_pause_floor`),
       // for `touchdown_pause_max_s` at most in all, so that the skids meet the
@@ -220,7 +220,7 @@ Command LandingController::step(const NavInput& nav) {
       const bool still = std::abs(nav.v.z()) < 0.05 && h < 0.15;
       if (!still) {
         heading_target_ = heading_td_;
-        cmd = outer_loop(nav, p_td, Eigen::Vector2d::Zero(), 0, 0, true, dt);
+        cmd = outer_loop(nav, p_td, Eigen::Vector2d::Zero(), 0, 0, o.touchdown_gain_factor, dt);
       }
       cmd.vz = o.touchdown_vz;
       cmd.throttle = std::max(0.0, 1.0 - (nav.t - shutoff_t0_) / o.throttle_ramp_s);
@@ -236,7 +236,7 @@ Command LandingController::step(const NavInput& nav) {
       heading_target_ = nav.yaw;
       if (nav.valid) {
         cmd = outer_loop(nav, Eigen::Vector3d(nav.p.x(), nav.p.y(), -(o.abort_height + o.gear_height)),
-                         Eigen::Vector2d::Zero(), -o.abort_climb, o.abort_climb, false, dt);
+                         Eigen::Vector2d::Zero(), -o.abort_climb, o.abort_climb, 1.0, dt);
         if (valid_since_ < 0) valid_since_ = nav.t;
         if (nav.t - valid_since_ >= o.retry_settle_s && retries_ < o.max_retries) {
           ++retries_;

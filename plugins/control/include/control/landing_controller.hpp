@@ -76,6 +76,9 @@ struct ControllerOptions {
   double max_tilt_deg = 20;         ///< limit of θ_C and φ_C
   double max_yaw_rate_deg = 26;
   double descent_gain_factor = 1.2;  ///< the footnote's "one fifth"
+  /// The velocity gains in TOUCH_DOWN and SHUT_OFF, close to the ground where a
+  /// gust's push shows in the touch-down speed (beyond the paper's fifth).
+  double touchdown_gain_factor = 2.0;
   double integral_limit = 0.3;      ///< |K_i Σ| at most this [rad] or [m/s]
   // Touch-down heading.
   double wind_from_deg = 0, wind_kmh = 0;            ///< as the ground station reports it
@@ -139,7 +142,7 @@ class LandingController {
  private:
   void enter(Mode m, double t);
   Command outer_loop(const NavInput& nav, const Eigen::Vector3d& target, const Eigen::Vector2d& v_ref_ne,
-                     double vz_min, double vz_max, bool descent_gains, double dt);
+                     double vz_min, double vz_max, double gain_factor, double dt);
 
   ControllerOptions options_;
   Mode mode_ = Mode::kReady;
