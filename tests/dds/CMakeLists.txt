@@ -6,4 +6,6 @@ target_compile_definitions(dds_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS}
 target_link_libraries(dds_tests PRIVATE alight_framework_internal alight_ground_lib landing_tap_codecs
                       nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(dds_tests alight alight-ground alight_plugin_testkit alight_plugin_testkit_codecs alight_plugin_landing_taps)
-gtest_discover_tests(dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 120)
+# One DDS test at a time: each takes a domain of its own, but their taps and
+# ground tools on one machine then never meet, whatever the domain numbers.
+gtest_discover_tests(dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK dds)

@@ -81,10 +81,11 @@ class Proc {
   std::string out_, err_;
 };
 
-/// A domain of its own for each test (tests run two at a time).
+/// A domain of its own for each test (even domains, so that d + 1 is free too;
+/// CTest runs the DDS tests one at a time besides).
 int test_domain() {
   const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  return static_cast<int>(10 + (std::hash<std::string>{}(name) + static_cast<size_t>(getpid())) % 200);
+  return static_cast<int>(10 + 2 * (std::hash<std::string>{}(name) % 100));
 }
 
 std::string ground(int domain) { return kGround + " --domain " + std::to_string(domain) + " "; }
