@@ -308,7 +308,10 @@ TEST(MotionBlur, SubExposuresFollowTheImageMotion) {
   EXPECT_GE(transition(streaked), 12);
   // No motion, no change.
   std::vector<float> same = still;
-  blur_streak(same, camera.width(), camera.height(), {0.05, 0}, scratch);
+  ExposurePlan slight;
+  slight.tiles = 1;
+  slight.streaks = {Eigen::Vector2d(0.05, 0)};
+  blur_streaks(same, camera.width(), camera.height(), slight, scratch);
   EXPECT_EQ(same, still);
 }
 

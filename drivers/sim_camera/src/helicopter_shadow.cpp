@@ -109,6 +109,26 @@ bool ShadowCaster::hides_all(uint32_t part, std::span<const Eigen::Vector2f> cor
   return !corners.empty();
 }
 
+ShadowCaster::EllipsoidPass ShadowCaster::pass(const PlacedEllipsoid& e, const Eigen::Vector3f& P) {
+  const Eigen::Vector3f o = e.M * (P - e.c);
+  const float lambda = -o.dot(e.dq) / e.dq2;
+  return {lambda, o + lambda * e.dq};
+}
+
+ShadowCaster::CapsulePass ShadowCaster::pass(const PlacedCapsule& c, const Eigen::Vector3f& P) const {
+  // Closest points of the sun ray P + λ s (λ ≥ 0) and the segment a + μ v (μ ∈ [0, 1]).
+  const Eigen::Vector3f w = P - c.a;
+  const float d = sun_.dot(w), e = c.v.dot(w);
+  const float denom = c.vv - c.uv * c.uv;
+  float mu = std::clamp(denom > 1e-9f ? (e - c.uv * d) / denom : 0.0f, 0.0f, 1.0f);
+  float lambda = mu * c.uv - d;
+  if (lambda < 0) {
+    lambda = 0;
+    mu = std::clamp(e / c.vv, 0.0f, 1.0f);
+  }
+  return {lambda, (w + lambda * sun_ - mu * c.v).norm()};
+}
+
 bool ShadowCaster::lights_all(uint32_t part, const Eigen::Vector2f& centre, float radius,
                               float footprint) const {
   const Eigen::Vector3f P(centre.x(), centre.y(), 0);
@@ -118,22 +138,15 @@ bool ShadowCaster::lights_all(uint32_t part, const Eigen::Vector2f& centre, floa
     // In the unit-sphere coordinates a metric step δ is at most δ / (smallest
     // semi-axis): so is the change of the ray's distance from the centre.
     const PlacedEllipsoid& e = ellipsoids_[index];
-    const Eigen::Vector3f o = e.M * (P - e.c);
-    lambda = -o.dot(e.dq) / e.dq2;
-    if (lambda <= 0) return false;
-    clearance = ((o + lambda * e.dq).norm() - 1.0f) * e.min_axis;
+    const EllipsoidPass p = pass(e, P);
+    if (p.lambda <= 0) return false;
+    lambda = p.lambda;
+    clearance = (p.q.norm() - 1.0f) * e.min_axis;
   } else if (index < ellipsoids_.size() + capsules_.size()) {
     const PlacedCapsule& c = capsules_[index - ellipsoids_.size()];
-    const Eigen::Vector3f w = P - c.a;
-    const float d = sun_.dot(w), e = c.v.dot(w);
-    const float denom = c.vv - c.uv * c.uv;
-    float mu = std::clamp(denom > 1e-9f ? (e - c.uv * d) / denom : 0.0f, 0.0f, 1.0f);
-    lambda = mu * c.uv - d;
-    if (lambda < 0) {
-      lambda = 0;
-      mu = std::clamp(e / c.vv, 0.0f, 1.0f);
-    }
-    clearance = (w + lambda * sun_ - mu * c.v).norm() - c.radius;
+    const CapsulePass p = pass(c, P);
+    lambda = p.lambda;
+    clearance = p.distance - c.radius;
   } else {
     return true;  // no such part
   }
@@ -149,36 +162,22 @@ float ShadowCaster::fraction(float x, float y, float footprint, uint32_t parts) 
     const bool skip = !(parts & bit) || !e.box.contains(x, y);
     bit <<= 1;
     if (skip) continue;
-    const Eigen::Vector3f o = e.M * (P - e.c);
-    const float od = o.dot(e.dq);
-    const float lambda = -od / e.dq2;  // along the sun ray [m]
-    if (lambda <= 0) continue;         // the body is not between the ground and the sun
-    const Eigen::Vector3f q = o + lambda * e.dq;
-    const float dn = q.norm();
+    const EllipsoidPass p = pass(e, P);
+    if (p.lambda <= 0) continue;  // the body is not between the ground and the sun
+    const float dn = p.q.norm();
     // Metric distance outside the surface, along the closest approach.
-    const float a_eff = dn > 1e-6f ? e.A.cwiseProduct(q).norm() / dn : e.A.minCoeff();
+    const float a_eff = dn > 1e-6f ? e.A.cwiseProduct(p.q).norm() / dn : e.A.minCoeff();
     const float margin = (dn - 1.0f) * a_eff;
-    const float soft = std::max(lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
+    const float soft = std::max(p.lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
     hidden = std::max(hidden, std::clamp((soft - margin) / (2 * soft), 0.0f, 1.0f));
   }
   for (const PlacedCapsule& c : capsules_) {
     const bool skip = !(parts & bit) || !c.box.contains(x, y);
     bit <<= 1;
     if (skip) continue;
-    // Closest points of the sun ray P + λ s (λ ≥ 0) and the segment a + μ v (μ ∈ [0, 1]).
-    const Eigen::Vector3f w = P - c.a;
-    const float d = sun_.dot(w), e = c.v.dot(w);
-    const float denom = c.vv - c.uv * c.uv;
-    float mu = denom > 1e-9f ? (e - c.uv * d) / denom : 0.0f;
-    mu = std::clamp(mu, 0.0f, 1.0f);
-    float lambda = mu * c.uv - d;
-    if (lambda < 0) {
-      lambda = 0;
-      mu = std::clamp(e / c.vv, 0.0f, 1.0f);
-    }
-    const float dist = (w + lambda * sun_ - mu * c.v).norm();
-    const float soft = std::max(lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
-    hidden = std::max(hidden, std::clamp((c.radius + soft - dist) / (2 * soft), 0.0f, 1.0f));
+    const CapsulePass p = pass(c, P);
+    const float soft = std::max(p.lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
+    hidden = std::max(hidden, std::clamp((c.radius + soft - p.distance) / (2 * soft), 0.0f, 1.0f));
   }
   return hidden;
 }

@@ -1,8 +1,10 @@
 #include <sim_camera/motion_blur.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace sim_camera {
 
@@ -49,18 +51,10 @@ std::pair<Eigen::Vector2d, double> mean_and_spread(std::span<const Eigen::Vector
 
 }  // namespace
 
-std::array<Eigen::Vector2d, 25> image_motion_grid(const landing::CameraModel& camera,
-                                                  const CameraPose& a, const CameraPose& b) {
-  const std::vector<Eigen::Vector2d> m = motion_lattice(camera, a, b, 4);
-  std::array<Eigen::Vector2d, 25> grid;
-  std::copy(m.begin(), m.end(), grid.begin());
-  return grid;
-}
-
 double image_motion_px(const landing::CameraModel& camera, const CameraPose& a,
                        const CameraPose& b) {
   double worst = 0;
-  for (const Eigen::Vector2d& m : image_motion_grid(camera, a, b)) worst = std::max(worst, m.norm());
+  for (const Eigen::Vector2d& m : motion_lattice(camera, a, b, 4)) worst = std::max(worst, m.norm());
   return worst;
 }
 
@@ -116,7 +110,7 @@ namespace {
 /// dst over the rectangle [x0, x1) × [y0, y1) from src smeared along `streak`
 /// (the whole of src readable, edges clamped).
 void smear(const float* src, float* dst, int width, int height, int x0, int x1, int y0, int y1,
-           const Eigen::Vector2d& streak) {
+           const Eigen::Vector2d& streak, std::vector<double>& kernel) {
   const double length = streak.norm();
   if (!(length >= 0.1)) {
     for (int y = y0; y < y1; ++y)
@@ -130,7 +124,7 @@ void smear(const float* src, float* dst, int width, int height, int x0, int x1, 
   const int reach =
       static_cast<int>(std::ceil(0.5 * std::max(std::abs(streak.x()), std::abs(streak.y())))) + 1;
   const int side = 2 * reach + 1;
-  std::vector<double> kernel(static_cast<size_t>(side) * side, 0.0);
+  kernel.assign(static_cast<size_t>(side) * side, 0.0);
   for (int k = 0; k < taps; ++k) {
     const Eigen::Vector2d o = streak * (static_cast<double>(k) / (taps - 1) - 0.5);
     const double fx = std::floor(o.x()), fy = std::floor(o.y());
@@ -141,7 +135,9 @@ void smear(const float* src, float* dst, int width, int height, int x0, int x1, 
     kernel[(iy + 1) * side + ix] += (1 - tx) * ty;
     kernel[(iy + 1) * side + ix + 1] += tx * ty;
   }
-  for (int y = y0; y < y1; ++y) std::fill(dst + static_cast<size_t>(y) * width + x0, dst + static_cast<size_t>(y) * width + x1, 0.0f);
+  for (int y = y0; y < y1; ++y)
+    std::fill(dst + static_cast<size_t>(y) * width + x0, dst + static_cast<size_t>(y) * width + x1,
+              0.0f);
   for (int oy = -reach; oy <= reach; ++oy)
     for (int ox = -reach; ox <= reach; ++ox) {
       const float w = static_cast<float>(kernel[(oy + reach) * side + ox + reach] / taps);
@@ -161,14 +157,6 @@ void smear(const float* src, float* dst, int width, int height, int x0, int x1, 
 
 }  // namespace
 
-void blur_streak(std::span<float> image, int width, int height, const Eigen::Vector2d& streak,
-                 std::vector<float>& scratch) {
-  ExposurePlan plan;
-  plan.tiles = 1;
-  plan.streaks = {streak};
-  blur_streaks(image, width, height, plan, scratch);
-}
-
 void blur_streaks(std::span<float> image, int width, int height, const ExposurePlan& plan,
                   std::vector<float>& scratch) {
   if (image.size() != static_cast<size_t>(width) * height)
@@ -180,11 +168,13 @@ void blur_streaks(std::span<float> image, int width, int height, const ExposureP
   for (const Eigen::Vector2d& s : plan.streaks) any = any || s.norm() >= 0.1;
   if (!any) return;
   scratch.assign(image.begin(), image.end());
+  std::vector<double> kernel;  // one for every tile
   const int n = plan.tiles;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
       smear(scratch.data(), image.data(), width, height, width * i / n, width * (i + 1) / n,
-            height * j / n, height * (j + 1) / n, plan.streaks[static_cast<size_t>(j) * n + i]);
+            height * j / n, height * (j + 1) / n, plan.streaks[static_cast<size_t>(j) * n + i],
+            kernel);
 }
 
 }  // namespace sim_camera

@@ -159,8 +159,8 @@ struct RowScratch {
 /// bounds w, d_z of each ray turned into the pad frame (the ray meets the
 /// ground where d_z < 0) and the ground texture's coordinates there.
 /// Branch-free, so that it vectorises.
-__attribute__((noinline, target_clones("avx2", "default"))) void ground_points(const float* __restrict xs, const float* __restrict ys,
-                   const float* __restrict lengths, const float* __restrict dither, int n,
+__attribute__((noinline, target_clones("avx2", "default"))) void ground_points(
+    const float* __restrict xs, const float* __restrict ys, const float* __restrict lengths, const float* __restrict dither, int n,
                    const PadRenderer::PoseConstants& k, float* __restrict ground_x,
                    float* __restrict ground_y, float* __restrict footprint, float* __restrict down,
                    int32_t* __restrict texel, float* __restrict tx, float* __restrict ty) {
@@ -420,19 +420,27 @@ void PadRenderer::shadow_tiles(const PoseConstants& k, const ShadowCaster& shado
   // of each tile), with their footprints; NaN where a ray misses the ground.
   const int nx = tiles_x + 1, ny = tiles_y + 1;
   std::vector<Eigen::Vector3f> corner(static_cast<size_t>(nx) * ny);
-  for (int j = 0; j < ny; ++j)
+  // A row of corners at a time through ground_points (rays gathered from the
+  // ray table; their texture coordinates go unused).
+  std::vector<float> in(4 * static_cast<size_t>(nx), 0.0f), out(6 * static_cast<size_t>(nx));
+  std::vector<int32_t> texel(nx);
+  float *xs = in.data(), *ys = xs + nx, *lengths = ys + nx, *dither = lengths + nx;
+  float *gx = out.data(), *gy = gx + nx, *foot = gy + nx, *down = foot + nx, *tx = down + nx,
+        *ty = tx + nx;
+  for (int j = 0; j < ny; ++j) {
+    const int v = std::min(j * tile, H - 1);
     for (int i = 0; i < nx; ++i) {
-      const int u = std::min(i * tile, W - 1), v = std::min(j * tile, H - 1);
-      const float x = k.rays->x_row(v)[u], y = k.rays->y_row(v)[u];
-      const float dx = k.r[0] * x + k.r[1] * y + k.r[2];
-      const float dy = k.r[3] * x + k.r[4] * y + k.r[5];
-      const float dz = k.r[6] * x + k.r[7] * y + k.r[8];
-      const float s = -k.cz / dz;
-      const float w = s * k.rays->length_row(v)[u] / -dz * k.footprint_k;
-      corner[static_cast<size_t>(j) * nx + i] =
-          dz < -kMinDownward && x == x ? Eigen::Vector3f(k.cx + s * dx, k.cy + s * dy, w)
-                                       : Eigen::Vector3f::Constant(NAN);
+      const int u = std::min(i * tile, W - 1);
+      xs[i] = k.rays->x_row(v)[u];
+      ys[i] = k.rays->y_row(v)[u];
+      lengths[i] = k.rays->length_row(v)[u];
     }
+    ground_points(xs, ys, lengths, dither, nx, k, gx, gy, foot, down, texel.data(), tx, ty);
+    for (int i = 0; i < nx; ++i)
+      corner[static_cast<size_t>(j) * nx + i] = down[i] < -kMinDownward
+                                                    ? Eigen::Vector3f(gx[i], gy[i], foot[i])
+                                                    : Eigen::Vector3f::Constant(NAN);
+  }
   parts.assign(static_cast<size_t>(tiles_x) * tiles_y, ShadowCaster::kAll);
   full.assign(parts.size(), 0);
   for (int j = 0; j < tiles_y; ++j)

@@ -169,7 +169,7 @@ std::optional<PadDetector::Found> PadDetector::find(const GreyView& image, doubl
   return f;
 }
 
-double PadDetector::shadow_threshold(const GreyView& image, double lit_white,
+double PadDetector::shadow_pass_threshold(const GreyView& image, double lit_white,
                                      double lit_black) {
   // The emptiest level between the lit black and a shadowed white: the
   // histogram's fullest level within the lowest `shadow_threshold` of the lit
@@ -219,7 +219,7 @@ DetectionResult PadDetector::detect(const GreyView& image) {
     // shadow is light and every disc dark, and place each edge point at the
     // mid-level of its own neighbourhood.
     const auto [lit_white, lit_black] = *lit_levels_;
-    const double low = shadow_threshold(image, lit_white, lit_black);
+    const double low = shadow_pass_threshold(image, lit_white, lit_black);
     if (low < threshold) {
       const double edge = extractor_.options().min_edge_strength;
       extractor_.options().min_edge_strength = std::min(edge, options_.shadow_edge_strength);

@@ -90,6 +90,19 @@ class ShadowCaster {
     float vv = 0, uv = 0, radius = 0;
     Box box;
   };
+  /// Where the sun ray from ground point P (P + λ s, λ ≥ 0) passes a part
+  /// closest: λ there [m], and for an ellipsoid the point in its unit-sphere
+  /// coordinates, for a capsule the distance from its axis segment [m].
+  struct EllipsoidPass {
+    float lambda;
+    Eigen::Vector3f q;
+  };
+  struct CapsulePass {
+    float lambda, distance;
+  };
+  static EllipsoidPass pass(const PlacedEllipsoid& e, const Eigen::Vector3f& P);
+  CapsulePass pass(const PlacedCapsule& c, const Eigen::Vector3f& P) const;
+
   Eigen::Vector3f sun_;
   std::vector<PlacedEllipsoid> ellipsoids_;
   std::vector<PlacedCapsule> capsules_;

@@ -11,7 +11,6 @@
 
 #include <Eigen/Core>
 
-#include <array>
 #include <functional>
 #include <span>
 #include <vector>
@@ -25,13 +24,6 @@ struct BlurOptions {
   /// this of their mean [px] (0: always sub-exposures).
   double streak_tolerance_px = 0.5;
 };
-
-/// The image motion [px] from pose `a` to pose `b` of the scene points that a
-/// 5 × 5 grid of pixels (corners and edges included) sees at `a`: the ground,
-/// or for rays above the horizon a point 1 km away. Points behind the camera
-/// at `b` move by (1e6, 1e6) px.
-std::array<Eigen::Vector2d, 25> image_motion_grid(const landing::CameraModel& camera,
-                                                  const CameraPose& a, const CameraPose& b);
 
 /// The largest image motion [px] between poses `a` and `b` of the scene points
 /// that a 5 × 5 grid of pixels sees at `a` (the ground, or for rays above the
@@ -61,15 +53,12 @@ struct ExposurePlan {
 ExposurePlan plan_exposure(const std::function<CameraPose(double)>& pose_at,
                            const landing::CameraModel& camera, const BlurOptions& options);
 
-/// Smears `image` (width × height, row-major) along `streak` [px]: each pixel
-/// becomes the mean of the image along the segment ±streak/2 about it
-/// (bilinear, edges clamped), the frame of a camera that moved by `streak`
-/// while its shutter was open. `scratch` is resized and overwritten. A streak
-/// under 0.1 px leaves the image as it is.
-void blur_streak(std::span<float> image, int width, int height, const Eigen::Vector2d& streak,
-                 std::vector<float>& scratch);
-/// The same with the plan's streak for each tile (each pixel smeared along its
-/// tile's streak, over the whole image).
+/// Smears `image` (width × height, row-major) along the plan's streaks [px]:
+/// each pixel becomes the mean of the image along the segment ±streak/2 about
+/// it, its tile's streak (bilinear, edges clamped): the frame of a camera that
+/// moved by that much while its shutter was open. `scratch` is resized and
+/// overwritten. A plan without streaks, and a tile's streak under 0.1 px,
+/// leave the image as it is.
 void blur_streaks(std::span<float> image, int width, int height, const ExposurePlan& plan,
                   std::vector<float>& scratch);
 

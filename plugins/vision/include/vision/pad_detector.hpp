@@ -123,7 +123,7 @@ class PadDetector {
   std::optional<Found> find(const GreyView& image, double threshold, bool local,
                             DetectionResult& out);
   /// The shadow pass's threshold (DetectorOptions::shadow_threshold).
-  double shadow_threshold(const GreyView& image, double lit_white, double lit_black);
+  double shadow_pass_threshold(const GreyView& image, double lit_white, double lit_black);
   void fit_contours(const GreyView& image, double threshold, bool local);
   std::optional<MeasuredEllipse> measure(const GreyView& image, const Contour& c, double threshold,
                                          bool local);
