@@ -68,13 +68,11 @@ PanTilt PtuController::found(double t, const Eigen::Vector2d& pixel, const PanTi
 }
 
 PanTilt PtuController::lost(double t, const PanTilt& current) {
-  // Not seen yet: the unit was pointed somewhere for a reason (at the pad,
-  // where it should be); hold that, as after a loss, before searching.
-  if (!last_command_ && !searching_) {
-    if (!first_lost_) first_lost_ = t;
-    if (t - *first_lost_ <= options_.hold_s) return limit(current);
-  }
-  if (t - last_seen_ <= options_.hold_s) return last_command_ ? *last_command_ : limit(current);
+  // The hold counts from the last sighting; before the first, from the first
+  // frame: the unit was pointed somewhere for a reason (at the pad, where it
+  // should be), so it holds that before searching.
+  if (!last_seen_) last_seen_ = t;
+  if (t - *last_seen_ <= options_.hold_s) return last_command_ ? *last_command_ : limit(current);
   if (!searching_) {
     searching_ = true;
     search_start_ = t;

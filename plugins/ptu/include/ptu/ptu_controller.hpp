@@ -61,8 +61,8 @@ class PtuController {
   landing::CameraModel camera_;
   PtuOptions options_;
   std::optional<PanTilt> last_command_;
-  double last_seen_ = -1e300, search_start_ = 0, search_centre_ = 0, search_last_tilt_ = 0;
-  std::optional<double> first_lost_;  // before the pad was first seen
+  std::optional<double> last_seen_;  // the pad's last sighting (or the first frame) [s]
+  double search_start_ = 0, search_centre_ = 0, search_last_tilt_ = 0;
   bool searching_ = false;
 };
 
