@@ -265,6 +265,11 @@ TEST(MotionBlur, SubExposuresFollowTheImageMotion) {
   EXPECT_EQ(turn.poses.size(), 1u);
   EXPECT_EQ(turn.streaks.size(), 64u);
   EXPECT_GT(plan_exposure(turning, camera, BlurOptions{16, 1.0, 0.05}).poses.size(), 1u);
+  // Where 8 × 8 tiles move apart by more than the tolerance, finer ones may not.
+  const ExposurePlan finer = plan_exposure(turning, camera, BlurOptions{16, 1.0, 0.3});
+  EXPECT_EQ(finer.poses.size(), 1u);
+  EXPECT_EQ(finer.streaks.size(), 256u);
+  EXPECT_EQ(plan_exposure(turning, camera, BlurOptions{16, 1.0, 0.15}).streaks.size(), 1024u);
 
   // The blurred frame is the mean of the sub-exposures; an edge across the
   // motion spreads over about the motion.
@@ -306,6 +311,18 @@ TEST(MotionBlur, SubExposuresFollowTheImageMotion) {
   EXPECT_LT(sum / mean.size(), 0.005);  // of the pad's contrast
   EXPECT_LT(worst, 0.08);
   EXPECT_GE(transition(streaked), 12);
+  // So is the turn's, tile by tile on 16 × 16 tiles.
+  {
+    const ExposurePlan sub = plan_exposure(turning, camera, BlurOptions{16, 0.5, 0});
+    ASSERT_GT(sub.poses.size(), 4u);
+    std::vector<float> turned(mean.size());
+    renderer.render(sub.poses, nullptr, turned);
+    std::vector<float> smeared = renderer.render(finer.poses[0]);
+    blur_streaks(smeared, camera.width(), camera.height(), finer, scratch);
+    double total = 0;
+    for (size_t i = 0; i < turned.size(); ++i) total += std::abs(smeared[i] - turned[i]) / (white - black);
+    EXPECT_LT(total / turned.size(), 0.005);
+  }
   // No motion, no change.
   std::vector<float> same = still;
   ExposurePlan slight;

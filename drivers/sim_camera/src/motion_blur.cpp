@@ -77,25 +77,27 @@ ExposurePlan plan_exposure(const std::function<CameraPose(double)>& pose_at,
       plan.streaks = {mean};
       return plan;
     }
-    // Tile by tile: each tile's corners must move alike.
-    constexpr int kTiles = 8;
-    const std::vector<Eigen::Vector2d> fine = motion_lattice(camera, open, close, kTiles);
-    std::vector<Eigen::Vector2d> streaks;
-    bool uniform = true;
-    for (int j = 0; j < kTiles && uniform; ++j)
-      for (int i = 0; i < kTiles && uniform; ++i) {
-        const int c = j * (kTiles + 1) + i;
-        const std::array<Eigen::Vector2d, 4> corners{fine[c], fine[c + 1], fine[c + kTiles + 1],
-                                                     fine[c + kTiles + 2]};
-        const auto [mean, spread] = mean_and_spread(corners);
-        uniform = spread <= options.streak_tolerance_px;
-        streaks.push_back(mean);
+    // Tile by tile, finer where need be: each tile's corners must move alike.
+    for (const int tiles : kStreakTiles) {
+      const std::vector<Eigen::Vector2d> fine = motion_lattice(camera, open, close, tiles);
+      std::vector<Eigen::Vector2d> streaks;
+      streaks.reserve(static_cast<size_t>(tiles) * tiles);
+      bool uniform = true;
+      for (int j = 0; j < tiles && uniform; ++j)
+        for (int i = 0; i < tiles && uniform; ++i) {
+          const int c = j * (tiles + 1) + i;
+          const std::array<Eigen::Vector2d, 4> corners{fine[c], fine[c + 1], fine[c + tiles + 1],
+                                                       fine[c + tiles + 2]};
+          const auto [mean, spread] = mean_and_spread(corners);
+          uniform = spread <= options.streak_tolerance_px;
+          streaks.push_back(mean);
+        }
+      if (uniform) {
+        plan.poses.push_back(pose_at(0.5));
+        plan.tiles = tiles;
+        plan.streaks = std::move(streaks);
+        return plan;
       }
-    if (uniform) {
-      plan.poses.push_back(pose_at(0.5));
-      plan.tiles = kTiles;
-      plan.streaks = std::move(streaks);
-      return plan;
     }
   }
   const int n = static_cast<int>(std::clamp(std::ceil(worst / options.px_per_sample), 1.0,

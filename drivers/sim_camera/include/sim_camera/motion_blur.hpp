@@ -42,10 +42,14 @@ struct ExposurePlan {
   bool streaked() const { return !streaks.empty(); }
 };
 
+/// The tilings plan_exposure tries, coarsest first: tiles a side.
+inline constexpr int kStreakTiles[] = {8, 16, 32};
+
 /// The plan of one exposure. `pose_at(f)` is the camera pose at fraction f of
 /// the exposure (0: the shutter opens, 1: it closes). Where the image motion
 /// between f = 0 and f = 1 is uniform within `streak_tolerance_px` over the
-/// whole image, or else over each of 8 × 8 tiles (the motion at the tile's
+/// whole image, or else over each of 8 × 8, else 16 × 16, else 32 × 32 tiles
+/// (kStreakTiles; the motion at the tile's
 /// corners within that of their mean): the mid-exposure pose, and that motion
 /// as streaks. Otherwise, with n = clamp(ceil(largest motion / px_per_sample),
 /// 1, max_samples), the poses at f = (i + ½) / n, i = 0..n−1 (n = 1: the
