@@ -161,6 +161,34 @@ TEST(Shadow, FallsAlongTheSunAndDimsToSkylight) {
   EXPECT_LT(moved.fraction(g.x(), g.y(), 0.01f), 1.0f);
 }
 
+TEST(Tiles, GroundAndOneColourTilesAsPixelByPixel) {
+  // Far and oblique (mostly ground, the horizon in view), mid range, and close
+  // over the pattern (mostly one colour, long edges), with the shadow: the
+  // tile shortcuts give the frame of the long way, to rounding.
+  Scene scene;
+  scene.lighting.sun_elevation = 1.2;
+  Eigen::Matrix3d R_p_b;
+  R_p_b << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+  const landing::CameraModel camera = camtest::default_camera();
+  PadRenderer fast(camera, camtest::default_pad(), scene);
+  PadRenderer slow(camera, camtest::default_pad(), scene);
+  slow.set_tile_shortcuts(false);
+  const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> views = {
+      {{0, -18, 3}, {0, 0, 0}},        {{2, -4, 4}, {0, 0, 0}},
+      {{0.1, -0.2, 1.0}, {0.2, 0, 0}}, {{-0.6, -0.4, 0.6}, {-0.64, -0.37, 0}}};
+  for (const auto& [centre, target] : views) {
+    const CameraPose pose = CameraPose::looking_at(centre, target);
+    const ShadowCaster caster(Silhouette::helicopter(), R_p_b, centre + Eigen::Vector3d(0, 0, 0.5),
+                              scene.lighting.to_sun_p());
+    std::vector<float> a(camera.width() * camera.height()), b(a.size());
+    fast.render(std::span<const CameraPose>(&pose, 1), &caster, a);
+    slow.render(std::span<const CameraPose>(&pose, 1), &caster, b);
+    int differ = 0;
+    for (size_t i = 0; i < a.size(); ++i) differ += std::abs(a[i] - b[i]) > 1e-5f * (1 + b[i]);
+    EXPECT_EQ(differ, 0) << "view from " << centre.transpose();
+  }
+}
+
 TEST(Shadow, TileByTileTheSameShadowAsPointByPoint) {
   // Low over the pad with a high sun, the whole helicopter's shadow in view:
   // the renderer's tiles (culled parts, wholly hidden tiles) against the

@@ -123,6 +123,18 @@ GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
   }
 }
 
+__attribute__((target_clones("avx2", "default"))) void GroundTexture::fetch_row(
+    const int32_t* __restrict index, const float* __restrict tx, const float* __restrict ty, int n,
+    float* __restrict out) const {
+  const float* t = atlas_.data();
+  for (int i = 0; i < n; ++i) {
+    const int32_t k = index[i];
+    const float a = t[k], b = t[k + 1], c = t[k + kStride], d = t[k + kStride + 1];
+    const float top = a + (b - a) * tx[i], bottom = c + (d - c) * tx[i];
+    out[i] = top + (bottom - top) * ty[i];
+  }
+}
+
 std::shared_ptr<const GroundTexture> GroundTexture::shared(Ground kind, uint64_t seed) {
   static std::mutex mutex;
   static std::map<std::pair<int, uint64_t>, std::weak_ptr<const GroundTexture>> cache;

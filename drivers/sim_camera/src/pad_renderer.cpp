@@ -140,7 +140,7 @@ namespace {
 /// Per-row work arrays of render_pose.
 struct RowScratch {
   explicit RowScratch(int n)
-      : floats(6 * static_cast<size_t>(n)),
+      : floats(8 * static_cast<size_t>(n)),
         ints(static_cast<size_t>(n)),
         n(static_cast<size_t>(n)) {}
   float* ground_x() { return floats.data(); }
@@ -149,11 +149,26 @@ struct RowScratch {
   float* down() { return floats.data() + 3 * n; }
   float* tx() { return floats.data() + 4 * n; }
   float* ty() { return floats.data() + 5 * n; }
+  float* reflectance() { return floats.data() + 6 * n; }
+  float* irradiance() { return floats.data() + 7 * n; }
   int32_t* texel() { return ints.data(); }
   std::vector<float> floats;
   std::vector<int32_t> ints;
   size_t n;
 };
+
+/// out (+)= reflectance × irradiance over n pixels.
+template <bool kAccumulate>
+__attribute__((noinline, target_clones("avx2", "default"))) void shade_row(
+    const float* __restrict reflectance, const float* __restrict irradiance, int n,
+    float* __restrict out) {
+  for (int u = 0; u < n; ++u) {
+    if constexpr (kAccumulate)
+      out[u] += reflectance[u] * irradiance[u];
+    else
+      out[u] = reflectance[u] * irradiance[u];
+  }
+}
 
 /// For the rays (x, y, 1) of n pixels: the ground points (X, Y), footprint
 /// bounds w, d_z of each ray turned into the pad frame (the ray meets the
@@ -347,8 +362,9 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   const float sun_part = static_cast<float>(E - scene_.lighting.shadow_irradiance());
   const GroundTexture& ground = *ground_;
 
-  // Per row: the ground points, footprints and texture coordinates first
-  // (branch-free, vectorised), then what each pixel sees.
+  // Per row: the ground points, footprints and texture coordinates, and the
+  // ground's reflectance at every pixel (branch-free, vectorised); then the
+  // pixels that see the sky or the pad instead; then the shadow; then E·ρ.
   RowScratch row(W);
   std::vector<float> dither(4 * static_cast<size_t>(W));
   for (int j = 0; j < 4; ++j)
@@ -357,68 +373,78 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   const float* ground_y = row.ground_y();
   const float* footprint = row.footprint();
   const float* down = row.down();
-  const int32_t* texel = row.texel();
-  const float* tx = row.tx();
-  const float* ty = row.ty();
+  float* rho = row.reflectance();
+  float* irradiance = row.irradiance();
   // The shadow tile by tile: which parts may shade a tile, or whether one
   // hides the sun from all of it.
   constexpr int kTile = 8;
   const int tiles_x = (W + kTile - 1) / kTile;
+  // Tiles of the ground alone or of one colour of the pad need no pixel by pixel look.
+  const std::vector<Eigen::Vector3f> corners = tile_corners(k, kTile);
+  std::vector<uint8_t> tile_kind;
+  classify_tiles(corners, kTile, tile_kind);
   std::vector<uint32_t> shadow_parts;
   std::vector<uint8_t> shadow_full;
-  if constexpr (kShadow) shadow_tiles(k, *shadow, kTile, shadow_parts, shadow_full);
+  if constexpr (kShadow) shadow_tiles(corners, *shadow, kTile, shadow_parts, shadow_full);
   for (int v = 0; v < H; ++v) {
     const float* xs = rays_->x_row(v);
     const float* dither_row = dither.data() + static_cast<size_t>(v & 3) * W;
     ground_points(xs, rays_->y_row(v), rays_->length_row(v), dither_row, W, k, row.ground_x(),
                   row.ground_y(), row.footprint(), row.down(), row.texel(), row.tx(), row.ty());
-    float* o = out + static_cast<size_t>(v) * W;
-    for (int u = 0; u < W; ++u) {
-      float value;
-      if (!(down[u] < -kMinDownward)) {
-        value = xs[u] == xs[u] ? sky : 0.0f;  // the sky, or a pixel without a ray
-      } else {
-        const float X = ground_x[u], Y = ground_y[u], w = footprint[u];
-        // Most pixels see only the ground, or a part of the pad that is all
-        // white or all black; the others take the longer way.
-        const float ax = std::abs(X), ay = std::abs(Y);
-        float rho;
-        if (ax >= half_ + w || ay >= half_ + w) {
-          rho = ground.fetch(texel[u], tx[u], ty[u]);
-        } else if (const DiscGrid* grid =
-                       ax <= half_ - w && ay <= half_ - w ? grid_for(w) : nullptr) {
-          const uint8_t state = grid->state[grid->index(X, Y)];
-          rho = state == DiscGrid::kWhite   ? white_
-                : state == DiscGrid::kBlack ? black_
-                                            : pad_reflectance(X, Y, w, dither_row[u], k, u, v);
-        } else {
-          rho = pad_reflectance(X, Y, w, dither_row[u], k, u, v);
-        }
-        float irradiance = lit;
-        if constexpr (kShadow) {
-          const size_t tile = static_cast<size_t>(v / kTile) * tiles_x + u / kTile;
-          if (shadow_full[tile])
-            irradiance -= sun_part;
-          else if (shadow_parts[tile] && shadow->may_shadow(X, Y))
-            irradiance -= sun_part * shadow->fraction(X, Y, w, shadow_parts[tile]);
-        }
-        value = rho * irradiance;
+    ground.fetch_row(row.texel(), row.tx(), row.ty(), W, rho);
+    std::fill(irradiance, irradiance + W, lit);
+    const uint8_t* kinds = tile_kind.data() + static_cast<size_t>(v / kTile) * tiles_x;
+    for (int i = 0; i < tiles_x; ++i) {
+      const int begin = i * kTile, end = std::min(W, begin + kTile);
+      if (kinds[i] == kTileGround) continue;
+      if (kinds[i] != kTileMixed) {
+        std::fill(rho + begin, rho + end, kinds[i] == kTileWhite ? white_ : black_);
+        continue;
       }
-      if constexpr (kAccumulate)
-        o[u] += value;
-      else
-        o[u] = value;
+    for (int u = begin; u < end; ++u) {
+      if (!(down[u] < -kMinDownward)) {
+        rho[u] = xs[u] == xs[u] ? sky : 0.0f;  // the sky, or a pixel without a ray
+        irradiance[u] = 1;
+        continue;
+      }
+      const float X = ground_x[u], Y = ground_y[u], w = footprint[u];
+      // Most pixels see only the ground (fetched above), or a part of the pad
+      // that is all white or all black; the others take the longer way.
+      const float ax = std::abs(X), ay = std::abs(Y);
+      if (ax >= half_ + w || ay >= half_ + w) continue;
+      if (const DiscGrid* grid = ax <= half_ - w && ay <= half_ - w ? grid_for(w) : nullptr) {
+        const uint8_t state = grid->state[grid->index(X, Y)];
+        rho[u] = state == DiscGrid::kWhite   ? white_
+                 : state == DiscGrid::kBlack ? black_
+                                             : pad_reflectance(X, Y, w, dither_row[u], k, u, v);
+      } else {
+        rho[u] = pad_reflectance(X, Y, w, dither_row[u], k, u, v);
+      }
     }
+    }
+    if constexpr (kShadow) {
+      const uint8_t* full = shadow_full.data() + static_cast<size_t>(v / kTile) * tiles_x;
+      const uint32_t* parts = shadow_parts.data() + static_cast<size_t>(v / kTile) * tiles_x;
+      for (int i = 0; i < tiles_x; ++i) {
+        if (!full[i] && !parts[i]) continue;
+        const int end = std::min(W, (i + 1) * kTile);
+        for (int u = i * kTile; u < end; ++u) {
+          if (!(down[u] < -kMinDownward)) continue;
+          const float X = ground_x[u], Y = ground_y[u];
+          if (full[i])
+            irradiance[u] -= sun_part;
+          else if (shadow->may_shadow(X, Y))
+            irradiance[u] -= sun_part * shadow->fraction(X, Y, footprint[u], parts[i]);
+        }
+      }
+    }
+    shade_row<kAccumulate>(rho, irradiance, W, out + static_cast<size_t>(v) * W);
   }
 }
 
-void PadRenderer::shadow_tiles(const PoseConstants& k, const ShadowCaster& shadow, int tile,
-                               std::vector<uint32_t>& parts, std::vector<uint8_t>& full) const {
+std::vector<Eigen::Vector3f> PadRenderer::tile_corners(const PoseConstants& k, int tile) const {
   const int W = width(), H = height();
-  const int tiles_x = (W + tile - 1) / tile, tiles_y = (H + tile - 1) / tile;
-  // Ground points of the tile corners' pixel centres (the first and last pixel
-  // of each tile), with their footprints; NaN where a ray misses the ground.
-  const int nx = tiles_x + 1, ny = tiles_y + 1;
+  const int nx = (W + tile - 1) / tile + 1, ny = (H + tile - 1) / tile + 1;
   std::vector<Eigen::Vector3f> corner(static_cast<size_t>(nx) * ny);
   // A row of corners at a time through ground_points (rays gathered from the
   // ray table; their texture coordinates go unused).
@@ -441,41 +467,100 @@ void PadRenderer::shadow_tiles(const PoseConstants& k, const ShadowCaster& shado
                                                     ? Eigen::Vector3f(gx[i], gy[i], foot[i])
                                                     : Eigen::Vector3f::Constant(NAN);
   }
+  return corner;
+}
+
+namespace {
+
+/// A tile's corners' ground points: the bounding box, the largest footprint and
+/// the corners themselves; `ground` false where a corner's ray misses the ground.
+struct TileBounds {
+  std::array<Eigen::Vector2f, 4> at;
+  float lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY, w = 0;
+  bool ground = true;
+  TileBounds(const std::vector<Eigen::Vector3f>& corner, int nx, int i, int j) {
+    for (int c = 0; c < 4; ++c) {
+      const Eigen::Vector3f& p = corner[static_cast<size_t>(j + c / 2) * nx + i + c % 2];
+      ground = ground && p.allFinite();
+      at[c] = p.head<2>();
+      lo_x = std::min(lo_x, p.x());
+      hi_x = std::max(hi_x, p.x());
+      lo_y = std::min(lo_y, p.y());
+      hi_y = std::max(hi_y, p.y());
+      w = std::max(w, p.z());
+    }
+  }
+  /// Room for the footprints and for the lens bending the tile's edges [m].
+  float margin() const { return 2 * w; }
+};
+
+}  // namespace
+
+void PadRenderer::classify_tiles(const std::vector<Eigen::Vector3f>& corner, int tile,
+                                 std::vector<uint8_t>& kind) const {
+  const int tiles_x = (width() + tile - 1) / tile, tiles_y = (height() + tile - 1) / tile;
+  kind.assign(static_cast<size_t>(tiles_x) * tiles_y, kTileMixed);
+  if (!tile_shortcuts_) return;
+  if (rays_->invalid_pixels() > 0) return;  // a tile might hold a pixel without a ray
+  for (int j = 0; j < tiles_y; ++j)
+    for (int i = 0; i < tiles_x; ++i) {
+      const TileBounds b(corner, tiles_x + 1, i, j);
+      if (!b.ground) continue;
+      const float m = b.margin();
+      uint8_t& k = kind[static_cast<size_t>(j) * tiles_x + i];
+      if (b.lo_x - m >= half_ || b.hi_x + m <= -half_ || b.lo_y - m >= half_ ||
+          b.hi_y + m <= -half_) {
+        k = kTileGround;
+        continue;
+      }
+      if (!(b.hi_x + m <= half_ && b.lo_x - m >= -half_ && b.hi_y + m <= half_ &&
+            b.lo_y - m >= -half_))
+        continue;
+      // Inside the square: one colour if every grid cell the tile may reach is
+      // that colour for footprints up to its cell.
+      const DiscGrid* grid = grid_for(m);
+      if (!grid) continue;
+      const auto cell = [&](float x) {
+        return std::clamp(static_cast<int>((x - grid->lo) * grid->inv_cell), 0, grid->n - 1);
+      };
+      const int i0 = cell(b.lo_x - m), i1 = cell(b.hi_x + m), j0 = cell(b.lo_y - m),
+                j1 = cell(b.hi_y + m);
+      const uint8_t first = grid->state[static_cast<size_t>(j0) * grid->n + i0];
+      bool one = first != DiscGrid::kMixed;
+      for (int cj = j0; cj <= j1 && one; ++cj)
+        for (int ci = i0; ci <= i1 && one; ++ci)
+          one = grid->state[static_cast<size_t>(cj) * grid->n + ci] == first;
+      if (one) k = first == DiscGrid::kWhite ? kTileWhite : kTileBlack;
+    }
+}
+
+void PadRenderer::shadow_tiles(const std::vector<Eigen::Vector3f>& corner,
+                               const ShadowCaster& shadow, int tile, std::vector<uint32_t>& parts,
+                               std::vector<uint8_t>& full) const {
+  const int tiles_x = (width() + tile - 1) / tile, tiles_y = (height() + tile - 1) / tile;
   parts.assign(static_cast<size_t>(tiles_x) * tiles_y, ShadowCaster::kAll);
   full.assign(parts.size(), 0);
   for (int j = 0; j < tiles_y; ++j)
     for (int i = 0; i < tiles_x; ++i) {
       // A tile's corners: pixels (8i, 8j) … (8i + 8, 8j + 8), the last one
       // the next tile's first (or the image's last pixel).
-      std::array<Eigen::Vector2f, 4> at;
-      float lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY, w = 0;
-      bool ground = true;
-      for (int c = 0; c < 4; ++c) {
-        const Eigen::Vector3f& p = corner[static_cast<size_t>(j + c / 2) * nx + i + c % 2];
-        ground = ground && p.allFinite();
-        at[c] = p.head<2>();
-        lo_x = std::min(lo_x, p.x());
-        hi_x = std::max(hi_x, p.x());
-        lo_y = std::min(lo_y, p.y());
-        hi_y = std::max(hi_y, p.y());
-        w = std::max(w, p.z());
-      }
-      if (!ground) continue;  // the horizon crosses it: pixel by pixel, every part
-      // Room for the footprints and for the lens bending the tile's edges.
-      const float margin = 2 * w;
+      const TileBounds b(corner, tiles_x + 1, i, j);
+      if (!b.ground) continue;  // the horizon crosses it: pixel by pixel, every part
+      const float margin = b.margin(), w = b.w;
       const size_t t = static_cast<size_t>(j) * tiles_x + i;
-      parts[t] = shadow.parts_near(lo_x - margin, hi_x + margin, lo_y - margin, hi_y + margin);
+      parts[t] =
+          shadow.parts_near(b.lo_x - margin, b.hi_x + margin, b.lo_y - margin, b.hi_y + margin);
       // Parts whose shadow stays clear of the whole tile, and a part that
       // hides all of it.
-      const Eigen::Vector2f centre = 0.25f * (at[0] + at[1] + at[2] + at[3]);
+      const Eigen::Vector2f centre = 0.25f * (b.at[0] + b.at[1] + b.at[2] + b.at[3]);
       float radius = 0;
-      for (const Eigen::Vector2f& c : at) radius = std::max(radius, (c - centre).norm());
+      for (const Eigen::Vector2f& c : b.at) radius = std::max(radius, (c - centre).norm());
       for (uint32_t bits = parts[t]; bits; bits &= bits - 1) {
         const uint32_t part = bits & -bits;
         if (shadow.lights_all(part, centre, radius + margin, 2 * w)) parts[t] &= ~part;
       }
       for (uint32_t bits = parts[t]; bits && !full[t]; bits &= bits - 1)
-        full[t] = shadow.hides_all(bits & -bits, at, 2 * w);
+        full[t] = shadow.hides_all(bits & -bits, b.at, 2 * w);
     }
 }
 

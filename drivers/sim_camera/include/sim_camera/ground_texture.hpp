@@ -71,6 +71,8 @@ class GroundTexture {
     const float top = a + (b - a) * tx, bottom = c + (d - c) * tx;
     return top + (bottom - top) * ty;
   }
+  /// fetch() for n lookups at once (vectorised: gathers where the CPU has them).
+  void fetch_row(const int32_t* index, const float* tx, const float* ty, int n, float* out) const;
 
   /// Mean reflectance of the whole texture.
   double mean() const { return mean_; }

@@ -79,6 +79,11 @@ class PadRenderer {
   int width() const { return camera_.width(); }
   int height() const { return camera_.height(); }
 
+  /// Whether tiles of 8 × 8 pixels that see the ground alone, or one colour of
+  /// the pad alone, skip the look pixel by pixel (default on). Off: every pixel
+  /// takes the long way, for tests to compare against.
+  void set_tile_shortcuts(bool on) { tile_shortcuts_ = on; }
+
   /// Circles smaller than this radius [px] are supersampled (up to 16 × 16) …
   static constexpr float kSupersampleBelowPx = 3.0f;
   /// … and below this one drawn as a box-filtered square of their area.
@@ -92,10 +97,19 @@ class PadRenderer {
   };
   template <bool kAccumulate, bool kShadow>
   void render_pose(const CameraPose& pose, const ShadowCaster* shadow, float* out) const;
-  /// Per tile of tile × tile pixels: the shadow's parts that may reach it, and
-  /// whether one of them hides the sun from all of it.
-  void shadow_tiles(const PoseConstants& k, const ShadowCaster& shadow, int tile,
-                    std::vector<uint32_t>& parts, std::vector<uint8_t>& full) const;
+  /// The ground points (x, y) and footprints [m] of the corner pixels of tiles
+  /// of tile × tile pixels ((W / tile + 1) × (H / tile + 1), rounded up, the
+  /// last ones the image's last pixels), row-major; NaN where a ray misses the ground.
+  std::vector<Eigen::Vector3f> tile_corners(const PoseConstants& k, int tile) const;
+  /// Per tile: whether it sees the ground alone, or one colour of the pad
+  /// (white or black) alone, or else (mixed) needs a look pixel by pixel.
+  static constexpr uint8_t kTileMixed = 0, kTileGround = 1, kTileWhite = 2, kTileBlack = 3;
+  void classify_tiles(const std::vector<Eigen::Vector3f>& corners, int tile,
+                      std::vector<uint8_t>& kind) const;
+  /// Per tile: the shadow's parts that may reach it, and whether one of them
+  /// hides the sun from all of it.
+  void shadow_tiles(const std::vector<Eigen::Vector3f>& corners, const ShadowCaster& shadow,
+                    int tile, std::vector<uint32_t>& parts, std::vector<uint8_t>& full) const;
   /// Reflectance at a ground point (X, Y) [m] within the pad square's reach
   /// (|X|, |Y| < half side + w), for pixel (u, v) of footprint bound w [m].
   float pad_reflectance(float X, float Y, float w, float dither, const PoseConstants& k, int u,
@@ -133,6 +147,7 @@ class PadRenderer {
   DiscGrid coarse_, fine_;  // 64 and 256 cells a side
   float half_ = 1;          // half the square's side [m]
   float white_ = 0.8f, black_ = 0.05f;
+  bool tile_shortcuts_ = true;
 };
 
 }  // namespace sim_camera
