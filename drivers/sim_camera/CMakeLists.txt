@@ -2,7 +2,6 @@
 # as a plain library (sim_camera_render: no framework types; tested and
 # benchmarked directly), the stage sim.camera over it, and the commands
 # `alight render` and `alight pad`.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 
 add_library(sim_camera_render STATIC
   src/camera_pose.cpp
@@ -20,7 +19,7 @@ target_link_libraries(sim_camera_render PUBLIC landing_common)
 
 
 alight_add_plugin(sim_camera SOURCES src/camera_stage.cpp src/commands.cpp
-                  LIBS sim_camera_render opencv_imgcodecs CLI11::CLI11)
+                  LIBS sim_camera_render CLI11::CLI11)
 # The hot loops call sqrt on values known to be non-negative; without errno
 # handling the compiler may inline and vectorise them.
 target_compile_options(sim_camera_render PRIVATE -fno-math-errno)

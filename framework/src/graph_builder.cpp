@@ -253,11 +253,14 @@ class Builder {
   std::optional<StageTypeEntry> find_type(const std::string& type) {
     PluginRegistry& registry = PluginRegistry::instance();
     if (auto t = registry.find(type)) return t;
-    // Types are named "plugin.stage" by convention: try that plugin before
-    // opening every plugin on the path.
+    // Types are named "plugin.stage" by convention: try that plugin, then
+    // "plugin_stage" (a plugin of one stage family, as sim_camera for
+    // sim.camera), before opening every plugin on the path.
     if (size_t dot = type.find('.'); dot != std::string::npos && dot > 0) {
-      if (!registry.load_named(type.substr(0, dot), dirs_))
-        if (auto t = registry.find(type)) return t;
+      const std::string plugin = type.substr(0, dot);
+      for (const std::string& name : {plugin, plugin + "_" + type.substr(dot + 1)})
+        if (!registry.load_named(name, dirs_))
+          if (auto t = registry.find(type)) return t;
     }
     if (!scanned_) {
       scanned_ = true;

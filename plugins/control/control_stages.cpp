@@ -41,6 +41,7 @@ class LandingStage final : public alight::Stage {
     touchdown_vz_ = spec.param<double>("touchdown_vz_mps", d.touchdown_vz).range(0.05, 2).unit("m/s").doc("sink rate in DESCEND and TOUCH_DOWN");
     shutoff_height_ = spec.param<double>("shutoff_height_m", d.shutoff_height).range(0, 2).unit("m").doc("TOUCH_DOWN → SHUT_OFF below this skid height");
     pause_max_ = spec.param<double>("touchdown_pause_max_s", d.touchdown_pause_max_s).range(0, 120).unit("s").doc("TOUCH_DOWN may pause its sink in gusts this long in all (0: never)");
+    touchdown_gain_ = spec.param<double>("touchdown_gain_factor", d.touchdown_gain_factor).range(0.5, 10).doc("velocity gains × this in TOUCH_DOWN and SHUT_OFF");
     throttle_ramp_ = spec.param<double>("throttle_ramp_s", d.throttle_ramp_s).range(0.05, 30).unit("s").doc("throttle from 1 to 0 in SHUT_OFF");
   }
 
@@ -63,6 +64,7 @@ class LandingStage final : public alight::Stage {
     o.shutoff_height = *shutoff_height_;
     o.throttle_ramp_s = *throttle_ramp_;
     o.touchdown_pause_max_s = *pause_max_;
+    o.touchdown_gain_factor = *touchdown_gain_;
     controller_.emplace(o);
     name_ = ctx.stage_name();
     return alight::Status::ok();
@@ -118,7 +120,7 @@ class LandingStage final : public alight::Stage {
   alight::Output<landing::LandingStatus> status_out_;
   alight::Param<std::vector<double>> touchdown_;
   alight::Param<double> h_d1_, h_d2_, gear_, wind_from_, wind_kmh_, sun_az_, sun_el_, find_timeout_, approach_speed_,
-      touchdown_vz_, shutoff_height_, throttle_ramp_, pause_max_;
+      touchdown_vz_, shutoff_height_, throttle_ramp_, pause_max_, touchdown_gain_;
   alight::Param<int> max_retries_;
   std::optional<LandingController> controller_;
   std::string name_;

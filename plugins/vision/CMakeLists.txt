@@ -17,5 +17,9 @@ set_target_properties(landing_vision PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(landing_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(landing_vision PUBLIC landing_common Eigen3::Eigen PRIVATE Ceres::ceres)
 
-alight_add_plugin(vision SOURCES vision_stages.cpp detect_command.cpp frame_writer.cpp
+alight_add_plugin(vision SOURCES vision_stages.cpp frame_writer.cpp
+                  LIBS landing_vision opencv_core)
+# `alight detect` reads image files through OpenCV's codecs: a plugin apart,
+# so that graphs with the vision stages do not load them.
+alight_add_plugin(vision_tools SOURCES detect_command.cpp
                   LIBS landing_vision opencv_imgcodecs opencv_core nlohmann_json::nlohmann_json)

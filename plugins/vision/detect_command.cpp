@@ -4,6 +4,7 @@
 // reported on stderr and skipped; the exit code is 1 if any image or file
 // failed, 2 for a wrong command line, 0 otherwise.
 
+#include <alight/alight.hpp>
 #include <landing/camera_model.hpp>
 #include <landing/pad.hpp>
 #include <vision/pad_detector.hpp>
@@ -156,3 +157,9 @@ int detect_main(int argc, char** argv) {
     return 1;
   }
 }
+
+// A plugin of its own: reading image files takes OpenCV's image codecs (and
+// their hundred-odd libraries), which the stages do not need to load.
+ALIGHT_PLUGIN("vision_tools", "1.0")
+ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("detect", "find the pad in image files, one JSON line each",
+                                      &detect_main))

@@ -3,7 +3,7 @@
 
 #include "frame_writer.hpp"
 
-#include <opencv2/imgcodecs.hpp>
+#include <landing/png.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -43,14 +43,8 @@ alight::Status FrameWriter::process(alight::Context&) {
   std::snprintf(name, sizeof name, "frame_%06llu_t%09.3f.png",
                 static_cast<unsigned long long>(image.frame), t);
   const std::string path = (std::filesystem::path(*dir_) / name).string();
-  const cv::Mat view(image.height, image.width, CV_8UC1, const_cast<uint8_t*>(image.pixels.data()));
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, view);
-  } catch (const cv::Exception& e) {
-    return alight::Status::error(path + ": " + e.what());
-  }
-  if (!ok) return alight::Status::error(path + ": cannot write");
+  if (auto problem = write_grey_png(path, image.width, image.height, image.pixels.data()))
+    return alight::Status::error(*problem);
   ++written_;
   return alight::Status::ok();
 }

@@ -15,7 +15,6 @@
 #include <optional>
 #include <vector>
 
-int detect_main(int argc, char** argv);
 
 namespace landing::vision {
 
@@ -224,6 +223,3 @@ ALIGHT_PLUGIN(
                  "Vehicle pose in n from the pad's pose, the PTU angles at exposure and the mount"),
     ALIGHT_STAGE(landing::vision::FrameWriter, "vision.frame_writer",
                  "Writes camera frames as PNG files (every n-th, between two times)"))
-
-ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("detect", "find the pad in image files, one JSON line each",
-                                      &detect_main))

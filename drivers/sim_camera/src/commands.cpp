@@ -8,13 +8,13 @@
 
 #include <landing/camera_model.hpp>
 #include <landing/pad.hpp>
+#include <landing/png.hpp>
 
 #include <CLI/CLI.hpp>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -57,8 +57,7 @@ int parse(CLI::App& app, int argc, char** argv) {
 int render_main(int argc, char** argv) try {
   CLI::App app{
       "Render one frame of the landing pad as the simulated camera sees it from a pose, and write "
-      "it "
-      "as an image (PNG by the file's extension).",
+      "it as a grey PNG image.",
       "alight render"};
   std::string camera_file, pad_file = landing::Pad::default_path(), rvec_text, tvec_text, out_file;
   std::string ground = "grass";
@@ -83,11 +82,16 @@ int render_main(int argc, char** argv) try {
       ->check(CLI::Range(0.0, 90.0));
   app.add_option("--seed", seed, "Seed of the ground texture and the noise (default 1)");
   app.add_flag("--no-noise", no_noise, "Without shot and read noise");
-  app.add_option("--out", out_file, "Image file to write, e.g. frame.png")->required();
+  app.add_option("--out", out_file, "PNG file to write, e.g. frame.png")->required();
   app.footer(
       "Exit codes: 0 written, 1 bad input (unreadable or invalid file, cannot write), 2 usage.");
   if (int code = parse(app, argc, argv); code >= 0) return code;
 
+  if (std::filesystem::path(out_file).extension() != ".png") {
+    std::fprintf(stderr, "alight render: --out %s: the frame is written as PNG: name it *.png\n",
+                 out_file.c_str());
+    return kExitUsage;
+  }
   const auto rvec = three_numbers(rvec_text), tvec = three_numbers(tvec_text);
   if (!rvec || !tvec) {
     std::fprintf(
@@ -116,19 +120,10 @@ int render_main(int argc, char** argv) try {
   const std::vector<float> radiance = renderer.render(CameraPose::from_rvec_tvec(*rvec, *tvec));
   SensorModel sensor;
   sensor.noise = !no_noise;
-  cv::Mat image(camera->height(), camera->width(), CV_8UC1);
-  expose(radiance, sensor, Exposure{shutter_ms * 1e-3, gain}, seed,
-         std::span<uint8_t>(image.data, image.total()));
-  bool written = false;
-  try {
-    written = cv::imwrite(out_file, image);
-  } catch (const cv::Exception& e) {
-    std::fprintf(stderr, "alight render: %s: cannot write the image (%s)\n", out_file.c_str(),
-                 e.msg.c_str());
-    return kExitBadInput;
-  }
-  if (!written) {
-    std::fprintf(stderr, "alight render: %s: cannot write the image\n", out_file.c_str());
+  std::vector<uint8_t> image(static_cast<size_t>(camera->width()) * camera->height());
+  expose(radiance, sensor, Exposure{shutter_ms * 1e-3, gain}, seed, image);
+  if (auto problem = landing::write_grey_png(out_file, camera->width(), camera->height(), image.data())) {
+    std::fprintf(stderr, "alight render: %s\n", problem->c_str());
     return kExitBadInput;
   }
   return kExitOk;

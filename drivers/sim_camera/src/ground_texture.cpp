@@ -40,23 +40,29 @@ void add_value_noise(std::vector<float>& tile, int n, int cells, float amplitude
     for (size_t i = 0; i < tile.size(); ++i) tile[i] += amplitude * lattice[i];
     return;
   }
+  // Per column: the lattice columns either side and the smoothstep weight
+  // (cells divides n: both are powers of two here, but need not be).
   const int per_cell = n / cells;
-  std::vector<float> weight(per_cell);
-  for (int i = 0; i < per_cell; ++i) {
-    const float t = static_cast<float>(i) / per_cell;
-    weight[i] = t * t * (3 - 2 * t);
+  std::vector<int> left(n), right(n);
+  std::vector<float> weight(n);
+  for (int x = 0; x < n; ++x) {
+    left[x] = x / per_cell;
+    right[x] = (left[x] + 1) % cells;
+    const float t = static_cast<float>(x % per_cell) / per_cell;
+    weight[x] = t * t * (3 - 2 * t);
   }
+  std::vector<float> top(n), bottom(n);
   for (int y = 0; y < n; ++y) {
-    const int y0 = y / per_cell, y1 = (y0 + 1) % cells;
-    const float sy = weight[y % per_cell];
-    for (int x = 0; x < n; ++x) {
-      const int x0 = x / per_cell, x1 = (x0 + 1) % cells;
-      const float sx = weight[x % per_cell];
-      const float a = lattice[y0 * cells + x0], b = lattice[y0 * cells + x1];
-      const float c = lattice[y1 * cells + x0], d = lattice[y1 * cells + x1];
-      const float top = a + (b - a) * sx, bottom = c + (d - c) * sx;
-      tile[static_cast<size_t>(y) * n + x] += amplitude * (top + (bottom - top) * sy);
-    }
+    const float* row0 = lattice.data() + static_cast<size_t>(left[y]) * cells;
+    const float* row1 = lattice.data() + static_cast<size_t>(right[y]) * cells;
+    if (y % per_cell == 0)  // the two lattice rows interpolated along x, once per cell row
+      for (int x = 0; x < n; ++x) {
+        top[x] = row0[left[x]] + (row0[right[x]] - row0[left[x]]) * weight[x];
+        bottom[x] = row1[left[x]] + (row1[right[x]] - row1[left[x]]) * weight[x];
+      }
+    const float sy = weight[y];
+    float* out = tile.data() + static_cast<size_t>(y) * n;
+    for (int x = 0; x < n; ++x) out[x] += amplitude * (top[x] + (bottom[x] - top[x]) * sy);
   }
 }
 
@@ -101,10 +107,12 @@ GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
   atlas_.assign(static_cast<size_t>(rows) * kStride, 0.0f);
   int n = kSize, row0 = 0;
   for (int32_t l = 0; l < kLevels; ++l) {
-    for (int y = 0; y <= n; ++y)
-      for (int x = 0; x <= n; ++x)
-        atlas_[static_cast<size_t>(row0 + y) * kStride + x] =
-            tile[static_cast<size_t>(y % n) * n + (x % n)];
+    for (int y = 0; y <= n; ++y) {  // each row and its first texel again, then row 0 again
+      const float* from = tile.data() + static_cast<size_t>(y % n) * n;
+      float* to = atlas_.data() + static_cast<size_t>(row0 + y) * kStride;
+      std::copy(from, from + n, to);
+      to[n] = from[0];
+    }
     row0 += n + 1;
     if (n == 1) {
       mean_ = tile[0];

@@ -47,13 +47,15 @@ class FastRandom {
   uint64_t s_[4];
 };
 
-/// Four independent xoshiro128++ generators (Blackman and Vigna) side by side,
-/// seeded through SplitMix64: standard normal values four at a time, in the
-/// compiler's portable vector types (one SSE2 register a state word).
-class FastRandom4 {
+/// Eight independent xoshiro128++ generators (Blackman and Vigna) side by side,
+/// seeded through SplitMix64: standard normal values eight at a time, in the
+/// compiler's portable vector types (one AVX2 register a state word where the
+/// caller is compiled for AVX2, two SSE2 ones otherwise: the same numbers).
+class FastRandom8 {
  public:
-  explicit FastRandom4(uint64_t seed) {
-    for (int lane = 0; lane < 4; ++lane) {
+  static constexpr int kLanes = 8;
+  explicit FastRandom8(uint64_t seed) {
+    for (int lane = 0; lane < kLanes; ++lane) {
       const uint64_t a = splitmix64(seed), b = splitmix64(seed);
       s0_[lane] = static_cast<uint32_t>(a);
       s1_[lane] = static_cast<uint32_t>(a >> 32);
@@ -61,36 +63,38 @@ class FastRandom4 {
       s3_[lane] = static_cast<uint32_t>(b >> 32) | 1u;  // never all zero
     }
   }
-  /// n (a multiple of 4) approximately standard normal values: each the sum of
-  /// the four bytes of one 32-bit draw (Irwin–Hall, n = 4), scaled to unit
-  /// variance. Exact mean and variance, steps of σ/148, tails ending at ±3.45σ
-  /// (kurtosis −0.3): ample for sensor noise.
+  /// n (a multiple of kLanes) approximately standard normal values: each the
+  /// sum of the four bytes of one 32-bit draw (Irwin–Hall, n = 4), scaled to
+  /// unit variance. Exact mean and variance, steps of σ/148, tails ending at
+  /// ±3.45σ (kurtosis −0.3): ample for sensor noise.
   void normals(float* out, int n) {
-    for (int i = 0; i < n; i += 4) {
-      const U4 r = rotl(s0_ + s3_, 7) + s0_;
-      const U4 t = s1_ << 9;
+    for (int i = 0; i < n; i += kLanes) {
+      // (Rotations written out: a helper returning a 32-byte vector would
+      // change the ABI where AVX is off.)
+      const U8 x = s0_ + s3_;
+      const U8 r = ((x << 7) | (x >> 25)) + s0_;
+      const U8 t = s1_ << 9;
       s2_ ^= s0_;
       s3_ ^= s1_;
       s1_ ^= s2_;
       s0_ ^= s3_;
       s2_ ^= t;
-      s3_ = rotl(s3_, 11);
+      s3_ = (s3_ << 11) | (s3_ >> 21);
       // Sum of the four bytes: pairwise in 16-bit halves, then the two halves.
-      const U4 pairs = (r & 0x00ff00ffu) + ((r >> 8) & 0x00ff00ffu);
-      const U4 sum = (pairs & 0xffffu) + (pairs >> 16);
+      const U8 pairs = (r & 0x00ff00ffu) + ((r >> 8) & 0x00ff00ffu);
+      const U8 sum = (pairs & 0xffffu) + (pairs >> 16);
       // Each byte is uniform on {0..255}: mean 127.5, variance (256² − 1)/12.
-      const F4 z = (__builtin_convertvector(reinterpret_cast<const I4&>(sum), F4) - 4 * 127.5f) *
+      const F8 z = (__builtin_convertvector(reinterpret_cast<const I8&>(sum), F8) - 4 * 127.5f) *
                    (1.0f / 147.8005f);
-      for (int lane = 0; lane < 4; ++lane) out[i + lane] = z[lane];
+      __builtin_memcpy(out + i, &z, sizeof z);
     }
   }
 
  private:
-  typedef uint32_t U4 __attribute__((vector_size(16)));
-  typedef int32_t I4 __attribute__((vector_size(16)));
-  typedef float F4 __attribute__((vector_size(16)));
-  static U4 rotl(U4 x, int k) { return (x << k) | (x >> (32 - k)); }
-  U4 s0_, s1_, s2_, s3_;
+  typedef uint32_t U8 __attribute__((vector_size(32)));
+  typedef int32_t I8 __attribute__((vector_size(32)));
+  typedef float F8 __attribute__((vector_size(32)));
+  U8 s0_, s1_, s2_, s3_;
 };
 
 }  // namespace sim_camera
