@@ -78,7 +78,7 @@ struct ControllerOptions {
   double descent_gain_factor = 1.2;  ///< the footnote's "one fifth"
   /// The velocity gains in TOUCH_DOWN and SHUT_OFF, close to the ground where a
   /// gust's push shows in the touch-down speed (beyond the paper's fifth).
-  double touchdown_gain_factor = 2.0;
+  double touchdown_gain_factor = 3.0;
   double integral_limit = 0.3;      ///< |K_i Σ| at most this [rad] or [m/s]
   // Touch-down heading.
   double wind_from_deg = 0, wind_kmh = 0;            ///< as the ground station reports it
