@@ -107,6 +107,10 @@ inline float circle_coverage(float ex, float ey, float dist, float R, float w, J
   // Small in the image: n × n sub-pixels, each area-sampled the same way.
   const int n = std::clamp(static_cast<int>(std::ceil(4.0f / std::max(r_px, 1e-3f))), 2, 16);
   const float step = 1.0f / static_cast<float>(n);
+  // Most sub-pixels lie wholly in or out: farther from the edge than half the
+  // sum of the gradient's components (≤ σ_max step / √2), their coverage is
+  // exactly 1 or 0 (box_coverage beyond ±(p + q)/2), without the normal.
+  const float sure = 0.7072f * J.sigma_max() * step;
   float sum = 0;
   for (int b = 0; b < n; ++b) {
     const float dv = (static_cast<float>(b) + 0.5f) * step - 0.5f;
@@ -114,6 +118,11 @@ inline float circle_coverage(float ex, float ey, float dist, float R, float w, J
       const float du = (static_cast<float>(a) + 0.5f) * step - 0.5f;
       const float sx = ex + j[0] * du + j[2] * dv, sy = ey + j[1] * du + j[3] * dv;
       const float d = std::sqrt(sx * sx + sy * sy);
+      if (R - d >= sure) {
+        sum += 1;
+        continue;
+      }
+      if (d - R >= sure) continue;
       float nx = 1, ny = 0;
       if (d > 1e-9f) {
         nx = sx / d;
@@ -516,21 +525,23 @@ void PadRenderer::classify_tiles(const std::vector<Eigen::Vector3f>& corner, int
       if (!(b.hi_x + m <= half_ && b.lo_x - m >= -half_ && b.hi_y + m <= half_ &&
             b.lo_y - m >= -half_))
         continue;
-      // Inside the square: one colour if every grid cell the tile may reach is
-      // that colour for footprints up to its cell.
-      const DiscGrid* grid = grid_for(m);
-      if (!grid) continue;
-      const auto cell = [&](float x) {
-        return std::clamp(static_cast<int>((x - grid->lo) * grid->inv_cell), 0, grid->n - 1);
-      };
-      const int i0 = cell(b.lo_x - m), i1 = cell(b.hi_x + m), j0 = cell(b.lo_y - m),
-                j1 = cell(b.hi_y + m);
-      const uint8_t first = grid->state[static_cast<size_t>(j0) * grid->n + i0];
-      bool one = first != DiscGrid::kMixed;
-      for (int cj = j0; cj <= j1 && one; ++cj)
-        for (int ci = i0; ci <= i1 && one; ++ci)
-          one = grid->state[static_cast<size_t>(cj) * grid->n + ci] == first;
-      if (one) k = first == DiscGrid::kWhite ? kTileWhite : kTileBlack;
+      // Inside the square: one colour if no disc's edge (outer or inner) comes
+      // within reach of the tile's centre (its corners' distance, plus the
+      // margin). The coarse grid lists every disc whose edge is within a cell.
+      const Eigen::Vector2f c = 0.25f * (b.at[0] + b.at[1] + b.at[2] + b.at[3]);
+      float reach = 0;
+      for (const Eigen::Vector2f& corner_p : b.at) reach = std::max(reach, (corner_p - c).norm());
+      reach += m;
+      if (reach > coarse_.cell) continue;
+      const size_t cell = coarse_.index(c.x(), c.y());
+      bool clear = true, black = false;
+      for (uint32_t n = coarse_.start[cell]; n < coarse_.start[cell + 1] && clear; ++n) {
+        const Disc& d = discs_[coarse_.discs[n]];
+        const float dist = std::hypot(c.x() - d.cx, c.y() - d.cy);
+        clear = std::abs(dist - d.r) > reach && (d.ri == 0 || std::abs(dist - d.ri) > reach);
+        black = black || (dist < d.r && dist > d.ri);
+      }
+      if (clear) k = black ? kTileBlack : kTileWhite;
     }
 }
 
