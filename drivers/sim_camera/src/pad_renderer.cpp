@@ -18,7 +18,7 @@ double Lighting::ground_irradiance() const {
 
 namespace {
 
-constexpr int kGridCells = 64;  // a side, over the pad square
+constexpr int kGridCells[] = {256, 64, 16};  // a side, over the pad square: fine to coarse
 // Rays flatter than this (d_z of (x, y, 1) turned into the pad frame) see the horizon.
 constexpr float kMinDownward = 1e-4f;
 
@@ -230,8 +230,7 @@ PadRenderer::PadRenderer(const landing::CameraModel& camera, const landing::Pad&
   if (discs_.size() > 65535) throw std::invalid_argument("PadRenderer: too many discs");
   for (size_t i = 0; i < discs_.size(); ++i) all_discs_.push_back(static_cast<uint16_t>(i));
 
-  coarse_.build(discs_, half_, kGridCells);
-  fine_.build(discs_, half_, 4 * kGridCells);
+  for (int i = 0; i < 3; ++i) grids_[i].build(discs_, half_, kGridCells[i]);
 }
 
 void PadRenderer::DiscGrid::build(const std::vector<Disc>& all, float half, int cells) {
@@ -527,16 +526,17 @@ void PadRenderer::classify_tiles(const std::vector<Eigen::Vector3f>& corner, int
         continue;
       // Inside the square: one colour if no disc's edge (outer or inner) comes
       // within reach of the tile's centre (its corners' distance, plus the
-      // margin). The coarse grid lists every disc whose edge is within a cell.
+      // margin). A grid lists every disc whose edge is within a cell of a cell.
       const Eigen::Vector2f c = 0.25f * (b.at[0] + b.at[1] + b.at[2] + b.at[3]);
       float reach = 0;
       for (const Eigen::Vector2f& corner_p : b.at) reach = std::max(reach, (corner_p - c).norm());
       reach += m;
-      if (reach > coarse_.cell) continue;
-      const size_t cell = coarse_.index(c.x(), c.y());
+      const DiscGrid* grid = grid_for(reach);
+      if (!grid) continue;
+      const size_t cell = grid->index(c.x(), c.y());
       bool clear = true, black = false;
-      for (uint32_t n = coarse_.start[cell]; n < coarse_.start[cell + 1] && clear; ++n) {
-        const Disc& d = discs_[coarse_.discs[n]];
+      for (uint32_t n = grid->start[cell]; n < grid->start[cell + 1] && clear; ++n) {
+        const Disc& d = discs_[grid->discs[n]];
         const float dist = std::hypot(c.x() - d.cx, c.y() - d.cy);
         clear = std::abs(dist - d.r) > reach && (d.ri == 0 || std::abs(dist - d.ri) > reach);
         black = black || (dist < d.r && dist > d.ri);

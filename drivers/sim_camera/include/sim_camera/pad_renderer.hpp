@@ -142,9 +142,11 @@ class PadRenderer {
   };
   /// The finest grid whose cells hold a footprint of w [m], or null.
   const DiscGrid* grid_for(float w) const {
-    return w <= fine_.cell ? &fine_ : (w <= coarse_.cell ? &coarse_ : nullptr);
+    for (const DiscGrid& g : grids_)
+      if (w <= g.cell) return &g;
+    return nullptr;
   }
-  DiscGrid coarse_, fine_;  // 64 and 256 cells a side
+  DiscGrid grids_[3];  // 256, 64 and 16 cells a side
   float half_ = 1;          // half the square's side [m]
   float white_ = 0.8f, black_ = 0.05f;
   bool tile_shortcuts_ = true;
