@@ -166,6 +166,21 @@ struct RowScratch {
   size_t n;
 };
 
+/// Calls `run(begin, end)` for each run of consecutive tiles (of `tile` pixels,
+/// the last one cut at `width`) for which `wanted(i)` holds.
+template <typename Wanted, typename Run>
+void for_spans(int tiles, int tile, int width, Wanted wanted, Run run) {
+  for (int i = 0; i < tiles;) {
+    if (!wanted(i)) {
+      ++i;
+      continue;
+    }
+    const int first = i;
+    while (i < tiles && wanted(i)) ++i;
+    run(first * tile, std::min(width, i * tile));
+  }
+}
+
 /// out (+)= reflectance × irradiance over n pixels.
 template <bool kAccumulate>
 __attribute__((noinline, target_clones("avx2", "default"))) void shade_row(
@@ -397,11 +412,26 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   for (int v = 0; v < H; ++v) {
     const float* xs = rays_->x_row(v);
     const float* dither_row = dither.data() + static_cast<size_t>(v & 3) * W;
-    ground_points(xs, rays_->y_row(v), rays_->length_row(v), dither_row, W, k, row.ground_x(),
-                  row.ground_y(), row.footprint(), row.down(), row.texel(), row.tx(), row.ty());
-    ground.fetch_row(row.texel(), row.tx(), row.ty(), W, rho);
-    std::fill(irradiance, irradiance + W, lit);
     const uint8_t* kinds = tile_kind.data() + static_cast<size_t>(v / kTile) * tiles_x;
+    const uint8_t* full = kShadow ? shadow_full.data() + static_cast<size_t>(v / kTile) * tiles_x : nullptr;
+    const uint32_t* parts =
+        kShadow ? shadow_parts.data() + static_cast<size_t>(v / kTile) * tiles_x : nullptr;
+    // Ground points where a tile is not of one colour, or the shadow's edge may
+    // cross it; the ground's reflectance where it may be seen.
+    for_spans(tiles_x, kTile, W, [&](int i) {
+      return kinds[i] < kTileWhite || (kShadow && !full[i] && parts[i]);
+    }, [&](int begin, int end) {
+      ground_points(xs + begin, rays_->y_row(v) + begin, rays_->length_row(v) + begin,
+                    dither_row + begin, end - begin, k, row.ground_x() + begin,
+                    row.ground_y() + begin, row.footprint() + begin, row.down() + begin,
+                    row.texel() + begin, row.tx() + begin, row.ty() + begin);
+    });
+    for_spans(tiles_x, kTile, W, [&](int i) { return kinds[i] < kTileWhite; },
+              [&](int begin, int end) {
+                ground.fetch_row(row.texel() + begin, row.tx() + begin, row.ty() + begin,
+                                 end - begin, rho + begin);
+              });
+    std::fill(irradiance, irradiance + W, lit);
     for (int i = 0; i < tiles_x; ++i) {
       const int begin = i * kTile, end = std::min(W, begin + kTile);
       if (kinds[i] == kTileGround) continue;
@@ -431,17 +461,17 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
     }
     }
     if constexpr (kShadow) {
-      const uint8_t* full = shadow_full.data() + static_cast<size_t>(v / kTile) * tiles_x;
-      const uint32_t* parts = shadow_parts.data() + static_cast<size_t>(v / kTile) * tiles_x;
       for (int i = 0; i < tiles_x; ++i) {
         if (!full[i] && !parts[i]) continue;
-        const int end = std::min(W, (i + 1) * kTile);
-        for (int u = i * kTile; u < end; ++u) {
+        const int begin = i * kTile, end = std::min(W, begin + kTile);
+        if (full[i]) {  // its corners see the ground: all of it does
+          for (int u = begin; u < end; ++u) irradiance[u] -= sun_part;
+          continue;
+        }
+        for (int u = begin; u < end; ++u) {
           if (!(down[u] < -kMinDownward)) continue;
           const float X = ground_x[u], Y = ground_y[u];
-          if (full[i])
-            irradiance[u] -= sun_part;
-          else if (shadow->may_shadow(X, Y))
+          if (shadow->may_shadow(X, Y))
             irradiance[u] -= sun_part * shadow->fraction(X, Y, footprint[u], parts[i]);
         }
       }
