@@ -137,24 +137,32 @@ void smear(const float* src, float* dst, int width, int height, int x0, int x1, 
     kernel[(iy + 1) * side + ix] += (1 - tx) * ty;
     kernel[(iy + 1) * side + ix + 1] += tx * ty;
   }
-  for (int y = y0; y < y1; ++y)
-    std::fill(dst + static_cast<size_t>(y) * width + x0, dst + static_cast<size_t>(y) * width + x1,
-              0.0f);
+  // The kernel's taps with their weights; then row by row, every tap (the
+  // few source rows a row needs stay in the cache).
+  struct Tap {
+    int ox, oy;
+    float w;
+  };
+  std::vector<Tap> nonzero;
   for (int oy = -reach; oy <= reach; ++oy)
     for (int ox = -reach; ox <= reach; ++ox) {
       const float w = static_cast<float>(kernel[(oy + reach) * side + ox + reach] / taps);
-      if (w <= 0) continue;
-      // Columns whose source x + ox lies inside the image, then the clamped edges.
-      const int lo = std::clamp(-ox, x0, x1), hi = std::clamp(width - ox, lo, x1);
-      for (int y = y0; y < y1; ++y) {
-        const float* s = src + static_cast<size_t>(std::clamp(y + oy, 0, height - 1)) * width;
-        float* d = dst + static_cast<size_t>(y) * width;
-        for (int x = x0; x < lo; ++x) d[x] += w * s[0];
-        const float* shifted = s + ox;
-        for (int x = lo; x < hi; ++x) d[x] += w * shifted[x];
-        for (int x = hi; x < x1; ++x) d[x] += w * s[width - 1];
-      }
+      if (w > 0) nonzero.push_back({ox, oy, w});
     }
+  for (int y = y0; y < y1; ++y) {
+    float* d = dst + static_cast<size_t>(y) * width;
+    std::fill(d + x0, d + x1, 0.0f);
+    for (const Tap& t : nonzero) {
+      // Columns whose source x + ox lies inside the image, then the clamped edges.
+      const int lo = std::clamp(-t.ox, x0, x1), hi = std::clamp(width - t.ox, lo, x1);
+      const float* s = src + static_cast<size_t>(std::clamp(y + t.oy, 0, height - 1)) * width;
+      const float w = t.w;
+      for (int x = x0; x < lo; ++x) d[x] += w * s[0];
+      const float* shifted = s + t.ox;
+      for (int x = lo; x < hi; ++x) d[x] += w * shifted[x];
+      for (int x = hi; x < x1; ++x) d[x] += w * s[width - 1];
+    }
+  }
 }
 
 }  // namespace
