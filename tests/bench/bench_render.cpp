@@ -114,6 +114,43 @@ void BM_RenderStreak(benchmark::State& state) {
   }
 }
 
+/// A landing's frames in the main job's proportions: the camera (0.5 m under
+/// the body) from 15 m out and 8 m up straight in to 5 m over the pad (half of
+/// the frames), then down to 0.8 m (the other half), looking at the pad
+/// centre, the helicopter's shadow cast by a 45° sun, a streak of 3 px and the
+/// noise on every frame. One iteration is the 40 frames (items: frames).
+void BM_RenderLanding(benchmark::State& state) {
+  const PadRenderer renderer(camera_of_size(384, 288), default_pad(), Scene{});
+  Eigen::Matrix3d R_p_b;  // nose north, FRD: x north, y east, z down
+  R_p_b << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+  std::vector<CameraPose> poses;
+  std::vector<ShadowCaster> shadows;
+  constexpr int kFrames = 40;
+  for (int i = 0; i < kFrames; ++i) {
+    const double f = i / (kFrames / 2.0 - 1);  // 0 … 1 in, then 1 … 2 down
+    const Eigen::Vector3d camera =
+        f <= 1 ? Eigen::Vector3d(0, -15 * (1 - f), 8 - 3 * f) : Eigen::Vector3d(0, 0, 5 - 4.2 * (f - 1));
+    poses.push_back(CameraPose::looking_at(camera, {0, 0.01, 0}));
+    shadows.emplace_back(Silhouette::helicopter(), R_p_b, camera + Eigen::Vector3d(0, 0, 0.5),
+                         renderer.scene().lighting.to_sun_p());
+  }
+  ExposurePlan plan;
+  plan.tiles = 1;
+  plan.streaks = {Eigen::Vector2d(2.4, 1.8)};
+  std::vector<float> radiance(384 * 288), scratch;
+  std::vector<uint8_t> image(radiance.size());
+  uint64_t frame = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < kFrames; ++i) {
+      renderer.render(std::span<const CameraPose>(&poses[i], 1), &shadows[i], radiance);
+      blur_streaks(radiance, 384, 288, plan, scratch);
+      expose(radiance, SensorModel{}, Exposure{}, ++frame, image);
+      benchmark::DoNotOptimize(image.data());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * kFrames);  // frames per second
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -127,6 +164,8 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("BM_RenderBlur8/384x288", BM_RenderBlur8)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_RenderStreak/384x288", BM_RenderStreak)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_RenderLanding/384x288", BM_RenderLanding)
       ->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
