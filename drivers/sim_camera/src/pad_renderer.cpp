@@ -285,18 +285,23 @@ void PadRenderer::DiscGrid::build(const std::vector<Disc>& all, float half, int 
 }
 
 float PadRenderer::pad_reflectance(float X, float Y, float w, float dither, const PoseConstants& k,
-                                   int u, int v) const {
+                                   int u, int v, const NearDiscs* near) const {
   const float ax = std::abs(X), ay = std::abs(Y);
 
   const uint16_t* list = all_discs_.data();
   size_t count = all_discs_.size();
-  if (const DiscGrid* grid = grid_for(w)) {
+  float base = 0;  // black from the discs not in the list
+  if (near) {
+    list = near->disc;
+    count = near->count;
+    base = near->black;
+  } else if (const DiscGrid* grid = grid_for(w)) {
     const size_t c = grid->index(X, Y);
     list = grid->discs.data() + grid->start[c];
     count = grid->start[c + 1] - grid->start[c];
   }
   // First pass: pixels well inside or outside every shape need no footprint.
-  float black = 0;
+  float black = base;
   bool near_edge = ax > half_ - w || ay > half_ - w;
   for (size_t n = 0; n < count && !near_edge; ++n) {
     const Disc& d = discs_[list[n]];
@@ -342,7 +347,7 @@ float PadRenderer::pad_reflectance(float X, float Y, float w, float dither, cons
     J.j[1] = J.j[2] = 0;
   }
 
-  black = 0;
+  black = base;
   for (size_t n = 0; n < count; ++n) {
     const Disc& d = discs_[list[n]];
     const float ex = X - d.cx, ey = Y - d.cy, d2 = ex * ex + ey * ey;
@@ -405,7 +410,8 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   // Tiles of the ground alone or of one colour of the pad need no pixel by pixel look.
   const std::vector<Eigen::Vector3f> corners = tile_corners(k, kTile);
   std::vector<uint8_t> tile_kind;
-  classify_tiles(corners, kTile, tile_kind);
+  std::vector<NearDiscs> tile_near;
+  classify_tiles(corners, kTile, tile_kind, tile_near);
   std::vector<uint32_t> shadow_parts;
   std::vector<uint8_t> shadow_full;
   if constexpr (kShadow) shadow_tiles(corners, *shadow, kTile, shadow_parts, shadow_full);
@@ -413,6 +419,7 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
     const float* xs = rays_->x_row(v);
     const float* dither_row = dither.data() + static_cast<size_t>(v & 3) * W;
     const uint8_t* kinds = tile_kind.data() + static_cast<size_t>(v / kTile) * tiles_x;
+    const NearDiscs* nears = tile_near.data() + static_cast<size_t>(v / kTile) * tiles_x;
     const uint8_t* full = kShadow ? shadow_full.data() + static_cast<size_t>(v / kTile) * tiles_x : nullptr;
     const uint32_t* parts =
         kShadow ? shadow_parts.data() + static_cast<size_t>(v / kTile) * tiles_x : nullptr;
@@ -426,7 +433,7 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
                     row.ground_y() + begin, row.footprint() + begin, row.down() + begin,
                     row.texel() + begin, row.tx() + begin, row.ty() + begin);
     });
-    for_spans(tiles_x, kTile, W, [&](int i) { return kinds[i] < kTileWhite; },
+    for_spans(tiles_x, kTile, W, [&](int i) { return kinds[i] == kTileMixed || kinds[i] == kTileGround; },
               [&](int begin, int end) {
                 ground.fetch_row(row.texel() + begin, row.tx() + begin, row.ty() + begin,
                                  end - begin, rho + begin);
@@ -435,8 +442,14 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
     for (int i = 0; i < tiles_x; ++i) {
       const int begin = i * kTile, end = std::min(W, begin + kTile);
       if (kinds[i] == kTileGround) continue;
-      if (kinds[i] != kTileMixed) {
+      if (kinds[i] >= kTileWhite) {
         std::fill(rho + begin, rho + end, kinds[i] == kTileWhite ? white_ : black_);
+        continue;
+      }
+      if (kinds[i] == kTileNear) {  // every pixel on the pad, a few discs to ask
+        for (int u = begin; u < end; ++u)
+          rho[u] = pad_reflectance(ground_x[u], ground_y[u], footprint[u], dither_row[u], k, u, v,
+                                   &nears[i]);
         continue;
       }
     for (int u = begin; u < end; ++u) {
@@ -535,9 +548,10 @@ struct TileBounds {
 }  // namespace
 
 void PadRenderer::classify_tiles(const std::vector<Eigen::Vector3f>& corner, int tile,
-                                 std::vector<uint8_t>& kind) const {
+                                 std::vector<uint8_t>& kind, std::vector<NearDiscs>& near) const {
   const int tiles_x = (width() + tile - 1) / tile, tiles_y = (height() + tile - 1) / tile;
   kind.assign(static_cast<size_t>(tiles_x) * tiles_y, kTileMixed);
+  near.assign(kind.size(), NearDiscs{});
   if (!tile_shortcuts_) return;
   if (rays_->invalid_pixels() > 0) return;  // a tile might hold a pixel without a ray
   for (int j = 0; j < tiles_y; ++j)
@@ -563,15 +577,24 @@ void PadRenderer::classify_tiles(const std::vector<Eigen::Vector3f>& corner, int
       reach += m;
       const DiscGrid* grid = grid_for(reach);
       if (!grid) continue;
+      // Else, when the edges of three discs at most are within reach, the
+      // tile's pixels need ask only those.
       const size_t cell = grid->index(c.x(), c.y());
-      bool clear = true, black = false;
-      for (uint32_t n = grid->start[cell]; n < grid->start[cell + 1] && clear; ++n) {
+      NearDiscs& list = near[static_cast<size_t>(j) * tiles_x + i];
+      bool few = true, black = false;
+      for (uint32_t n = grid->start[cell]; n < grid->start[cell + 1] && few; ++n) {
         const Disc& d = discs_[grid->discs[n]];
         const float dist = std::hypot(c.x() - d.cx, c.y() - d.cy);
-        clear = std::abs(dist - d.r) > reach && (d.ri == 0 || std::abs(dist - d.ri) > reach);
-        black = black || (dist < d.r && dist > d.ri);
+        if (std::abs(dist - d.r) > reach && (d.ri == 0 || std::abs(dist - d.ri) > reach))
+          black = black || (dist < d.r && dist > d.ri);
+        else if (list.count < std::size(list.disc))
+          list.disc[list.count++] = grid->discs[n];
+        else
+          few = false;
       }
-      if (clear) k = black ? kTileBlack : kTileWhite;
+      if (!few) continue;
+      list.black = black;
+      k = list.count > 0 ? kTileNear : (black ? kTileBlack : kTileWhite);
     }
 }
 

@@ -103,17 +103,27 @@ class PadRenderer {
   std::vector<Eigen::Vector3f> tile_corners(const PoseConstants& k, int tile) const;
   /// Per tile: whether it sees the ground alone, or one colour of the pad
   /// (white or black) alone, or else (mixed) needs a look pixel by pixel.
-  static constexpr uint8_t kTileMixed = 0, kTileGround = 1, kTileWhite = 2, kTileBlack = 3;
+  /// kTileNear: inside the square, with the edges of a few discs (`near`) within
+  /// reach and every other disc's wholly on one side (`black`: inside one's ring).
+  static constexpr uint8_t kTileMixed = 0, kTileNear = 1, kTileGround = 2, kTileWhite = 3,
+                           kTileBlack = 4;
+  struct NearDiscs {
+    uint16_t disc[3];
+    uint8_t count = 0;
+    uint8_t black = 0;
+  };
   void classify_tiles(const std::vector<Eigen::Vector3f>& corners, int tile,
-                      std::vector<uint8_t>& kind) const;
+                      std::vector<uint8_t>& kind, std::vector<NearDiscs>& near) const;
   /// Per tile: the shadow's parts that may reach it, and whether one of them
   /// hides the sun from all of it.
   void shadow_tiles(const std::vector<Eigen::Vector3f>& corners, const ShadowCaster& shadow,
                     int tile, std::vector<uint32_t>& parts, std::vector<uint8_t>& full) const;
   /// Reflectance at a ground point (X, Y) [m] within the pad square's reach
-  /// (|X|, |Y| < half side + w), for pixel (u, v) of footprint bound w [m].
+  /// (|X|, |Y| < half side + w), for pixel (u, v) of footprint bound w [m]. The
+  /// discs to look at are the grid's near (X, Y), or `near` when given (and the
+  /// point inside the square: the others add `near->black`).
   float pad_reflectance(float X, float Y, float w, float dither, const PoseConstants& k, int u,
-                        int v) const;
+                        int v, const NearDiscs* near = nullptr) const;
 
   landing::CameraModel camera_;
   landing::Pad pad_;
