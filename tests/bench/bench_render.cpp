@@ -94,6 +94,21 @@ void BM_RenderBlur8(benchmark::State& state) {
   }
 }
 
+/// What the camera stage does for one frame: render, smear along the plan's
+/// streaks, expose.
+struct StreakedFrame {
+  std::vector<float> radiance = std::vector<float>(384 * 288), scratch;
+  std::vector<uint8_t> image = std::vector<uint8_t>(384 * 288);
+  uint64_t frame = 0;
+  void operator()(const PadRenderer& renderer, const CameraPose& pose, const ShadowCaster* shadow,
+                  const ExposurePlan& plan) {
+    renderer.render(std::span<const CameraPose>(&pose, 1), shadow, radiance);
+    blur_streaks(radiance, 384, 288, plan, scratch);
+    expose(radiance, SensorModel{}, Exposure{}, ++frame, image);
+    benchmark::DoNotOptimize(image.data());
+  }
+};
+
 /// The same motion (7 cm across the exposure, 6.2 px) as one frame smeared
 /// along it: what the camera stage does when the image moves alike.
 void BM_RenderStreak(benchmark::State& state) {
@@ -103,15 +118,8 @@ void BM_RenderStreak(benchmark::State& state) {
   plan.poses = {mid};
   plan.tiles = 1;
   plan.streaks = {Eigen::Vector2d(6.2, 0.0)};
-  std::vector<float> radiance(384 * 288), scratch;
-  std::vector<uint8_t> image(radiance.size());
-  uint64_t frame = 0;
-  for (auto _ : state) {
-    renderer.render(plan.poses, nullptr, radiance);
-    blur_streaks(radiance, 384, 288, plan, scratch);
-    expose(radiance, SensorModel{}, Exposure{}, ++frame, image);
-    benchmark::DoNotOptimize(image.data());
-  }
+  StreakedFrame frame;
+  for (auto _ : state) frame(renderer, mid, nullptr, plan);
 }
 
 /// A landing's frames in the main job's proportions: the camera (0.5 m under
@@ -127,9 +135,10 @@ void BM_RenderLanding(benchmark::State& state) {
   std::vector<ShadowCaster> shadows;
   constexpr int kFrames = 40;
   for (int i = 0; i < kFrames; ++i) {
-    const double f = i / (kFrames / 2.0 - 1);  // 0 … 1 in, then 1 … 2 down
-    const Eigen::Vector3d camera =
-        f <= 1 ? Eigen::Vector3d(0, -15 * (1 - f), 8 - 3 * f) : Eigen::Vector3d(0, 0, 5 - 4.2 * (f - 1));
+    const int half = kFrames / 2;
+    const double f = (i % half) / (half - 1.0);  // 0 … 1 on the way in, then on the way down
+    const Eigen::Vector3d camera = i < half ? Eigen::Vector3d(0, -15 * (1 - f), 8 - 3 * f)
+                                            : Eigen::Vector3d(0, 0, 5 - 4.2 * f);
     poses.push_back(CameraPose::looking_at(camera, {0, 0.01, 0}));
     shadows.emplace_back(Silhouette::helicopter(), R_p_b, camera + Eigen::Vector3d(0, 0, 0.5),
                          renderer.scene().lighting.to_sun_p());
@@ -137,17 +146,9 @@ void BM_RenderLanding(benchmark::State& state) {
   ExposurePlan plan;
   plan.tiles = 1;
   plan.streaks = {Eigen::Vector2d(2.4, 1.8)};
-  std::vector<float> radiance(384 * 288), scratch;
-  std::vector<uint8_t> image(radiance.size());
-  uint64_t frame = 0;
-  for (auto _ : state) {
-    for (int i = 0; i < kFrames; ++i) {
-      renderer.render(std::span<const CameraPose>(&poses[i], 1), &shadows[i], radiance);
-      blur_streaks(radiance, 384, 288, plan, scratch);
-      expose(radiance, SensorModel{}, Exposure{}, ++frame, image);
-      benchmark::DoNotOptimize(image.data());
-    }
-  }
+  StreakedFrame frame;
+  for (auto _ : state)
+    for (int i = 0; i < kFrames; ++i) frame(renderer, poses[i], &shadows[i], plan);
   state.SetItemsProcessed(state.iterations() * kFrames);  // frames per second
 }
 
