@@ -6,6 +6,7 @@
 #include <sim_camera/camera_pose.hpp>
 #include <sim_camera/ground_texture.hpp>
 #include <sim_camera/helicopter_shadow.hpp>
+#include <sim_camera/huge_pages.hpp>
 #include <sim_camera/motion_blur.hpp>
 #include <sim_camera/pad_renderer.hpp>
 #include <sim_camera/ray_table.hpp>
@@ -55,6 +56,16 @@ TEST(GroundTexture, EachGroundHasItsBrightnessAndTexture) {
   }
   EXPECT_EQ(parse_ground("snow"), Ground::kSnow);
   EXPECT_FALSE(parse_ground("mud"));
+}
+
+TEST(HugePages, LargeBlocksAlignedForHugePagesSmallOnesOrdinary) {
+  std::vector<float, HugePageAllocator<float>> large(1 << 20, 0.5f), small(100, 0.25f);  // 4 MiB, 400 B
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(large.data()) % (size_t{2} << 20), 0u);
+  EXPECT_EQ(large.back(), 0.5f);
+  EXPECT_EQ(small.back(), 0.25f);
+  large.resize(3 << 20, 1.0f);  // reallocates through the allocator, keeping the values
+  EXPECT_EQ(large[(1 << 20) - 1], 0.5f);
+  EXPECT_EQ(large.back(), 1.0f);
 }
 
 TEST(GroundTexture, SeededAndPeriodic) {

@@ -33,7 +33,9 @@ namespace {
 /// One octave of periodic value noise on an n×n tile: uniform random values in
 /// [−1, 1] on a lattice of cells × cells (cells divides n), smoothly
 /// interpolated, times `amplitude`; added to `tile`.
-void add_value_noise(std::vector<float>& tile, int n, int cells, float amplitude, FastRandom& rng) {
+using Texels = std::vector<float, HugePageAllocator<float>>;
+
+void add_value_noise(Texels& tile, int n, int cells, float amplitude, FastRandom& rng) {
   std::vector<float> lattice(static_cast<size_t>(cells) * cells);
   for (float& v : lattice) v = static_cast<float>(2 * rng.uniform() - 1);
   if (cells == n) {
@@ -97,7 +99,7 @@ Recipe recipe(Ground g) {
 GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
   const Recipe r = recipe(kind);
   FastRandom rng(hash64(seed, static_cast<uint64_t>(kind) + 0x67726f756e64ull));
-  std::vector<float> tile(static_cast<size_t>(kSize) * kSize, r.mean);
+  Texels tile(static_cast<size_t>(kSize) * kSize, r.mean);
   for (auto [cells, amplitude] : r.octaves) add_value_noise(tile, kSize, cells, amplitude, rng);
   for (float& v : tile) v = std::clamp(v, r.lo, r.hi);
 
@@ -119,7 +121,7 @@ GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
       break;
     }
     const int m = n / 2;
-    std::vector<float> half(static_cast<size_t>(m) * m);
+    Texels half(static_cast<size_t>(m) * m);
     for (int y = 0; y < m; ++y)
       for (int x = 0; x < m; ++x) {
         const size_t s = static_cast<size_t>(2 * y) * n + 2 * x;

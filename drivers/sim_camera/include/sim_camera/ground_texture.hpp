@@ -5,6 +5,8 @@
 /// then sampled with the pixel's footprint so that distant ground averages
 /// instead of aliasing.
 
+#include <sim_camera/huge_pages.hpp>
+
 #include <bit>
 #include <cstdint>
 #include <memory>
@@ -98,7 +100,7 @@ class GroundTexture {
   }
 
   Ground kind_;
-  std::vector<float> atlas_;
+  std::vector<float, HugePageAllocator<float>> atlas_;
   double mean_ = 0;
 };
 

@@ -1,0 +1,45 @@
+#pragma once
+/// An allocator for large, long-lived buffers: blocks of 2 MiB and more are
+/// aligned to 2 MiB and marked for transparent huge pages (madvise), so that
+/// filling them takes a few page faults instead of one per 4 KiB page — on a
+/// virtual machine each costs ~15 µs, and the ground texture's 12 MiB would
+/// take 3000 of them (about 45 ms of every run's start). Where the kernel
+/// offers no huge pages it is an ordinary aligned allocation.
+
+#include <sys/mman.h>
+
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+
+namespace sim_camera {
+
+template <typename T>
+struct HugePageAllocator {
+  using value_type = T;
+  static constexpr size_t kHuge = size_t{2} << 20;
+
+  HugePageAllocator() = default;
+  template <typename U>
+  HugePageAllocator(const HugePageAllocator<U>&) {}
+
+  T* allocate(size_t n) {
+    const size_t bytes = n * sizeof(T);
+    if (bytes < kHuge) return static_cast<T*>(::operator new(bytes));
+    const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+    void* p = std::aligned_alloc(kHuge, rounded);
+    if (!p) throw std::bad_alloc();
+    madvise(p, rounded, MADV_HUGEPAGE);  // advice: failure leaves ordinary pages
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, size_t n) {
+    if (n * sizeof(T) < kHuge)
+      ::operator delete(p);
+    else
+      std::free(p);
+  }
+  template <typename U>
+  bool operator==(const HugePageAllocator<U>&) const { return true; }
+};
+
+}  // namespace sim_camera
