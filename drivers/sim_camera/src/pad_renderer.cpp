@@ -286,8 +286,6 @@ void PadRenderer::DiscGrid::build(const std::vector<Disc>& all, float half, int 
 
 float PadRenderer::pad_reflectance(float X, float Y, float w, float dither, const PoseConstants& k,
                                    int u, int v, const NearDiscs* near) const {
-  const float ax = std::abs(X), ay = std::abs(Y);
-
   const uint16_t* list = all_discs_.data();
   size_t count = all_discs_.size();
   float base = 0;  // black from the discs not in the list
@@ -300,23 +298,33 @@ float PadRenderer::pad_reflectance(float X, float Y, float w, float dither, cons
     list = grid->discs.data() + grid->start[c];
     count = grid->start[c + 1] - grid->start[c];
   }
-  // First pass: pixels well inside or outside every shape need no footprint.
+  float rho;
+  if (one_colour(X, Y, w, list, count, base, rho)) return rho;
+  return edge_reflectance(X, Y, w, dither, k, u, v, list, count, base);
+}
+
+inline bool PadRenderer::one_colour(float X, float Y, float w, const uint16_t* list, size_t count,
+                                    float base, float& rho) const {
+  // Pixels well inside or outside every shape need no footprint.
+  if (std::abs(X) > half_ - w || std::abs(Y) > half_ - w) return false;
   float black = base;
-  bool near_edge = ax > half_ - w || ay > half_ - w;
-  for (size_t n = 0; n < count && !near_edge; ++n) {
+  for (size_t n = 0; n < count; ++n) {
     const Disc& d = discs_[list[n]];
     const float ex = X - d.cx, ey = Y - d.cy, d2 = ex * ex + ey * ey;
     const float reach = d.r + w;
     if (d2 >= reach * reach) continue;
     const float dist = std::sqrt(d2);
-    if (dist > d.r - w || (d.ri > 0 && std::abs(dist - d.ri) < w)) {
-      near_edge = true;
-      break;
-    }
+    if (dist > d.r - w || (d.ri > 0 && std::abs(dist - d.ri) < w)) return false;
     if (dist >= d.ri) black += 1;
   }
-  if (!near_edge) return white_ + (black_ - white_) * black;
+  rho = white_ + (black_ - white_) * black;
+  return true;
+}
 
+float PadRenderer::edge_reflectance(float X, float Y, float w, float dither, const PoseConstants& k,
+                                    int u, int v, const uint16_t* list, size_t count,
+                                    float base) const {
+  const float ax = std::abs(X), ay = std::abs(Y);
   // Second pass with the pixel's footprint: ∂(X, Y)/∂(u, v) from the ray table's
   // central differences, through the ray–plane intersection
   // P = C − C_z d / d_z  ⇒  ∂P_xy = s (∂d_xy − d_xy ∂d_z / d_z),  s = −C_z / d_z.
@@ -347,7 +355,7 @@ float PadRenderer::pad_reflectance(float X, float Y, float w, float dither, cons
     J.j[1] = J.j[2] = 0;
   }
 
-  black = base;
+  float black = base;
   for (size_t n = 0; n < count; ++n) {
     const Disc& d = discs_[list[n]];
     const float ex = X - d.cx, ey = Y - d.cy, d2 = ex * ex + ey * ey;
@@ -447,9 +455,13 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
         continue;
       }
       if (kinds[i] == kTileNear) {  // every pixel on the pad, a few discs to ask
-        for (int u = begin; u < end; ++u)
-          rho[u] = pad_reflectance(ground_x[u], ground_y[u], footprint[u], dither_row[u], k, u, v,
-                                   &nears[i]);
+        const NearDiscs& near = nears[i];
+        for (int u = begin; u < end; ++u) {
+          const float X = ground_x[u], Y = ground_y[u], w = footprint[u];
+          if (!one_colour(X, Y, w, near.disc, near.count, near.black, rho[u]))
+            rho[u] = edge_reflectance(X, Y, w, dither_row[u], k, u, v, near.disc, near.count,
+                                      near.black);
+        }
         continue;
       }
     for (int u = begin; u < end; ++u) {

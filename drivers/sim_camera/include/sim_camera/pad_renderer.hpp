@@ -124,6 +124,13 @@ class PadRenderer {
   /// point inside the square: the others add `near->black`).
   float pad_reflectance(float X, float Y, float w, float dither, const PoseConstants& k, int u,
                         int v, const NearDiscs* near = nullptr) const;
+  /// Its two steps: whether the pixel is wholly inside or outside every disc
+  /// in `list` and inside the square (then `rho`: white or black), …
+  bool one_colour(float X, float Y, float w, const uint16_t* list, size_t count, float base,
+                  float& rho) const;
+  /// … else its coverage of each edge with the pixel's footprint.
+  float edge_reflectance(float X, float Y, float w, float dither, const PoseConstants& k, int u,
+                         int v, const uint16_t* list, size_t count, float base) const;
 
   landing::CameraModel camera_;
   landing::Pad pad_;
