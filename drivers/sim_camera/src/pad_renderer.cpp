@@ -196,13 +196,14 @@ __attribute__((noinline, target_clones("avx2", "default"))) void shade_row(
 
 /// For the rays (x, y, 1) of n pixels: the ground points (X, Y), footprint
 /// bounds w, d_z of each ray turned into the pad frame (the ray meets the
-/// ground where d_z < 0) and the ground texture's coordinates there.
-/// Branch-free, so that it vectorises.
+/// ground where d_z < 0) and, with `texture`, the ground texture's coordinates
+/// there. Branch-free, so that it vectorises.
 __attribute__((noinline, target_clones("avx2", "default"))) void ground_points(
-    const float* __restrict xs, const float* __restrict ys, const float* __restrict lengths, const float* __restrict dither, int n,
-                   const PadRenderer::PoseConstants& k, float* __restrict ground_x,
-                   float* __restrict ground_y, float* __restrict footprint, float* __restrict down,
-                   int32_t* __restrict texel, float* __restrict tx, float* __restrict ty) {
+    const float* __restrict xs, const float* __restrict ys, const float* __restrict lengths,
+    const float* __restrict dither, int n, const PadRenderer::PoseConstants& k, bool texture,
+    float* __restrict ground_x, float* __restrict ground_y, float* __restrict footprint,
+    float* __restrict down, int32_t* __restrict texel, float* __restrict tx,
+    float* __restrict ty) {
   const float r0 = k.r[0], r1 = k.r[1], r2 = k.r[2], r3 = k.r[3], r4 = k.r[4], r5 = k.r[5],
               r6 = k.r[6], r7 = k.r[7], r8 = k.r[8];
   const float cx = k.cx, cy = k.cy, cz = k.cz, fk = k.footprint_k;
@@ -213,14 +214,16 @@ __attribute__((noinline, target_clones("avx2", "default"))) void ground_points(
     const float dz = r6 * x + r7 * y + r8;
     const float inv = -1.0f / dz;  // > 0 for rays that meet the ground
     const float s = cz * inv;
-    const float X = cx + s * dx, Y = cy + s * dy;
     // Bound on the pixel's footprint on the ground [m]: s |d| |∂d| / |d_z|.
-    const float w = s * lengths[u] * inv * fk;
-    ground_x[u] = X;
-    ground_y[u] = Y;
-    footprint[u] = w;
+    ground_x[u] = cx + s * dx;
+    ground_y[u] = cy + s * dy;
+    footprint[u] = s * lengths[u] * inv * fk;
     down[u] = dz;
-    const GroundTexture::Lookup t = GroundTexture::lookup(X, Y, w, dither[u]);
+  }
+  if (!texture) return;
+  for (int u = 0; u < n; ++u) {
+    const GroundTexture::Lookup t =
+        GroundTexture::lookup(ground_x[u], ground_y[u], footprint[u], dither[u]);
     texel[u] = t.index;
     tx[u] = t.tx;
     ty[u] = t.ty;
@@ -431,21 +434,26 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
     const uint8_t* full = kShadow ? shadow_full.data() + static_cast<size_t>(v / kTile) * tiles_x : nullptr;
     const uint32_t* parts =
         kShadow ? shadow_parts.data() + static_cast<size_t>(v / kTile) * tiles_x : nullptr;
-    // Ground points where a tile is not of one colour, or the shadow's edge may
-    // cross it; the ground's reflectance where it may be seen.
-    for_spans(tiles_x, kTile, W, [&](int i) {
-      return kinds[i] < kTileWhite || (kShadow && !full[i] && parts[i]);
-    }, [&](int begin, int end) {
-      ground_points(xs + begin, rays_->y_row(v) + begin, rays_->length_row(v) + begin,
-                    dither_row + begin, end - begin, k, row.ground_x() + begin,
-                    row.ground_y() + begin, row.footprint() + begin, row.down() + begin,
-                    row.texel() + begin, row.tx() + begin, row.ty() + begin);
+    // The ground's reflectance where it may be seen (tiles of the ground, or of
+    // the pad's edge) and the ground points it needs; ground points alone where
+    // a tile is near a few discs' edges or the shadow's edge may cross it.
+    const auto seen = [&](int i) { return kinds[i] == kTileMixed || kinds[i] == kTileGround; };
+    const auto points = [&](bool texture) {
+      return [&, texture](int begin, int end) {
+        ground_points(xs + begin, rays_->y_row(v) + begin, rays_->length_row(v) + begin,
+                      dither_row + begin, end - begin, k, texture, row.ground_x() + begin,
+                      row.ground_y() + begin, row.footprint() + begin, row.down() + begin,
+                      row.texel() + begin, row.tx() + begin, row.ty() + begin);
+      };
+    };
+    for_spans(tiles_x, kTile, W, seen, [&](int begin, int end) {
+      points(true)(begin, end);
+      ground.fetch_row(row.texel() + begin, row.tx() + begin, row.ty() + begin, end - begin,
+                       rho + begin);
     });
-    for_spans(tiles_x, kTile, W, [&](int i) { return kinds[i] == kTileMixed || kinds[i] == kTileGround; },
-              [&](int begin, int end) {
-                ground.fetch_row(row.texel() + begin, row.tx() + begin, row.ty() + begin,
-                                 end - begin, rho + begin);
-              });
+    for_spans(tiles_x, kTile, W, [&](int i) {
+      return !seen(i) && (kinds[i] == kTileNear || (kShadow && !full[i] && parts[i]));
+    }, points(false));
     std::fill(irradiance, irradiance + W, lit);
     for (int i = 0; i < tiles_x; ++i) {
       const int begin = i * kTile, end = std::min(W, begin + kTile);
@@ -524,7 +532,7 @@ std::vector<Eigen::Vector3f> PadRenderer::tile_corners(const PoseConstants& k, i
       ys[i] = k.rays->y_row(v)[u];
       lengths[i] = k.rays->length_row(v)[u];
     }
-    ground_points(xs, ys, lengths, dither, nx, k, gx, gy, foot, down, texel.data(), tx, ty);
+    ground_points(xs, ys, lengths, dither, nx, k, false, gx, gy, foot, down, texel.data(), tx, ty);
     for (int i = 0; i < nx; ++i)
       corner[static_cast<size_t>(j) * nx + i] = down[i] < -kMinDownward
                                                     ? Eigen::Vector3f(gx[i], gy[i], foot[i])
