@@ -87,6 +87,7 @@ ShadowCaster::ShadowCaster(const Silhouette& silhouette, const Eigen::Matrix3d& 
 }
 
 uint32_t ShadowCaster::parts_near(float lo_x, float hi_x, float lo_y, float hi_y) const {
+  if (hi_x < lo_x_ || lo_x > hi_x_ || hi_y < lo_y_ || lo_y > hi_y_) return 0;  // clear of all
   auto overlaps = [&](const Box& b) {
     return b.lo_x <= hi_x && b.hi_x >= lo_x && b.lo_y <= hi_y && b.hi_y >= lo_y;
   };
