@@ -431,7 +431,8 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
     const float* dither_row = dither.data() + static_cast<size_t>(v & 3) * W;
     const uint8_t* kinds = tile_kind.data() + static_cast<size_t>(v / kTile) * tiles_x;
     const NearDiscs* nears = tile_near.data() + static_cast<size_t>(v / kTile) * tiles_x;
-    const uint8_t* full = kShadow ? shadow_full.data() + static_cast<size_t>(v / kTile) * tiles_x : nullptr;
+    const uint8_t* full =
+        kShadow ? shadow_full.data() + static_cast<size_t>(v / kTile) * tiles_x : nullptr;
     const uint32_t* parts =
         kShadow ? shadow_parts.data() + static_cast<size_t>(v / kTile) * tiles_x : nullptr;
     // The ground's reflectance where it may be seen (tiles of the ground, or of
@@ -454,44 +455,54 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
     for_spans(tiles_x, kTile, W, [&](int i) {
       return !seen(i) && (kinds[i] == kTileNear || (kShadow && !full[i] && parts[i]));
     }, points(false));
+    // What each pixel sees: the ground (fetched above), one colour of the pad,
+    // the edges of the few discs near a tile, or else whatever the grids say.
+    const auto near_tile = [&](int begin, int end, const NearDiscs& near) {
+      for (int u = begin; u < end; ++u) {
+        const float X = ground_x[u], Y = ground_y[u], w = footprint[u];
+        if (!one_colour(X, Y, w, near.disc, near.count, near.black, rho[u]))
+          rho[u] = edge_reflectance(X, Y, w, dither_row[u], k, u, v, near.disc, near.count,
+                                    near.black);
+      }
+    };
+    const auto mixed_tile = [&](int begin, int end) {
+      for (int u = begin; u < end; ++u) {
+        if (!(down[u] < -kMinDownward)) {
+          rho[u] = xs[u] == xs[u] ? sky : 0.0f;  // the sky, or a pixel without a ray
+          irradiance[u] = 1;
+          continue;
+        }
+        const float X = ground_x[u], Y = ground_y[u], w = footprint[u];
+        // Most pixels see only the ground (fetched above), or a part of the pad
+        // that is all white or all black; the others take the longer way.
+        const float ax = std::abs(X), ay = std::abs(Y);
+        if (ax >= half_ + w || ay >= half_ + w) continue;
+        if (const DiscGrid* grid = ax <= half_ - w && ay <= half_ - w ? grid_for(w) : nullptr) {
+          const uint8_t state = grid->state[grid->index(X, Y)];
+          rho[u] = state == DiscGrid::kWhite   ? white_
+                   : state == DiscGrid::kBlack ? black_
+                                               : pad_reflectance(X, Y, w, dither_row[u], k, u, v);
+        } else {
+          rho[u] = pad_reflectance(X, Y, w, dither_row[u], k, u, v);
+        }
+      }
+    };
     std::fill(irradiance, irradiance + W, lit);
     for (int i = 0; i < tiles_x; ++i) {
       const int begin = i * kTile, end = std::min(W, begin + kTile);
-      if (kinds[i] == kTileGround) continue;
-      if (kinds[i] >= kTileWhite) {
-        std::fill(rho + begin, rho + end, kinds[i] == kTileWhite ? white_ : black_);
-        continue;
+      switch (kinds[i]) {
+        case kTileGround:
+          break;
+        case kTileWhite:
+        case kTileBlack:
+          std::fill(rho + begin, rho + end, kinds[i] == kTileWhite ? white_ : black_);
+          break;
+        case kTileNear:
+          near_tile(begin, end, nears[i]);
+          break;
+        default:
+          mixed_tile(begin, end);
       }
-      if (kinds[i] == kTileNear) {  // every pixel on the pad, a few discs to ask
-        const NearDiscs& near = nears[i];
-        for (int u = begin; u < end; ++u) {
-          const float X = ground_x[u], Y = ground_y[u], w = footprint[u];
-          if (!one_colour(X, Y, w, near.disc, near.count, near.black, rho[u]))
-            rho[u] = edge_reflectance(X, Y, w, dither_row[u], k, u, v, near.disc, near.count,
-                                      near.black);
-        }
-        continue;
-      }
-    for (int u = begin; u < end; ++u) {
-      if (!(down[u] < -kMinDownward)) {
-        rho[u] = xs[u] == xs[u] ? sky : 0.0f;  // the sky, or a pixel without a ray
-        irradiance[u] = 1;
-        continue;
-      }
-      const float X = ground_x[u], Y = ground_y[u], w = footprint[u];
-      // Most pixels see only the ground (fetched above), or a part of the pad
-      // that is all white or all black; the others take the longer way.
-      const float ax = std::abs(X), ay = std::abs(Y);
-      if (ax >= half_ + w || ay >= half_ + w) continue;
-      if (const DiscGrid* grid = ax <= half_ - w && ay <= half_ - w ? grid_for(w) : nullptr) {
-        const uint8_t state = grid->state[grid->index(X, Y)];
-        rho[u] = state == DiscGrid::kWhite   ? white_
-                 : state == DiscGrid::kBlack ? black_
-                                             : pad_reflectance(X, Y, w, dither_row[u], k, u, v);
-      } else {
-        rho[u] = pad_reflectance(X, Y, w, dither_row[u], k, u, v);
-      }
-    }
     }
     if constexpr (kShadow) {
       for (int i = 0; i < tiles_x; ++i) {
@@ -518,7 +529,7 @@ std::vector<Eigen::Vector3f> PadRenderer::tile_corners(const PoseConstants& k, i
   const int nx = (W + tile - 1) / tile + 1, ny = (H + tile - 1) / tile + 1;
   std::vector<Eigen::Vector3f> corner(static_cast<size_t>(nx) * ny);
   // A row of corners at a time through ground_points (rays gathered from the
-  // ray table; their texture coordinates go unused).
+  // ray table; no texture coordinates).
   std::vector<float> in(4 * static_cast<size_t>(nx), 0.0f), out(6 * static_cast<size_t>(nx));
   std::vector<int32_t> texel(nx);
   float *xs = in.data(), *ys = xs + nx, *lengths = ys + nx, *dither = lengths + nx;
