@@ -197,7 +197,8 @@ __attribute__((noinline, target_clones("avx2", "default"))) void shade_row(
 /// For the rays (x, y, 1) of n pixels: the ground points (X, Y), footprint
 /// bounds w, d_z of each ray turned into the pad frame (the ray meets the
 /// ground where d_z < 0) and, with `texture`, the ground texture's coordinates
-/// there. Branch-free, so that it vectorises.
+/// there (without, dither, texel, tx and ty may be null). Branch-free, so that
+/// it vectorises.
 __attribute__((noinline, target_clones("avx2", "default"))) void ground_points(
     const float* __restrict xs, const float* __restrict ys, const float* __restrict lengths,
     const float* __restrict dither, int n, const PadRenderer::PoseConstants& k, bool texture,
@@ -285,25 +286,6 @@ void PadRenderer::DiscGrid::build(const std::vector<Disc>& all, float half, int 
           state[c] = kBlack;
       }
     }
-}
-
-float PadRenderer::pad_reflectance(float X, float Y, float w, float dither, const PoseConstants& k,
-                                   int u, int v, const NearDiscs* near) const {
-  const uint16_t* list = all_discs_.data();
-  size_t count = all_discs_.size();
-  float base = 0;  // black from the discs not in the list
-  if (near) {
-    list = near->disc;
-    count = near->count;
-    base = near->black;
-  } else if (const DiscGrid* grid = grid_for(w)) {
-    const size_t c = grid->index(X, Y);
-    list = grid->discs.data() + grid->start[c];
-    count = grid->start[c + 1] - grid->start[c];
-  }
-  float rho;
-  if (one_colour(X, Y, w, list, count, base, rho)) return rho;
-  return edge_reflectance(X, Y, w, dither, k, u, v, list, count, base);
 }
 
 inline bool PadRenderer::one_colour(float X, float Y, float w, const uint16_t* list, size_t count,
@@ -401,9 +383,9 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   const float sun_part = static_cast<float>(E - scene_.lighting.shadow_irradiance());
   const GroundTexture& ground = *ground_;
 
-  // Per row: the ground points, footprints and texture coordinates, and the
-  // ground's reflectance at every pixel (branch-free, vectorised); then the
-  // pixels that see the sky or the pad instead; then the shadow; then E·ρ.
+  // Tile by tile first: what each tile sees, and the shadow's parts over it.
+  // Then per row: ground points and the ground's reflectance where the tiles
+  // need them (vectorised), what each pixel of a tile sees, the shadow, E·ρ.
   RowScratch row(W);
   std::vector<float> dither(4 * static_cast<size_t>(W));
   for (int j = 0; j < 4; ++j)
@@ -414,11 +396,8 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   const float* down = row.down();
   float* rho = row.reflectance();
   float* irradiance = row.irradiance();
-  // The shadow tile by tile: which parts may shade a tile, or whether one
-  // hides the sun from all of it.
   constexpr int kTile = 8;
   const int tiles_x = (W + kTile - 1) / kTile;
-  // Tiles of the ground alone or of one colour of the pad need no pixel by pixel look.
   const std::vector<Eigen::Vector3f> corners = tile_corners(k, kTile);
   std::vector<uint8_t> tile_kind;
   std::vector<NearDiscs> tile_near;
@@ -477,14 +456,20 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
         // that is all white or all black; the others take the longer way.
         const float ax = std::abs(X), ay = std::abs(Y);
         if (ax >= half_ + w || ay >= half_ + w) continue;
-        if (const DiscGrid* grid = ax <= half_ - w && ay <= half_ - w ? grid_for(w) : nullptr) {
-          const uint8_t state = grid->state[grid->index(X, Y)];
-          rho[u] = state == DiscGrid::kWhite   ? white_
-                   : state == DiscGrid::kBlack ? black_
-                                               : pad_reflectance(X, Y, w, dither_row[u], k, u, v);
-        } else {
-          rho[u] = pad_reflectance(X, Y, w, dither_row[u], k, u, v);
+        // The discs to ask: the finest grid's that holds the footprint, else all.
+        const uint16_t* list = all_discs_.data();
+        size_t count = all_discs_.size();
+        if (const DiscGrid* grid = grid_for(w)) {
+          const size_t c = grid->index(X, Y);
+          if (ax <= half_ - w && ay <= half_ - w && grid->state[c] != DiscGrid::kMixed) {
+            rho[u] = grid->state[c] == DiscGrid::kWhite ? white_ : black_;
+            continue;
+          }
+          list = grid->discs.data() + grid->start[c];
+          count = grid->start[c + 1] - grid->start[c];
         }
+        if (!one_colour(X, Y, w, list, count, 0, rho[u]))
+          rho[u] = edge_reflectance(X, Y, w, dither_row[u], k, u, v, list, count, 0);
       }
     };
     std::fill(irradiance, irradiance + W, lit);
@@ -530,11 +515,9 @@ std::vector<Eigen::Vector3f> PadRenderer::tile_corners(const PoseConstants& k, i
   std::vector<Eigen::Vector3f> corner(static_cast<size_t>(nx) * ny);
   // A row of corners at a time through ground_points (rays gathered from the
   // ray table; no texture coordinates).
-  std::vector<float> in(4 * static_cast<size_t>(nx), 0.0f), out(6 * static_cast<size_t>(nx));
-  std::vector<int32_t> texel(nx);
-  float *xs = in.data(), *ys = xs + nx, *lengths = ys + nx, *dither = lengths + nx;
-  float *gx = out.data(), *gy = gx + nx, *foot = gy + nx, *down = foot + nx, *tx = down + nx,
-        *ty = tx + nx;
+  std::vector<float> in(3 * static_cast<size_t>(nx)), out(4 * static_cast<size_t>(nx));
+  float *xs = in.data(), *ys = xs + nx, *lengths = ys + nx;
+  float *gx = out.data(), *gy = gx + nx, *foot = gy + nx, *down = foot + nx;
   for (int j = 0; j < ny; ++j) {
     const int v = std::min(j * tile, H - 1);
     for (int i = 0; i < nx; ++i) {
@@ -543,7 +526,8 @@ std::vector<Eigen::Vector3f> PadRenderer::tile_corners(const PoseConstants& k, i
       ys[i] = k.rays->y_row(v)[u];
       lengths[i] = k.rays->length_row(v)[u];
     }
-    ground_points(xs, ys, lengths, dither, nx, k, false, gx, gy, foot, down, texel.data(), tx, ty);
+    ground_points(xs, ys, lengths, nullptr, nx, k, false, gx, gy, foot, down, nullptr, nullptr,
+                  nullptr);
     for (int i = 0; i < nx; ++i)
       corner[static_cast<size_t>(j) * nx + i] = down[i] < -kMinDownward
                                                     ? Eigen::Vector3f(gx[i], gy[i], foot[i])
@@ -571,9 +555,13 @@ struct TileBounds {
       hi_y = std::max(hi_y, p.y());
       w = std::max(w, p.z());
     }
+    centre = 0.25f * (at[0] + at[1] + at[2] + at[3]);
+    for (const Eigen::Vector2f& c : at) radius = std::max(radius, (c - centre).norm());
   }
   /// Room for the footprints and for the lens bending the tile's edges [m].
   float margin() const { return 2 * w; }
+  Eigen::Vector2f centre;  // the corners' mean
+  float radius = 0;        // the farthest corner's distance from it [m]
 };
 
 }  // namespace
@@ -602,10 +590,8 @@ void PadRenderer::classify_tiles(const std::vector<Eigen::Vector3f>& corner, int
       // Inside the square: one colour if no disc's edge (outer or inner) comes
       // within reach of the tile's centre (its corners' distance, plus the
       // margin). A grid lists every disc whose edge is within a cell of a cell.
-      const Eigen::Vector2f c = 0.25f * (b.at[0] + b.at[1] + b.at[2] + b.at[3]);
-      float reach = 0;
-      for (const Eigen::Vector2f& corner_p : b.at) reach = std::max(reach, (corner_p - c).norm());
-      reach += m;
+      const Eigen::Vector2f& c = b.centre;
+      const float reach = b.radius + m;
       const DiscGrid* grid = grid_for(reach);
       if (!grid) continue;
       // Else, when the edges of three discs at most are within reach, the
@@ -647,12 +633,9 @@ void PadRenderer::shadow_tiles(const std::vector<Eigen::Vector3f>& corner,
           shadow.parts_near(b.lo_x - margin, b.hi_x + margin, b.lo_y - margin, b.hi_y + margin);
       // Parts whose shadow stays clear of the whole tile, and a part that
       // hides all of it.
-      const Eigen::Vector2f centre = 0.25f * (b.at[0] + b.at[1] + b.at[2] + b.at[3]);
-      float radius = 0;
-      for (const Eigen::Vector2f& c : b.at) radius = std::max(radius, (c - centre).norm());
       for (uint32_t bits = parts[t]; bits; bits &= bits - 1) {
         const uint32_t part = bits & -bits;
-        if (shadow.lights_all(part, centre, radius + margin, 2 * w)) parts[t] &= ~part;
+        if (shadow.lights_all(part, b.centre, b.radius + margin, 2 * w)) parts[t] &= ~part;
       }
       for (uint32_t bits = parts[t]; bits && !full[t]; bits &= bits - 1)
         full[t] = shadow.hides_all(bits & -bits, b.at, 2 * w);

@@ -104,7 +104,8 @@ class PadRenderer {
   /// Per tile: whether it sees the ground alone, or one colour of the pad
   /// (white or black) alone, or else (mixed) needs a look pixel by pixel.
   /// kTileNear: inside the square, with the edges of a few discs (`near`) within
-  /// reach and every other disc's wholly on one side (`black`: inside one's ring).
+  /// reach and every other disc's wholly on one side (`black`: inside one's
+  /// ring); its pixels ask only those few.
   static constexpr uint8_t kTileMixed = 0, kTileNear = 1, kTileGround = 2, kTileWhite = 3,
                            kTileBlack = 4;
   struct NearDiscs {
@@ -118,14 +119,11 @@ class PadRenderer {
   /// hides the sun from all of it.
   void shadow_tiles(const std::vector<Eigen::Vector3f>& corners, const ShadowCaster& shadow,
                     int tile, std::vector<uint32_t>& parts, std::vector<uint8_t>& full) const;
-  /// Reflectance at a ground point (X, Y) [m] within the pad square's reach
-  /// (|X|, |Y| < half side + w), for pixel (u, v) of footprint bound w [m]. The
-  /// discs to look at are the grid's near (X, Y), or `near` when given (and the
-  /// point inside the square: the others add `near->black`).
-  float pad_reflectance(float X, float Y, float w, float dither, const PoseConstants& k, int u,
-                        int v, const NearDiscs* near = nullptr) const;
-  /// Its two steps: whether the pixel is wholly inside or outside every disc
-  /// in `list` and inside the square (then `rho`: white or black), …
+  /// The reflectance at a ground point (X, Y) [m] within the pad square's reach
+  /// (|X|, |Y| < half side + w), for pixel (u, v) of footprint bound w [m], from
+  /// the discs in `list` (the others add `base` to the black): first whether
+  /// the pixel lies wholly inside or outside each of them and inside the square
+  /// (then `rho`, white or black), …
   bool one_colour(float X, float Y, float w, const uint16_t* list, size_t count, float base,
                   float& rho) const;
   /// … else its coverage of each edge with the pixel's footprint.
