@@ -109,10 +109,21 @@ ExposurePlan plan_exposure(const std::function<CameraPose(double)>& pose_at,
 
 namespace {
 
+/// A streak's kernel: its weights on a square of integer offsets, and those
+/// that are not zero as a list. Reused from tile to tile.
+struct SmearKernel {
+  struct Tap {
+    int ox, oy;
+    float w;
+  };
+  std::vector<double> dense;
+  std::vector<Tap> taps;
+};
+
 /// dst over the rectangle [x0, x1) × [y0, y1) from src smeared along `streak`
 /// (the whole of src readable, edges clamped).
 void smear(const float* src, float* dst, int width, int height, int x0, int x1, int y0, int y1,
-           const Eigen::Vector2d& streak, std::vector<double>& kernel) {
+           const Eigen::Vector2d& streak, SmearKernel& kernel) {
   const double length = streak.norm();
   if (!(length >= 0.1)) {
     for (int y = y0; y < y1; ++y)
@@ -126,33 +137,30 @@ void smear(const float* src, float* dst, int width, int height, int x0, int x1, 
   const int reach =
       static_cast<int>(std::ceil(0.5 * std::max(std::abs(streak.x()), std::abs(streak.y())))) + 1;
   const int side = 2 * reach + 1;
-  kernel.assign(static_cast<size_t>(side) * side, 0.0);
+  std::vector<double>& dense = kernel.dense;
+  dense.assign(static_cast<size_t>(side) * side, 0.0);
   for (int k = 0; k < taps; ++k) {
     const Eigen::Vector2d o = streak * (static_cast<double>(k) / (taps - 1) - 0.5);
     const double fx = std::floor(o.x()), fy = std::floor(o.y());
     const double tx = o.x() - fx, ty = o.y() - fy;
     const int ix = static_cast<int>(fx) + reach, iy = static_cast<int>(fy) + reach;
-    kernel[iy * side + ix] += (1 - tx) * (1 - ty);
-    kernel[iy * side + ix + 1] += tx * (1 - ty);
-    kernel[(iy + 1) * side + ix] += (1 - tx) * ty;
-    kernel[(iy + 1) * side + ix + 1] += tx * ty;
+    dense[iy * side + ix] += (1 - tx) * (1 - ty);
+    dense[iy * side + ix + 1] += tx * (1 - ty);
+    dense[(iy + 1) * side + ix] += (1 - tx) * ty;
+    dense[(iy + 1) * side + ix + 1] += tx * ty;
   }
   // The kernel's taps with their weights; then row by row, every tap (the
   // few source rows a row needs stay in the cache).
-  struct Tap {
-    int ox, oy;
-    float w;
-  };
-  std::vector<Tap> nonzero;
+  kernel.taps.clear();
   for (int oy = -reach; oy <= reach; ++oy)
     for (int ox = -reach; ox <= reach; ++ox) {
-      const float w = static_cast<float>(kernel[(oy + reach) * side + ox + reach] / taps);
-      if (w > 0) nonzero.push_back({ox, oy, w});
+      const float w = static_cast<float>(dense[(oy + reach) * side + ox + reach] / taps);
+      if (w > 0) kernel.taps.push_back({ox, oy, w});
     }
   for (int y = y0; y < y1; ++y) {
     float* d = dst + static_cast<size_t>(y) * width;
     std::fill(d + x0, d + x1, 0.0f);
-    for (const Tap& t : nonzero) {
+    for (const SmearKernel::Tap& t : kernel.taps) {
       // Columns whose source x + ox lies inside the image, then the clamped edges.
       const int lo = std::clamp(-t.ox, x0, x1), hi = std::clamp(width - t.ox, lo, x1);
       const float* s = src + static_cast<size_t>(std::clamp(y + t.oy, 0, height - 1)) * width;
@@ -178,7 +186,7 @@ void blur_streaks(std::span<float> image, int width, int height, const ExposureP
   for (const Eigen::Vector2d& s : plan.streaks) any = any || s.norm() >= 0.1;
   if (!any) return;
   scratch.assign(image.begin(), image.end());
-  std::vector<double> kernel;  // one for every tile
+  SmearKernel kernel;  // one for every tile, in turn
   const int n = plan.tiles;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
