@@ -30,11 +30,11 @@ std::string_view ground_name(Ground ground) {
 
 namespace {
 
+using Texels = std::vector<float, HugePageAllocator<float>>;
+
 /// One octave of periodic value noise on an n×n tile: uniform random values in
 /// [−1, 1] on a lattice of cells × cells (cells divides n), smoothly
 /// interpolated, times `amplitude`; added to `tile`.
-using Texels = std::vector<float, HugePageAllocator<float>>;
-
 void add_value_noise(Texels& tile, int n, int cells, float amplitude, FastRandom& rng) {
   std::vector<float> lattice(static_cast<size_t>(cells) * cells);
   for (float& v : lattice) v = static_cast<float>(2 * rng.uniform() - 1);

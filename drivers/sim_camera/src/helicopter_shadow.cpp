@@ -167,7 +167,7 @@ float ShadowCaster::fraction(float x, float y, float footprint, uint32_t parts) 
     if (p.lambda <= 0) continue;  // the body is not between the ground and the sun
     const float dn = p.q.norm();
     // Metric distance outside the surface, along the closest approach.
-    const float a_eff = dn > 1e-6f ? e.A.cwiseProduct(p.q).norm() / dn : e.A.minCoeff();
+    const float a_eff = dn > 1e-6f ? e.A.cwiseProduct(p.q).norm() / dn : e.min_axis;
     const float margin = (dn - 1.0f) * a_eff;
     const float soft = std::max(p.lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
     hidden = std::max(hidden, std::clamp((soft - margin) / (2 * soft), 0.0f, 1.0f));
