@@ -11,6 +11,11 @@
 
 namespace {
 
+/// The PTU tests' camera: 384 × 288, 45° across, no distortion.
+landing::CameraModel test_camera() {
+  return landing::CameraModel::pinhole(384, 288, 463.5, 463.5, 191.5, 143.5);
+}
+
 /// A camera that sees the pad's white at 200 × E / 4 ms, clipped at 255.
 double seen(const exposure::ExposureSettings& s, double light) {
   return std::min(255.0, 200 * light * s.exposure() / 0.004);
@@ -80,7 +85,7 @@ TEST(PtuController, CentringAnglesPutTheOpticalAxisOnThePixel) {
 }
 
 TEST(PtuController, MovesPartWayWithinItsLimits) {
-  const auto cam = landing::CameraModel::pinhole(384, 288, 463.5, 463.5, 191.5, 143.5);
+  const landing::CameraModel cam = test_camera();
   ptu::PtuOptions o;
   o.gain = 0.5;
   ptu::PtuController c(cam, o);
@@ -95,7 +100,7 @@ TEST(PtuController, MovesPartWayWithinItsLimits) {
 }
 
 TEST(PtuController, HoldsThenSearchesWhenThePadIsLost) {
-  const auto cam = landing::CameraModel::pinhole(384, 288, 463.5, 463.5, 191.5, 143.5);
+  const landing::CameraModel cam = test_camera();
   ptu::PtuOptions o;
   o.hold_s = 1.0;
   ptu::PtuController c(cam, o);
@@ -112,7 +117,9 @@ TEST(PtuController, HoldsThenSearchesWhenThePadIsLost) {
     if (s.tilt == cmd.tilt) ++at_last;
     else if (s.tilt == o.search_tilt) ++at_search;
     else ADD_FAILURE() << "tilt " << s.tilt;
-    if (t < 11.1 + 0.5 * M_PI * o.search_amplitude / o.search_rate) EXPECT_EQ(s.tilt, cmd.tilt);
+    if (t < 11.1 + 0.5 * M_PI * o.search_amplitude / o.search_rate) {
+      EXPECT_EQ(s.tilt, cmd.tilt);
+    }
     min_pan = std::min(min_pan, s.pan);
     max_pan = std::max(max_pan, s.pan);
   }
@@ -126,7 +133,7 @@ TEST(PtuController, HoldsThenSearchesWhenThePadIsLost) {
 }
 
 TEST(PtuController, NearTheNadirThePanHoldsAndTheTiltFollows) {
-  const auto cam = landing::CameraModel::pinhole(384, 288, 463.5, 463.5, 191.5, 143.5);
+  const landing::CameraModel cam = test_camera();
   ptu::PtuOptions o;
   o.gain = 1.0;
   ptu::PtuController c(cam, o);
@@ -150,7 +157,7 @@ TEST(PtuController, NearTheNadirThePanHoldsAndTheTiltFollows) {
 }
 
 TEST(PtuController, HoldsItsFirstPointingBeforeThePadIsSeen) {
-  const auto cam = landing::CameraModel::pinhole(384, 288, 463.5, 463.5, 191.5, 143.5);
+  const landing::CameraModel cam = test_camera();
   ptu::PtuOptions o;
   o.hold_s = 1.0;
   ptu::PtuController c(cam, o);
