@@ -21,5 +21,8 @@ target_link_libraries(sim_camera_render PUBLIC landing_common)
 alight_add_plugin(sim_camera SOURCES src/camera_stage.cpp src/commands.cpp
                   LIBS sim_camera_render CLI11::CLI11)
 # The hot loops call sqrt on values known to be non-negative; without errno
-# handling the compiler may inline and vectorise them.
-target_compile_options(sim_camera_render PRIVATE -fno-math-errno)
+# handling the compiler may inline and vectorise them. They are also compiled
+# for AVX2 and AVX-512 and chosen at load time (target_clones); without
+# contraction into fused multiply-adds, every variant renders the same frames
+# to the last bit, on any x86-64.
+target_compile_options(sim_camera_render PRIVATE -fno-math-errno -ffp-contract=off)

@@ -26,7 +26,7 @@ double SensorModel::shutter_for(double grey_dn, double irradiance_reflectance, d
   return grey_dn / (response * irradiance_reflectance * gain);
 }
 
-__attribute__((target_clones("avx2", "default"))) void expose(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void expose(
     std::span<const float> irradiance_reflectance, const SensorModel& sensor,
             const Exposure& exposure, uint64_t seed, std::span<uint8_t> out) {
   if (out.size() != irradiance_reflectance.size())

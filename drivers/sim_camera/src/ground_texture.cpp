@@ -133,7 +133,7 @@ GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
   }
 }
 
-__attribute__((target_clones("avx2", "default"))) void GroundTexture::fetch_row(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void GroundTexture::fetch_row(
     const int32_t* __restrict index, const float* __restrict tx, const float* __restrict ty, int n,
     float* __restrict out) const {
   const float* t = atlas_.data();

@@ -183,7 +183,7 @@ void for_spans(int tiles, int tile, int width, Wanted wanted, Run run) {
 
 /// out (+)= reflectance × irradiance over n pixels.
 template <bool kAccumulate>
-__attribute__((noinline, target_clones("avx2", "default"))) void shade_row(
+__attribute__((noinline, target_clones("arch=x86-64-v4", "avx2", "default"))) void shade_row(
     const float* __restrict reflectance, const float* __restrict irradiance, int n,
     float* __restrict out) {
   for (int u = 0; u < n; ++u) {
@@ -199,7 +199,7 @@ __attribute__((noinline, target_clones("avx2", "default"))) void shade_row(
 /// ground where d_z < 0) and, with `texture`, the ground texture's coordinates
 /// there (without, dither, texel, tx and ty may be null). Branch-free, so that
 /// it vectorises.
-__attribute__((noinline, target_clones("avx2", "default"))) void ground_points(
+__attribute__((noinline, target_clones("arch=x86-64-v4", "avx2", "default"))) void ground_points(
     const float* __restrict xs, const float* __restrict ys, const float* __restrict lengths,
     const float* __restrict dither, int n, const PadRenderer::PoseConstants& k, bool texture,
     float* __restrict ground_x, float* __restrict ground_y, float* __restrict footprint,
