@@ -15,7 +15,12 @@ add_library(landing_vision STATIC
   src/vehicle_pose.cpp)
 set_target_properties(landing_vision PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(landing_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(landing_vision PUBLIC landing_common Eigen3::Eigen PRIVATE Ceres::ceres)
+target_link_libraries(landing_vision PUBLIC landing_common Eigen3::Eigen)
+# Of Ceres only its jets (automatic derivatives, header-only): the pose's
+# Levenberg–Marquardt is ours, without the solver library's per-problem set-up
+# and its dozen shared libraries to load (docs/vision.md, "Refinement").
+target_include_directories(landing_vision PRIVATE
+                           $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
 
 alight_add_plugin(vision SOURCES vision_stages.cpp frame_writer.cpp
                   LIBS landing_vision opencv_core)

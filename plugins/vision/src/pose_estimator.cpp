@@ -1,13 +1,13 @@
 #include <vision/pose_estimator.hpp>
 
-#include <ceres/ceres.h>
-#include <ceres/rotation.h>
+#include <ceres/jet.h>
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
-#include <memory>
+#include <limits>
 #include <vector>
 
 namespace landing::vision {
@@ -19,6 +19,41 @@ Eigen::Matrix3d rotation_from_rvec(const Eigen::Vector3d& r) {
   const double angle = r.norm();
   if (angle < 1e-15) return Eigen::Matrix3d::Identity();
   return Eigen::AngleAxisd(angle, r / angle).toRotationMatrix();
+}
+
+/// Rodrigues' formula, row-major R = cos θ I + sin θ [w]× + (1 − cos θ) w wᵀ
+/// for rvec = θ w; near θ = 0 its first order, I + [rvec]×, whose derivative
+/// stays finite (that of θ = √(r·r) does not).
+template <class T>
+void rotation_matrix(const T* r, T* R) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T theta2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+  if (theta2 > T(std::numeric_limits<double>::epsilon())) {
+    const T theta = sqrt(theta2);
+    const T w[3] = {r[0] / theta, r[1] / theta, r[2] / theta};
+    const T c = cos(theta), s = sin(theta), k = T(1) - c;
+    R[0] = c + k * w[0] * w[0];
+    R[1] = k * w[0] * w[1] - s * w[2];
+    R[2] = k * w[0] * w[2] + s * w[1];
+    R[3] = k * w[1] * w[0] + s * w[2];
+    R[4] = c + k * w[1] * w[1];
+    R[5] = k * w[1] * w[2] - s * w[0];
+    R[6] = k * w[2] * w[0] - s * w[1];
+    R[7] = k * w[2] * w[1] + s * w[0];
+    R[8] = c + k * w[2] * w[2];
+  } else {
+    R[0] = T(1);
+    R[1] = -r[2];
+    R[2] = r[1];
+    R[3] = r[2];
+    R[4] = T(1);
+    R[5] = -r[0];
+    R[6] = -r[1];
+    R[7] = r[0];
+    R[8] = T(1);
+  }
 }
 
 /// Residuals of one circle for equation 3, whitened by σ.
@@ -47,10 +82,12 @@ struct CircleCost {
     }
   }
 
+  /// The predicted features at x = (rvec, t).
   template <class T>
-  bool features(const T* rvec, const T* t, T* out) const {
+  bool features(const T* x, T* out) const {
     T R[9];
-    ceres::AngleAxisToRotationMatrix(rvec, ceres::RowMajorAdapter3x3(R));
+    rotation_matrix(x, R);
+    const T* t = x + 3;
     T H[9];
     for (int i = 0; i < 3; ++i) {
       H[3 * i + 0] = k_[3 * i] * R[0] + k_[3 * i + 1] * R[3] + k_[3 * i + 2] * R[6];
@@ -75,11 +112,10 @@ struct CircleCost {
   }
 
   template <class T>
-  bool operator()(const T* rvec, const T* t, T* r) const {
+  bool residuals(const T* x, T* r) const {
     T f[kN];
-    if (!features(rvec, t, f)) return false;
-    for (int i = 0; i < kN; ++i)
-      r[i] = (f[i] - T(m_[i])) / T(i < 2 ? o_.sigma_center : o_.sigma_axis);
+    if (!features(x, f)) return false;
+    for (int i = 0; i < kN; ++i) r[i] = (f[i] - T(m_[i])) / T(i < 2 ? o_.sigma_center : o_.sigma_axis);
     return true;
   }
 
@@ -88,80 +124,167 @@ struct CircleCost {
   double m_[kN];
 };
 
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
+
+/// The robustified least-squares problem of equation 3 over x = (rvec, t):
+/// cost ½ Σ_c ρ(‖r_c‖²) over the circles' whitened residual blocks r_c, with
+/// the Huber loss ρ of scale δ (ρ(s) = s up to δ², 2δ√s − δ² beyond; none
+/// for δ = 0).
+template <int kN>
+class PoseProblem {
+ public:
+  PoseProblem(const Eigen::Matrix3d& K, std::span<const CircleObservation> obs, double huber)
+      : huber_(huber) {
+    costs_.reserve(obs.size());
+    for (const CircleObservation& o : obs) costs_.emplace_back(K, o);
+  }
+  int residuals() const { return static_cast<int>(costs_.size()) * kN; }
+  const std::vector<CircleCost<kN>>& costs() const { return costs_; }
+
+  /// The cost at x and, with J, the residuals and Jacobian as the loss
+  /// reweights them: √ρ′ r_c and √ρ′ ∂r_c/∂x (ρ″ ≤ 0 for the Huber loss, so
+  /// that this is Triggs' correction whole), with which the Gauss–Newton
+  /// model of the cost is ½‖r + J δ‖². False where a circle has no image.
+  bool evaluate(const Vector6& x, double& cost, Eigen::VectorXd* r, Jacobian* J) const {
+    using Jet = ceres::Jet<double, 6>;
+    cost = 0;
+    Jet xj[6];
+    if (J) {
+      for (int i = 0; i < 6; ++i) xj[i] = Jet(x[i], i);
+      r->resize(residuals());
+      J->resize(residuals(), 6);
+    }
+    for (size_t c = 0; c < costs_.size(); ++c) {
+      double rc[kN];
+      Jet rj[kN];
+      if (J) {
+        if (!costs_[c].residuals(xj, rj)) return false;
+        for (int i = 0; i < kN; ++i) rc[i] = rj[i].a;
+      } else if (!costs_[c].residuals(x.data(), rc)) {
+        return false;
+      }
+      double s = 0;
+      for (int i = 0; i < kN; ++i) s += rc[i] * rc[i];
+      if (!std::isfinite(s)) return false;
+      double rho = s, scale = 1;
+      if (huber_ > 0 && s > huber_ * huber_) {
+        const double root = std::sqrt(s);
+        rho = 2 * huber_ * root - huber_ * huber_;
+        scale = std::sqrt(huber_ / root);
+      }
+      cost += 0.5 * rho;
+      if (!J) continue;
+      for (int i = 0; i < kN; ++i) {
+        const int row = static_cast<int>(c) * kN + i;
+        (*r)[row] = scale * rc[i];
+        J->row(row) = scale * rj[i].v.transpose();
+      }
+    }
+    return true;
+  }
+
+ private:
+  std::vector<CircleCost<kN>> costs_;
+  double huber_;
+};
+
+/// Levenberg–Marquardt (Madsen, Nielsen and Tingleff, "Methods for non-linear
+/// least squares problems", 2004, §3.2): the damped Gauss–Newton step
+/// (JᵀJ + μ diag(JᵀJ)) δ = −Jᵀr, accepted when the cost falls by at least a
+/// thousandth of what the model predicts, the damping then relaxed by
+/// max(⅓, 1 − (2ϱ − 1)³) and otherwise raised by factors 2, 4, 8, …
+/// Returns the iterations (the start and each step tried, as Ceres counts
+/// them), or −1 where the start has no cost.
+template <int kN>
+int levenberg_marquardt(const PoseProblem<kN>& problem, Vector6& x, int max_iterations) {
+  // Far below the noise: a relative cost change of 1e-9 moves the pose by
+  // ~1e-5 of its σ.
+  constexpr double kFunctionTolerance = 1e-9, kGradientTolerance = 1e-12,
+                   kParameterTolerance = 1e-10, kMinRelativeDecrease = 1e-3;
+  double cost = 0;
+  Eigen::VectorXd r;
+  Jacobian J;
+  if (!problem.evaluate(x, cost, &r, &J)) return -1;
+  Matrix6 JtJ = J.transpose() * J;
+  Vector6 g = J.transpose() * r;
+  double mu = 1e-4, raise = 2;
+  int iterations = 1;
+  for (; iterations < max_iterations; ++iterations) {
+    if (g.lpNorm<Eigen::Infinity>() <= kGradientTolerance) break;
+    Matrix6 A = JtJ;
+    for (int i = 0; i < 6; ++i) A(i, i) += mu * std::clamp(JtJ(i, i), 1e-6, 1e32);
+    const Vector6 step = A.ldlt().solve(-g);
+    if (!step.allFinite()) break;
+    if (step.norm() <= kParameterTolerance * (x.norm() + kParameterTolerance)) break;
+    const double predicted = -(g.dot(step) + 0.5 * step.dot(JtJ * step));
+    const Vector6 trial = x + step;
+    double trial_cost = 0;
+    const bool valid = problem.evaluate(trial, trial_cost, nullptr, nullptr);
+    const double ratio = valid && predicted > 0 ? (cost - trial_cost) / predicted : -1;
+    if (ratio < kMinRelativeDecrease) {
+      mu *= raise;
+      raise *= 2;
+      if (mu > 1e32) break;
+      continue;
+    }
+    const bool converged = cost - trial_cost <= kFunctionTolerance * cost;
+    x = trial;
+    if (!problem.evaluate(x, cost, &r, &J)) return -1;  // valid a moment ago
+    JtJ = J.transpose() * J;
+    g = J.transpose() * r;
+    if (converged) {
+      ++iterations;
+      break;
+    }
+    mu = std::max(mu * std::max(1.0 / 3, 1 - std::pow(2 * ratio - 1, 3)), 1e-16);
+    raise = 2;
+  }
+  return iterations;
+}
+
 template <int kN>
 std::optional<PoseResult> solve(const Eigen::Matrix3d& K, std::span<const CircleObservation> obs,
                                 const PadPose& initial, const PoseOptions& options) {
   if (static_cast<int>(obs.size()) * kN < 6) return std::nullopt;
-  double rvec[3] = {initial.rvec.x(), initial.rvec.y(), initial.rvec.z()};
-  double t[3] = {initial.t.x(), initial.t.y(), initial.t.z()};
-  ceres::Problem::Options po;
-  po.enable_fast_removal = false;
-  po.disable_all_safety_checks = true;
-  ceres::Problem problem(po);
-  std::vector<const CircleCost<kN>*> costs;
-  for (const CircleObservation& o : obs) {
-    auto* functor = new CircleCost<kN>(K, o);
-    costs.push_back(functor);
-    auto* cost = new ceres::AutoDiffCostFunction<CircleCost<kN>, kN, 3, 3>(functor);
-    ceres::LossFunction* loss = options.huber > 0 ? new ceres::HuberLoss(options.huber) : nullptr;
-    problem.AddResidualBlock(cost, loss, rvec, t);
-  }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options.max_iterations;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  // Far below the noise: a relative cost change of 1e-9 moves the pose by
-  // ~1e-5 of its σ.
-  so.function_tolerance = 1e-9;
-  so.gradient_tolerance = 1e-12;
-  so.parameter_tolerance = 1e-10;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  if (!summary.IsSolutionUsable() || !std::isfinite(summary.final_cost)) return std::nullopt;
+  const PoseProblem<kN> problem(K, obs, options.huber);
+  Vector6 x;
+  x << initial.rvec, initial.t;
+  const int iterations = levenberg_marquardt(problem, x, options.max_iterations);
+  if (iterations < 0) return std::nullopt;
 
   // Keep the rotation angle in [0, π]: the same rotation, and the covariance
   // below is evaluated at the reported parameters.
-  Eigen::Vector3d rv(rvec[0], rvec[1], rvec[2]);
+  Eigen::Vector3d rv = x.head<3>();
   const double angle = rv.norm();
-  if (angle > M_PI) {
-    rv *= (angle - 2 * M_PI) / angle;
-    for (int i = 0; i < 3; ++i) rvec[i] = rv[i];
-  }
+  if (angle > M_PI) rv *= (angle - 2 * M_PI) / angle;
+  x.head<3>() = rv;
 
   PoseResult result;
   result.pose.rvec = rv;
-  result.pose.t = Eigen::Vector3d(t[0], t[1], t[2]);
-  result.iterations = static_cast<int>(summary.iterations.size());
-  result.residuals = static_cast<int>(obs.size()) * kN;
+  result.pose.t = x.tail<3>();
+  result.iterations = iterations;
+  result.residuals = problem.residuals();
 
-  ceres::Problem::EvaluateOptions eo;
-  eo.apply_loss_function = true;
   double cost = 0;
-  std::vector<double> residuals;
-  ceres::CRSMatrix J;
-  if (!problem.Evaluate(eo, &cost, &residuals, nullptr, &J)) return std::nullopt;
+  Eigen::VectorXd r;
+  Jacobian J;
+  if (!problem.evaluate(x, cost, &r, &J)) return std::nullopt;
   result.cost = cost;
-  Eigen::Matrix<double, 6, 6> JtJ = Eigen::Matrix<double, 6, 6>::Zero();
-  for (int row = 0; row < J.num_rows; ++row) {
-    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
-    for (int k = J.rows[row]; k < J.rows[row + 1]; ++k) g[J.cols[k]] = J.values[k];
-    JtJ += g * g.transpose();
-  }
-  // Parameter blocks are ordered as added: rvec (0..2), t (3..5).
-  const Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(JtJ);
+  const Matrix6 JtJ = J.transpose() * J;
+  const Eigen::FullPivLU<Matrix6> lu(JtJ);
   if (!lu.isInvertible()) return std::nullopt;
   result.covariance = lu.inverse();
   result.covariance = 0.5 * (result.covariance + result.covariance.transpose());
 
   double sum_px = 0, sum_w = 0;
-  for (const CircleCost<kN>* c : costs) {
+  for (const CircleCost<kN>& c : problem.costs()) {
     double f[kN];
-    if (!c->features(rvec, t, f)) return std::nullopt;
+    if (!c.features(x.data(), f)) return std::nullopt;
     for (int i = 0; i < kN; ++i) {
-      const double d = f[i] - c->m_[i];
-      const double s = i < 2 ? c->o_.sigma_center : c->o_.sigma_axis;
+      const double d = f[i] - c.m_[i];
+      const double s = i < 2 ? c.o_.sigma_center : c.o_.sigma_axis;
       sum_px += d * d;
       sum_w += d * d / (s * s);
     }

@@ -7,8 +7,9 @@
 /// K, the plane maps to the ideal (undistorted) image by H = K [r₁ r₂ t], and
 /// the circle to the ellipse C_i = H⁻ᵀ C_p H⁻¹ (equation 2). The features of
 /// C_i (its centre, semi-axes or shape matrix) are compared with those fitted
-/// to the undistorted contour points; Levenberg–Marquardt (Ceres) minimises the
-/// σ-weighted squared differences (equation 3) over (rvec, t).
+/// to the undistorted contour points; Levenberg–Marquardt minimises the
+/// σ-weighted squared differences (equation 3) over (rvec, t), with Ceres'
+/// automatic derivatives (jets).
 ///
 /// The coarse pose: each circle's distance from the camera is f r / l_a (the
 /// semi-major axis is not foreshortened), along the ray through its ellipse's
@@ -63,7 +64,7 @@ struct PoseResult {
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   double rms_px = 0;        ///< RMS of the residuals in pixels
   double rms_whitened = 0;  ///< RMS of the σ-weighted residuals (≈ 1 when σ is right)
-  double cost = 0;          ///< Ceres' final cost, ½ Σ ρ(r²)
+  double cost = 0;          ///< the final cost, ½ Σ ρ(r²) over the circles' whitened residuals
   int residuals = 0;
   int iterations = 0;
 };
