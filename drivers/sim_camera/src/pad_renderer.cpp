@@ -267,7 +267,8 @@ void PadRenderer::DiscGrid::build(const std::vector<Disc>& all, float half, int 
         const Disc& d = all[k];
         const double qx = std::clamp(static_cast<double>(d.cx), x0, x0 + cell);
         const double qy = std::clamp(static_cast<double>(d.cy), y0, y0 + cell);
-        if (std::hypot(qx - d.cx, qy - d.cy) < d.r + 1.01 * cell)
+        const double ex = qx - d.cx, ey = qy - d.cy, reach = d.r + 1.01 * cell;
+        if (ex * ex + ey * ey < reach * reach)
           discs.push_back(static_cast<uint16_t>(k));
       }
       const size_t c = static_cast<size_t>(j) * n + i;
@@ -280,9 +281,11 @@ void PadRenderer::DiscGrid::build(const std::vector<Disc>& all, float half, int 
                      hi_y = y0 + 2.0 * cell;
         const double far_x = std::max(std::abs(lo_x - d.cx), std::abs(hi_x - d.cx));
         const double far_y = std::max(std::abs(lo_y - d.cy), std::abs(hi_y - d.cy));
-        const double near = std::hypot(std::clamp(static_cast<double>(d.cx), lo_x, hi_x) - d.cx,
-                                       std::clamp(static_cast<double>(d.cy), lo_y, hi_y) - d.cy);
-        if (std::hypot(far_x, far_y) < 0.999 * d.r && (d.ri == 0 || near > 1.001 * d.ri))
+        const double nx = std::clamp(static_cast<double>(d.cx), lo_x, hi_x) - d.cx,
+                     ny = std::clamp(static_cast<double>(d.cy), lo_y, hi_y) - d.cy;
+        const double near = std::sqrt(nx * nx + ny * ny);
+        if (std::sqrt(far_x * far_x + far_y * far_y) < 0.999 * d.r &&
+            (d.ri == 0 || near > 1.001 * d.ri))
           state[c] = kBlack;
       }
     }
@@ -601,7 +604,7 @@ void PadRenderer::classify_tiles(const std::vector<Eigen::Vector3f>& corner, int
       bool few = true, black = false;
       for (uint32_t n = grid->start[cell]; n < grid->start[cell + 1] && few; ++n) {
         const Disc& d = discs_[grid->discs[n]];
-        const float dist = std::hypot(c.x() - d.cx, c.y() - d.cy);
+        const float ex = c.x() - d.cx, ey = c.y() - d.cy, dist = std::sqrt(ex * ex + ey * ey);
         if (std::abs(dist - d.r) > reach && (d.ri == 0 || std::abs(dist - d.ri) > reach))
           black = black || (dist < d.r && dist > d.ri);
         else if (list.count < std::size(list.disc))

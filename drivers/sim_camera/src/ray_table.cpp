@@ -18,9 +18,15 @@ RayTable::RayTable(const landing::CameraModel& camera)
   y_.assign(size, 0.0f);
   length_.assign(size, 0.0f);
   for (int v = -1; v <= height_; ++v) {
+    // Newton from the left neighbour's ray, moved as the distorted point moves.
+    Eigen::Vector2d last_x(NAN, NAN), last_distorted(NAN, NAN);
     for (int u = -1; u <= width_; ++u) {
       const Eigen::Vector2d distorted = camera.to_normalized(Eigen::Vector2d(u, v));
-      Eigen::Vector2d x = camera.undistort(distorted);
+      const Eigen::Vector2d start =
+          last_x.allFinite() ? Eigen::Vector2d(last_x + (distorted - last_distorted)) : distorted;
+      Eigen::Vector2d x = camera.undistort(distorted, start);
+      last_x = x;
+      last_distorted = distorted;
       // Newton may fail far outside a lens's calibrated field: mark such pixels.
       if (!x.allFinite() || (camera.distort(x) - distorted).norm() > 1e-9) {
         x.setConstant(std::nan(""));

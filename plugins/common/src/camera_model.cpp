@@ -102,17 +102,22 @@ Eigen::Vector2d CameraModel::distort(const Eigen::Vector2d& n) const {
   return {x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x), y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y};
 }
 
-Eigen::Vector2d CameraModel::undistort(const Eigen::Vector2d& d) const {
+Eigen::Vector2d CameraModel::undistort(const Eigen::Vector2d& d,
+                                       const Eigen::Vector2d& start) const {
   if (!has_distortion()) return d;
-  Eigen::Vector2d x = d;
+  Eigen::Vector2d x = start;
   for (int i = 0; i < 30; ++i) {
     Eigen::Vector2d r = distort(x) - d;
     if (r.squaredNorm() < 1e-26) break;
-    // Jacobian by central differences: the model is a smooth polynomial.
-    const double h = 1e-7;
+    // The model's Jacobian, differentiated by hand.
+    const auto& [k1, k2, p1, p2, k3] = dist_;
+    const double u = x.x(), v = x.y(), r2 = u * u + v * v;
+    const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const double slope = k1 + r2 * (2 * k2 + 3 * r2 * k3);  // ∂radial/∂(r²)
+    const double cross = 2 * slope * u * v + 2 * p1 * u + 2 * p2 * v;
     Eigen::Matrix2d J;
-    J.col(0) = (distort(x + Eigen::Vector2d(h, 0)) - distort(x - Eigen::Vector2d(h, 0))) / (2 * h);
-    J.col(1) = (distort(x + Eigen::Vector2d(0, h)) - distort(x - Eigen::Vector2d(0, h))) / (2 * h);
+    J << radial + 2 * slope * u * u + 2 * p1 * v + 6 * p2 * u, cross,
+        cross, radial + 2 * slope * v * v + 6 * p1 * v + 2 * p2 * u;
     x -= J.partialPivLu().solve(r);
   }
   return x;

@@ -36,7 +36,12 @@ class CameraModel {
   Eigen::Vector2d distort(const Eigen::Vector2d& normalized) const;
   /// The inverse of distort(), by Newton iteration (converges to 1e-12 for
   /// calibrated lenses within their field of view).
-  Eigen::Vector2d undistort(const Eigen::Vector2d& distorted_normalized) const;
+  Eigen::Vector2d undistort(const Eigen::Vector2d& distorted_normalized) const {
+    return undistort(distorted_normalized, distorted_normalized);
+  }
+  /// The same from `start`, a guess of the result (a neighbour's, say: fewer iterations).
+  Eigen::Vector2d undistort(const Eigen::Vector2d& distorted_normalized,
+                            const Eigen::Vector2d& start) const;
 
   /// Pixel of a point in the camera frame; nullopt behind the camera.
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& p_c) const;
