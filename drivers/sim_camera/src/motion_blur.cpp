@@ -122,8 +122,9 @@ struct SmearKernel {
 
 /// dst over the rectangle [x0, x1) × [y0, y1) from src smeared along `streak`
 /// (the whole of src readable, edges clamped).
-void smear(const float* src, float* dst, int width, int height, int x0, int x1, int y0, int y1,
-           const Eigen::Vector2d& streak, SmearKernel& kernel) {
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void smear(
+    const float* src, float* dst, int width, int height, int x0, int x1, int y0, int y1,
+    const Eigen::Vector2d& streak, SmearKernel& kernel) {
   const double length = streak.norm();
   if (!(length >= 0.1)) {
     for (int y = y0; y < y1; ++y)
