@@ -122,6 +122,28 @@ void BM_RenderStreak(benchmark::State& state) {
   for (auto _ : state) frame(renderer, mid, nullptr, plan);
 }
 
+/// The smear alone, as in wind (the vehicle rocking): a rendered frame
+/// streaked over 32 × 32 tiles by a motion that turns about the image centre
+/// and grows from 2 to 6 px across it.
+void BM_Streaks(benchmark::State& state) {
+  const PadRenderer renderer(camera_of_size(384, 288), default_pad(), Scene{});
+  const std::vector<float> still = renderer.render(CameraPose::looking_at({0, -3.0, 5.2}, {0, 0, 0}));
+  ExposurePlan plan;
+  plan.tiles = 32;
+  for (int j = 0; j < plan.tiles; ++j)
+    for (int i = 0; i < plan.tiles; ++i) {
+      const double x = (i + 0.5) / plan.tiles - 0.5, y = (j + 0.5) / plan.tiles - 0.5;
+      plan.streaks.emplace_back(2 + 8 * std::abs(y), 1 - 8 * x);
+    }
+  std::vector<float> image, scratch;
+  for (auto _ : state) {
+    image = still;
+    blur_streaks(image, 384, 288, plan, scratch);
+    benchmark::DoNotOptimize(image.data());
+    benchmark::ClobberMemory();
+  }
+}
+
 /// A landing's frames in the main job's proportions: the camera (0.5 m under
 /// the body) from 15 m out and 8 m up straight in to 5 m over the pad (half of
 /// the frames), then down to 0.8 m (the other half), looking at the pad
@@ -166,6 +188,7 @@ int main(int argc, char** argv) {
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_RenderStreak/384x288", BM_RenderStreak)
       ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_Streaks/384x288", BM_Streaks)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_RenderLanding/384x288", BM_RenderLanding)
       ->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <utility>
 
@@ -109,6 +110,11 @@ ExposurePlan plan_exposure(const std::function<CameraPose(double)>& pose_at,
 
 namespace {
 
+/// n floats side by side (GCC's vector extension: one register where the
+/// target has one that wide, else several).
+template <int n>
+using Floats __attribute__((vector_size(n * sizeof(float)))) = float;
+
 /// A streak's kernel: its weights on a square of integer offsets, and those
 /// that are not zero as a list. Reused from tile to tile.
 struct SmearKernel {
@@ -118,11 +124,12 @@ struct SmearKernel {
   };
   std::vector<double> dense;
   std::vector<Tap> taps;
+  std::vector<const float*> rows;  // each tap's source row, for the row at hand
 };
 
 /// dst over the rectangle [x0, x1) × [y0, y1) from src smeared along `streak`
 /// (the whole of src readable, edges clamped).
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void smear(
+__attribute__((flatten, target_clones("arch=x86-64-v4", "avx2", "default"))) void smear(
     const float* src, float* dst, int width, int height, int x0, int x1, int y0, int y1,
     const Eigen::Vector2d& streak, SmearKernel& kernel) {
   const double length = streak.norm();
@@ -155,23 +162,68 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void smear(
   kernel.taps.clear();
   for (int oy = -reach; oy <= reach; ++oy)
     for (int ox = -reach; ox <= reach; ++ox) {
-      const float w = static_cast<float>(dense[(oy + reach) * side + ox + reach] / taps);
+      const double sum = dense[(oy + reach) * side + ox + reach];
+      if (!(sum > 0)) continue;
+      const float w = static_cast<float>(sum / taps);
       if (w > 0) kernel.taps.push_back({ox, oy, w});
     }
-  for (int y = y0; y < y1; ++y) {
-    float* d = dst + static_cast<size_t>(y) * width;
-    std::fill(d + x0, d + x1, 0.0f);
-    for (const SmearKernel::Tap& t : kernel.taps) {
-      // Columns whose source x + ox lies inside the image, then the clamped edges.
-      const int lo = std::clamp(-t.ox, x0, x1), hi = std::clamp(width - t.ox, lo, x1);
-      const float* s = src + static_cast<size_t>(std::clamp(y + t.oy, 0, height - 1)) * width;
-      const float w = t.w;
-      for (int x = x0; x < lo; ++x) d[x] += w * s[0];
-      const float* shifted = s + t.ox;
-      for (int x = lo; x < hi; ++x) d[x] += w * shifted[x];
-      for (int x = hi; x < x1; ++x) d[x] += w * s[width - 1];
-    }
+  // Columns whose sources x + ox lie inside the image for every tap: there,
+  // blocks of pixels sum all their taps in registers; at the image's edges the
+  // sources are clamped. The same sums in the same order either way.
+  int lo = x0, room = width;  // room: x + ox < width for every tap where x < room
+  for (const SmearKernel::Tap& t : kernel.taps) {
+    lo = std::max(lo, -t.ox);
+    room = std::min(room, width - t.ox);
   }
+  const int hi = std::max(std::min(x1, room), lo);
+  // Rows a few at a time: their sums are independent, so that each tap's
+  // additions need not wait for the tap before.
+  const size_t n = kernel.taps.size();
+  std::vector<const float*>& rows = kernel.rows;  // each row's source row, tap by tap
+  rows.resize(3 * n);
+  const auto group = [&]<int kRows>(int y) {
+    for (int r = 0; r < kRows; ++r)
+      for (size_t k = 0; k < n; ++k)
+        rows[r * n + k] =
+            src + static_cast<size_t>(std::clamp(y + r + kernel.taps[k].oy, 0, height - 1)) * width;
+    const auto clamped = [&](int x) {
+      for (int r = 0; r < kRows; ++r) {
+        float sum = 0;
+        for (size_t k = 0; k < n; ++k)
+          sum += kernel.taps[k].w * rows[r * n + k][std::clamp(x + kernel.taps[k].ox, 0, width - 1)];
+        dst[static_cast<size_t>(y + r) * width + x] = sum;
+      }
+    };
+    // m pixels at a time, every tap's; `stored` of them kept.
+    const auto block = [&]<int m>(int x, int stored) {
+      Floats<m> sum[kRows] = {};
+      for (size_t k = 0; k < n; ++k) {
+        const int ox = kernel.taps[k].ox;
+        const float w = kernel.taps[k].w;
+        for (int r = 0; r < kRows; ++r) {
+          Floats<m> v;
+          std::memcpy(&v, rows[r * n + k] + x + ox, sizeof v);
+          sum[r] += w * v;
+        }
+      }
+      for (int r = 0; r < kRows; ++r)
+        std::memcpy(dst + static_cast<size_t>(y + r) * width + x, &sum[r],
+                    static_cast<size_t>(stored) * sizeof(float));
+    };
+    for (int x = x0; x < lo; ++x) clamped(x);
+    // Blocks of 16 where the rows have room for 16 from every tap (the last
+    // may reach beyond the span: computed, not stored), then of 8 and 4, then
+    // one by one.
+    int x = lo;
+    for (; x < hi && x + 16 <= room; x += 16) block.template operator()<16>(x, std::min(16, hi - x));
+    x = std::min(x, hi);
+    for (; x + 8 <= hi; x += 8) block.template operator()<8>(x, 8);
+    for (; x + 4 <= hi; x += 4) block.template operator()<4>(x, 4);
+    for (; x < x1; ++x) clamped(x);
+  };
+  int y = y0;
+  for (; y + 3 <= y1; y += 3) group.template operator()<3>(y);
+  for (; y < y1; ++y) group.template operator()<1>(y);
 }
 
 }  // namespace
