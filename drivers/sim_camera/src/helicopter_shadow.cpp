@@ -171,6 +171,7 @@ float ShadowCaster::fraction(float x, float y, float footprint, uint32_t parts) 
     const float margin = (dn - 1.0f) * a_eff;
     const float soft = std::max(p.lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
     hidden = std::max(hidden, std::clamp((soft - margin) / (2 * soft), 0.0f, 1.0f));
+    if (hidden >= 1) return 1;  // no other part can hide more
   }
   for (const PlacedCapsule& c : capsules_) {
     const bool skip = !(parts & bit) || !c.box.contains(x, y);
