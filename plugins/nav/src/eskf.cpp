@@ -15,8 +15,6 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 
 namespace {
 
-bool finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
-
 /// ψ with (I + [ψ]×) ≈ R, for a rotation R close to identity.
 Eigen::Vector3d small_rotation(const Eigen::Quaterniond& q) {
   Eigen::AngleAxisd aa(q.normalized());
@@ -48,18 +46,22 @@ void Eskf::propagate(InsState& x, Matrix12& P, const Eigen::Vector3d& gyro, cons
   A.block<3, 3>(3, 9) = -C;
   A.block<3, 3>(6, 6) = -skew(w_ie);
   A.block<3, 3>(9, 9) = -beta_ * Eigen::Matrix3d::Identity();
-  Matrix12 Qc = Matrix12::Zero();
-  Qc.block<3, 3>(3, 3).diagonal().setConstant(options_.accel_noise * options_.accel_noise);
-  Qc.block<3, 3>(6, 6).diagonal().setConstant(options_.gyro_noise * options_.gyro_noise);
-  Qc.block<3, 3>(9, 9).diagonal().setConstant(2 * beta_ * options_.accel_bias_sigma * options_.accel_bias_sigma);
+  // Qc is diagonal. The products are 12 × 12: coefficient by coefficient
+  // (lazyProduct), which at this size costs less than Eigen's blocked kernel.
+  Vector12 q = Vector12::Zero();
+  q.segment<3>(3).setConstant(options_.accel_noise * options_.accel_noise);
+  q.segment<3>(6).setConstant(options_.gyro_noise * options_.gyro_noise);
+  q.segment<3>(9).setConstant(2 * beta_ * options_.accel_bias_sigma * options_.accel_bias_sigma);
   const Matrix12 Adt = A * dt;
-  const Matrix12 Phi = Matrix12::Identity() + Adt + 0.5 * Adt * Adt;
+  const Matrix12 Phi = Matrix12::Identity() + Adt + 0.5 * Adt.lazyProduct(Adt);
   // Discrete process noise to third order in dt, so that position picks up the
   // integrated velocity noise (σ² dt³ / 3).
-  const Matrix12 AQ = A * Qc;
-  const Matrix12 Qd = Qc * dt + (AQ + AQ.transpose()) * (dt * dt / 2) + A * Qc * A.transpose() * (dt * dt * dt / 3);
+  const Matrix12 AQ = A * q.asDiagonal();
+  const Matrix12 Qd = Matrix12(q.asDiagonal()) * dt + (AQ + AQ.transpose()) * (dt * dt / 2) +
+                      AQ.lazyProduct(A.transpose()) * (dt * dt * dt / 3);
   ins_.propagate(x, gyro, accel, dt);
-  P = Phi * P * Phi.transpose() + Qd;
+  const Matrix12 PhiP = Phi.lazyProduct(P);
+  P = PhiP.lazyProduct(Phi.transpose()) + Qd;
   P = 0.5 * (P + P.transpose());
 }
 
@@ -103,8 +105,8 @@ void Eskf::initialise(InsState& x, Matrix12& P, const VisionFix& fix) const {
 }
 
 Eskf::Outcome Eskf::update(const VisionFix& fix) {
-  if (!std::isfinite(fix.t) || !fix.p_n.allFinite() || !finite(fix.cov_p) ||
-      (fix.q_n_b && (!fix.q_n_b->coeffs().allFinite() || !finite(fix.cov_att))))
+  if (!std::isfinite(fix.t) || !fix.p_n.allFinite() || !fix.cov_p.allFinite() ||
+      (fix.q_n_b && (!fix.q_n_b->coeffs().allFinite() || !fix.cov_att.allFinite())))
     return Outcome::kInvalid;
   if (!size_) return Outcome::kNoImu;
   const double t_m = options_.delay_compensation ? std::min(fix.t, time()) : time();
@@ -127,9 +129,12 @@ Eskf::Outcome Eskf::update(const VisionFix& fix) {
   } else {
     const bool with_attitude = options_.fuse_attitude && fix.q_n_b.has_value();
     const int m = with_attitude ? 6 : 3;
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, 12);
-    Eigen::VectorXd y(m);
-    Eigen::MatrixXd R = Eigen::MatrixXd::Zero(m, m);
+    // Three or six rows: sized at run time, stored in place (no allocation).
+    using Rows = Eigen::Matrix<double, Eigen::Dynamic, 12, 0, 6, 12>;
+    using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+    Rows H = Rows::Zero(m, 12);
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> y(m);
+    Square R = Square::Zero(m, m);
     H.block<3, 3>(0, 0).setIdentity();
     y.head<3>() = fix.p_n - x.r;
     R.block<3, 3>(0, 0) = fix.cov_p + Eigen::Matrix3d::Identity() * options_.min_sigma_p * options_.min_sigma_p;
@@ -138,8 +143,8 @@ Eskf::Outcome Eskf::update(const VisionFix& fix) {
       y.tail<3>() = small_rotation(*fix.q_n_b * x.q.conjugate());
       R.block<3, 3>(3, 3) = fix.cov_att + Eigen::Matrix3d::Identity() * options_.min_sigma_att * options_.min_sigma_att;
     }
-    const Eigen::MatrixXd S = H * P * H.transpose() + R;
-    Eigen::LLT<Eigen::MatrixXd> llt(S);
+    const Square S = H * P * H.transpose() + R;
+    Eigen::LLT<Square> llt(S);
     if (llt.info() != Eigen::Success) return Outcome::kInvalid;
     last_nis_ = y.dot(llt.solve(y));
     const double nis_position = y.head<3>().dot(S.block<3, 3>(0, 0).llt().solve(y.head<3>()));
@@ -156,7 +161,8 @@ Eskf::Outcome Eskf::update(const VisionFix& fix) {
       ++rejected_;
       return Outcome::kRejected;
     }
-    const Eigen::MatrixXd K = P * H.transpose() * llt.solve(Eigen::MatrixXd::Identity(m, m));
+    const Eigen::Matrix<double, 12, Eigen::Dynamic, 0, 12, 6> K =
+        P * H.transpose() * llt.solve(Square::Identity(m, m));
     const Vector12 dx = K * y;
     const Matrix12 IKH = Matrix12::Identity() - K * H;
     P = IKH * P * IKH.transpose() + K * R * K.transpose();  // Joseph form
