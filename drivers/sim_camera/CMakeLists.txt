@@ -25,4 +25,4 @@ alight_add_plugin(sim_camera SOURCES src/camera_stage.cpp src/commands.cpp
 # for AVX2 and AVX-512 and chosen at load time (target_clones); without
 # contraction into fused multiply-adds, every variant renders the same frames
 # to the last bit, on any x86-64.
-target_compile_options(sim_camera_render PRIVATE -fno-math-errno -ffp-contract=off)
+target_compile_options(sim_camera_render PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)

@@ -155,33 +155,99 @@ bool ShadowCaster::lights_all(uint32_t part, const Eigen::Vector2f& centre, floa
   return clearance > radius + soft;
 }
 
+// How much of the sun one part hides at ground point (x, y), branch-free (the
+// row version vectorises over pixels, and the point version gives the same bits).
+
+inline float ShadowCaster::ellipsoid_hidden(const PlacedEllipsoid& e, float x, float y,
+                                            float footprint) {
+  // The sun ray's closest approach to the centre, in unit-sphere coordinates.
+  const float px = x - e.c.x(), py = y - e.c.y(), pz = -e.c.z();
+  const Eigen::Matrix3f& M = e.M;
+  const float ox = M(0, 0) * px + M(0, 1) * py + M(0, 2) * pz;
+  const float oy = M(1, 0) * px + M(1, 1) * py + M(1, 2) * pz;
+  const float oz = M(2, 0) * px + M(2, 1) * py + M(2, 2) * pz;
+  const float lambda = -(ox * e.dq.x() + oy * e.dq.y() + oz * e.dq.z()) / e.dq2;
+  const float qx = ox + lambda * e.dq.x(), qy = oy + lambda * e.dq.y(), qz = oz + lambda * e.dq.z();
+  const float dn = std::sqrt(qx * qx + qy * qy + qz * qz);
+  // Metric distance outside the surface, along the closest approach.
+  const float ax = e.A.x() * qx, ay = e.A.y() * qy, az = e.A.z() * qz;
+  const float a_along = std::sqrt(ax * ax + ay * ay + az * az) / dn;
+  const float min_axis = e.min_axis;
+  const float a_eff = dn > 1e-6f ? a_along : min_axis;
+  const float margin = (dn - 1.0f) * a_eff;
+  const float soft = std::max(lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
+  const float hidden = std::clamp((soft - margin) / (2 * soft), 0.0f, 1.0f);
+  // No shadow where the body is not between the ground and the sun.
+  return lambda > 0 ? hidden : 0.0f;
+}
+
+inline float ShadowCaster::capsule_hidden(const PlacedCapsule& c, const Eigen::Vector3f& sun,
+                                          float x, float y, float footprint) {
+  // Closest points of the sun ray P + λ s (λ ≥ 0) and the segment a + μ v (μ ∈ [0, 1]).
+  const float wx = x - c.a.x(), wy = y - c.a.y(), wz = -c.a.z();
+  const float d = sun.x() * wx + sun.y() * wy + sun.z() * wz;
+  const float e = c.v.x() * wx + c.v.y() * wy + c.v.z() * wz;
+  const float denom = c.vv - c.uv * c.uv;
+  const float mu_ray = std::clamp(denom > 1e-9f ? (e - c.uv * d) / denom : 0.0f, 0.0f, 1.0f);
+  const float lambda_ray = mu_ray * c.uv - d;
+  const bool behind = lambda_ray < 0;  // then the ground point itself is closest
+  const float lambda = behind ? 0.0f : lambda_ray;
+  const float mu = behind ? std::clamp(e / c.vv, 0.0f, 1.0f) : mu_ray;
+  const float rx = wx + lambda * sun.x() - mu * c.v.x(), ry = wy + lambda * sun.y() - mu * c.v.y(),
+              rz = wz + lambda * sun.z() - mu * c.v.z();
+  const float distance = std::sqrt(rx * rx + ry * ry + rz * rz);
+  const float soft = std::max(lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
+  return std::clamp((c.radius + soft - distance) / (2 * soft), 0.0f, 1.0f);
+}
+
 float ShadowCaster::fraction(float x, float y, float footprint, uint32_t parts) const {
-  const Eigen::Vector3f P(x, y, 0);
   float hidden = 0;
   uint32_t bit = 1;
   for (const PlacedEllipsoid& e : ellipsoids_) {
     const bool skip = !(parts & bit) || !e.box.contains(x, y);
     bit <<= 1;
     if (skip) continue;
-    const EllipsoidPass p = pass(e, P);
-    if (p.lambda <= 0) continue;  // the body is not between the ground and the sun
-    const float dn = p.q.norm();
-    // Metric distance outside the surface, along the closest approach.
-    const float a_eff = dn > 1e-6f ? e.A.cwiseProduct(p.q).norm() / dn : e.min_axis;
-    const float margin = (dn - 1.0f) * a_eff;
-    const float soft = std::max(p.lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
-    hidden = std::max(hidden, std::clamp((soft - margin) / (2 * soft), 0.0f, 1.0f));
+    hidden = std::max(hidden, ellipsoid_hidden(e, x, y, footprint));
     if (hidden >= 1) return 1;  // no other part can hide more
   }
   for (const PlacedCapsule& c : capsules_) {
     const bool skip = !(parts & bit) || !c.box.contains(x, y);
     bit <<= 1;
     if (skip) continue;
-    const CapsulePass p = pass(c, P);
-    const float soft = std::max(p.lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
-    hidden = std::max(hidden, std::clamp((c.radius + soft - p.distance) / (2 * soft), 0.0f, 1.0f));
+    hidden = std::max(hidden, capsule_hidden(c, sun_, x, y, footprint));
   }
   return hidden;
+}
+
+__attribute__((flatten, target_clones("arch=x86-64-v4", "avx2", "default"))) void
+ShadowCaster::fraction_row(const float* __restrict x, const float* __restrict y,
+                           const float* __restrict footprint, int n, uint32_t parts,
+                           float* __restrict hidden) const {
+  // Part by part over kRow pixels at once (padded; the padding's values unused).
+  float X[kRow] = {}, Y[kRow] = {}, F[kRow] = {}, H[kRow] = {};
+  for (int u = 0; u < n; ++u) {
+    X[u] = x[u];
+    Y[u] = y[u];
+    F[u] = footprint[u];
+  }
+  uint32_t bit = 1;
+  for (const PlacedEllipsoid& e : ellipsoids_) {
+    if (parts & bit)
+      for (int u = 0; u < kRow; ++u) {
+        const float h = ellipsoid_hidden(e, X[u], Y[u], F[u]);
+        H[u] = std::max(H[u], e.box.holds(X[u], Y[u]) ? h : 0.0f);
+      }
+    bit <<= 1;
+  }
+  for (const PlacedCapsule& c : capsules_) {
+    if (parts & bit)
+      for (int u = 0; u < kRow; ++u) {
+        const float h = capsule_hidden(c, sun_, X[u], Y[u], F[u]);
+        H[u] = std::max(H[u], c.box.holds(X[u], Y[u]) ? h : 0.0f);
+      }
+    bit <<= 1;
+  }
+  for (int u = 0; u < n; ++u) hidden[u] = H[u];
 }
 
 }  // namespace sim_camera

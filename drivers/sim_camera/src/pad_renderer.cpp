@@ -500,12 +500,13 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
           for (int u = begin; u < end; ++u) irradiance[u] -= sun_part;
           continue;
         }
-        for (int u = begin; u < end; ++u) {
-          if (!(down[u] < -kMinDownward)) continue;
-          const float X = ground_x[u], Y = ground_y[u];
-          if (shadow->may_shadow(X, Y))
-            irradiance[u] -= sun_part * shadow->fraction(X, Y, footprint[u], parts[i]);
-        }
+        float hidden[ShadowCaster::kRow];
+        static_assert(ShadowCaster::kRow >= kTile);
+        shadow->fraction_row(ground_x + begin, ground_y + begin, footprint + begin, end - begin,
+                             parts[i], hidden);
+        for (int u = begin; u < end; ++u)
+          if (down[u] < -kMinDownward && shadow->may_shadow(ground_x[u], ground_y[u]))
+            irradiance[u] -= sun_part * hidden[u - begin];
       }
     }
     shade_row<kAccumulate>(rho, irradiance, W, out + static_cast<size_t>(v) * W);

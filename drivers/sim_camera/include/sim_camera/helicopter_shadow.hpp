@@ -52,6 +52,10 @@ class ShadowCaster {
   float fraction(float x, float y, float footprint) const { return fraction(x, y, footprint, kAll); }
   /// The same from the parts in `parts` alone (bit i: part i, ellipsoids first).
   float fraction(float x, float y, float footprint, uint32_t parts) const;
+  /// fraction() for n ≤ kRow ground points at once (vectorised), into `hidden`.
+  void fraction_row(const float* x, const float* y, const float* footprint, int n, uint32_t parts,
+                    float* hidden) const;
+  static constexpr int kRow = 8;
   /// The parts whose shadows may reach into the ground rectangle [m].
   uint32_t parts_near(float lo_x, float hi_x, float lo_y, float hi_y) const;
   /// Whether one part (a single bit) hides the whole sun at every point of the
@@ -74,6 +78,10 @@ class ShadowCaster {
     float lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
     bool contains(float x, float y) const {
       return x >= lo_x && x <= hi_x && y >= lo_y && y <= hi_y;
+    }
+    /// contains() without branches.
+    bool holds(float x, float y) const {
+      return (x >= lo_x) & (x <= hi_x) & (y >= lo_y) & (y <= hi_y);
     }
   };
   struct PlacedEllipsoid {
@@ -101,6 +109,10 @@ class ShadowCaster {
     float lambda, distance;
   };
   static EllipsoidPass pass(const PlacedEllipsoid& e, const Eigen::Vector3f& P);
+  /// The hidden fraction of the sun at ground point (x, y) from one part.
+  static float ellipsoid_hidden(const PlacedEllipsoid& e, float x, float y, float footprint);
+  static float capsule_hidden(const PlacedCapsule& c, const Eigen::Vector3f& sun, float x, float y,
+                              float footprint);
   CapsulePass pass(const PlacedCapsule& c, const Eigen::Vector3f& P) const;
 
   Eigen::Vector3f sun_;
