@@ -8,4 +8,11 @@ target_link_libraries(dds_tests PRIVATE alight_framework_internal alight_ground_
 add_dependencies(dds_tests alight alight-ground alight_plugin_testkit alight_plugin_testkit_codecs alight_plugin_landing_taps)
 # One DDS test at a time: each takes a domain of its own, but their taps and
 # ground tools on one machine then never meet, whatever the domain numbers.
-gtest_discover_tests(dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK dds)
+# The two that compare a realtime run's timing or sample counts with another's
+# run with nothing else beside them: with the sim tests on the other core, the
+# machine's noise alone moved a deadline-miss count by four (2026-12-16).
+set(dds_timed "DdsTaps.AStalledSubscriberChangesNoOnboardTiming:DdsTaps.RecordThenReplay*")
+gtest_discover_tests(dds_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${dds_timed}"
+                     PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK dds)
+gtest_discover_tests(dds_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${dds_timed}"
+                     PROPERTIES LABELS dds TIMEOUT 120 RUN_SERIAL TRUE)
