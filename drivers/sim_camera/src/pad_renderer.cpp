@@ -295,15 +295,21 @@ inline bool PadRenderer::one_colour(float X, float Y, float w, const uint16_t* l
                                     float base, float& rho) const {
   // Pixels well inside or outside every shape need no footprint.
   if (std::abs(X) > half_ - w || std::abs(Y) > half_ - w) return false;
+  // Distances compared squared (no square root): within the footprint of
+  // the edge, r − w < dist < r + w, the pixel needs its coverage.
   float black = base;
   for (size_t n = 0; n < count; ++n) {
     const Disc& d = discs_[list[n]];
     const float ex = X - d.cx, ey = Y - d.cy, d2 = ex * ex + ey * ey;
     const float reach = d.r + w;
     if (d2 >= reach * reach) continue;
-    const float dist = std::sqrt(d2);
-    if (dist > d.r - w || (d.ri > 0 && std::abs(dist - d.ri) < w)) return false;
-    if (dist >= d.ri) black += 1;
+    const float inside = d.r - w;
+    if (inside < 0 || d2 > inside * inside) return false;
+    if (d.ri > 0) {
+      const float lo = d.ri - w, hi = d.ri + w;
+      if (d2 < hi * hi && (lo < 0 || d2 > lo * lo)) return false;
+    }
+    if (d2 >= d.ri * d.ri) black += 1;
   }
   rho = white_ + (black_ - white_) * black;
   return true;
