@@ -56,6 +56,23 @@ inline float edge_coverage(float inside_m, float gx, float gy) {
   return box_coverage(inside_m * inv, std::max(ax, ay) * inv, std::min(ax, ay) * inv);
 }
 
+/// edge_coverage() without branches, the same values: for loops that vectorise.
+inline float edge_coverage_flat(float inside_m, float gx, float gy) {
+  const float ax = std::abs(gx), ay = std::abs(gy);
+  const float len = std::sqrt(ax * ax + ay * ay);
+  const float inv = 1.0f / len;
+  // box_coverage(t, p, q), each case computed and the one that holds chosen.
+  const float t = inside_m * inv, p = std::max(ax, ay) * inv, q = std::min(ax, ay) * inv;
+  const float b = 0.5f * (p + q), a = 0.5f * (p - q);
+  const float linear = std::clamp(0.5f + t / p, 0.0f, 1.0f);
+  const float e_in = b - t, e_out = b + t;
+  float c = t > a ? 1.0f - e_in * e_in / (2 * p * q) : e_out * e_out / (2 * p * q);
+  c = q < 1e-4f || (t <= a && t >= -a) ? linear : c;
+  c = t <= -b ? 0.0f : c;
+  c = t >= b ? 1.0f : c;
+  return len > 0 ? c : (inside_m > 0 ? 1.0f : 0.0f);
+}
+
 /// ∂(X, Y)/∂(u, v) of the ground point of a pixel [m/px], column-major: j[0] = ∂X/∂u,
 /// j[1] = ∂Y/∂u, j[2] = ∂X/∂v, j[3] = ∂Y/∂v.
 struct Jacobian {
@@ -315,6 +332,100 @@ inline bool PadRenderer::one_colour(float X, float Y, float w, const uint16_t* l
   return true;
 }
 
+__attribute__((flatten, target_clones("arch=x86-64-v4", "avx2", "default"))) uint32_t
+PadRenderer::near_edges(const PoseConstants& k, int u0, int v, int n, const float* __restrict X,
+                        const float* __restrict Y, const float* __restrict w,
+                        const NearDiscs& near, float* __restrict rho) const {
+  // edge_reflectance() for kTile pixels at once, branch-free (it vectorises),
+  // where every edge near is one of a circle of at least 3 px and the pixel
+  // lies inside the square (no ground in it): the same arithmetic, the same
+  // results. Lanes where that does not hold are left to edge_reflectance().
+  const float* r = k.r;
+  const float* xs = k.rays->x_row(v) + u0;
+  const float* ys = k.rays->y_row(v) + u0;
+  const ptrdiff_t row = k.rays->row_stride();
+  float P[kTile] = {}, Q[kTile] = {}, F[kTile] = {}, out[kTile];
+  int32_t slow[kTile];
+  for (int u = 0; u < n; ++u) {
+    P[u] = X[u];
+    Q[u] = Y[u];
+    F[u] = w[u];
+  }
+  // Each pixel's ray and its neighbours' (lanes beyond n, in a cut tile, repeat the last).
+  float x0[kTile], y0[kTile], xl[kTile], yl[kTile], xr[kTile], yr[kTile], xa[kTile], ya[kTile],
+      xb[kTile], yb[kTile];
+  for (int u = 0; u < kTile; ++u) {
+    const int i = std::min(u, n - 1);
+    x0[u] = xs[i];
+    y0[u] = ys[i];
+    xl[u] = xs[i - 1];
+    yl[u] = ys[i - 1];
+    xr[u] = xs[i + 1];
+    yr[u] = ys[i + 1];
+    xa[u] = xs[i - row];
+    ya[u] = ys[i - row];
+    xb[u] = xs[i + row];
+    yb[u] = ys[i + row];
+  }
+  float j0[kTile], j1[kTile], j2[kTile], j3[kTile], black[kTile];
+  for (int u = 0; u < kTile; ++u) {
+    const float dx = r[0] * x0[u] + r[1] * y0[u] + r[2];
+    const float dy = r[3] * x0[u] + r[4] * y0[u] + r[5];
+    const float dz = r[6] * x0[u] + r[7] * y0[u] + r[8];
+    const float s = -k.cz / dz;
+    const float jxu = 0.5f * (xr[u] - xl[u]), jyu = 0.5f * (yr[u] - yl[u]);
+    const float jxv = 0.5f * (xb[u] - xa[u]), jyv = 0.5f * (yb[u] - ya[u]);
+    const float dux = r[0] * jxu + r[1] * jyu, duy = r[3] * jxu + r[4] * jyu,
+                duz = r[6] * jxu + r[7] * jyu;
+    const float dvx = r[0] * jxv + r[1] * jyv, dvy = r[3] * jxv + r[4] * jyv,
+                dvz = r[6] * jxv + r[7] * jyv;
+    const float inv_dz = 1.0f / dz;
+    j0[u] = s * (dux - dx * duz * inv_dz);
+    j1[u] = s * (duy - dy * duz * inv_dz);
+    j2[u] = s * (dvx - dx * dvz * inv_dz);
+    j3[u] = s * (dvy - dy * dvz * inv_dz);
+    const bool finite = std::isfinite(j0[u]) & std::isfinite(j1[u]) & std::isfinite(j2[u]) &
+                        std::isfinite(j3[u]);
+    slow[u] = !finite | (std::abs(P[u]) > half_ - F[u]) | (std::abs(Q[u]) > half_ - F[u]);
+    black[u] = near.black;
+  }
+  for (int m = 0; m < near.count; ++m) {
+    const Disc& d = discs_[near.disc[m]];
+    const float cx = d.cx, cy = d.cy, R = d.r, Ri = d.ri;
+    const int32_t ring = Ri > 0;
+    for (int u = 0; u < kTile; ++u) {
+      const float ex = P[u] - cx, ey = Q[u] - cy, d2 = ex * ex + ey * ey;
+      const float reach = R + F[u];
+      const int32_t within = d2 < reach * reach;
+      const float dist = std::sqrt(d2);
+      const bool centre = !(dist > 1e-9f);
+      const float nx = centre ? 1.0f : ex / dist, ny = centre ? 0.0f : ey / dist;
+      const float gx = j0[u] * nx + j1[u] * ny, gy = j2[u] * nx + j3[u] * ny;
+      // circle_coverage() of the disc and of its inner disc, where linear.
+      const float outer_edge = edge_coverage_flat(R - dist, gx, gy);
+      const float outer = dist >= R + F[u] ? 0.0f : (dist <= R - F[u] ? 1.0f : outer_edge);
+      const int32_t outer_small = (dist < R + F[u]) & (dist > R - F[u]) & (R < 3 * F[u]);
+      const float inner_edge = edge_coverage_flat(Ri - dist, gx, gy);
+      const float inner = dist >= Ri + F[u] ? 0.0f : (dist <= Ri - F[u] ? 1.0f : inner_edge);
+      const int32_t inner_small = (dist < Ri + F[u]) & (dist > Ri - F[u]) & (Ri < 3 * F[u]);
+      black[u] += within ? outer : 0.0f;
+      black[u] -= (within & ring) ? inner : 0.0f;
+      slow[u] |= within & (outer_small | (ring & inner_small));
+    }
+  }
+  const float white = white_, dark = black_;
+  uint32_t fallback = 0;
+  for (int u = 0; u < kTile; ++u) {
+    const float b = std::clamp(black[u], 0.0f, 1.0f);
+    out[u] = white * std::max(1.0f - b, 0.0f) + dark * b;
+  }
+  for (int u = 0; u < n; ++u) {
+    rho[u] = out[u];
+    fallback |= static_cast<uint32_t>(slow[u] != 0) << u;
+  }
+  return fallback;
+}
+
 float PadRenderer::edge_reflectance(float X, float Y, float w, float dither, const PoseConstants& k,
                                     int u, int v, const uint16_t* list, size_t count,
                                     float base) const {
@@ -405,7 +516,6 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   const float* down = row.down();
   float* rho = row.reflectance();
   float* irradiance = row.irradiance();
-  constexpr int kTile = 8;
   const int tiles_x = (W + kTile - 1) / kTile;
   const std::vector<Eigen::Vector3f> corners = tile_corners(k, kTile);
   std::vector<uint8_t> tile_kind;
@@ -446,11 +556,24 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
     // What each pixel sees: the ground (fetched above), one colour of the pad,
     // the edges of the few discs near a tile, or else whatever the grids say.
     const auto near_tile = [&](int begin, int end, const NearDiscs& near) {
+      uint32_t edges = 0;
+      for (int u = begin; u < end; ++u)
+        if (!one_colour(ground_x[u], ground_y[u], footprint[u], near.disc, near.count,
+                        near.black, rho[u]))
+          edges |= 1u << (u - begin);
+      if (!edges) return;
+      // The pixels at an edge: all of the tile's row at once, then one by one
+      // where that cannot do.
+      float at_edge[kTile];
+      const uint32_t slow = near_edges(k, begin, v, end - begin, ground_x + begin,
+                                       ground_y + begin, footprint + begin, near, at_edge);
       for (int u = begin; u < end; ++u) {
-        const float X = ground_x[u], Y = ground_y[u], w = footprint[u];
-        if (!one_colour(X, Y, w, near.disc, near.count, near.black, rho[u]))
-          rho[u] = edge_reflectance(X, Y, w, dither_row[u], k, u, v, near.disc, near.count,
-                                    near.black);
+        const uint32_t bit = 1u << (u - begin);
+        if (!(edges & bit)) continue;
+        rho[u] = slow & bit ? edge_reflectance(ground_x[u], ground_y[u], footprint[u],
+                                               dither_row[u], k, u, v, near.disc, near.count,
+                                               near.black)
+                            : at_edge[u - begin];
       }
     };
     const auto mixed_tile = [&](int begin, int end) {

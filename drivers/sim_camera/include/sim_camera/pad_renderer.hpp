@@ -106,6 +106,7 @@ class PadRenderer {
   /// kTileNear: inside the square, with the edges of a few discs (`near`) within
   /// reach and every other disc's wholly on one side (`black`: inside one's
   /// ring); its pixels ask only those few.
+  static constexpr int kTile = 8;  ///< classification tiles: pixels a side
   static constexpr uint8_t kTileMixed = 0, kTileNear = 1, kTileGround = 2, kTileWhite = 3,
                            kTileBlack = 4;
   struct NearDiscs {
@@ -126,6 +127,11 @@ class PadRenderer {
   /// (then `rho`, white or black), …
   bool one_colour(float X, float Y, float w, const uint16_t* list, size_t count, float base,
                   float& rho) const;
+  /// edge_reflectance() for pixels u0 … u0 + n − 1 (n ≤ kTile) of row v of a
+  /// kTileNear tile at once, vectorised, into rho; returns the lanes (bit u)
+  /// it cannot do (small circles, the square's edge), which need edge_reflectance().
+  uint32_t near_edges(const PoseConstants& k, int u0, int v, int n, const float* X,
+                      const float* Y, const float* w, const NearDiscs& near, float* rho) const;
   /// … else its coverage of each edge with the pixel's footprint.
   float edge_reflectance(float X, float Y, float w, float dither, const PoseConstants& k, int u,
                          int v, const uint16_t* list, size_t count, float base) const;
