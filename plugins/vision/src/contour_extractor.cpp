@@ -190,11 +190,14 @@ void edge_points(const GreyView& image, const ContourSet& set, const Contour& co
     const int x = c.x, y = c.y;
     // The line through the crack's two pixels: pixel k is k steps from the
     // first (k = 0, west or north of the crack) towards the second (k = 1).
-    const int first = c.vertical ? x - 1 : y - 1, size = c.vertical ? W : H;
+    // (Selected, not branched on: a contour's cracks turn unpredictably.)
+    const bool vertical = c.vertical;
+    const int first = vertical ? x - 1 : y - 1, size = vertical ? W : H;
     if (first < 0 || first + 1 >= size) continue;
-    auto at = [&](int k) -> int {
-      return c.vertical ? image.row(y)[first + k] : image.at(x, first + k);
-    };
+    const ptrdiff_t step_k = vertical ? 1 : image.stride;
+    const uint8_t* line = image.data + (vertical ? static_cast<ptrdiff_t>(y) * image.stride + first
+                                                 : static_cast<ptrdiff_t>(first) * image.stride + x);
+    auto at = [&](int k) -> int { return line[k * step_k]; };
     const int lo = -first, hi = size - 1 - first;  // k within the image
     double t = threshold;
     if (local) {
@@ -215,10 +218,7 @@ void edge_points(const GreyView& image, const ContourSet& set, const Contour& co
       const int a = at(k), b = at(k + 1);
       if ((a < t) == (b < t)) continue;
       const double f = first + k + (a - t) / static_cast<double>(a - b);
-      if (c.vertical)
-        out.emplace_back(f, y);
-      else
-        out.emplace_back(x, f);
+      out.emplace_back(vertical ? f : x, vertical ? y : f);
       break;
     }
   }
