@@ -21,20 +21,6 @@ constexpr int kAheadLeftX[4] = {0, 0, -1, -1};
 constexpr int kAheadLeftY[4] = {-1, 0, 0, -1};
 constexpr int kAheadRightX[4] = {0, -1, -1, 0};
 constexpr int kAheadRightY[4] = {0, 0, -1, -1};
-// The crack ahead of a vertex for each heading: its position (x, y) as an
-// offset from the vertex, and its dark and light pixels (dark on the left).
-constexpr int kCrackX[4] = {0, 0, -1, 0};
-constexpr int kCrackY[4] = {0, 0, 0, -1};
-constexpr int kDarkX[4] = {0, 0, -1, -1};
-constexpr int kDarkY[4] = {-1, 0, 0, -1};
-constexpr int kLightX[4] = {0, -1, -1, 0};
-constexpr int kLightY[4] = {0, 0, -1, -1};
-// Σ vx·dy: the vertical moves' contribution to twice the area.
-constexpr int kAreaSign[4] = {0, 1, 0, -1};
-// The turn at the next vertex, by whether the pixels ahead-right and
-// ahead-left are dark: right (+1) if ahead-right is, else straight on if
-// ahead-left is, else left (+3).
-constexpr int kTurn[2][2] = {{3, 0}, {1, 1}};
 
 }  // namespace
 
@@ -51,7 +37,7 @@ void ContourExtractor::extract(const GreyView& image, double threshold, ContourS
   const int t_cmp = std::min(t_int, 256);
 
   if (marks_width_ != W + 1 || marks_height_ != H) {
-    marks_.assign(static_cast<size_t>(W + 1) * H + 1, 0);  // + 1: trace()'s spare
+    marks_.assign(static_cast<size_t>(W + 1) * H, 0);
     marks_width_ = W + 1;
     marks_height_ = H;
     stamp_ = 0;
@@ -84,24 +70,34 @@ void ContourExtractor::extract(const GreyView& image, double threshold, ContourS
     uint32_t inner_cracks = 0;
     bool border = false;
     int min_x = W, min_y = H, max_x = -1, max_y = -1;
-    // Table-driven, without branches on the heading (the turns of a contour
-    // are unpredictable): each crack's place, pixels and contributions looked up.
-    const size_t no_mark = marks_.size() - 1;  // a spare mark for horizontal cracks
     do {
       // Traverse the crack ahead and note it.
-      const int x = vx + kCrackX[h], y = vy + kCrackY[h], vertical = h & 1;
-      const Crack c{static_cast<uint16_t>(x), static_cast<uint16_t>(y), static_cast<uint8_t>(vertical)};
-      marks_[vertical ? static_cast<size_t>(y) * mw + x : no_mark] = stamp;
-      twice_area += kAreaSign[h] * vx;
-      const int dark_x = vx + kDarkX[h], dark_y = vy + kDarkY[h];
-      const int light_x = vx + kLightX[h], light_y = vy + kLightY[h];
-      const bool on_border = vertical ? (vx == 0) | (vx == W) : (vy == 0) | (vy == H);
-      border |= on_border;
-      // Off the border both pixels are in the image; on it, read a pixel that is.
-      const int inside = !on_border;
-      contrast_sum += inside * (level(inside ? light_x : 0, inside ? light_y : 0) -
-                                level(inside ? dark_x : 0, inside ? dark_y : 0));
-      inner_cracks += static_cast<uint32_t>(inside);
+      Crack c;
+      int dark_x, dark_y, light_x, light_y;
+      bool on_border;
+      if (h == 1 || h == 3) {
+        const int row = (h == 1) ? vy : vy - 1;
+        c = Crack{static_cast<uint16_t>(vx), static_cast<uint16_t>(row), 1};
+        marks_[static_cast<size_t>(row) * mw + vx] = stamp;
+        twice_area += (h == 1) ? vx : -vx;
+        dark_x = (h == 1) ? vx : vx - 1;
+        light_x = (h == 1) ? vx - 1 : vx;
+        dark_y = light_y = row;
+        on_border = vx == 0 || vx == W;
+      } else {
+        const int col = (h == 0) ? vx : vx - 1;
+        c = Crack{static_cast<uint16_t>(col), static_cast<uint16_t>(vy), 0};
+        dark_x = light_x = col;
+        dark_y = (h == 0) ? vy - 1 : vy;
+        light_y = (h == 0) ? vy : vy - 1;
+        on_border = vy == 0 || vy == H;
+      }
+      if (on_border) {
+        border = true;
+      } else {
+        contrast_sum += level(light_x, light_y) - level(dark_x, dark_y);
+        ++inner_cracks;
+      }
       min_x = std::min(min_x, dark_x);
       max_x = std::max(max_x, dark_x);
       min_y = std::min(min_y, dark_y);
@@ -111,9 +107,12 @@ void ContourExtractor::extract(const GreyView& image, double threshold, ContourS
       vx += kDx[h];
       vy += kDy[h];
       // Dark stays on the left; diagonal dark neighbours are connected.
-      const int ahead_right = dark(vx + kAheadRightX[h], vy + kAheadRightY[h]);
-      const int ahead_left = dark(vx + kAheadLeftX[h], vy + kAheadLeftY[h]);
-      h = (h + kTurn[ahead_right][ahead_left]) & 3;
+      const bool ahead_right = dark(vx + kAheadRightX[h], vy + kAheadRightY[h]);
+      if (ahead_right) {
+        h = (h + 1) & 3;
+      } else if (!dark(vx + kAheadLeftX[h], vy + kAheadLeftY[h])) {
+        h = (h + 3) & 3;
+      }
     } while (vx != vx0 || vy != vy0 || h != h0);
 
     const double mean_contrast = inner_cracks ? contrast_sum / inner_cracks : 0.0;
