@@ -163,6 +163,42 @@ struct PadRenderer::PoseConstants {
 
 namespace {
 
+/// ∂(X, Y)/∂(u, v) of a pixel's ground point (Jacobian::j's order) from its ray
+/// (x, y, 1) and the central differences of its neighbours' rays (left, right,
+/// above, below), through the ray–plane intersection
+/// P = C − C_z d / d_z  ⇒  ∂P_xy = s (∂d_xy − d_xy ∂d_z / d_z),  s = −C_z / d_z.
+/// Not finite beside a pixel without a ray.
+inline void ground_jacobian(const PadRenderer::PoseConstants& k, float x, float y, float xl,
+                            float yl, float xr, float yr, float xa, float ya, float xb, float yb,
+                            float j[4]) {
+  const float* r = k.r;
+  const float dx = r[0] * x + r[1] * y + r[2];
+  const float dy = r[3] * x + r[4] * y + r[5];
+  const float dz = r[6] * x + r[7] * y + r[8];
+  const float s = -k.cz / dz;
+  const float jxu = 0.5f * (xr - xl), jyu = 0.5f * (yr - yl);
+  const float jxv = 0.5f * (xb - xa), jyv = 0.5f * (yb - ya);
+  const float dux = r[0] * jxu + r[1] * jyu, duy = r[3] * jxu + r[4] * jyu,
+              duz = r[6] * jxu + r[7] * jyu;
+  const float dvx = r[0] * jxv + r[1] * jyv, dvy = r[3] * jxv + r[4] * jyv,
+              dvz = r[6] * jxv + r[7] * jyv;
+  const float inv_dz = 1.0f / dz;
+  j[0] = s * (dux - dx * duz * inv_dz);
+  j[1] = s * (duy - dy * duz * inv_dz);
+  j[2] = s * (dvx - dx * dvz * inv_dz);
+  j[3] = s * (dvy - dy * dvz * inv_dz);
+}
+
+/// circle_coverage() without branches where the circle is at least 3 px
+/// (R ≥ 3 w: its edge linear over the pixel), given the edge's gradient
+/// (gx, gy); `small` set where it is not and the edge is within reach.
+inline float linear_circle_coverage(float dist, float R, float w, float gx, float gy,
+                                    int32_t& small) {
+  const float edge = edge_coverage_flat(R - dist, gx, gy);
+  small = (dist < R + w) & (dist > R - w) & (R < 3 * w);
+  return dist >= R + w ? 0.0f : (dist <= R - w ? 1.0f : edge);
+}
+
 /// Per-row work arrays of render_pose.
 struct RowScratch {
   explicit RowScratch(int n)
@@ -340,7 +376,6 @@ PadRenderer::near_edges(const PoseConstants& k, int u0, int v, int n, const floa
   // where every edge near is one of a circle of at least 3 px and the pixel
   // lies inside the square (no ground in it): the same arithmetic, the same
   // results. Lanes where that does not hold are left to edge_reflectance().
-  const float* r = k.r;
   const float* xs = k.rays->x_row(v) + u0;
   const float* ys = k.rays->y_row(v) + u0;
   const ptrdiff_t row = k.rays->row_stride();
@@ -369,21 +404,12 @@ PadRenderer::near_edges(const PoseConstants& k, int u0, int v, int n, const floa
   }
   float j0[kTile], j1[kTile], j2[kTile], j3[kTile], black[kTile];
   for (int u = 0; u < kTile; ++u) {
-    const float dx = r[0] * x0[u] + r[1] * y0[u] + r[2];
-    const float dy = r[3] * x0[u] + r[4] * y0[u] + r[5];
-    const float dz = r[6] * x0[u] + r[7] * y0[u] + r[8];
-    const float s = -k.cz / dz;
-    const float jxu = 0.5f * (xr[u] - xl[u]), jyu = 0.5f * (yr[u] - yl[u]);
-    const float jxv = 0.5f * (xb[u] - xa[u]), jyv = 0.5f * (yb[u] - ya[u]);
-    const float dux = r[0] * jxu + r[1] * jyu, duy = r[3] * jxu + r[4] * jyu,
-                duz = r[6] * jxu + r[7] * jyu;
-    const float dvx = r[0] * jxv + r[1] * jyv, dvy = r[3] * jxv + r[4] * jyv,
-                dvz = r[6] * jxv + r[7] * jyv;
-    const float inv_dz = 1.0f / dz;
-    j0[u] = s * (dux - dx * duz * inv_dz);
-    j1[u] = s * (duy - dy * duz * inv_dz);
-    j2[u] = s * (dvx - dx * dvz * inv_dz);
-    j3[u] = s * (dvy - dy * dvz * inv_dz);
+    float j[4];
+    ground_jacobian(k, x0[u], y0[u], xl[u], yl[u], xr[u], yr[u], xa[u], ya[u], xb[u], yb[u], j);
+    j0[u] = j[0];
+    j1[u] = j[1];
+    j2[u] = j[2];
+    j3[u] = j[3];
     const bool finite = std::isfinite(j0[u]) & std::isfinite(j1[u]) & std::isfinite(j2[u]) &
                         std::isfinite(j3[u]);
     slow[u] = !finite | (std::abs(P[u]) > half_ - F[u]) | (std::abs(Q[u]) > half_ - F[u]);
@@ -402,12 +428,9 @@ PadRenderer::near_edges(const PoseConstants& k, int u0, int v, int n, const floa
       const float nx = centre ? 1.0f : ex / dist, ny = centre ? 0.0f : ey / dist;
       const float gx = j0[u] * nx + j1[u] * ny, gy = j2[u] * nx + j3[u] * ny;
       // circle_coverage() of the disc and of its inner disc, where linear.
-      const float outer_edge = edge_coverage_flat(R - dist, gx, gy);
-      const float outer = dist >= R + F[u] ? 0.0f : (dist <= R - F[u] ? 1.0f : outer_edge);
-      const int32_t outer_small = (dist < R + F[u]) & (dist > R - F[u]) & (R < 3 * F[u]);
-      const float inner_edge = edge_coverage_flat(Ri - dist, gx, gy);
-      const float inner = dist >= Ri + F[u] ? 0.0f : (dist <= Ri - F[u] ? 1.0f : inner_edge);
-      const int32_t inner_small = (dist < Ri + F[u]) & (dist > Ri - F[u]) & (Ri < 3 * F[u]);
+      int32_t outer_small, inner_small;
+      const float outer = linear_circle_coverage(dist, R, F[u], gx, gy, outer_small);
+      const float inner = linear_circle_coverage(dist, Ri, F[u], gx, gy, inner_small);
       black[u] += within ? outer : 0.0f;
       black[u] -= (within & ring) ? inner : 0.0f;
       slow[u] |= within & (outer_small | (ring & inner_small));
@@ -430,29 +453,13 @@ float PadRenderer::edge_reflectance(float X, float Y, float w, float dither, con
                                     int u, int v, const uint16_t* list, size_t count,
                                     float base) const {
   const float ax = std::abs(X), ay = std::abs(Y);
-  // Second pass with the pixel's footprint: ∂(X, Y)/∂(u, v) from the ray table's
-  // central differences, through the ray–plane intersection
-  // P = C − C_z d / d_z  ⇒  ∂P_xy = s (∂d_xy − d_xy ∂d_z / d_z),  s = −C_z / d_z.
-  const float* r = k.r;
+  // Second pass with the pixel's footprint: ∂(X, Y)/∂(u, v) from the ray table.
   const float* xs = k.rays->x_row(v);
   const float* ys = k.rays->y_row(v);
   const ptrdiff_t row = k.rays->row_stride();
-  const float dx = r[0] * xs[u] + r[1] * ys[u] + r[2];
-  const float dy = r[3] * xs[u] + r[4] * ys[u] + r[5];
-  const float dz = r[6] * xs[u] + r[7] * ys[u] + r[8];
-  const float s = -k.cz / dz;
-  const float jxu = 0.5f * (xs[u + 1] - xs[u - 1]), jyu = 0.5f * (ys[u + 1] - ys[u - 1]);
-  const float jxv = 0.5f * (xs[u + row] - xs[u - row]), jyv = 0.5f * (ys[u + row] - ys[u - row]);
-  const float dux = r[0] * jxu + r[1] * jyu, duy = r[3] * jxu + r[4] * jyu,
-              duz = r[6] * jxu + r[7] * jyu;
-  const float dvx = r[0] * jxv + r[1] * jyv, dvy = r[3] * jxv + r[4] * jyv,
-              dvz = r[6] * jxv + r[7] * jyv;
-  const float inv_dz = 1.0f / dz;
   Jacobian J;
-  J.j[0] = s * (dux - dx * duz * inv_dz);
-  J.j[1] = s * (duy - dy * duz * inv_dz);
-  J.j[2] = s * (dvx - dx * dvz * inv_dz);
-  J.j[3] = s * (dvy - dy * dvz * inv_dz);
+  ground_jacobian(k, xs[u], ys[u], xs[u - 1], ys[u - 1], xs[u + 1], ys[u + 1], xs[u - row],
+                  ys[u - row], xs[u + row], ys[u + row], J.j);
   if (!(std::isfinite(J.j[0]) && std::isfinite(J.j[1]) && std::isfinite(J.j[2]) &&
         std::isfinite(J.j[3]))) {
     // Beside a pixel without a ray (outside the lens model): an isotropic footprint.
