@@ -110,42 +110,49 @@ bool ShadowCaster::hides_all(uint32_t part, std::span<const Eigen::Vector2f> cor
   return !corners.empty();
 }
 
-ShadowCaster::EllipsoidPass ShadowCaster::pass(const PlacedEllipsoid& e, const Eigen::Vector3f& P) {
-  const Eigen::Vector3f o = e.M * (P - e.c);
-  const float lambda = -o.dot(e.dq) / e.dq2;
-  return {lambda, o + lambda * e.dq};
+inline ShadowCaster::EllipsoidPass ShadowCaster::pass(const PlacedEllipsoid& e, float x,
+                                                      float y) {
+  const float px = x - e.c.x(), py = y - e.c.y(), pz = -e.c.z();
+  const Eigen::Matrix3f& M = e.M;
+  const float ox = M(0, 0) * px + M(0, 1) * py + M(0, 2) * pz;
+  const float oy = M(1, 0) * px + M(1, 1) * py + M(1, 2) * pz;
+  const float oz = M(2, 0) * px + M(2, 1) * py + M(2, 2) * pz;
+  const float lambda = -(ox * e.dq.x() + oy * e.dq.y() + oz * e.dq.z()) / e.dq2;
+  return {lambda, ox + lambda * e.dq.x(), oy + lambda * e.dq.y(), oz + lambda * e.dq.z()};
 }
 
-ShadowCaster::CapsulePass ShadowCaster::pass(const PlacedCapsule& c, const Eigen::Vector3f& P) const {
+inline ShadowCaster::CapsulePass ShadowCaster::pass(const PlacedCapsule& c,
+                                                    const Eigen::Vector3f& sun, float x, float y) {
   // Closest points of the sun ray P + λ s (λ ≥ 0) and the segment a + μ v (μ ∈ [0, 1]).
-  const Eigen::Vector3f w = P - c.a;
-  const float d = sun_.dot(w), e = c.v.dot(w);
+  const float wx = x - c.a.x(), wy = y - c.a.y(), wz = -c.a.z();
+  const float d = sun.x() * wx + sun.y() * wy + sun.z() * wz;
+  const float e = c.v.x() * wx + c.v.y() * wy + c.v.z() * wz;
   const float denom = c.vv - c.uv * c.uv;
-  float mu = std::clamp(denom > 1e-9f ? (e - c.uv * d) / denom : 0.0f, 0.0f, 1.0f);
-  float lambda = mu * c.uv - d;
-  if (lambda < 0) {
-    lambda = 0;
-    mu = std::clamp(e / c.vv, 0.0f, 1.0f);
-  }
-  return {lambda, (w + lambda * sun_ - mu * c.v).norm()};
+  const float mu_ray = std::clamp(denom > 1e-9f ? (e - c.uv * d) / denom : 0.0f, 0.0f, 1.0f);
+  const float lambda_ray = mu_ray * c.uv - d;
+  const bool behind = lambda_ray < 0;  // then the ground point itself is closest
+  const float lambda = behind ? 0.0f : lambda_ray;
+  const float mu = behind ? std::clamp(e / c.vv, 0.0f, 1.0f) : mu_ray;
+  const float rx = wx + lambda * sun.x() - mu * c.v.x(), ry = wy + lambda * sun.y() - mu * c.v.y(),
+              rz = wz + lambda * sun.z() - mu * c.v.z();
+  return {lambda, std::sqrt(rx * rx + ry * ry + rz * rz)};
 }
 
 bool ShadowCaster::lights_all(uint32_t part, const Eigen::Vector2f& centre, float radius,
                               float footprint) const {
-  const Eigen::Vector3f P(centre.x(), centre.y(), 0);
   const size_t index = static_cast<size_t>(std::countr_zero(part));
   float clearance, lambda;
   if (index < ellipsoids_.size()) {
     // In the unit-sphere coordinates a metric step δ is at most δ / (smallest
     // semi-axis): so is the change of the ray's distance from the centre.
     const PlacedEllipsoid& e = ellipsoids_[index];
-    const EllipsoidPass p = pass(e, P);
+    const EllipsoidPass p = pass(e, centre.x(), centre.y());
     if (p.lambda <= 0) return false;
     lambda = p.lambda;
-    clearance = (p.q.norm() - 1.0f) * e.min_axis;
+    clearance = (std::sqrt(p.qx * p.qx + p.qy * p.qy + p.qz * p.qz) - 1.0f) * e.min_axis;
   } else if (index < ellipsoids_.size() + capsules_.size()) {
     const PlacedCapsule& c = capsules_[index - ellipsoids_.size()];
-    const CapsulePass p = pass(c, P);
+    const CapsulePass p = pass(c, sun_, centre.x(), centre.y());
     lambda = p.lambda;
     clearance = p.distance - c.radius;
   } else {
@@ -161,43 +168,25 @@ bool ShadowCaster::lights_all(uint32_t part, const Eigen::Vector2f& centre, floa
 inline float ShadowCaster::ellipsoid_hidden(const PlacedEllipsoid& e, float x, float y,
                                             float footprint) {
   // The sun ray's closest approach to the centre, in unit-sphere coordinates.
-  const float px = x - e.c.x(), py = y - e.c.y(), pz = -e.c.z();
-  const Eigen::Matrix3f& M = e.M;
-  const float ox = M(0, 0) * px + M(0, 1) * py + M(0, 2) * pz;
-  const float oy = M(1, 0) * px + M(1, 1) * py + M(1, 2) * pz;
-  const float oz = M(2, 0) * px + M(2, 1) * py + M(2, 2) * pz;
-  const float lambda = -(ox * e.dq.x() + oy * e.dq.y() + oz * e.dq.z()) / e.dq2;
-  const float qx = ox + lambda * e.dq.x(), qy = oy + lambda * e.dq.y(), qz = oz + lambda * e.dq.z();
-  const float dn = std::sqrt(qx * qx + qy * qy + qz * qz);
+  const EllipsoidPass p = pass(e, x, y);
+  const float dn = std::sqrt(p.qx * p.qx + p.qy * p.qy + p.qz * p.qz);
   // Metric distance outside the surface, along the closest approach.
-  const float ax = e.A.x() * qx, ay = e.A.y() * qy, az = e.A.z() * qz;
+  const float ax = e.A.x() * p.qx, ay = e.A.y() * p.qy, az = e.A.z() * p.qz;
   const float a_along = std::sqrt(ax * ax + ay * ay + az * az) / dn;
   const float min_axis = e.min_axis;
   const float a_eff = dn > 1e-6f ? a_along : min_axis;
   const float margin = (dn - 1.0f) * a_eff;
-  const float soft = std::max(lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
+  const float soft = std::max(p.lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
   const float hidden = std::clamp((soft - margin) / (2 * soft), 0.0f, 1.0f);
   // No shadow where the body is not between the ground and the sun.
-  return lambda > 0 ? hidden : 0.0f;
+  return p.lambda > 0 ? hidden : 0.0f;
 }
 
 inline float ShadowCaster::capsule_hidden(const PlacedCapsule& c, const Eigen::Vector3f& sun,
                                           float x, float y, float footprint) {
-  // Closest points of the sun ray P + λ s (λ ≥ 0) and the segment a + μ v (μ ∈ [0, 1]).
-  const float wx = x - c.a.x(), wy = y - c.a.y(), wz = -c.a.z();
-  const float d = sun.x() * wx + sun.y() * wy + sun.z() * wz;
-  const float e = c.v.x() * wx + c.v.y() * wy + c.v.z() * wz;
-  const float denom = c.vv - c.uv * c.uv;
-  const float mu_ray = std::clamp(denom > 1e-9f ? (e - c.uv * d) / denom : 0.0f, 0.0f, 1.0f);
-  const float lambda_ray = mu_ray * c.uv - d;
-  const bool behind = lambda_ray < 0;  // then the ground point itself is closest
-  const float lambda = behind ? 0.0f : lambda_ray;
-  const float mu = behind ? std::clamp(e / c.vv, 0.0f, 1.0f) : mu_ray;
-  const float rx = wx + lambda * sun.x() - mu * c.v.x(), ry = wy + lambda * sun.y() - mu * c.v.y(),
-              rz = wz + lambda * sun.z() - mu * c.v.z();
-  const float distance = std::sqrt(rx * rx + ry * ry + rz * rz);
-  const float soft = std::max(lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
-  return std::clamp((c.radius + soft - distance) / (2 * soft), 0.0f, 1.0f);
+  const CapsulePass p = pass(c, sun, x, y);
+  const float soft = std::max(p.lambda * kSunAngularRadius + 0.5f * footprint, 1e-4f);
+  return std::clamp((c.radius + soft - p.distance) / (2 * soft), 0.0f, 1.0f);
 }
 
 float ShadowCaster::fraction(float x, float y, float footprint, uint32_t parts) const {

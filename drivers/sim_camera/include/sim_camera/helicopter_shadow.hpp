@@ -98,22 +98,22 @@ class ShadowCaster {
     float vv = 0, uv = 0, radius = 0;
     Box box;
   };
-  /// Where the sun ray from ground point P (P + λ s, λ ≥ 0) passes a part
-  /// closest: λ there [m], and for an ellipsoid the point in its unit-sphere
-  /// coordinates, for a capsule the distance from its axis segment [m].
+  /// Where the sun ray from ground point (x, y) (P + λ s, λ ≥ 0) passes a
+  /// part closest: λ there [m], and for an ellipsoid the point q in its
+  /// unit-sphere coordinates, for a capsule the distance from its axis segment
+  /// [m]. Branch-free, so that loops over ground points vectorise.
   struct EllipsoidPass {
-    float lambda;
-    Eigen::Vector3f q;
+    float lambda, qx, qy, qz;
   };
   struct CapsulePass {
     float lambda, distance;
   };
-  static EllipsoidPass pass(const PlacedEllipsoid& e, const Eigen::Vector3f& P);
+  static EllipsoidPass pass(const PlacedEllipsoid& e, float x, float y);
+  static CapsulePass pass(const PlacedCapsule& c, const Eigen::Vector3f& sun, float x, float y);
   /// The hidden fraction of the sun at ground point (x, y) from one part.
   static float ellipsoid_hidden(const PlacedEllipsoid& e, float x, float y, float footprint);
   static float capsule_hidden(const PlacedCapsule& c, const Eigen::Vector3f& sun, float x, float y,
                               float footprint);
-  CapsulePass pass(const PlacedCapsule& c, const Eigen::Vector3f& P) const;
 
   Eigen::Vector3f sun_;
   std::vector<PlacedEllipsoid> ellipsoids_;
