@@ -196,18 +196,18 @@ class PoseProblem {
 /// thousandth of what the model predicts, the damping then relaxed by
 /// max(⅓, 1 − (2ϱ − 1)³) and otherwise raised by factors 2, 4, 8, …
 /// Returns the iterations (the start and each step tried, as Ceres counts
-/// them), or −1 where the start has no cost.
+/// them), or −1 where the start has no cost; `cost` and `JtJ` are those at x.
 template <int kN>
-int levenberg_marquardt(const PoseProblem<kN>& problem, Vector6& x, int max_iterations) {
+int levenberg_marquardt(const PoseProblem<kN>& problem, Vector6& x, int max_iterations,
+                        double& cost, Matrix6& JtJ) {
   // Far below the noise: a relative cost change of 1e-9 moves the pose by
   // ~1e-5 of its σ.
   constexpr double kFunctionTolerance = 1e-9, kGradientTolerance = 1e-12,
                    kParameterTolerance = 1e-10, kMinRelativeDecrease = 1e-3;
-  double cost = 0;
   Eigen::VectorXd r;
   Jacobian J;
   if (!problem.evaluate(x, cost, &r, &J)) return -1;
-  Matrix6 JtJ = J.transpose() * J;
+  JtJ = J.transpose() * J;
   Vector6 g = J.transpose() * r;
   double mu = 1e-4, raise = 2;
   int iterations = 1;
@@ -251,15 +251,23 @@ std::optional<PoseResult> solve(const Eigen::Matrix3d& K, std::span<const Circle
   const PoseProblem<kN> problem(K, obs, options.huber);
   Vector6 x;
   x << initial.rvec, initial.t;
-  const int iterations = levenberg_marquardt(problem, x, options.max_iterations);
+  double cost = 0;
+  Matrix6 JtJ;
+  const int iterations = levenberg_marquardt(problem, x, options.max_iterations, cost, JtJ);
   if (iterations < 0) return std::nullopt;
 
   // Keep the rotation angle in [0, π]: the same rotation, and the covariance
-  // below is evaluated at the reported parameters.
+  // below is evaluated at the reported parameters (again where they changed).
   Eigen::Vector3d rv = x.head<3>();
   const double angle = rv.norm();
-  if (angle > M_PI) rv *= (angle - 2 * M_PI) / angle;
-  x.head<3>() = rv;
+  if (angle > M_PI) {
+    rv *= (angle - 2 * M_PI) / angle;
+    x.head<3>() = rv;
+    Eigen::VectorXd r;
+    Jacobian J;
+    if (!problem.evaluate(x, cost, &r, &J)) return std::nullopt;
+    JtJ = J.transpose() * J;
+  }
 
   PoseResult result;
   result.pose.rvec = rv;
@@ -267,12 +275,7 @@ std::optional<PoseResult> solve(const Eigen::Matrix3d& K, std::span<const Circle
   result.iterations = iterations;
   result.residuals = problem.residuals();
 
-  double cost = 0;
-  Eigen::VectorXd r;
-  Jacobian J;
-  if (!problem.evaluate(x, cost, &r, &J)) return std::nullopt;
   result.cost = cost;
-  const Matrix6 JtJ = J.transpose() * J;
   const Eigen::FullPivLU<Matrix6> lu(JtJ);
   if (!lu.isInvertible()) return std::nullopt;
   result.covariance = lu.inverse();
