@@ -103,21 +103,31 @@ GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
   for (auto [cells, amplitude] : r.octaves) add_value_noise(tile, kSize, cells, amplitude, rng);
   for (float& v : tile) v = std::clamp(v, r.lo, r.hi);
 
-  // Mip levels by 2 × 2 box filtering down to 1 × 1 (the mean), into the atlas.
-  int rows = 0;
-  for (int n = kSize; n >= 1; n /= 2) rows += n + 1;
-  atlas_.assign(static_cast<size_t>(rows) * kStride, 0.0f);
+  // Mip levels by 2 × 2 box filtering down to 1 × 1 (the mean), into the atlas
+  // as 8-bit levels, each texel with its bilinear neighbours.
+  lo_ = r.lo;
+  step_ = (r.hi - r.lo) / 255;
+  const auto level_of = [&](float v) {
+    return static_cast<uint32_t>(std::clamp(std::lround((v - r.lo) / step_), 0l, 255l));
+  };
+  atlas_.assign(static_cast<size_t>(2 * kSize) * kSize, 0u);
+  std::vector<uint32_t> levels;
   int n = kSize, row0 = 0;
   for (int32_t l = 0; l < kLevels; ++l) {
-    for (int y = 0; y <= n; ++y) {  // each row and its first texel again, then row 0 again
-      const float* from = tile.data() + static_cast<size_t>(y % n) * n;
-      float* to = atlas_.data() + static_cast<size_t>(row0 + y) * kStride;
-      std::copy(from, from + n, to);
-      to[n] = from[0];
+    levels.resize(tile.size());
+    for (size_t i = 0; i < tile.size(); ++i) levels[i] = level_of(tile[i]);
+    for (int y = 0; y < n; ++y) {
+      const uint32_t* top = levels.data() + static_cast<size_t>(y) * n;
+      const uint32_t* bottom = levels.data() + static_cast<size_t>((y + 1) % n) * n;
+      uint32_t* to = atlas_.data() + static_cast<size_t>(row0 + y) * kSize;
+      for (int x = 0; x < n; ++x) {
+        const int x1 = (x + 1) % n;
+        to[x] = top[x] | top[x1] << 8 | bottom[x] << 16 | bottom[x1] << 24;
+      }
     }
-    row0 += n + 1;
+    row0 += n;
     if (n == 1) {
-      mean_ = tile[0];
+      mean_ = lo_ + step_ * static_cast<float>(level_of(tile[0]));  // as stored
       break;
     }
     const int m = n / 2;
@@ -136,13 +146,8 @@ GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void GroundTexture::fetch_row(
     const int32_t* __restrict index, const float* __restrict tx, const float* __restrict ty, int n,
     float* __restrict out) const {
-  const float* t = atlas_.data();
-  for (int i = 0; i < n; ++i) {
-    const int32_t k = index[i];
-    const float a = t[k], b = t[k + 1], c = t[k + kStride], d = t[k + kStride + 1];
-    const float top = a + (b - a) * tx[i], bottom = c + (d - c) * tx[i];
-    out[i] = top + (bottom - top) * ty[i];
-  }
+  const uint32_t* cells = atlas_.data();
+  for (int i = 0; i < n; ++i) out[i] = bilinear(cells[index[i]], tx[i], ty[i]);
 }
 
 std::shared_ptr<const GroundTexture> GroundTexture::shared(Ground kind, uint64_t seed) {

@@ -228,7 +228,7 @@ __attribute__((flatten, target_clones("arch=x86-64-v4", "avx2", "default"))) voi
 
 }  // namespace
 
-void blur_streaks(std::span<float> image, int width, int height, const ExposurePlan& plan,
+void blur_streaks(std::vector<float>& image, int width, int height, const ExposurePlan& plan,
                   std::vector<float>& scratch) {
   if (image.size() != static_cast<size_t>(width) * height)
     throw std::invalid_argument("blur_streaks: wrong image size");
@@ -238,14 +238,15 @@ void blur_streaks(std::span<float> image, int width, int height, const ExposureP
   bool any = false;
   for (const Eigen::Vector2d& s : plan.streaks) any = any || s.norm() >= 0.1;
   if (!any) return;
-  scratch.assign(image.begin(), image.end());
+  scratch.resize(image.size());
   SmearKernel kernel;  // one for every tile, in turn
   const int n = plan.tiles;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
-      smear(scratch.data(), image.data(), width, height, width * i / n, width * (i + 1) / n,
+      smear(image.data(), scratch.data(), width, height, width * i / n, width * (i + 1) / n,
             height * j / n, height * (j + 1) / n, plan.streaks[static_cast<size_t>(j) * n + i],
             kernel);
+  image.swap(scratch);  // the smeared frame, without copying it back
 }
 
 }  // namespace sim_camera

@@ -3,7 +3,10 @@
 /// map on the ground plane. Seeded; built once as a periodic mip-mapped tile of
 /// 1024 × 1024 texels of 1.5 cm (15.36 m, from fine grain to patches of metres),
 /// then sampled with the pixel's footprint so that distant ground averages
-/// instead of aliasing.
+/// instead of aliasing. Texels are stored as 8-bit levels between the ground's
+/// darkest and brightest reflectance (steps of under 0.0015 for grass, a tenth
+/// of the sensor's noise), each with its bilinear neighbours: one 32-bit load a
+/// lookup.
 
 #include <sim_camera/huge_pages.hpp>
 
@@ -53,11 +56,11 @@ class GroundTexture {
     int32_t level = static_cast<int32_t>(lod);
     level = level < 0 ? 0 : (level > kLevels - 1 ? kLevels - 1 : level);
     // 2^−level from the float's exponent: the level's texels per metre, its
-    // size, and its first row in the atlas, Σ_{k<level} (size_k + 1).
+    // size, and its first row in the atlas, Σ_{k<level} size_k.
     const float p = std::bit_cast<float>(static_cast<uint32_t>(127 - level) << 23);
     const float scale = p * (1.0f / kTexel);
     const int32_t size = static_cast<int32_t>(p * kSize);
-    const int32_t row0 = static_cast<int32_t>(2.0f * kSize - 2.0f * kSize * p) + level;
+    const int32_t row0 = static_cast<int32_t>(2.0f * kSize - 2.0f * kSize * p);
     const float fx = x * scale - 0.5f, fy = y * scale - 0.5f;
     int32_t x0 = static_cast<int32_t>(fx), y0 = static_cast<int32_t>(fy);
     x0 -= fx < static_cast<float>(x0);  // floor
@@ -65,13 +68,10 @@ class GroundTexture {
     const float tx = fx - static_cast<float>(x0), ty = fy - static_cast<float>(y0);
     x0 &= size - 1;  // the tile repeats
     y0 &= size - 1;
-    return {(row0 + y0) * kStride + x0, tx, ty};
+    return {(row0 + y0) * kSize + x0, tx, ty};
   }
   float fetch(int32_t index, float tx, float ty) const {
-    const float* t = atlas_.data() + index;
-    const float a = t[0], b = t[1], c = t[kStride], d = t[kStride + 1];
-    const float top = a + (b - a) * tx, bottom = c + (d - c) * tx;
-    return top + (bottom - top) * ty;
+    return bilinear(atlas_[static_cast<size_t>(index)], tx, ty);
   }
   /// fetch() for n lookups at once (vectorised: gathers where the CPU has them).
   void fetch_row(const int32_t* index, const float* tx, const float* ty, int n, float* out) const;
@@ -86,11 +86,17 @@ class GroundTexture {
   static constexpr int32_t kLevels = 11;
 
  private:
-  /// All mip levels in one array, one under the other, each with a copy of its
-  /// first row and column after its last (so that a bilinear cell never wraps):
-  /// level l (size n = 1024 / 2^l) occupies rows Σ_{k<l} (size_k + 1) onwards,
-  /// columns 0..n.
-  static constexpr int32_t kStride = kSize + 1;
+  /// All mip levels in one array of rows of kSize, one level under the other:
+  /// level l (size n = 1024 / 2^l) occupies rows Σ_{k<l} size_k onwards, columns
+  /// 0..n − 1. Each entry holds the 8-bit levels of the texel (byte 0), of its
+  /// right neighbour (1), of the one below (2) and of the one diagonally below right (3),
+  /// wrapped around the tile: the bilinear cell whose first texel it is.
+  float bilinear(uint32_t cell, float tx, float ty) const {
+    const float a = static_cast<float>(cell & 0xffu), b = static_cast<float>((cell >> 8) & 0xffu),
+                c = static_cast<float>((cell >> 16) & 0xffu), d = static_cast<float>(cell >> 24);
+    const float top = a + (b - a) * tx, bottom = c + (d - c) * tx;
+    return lo_ + step_ * (top + (bottom - top) * ty);
+  }
   /// log2 for the level of detail: exponent plus linear mantissa (error < 0.09).
   static float approx_log2(float x) {
     const uint32_t bits = std::bit_cast<uint32_t>(x);
@@ -100,7 +106,8 @@ class GroundTexture {
   }
 
   Ground kind_;
-  std::vector<float, HugePageAllocator<float>> atlas_;
+  std::vector<uint32_t, HugePageAllocator<uint32_t>> atlas_;
+  float lo_ = 0, step_ = 1;  // reflectance of level 0 and per level
   double mean_ = 0;
 };
 

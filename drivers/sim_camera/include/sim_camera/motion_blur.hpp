@@ -61,9 +61,9 @@ ExposurePlan plan_exposure(const std::function<CameraPose(double)>& pose_at,
 /// each pixel becomes the mean of the image along the segment ±streak/2 about
 /// it, its tile's streak (bilinear, edges clamped): the frame of a camera that
 /// moved by that much while its shutter was open. `scratch` is resized and
-/// overwritten. A plan without streaks, and a tile's streak under 0.1 px,
-/// leave the image as it is.
-void blur_streaks(std::span<float> image, int width, int height, const ExposurePlan& plan,
+/// overwritten (the two swap their buffers: no copy). A plan without streaks,
+/// and a tile's streak under 0.1 px, leave the image as it is.
+void blur_streaks(std::vector<float>& image, int width, int height, const ExposurePlan& plan,
                   std::vector<float>& scratch);
 
 }  // namespace sim_camera
