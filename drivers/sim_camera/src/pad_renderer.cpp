@@ -368,6 +368,47 @@ inline bool PadRenderer::one_colour(float X, float Y, float w, const uint16_t* l
   return true;
 }
 
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) uint32_t
+PadRenderer::near_one_colour(int n, const float* __restrict X, const float* __restrict Y,
+                             const float* __restrict w, const NearDiscs& near,
+                             float* __restrict rho) const {
+  // one_colour()'s tests on every lane, each test's outcome a mask instead of
+  // an early return: the same counts of black, so the same reflectance.
+  float P[kTile] = {}, Q[kTile] = {}, F[kTile] = {}, black[kTile];
+  int32_t edge[kTile];
+  for (int u = 0; u < n; ++u) {
+    P[u] = X[u];
+    Q[u] = Y[u];
+    F[u] = w[u];
+  }
+  for (int u = 0; u < kTile; ++u) {
+    edge[u] = (std::abs(P[u]) > half_ - F[u]) | (std::abs(Q[u]) > half_ - F[u]);
+    black[u] = near.black;
+  }
+  for (int m = 0; m < near.count; ++m) {
+    const Disc& d = discs_[near.disc[m]];
+    const float cx = d.cx, cy = d.cy, R = d.r, Ri = d.ri;
+    const int32_t ring = Ri > 0;
+    for (int u = 0; u < kTile; ++u) {
+      const float ex = P[u] - cx, ey = Q[u] - cy, d2 = ex * ex + ey * ey;
+      const float reach = R + F[u], inside = R - F[u];
+      const float lo = Ri - F[u], hi = Ri + F[u];
+      const int32_t within = d2 < reach * reach;
+      const int32_t outer = (inside < 0) | (d2 > inside * inside);
+      const int32_t inner = ring & (d2 < hi * hi) & ((lo < 0) | (d2 > lo * lo));
+      edge[u] |= within & (outer | inner);
+      black[u] += (within & (d2 >= Ri * Ri)) ? 1.0f : 0.0f;
+    }
+  }
+  const float white = white_, dark = black_;
+  uint32_t edges = 0;
+  for (int u = 0; u < n; ++u) {
+    rho[u] = white + (dark - white) * black[u];
+    edges |= static_cast<uint32_t>(edge[u] != 0) << u;
+  }
+  return edges;
+}
+
 __attribute__((flatten, target_clones("arch=x86-64-v4", "avx2", "default"))) uint32_t
 PadRenderer::near_edges(const PoseConstants& k, int u0, int v, int n, const float* __restrict X,
                         const float* __restrict Y, const float* __restrict w,
@@ -563,11 +604,8 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
     // What each pixel sees: the ground (fetched above), one colour of the pad,
     // the edges of the few discs near a tile, or else whatever the grids say.
     const auto near_tile = [&](int begin, int end, const NearDiscs& near) {
-      uint32_t edges = 0;
-      for (int u = begin; u < end; ++u)
-        if (!one_colour(ground_x[u], ground_y[u], footprint[u], near.disc, near.count,
-                        near.black, rho[u]))
-          edges |= 1u << (u - begin);
+      const uint32_t edges = near_one_colour(end - begin, ground_x + begin, ground_y + begin,
+                                             footprint + begin, near, rho + begin);
       if (!edges) return;
       // The pixels at an edge: all of the tile's row at once, then one by one
       // where that cannot do.

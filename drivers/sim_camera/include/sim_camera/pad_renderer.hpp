@@ -127,6 +127,12 @@ class PadRenderer {
   /// (then `rho`, white or black), …
   bool one_colour(float X, float Y, float w, const uint16_t* list, size_t count, float base,
                   float& rho) const;
+  /// one_colour() for the n ≤ kTile pixels of a kTileNear tile's row at once
+  /// (branch-free: it vectorises), with the tile's discs: the same reflectance
+  /// into rho where one colour holds; returns the lanes (bit u) where it does
+  /// not, at an edge.
+  uint32_t near_one_colour(int n, const float* X, const float* Y, const float* w,
+                           const NearDiscs& near, float* rho) const;
   /// edge_reflectance() for pixels u0 … u0 + n − 1 (n ≤ kTile) of row v of a
   /// kTileNear tile at once, vectorised, into rho; returns the lanes (bit u)
   /// it cannot do (small circles, the square's edge), which need edge_reflectance().
