@@ -565,13 +565,13 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   float* rho = row.reflectance();
   float* irradiance = row.irradiance();
   const int tiles_x = (W + kTile - 1) / kTile;
-  const std::vector<Eigen::Vector3f> corners = tile_corners(k, kTile);
+  const std::vector<TileBounds> bounds = tile_bounds(tile_corners(k, kTile), kTile);
   std::vector<uint8_t> tile_kind;
   std::vector<NearDiscs> tile_near;
-  classify_tiles(corners, kTile, tile_kind, tile_near);
+  classify_tiles(bounds, kTile, tile_kind, tile_near);
   std::vector<uint32_t> shadow_parts;
   std::vector<uint8_t> shadow_full;
-  if constexpr (kShadow) shadow_tiles(corners, *shadow, kTile, shadow_parts, shadow_full);
+  if constexpr (kShadow) shadow_tiles(bounds, *shadow, kTile, shadow_parts, shadow_full);
   for (int v = 0; v < H; ++v) {
     const float* xs = rays_->x_row(v);
     const float* dither_row = dither.data() + static_cast<size_t>(v & 3) * W;
@@ -714,11 +714,9 @@ std::vector<Eigen::Vector3f> PadRenderer::tile_corners(const PoseConstants& k, i
   return corner;
 }
 
-namespace {
-
 /// A tile's corners' ground points: the bounding box, the largest footprint and
 /// the corners themselves; `ground` false where a corner's ray misses the ground.
-struct TileBounds {
+struct PadRenderer::TileBounds {
   std::array<Eigen::Vector2f, 4> at;
   float lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY, w = 0;
   bool ground = true;
@@ -742,9 +740,17 @@ struct TileBounds {
   float radius = 0;        // the farthest corner's distance from it [m]
 };
 
-}  // namespace
+std::vector<PadRenderer::TileBounds> PadRenderer::tile_bounds(
+    const std::vector<Eigen::Vector3f>& corners, int tile) const {
+  const int tiles_x = (width() + tile - 1) / tile, tiles_y = (height() + tile - 1) / tile;
+  std::vector<TileBounds> bounds;
+  bounds.reserve(static_cast<size_t>(tiles_x) * tiles_y);
+  for (int j = 0; j < tiles_y; ++j)
+    for (int i = 0; i < tiles_x; ++i) bounds.emplace_back(corners, tiles_x + 1, i, j);
+  return bounds;
+}
 
-void PadRenderer::classify_tiles(const std::vector<Eigen::Vector3f>& corner, int tile,
+void PadRenderer::classify_tiles(const std::vector<TileBounds>& bounds, int tile,
                                  std::vector<uint8_t>& kind, std::vector<NearDiscs>& near) const {
   const int tiles_x = (width() + tile - 1) / tile, tiles_y = (height() + tile - 1) / tile;
   kind.assign(static_cast<size_t>(tiles_x) * tiles_y, kTileMixed);
@@ -753,7 +759,7 @@ void PadRenderer::classify_tiles(const std::vector<Eigen::Vector3f>& corner, int
   if (rays_->invalid_pixels() > 0) return;  // a tile might hold a pixel without a ray
   for (int j = 0; j < tiles_y; ++j)
     for (int i = 0; i < tiles_x; ++i) {
-      const TileBounds b(corner, tiles_x + 1, i, j);
+      const TileBounds& b = bounds[static_cast<size_t>(j) * tiles_x + i];
       if (!b.ground) continue;
       const float m = b.margin();
       uint8_t& k = kind[static_cast<size_t>(j) * tiles_x + i];
@@ -793,8 +799,8 @@ void PadRenderer::classify_tiles(const std::vector<Eigen::Vector3f>& corner, int
     }
 }
 
-void PadRenderer::shadow_tiles(const std::vector<Eigen::Vector3f>& corner,
-                               const ShadowCaster& shadow, int tile, std::vector<uint32_t>& parts,
+void PadRenderer::shadow_tiles(const std::vector<TileBounds>& bounds, const ShadowCaster& shadow,
+                               int tile, std::vector<uint32_t>& parts,
                                std::vector<uint8_t>& full) const {
   const int tiles_x = (width() + tile - 1) / tile, tiles_y = (height() + tile - 1) / tile;
   parts.assign(static_cast<size_t>(tiles_x) * tiles_y, ShadowCaster::kAll);
@@ -803,7 +809,7 @@ void PadRenderer::shadow_tiles(const std::vector<Eigen::Vector3f>& corner,
     for (int i = 0; i < tiles_x; ++i) {
       // A tile's corners: pixels (8i, 8j) … (8i + 8, 8j + 8), the last one
       // the next tile's first (or the image's last pixel).
-      const TileBounds b(corner, tiles_x + 1, i, j);
+      const TileBounds& b = bounds[static_cast<size_t>(j) * tiles_x + i];
       if (!b.ground) continue;  // the horizon crosses it: pixel by pixel, every part
       const float margin = b.margin(), w = b.w;
       const size_t t = static_cast<size_t>(j) * tiles_x + i;

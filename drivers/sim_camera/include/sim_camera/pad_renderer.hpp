@@ -114,12 +114,16 @@ class PadRenderer {
     uint8_t count = 0;
     uint8_t black = 0;
   };
-  void classify_tiles(const std::vector<Eigen::Vector3f>& corners, int tile,
-                      std::vector<uint8_t>& kind, std::vector<NearDiscs>& near) const;
+  struct TileBounds;  ///< a tile's corners' ground points and their bounds
+  /// The bounds of every tile of tile × tile pixels from tile_corners(), row-major.
+  std::vector<TileBounds> tile_bounds(const std::vector<Eigen::Vector3f>& corners,
+                                      int tile) const;
+  void classify_tiles(const std::vector<TileBounds>& bounds, int tile, std::vector<uint8_t>& kind,
+                      std::vector<NearDiscs>& near) const;
   /// Per tile: the shadow's parts that may reach it, and whether one of them
   /// hides the sun from all of it.
-  void shadow_tiles(const std::vector<Eigen::Vector3f>& corners, const ShadowCaster& shadow,
-                    int tile, std::vector<uint32_t>& parts, std::vector<uint8_t>& full) const;
+  void shadow_tiles(const std::vector<TileBounds>& bounds, const ShadowCaster& shadow, int tile,
+                    std::vector<uint32_t>& parts, std::vector<uint8_t>& full) const;
   /// The reflectance at a ground point (X, Y) [m] within the pad square's reach
   /// (|X|, |Y| < half side + w), for pixel (u, v) of footprint bound w [m], from
   /// the discs in `list` (the others add `base` to the black): first whether
