@@ -134,9 +134,19 @@ __attribute__((flatten, target_clones("arch=x86-64-v4", "avx2", "default"))) voi
     const Eigen::Vector2d& streak, SmearKernel& kernel) {
   const double length = streak.norm();
   if (!(length >= 0.1)) {
-    for (int y = y0; y < y1; ++y)
-      std::copy(src + static_cast<size_t>(y) * width + x0, src + static_cast<size_t>(y) * width + x1,
-                dst + static_cast<size_t>(y) * width + x0);
+    // Copied 16 floats at a time: a tile's row is short, and a copy of
+    // variable length would be a `rep movs`, slow to start.
+    for (int y = y0; y < y1; ++y) {
+      const float* from = src + static_cast<size_t>(y) * width;
+      float* to = dst + static_cast<size_t>(y) * width;
+      int x = x0;
+      for (; x + 16 <= x1; x += 16) {
+        Floats<16> v;
+        std::memcpy(&v, from + x, sizeof v);
+        std::memcpy(to + x, &v, sizeof v);
+      }
+      for (; x < x1; ++x) to[x] = from[x];
+    }
     return;
   }
   // The segment as taps a quarter pixel apart, each bilinear: a small kernel
@@ -206,9 +216,13 @@ __attribute__((flatten, target_clones("arch=x86-64-v4", "avx2", "default"))) voi
           sum[r] += w * v;
         }
       }
-      for (int r = 0; r < kRows; ++r)
-        std::memcpy(dst + static_cast<size_t>(y + r) * width + x, &sum[r],
-                    static_cast<size_t>(stored) * sizeof(float));
+      for (int r = 0; r < kRows; ++r) {
+        float* to = dst + static_cast<size_t>(y + r) * width + x;
+        if (stored == m)  // one vector store (a copy of variable length is a `rep movs`)
+          std::memcpy(to, &sum[r], sizeof sum[r]);
+        else
+          for (int i = 0; i < stored; ++i) to[i] = sum[r][i];
+      }
     };
     for (int x = x0; x < lo; ++x) clamped(x);
     // Blocks of 16 where the rows have room for 16 from every tap (the last
