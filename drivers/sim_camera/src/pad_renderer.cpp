@@ -89,6 +89,36 @@ struct Jacobian {
   }
 };
 
+/// The sum of the coverages of the n × n sub-pixels (n ≤ 16) of a pixel by the
+/// disc of radius R about the origin of (ex, ey), through the pixel's ground
+/// Jacobian j: each sub-pixel area-sampled with the edge linearised at its
+/// centre, those farther than `sure` from the edge wholly in or out. A row of
+/// sub-pixels at a time, branch-free (it vectorises).
+__attribute__((noinline, target_clones("arch=x86-64-v4", "avx2", "default"))) float
+subpixel_coverage(float ex, float ey, float R, const float* j, int n, float sure) {
+  constexpr int kMax = 16;
+  const float step = 1.0f / static_cast<float>(n);
+  const float j0 = j[0], j1 = j[1], j2 = j[2], j3 = j[3];
+  float sums[kMax] = {};
+  for (int b = 0; b < n; ++b) {
+    const float dv = (static_cast<float>(b) + 0.5f) * step - 0.5f;
+    for (int a = 0; a < kMax; ++a) {
+      const float du = (static_cast<float>(a) + 0.5f) * step - 0.5f;
+      const float sx = ex + j0 * du + j2 * dv, sy = ey + j1 * du + j3 * dv;
+      const float d = std::sqrt(sx * sx + sy * sy);
+      const bool centre = !(d > 1e-9f);
+      const float nx = centre ? 1.0f : sx / d, ny = centre ? 0.0f : sy / d;
+      const float edge =
+          edge_coverage_flat(R - d, (j0 * nx + j1 * ny) * step, (j2 * nx + j3 * ny) * step);
+      const float c = R - d >= sure ? 1.0f : (d - R >= sure ? 0.0f : edge);
+      sums[a] += a < n ? c : 0.0f;
+    }
+  }
+  float sum = 0;
+  for (int a = 0; a < n; ++a) sum += sums[a];
+  return sum;
+}
+
 /// Coverage [0..1] of the disc of radius R about the origin of (ex, ey) (the
 /// pixel centre's ground point relative to the disc centre [m]).
 inline float circle_coverage(float ex, float ey, float dist, float R, float w, Jacobian& J) {
@@ -128,27 +158,7 @@ inline float circle_coverage(float ex, float ey, float dist, float R, float w, J
   // sum of the gradient's components (≤ σ_max step / √2), their coverage is
   // exactly 1 or 0 (box_coverage beyond ±(p + q)/2), without the normal.
   const float sure = 0.7072f * J.sigma_max() * step;
-  float sum = 0;
-  for (int b = 0; b < n; ++b) {
-    const float dv = (static_cast<float>(b) + 0.5f) * step - 0.5f;
-    for (int a = 0; a < n; ++a) {
-      const float du = (static_cast<float>(a) + 0.5f) * step - 0.5f;
-      const float sx = ex + j[0] * du + j[2] * dv, sy = ey + j[1] * du + j[3] * dv;
-      const float d = std::sqrt(sx * sx + sy * sy);
-      if (R - d >= sure) {
-        sum += 1;
-        continue;
-      }
-      if (d - R >= sure) continue;
-      float nx = 1, ny = 0;
-      if (d > 1e-9f) {
-        nx = sx / d;
-        ny = sy / d;
-      }
-      sum += edge_coverage(R - d, (j[0] * nx + j[1] * ny) * step, (j[2] * nx + j[3] * ny) * step);
-    }
-  }
-  return sum * step * step;
+  return subpixel_coverage(ex, ey, R, j, n, sure) * step * step;
 }
 
 }  // namespace
@@ -732,7 +742,9 @@ struct PadRenderer::TileBounds {
       w = std::max(w, p.z());
     }
     centre = 0.25f * (at[0] + at[1] + at[2] + at[3]);
-    for (const Eigen::Vector2f& c : at) radius = std::max(radius, (c - centre).norm());
+    float farthest = 0;  // squared
+    for (const Eigen::Vector2f& c : at) farthest = std::max(farthest, (c - centre).squaredNorm());
+    radius = std::sqrt(farthest);
   }
   /// Room for the footprints and for the lens bending the tile's edges [m].
   float margin() const { return 2 * w; }
