@@ -697,16 +697,21 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   }
 }
 
-std::vector<Eigen::Vector3f> PadRenderer::tile_corners(const PoseConstants& k, int tile) const {
+PadRenderer::TileCorners PadRenderer::tile_corners(const PoseConstants& k, int tile) const {
   const int W = width(), H = height();
-  const int nx = (W + tile - 1) / tile + 1, ny = (H + tile - 1) / tile + 1;
-  std::vector<Eigen::Vector3f> corner(static_cast<size_t>(nx) * ny);
+  TileCorners c;
+  c.nx = (W + tile - 1) / tile + 1;
+  c.ny = (H + tile - 1) / tile + 1;
+  const int nx = c.nx;
+  const size_t size = static_cast<size_t>(nx) * c.ny;
+  c.x.resize(size);
+  c.y.resize(size);
+  c.w.resize(size);
   // A row of corners at a time through ground_points (rays gathered from the
   // ray table; no texture coordinates).
-  std::vector<float> in(3 * static_cast<size_t>(nx)), out(4 * static_cast<size_t>(nx));
+  std::vector<float> in(3 * static_cast<size_t>(nx)), down(nx);
   float *xs = in.data(), *ys = xs + nx, *lengths = ys + nx;
-  float *gx = out.data(), *gy = gx + nx, *foot = gy + nx, *down = foot + nx;
-  for (int j = 0; j < ny; ++j) {
+  for (int j = 0; j < c.ny; ++j) {
     const int v = std::min(j * tile, H - 1);
     for (int i = 0; i < nx; ++i) {
       const int u = std::min(i * tile, W - 1);
@@ -714,51 +719,98 @@ std::vector<Eigen::Vector3f> PadRenderer::tile_corners(const PoseConstants& k, i
       ys[i] = k.rays->y_row(v)[u];
       lengths[i] = k.rays->length_row(v)[u];
     }
-    ground_points(xs, ys, lengths, nullptr, nx, k, false, gx, gy, foot, down, nullptr, nullptr,
-                  nullptr);
+    const size_t row = static_cast<size_t>(j) * nx;
+    float *gx = c.x.data() + row, *gy = c.y.data() + row, *foot = c.w.data() + row;
+    ground_points(xs, ys, lengths, nullptr, nx, k, false, gx, gy, foot, down.data(), nullptr,
+                  nullptr, nullptr);
     for (int i = 0; i < nx; ++i)
-      corner[static_cast<size_t>(j) * nx + i] = down[i] < -kMinDownward
-                                                    ? Eigen::Vector3f(gx[i], gy[i], foot[i])
-                                                    : Eigen::Vector3f::Constant(NAN);
+      if (!(down[i] < -kMinDownward)) gx[i] = gy[i] = foot[i] = NAN;
   }
-  return corner;
+  return c;
 }
 
 /// A tile's corners' ground points: the bounding box, the largest footprint and
 /// the corners themselves; `ground` false where a corner's ray misses the ground.
+/// A tile's corners' ground points: the bounding box, the largest footprint and
+/// the corners themselves; `ground` false where a corner's ray misses the ground.
 struct PadRenderer::TileBounds {
   std::array<Eigen::Vector2f, 4> at;
-  float lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY, w = 0;
-  bool ground = true;
-  TileBounds(const std::vector<Eigen::Vector3f>& corner, int nx, int i, int j) {
-    for (int c = 0; c < 4; ++c) {
-      const Eigen::Vector3f& p = corner[static_cast<size_t>(j + c / 2) * nx + i + c % 2];
-      ground = ground && p.allFinite();
-      at[c] = p.head<2>();
-      lo_x = std::min(lo_x, p.x());
-      hi_x = std::max(hi_x, p.x());
-      lo_y = std::min(lo_y, p.y());
-      hi_y = std::max(hi_y, p.y());
-      w = std::max(w, p.z());
-    }
-    centre = 0.25f * (at[0] + at[1] + at[2] + at[3]);
-    float farthest = 0;  // squared
-    for (const Eigen::Vector2f& c : at) farthest = std::max(farthest, (c - centre).squaredNorm());
-    radius = std::sqrt(farthest);
-  }
+  float lo_x, hi_x, lo_y, hi_y, w;
+  bool ground;
   /// Room for the footprints and for the lens bending the tile's edges [m].
   float margin() const { return 2 * w; }
   Eigen::Vector2f centre;  // the corners' mean
-  float radius = 0;        // the farthest corner's distance from it [m]
+  float radius;            // the farthest corner's distance from it [m]
 };
 
-std::vector<PadRenderer::TileBounds> PadRenderer::tile_bounds(
-    const std::vector<Eigen::Vector3f>& corners, int tile) const {
+namespace {
+
+/// TileBounds' quantities for a row of n tiles from the rows of their corners
+/// above (x0, y0, w0) and below (x1, y1, w1): branch-free, so that it vectorises.
+__attribute__((noinline, target_clones("arch=x86-64-v4", "avx2", "default"))) void
+tile_row_bounds(const float* __restrict x0, const float* __restrict x1, const float* __restrict y0,
+                const float* __restrict y1, const float* __restrict w0, const float* __restrict w1,
+                int n, float* __restrict lo_x, float* __restrict hi_x, float* __restrict lo_y,
+                float* __restrict hi_y, float* __restrict w, float* __restrict mx,
+                float* __restrict my, float* __restrict radius, float* __restrict ground) {
+  for (int i = 0; i < n; ++i) {
+    const float xs[4] = {x0[i], x0[i + 1], x1[i], x1[i + 1]};
+    const float ys[4] = {y0[i], y0[i + 1], y1[i], y1[i + 1]};
+    const float ws[4] = {w0[i], w0[i + 1], w1[i], w1[i + 1]};
+    float finite = 1;  // NaN where a corner misses the ground
+    for (int q = 0; q < 4; ++q) finite *= (xs[q] - xs[q]) + (ys[q] - ys[q]) + (ws[q] - ws[q]) + 1;
+    ground[i] = finite;
+    lo_x[i] = std::min(std::min(xs[0], xs[1]), std::min(xs[2], xs[3]));
+    hi_x[i] = std::max(std::max(xs[0], xs[1]), std::max(xs[2], xs[3]));
+    lo_y[i] = std::min(std::min(ys[0], ys[1]), std::min(ys[2], ys[3]));
+    hi_y[i] = std::max(std::max(ys[0], ys[1]), std::max(ys[2], ys[3]));
+    w[i] = std::max(std::max(ws[0], ws[1]), std::max(ws[2], ws[3]));
+    const float cx = 0.25f * (((xs[0] + xs[1]) + xs[2]) + xs[3]);
+    const float cy = 0.25f * (((ys[0] + ys[1]) + ys[2]) + ys[3]);
+    float farthest = 0;  // squared
+    for (int q = 0; q < 4; ++q) {
+      const float dx = xs[q] - cx, dy = ys[q] - cy;
+      farthest = std::max(farthest, dx * dx + dy * dy);
+    }
+    mx[i] = cx;
+    my[i] = cy;
+    radius[i] = std::sqrt(farthest);
+  }
+}
+
+}  // namespace
+
+std::vector<PadRenderer::TileBounds> PadRenderer::tile_bounds(const TileCorners& c,
+                                                              int tile) const {
   const int tiles_x = (width() + tile - 1) / tile, tiles_y = (height() + tile - 1) / tile;
-  std::vector<TileBounds> bounds;
-  bounds.reserve(static_cast<size_t>(tiles_x) * tiles_y);
-  for (int j = 0; j < tiles_y; ++j)
-    for (int i = 0; i < tiles_x; ++i) bounds.emplace_back(corners, tiles_x + 1, i, j);
+  std::vector<TileBounds> bounds(static_cast<size_t>(tiles_x) * tiles_y);
+  // A row of tiles at a time, each quantity over the row (it vectorises), then
+  // into the tiles. Corner q of a tile: (i + q % 2, j + q / 2).
+  std::vector<float> rows(9 * static_cast<size_t>(tiles_x));
+  float *lo_x = rows.data(), *hi_x = lo_x + tiles_x, *lo_y = hi_x + tiles_x,
+        *hi_y = lo_y + tiles_x, *w = hi_y + tiles_x, *mx = w + tiles_x, *my = mx + tiles_x,
+        *radius = my + tiles_x, *ground = radius + tiles_x;
+  for (int j = 0; j < tiles_y; ++j) {
+    const size_t top = static_cast<size_t>(j) * c.nx, bottom = top + c.nx;
+    const float *x0 = c.x.data() + top, *x1 = c.x.data() + bottom;
+    const float *y0 = c.y.data() + top, *y1 = c.y.data() + bottom;
+    const float *w0 = c.w.data() + top, *w1 = c.w.data() + bottom;
+    tile_row_bounds(x0, x1, y0, y1, w0, w1, tiles_x, lo_x, hi_x, lo_y, hi_y, w, mx, my, radius,
+                    ground);
+    for (int i = 0; i < tiles_x; ++i) {
+      TileBounds& b = bounds[static_cast<size_t>(j) * tiles_x + i];
+      b.ground = ground[i] == 1;
+      b.at = {Eigen::Vector2f(x0[i], y0[i]), Eigen::Vector2f(x0[i + 1], y0[i + 1]),
+              Eigen::Vector2f(x1[i], y1[i]), Eigen::Vector2f(x1[i + 1], y1[i + 1])};
+      b.lo_x = lo_x[i];
+      b.hi_x = hi_x[i];
+      b.lo_y = lo_y[i];
+      b.hi_y = hi_y[i];
+      b.w = w[i];
+      b.centre = Eigen::Vector2f(mx[i], my[i]);
+      b.radius = radius[i];
+    }
+  }
   return bounds;
 }
 

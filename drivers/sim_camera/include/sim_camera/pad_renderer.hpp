@@ -97,10 +97,15 @@ class PadRenderer {
   };
   template <bool kAccumulate, bool kShadow>
   void render_pose(const CameraPose& pose, const ShadowCaster* shadow, float* out) const;
-  /// The ground points (x, y) and footprints [m] of the corner pixels of tiles
-  /// of tile × tile pixels ((W / tile + 1) × (H / tile + 1), rounded up, the
-  /// last ones the image's last pixels), row-major; NaN where a ray misses the ground.
-  std::vector<Eigen::Vector3f> tile_corners(const PoseConstants& k, int tile) const;
+  /// The ground points (x, y) and footprints w [m] of the corner pixels of tiles
+  /// of tile × tile pixels (nx × ny = (W / tile + 1) × (H / tile + 1), rounded
+  /// up, the last ones the image's last pixels), row-major; NaN where a ray
+  /// misses the ground.
+  struct TileCorners {
+    int nx = 0, ny = 0;
+    std::vector<float> x, y, w;
+  };
+  TileCorners tile_corners(const PoseConstants& k, int tile) const;
   /// Per tile: whether it sees the ground alone, or one colour of the pad
   /// (white or black) alone, or else (mixed) needs a look pixel by pixel.
   /// kTileNear: inside the square, with the edges of a few discs (`near`) within
@@ -116,8 +121,7 @@ class PadRenderer {
   };
   struct TileBounds;  ///< a tile's corners' ground points and their bounds
   /// The bounds of every tile of tile × tile pixels from tile_corners(), row-major.
-  std::vector<TileBounds> tile_bounds(const std::vector<Eigen::Vector3f>& corners,
-                                      int tile) const;
+  std::vector<TileBounds> tile_bounds(const TileCorners& corners, int tile) const;
   void classify_tiles(const std::vector<TileBounds>& bounds, int tile, std::vector<uint8_t>& kind,
                       std::vector<NearDiscs>& near) const;
   /// Per tile: the shadow's parts that may reach it, and whether one of them
