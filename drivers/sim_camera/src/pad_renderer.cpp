@@ -229,10 +229,12 @@ struct RowScratch {
   size_t n;
 };
 
-/// Calls `run(begin, end)` for each run of consecutive tiles (of `tile` pixels,
-/// the last one cut at `width`) for which `wanted(i)` holds.
-template <typename Wanted, typename Run>
-void for_spans(int tiles, int tile, int width, Wanted wanted, Run run) {
+/// The pixel spans [begin, end) of the runs of consecutive tiles (of `tile`
+/// pixels, the last one cut at `width`) for which `wanted(i)` holds, into `spans`.
+template <typename Wanted>
+void spans_of(int tiles, int tile, int width, Wanted wanted,
+              std::vector<std::pair<int, int>>& spans) {
+  spans.clear();
   for (int i = 0; i < tiles;) {
     if (!wanted(i)) {
       ++i;
@@ -240,7 +242,7 @@ void for_spans(int tiles, int tile, int width, Wanted wanted, Run run) {
     }
     const int first = i;
     while (i < tiles && wanted(i)) ++i;
-    run(first * tile, std::min(width, i * tile));
+    spans.emplace_back(first * tile, std::min(width, i * tile));
   }
 }
 
@@ -582,35 +584,51 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   std::vector<uint32_t> shadow_parts;
   std::vector<uint8_t> shadow_full;
   if constexpr (kShadow) shadow_tiles(bounds, *shadow, kTile, shadow_parts, shadow_full);
+  // Per row of tiles, once for its rows of pixels: the spans that need the
+  // ground's reflectance (tiles of the ground, or of the pad's edge) and the
+  // ground points it needs, those that need ground points alone (tiles near a
+  // few discs' edges, or that the shadow's edge may cross), the tiles that see
+  // more than the ground and those the shadow may reach.
+  std::vector<std::pair<int, int>> fetch_spans, point_spans;
+  std::vector<int> pad_tiles, shade_tiles;
+  const uint8_t *kinds = nullptr, *full = nullptr;
+  const NearDiscs* nears = nullptr;
+  const uint32_t* parts = nullptr;
   for (int v = 0; v < H; ++v) {
+    if (v % kTile == 0) {
+      const size_t first = static_cast<size_t>(v / kTile) * tiles_x;
+      kinds = tile_kind.data() + first;
+      nears = tile_near.data() + first;
+      if constexpr (kShadow) {
+        full = shadow_full.data() + first;
+        parts = shadow_parts.data() + first;
+      }
+      const auto seen = [&](int i) { return kinds[i] == kTileMixed || kinds[i] == kTileGround; };
+      spans_of(tiles_x, kTile, W, seen, fetch_spans);
+      spans_of(tiles_x, kTile, W, [&](int i) {
+        return !seen(i) && (kinds[i] == kTileNear || (kShadow && !full[i] && parts[i]));
+      }, point_spans);
+      pad_tiles.clear();
+      shade_tiles.clear();
+      for (int i = 0; i < tiles_x; ++i) {
+        if (kinds[i] != kTileGround) pad_tiles.push_back(i);
+        if (kShadow && (full[i] || parts[i])) shade_tiles.push_back(i);
+      }
+    }
     const float* xs = rays_->x_row(v);
     const float* dither_row = dither.data() + static_cast<size_t>(v & 3) * W;
-    const uint8_t* kinds = tile_kind.data() + static_cast<size_t>(v / kTile) * tiles_x;
-    const NearDiscs* nears = tile_near.data() + static_cast<size_t>(v / kTile) * tiles_x;
-    const uint8_t* full =
-        kShadow ? shadow_full.data() + static_cast<size_t>(v / kTile) * tiles_x : nullptr;
-    const uint32_t* parts =
-        kShadow ? shadow_parts.data() + static_cast<size_t>(v / kTile) * tiles_x : nullptr;
-    // The ground's reflectance where it may be seen (tiles of the ground, or of
-    // the pad's edge) and the ground points it needs; ground points alone where
-    // a tile is near a few discs' edges or the shadow's edge may cross it.
-    const auto seen = [&](int i) { return kinds[i] == kTileMixed || kinds[i] == kTileGround; };
-    const auto points = [&](bool texture) {
-      return [&, texture](int begin, int end) {
-        ground_points(xs + begin, rays_->y_row(v) + begin, rays_->length_row(v) + begin,
-                      dither_row + begin, end - begin, k, texture, row.ground_x() + begin,
-                      row.ground_y() + begin, row.footprint() + begin, row.down() + begin,
-                      row.texel() + begin, row.tx() + begin, row.ty() + begin);
-      };
+    const auto points = [&](int begin, int end, bool texture) {
+      ground_points(xs + begin, rays_->y_row(v) + begin, rays_->length_row(v) + begin,
+                    dither_row + begin, end - begin, k, texture, row.ground_x() + begin,
+                    row.ground_y() + begin, row.footprint() + begin, row.down() + begin,
+                    row.texel() + begin, row.tx() + begin, row.ty() + begin);
     };
-    for_spans(tiles_x, kTile, W, seen, [&](int begin, int end) {
-      points(true)(begin, end);
+    for (const auto& [begin, end] : fetch_spans) {
+      points(begin, end, true);
       ground.fetch_row(row.texel() + begin, row.tx() + begin, row.ty() + begin, end - begin,
                        rho + begin);
-    });
-    for_spans(tiles_x, kTile, W, [&](int i) {
-      return !seen(i) && (kinds[i] == kTileNear || (kShadow && !full[i] && parts[i]));
-    }, points(false));
+    }
+    for (const auto& [begin, end] : point_spans) points(begin, end, false);
     // What each pixel sees: the ground (fetched above), one colour of the pad,
     // the edges of the few discs near a tile, or else whatever the grids say.
     const auto near_tile = [&](int begin, int end, const NearDiscs& near) {
@@ -660,11 +678,9 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
       }
     };
     std::fill(irradiance, irradiance + W, lit);
-    for (int i = 0; i < tiles_x; ++i) {
+    for (const int i : pad_tiles) {
       const int begin = i * kTile, end = std::min(W, begin + kTile);
       switch (kinds[i]) {
-        case kTileGround:
-          break;
         case kTileWhite:
         case kTileBlack:
           std::fill(rho + begin, rho + end, kinds[i] == kTileWhite ? white_ : black_);
@@ -677,8 +693,7 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
       }
     }
     if constexpr (kShadow) {
-      for (int i = 0; i < tiles_x; ++i) {
-        if (!full[i] && !parts[i]) continue;
+      for (const int i : shade_tiles) {
         const int begin = i * kTile, end = std::min(W, begin + kTile);
         if (full[i]) {  // its corners see the ground: all of it does
           for (int u = begin; u < end; ++u) irradiance[u] -= sun_part;
