@@ -107,25 +107,26 @@ GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
   // as 8-bit levels, each texel with its bilinear neighbours.
   lo_ = r.lo;
   step_ = (r.hi - r.lo) / 255;
-  const auto level_of = [&](float v) {
-    return static_cast<uint32_t>(std::clamp(std::lround((v - r.lo) / step_), 0l, 255l));
+  const auto level_of = [&](float v) {  // v within [lo, hi]: rounded half up
+    return static_cast<uint32_t>(std::clamp((v - r.lo) / step_ + 0.5f, 0.0f, 255.0f));
   };
-  atlas_.assign(static_cast<size_t>(2 * kSize) * kSize, 0u);
-  std::vector<uint32_t> levels;
+  atlas_.resize(static_cast<size_t>(kSize) * kStride);
+  std::vector<uint32_t> top(kSize), bottom(kSize);  // a row's levels and the next's
   int n = kSize, row0 = 0;
   for (int32_t l = 0; l < kLevels; ++l) {
-    levels.resize(tile.size());
-    for (size_t i = 0; i < tile.size(); ++i) levels[i] = level_of(tile[i]);
+    const int column0 = l > 0 ? kSize : 0;
+    for (int x = 0; x < n; ++x) bottom[x] = level_of(tile[x]);
     for (int y = 0; y < n; ++y) {
-      const uint32_t* top = levels.data() + static_cast<size_t>(y) * n;
-      const uint32_t* bottom = levels.data() + static_cast<size_t>((y + 1) % n) * n;
-      uint32_t* to = atlas_.data() + static_cast<size_t>(row0 + y) * kSize;
+      std::swap(top, bottom);  // row y; then row y + 1 (wrapped), of this level
+      const float* next = tile.data() + static_cast<size_t>((y + 1) % n) * n;
+      for (int x = 0; x < n; ++x) bottom[x] = level_of(next[x]);
+      uint32_t* to = atlas_.data() + static_cast<size_t>(row0 + y) * kStride + column0;
       for (int x = 0; x < n; ++x) {
         const int x1 = (x + 1) % n;
         to[x] = top[x] | top[x1] << 8 | bottom[x] << 16 | bottom[x1] << 24;
       }
     }
-    row0 += n;
+    if (l > 0) row0 += n;
     if (n == 1) {
       mean_ = lo_ + step_ * static_cast<float>(level_of(tile[0]));  // as stored
       break;

@@ -56,11 +56,13 @@ class GroundTexture {
     int32_t level = static_cast<int32_t>(lod);
     level = level < 0 ? 0 : (level > kLevels - 1 ? kLevels - 1 : level);
     // 2^−level from the float's exponent: the level's texels per metre, its
-    // size, and its first row in the atlas, Σ_{k<level} size_k.
+    // size, and where in the atlas it starts: level 0 at the left, the others
+    // one under the other beside it (row Σ_{0<k<level} size_k).
     const float p = std::bit_cast<float>(static_cast<uint32_t>(127 - level) << 23);
     const float scale = p * (1.0f / kTexel);
     const int32_t size = static_cast<int32_t>(p * kSize);
-    const int32_t row0 = static_cast<int32_t>(2.0f * kSize - 2.0f * kSize * p);
+    const int32_t row0 = level > 0 ? static_cast<int32_t>(kSize - 2.0f * kSize * p) : 0;
+    const int32_t column0 = level > 0 ? kSize : 0;
     const float fx = x * scale - 0.5f, fy = y * scale - 0.5f;
     int32_t x0 = static_cast<int32_t>(fx), y0 = static_cast<int32_t>(fy);
     x0 -= fx < static_cast<float>(x0);  // floor
@@ -68,7 +70,7 @@ class GroundTexture {
     const float tx = fx - static_cast<float>(x0), ty = fy - static_cast<float>(y0);
     x0 &= size - 1;  // the tile repeats
     y0 &= size - 1;
-    return {(row0 + y0) * kSize + x0, tx, ty};
+    return {(row0 + y0) * kStride + column0 + x0, tx, ty};
   }
   float fetch(int32_t index, float tx, float ty) const {
     return bilinear(atlas_[static_cast<size_t>(index)], tx, ty);
@@ -86,11 +88,12 @@ class GroundTexture {
   static constexpr int32_t kLevels = 11;
 
  private:
-  /// All mip levels in one array of rows of kSize, one level under the other:
-  /// level l (size n = 1024 / 2^l) occupies rows Σ_{k<l} size_k onwards, columns
-  /// 0..n − 1. Each entry holds the 8-bit levels of the texel (byte 0), of its
+  /// All mip levels in one array of kSize rows of kStride: level 0 in columns
+  /// 0..kSize − 1, level l > 0 (size n = 1024 / 2^l) in rows Σ_{0<k<l} size_k
+  /// onwards, columns kSize..kSize + n − 1. Each entry holds the 8-bit levels of the texel (byte 0), of its
   /// right neighbour (1), of the one below (2) and of the one diagonally below right (3),
   /// wrapped around the tile: the bilinear cell whose first texel it is.
+  static constexpr int32_t kStride = kSize + kSize / 2;
   float bilinear(uint32_t cell, float tx, float ty) const {
     const float a = static_cast<float>(cell & 0xffu), b = static_cast<float>((cell >> 8) & 0xffu),
                 c = static_cast<float>((cell >> 16) & 0xffu), d = static_cast<float>(cell >> 24);

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdlib>
 #include <new>
+#include <utility>
 
 namespace sim_camera {
 
@@ -37,6 +38,17 @@ struct HugePageAllocator {
       ::operator delete(p);
     else
       std::free(p);
+  }
+  /// resize() leaves new elements default-initialised (uninitialised for
+  /// numbers): the buffers this is for are filled right after, and a pass of
+  /// zeros before would only cost time.
+  template <typename U>
+  void construct(U* p) noexcept(noexcept(::new(static_cast<void*>(p)) U)) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
   }
   template <typename U>
   bool operator==(const HugePageAllocator<U>&) const { return true; }
