@@ -115,10 +115,11 @@ Eigen::Vector2d CameraModel::undistort(const Eigen::Vector2d& d,
     const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
     const double slope = k1 + r2 * (2 * k2 + 3 * r2 * k3);  // ∂radial/∂(r²)
     const double cross = 2 * slope * u * v + 2 * p1 * u + 2 * p2 * v;
-    Eigen::Matrix2d J;
-    J << radial + 2 * slope * u * u + 2 * p1 * v + 6 * p2 * u, cross,
-        cross, radial + 2 * slope * v * v + 6 * p1 * v + 2 * p2 * u;
-    x -= J.partialPivLu().solve(r);
+    // J = [a c; c b] (symmetric): its inverse in closed form.
+    const double a = radial + 2 * slope * u * u + 2 * p1 * v + 6 * p2 * u;
+    const double b = radial + 2 * slope * v * v + 6 * p1 * v + 2 * p2 * u;
+    const double inv_det = 1 / (a * b - cross * cross);
+    x -= Eigen::Vector2d(b * r.x() - cross * r.y(), a * r.y() - cross * r.x()) * inv_det;
   }
   return x;
 }
