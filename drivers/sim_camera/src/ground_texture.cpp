@@ -34,14 +34,16 @@ using Texels = std::vector<float, HugePageAllocator<float>>;
 
 /// One octave of periodic value noise on an n×n tile: uniform random values in
 /// [−1, 1] on a lattice of cells × cells (cells divides n), smoothly
-/// interpolated, times `amplitude`; added to `tile`.
-void add_value_noise(Texels& tile, int n, int cells, float amplitude, FastRandom& rng) {
-  std::vector<float> lattice(static_cast<size_t>(cells) * cells);
-  for (float& v : lattice) v = static_cast<float>(2 * rng.uniform() - 1);
-  if (cells == n) {
-    for (size_t i = 0; i < tile.size(); ++i) tile[i] += amplitude * lattice[i];
+/// interpolated, times `amplitude`; added to `tile`. `lattice` is scratch.
+void add_value_noise(Texels& tile, int n, int cells, float amplitude, FastRandom& rng,
+                     Texels& lattice) {
+  if (cells == n) {  // a value per texel: added as drawn
+    for (size_t i = 0; i < tile.size(); ++i)
+      tile[i] += amplitude * static_cast<float>(2 * rng.uniform() - 1);
     return;
   }
+  lattice.resize(static_cast<size_t>(cells) * cells);  // (not zeroed: each value is drawn)
+  for (float& v : lattice) v = static_cast<float>(2 * rng.uniform() - 1);
   // Per column: the lattice columns either side and the smoothstep weight
   // (cells divides n: both are powers of two here, but need not be).
   const int per_cell = n / cells;
@@ -100,7 +102,9 @@ GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
   const Recipe r = recipe(kind);
   FastRandom rng(hash64(seed, static_cast<uint64_t>(kind) + 0x67726f756e64ull));
   Texels tile(static_cast<size_t>(kSize) * kSize, r.mean);
-  for (auto [cells, amplitude] : r.octaves) add_value_noise(tile, kSize, cells, amplitude, rng);
+  Texels lattice;
+  for (auto [cells, amplitude] : r.octaves)
+    add_value_noise(tile, kSize, cells, amplitude, rng, lattice);
   for (float& v : tile) v = std::clamp(v, r.lo, r.hi);
 
   // Mip levels by 2 × 2 box filtering down to 1 × 1 (the mean), into the atlas
