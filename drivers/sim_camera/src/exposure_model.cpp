@@ -43,14 +43,14 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void expose(
   const float inv_e = static_cast<float>(1.0 / sensor.electrons_per_dn());
   const float read = static_cast<float>(sensor.read_noise_e / sensor.electrons_per_dn());
   const float read_var = read * read;
-  FastRandom8 rng(seed);
+  FastRandom16 rng(seed);
   // Noise drawn a block at a time, so that both loops vectorise.
   constexpr size_t kBlock = 1024;
   alignas(32) float noise[kBlock];
   for (size_t start = 0; start < n; start += kBlock) {
     const size_t m = std::min(kBlock, n - start);
-    rng.normals(noise, static_cast<int>((m + FastRandom8::kLanes - 1) / FastRandom8::kLanes *
-                                       FastRandom8::kLanes));
+    rng.normals(noise, static_cast<int>((m + FastRandom16::kLanes - 1) / FastRandom16::kLanes *
+                                       FastRandom16::kLanes));
     const float* x = in + start;
     uint8_t* y = o + start;
     for (size_t i = 0; i < m; ++i) {

@@ -47,14 +47,16 @@ class FastRandom {
   uint64_t s_[4];
 };
 
-/// Eight independent xoshiro128++ generators (Blackman and Vigna) side by side,
-/// seeded through SplitMix64: standard normal values eight at a time, in the
-/// compiler's portable vector types (one AVX2 register a state word where the
-/// caller is compiled for AVX2, two SSE2 ones otherwise: the same numbers).
-class FastRandom8 {
+/// Sixteen independent xoshiro128++ generators (Blackman and Vigna) side by
+/// side, seeded through SplitMix64: standard normal values sixteen at a time,
+/// in the compiler's portable vector types (one AVX-512 register a state word
+/// where the caller is compiled for it, two AVX2 or four SSE2 ones otherwise:
+/// the same numbers; the widths side by side keep the state updates' chains of
+/// dependent operations from serialising the draws).
+class FastRandom16 {
  public:
-  static constexpr int kLanes = 8;
-  explicit FastRandom8(uint64_t seed) {
+  static constexpr int kLanes = 16;
+  explicit FastRandom16(uint64_t seed) {
     for (int lane = 0; lane < kLanes; ++lane) {
       const uint64_t a = splitmix64(seed), b = splitmix64(seed);
       s0_[lane] = static_cast<uint32_t>(a);
@@ -69,11 +71,11 @@ class FastRandom8 {
   /// ±3.45σ (kurtosis −0.3): ample for sensor noise.
   void normals(float* out, int n) {
     for (int i = 0; i < n; i += kLanes) {
-      // (Rotations written out: a helper returning a 32-byte vector would
-      // change the ABI where AVX is off.)
-      const U8 x = s0_ + s3_;
-      const U8 r = ((x << 7) | (x >> 25)) + s0_;
-      const U8 t = s1_ << 9;
+      // (Rotations written out: a helper returning a 64-byte vector would
+      // change the ABI with the target.)
+      const U16 x = s0_ + s3_;
+      const U16 r = ((x << 7) | (x >> 25)) + s0_;
+      const U16 t = s1_ << 9;
       s2_ ^= s0_;
       s3_ ^= s1_;
       s1_ ^= s2_;
@@ -81,20 +83,20 @@ class FastRandom8 {
       s2_ ^= t;
       s3_ = (s3_ << 11) | (s3_ >> 21);
       // Sum of the four bytes: pairwise in 16-bit halves, then the two halves.
-      const U8 pairs = (r & 0x00ff00ffu) + ((r >> 8) & 0x00ff00ffu);
-      const U8 sum = (pairs & 0xffffu) + (pairs >> 16);
+      const U16 pairs = (r & 0x00ff00ffu) + ((r >> 8) & 0x00ff00ffu);
+      const U16 sum = (pairs & 0xffffu) + (pairs >> 16);
       // Each byte is uniform on {0..255}: mean 127.5, variance (256² − 1)/12.
-      const F8 z = (__builtin_convertvector(reinterpret_cast<const I8&>(sum), F8) - 4 * 127.5f) *
+      const F16 z = (__builtin_convertvector(reinterpret_cast<const I16&>(sum), F16) - 4 * 127.5f) *
                    (1.0f / 147.8005f);
       __builtin_memcpy(out + i, &z, sizeof z);
     }
   }
 
  private:
-  typedef uint32_t U8 __attribute__((vector_size(32)));
-  typedef int32_t I8 __attribute__((vector_size(32)));
-  typedef float F8 __attribute__((vector_size(32)));
-  U8 s0_, s1_, s2_, s3_;
+  typedef uint32_t U16 __attribute__((vector_size(64)));
+  typedef int32_t I16 __attribute__((vector_size(64)));
+  typedef float F16 __attribute__((vector_size(64)));
+  U16 s0_, s1_, s2_, s3_;
 };
 
 }  // namespace sim_camera
