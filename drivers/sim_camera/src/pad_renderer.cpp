@@ -503,8 +503,8 @@ PadRenderer::near_edges(const PoseConstants& k, int u0, int v, int n, const floa
 }
 
 float PadRenderer::edge_reflectance(float X, float Y, float w, float dither, const PoseConstants& k,
-                                    int u, int v, const uint16_t* list, size_t count,
-                                    float base) const {
+                                    int u, int v, const uint16_t* list, size_t count, float base,
+                                    float ground) const {
   const float ax = std::abs(X), ay = std::abs(Y);
   // Second pass with the pixel's footprint: ∂(X, Y)/∂(u, v) from the ray table.
   const float* xs = k.rays->x_row(v);
@@ -535,7 +535,8 @@ float PadRenderer::edge_reflectance(float X, float Y, float w, float dither, con
   if (ay > half_ - w) square *= edge_coverage(half_ - ay, J.j[1], J.j[3]);
   black = std::clamp(black, 0.0f, 1.0f);
   float rho = white_ * std::max(square - black, 0.0f) + black_ * black;
-  if (square < 1) rho += (1 - square) * ground_->reflectance(X, Y, w, dither);
+  if (square < 1)
+    rho += (1 - square) * (ground == ground ? ground : ground_->reflectance(X, Y, w, dither));
   return rho;
 }
 
@@ -673,8 +674,9 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
           list = grid->discs.data() + grid->start[c];
           count = grid->start[c + 1] - grid->start[c];
         }
+        // (one_colour() leaves rho alone where it fails: the ground fetched above.)
         if (!one_colour(X, Y, w, list, count, 0, rho[u]))
-          rho[u] = edge_reflectance(X, Y, w, dither_row[u], k, u, v, list, count, 0);
+          rho[u] = edge_reflectance(X, Y, w, dither_row[u], k, u, v, list, count, 0, rho[u]);
       }
     };
     std::fill(irradiance, irradiance + W, lit);

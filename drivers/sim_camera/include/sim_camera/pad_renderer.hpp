@@ -26,6 +26,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -146,9 +147,11 @@ class PadRenderer {
   /// it cannot do (small circles, the square's edge), which need edge_reflectance().
   uint32_t near_edges(const PoseConstants& k, int u0, int v, int n, const float* X,
                       const float* Y, const float* w, const NearDiscs& near, float* rho) const;
-  /// … else its coverage of each edge with the pixel's footprint.
+  /// … else its coverage of each edge with the pixel's footprint; beyond the
+  /// square's edge the ground's reflectance `ground` (NaN: looked up here).
   float edge_reflectance(float X, float Y, float w, float dither, const PoseConstants& k, int u,
-                         int v, const uint16_t* list, size_t count, float base) const;
+                         int v, const uint16_t* list, size_t count, float base,
+                         float ground = NAN) const;
 
   landing::CameraModel camera_;
   landing::Pad pad_;
