@@ -12,12 +12,9 @@ SurfaceLevels brightest_surface(const GreyView& image, const BrightestSurfaceOpt
   const double pixels = static_cast<double>(image.width) * image.height;
   const int step =
       std::max(1, static_cast<int>(std::floor(std::sqrt(pixels / std::max(o.max_samples, 1)))));
-  std::array<uint32_t, 256> hist{};
+  std::array<uint32_t, 256> hist;
+  level_histogram(image, step, hist);
   uint32_t total = 0;
-  for (int y = step / 2; y < image.height; y += step) {
-    const uint8_t* row = image.row(y);
-    for (int x = step / 2; x < image.width; x += step) ++hist[row[x]];
-  }
   for (uint32_t h : hist) total += h;
   const auto quantile_from_top = [&](double fraction) {
     const double want = fraction * total;
@@ -31,6 +28,23 @@ SurfaceLevels brightest_surface(const GreyView& image, const BrightestSurfaceOpt
   s.white = quantile_from_top(o.top_fraction);
   s.threshold = o.threshold_ratio * s.white;
   return s;
+}
+
+void level_histogram(const GreyView& image, int step, std::array<uint32_t, 256>& counts) {
+  uint32_t part[4][256] = {};
+  const int first = step / 2;
+  for (int y = first; y < image.height; y += step) {
+    const uint8_t* row = image.row(y);
+    int x = first;
+    for (; x + 3 * step < image.width; x += 4 * step) {
+      ++part[0][row[x]];
+      ++part[1][row[x + step]];
+      ++part[2][row[x + 2 * step]];
+      ++part[3][row[x + 3 * step]];
+    }
+    for (; x < image.width; x += step) ++part[0][row[x]];
+  }
+  for (int v = 0; v < 256; ++v) counts[v] = part[0][v] + part[1][v] + part[2][v] + part[3][v];
 }
 
 double sample(const GreyView& image, const Eigen::Vector2d& p) {

@@ -175,11 +175,7 @@ double PadDetector::shadow_pass_threshold(const GreyView& image, double lit_whit
   // histogram's fullest level within the lowest `shadow_threshold` of the lit
   // contrast above the black (the shadowed white), then its emptiest level
   // below that, at least `shadow_margin` above the black.
-  histogram_.assign(256, 0);
-  for (int y = 0; y < image.height; ++y) {
-    const uint8_t* row = image.row(y);
-    for (int x = 0; x < image.width; ++x) ++histogram_[row[x]];
-  }
+  level_histogram(image, 1, histogram_);
   const int first = std::clamp(static_cast<int>(std::ceil(lit_black + options_.shadow_margin)), 1, 254);
   const int last = std::clamp(
       static_cast<int>(lit_black + options_.shadow_threshold * (lit_white - lit_black)), first, 255);

@@ -9,6 +9,8 @@
 
 #include <Eigen/Core>
 
+#include <array>
+#include <cstdint>
 #include <span>
 
 namespace landing::vision {
@@ -32,6 +34,12 @@ struct BrightestSurfaceOptions {
 /// brightest `top_fraction` of the pixels reach (so small specular spots do not
 /// count).
 SurfaceLevels brightest_surface(const GreyView& image, const BrightestSurfaceOptions& options = {});
+
+/// The histogram of grey levels of every `step`-th pixel of every `step`-th
+/// row, starting at step / 2 (step 1: the whole image), into `counts`. (Four
+/// partial histograms side by side: neighbouring pixels of one level do not
+/// wait on each other's increments.)
+void level_histogram(const GreyView& image, int step, std::array<uint32_t, 256>& counts);
 
 /// Bilinearly interpolated grey level at pixel coordinates p (clamped to the image).
 double sample(const GreyView& image, const Eigen::Vector2d& p);

@@ -145,7 +145,7 @@ class PadDetector {
   std::vector<Eigen::Vector2d> points_;
   std::vector<LevelSample> level_samples_;
   std::vector<double> white_values_, black_values_;
-  std::vector<uint32_t> histogram_;
+  std::array<uint32_t, 256> histogram_{};
   std::optional<double> pattern_threshold_;
   std::optional<std::pair<double, double>> lit_levels_;  // white, black in full light
   int frames_lost_ = 0;
