@@ -380,21 +380,40 @@ inline bool PadRenderer::one_colour(float X, float Y, float w, const uint16_t* l
   return true;
 }
 
+namespace {
+
+/// A tile's row of n ≤ N pixels as N full lanes, for the branch-free loops over
+/// it: ground points (P, Q) and footprint bounds F [m], zero beyond n.
+template <int N>
+struct RowLanes {
+  float P[N] = {}, Q[N] = {}, F[N] = {};
+  __attribute__((always_inline)) RowLanes(int n, const float* X, const float* Y, const float* w) {
+    for (int u = 0; u < n; ++u) {
+      P[u] = X[u];
+      Q[u] = Y[u];
+      F[u] = w[u];
+    }
+  }
+  /// Whether lane u's footprint reaches the square's edge (half side `half`).
+  __attribute__((always_inline)) int32_t at_square_edge(int u, float half) const {
+    return (std::abs(P[u]) > half - F[u]) | (std::abs(Q[u]) > half - F[u]);
+  }
+};
+
+}  // namespace
+
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) uint32_t
 PadRenderer::near_one_colour(int n, const float* __restrict X, const float* __restrict Y,
                              const float* __restrict w, const NearDiscs& near,
                              float* __restrict rho) const {
   // one_colour()'s tests on every lane, each test's outcome a mask instead of
   // an early return: the same counts of black, so the same reflectance.
-  float P[kTile] = {}, Q[kTile] = {}, F[kTile] = {}, black[kTile];
+  const RowLanes<kTile> lanes(n, X, Y, w);
+  const float *P = lanes.P, *Q = lanes.Q, *F = lanes.F;
+  float black[kTile];
   int32_t edge[kTile];
-  for (int u = 0; u < n; ++u) {
-    P[u] = X[u];
-    Q[u] = Y[u];
-    F[u] = w[u];
-  }
   for (int u = 0; u < kTile; ++u) {
-    edge[u] = (std::abs(P[u]) > half_ - F[u]) | (std::abs(Q[u]) > half_ - F[u]);
+    edge[u] = lanes.at_square_edge(u, half_);
     black[u] = near.black;
   }
   for (int m = 0; m < near.count; ++m) {
@@ -432,13 +451,10 @@ PadRenderer::near_edges(const PoseConstants& k, int u0, int v, int n, const floa
   const float* xs = k.rays->x_row(v) + u0;
   const float* ys = k.rays->y_row(v) + u0;
   const ptrdiff_t row = k.rays->row_stride();
-  float P[kTile] = {}, Q[kTile] = {}, F[kTile] = {}, out[kTile];
+  const RowLanes<kTile> lanes(n, X, Y, w);
+  const float *P = lanes.P, *Q = lanes.Q, *F = lanes.F;
+  float out[kTile];
   int32_t slow[kTile];
-  for (int u = 0; u < n; ++u) {
-    P[u] = X[u];
-    Q[u] = Y[u];
-    F[u] = w[u];
-  }
   // Each pixel's ray and its neighbours' (lanes beyond n, in a cut tile, repeat the last).
   float x0[kTile], y0[kTile], xl[kTile], yl[kTile], xr[kTile], yr[kTile], xa[kTile], ya[kTile],
       xb[kTile], yb[kTile];
@@ -465,7 +481,7 @@ PadRenderer::near_edges(const PoseConstants& k, int u0, int v, int n, const floa
     j3[u] = j[3];
     const bool finite = std::isfinite(j0[u]) & std::isfinite(j1[u]) & std::isfinite(j2[u]) &
                         std::isfinite(j3[u]);
-    slow[u] = !finite | (std::abs(P[u]) > half_ - F[u]) | (std::abs(Q[u]) > half_ - F[u]);
+    slow[u] = static_cast<int32_t>(!finite) | lanes.at_square_edge(u, half_);
     black[u] = near.black;
   }
   for (int m = 0; m < near.count; ++m) {
