@@ -388,11 +388,17 @@ template <int N>
 struct RowLanes {
   float P[N] = {}, Q[N] = {}, F[N] = {};
   __attribute__((always_inline)) RowLanes(int n, const float* X, const float* Y, const float* w) {
-    for (int u = 0; u < n; ++u) {
-      P[u] = X[u];
-      Q[u] = Y[u];
-      F[u] = w[u];
-    }
+    const auto copy = [&](int m) {
+      for (int u = 0; u < m; ++u) {
+        P[u] = X[u];
+        Q[u] = Y[u];
+        F[u] = w[u];
+      }
+    };
+    if (n == N)
+      copy(N);  // a whole row: vector moves
+    else
+      copy(n);
   }
   /// Whether lane u's footprint reaches the square's edge (half side `half`).
   __attribute__((always_inline)) int32_t at_square_edge(int u, float half) const {
@@ -455,22 +461,29 @@ PadRenderer::near_edges(const PoseConstants& k, int u0, int v, int n, const floa
   const float *P = lanes.P, *Q = lanes.Q, *F = lanes.F;
   float out[kTile];
   int32_t slow[kTile];
-  // Each pixel's ray and its neighbours' (lanes beyond n, in a cut tile, repeat the last).
+  // Each pixel's ray and its neighbours' (lanes beyond n, in a cut tile, repeat
+  // the last; a whole tile's row loads as vectors).
   float x0[kTile], y0[kTile], xl[kTile], yl[kTile], xr[kTile], yr[kTile], xa[kTile], ya[kTile],
       xb[kTile], yb[kTile];
-  for (int u = 0; u < kTile; ++u) {
-    const int i = std::min(u, n - 1);
-    x0[u] = xs[i];
-    y0[u] = ys[i];
-    xl[u] = xs[i - 1];
-    yl[u] = ys[i - 1];
-    xr[u] = xs[i + 1];
-    yr[u] = ys[i + 1];
-    xa[u] = xs[i - row];
-    ya[u] = ys[i - row];
-    xb[u] = xs[i + row];
-    yb[u] = ys[i + row];
-  }
+  const auto load = [&](auto lane) {
+    for (int u = 0; u < kTile; ++u) {
+      const int i = lane(u);
+      x0[u] = xs[i];
+      y0[u] = ys[i];
+      xl[u] = xs[i - 1];
+      yl[u] = ys[i - 1];
+      xr[u] = xs[i + 1];
+      yr[u] = ys[i + 1];
+      xa[u] = xs[i - row];
+      ya[u] = ys[i - row];
+      xb[u] = xs[i + row];
+      yb[u] = ys[i + row];
+    }
+  };
+  if (n == kTile)
+    load([](int u) { return u; });
+  else
+    load([n](int u) { return std::min(u, n - 1); });
   float j0[kTile], j1[kTile], j2[kTile], j3[kTile], black[kTile];
   for (int u = 0; u < kTile; ++u) {
     float j[4];
