@@ -246,16 +246,18 @@ void spans_of(int tiles, int tile, int width, Wanted wanted,
   }
 }
 
-/// out (+)= reflectance × irradiance over n pixels.
+/// out (+)= reflectance × irradiance over n pixels; then irradiance = `lit` again,
+/// for the next row.
 template <bool kAccumulate>
 __attribute__((noinline, target_clones("arch=x86-64-v4", "avx2", "default"))) void shade_row(
-    const float* __restrict reflectance, const float* __restrict irradiance, int n,
+    const float* __restrict reflectance, float* __restrict irradiance, int n, float lit,
     float* __restrict out) {
   for (int u = 0; u < n; ++u) {
     if constexpr (kAccumulate)
       out[u] += reflectance[u] * irradiance[u];
     else
       out[u] = reflectance[u] * irradiance[u];
+    irradiance[u] = lit;
   }
 }
 
@@ -624,6 +626,7 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   const uint8_t *kinds = nullptr, *full = nullptr;
   const NearDiscs* nears = nullptr;
   const uint32_t* parts = nullptr;
+  std::fill(irradiance, irradiance + W, lit);  // and again by shade_row() after each row
   for (int v = 0; v < H; ++v) {
     if (v % kTile == 0) {
       const size_t first = static_cast<size_t>(v / kTile) * tiles_x;
@@ -708,14 +711,18 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
           rho[u] = edge_reflectance(X, Y, w, dither_row[u], k, u, v, list, count, 0, rho[u]);
       }
     };
-    std::fill(irradiance, irradiance + W, lit);
     for (const int i : pad_tiles) {
       const int begin = i * kTile, end = std::min(W, begin + kTile);
       switch (kinds[i]) {
         case kTileWhite:
-        case kTileBlack:
-          std::fill(rho + begin, rho + end, kinds[i] == kTileWhite ? white_ : black_);
+        case kTileBlack: {
+          const float colour = kinds[i] == kTileWhite ? white_ : black_;
+          if (end - begin == kTile)  // a whole tile's row: one vector store
+            for (int u = 0; u < kTile; ++u) rho[begin + u] = colour;
+          else
+            std::fill(rho + begin, rho + end, colour);
           break;
+        }
         case kTileNear:
           near_tile(begin, end, nears[i]);
           break;
@@ -739,7 +746,7 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
             irradiance[u] -= sun_part * hidden[u - begin];
       }
     }
-    shade_row<kAccumulate>(rho, irradiance, W, out + static_cast<size_t>(v) * W);
+    shade_row<kAccumulate>(rho, irradiance, W, lit, out + static_cast<size_t>(v) * W);
   }
 }
 
