@@ -623,6 +623,9 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
   // more than the ground and those the shadow may reach.
   std::vector<std::pair<int, int>> fetch_spans, point_spans;
   std::vector<int> pad_tiles, shade_tiles;
+  // (Room for a whole row of tiles, so that no row grows them.)
+  for (auto* spans : {&fetch_spans, &point_spans}) spans->reserve(tiles_x);
+  for (auto* tiles : {&pad_tiles, &shade_tiles}) tiles->reserve(tiles_x);
   const uint8_t *kinds = nullptr, *full = nullptr;
   const NearDiscs* nears = nullptr;
   const uint32_t* parts = nullptr;
@@ -782,8 +785,6 @@ PadRenderer::TileCorners PadRenderer::tile_corners(const PoseConstants& k, int t
   return c;
 }
 
-/// A tile's corners' ground points: the bounding box, the largest footprint and
-/// the corners themselves; `ground` false where a corner's ray misses the ground.
 /// A tile's corners' ground points: the bounding box, the largest footprint and
 /// the corners themselves; `ground` false where a corner's ray misses the ground.
 struct PadRenderer::TileBounds {
