@@ -11,6 +11,7 @@
 #include <alight/alight.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <optional>
 #include <vector>
@@ -61,9 +62,14 @@ class Detector final : public alight::Stage {
     hold_frames_ = spec.param<int>("hold_frames", d.hold_frames)
                        .range(0, 100000)
                        .doc("keep the pattern's threshold this many frames after losing the pad");
+    window_margin_ = spec.param<double>("window_margin", d.window_margin)
+                         .range(0, 100)
+                         .doc("search a frame first around the last frame's pad, this fraction of "
+                              "its size beyond it on every side; 0: the whole frame always");
   }
 
   alight::Status start(alight::Context& ctx) override {
+    name_ = ctx.stage_name();
     std::string error;
     auto cam = CameraModel::load(camera_file_->empty() ? CameraModel::default_path() : ctx.resolve_path(*camera_file_), error);
     if (!cam) return alight::Status::error(error);
@@ -82,6 +88,7 @@ class Detector final : public alight::Stage {
     o.surface.threshold_ratio = *threshold_ratio_;
     o.huber = *huber_;
     o.hold_frames = *hold_frames_;
+    o.window_margin = *window_margin_;
     detector_.emplace(*cam, *pad, o);
     return alight::Status::ok();
   }
@@ -103,6 +110,9 @@ class Detector final : public alight::Stage {
     }
     const DetectionResult r =
         detector_->detect(GreyView{img.pixels.data(), img.width, img.height, img.width});
+    ++frames_;
+    found_ += r.found;
+    windowed_ += r.windowed;
     out.found = r.found;
     out.background = r.background;
     out.threshold = r.threshold;
@@ -119,13 +129,24 @@ class Detector final : public alight::Stage {
     return alight::Status::ok();
   }
 
+  void report(alight::Report& r) const override {
+    char json[128];
+    std::snprintf(json, sizeof json, R"({"frames":%llu,"found":%llu,"windowed":%llu})",
+                  static_cast<unsigned long long>(frames_),
+                  static_cast<unsigned long long>(found_),
+                  static_cast<unsigned long long>(windowed_));
+    r.add_json(name_, json);
+  }
+
  private:
   alight::Input<Image> image_;
   alight::Output<PadDetection> detection_;
   alight::Param<std::string> camera_file_, pad_file_, mode_;
-  alight::Param<double> edge_strength_, fixed_threshold_, threshold_ratio_, huber_;
+  alight::Param<double> edge_strength_, fixed_threshold_, threshold_ratio_, huber_, window_margin_;
   alight::Param<int> min_length_, max_length_, hold_frames_;
   std::optional<PadDetector> detector_;
+  std::string name_;
+  uint64_t frames_ = 0, found_ = 0, windowed_ = 0;  // frames, with the pad, found in the window
 };
 
 /// The vehicle's pose in the navigation frame from a detection: the pad's pose

@@ -110,4 +110,59 @@ TEST(PadDetector, WorksAtEveryBenchmarkResolution) {
   }
 }
 
+TEST(PadDetector, SearchesAroundTheLastPadFirstAndTheWholeFrameWhenItMoved) {
+  const auto cam = synth::scaled_camera(384, 288);
+  // Far enough that the window leaves out most of the frame.
+  const PadPose here = synth::look_at(14, 50 * kDeg, 0.7);
+  const cv::Mat img = synth::render(cam, default_pad(), here, synth::Scene{});
+  PadDetector det(cam, default_pad());
+  const auto first = det.detect(synth::view(img));
+  ASSERT_TRUE(first.found);
+  EXPECT_FALSE(first.windowed);  // nothing to go by yet
+  const auto second = det.detect(synth::view(img));
+  ASSERT_TRUE(second.found);
+  EXPECT_TRUE(second.windowed);
+  EXPECT_LT(second.contours, first.contours + 1);
+  // The same pose as from the whole frame (same threshold: a third frame).
+  PadDetector whole(cam, default_pad(), [] {
+    DetectorOptions o;
+    o.window_margin = 0;
+    return o;
+  }());
+  whole.detect(synth::view(img));
+  const auto reference = whole.detect(synth::view(img));
+  ASSERT_TRUE(reference.found);
+  EXPECT_FALSE(reference.windowed);
+  EXPECT_LT((second.pose.pose.t - reference.pose.pose.t).norm(), 1e-9);
+
+  // The pad elsewhere in the next frame: not in the window, found in the frame.
+  const PadPose there =
+      synth::look_at(14, 50 * kDeg, 0.7, 0, Eigen::Vector3d(3.0, 1.5, 0));
+  const cv::Mat moved = synth::render(cam, default_pad(), there, synth::Scene{});
+  const auto third = det.detect(synth::view(moved));
+  ASSERT_TRUE(third.found);
+  EXPECT_FALSE(third.windowed);
+  EXPECT_LT((third.pose.pose.t - there.t).norm(), 0.01 * 14);
+}
+
+TEST(PadDetector, FitsLongContoursOnAtMostMaxFitPoints) {
+  const auto cam = synth::scaled_camera(384, 288);
+  const PadPose truth = synth::look_at(1.5, 70 * kDeg, 0.4);
+  const cv::Mat img = synth::render(cam, default_pad(), truth, synth::Scene{});
+  std::optional<DetectionResult> results[2];
+  int most_points[2] = {0, 0};
+  for (int i = 0; i < 2; ++i) {
+    DetectorOptions o;
+    o.max_fit_points = i == 0 ? 0 : 64;
+    PadDetector det(cam, default_pad(), o);
+    results[i] = det.detect(synth::view(img));
+    ASSERT_TRUE(results[i]->found) << i;
+    for (const auto& e : det.ellipses()) most_points[i] = std::max(most_points[i], e.fit.points);
+  }
+  EXPECT_GT(most_points[0], 200);  // close up, some contours are long
+  EXPECT_LE(most_points[1], 64);
+  // Still within a fraction of a millimetre.
+  for (const auto& r : results) EXPECT_LT((r->pose.pose.t - truth.t).norm(), 1e-3);
+}
+
 }  // namespace

@@ -36,18 +36,16 @@ void ContourExtractor::extract(const GreyView& image, double threshold, ContourS
   if (t_int <= 0) return;  // nothing is dark
   const int t_cmp = std::min(t_int, 256);
 
-  if (marks_width_ != W + 1 || marks_height_ != H) {
-    marks_.assign(static_cast<size_t>(W + 1) * H, 0);
-    marks_width_ = W + 1;
-    marks_height_ = H;
-    stamp_ = 0;
-  }
+  // Marks of W + 1 per row: an image of another size (a window of a frame,
+  // then the frame) reuses them, as old stamps never match the new one.
+  const size_t marks = static_cast<size_t>(W + 1) * H;
+  if (marks_.size() < marks) marks_.resize(marks, 0);
   if (++stamp_ == 0) {  // wrapped: forget every old stamp
     std::fill(marks_.begin(), marks_.end(), 0);
     stamp_ = 1;
   }
   const uint16_t stamp = stamp_;
-  const int mw = marks_width_;
+  const int mw = W + 1;
 
   auto level = [&](int x, int y) -> int { return image.data[y * image.stride + x]; };
   auto dark = [&](int x, int y) -> bool {
@@ -182,9 +180,10 @@ namespace {
 /// looked for two pixels either side; else where it crosses `threshold`, one
 /// pixel either side.
 void edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
-                 double threshold, bool local, std::vector<Eigen::Vector2d>& out) {
+                 double threshold, bool local, uint32_t step,
+                 std::vector<Eigen::Vector2d>& out) {
   const int W = image.width, H = image.height;
-  for (uint32_t i = contour.begin; i < contour.end; ++i) {
+  for (uint32_t i = contour.begin; i < contour.end; i += step) {
     const Crack& c = set.cracks[i];
     const int x = c.x, y = c.y;
     // The line through the crack's two pixels: pixel k is k steps from the
@@ -210,9 +209,9 @@ void edge_points(const GreyView& image, const ContourSet& set, const Contour& co
       t = 0.5 * (in + outside);
     }
     const int reach = local ? 2 : 1;
-    for (int step = 0; step <= 2 * reach; ++step) {
+    for (int pair = 0; pair <= 2 * reach; ++pair) {
       // The pairs (0, 1), (−1, 0), (1, 2), (−2, −1), (2, 3): nearest first.
-      const int k = step == 0 ? 0 : (step % 2 ? -(step + 1) / 2 : step / 2);
+      const int k = pair == 0 ? 0 : (pair % 2 ? -(pair + 1) / 2 : pair / 2);
       if (k < lo || k + 1 > hi) continue;
       const int a = at(k), b = at(k + 1);
       if ((a < t) == (b < t)) continue;
@@ -226,13 +225,13 @@ void edge_points(const GreyView& image, const ContourSet& set, const Contour& co
 }  // namespace
 
 void edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
-                 double threshold, std::vector<Eigen::Vector2d>& out) {
-  edge_points(image, set, contour, threshold, false, out);
+                 double threshold, std::vector<Eigen::Vector2d>& out, uint32_t step) {
+  edge_points(image, set, contour, threshold, false, std::max(step, 1u), out);
 }
 
 void local_edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
-                       std::vector<Eigen::Vector2d>& out) {
-  edge_points(image, set, contour, 0, true, out);
+                       std::vector<Eigen::Vector2d>& out, uint32_t step) {
+  edge_points(image, set, contour, 0, true, std::max(step, 1u), out);
 }
 
 }  // namespace landing::vision

@@ -68,14 +68,16 @@ void PadDetector::reset() {
   frames_lost_ = 0;
 }
 
-std::optional<MeasuredEllipse> PadDetector::measure(const GreyView& image, const Contour& c,
-                                                    double threshold, bool local) {
+std::optional<MeasuredEllipse> PadDetector::measure(const Contour& c, double threshold,
+                                                    bool local) {
   points_.clear();
+  const uint32_t most = options_.max_fit_points;
+  const uint32_t step = most > 0 ? (c.length() + most - 1) / most : 1;
   if (local)
-    local_edge_points(image, contours_, c, points_);
+    local_edge_points(view_, contours_, c, points_, step);
   else
-    edge_points(image, contours_, c, threshold, points_);
-  for (Eigen::Vector2d& p : points_) p = undistort_(p);
+    edge_points(view_, contours_, c, threshold, points_, step);
+  for (Eigen::Vector2d& p : points_) p = undistort_(p + origin_);
   auto fit = fit_ellipse(points_, options_.fit);
   if (!fit) return std::nullopt;
   if (options_.curvature_bias != 0) {
@@ -94,18 +96,51 @@ std::optional<MeasuredEllipse> PadDetector::measure(const GreyView& image, const
   return m;
 }
 
-void PadDetector::fit_contours(const GreyView& image, double threshold, bool local) {
-  extractor_.extract(image, threshold, contours_);
+void PadDetector::fit_contours(double threshold, bool local) {
+  extractor_.extract(view_, threshold, contours_);
   ellipses_.clear();
   for (size_t i = 0; i < contours_.contours.size(); ++i) {
     const Contour& c = contours_.contours[i];
     // Fewer than four enclosed pixels: noise, whatever its outline.
     if (std::abs(c.area) < 4) continue;
-    auto m = measure(image, c, threshold, local);
+    auto m = measure(c, threshold, local);
     if (!m) continue;
     m->contour = static_cast<int>(i);
     ellipses_.push_back(*m);
   }
+}
+
+std::optional<PadDetector::Window> PadDetector::window_for(const PadPose& pose, int width,
+                                                          int height) const {
+  if (!(options_.window_margin > 0)) return std::nullopt;
+  // The circle around every disc, 16 points of it (the lens bends lines).
+  double r = 0;
+  for (const PadDisc& d : pad_.discs()) r = std::max(r, d.center.norm() + d.radius);
+  const Eigen::Matrix3d R = pose.R();
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  constexpr int kPoints = 16;
+  for (int i = 0; i < kPoints; ++i) {
+    const double a = 2 * M_PI * i / kPoints;
+    const Eigen::Vector3d pc = R * Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0) + pose.t;
+    if (!(pc.z() > 0)) return std::nullopt;
+    const auto px = camera_.project(pc);
+    if (!px) return std::nullopt;
+    x0 = std::min(x0, px->x());
+    x1 = std::max(x1, px->x());
+    y0 = std::min(y0, px->y());
+    y1 = std::max(y1, px->y());
+  }
+  const double grow =
+      std::max(options_.window_margin_px, options_.window_margin * std::max(x1 - x0, y1 - y0));
+  Window w;
+  w.x0 = static_cast<int>(std::clamp(std::floor(x0 - grow), 0.0, static_cast<double>(width)));
+  w.y0 = static_cast<int>(std::clamp(std::floor(y0 - grow), 0.0, static_cast<double>(height)));
+  w.x1 = static_cast<int>(std::clamp(std::ceil(x1 + grow) + 1, 0.0, static_cast<double>(width)));
+  w.y1 = static_cast<int>(std::clamp(std::ceil(y1 + grow) + 1, 0.0, static_cast<double>(height)));
+  // Worth it only when it leaves out much of the frame.
+  const double area = static_cast<double>(w.x1 - w.x0) * (w.y1 - w.y0);
+  if (w.x1 - w.x0 < 8 || w.y1 - w.y0 < 8 || area > 0.6 * width * height) return std::nullopt;
+  return w;
 }
 
 bool PadDetector::pattern_levels(const GreyView& image, const PadPose& pose, double& white,
@@ -153,9 +188,19 @@ std::optional<PoseResult> PadDetector::final_pose(const Identification& id,
   return refine_pose(camera_.K(), obs, initial, po);
 }
 
-std::optional<PadDetector::Found> PadDetector::find(const GreyView& image, double threshold,
-                                                    bool local, DetectionResult& out) {
-  fit_contours(image, threshold, local);
+std::optional<PadDetector::Found> PadDetector::find(const GreyView& image,
+                                                    const std::optional<Window>& window,
+                                                    double threshold, bool local,
+                                                    DetectionResult& out) {
+  view_ = image;
+  origin_.setZero();
+  if (window) {
+    view_.data = image.data + window->y0 * image.stride + window->x0;
+    view_.width = window->x1 - window->x0;
+    view_.height = window->y1 - window->y0;
+    origin_ = Eigen::Vector2d(window->x0, window->y0);
+  }
+  fit_contours(threshold, local);
   out.threshold = threshold;
   out.contours = static_cast<int>(contours_.contours.size());
   out.ellipses = static_cast<int>(ellipses_.size());
@@ -190,21 +235,34 @@ double PadDetector::shadow_pass_threshold(const GreyView& image, double lit_whit
 
 DetectionResult PadDetector::detect(const GreyView& image) {
   DetectionResult out;
-  const SurfaceLevels surface = brightest_surface(image, options_.surface);
-  double threshold = surface.threshold;
+  // The brightest surface, where the threshold or the report needs it.
+  std::optional<SurfaceLevels> surface;
+  const auto brightest = [&]() -> const SurfaceLevels& {
+    if (!surface) surface = brightest_surface(image, options_.surface);
+    return *surface;
+  };
   const bool recent = frames_lost_ <= options_.hold_frames;
+  double threshold;
   if (options_.fixed_threshold > 0)
     threshold = options_.fixed_threshold;
   else if (pattern_threshold_ && recent)
     threshold = *pattern_threshold_;
-  out.background = surface.white;
+  else
+    threshold = brightest().threshold;
 
-  std::optional<Found> found = find(image, threshold, false, out);
+  // Where the last frame's pose puts the pad first, then the whole frame.
+  std::optional<Found> found;
+  if (window_ && frames_lost_ == 0) {
+    found = find(image, window_, threshold, false, out);
+    out.windowed = found.has_value();
+  }
+  window_.reset();
+  if (!found) found = find(image, std::nullopt, threshold, false, out);
   // Searching (no pattern levels to go by): the brightest surface may not be
   // the pad's white — the sky low over the horizon, snow. Lower thresholds then.
   const bool searching = options_.fixed_threshold <= 0 && !(pattern_threshold_ && recent);
   for (size_t i = 0; !found && searching && i < options_.search_threshold_factors.size(); ++i)
-    found = find(image, threshold * options_.search_threshold_factors[i], false, out);
+    found = find(image, std::nullopt, threshold * options_.search_threshold_factors[i], false, out);
   bool shadow_pass = false;
   if (!found && options_.fixed_threshold <= 0 && options_.shadow_threshold > 0 && lit_levels_ &&
       frames_lost_ <= options_.shadow_hold_frames) {
@@ -219,13 +277,14 @@ DetectionResult PadDetector::detect(const GreyView& image) {
     if (low < threshold) {
       const double edge = extractor_.options().min_edge_strength;
       extractor_.options().min_edge_strength = std::min(edge, options_.shadow_edge_strength);
-      found = find(image, low, true, out);
+      found = find(image, std::nullopt, low, true, out);
       extractor_.options().min_edge_strength = edge;
       shadow_pass = found.has_value();
     }
   }
   if (!found) {
     ++frames_lost_;
+    out.background = brightest().white;
     return out;
   }
   const Identification* id = &found->id;
@@ -247,7 +306,7 @@ DetectionResult PadDetector::detect(const GreyView& image) {
       bool base_ok = true;
       for (const PadMatch& m : id->matches) {
         const Contour& c = contours_.contours[ellipses_[m.ellipse].contour];
-        if (auto e = measure(image, c, mid, false)) {
+        if (auto e = measure(c, mid, false)) {
           e->contour = ellipses_[m.ellipse].contour;
           refitted[m.ellipse] = *e;
           kept.matches.push_back(m);
@@ -273,8 +332,11 @@ DetectionResult PadDetector::detect(const GreyView& image) {
     if (!shadow_pass) lit_levels_ = std::pair{white, lit_black};
     out.background = white;
     out.black = black;
+  } else {
+    out.background = brightest().white;
   }
   frames_lost_ = 0;
+  window_ = window_for(pose->pose, image.width, image.height);
   out.found = true;
   out.triplet = id->triplet;
   out.pose = *pose;

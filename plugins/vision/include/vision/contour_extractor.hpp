@@ -78,16 +78,16 @@ class ContourExtractor {
   ContourExtractorOptions options_;
   std::vector<uint16_t> marks_;  // per vertical crack: the stamp of the image that visited it
   uint16_t stamp_ = 0;
-  int marks_width_ = 0, marks_height_ = 0;
 };
 
 /// Subpixel points of `contour`, one for each crack not on the image border:
 /// the point on the line through the crack's two pixel centres where the
 /// linearly interpolated grey level equals `threshold` (which may differ from
 /// the one traced at; the crossing is then looked for one pixel either side).
-/// Appends to `out`, in contour order, in pixel coordinates.
+/// Appends to `out`, in contour order, in pixel coordinates. With `step` > 1,
+/// of every step-th crack only.
 void edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
-                 double threshold, std::vector<Eigen::Vector2d>& out);
+                 double threshold, std::vector<Eigen::Vector2d>& out, uint32_t step = 1);
 
 /// The same, each point where the grey level crosses the mid-level of its own
 /// neighbourhood: halfway between the darkest of the three pixels on the
@@ -96,6 +96,6 @@ void edge_points(const GreyView& image, const ContourSet& set, const Contour& co
 /// their own mid-level (a shape partly in a shadow, traced just above the
 /// black): the edge where the shape's own contrast puts it.
 void local_edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
-                       std::vector<Eigen::Vector2d>& out);
+                       std::vector<Eigen::Vector2d>& out, uint32_t step = 1);
 
 }  // namespace landing::vision

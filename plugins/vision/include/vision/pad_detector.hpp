@@ -70,6 +70,18 @@ struct DetectorOptions {
   /// exposure control keeps them where they were).
   int shadow_hold_frames = 200;
   double shadow_edge_strength = 4;   ///< least contrast to trace in the shadow pass [grey levels]
+  /// Tracking window: a frame after one that found the pad is searched first
+  /// in the box around where that pose puts the pad's square, grown on every
+  /// side by this fraction of the box's larger side and at least
+  /// `window_margin_px`; the whole frame only when the window gives no pad (or
+  /// would cover most of the frame). Contours cut by the window's edge are
+  /// dropped, as at the image's. 0: always the whole frame.
+  double window_margin = 0.25;
+  double window_margin_px = 16;
+  /// Edge points of a contour for its ellipse: of every k-th crack, k the
+  /// least that leaves at most this many (the random part of a fit's error
+  /// falls as 1/√n; a disc close up has thousands). 0: every crack.
+  uint32_t max_fit_points = 128;
 };
 
 /// What one frame gave.
@@ -86,6 +98,7 @@ struct DetectionResult {
   int ellipses = 0;                 ///< ellipses fitted
   int hypotheses = 0;               ///< identification poses tried
   bool shadow_pass = false;         ///< found by the shadow pass (DetectorOptions::shadow_threshold)
+  bool windowed = false;            ///< found in the tracking window (DetectorOptions::window_margin)
   std::vector<PadMatch>
       matches;  ///< the circles in the final pose (ellipse: index into ellipses())
 };
@@ -104,7 +117,10 @@ class PadDetector {
   const DetectorOptions& options() const { return options_; }
   /// The ellipses of the last frame (ideal pixels), for tools and tests.
   const std::vector<MeasuredEllipse>& ellipses() const { return ellipses_; }
+  /// The contours of the last search, in the pixels of the part of the frame
+  /// it searched, whose first pixel is contours_origin().
   const ContourSet& contours() const { return contours_; }
+  Eigen::Vector2d contours_origin() const { return origin_; }
 
  private:
   struct LevelSample {
@@ -112,21 +128,29 @@ class PadDetector {
     double clearance;   // to the nearest edge of another colour [m]
     bool black;
   };
+  /// A part of the frame, [x0, x1) × [y0, y1) [px].
+  struct Window {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  };
+  /// The tracking window around the pad's square where `pose` puts it, if it
+  /// is worth searching first.
+  std::optional<Window> window_for(const PadPose& pose, int width, int height) const;
   /// An identification and its pose.
   struct Found {
     Identification id;
     PoseResult pose;
     int used = 0;
   };
-  /// Contours at `threshold` (edge points at it, or at their local levels),
-  /// ellipses, identification, pose; counts into `out`.
-  std::optional<Found> find(const GreyView& image, double threshold, bool local,
-                            DetectionResult& out);
+  /// Contours of `window` of the frame (all of it: none) at `threshold`
+  /// (edge points at it, or at their local levels), ellipses, identification,
+  /// pose; counts into `out`.
+  std::optional<Found> find(const GreyView& image, const std::optional<Window>& window,
+                            double threshold, bool local, DetectionResult& out);
   /// The shadow pass's threshold (DetectorOptions::shadow_threshold).
   double shadow_pass_threshold(const GreyView& image, double lit_white, double lit_black);
-  void fit_contours(const GreyView& image, double threshold, bool local);
-  std::optional<MeasuredEllipse> measure(const GreyView& image, const Contour& c, double threshold,
-                                         bool local);
+  void fit_contours(double threshold, bool local);
+  /// The ellipse of contour `c` of view_ (edge points in the whole frame's pixels).
+  std::optional<MeasuredEllipse> measure(const Contour& c, double threshold, bool local);
   /// The pattern's median white and black where the pose puts them, and its
   /// black in full light (the 90th percentile of the black samples).
   bool pattern_levels(const GreyView& image, const PadPose& pose, double& white, double& black,
@@ -141,6 +165,9 @@ class PadDetector {
   UndistortionMap undistort_;
   ContourExtractor extractor_;
   ContourSet contours_;
+  GreyView view_;                 // what contours_ were traced in: the frame, or a window of it
+  Eigen::Vector2d origin_{0, 0};  // view_'s first pixel in the frame
+  std::optional<Window> window_;  // to search first in the next frame
   std::vector<MeasuredEllipse> ellipses_;
   std::vector<Eigen::Vector2d> points_;
   std::vector<LevelSample> level_samples_;
