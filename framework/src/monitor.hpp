@@ -11,6 +11,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <type_traits>
 
 namespace alight::detail {
 
@@ -116,14 +117,14 @@ class EventRing {
   bool push(const Event& e) {
     uint64_t w = write_.load(std::memory_order_relaxed);
     if (w - read_.load(std::memory_order_acquire) >= kCapacity) return false;
-    slots_[w % kCapacity] = e;
+    std::memcpy(slots_[w % kCapacity].bytes, &e, sizeof e);
     write_.store(w + 1, std::memory_order_release);
     return true;
   }
   bool pop(Event& out) {
     uint64_t r = read_.load(std::memory_order_relaxed);
     if (r == write_.load(std::memory_order_acquire)) return false;
-    out = slots_[r % kCapacity];
+    std::memcpy(&out, slots_[r % kCapacity].bytes, sizeof out);
     read_.store(r + 1, std::memory_order_release);
     return true;
   }
@@ -132,7 +133,13 @@ class EventRing {
   }
 
  private:
-  std::unique_ptr<Event[]> slots_{new Event[kCapacity]};
+  // Uninitialised: each slot is written before it is read, and the pages of a
+  // ring that stays empty (most are) are never touched.
+  struct Slot {
+    alignas(Event) unsigned char bytes[sizeof(Event)];
+  };
+  static_assert(std::is_trivially_copyable_v<Event>);
+  std::unique_ptr<Slot[]> slots_{new Slot[kCapacity]};
   alignas(64) std::atomic<uint64_t> write_{0};
   alignas(64) std::atomic<uint64_t> read_{0};
 };

@@ -32,43 +32,87 @@ namespace {
 
 using Texels = std::vector<float, HugePageAllocator<float>>;
 
-/// One octave of periodic value noise on an n×n tile: uniform random values in
-/// [−1, 1] on a lattice of cells × cells (cells divides n), smoothly
-/// interpolated, times `amplitude`; added to `tile`. `lattice` is scratch.
-void add_value_noise(Texels& tile, int n, int cells, float amplitude, FastRandom& rng,
-                     Texels& lattice) {
-  if (cells == n) {  // a value per texel: added as drawn
-    for (size_t i = 0; i < tile.size(); ++i)
-      tile[i] += amplitude * static_cast<float>(2 * rng.uniform() - 1);
-    return;
-  }
-  lattice.resize(static_cast<size_t>(cells) * cells);  // (not zeroed: each value is drawn)
-  for (float& v : lattice) v = static_cast<float>(2 * rng.uniform() - 1);
-  // Per column: the lattice columns either side and the smoothstep weight
-  // (cells divides n: both are powers of two here, but need not be).
-  const int per_cell = n / cells;
-  std::vector<int> left(n), right(n);
-  std::vector<float> weight(n);
-  for (int x = 0; x < n; ++x) {
-    left[x] = x / per_cell;
-    right[x] = (left[x] + 1) % cells;
-    const float t = static_cast<float>(x % per_cell) / per_cell;
-    weight[x] = t * t * (3 - 2 * t);
-  }
-  std::vector<float> top(n), bottom(n);
-  for (int y = 0; y < n; ++y) {
-    const float* row0 = lattice.data() + static_cast<size_t>(left[y]) * cells;
-    const float* row1 = lattice.data() + static_cast<size_t>(right[y]) * cells;
-    if (y % per_cell == 0)  // the two lattice rows interpolated along x, once per cell row
-      for (int x = 0; x < n; ++x) {
-        top[x] = row0[left[x]] + (row0[right[x]] - row0[left[x]]) * weight[x];
-        bottom[x] = row1[left[x]] + (row1[right[x]] - row1[left[x]]) * weight[x];
+/// Octaves of periodic value noise on an n×n tile, each uniform random values
+/// in [−1, 1] on a lattice of cells × cells (cells divides n), smoothly
+/// interpolated, times its amplitude: added to `tile` one octave after the
+/// other, their lattices drawn from `rng` in turn. An octave of a value per
+/// texel is added as drawn; the others a row at a time, all of a run of them
+/// in one pass over the tile (the same sums, in the same order).
+class ValueNoise {
+ public:
+  explicit ValueNoise(int n) : n_(n) {}
+
+  void add(Texels& tile, const std::vector<std::pair<int, float>>& octaves, FastRandom& rng) {
+    for (const auto& [cells, amplitude] : octaves) {
+      if (cells != n_) {
+        draw(cells, amplitude, rng);
+        continue;
       }
-    const float sy = weight[y];
-    float* out = tile.data() + static_cast<size_t>(y) * n;
-    for (int x = 0; x < n; ++x) out[x] += amplitude * (top[x] + (bottom[x] - top[x]) * sy);
+      flush(tile);
+      for (float& v : tile) v += amplitude * static_cast<float>(2 * rng.uniform() - 1);
+    }
+    flush(tile);
   }
-}
+
+ private:
+  struct Octave {
+    int cells;
+    float amplitude;
+    std::vector<float> lattice;          // cells × cells
+    std::vector<int> left, right;        // per texel column (and row): the lattice's either side
+    std::vector<float> weight;           // per column (and row): the smoothstep weight
+    std::vector<float> top, bottom;      // the lattice rows either side, along x
+  };
+
+  void draw(int cells, float amplitude, FastRandom& rng) {
+    Octave& o = pending_.emplace_back();
+    o.cells = cells;
+    o.amplitude = amplitude;
+    o.lattice.resize(static_cast<size_t>(cells) * cells);
+    for (float& v : o.lattice) v = static_cast<float>(2 * rng.uniform() - 1);
+    const int per_cell = n_ / cells;
+    o.left.resize(n_);
+    o.right.resize(n_);
+    o.weight.resize(n_);
+    for (int x = 0; x < n_; ++x) {
+      o.left[x] = x / per_cell;
+      o.right[x] = (o.left[x] + 1) % cells;
+      const float t = static_cast<float>(x % per_cell) / per_cell;
+      o.weight[x] = t * t * (3 - 2 * t);
+    }
+    o.top.resize(n_);
+    o.bottom.resize(n_);
+  }
+
+  /// Adds the octaves drawn since the last flush.
+  void flush(Texels& tile) {
+    if (pending_.empty()) return;
+    for (int y = 0; y < n_; ++y) {
+      float* out = tile.data() + static_cast<size_t>(y) * n_;
+      for (Octave& o : pending_) {
+        const int per_cell = n_ / o.cells;
+        if (y % per_cell == 0) {  // the two lattice rows along x, once per cell row
+          const float* row0 = o.lattice.data() + static_cast<size_t>(o.left[y]) * o.cells;
+          const float* row1 = o.lattice.data() + static_cast<size_t>(o.right[y]) * o.cells;
+          for (int x = 0; x < n_; ++x) {
+            o.top[x] = row0[o.left[x]] + (row0[o.right[x]] - row0[o.left[x]]) * o.weight[x];
+            o.bottom[x] = row1[o.left[x]] + (row1[o.right[x]] - row1[o.left[x]]) * o.weight[x];
+          }
+        }
+      }
+      // Octave by octave over the row (it stays in the cache).
+      for (const Octave& o : pending_) {
+        const float sy = o.weight[y], a = o.amplitude;
+        const float *top = o.top.data(), *bottom = o.bottom.data();
+        for (int x = 0; x < n_; ++x) out[x] += a * (top[x] + (bottom[x] - top[x]) * sy);
+      }
+    }
+    pending_.clear();
+  }
+
+  int n_;
+  std::vector<Octave> pending_;
+};
 
 /// Mean reflectance, limits and octaves (lattice cells a side of the 15.36 m
 /// tile, amplitude) of each ground.
@@ -102,9 +146,7 @@ GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
   const Recipe r = recipe(kind);
   FastRandom rng(hash64(seed, static_cast<uint64_t>(kind) + 0x67726f756e64ull));
   Texels tile(static_cast<size_t>(kSize) * kSize, r.mean);
-  Texels lattice;
-  for (auto [cells, amplitude] : r.octaves)
-    add_value_noise(tile, kSize, cells, amplitude, rng, lattice);
+  ValueNoise(kSize).add(tile, r.octaves, rng);
   for (float& v : tile) v = std::clamp(v, r.lo, r.hi);
 
   // Mip levels by 2 × 2 box filtering down to 1 × 1 (the mean), into the atlas
@@ -135,15 +177,15 @@ GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
       mean_ = lo_ + step_ * static_cast<float>(level_of(tile[0]));  // as stored
       break;
     }
+    // The next level over the first m × m of the tile: each value is written
+    // after the four it averages were read (y·m + x ≤ 2y·n + 2x).
     const int m = n / 2;
-    Texels half(static_cast<size_t>(m) * m);
     for (int y = 0; y < m; ++y)
       for (int x = 0; x < m; ++x) {
         const size_t s = static_cast<size_t>(2 * y) * n + 2 * x;
-        half[static_cast<size_t>(y) * m + x] =
+        tile[static_cast<size_t>(y) * m + x] =
             0.25f * (tile[s] + tile[s + 1] + tile[s + n] + tile[s + n + 1]);
       }
-    tile = std::move(half);
     n = m;
   }
 }

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -14,9 +15,12 @@ RayTable::RayTable(const landing::CameraModel& camera)
       height_(camera.height()),
       stride_(static_cast<size_t>(camera.width()) + 2) {
   const size_t size = stride_ * (static_cast<size_t>(height_) + 2);
-  x_.assign(size, 0.0f);
-  y_.assign(size, 0.0f);
-  length_.assign(size, 0.0f);
+  // (Rounded up to the huge page: one page fault instead of hundreds.)
+  planes_.reserve(std::max(3 * size, HugePageAllocator<float>::kHuge / sizeof(float)));
+  planes_.resize(3 * size);
+  x_ = planes_.data();
+  y_ = x_ + size;
+  length_ = y_ + size;
   for (int v = -1; v <= height_; ++v) {
     // Newton from the left neighbour's ray, moved as the distorted point moves.
     Eigen::Vector2d last_x(NAN, NAN), last_distorted(NAN, NAN);

@@ -3,6 +3,7 @@
 /// and shared: the renderer's per-pixel lens model.
 
 #include <landing/camera_model.hpp>
+#include <sim_camera/huge_pages.hpp>
 
 #include <cstddef>
 #include <memory>
@@ -19,6 +20,8 @@ namespace sim_camera {
 class RayTable {
  public:
   explicit RayTable(const landing::CameraModel& camera);
+  RayTable(const RayTable&) = delete;  // (it points into its own storage)
+  RayTable& operator=(const RayTable&) = delete;
 
   /// The table for `camera`, built once and shared by every user of an identical
   /// calibration while any holds it. Thread-safe.
@@ -29,9 +32,9 @@ class RayTable {
   /// Row v of x, y and |(x, y, 1)|, as pointers to pixel u = 0; valid for
   /// v ∈ [−1, height] and indices u ∈ [−1, width]. Pixels whose distortion
   /// cannot be inverted hold NaN.
-  const float* x_row(int v) const { return &x_[index(0, v)]; }
-  const float* y_row(int v) const { return &y_[index(0, v)]; }
-  const float* length_row(int v) const { return &length_[index(0, v)]; }
+  const float* x_row(int v) const { return x_ + index(0, v); }
+  const float* y_row(int v) const { return y_ + index(0, v); }
+  const float* length_row(int v) const { return length_ + index(0, v); }
   /// Floats between one row and the next.
   ptrdiff_t row_stride() const { return static_cast<ptrdiff_t>(stride_); }
 
@@ -48,7 +51,10 @@ class RayTable {
   size_t index(int u, int v) const {
     return static_cast<size_t>(v + 1) * stride_ + static_cast<size_t>(u + 1);
   }
-  std::vector<float> x_, y_, length_;  // planes of (width + 2) × (height + 2)
+  // The three planes of (width + 2) × (height + 2) in one block, each plane's
+  // every entry written once (huge pages where the block is large enough).
+  std::vector<float, HugePageAllocator<float>> planes_;
+  float *x_ = nullptr, *y_ = nullptr, *length_ = nullptr;
   double max_magnification_ = 1;
   int invalid_pixels_ = 0;
 };
