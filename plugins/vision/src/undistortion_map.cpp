@@ -5,7 +5,7 @@
 namespace landing::vision {
 
 UndistortionMap::UndistortionMap(const CameraModel& camera, int step)
-    : camera_(camera), identity_(!camera.has_distortion()), step_(step) {
+    : camera_(camera), identity_(!camera.has_distortion()), step_(step), inv_step_(1.0 / step) {
   if (identity_) return;
   // Nodes cover the image with one step of margin on every side.
   x0_ = -step_;
@@ -23,7 +23,7 @@ UndistortionMap::UndistortionMap(const CameraModel& camera, int step)
 
 Eigen::Vector2d UndistortionMap::operator()(const Eigen::Vector2d& p) const {
   if (identity_) return p;
-  const double gx = (p.x() - x0_) / step_, gy = (p.y() - y0_) / step_;
+  const double gx = (p.x() - x0_) * inv_step_, gy = (p.y() - y0_) * inv_step_;
   const int i = static_cast<int>(std::floor(gx)), j = static_cast<int>(std::floor(gy));
   if (i < 0 || j < 0 || i + 1 >= nx_ || j + 1 >= ny_) return camera_.to_pixel(camera_.unproject(p));
   const float fx = static_cast<float>(gx - i), fy = static_cast<float>(gy - j);

@@ -31,6 +31,7 @@ class UndistortionMap {
   CameraModel camera_;
   bool identity_ = true;
   int step_ = 4, nx_ = 0, ny_ = 0;
+  double inv_step_ = 0.25;  // 1 / step_ (exact for the default step, a power of two)
   double x0_ = 0, y0_ = 0;
   std::vector<Eigen::Vector2f> nodes_;  // ideal-pixel offset from the node's own position
 };
