@@ -167,10 +167,10 @@ GroundTexture::GroundTexture(Ground kind, uint64_t seed) : kind_(kind) {
       const float* next = tile.data() + static_cast<size_t>((y + 1) % n) * n;
       for (int x = 0; x < n; ++x) bottom[x] = level_of(next[x]);
       uint32_t* to = atlas_.data() + static_cast<size_t>(row0 + y) * kStride + column0;
-      for (int x = 0; x < n; ++x) {
-        const int x1 = (x + 1) % n;
-        to[x] = top[x] | top[x1] << 8 | bottom[x] << 16 | bottom[x1] << 24;
-      }
+      // (The last texel's right neighbours wrap to the first: no division per texel.)
+      for (int x = 0; x + 1 < n; ++x)
+        to[x] = top[x] | top[x + 1] << 8 | bottom[x] << 16 | bottom[x + 1] << 24;
+      to[n - 1] = top[n - 1] | top[0] << 8 | bottom[n - 1] << 16 | bottom[0] << 24;
     }
     if (l > 0) row0 += n;
     if (n == 1) {

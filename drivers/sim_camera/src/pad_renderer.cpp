@@ -327,10 +327,27 @@ void PadRenderer::DiscGrid::build(const std::vector<Disc>& all, float half, int 
   start.assign(static_cast<size_t>(n) * n + 1, 0);
   state.assign(static_cast<size_t>(n) * n, kMixed);
   discs.clear();
+  // The cells each disc may reach (a cell more either side): only those ask it.
+  struct Range {
+    int i0, i1, j0, j1;
+  };
+  std::vector<Range> ranges;
+  for (const Disc& d : all) {
+    const double reach = d.r + 1.01 * cell;
+    const auto first = [&](double v) {
+      return std::clamp(static_cast<int>(std::floor((v - reach - lo) / cell)) - 1, 0, n - 1);
+    };
+    const auto last = [&](double v) {
+      return std::clamp(static_cast<int>(std::ceil((v + reach - lo) / cell)) + 1, 0, n - 1);
+    };
+    ranges.push_back({first(d.cx), last(d.cx), first(d.cy), last(d.cy)});
+  }
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const double x0 = lo + i * static_cast<double>(cell), y0 = lo + j * static_cast<double>(cell);
       for (size_t k = 0; k < all.size(); ++k) {
+        const Range& r = ranges[k];
+        if (i < r.i0 || i > r.i1 || j < r.j0 || j > r.j1) continue;
         const Disc& d = all[k];
         const double qx = std::clamp(static_cast<double>(d.cx), x0, x0 + cell);
         const double qy = std::clamp(static_cast<double>(d.cy), y0, y0 + cell);
