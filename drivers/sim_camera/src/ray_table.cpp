@@ -22,13 +22,19 @@ RayTable::RayTable(const landing::CameraModel& camera)
   y_ = x_ + size;
   length_ = y_ + size;
   for (int v = -1; v <= height_; ++v) {
-    // Newton from the left neighbour's ray, moved as the distorted point moves.
-    Eigen::Vector2d last_x(NAN, NAN), last_distorted(NAN, NAN);
+    // Newton from the two left neighbours' rays extrapolated (the distorted
+    // points are evenly spaced along a row; one step then converges), else
+    // from the left one's moved as the distorted point moves.
+    Eigen::Vector2d last_x(NAN, NAN), before_x(NAN, NAN), last_distorted(NAN, NAN);
     for (int u = -1; u <= width_; ++u) {
       const Eigen::Vector2d distorted = camera.to_normalized(Eigen::Vector2d(u, v));
-      const Eigen::Vector2d start =
-          last_x.allFinite() ? Eigen::Vector2d(last_x + (distorted - last_distorted)) : distorted;
+      Eigen::Vector2d start = distorted;
+      if (before_x.allFinite() && last_x.allFinite())
+        start = 2 * last_x - before_x;
+      else if (last_x.allFinite())
+        start = last_x + (distorted - last_distorted);
       Eigen::Vector2d x = camera.undistort(distorted, start);
+      before_x = last_x;
       last_x = x;
       last_distorted = distorted;
       // Newton may fail far outside a lens's calibrated field: mark such pixels.
