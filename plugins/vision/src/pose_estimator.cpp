@@ -56,12 +56,26 @@ void rotation_matrix(const T* r, T* R) {
   }
 }
 
+/// adj(H) of the plane homography H = K [r₁ r₂ t] of pose x = (rvec, t)
+/// (K row-major in k).
+template <class T>
+void plane_adjugate(const double* k, const T* x, T* J) {
+  T R[9];
+  rotation_matrix(x, R);
+  const T* t = x + 3;
+  T H[9];
+  for (int i = 0; i < 3; ++i) {
+    H[3 * i + 0] = k[3 * i] * R[0] + k[3 * i + 1] * R[3] + k[3 * i + 2] * R[6];
+    H[3 * i + 1] = k[3 * i] * R[1] + k[3 * i + 1] * R[4] + k[3 * i + 2] * R[7];
+    H[3 * i + 2] = k[3 * i] * t[0] + k[3 * i + 1] * t[1] + k[3 * i + 2] * t[2];
+  }
+  adjugate(H, J);
+}
+
 /// Residuals of one circle for equation 3, whitened by σ.
 template <int kN>
 struct CircleCost {
-  CircleCost(const Eigen::Matrix3d& K, const CircleObservation& o) : o_(o) {
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) k_[3 * i + j] = K(i, j);
+  explicit CircleCost(const CircleObservation& o) : o_(o) {
     const Eigen::Matrix2d S = o.measured.shape();
     m_[0] = o.measured.center.x();
     m_[1] = o.measured.center.y();
@@ -82,20 +96,12 @@ struct CircleCost {
     }
   }
 
-  /// The predicted features at x = (rvec, t).
+  /// The predicted features given the adjugate of the pose's plane homography
+  /// (plane_adjugate(): the same for every circle of a pose).
   template <class T>
-  bool features(const T* x, T* out) const {
-    T R[9];
-    rotation_matrix(x, R);
-    const T* t = x + 3;
-    T H[9];
-    for (int i = 0; i < 3; ++i) {
-      H[3 * i + 0] = k_[3 * i] * R[0] + k_[3 * i + 1] * R[3] + k_[3 * i + 2] * R[6];
-      H[3 * i + 1] = k_[3 * i] * R[1] + k_[3 * i + 1] * R[4] + k_[3 * i + 2] * R[7];
-      H[3 * i + 2] = k_[3 * i] * t[0] + k_[3 * i + 1] * t[1] + k_[3 * i + 2] * t[2];
-    }
+  bool features_from(const T* J, T* out) const {
     T C[9];
-    project_circle(H, o_.center_p.x(), o_.center_p.y(), o_.radius, C);
+    project_circle_adjugate(J, o_.center_p.x(), o_.center_p.y(), o_.radius, C);
     ConicFeatures<T> f;
     if (!conic_features(C, f, kSmoothing)) return false;
     out[0] = f.u;
@@ -111,16 +117,16 @@ struct CircleCost {
     return true;
   }
 
+  /// The whitened residuals given the pose's plane_adjugate().
   template <class T>
-  bool residuals(const T* x, T* r) const {
+  bool residuals_from(const T* J, T* r) const {
     T f[kN];
-    if (!features(x, f)) return false;
+    if (!features_from(J, f)) return false;
     for (int i = 0; i < kN; ++i) r[i] = (f[i] - T(m_[i])) / T(i < 2 ? o_.sigma_center : o_.sigma_axis);
     return true;
   }
 
   CircleObservation o_;
-  double k_[9];
   double m_[kN];
 };
 
@@ -137,9 +143,13 @@ class PoseProblem {
  public:
   PoseProblem(const Eigen::Matrix3d& K, std::span<const CircleObservation> obs, double huber)
       : huber_(huber) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) k_[3 * i + j] = K(i, j);
     costs_.reserve(obs.size());
-    for (const CircleObservation& o : obs) costs_.emplace_back(K, o);
+    for (const CircleObservation& o : obs) costs_.emplace_back(o);
   }
+  /// K, row-major.
+  const double* k() const { return k_; }
   int residuals() const { return static_cast<int>(costs_.size()) * kN; }
   const std::vector<CircleCost<kN>>& costs() const { return costs_; }
 
@@ -156,13 +166,20 @@ class PoseProblem {
       r->resize(residuals());
       J->resize(residuals(), 6);
     }
+    // The plane homography's adjugate, once for all circles.
+    double adj[9];
+    Jet adj_j[9];
+    if (J)
+      plane_adjugate(k_, xj, adj_j);
+    else
+      plane_adjugate(k_, x.data(), adj);
     for (size_t c = 0; c < costs_.size(); ++c) {
       double rc[kN];
       Jet rj[kN];
       if (J) {
-        if (!costs_[c].residuals(xj, rj)) return false;
+        if (!costs_[c].residuals_from(adj_j, rj)) return false;
         for (int i = 0; i < kN; ++i) rc[i] = rj[i].a;
-      } else if (!costs_[c].residuals(x.data(), rc)) {
+      } else if (!costs_[c].residuals_from(adj, rc)) {
         return false;
       }
       double s = 0;
@@ -187,6 +204,7 @@ class PoseProblem {
 
  private:
   std::vector<CircleCost<kN>> costs_;
+  double k_[9];
   double huber_;
 };
 
@@ -283,9 +301,11 @@ std::optional<PoseResult> solve(const Eigen::Matrix3d& K, std::span<const Circle
   result.covariance = 0.5 * (result.covariance + result.covariance.transpose());
 
   double sum_px = 0, sum_w = 0;
+  double adj[9];
+  plane_adjugate(problem.k(), x.data(), adj);
   for (const CircleCost<kN>& c : problem.costs()) {
     double f[kN];
-    if (!c.features(x.data(), f)) return std::nullopt;
+    if (!c.features_from(adj, f)) return std::nullopt;
     for (int i = 0; i < kN; ++i) {
       const double d = f[i] - c.m_[i];
       const double s = i < 2 ? c.o_.sigma_center : c.o_.sigma_axis;

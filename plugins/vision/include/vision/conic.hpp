@@ -79,12 +79,10 @@ bool conic_features(const T* C, ConicFeatures<T>& f, double eps = 1e-12) {
   return true;
 }
 
-/// The image conic of the circle (centre (x0, y0), radius r) of the plane z = 0
-/// under the homography H (row-major 3×3), as adj(H)ᵀ C_p adj(H) (∝ H⁻ᵀ C_p H⁻¹).
+/// adj(H) = det(H) H⁻¹ of a homography H (both row-major 3×3): what
+/// project_circle_adjugate() needs of H, the same for every circle.
 template <class T>
-void project_circle(const T* H, double x0, double y0, double r, T* C) {
-  // adj(H) = det(H) H⁻¹, row-major.
-  T J[9];
+void adjugate(const T* H, T* J) {
   J[0] = H[4] * H[8] - H[5] * H[7];
   J[1] = H[2] * H[7] - H[1] * H[8];
   J[2] = H[1] * H[5] - H[2] * H[4];
@@ -94,6 +92,11 @@ void project_circle(const T* H, double x0, double y0, double r, T* C) {
   J[6] = H[3] * H[7] - H[4] * H[6];
   J[7] = H[1] * H[6] - H[0] * H[7];
   J[8] = H[0] * H[4] - H[1] * H[3];
+}
+
+/// project_circle() given J = adj(H) (adjugate()).
+template <class T>
+void project_circle_adjugate(const T* J, double x0, double y0, double r, T* C) {
   // C_p = [[1, 0, −x0], [0, 1, −y0], [−x0, −y0, x0² + y0² − r²]]; P = C_p J.
   const double c22 = x0 * x0 + y0 * y0 - r * r;
   T P[9];
@@ -109,6 +112,15 @@ void project_circle(const T* H, double x0, double y0, double r, T* C) {
       C[3 * i + j] = s;
       C[3 * j + i] = s;
     }
+}
+
+/// The image conic of the circle (centre (x0, y0), radius r) of the plane z = 0
+/// under the homography H (row-major 3×3), as adj(H)ᵀ C_p adj(H) (∝ H⁻ᵀ C_p H⁻¹).
+template <class T>
+void project_circle(const T* H, double x0, double y0, double r, T* C) {
+  T J[9];
+  adjugate(H, J);
+  project_circle_adjugate(J, x0, y0, r, C);
 }
 
 }  // namespace landing::vision
