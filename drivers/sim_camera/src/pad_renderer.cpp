@@ -854,8 +854,7 @@ tile_row_bounds(const float* __restrict x0, const float* __restrict x1, const fl
 std::vector<PadRenderer::TileBounds> PadRenderer::tile_bounds(const TileCorners& c,
                                                               int tile) const {
   const int tiles_x = (width() + tile - 1) / tile, tiles_y = (height() + tile - 1) / tile;
-  std::vector<TileBounds> bounds;  // (each written once: no pass of zeros first)
-  bounds.reserve(static_cast<size_t>(tiles_x) * tiles_y);
+  std::vector<TileBounds> bounds(static_cast<size_t>(tiles_x) * tiles_y);
   // A row of tiles at a time, each quantity over the row (it vectorises), then
   // into the tiles. Corner q of a tile: (i + q % 2, j + q / 2).
   std::vector<float> rows(9 * static_cast<size_t>(tiles_x));
@@ -870,7 +869,7 @@ std::vector<PadRenderer::TileBounds> PadRenderer::tile_bounds(const TileCorners&
     tile_row_bounds(x0, x1, y0, y1, w0, w1, tiles_x, lo_x, hi_x, lo_y, hi_y, w, mx, my, radius,
                     ground);
     for (int i = 0; i < tiles_x; ++i) {
-      TileBounds& b = bounds.emplace_back();
+      TileBounds& b = bounds[static_cast<size_t>(j) * tiles_x + i];
       b.ground = ground[i] == 1;
       b.at = {Eigen::Vector2f(x0[i], y0[i]), Eigen::Vector2f(x0[i + 1], y0[i + 1]),
               Eigen::Vector2f(x1[i], y1[i]), Eigen::Vector2f(x1[i + 1], y1[i + 1])};

@@ -23,6 +23,43 @@ Eigen::Vector3d small_rotation(const Eigen::Quaterniond& q) {
   return aa.axis() * angle;
 }
 
+using Matrix12 = Eskf::Matrix12;
+
+/// Which 3 × 3 blocks of a 12 × 12 matrix are not all zero: bit 4 i + j for
+/// block (i, j).
+uint32_t nonzero_blocks(const Matrix12& m) {
+  uint32_t mask = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      if (!m.block<3, 3>(3 * i, 3 * j).isZero(0)) mask |= 1u << (4 * i + j);
+  return mask;
+}
+
+/// a b, by 3 × 3 blocks, skipping the products of zero blocks: the error
+/// state's matrices (the transition, the noise terms) are mostly zero blocks.
+Matrix12 block_product(const Matrix12& a, uint32_t a_blocks, const Matrix12& b,
+                       uint32_t b_blocks) {
+  Matrix12 c = Matrix12::Zero();
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < 4; ++k) {
+      if (!(a_blocks >> (4 * i + k) & 1)) continue;
+      const Eigen::Matrix3d aik = a.block<3, 3>(3 * i, 3 * k);
+      for (int j = 0; j < 4; ++j)
+        if (b_blocks >> (4 * k + j) & 1)
+          c.block<3, 3>(3 * i, 3 * j) += aik.lazyProduct(b.block<3, 3>(3 * k, 3 * j));
+    }
+  return c;
+}
+
+/// The blocks of mᵀ given those of m.
+uint32_t transposed_blocks(uint32_t mask) {
+  uint32_t t = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      if (mask >> (4 * i + j) & 1) t |= 1u << (4 * j + i);
+  return t;
+}
+
 }  // namespace
 
 Eskf::Eskf(const EskfOptions& options)
@@ -46,22 +83,25 @@ void Eskf::propagate(InsState& x, Matrix12& P, const Eigen::Vector3d& gyro, cons
   A.block<3, 3>(3, 9) = -C;
   A.block<3, 3>(6, 6) = -skew(w_ie);
   A.block<3, 3>(9, 9) = -beta_ * Eigen::Matrix3d::Identity();
-  // Qc is diagonal. The products are 12 × 12: coefficient by coefficient
-  // (lazyProduct), which at this size costs less than Eigen's blocked kernel.
+  // Qc is diagonal. A and Φ are mostly zero blocks: the products by 3 × 3
+  // blocks, those of zero blocks skipped.
   Vector12 q = Vector12::Zero();
   q.segment<3>(3).setConstant(options_.accel_noise * options_.accel_noise);
   q.segment<3>(6).setConstant(options_.gyro_noise * options_.gyro_noise);
   q.segment<3>(9).setConstant(2 * beta_ * options_.accel_bias_sigma * options_.accel_bias_sigma);
+  const uint32_t a_blocks = nonzero_blocks(A), at_blocks = transposed_blocks(a_blocks);
   const Matrix12 Adt = A * dt;
-  const Matrix12 Phi = Matrix12::Identity() + Adt + 0.5 * Adt.lazyProduct(Adt);
+  const Matrix12 Phi =
+      Matrix12::Identity() + Adt + 0.5 * block_product(Adt, a_blocks, Adt, a_blocks);
   // Discrete process noise to third order in dt, so that position picks up the
   // integrated velocity noise (σ² dt³ / 3).
   const Matrix12 AQ = A * q.asDiagonal();
   const Matrix12 Qd = Matrix12(q.asDiagonal()) * dt + (AQ + AQ.transpose()) * (dt * dt / 2) +
-                      AQ.lazyProduct(A.transpose()) * (dt * dt * dt / 3);
+                      block_product(AQ, a_blocks, A.transpose(), at_blocks) * (dt * dt * dt / 3);
   ins_.propagate(x, gyro, accel, dt);
-  const Matrix12 PhiP = Phi.lazyProduct(P);
-  P = PhiP.lazyProduct(Phi.transpose()) + Qd;
+  const uint32_t phi_blocks = nonzero_blocks(Phi), all = 0xffffu;
+  const Matrix12 PhiP = block_product(Phi, phi_blocks, P, all);
+  P = block_product(PhiP, all, Phi.transpose(), transposed_blocks(phi_blocks)) + Qd;
   P = 0.5 * (P + P.transpose());
 }
 

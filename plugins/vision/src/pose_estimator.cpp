@@ -103,7 +103,7 @@ struct CircleCost {
     T C[9];
     project_circle_adjugate(J, o_.center_p.x(), o_.center_p.y(), o_.radius, C);
     ConicFeatures<T> f;
-    if (!conic_features(C, f, kSmoothing)) return false;
+    if (!conic_features(C, f, kSmoothing, kN == 4)) return false;  // (kN = 5: shape only)
     out[0] = f.u;
     out[1] = f.v;
     if constexpr (kN == 4) {

@@ -52,8 +52,10 @@ struct ConicFeatures {
 /// With M the upper-left 2×2 block and m = (C13, C23): centre c = −M⁻¹ m,
 /// k = −(C33 + mᵀc), Σ = k M⁻¹ (eigenvalues l_a², l_b²), S = Σ^½ =
 /// (Σ + √det Σ · I) / √(tr Σ + 2 √det Σ).
+/// With `axes` false, l_a and l_b are left unset (a shape-only caller saves
+/// their square roots).
 template <class T>
-bool conic_features(const T* C, ConicFeatures<T>& f, double eps = 1e-12) {
+bool conic_features(const T* C, ConicFeatures<T>& f, double eps = 1e-12, bool axes = true) {
   using std::sqrt;
   const T A = C[0], B = C[1], Cc = C[4], D = C[2], E = C[5], F = C[8];
   const T det = A * Cc - B * B;
@@ -67,10 +69,12 @@ bool conic_features(const T* C, ConicFeatures<T>& f, double eps = 1e-12) {
   const T tr = S11 + S22;
   const T dt = S11 * S22 - S12 * S12;
   if (!(tr > T(0)) || !(dt > T(0))) return false;
-  const T disc = sqrt((S11 - S22) * (S11 - S22) + T(4) * S12 * S12 + T(eps));
-  f.la = sqrt((tr + disc) / T(2));
-  const T lb2 = (tr - disc) / T(2);
-  f.lb = lb2 > T(0) ? sqrt(lb2) : T(0);
+  if (axes) {
+    const T disc = sqrt((S11 - S22) * (S11 - S22) + T(4) * S12 * S12 + T(eps));
+    f.la = sqrt((tr + disc) / T(2));
+    const T lb2 = (tr - disc) / T(2);
+    f.lb = lb2 > T(0) ? sqrt(lb2) : T(0);
+  }
   const T sd = sqrt(dt);
   const T n = sqrt(tr + T(2) * sd);
   f.s11 = (S11 + sd) / n;
