@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+
 #include <random>
 
 namespace {
@@ -106,6 +108,27 @@ TEST(EllipseFit, RejectsWhatIsNotAnEllipse) {
   auto inner = ellipse_points({{40, 40}, 14, 14, 0}, 60, 0.0, rng, 1.5 * M_PI);
   arc.insert(arc.end(), inner.rbegin(), inner.rend());
   EXPECT_FALSE(fit_ellipse(arc, o, true, &why));
+}
+
+TEST(EllipseFit, FindsTheEllipticEigenvectorInClosedFormAndWithRepeatedRoots) {
+  // M = V diag(λ) V⁻¹ with one elliptic column of V (4 a₀ a₂ − a₁² > 0).
+  Eigen::Matrix3d V;
+  V.col(0) = Eigen::Vector3d(1, 0.3, 2).normalized();   // elliptic: 8 − 0.09 > 0
+  V.col(1) = Eigen::Vector3d(1, 3, -1).normalized();    // not: −4 − 9
+  V.col(2) = Eigen::Vector3d(-0.5, 2, 1).normalized();  // not: −2 − 4
+  const auto expect_column = [&](const Eigen::Vector3d& lambda) {
+    const Eigen::Matrix3d M = V * lambda.asDiagonal() * V.inverse();
+    const auto a = elliptic_eigenvector(M);
+    ASSERT_TRUE(a) << lambda.transpose();
+    EXPECT_NEAR(std::abs(a->dot(V.col(0))), 1.0, 1e-9) << lambda.transpose();
+  };
+  expect_column({2.5, -1.0, -3.0});    // distinct roots: closed form
+  expect_column({0.01, -1.0, -1.0});   // a double root: QR iteration
+  expect_column({0.5, -2.0, -2.0 + 1e-9});  // nearly so
+  // No elliptic eigenvector at all.
+  Eigen::Matrix3d W = V;
+  W.col(0) = Eigen::Vector3d(1, 3, 0.5).normalized();  // 2 − 9 < 0
+  EXPECT_FALSE(elliptic_eigenvector(W * Eigen::Vector3d(1, 2, 3).asDiagonal() * W.inverse()));
 }
 
 }  // namespace

@@ -3,9 +3,63 @@
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
 namespace landing::vision {
+
+// Its eigenvalues are real (C₁⁻¹ times a positive definite matrix): Viète's
+// trigonometric solution of the cubic.
+std::optional<Eigen::Vector3d> elliptic_eigenvector(const Eigen::Matrix3d& M) {
+  const auto best_of = [](const auto& candidates) -> std::optional<Eigen::Vector3d> {
+    std::optional<Eigen::Vector3d> best;
+    double best_cond = 0;
+    for (const Eigen::Vector3d& v : candidates) {
+      const double cond = 4 * v[0] * v[2] - v[1] * v[1];
+      if (cond > best_cond) {
+        best_cond = cond;
+        best = v;
+      }
+    }
+    return best;
+  };
+  // det(λI − M) = λ³ − a λ² + b λ − c; λ = t + a/3 gives t³ + p t + q = 0.
+  const double a = M.trace();
+  const double b = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0) + M(0, 0) * M(2, 2) -
+                   M(0, 2) * M(2, 0) + M(1, 1) * M(2, 2) - M(1, 2) * M(2, 1);
+  const double c = M.determinant();
+  const double p = b - a * a / 3, q = -2 * a * a * a / 27 + a * b / 3 - c;
+  const double scale = M.cwiseAbs().maxCoeff();
+  if (p < -1e-6 * scale * scale) {
+    const double r = std::sqrt(-p / 3);
+    const double phi = std::acos(std::clamp(q / (-2 * r * r * r), -1.0, 1.0)) / 3;
+    std::array<Eigen::Vector3d, 3> vectors;
+    bool ok = true;
+    for (int k = 0; k < 3 && ok; ++k) {
+      const double lambda = a / 3 + 2 * r * std::cos(phi - 2 * M_PI * k / 3);
+      const Eigen::Matrix3d A = M - lambda * Eigen::Matrix3d::Identity();
+      const Eigen::Vector3d c0 = A.row(0).cross(A.row(1)), c1 = A.row(0).cross(A.row(2)),
+                            c2 = A.row(1).cross(A.row(2));
+      const double n0 = c0.squaredNorm(), n1 = c1.squaredNorm(), n2 = c2.squaredNorm();
+      const Eigen::Vector3d& v = n0 >= n1 && n0 >= n2 ? c0 : (n1 >= n2 ? c1 : c2);
+      const double n = std::max({n0, n1, n2});
+      // A rank-2 M − λI has a cross product of the order of its entries'
+      // square; far less means a repeated root (or λ off): QR instead.
+      ok = n > 1e-12 * std::pow(A.cwiseAbs().maxCoeff(), 4);
+      vectors[k] = v / std::sqrt(n);
+    }
+    if (ok) return best_of(vectors);
+  }
+  const Eigen::EigenSolver<Eigen::Matrix3d> es(M);
+  if (es.info() != Eigen::Success) return std::nullopt;
+  std::vector<Eigen::Vector3d> real;
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(es.eigenvalues()[k].imag()) <= 1e-9 * (1 + std::abs(es.eigenvalues()[k].real())))
+      real.push_back(es.eigenvectors().col(k).real());
+  return best_of(real);
+}
 
 std::optional<Eigen::Matrix3d> fit_conic(std::span<const Eigen::Vector2d> points) {
   const size_t n = points.size();
@@ -57,22 +111,9 @@ std::optional<Eigen::Matrix3d> fit_conic(std::span<const Eigen::Vector2d> points
   Mc.row(0) = M.row(2) / 2;
   Mc.row(1) = -M.row(1);
   Mc.row(2) = M.row(0) / 2;
-  const Eigen::EigenSolver<Eigen::Matrix3d> es(Mc);
-  if (es.info() != Eigen::Success) return std::nullopt;
-  int best = -1;
-  double best_cond = 0;
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(es.eigenvalues()[k].imag()) > 1e-9 * (1 + std::abs(es.eigenvalues()[k].real())))
-      continue;
-    const Eigen::Vector3d v = es.eigenvectors().col(k).real();
-    const double cond = 4 * v[0] * v[2] - v[1] * v[1];
-    if (cond > best_cond) {
-      best_cond = cond;
-      best = k;
-    }
-  }
-  if (best < 0) return std::nullopt;
-  const Eigen::Vector3d a1 = es.eigenvectors().col(best).real();
+  std::optional<Eigen::Vector3d> found = elliptic_eigenvector(Mc);
+  if (!found) return std::nullopt;
+  const Eigen::Vector3d a1 = *found;
   const Eigen::Vector3d a2 = T * a1;
   Eigen::Matrix3d Cn;
   Cn << a1[0], a1[1] / 2, a2[0] / 2, a1[1] / 2, a1[2], a2[1] / 2, a2[0] / 2, a2[1] / 2, a2[2];

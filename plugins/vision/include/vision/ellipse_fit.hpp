@@ -23,6 +23,13 @@ namespace landing::vision {
 /// Precondition: at least 5 points.
 std::optional<Eigen::Matrix3d> fit_conic(std::span<const Eigen::Vector2d> points);
 
+/// The step of fit_conic() that solves Halíř and Flusser's 3 × 3 eigenproblem:
+/// of the real eigenvectors a of M, the one with the largest 4 a₀ a₂ − a₁² > 0
+/// (unit length, either sign), or nothing. In closed form (the characteristic
+/// cubic's roots, each vector a cross product of two rows of M − λI); by QR
+/// iteration where roots come too close for that.
+std::optional<Eigen::Vector3d> elliptic_eigenvector(const Eigen::Matrix3d& M);
+
 /// Why fit_ellipse() rejected a contour.
 enum class FitRejection {
   kNone,
