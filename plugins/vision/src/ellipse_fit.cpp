@@ -47,7 +47,8 @@ std::optional<Eigen::Vector3d> elliptic_eigenvector(const Eigen::Matrix3d& M) {
       const double n = std::max({n0, n1, n2});
       // A rank-2 M − λI has a cross product of the order of its entries'
       // square; far less means a repeated root (or λ off): QR instead.
-      ok = n > 1e-12 * std::pow(A.cwiseAbs().maxCoeff(), 4);
+      const double m = A.cwiseAbs().maxCoeff();
+      ok = n > 1e-12 * (m * m) * (m * m);
       vectors[k] = v / std::sqrt(n);
     }
     if (ok) return best_of(vectors);

@@ -226,7 +226,7 @@ int levenberg_marquardt(const PoseProblem<kN>& problem, Vector6& x, int max_iter
   Eigen::VectorXd r;
   Jacobian J;
   if (!problem.evaluate(x, cost, &r, &J)) return -1;
-  JtJ = J.transpose() * J;
+  JtJ = J.transpose().lazyProduct(J);  // (tall and thin: no blocked kernel)
   Vector6 g = J.transpose() * r;
   double mu = 1e-4, raise = 2;
   int iterations = 1;
@@ -251,7 +251,7 @@ int levenberg_marquardt(const PoseProblem<kN>& problem, Vector6& x, int max_iter
     const bool converged = cost - trial_cost <= kFunctionTolerance * cost;
     x = trial;
     if (!problem.evaluate(x, cost, &r, &J)) return -1;  // valid a moment ago
-    JtJ = J.transpose() * J;
+    JtJ = J.transpose().lazyProduct(J);
     g = J.transpose() * r;
     if (converged) {
       ++iterations;
@@ -285,7 +285,7 @@ std::optional<PoseResult> solve(const Eigen::Matrix3d& K, std::span<const Circle
     Eigen::VectorXd r;
     Jacobian J;
     if (!problem.evaluate(x, cost, &r, &J)) return std::nullopt;
-    JtJ = J.transpose() * J;
+    JtJ = J.transpose().lazyProduct(J);
   }
 
   PoseResult result;
