@@ -122,6 +122,12 @@ TEST(PadDetector, SearchesAroundTheLastPadFirstAndTheWholeFrameWhenItMoved) {
   const auto second = det.detect(synth::view(img));
   ASSERT_TRUE(second.found);
   EXPECT_TRUE(second.windowed);
+  {  // reset() forgets the window with the levels
+    PadDetector fresh(cam, default_pad());
+    fresh.detect(synth::view(img));
+    fresh.reset();
+    EXPECT_FALSE(fresh.detect(synth::view(img)).windowed);
+  }
   EXPECT_LT(second.contours, first.contours + 1);
   // The same pose as from the whole frame (same threshold: a third frame).
   PadDetector whole(cam, default_pad(), [] {
@@ -143,6 +149,26 @@ TEST(PadDetector, SearchesAroundTheLastPadFirstAndTheWholeFrameWhenItMoved) {
   ASSERT_TRUE(third.found);
   EXPECT_FALSE(third.windowed);
   EXPECT_LT((third.pose.pose.t - there.t).norm(), 0.01 * 14);
+
+  // The pad half out of the window: what the window holds is a part of it,
+  // never taken for the whole (the pose from the whole frame, or the window's
+  // only when the pad lies inside it).
+  int windowed = 0;
+  for (double shift : {0.4, 0.6, 0.8, 1.0, 1.2, 1.4}) {
+    for (const Eigen::Vector3d& towards : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, -1, 0)}) {
+      PadDetector tracker(cam, default_pad());
+      ASSERT_TRUE(tracker.detect(synth::view(img)).found);
+      const PadPose shifted = synth::look_at(14, 50 * kDeg, 0.7, 0, shift * towards);
+      const auto r =
+          tracker.detect(synth::view(synth::render(cam, default_pad(), shifted, synth::Scene{})));
+      ASSERT_TRUE(r.found) << shift;
+      windowed += r.windowed;
+      EXPECT_LT((r.pose.pose.t - shifted.t).norm(), 0.01 * 14) << shift;
+      EXPECT_LT(synth::rotation_error(r.pose.pose.R(), shifted.R()), 2 * kDeg) << shift;
+    }
+  }
+  EXPECT_GT(windowed, 0);  // the small shifts stay in the window
+  EXPECT_LT(windowed, 12);  // the large ones do not
 }
 
 TEST(PadDetector, FitsLongContoursOnAtMostMaxFitPoints) {

@@ -65,6 +65,7 @@ PadDetector::PadDetector(const CameraModel& camera, const Pad& pad, DetectorOpti
 void PadDetector::reset() {
   pattern_threshold_.reset();
   lit_levels_.reset();
+  window_.reset();
   frames_lost_ = 0;
 }
 
@@ -110,9 +111,9 @@ void PadDetector::fit_contours(double threshold, bool local) {
   }
 }
 
-std::optional<PadDetector::Window> PadDetector::window_for(const PadPose& pose, int width,
-                                                          int height) const {
-  if (!(options_.window_margin > 0)) return std::nullopt;
+std::optional<PadDetector::Window> PadDetector::pad_box(const PadPose& pose, double grow,
+                                                       double least, int width,
+                                                       int height) const {
   // The circle around every disc, 16 points of it (the lens bends lines).
   double r = 0;
   for (const PadDisc& d : pad_.discs()) r = std::max(r, d.center.norm() + d.radius);
@@ -130,17 +131,39 @@ std::optional<PadDetector::Window> PadDetector::window_for(const PadPose& pose, 
     y0 = std::min(y0, px->y());
     y1 = std::max(y1, px->y());
   }
-  const double grow =
-      std::max(options_.window_margin_px, options_.window_margin * std::max(x1 - x0, y1 - y0));
+  const double g = std::max(least, grow * std::max(x1 - x0, y1 - y0));
+  const auto clip = [](double v, int size) {
+    return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(size)));
+  };
   Window w;
-  w.x0 = static_cast<int>(std::clamp(std::floor(x0 - grow), 0.0, static_cast<double>(width)));
-  w.y0 = static_cast<int>(std::clamp(std::floor(y0 - grow), 0.0, static_cast<double>(height)));
-  w.x1 = static_cast<int>(std::clamp(std::ceil(x1 + grow) + 1, 0.0, static_cast<double>(width)));
-  w.y1 = static_cast<int>(std::clamp(std::ceil(y1 + grow) + 1, 0.0, static_cast<double>(height)));
-  // Worth it only when it leaves out much of the frame.
-  const double area = static_cast<double>(w.x1 - w.x0) * (w.y1 - w.y0);
-  if (w.x1 - w.x0 < 8 || w.y1 - w.y0 < 8 || area > 0.6 * width * height) return std::nullopt;
+  w.x0 = clip(std::floor(x0 - g), width);
+  w.y0 = clip(std::floor(y0 - g), height);
+  w.x1 = clip(std::ceil(x1 + g) + 1, width);
+  w.y1 = clip(std::ceil(y1 + g) + 1, height);
   return w;
+}
+
+std::optional<PadDetector::Window> PadDetector::window_for(const PadPose& pose, int width,
+                                                          int height) const {
+  if (!(options_.window_margin > 0)) return std::nullopt;
+  const auto w =
+      pad_box(pose, options_.window_margin, options_.window_margin_px, width, height);
+  // Worth it only when it leaves out much of the frame.
+  if (!w) return std::nullopt;
+  const double area = static_cast<double>(w->x1 - w->x0) * (w->y1 - w->y0);
+  if (w->x1 - w->x0 < 8 || w->y1 - w->y0 < 8 || area > 0.6 * width * height) return std::nullopt;
+  return w;
+}
+
+bool PadDetector::window_holds(const Window& window, const PadPose& pose, int width,
+                               int height) const {
+  // The pad's discs where the pose found in the window puts them, and a few
+  // pixels around them, within the frame: all inside the window, or what the
+  // window held may have been a part of the pad mistaken for it.
+  constexpr double kClearancePx = 2;
+  const auto box = pad_box(pose, 0, kClearancePx, width, height);
+  return box && box->x0 >= window.x0 && box->y0 >= window.y0 && box->x1 <= window.x1 &&
+         box->y1 <= window.y1;
 }
 
 bool PadDetector::pattern_levels(const GreyView& image, const PadPose& pose, double& white,
@@ -254,6 +277,8 @@ DetectionResult PadDetector::detect(const GreyView& image) {
   std::optional<Found> found;
   if (window_ && frames_lost_ == 0) {
     found = find(image, window_, threshold, false, out);
+    if (found && !window_holds(*window_, found->pose.pose, image.width, image.height))
+      found.reset();
     out.windowed = found.has_value();
   }
   window_.reset();

@@ -109,7 +109,7 @@ class PadDetector {
 
   /// Processes one frame. Precondition: the image has the camera's size.
   DetectionResult detect(const GreyView& image);
-  /// Forgets the pattern levels of earlier frames.
+  /// Forgets the pattern levels and the tracking window of earlier frames.
   void reset();
 
   const CameraModel& camera() const { return camera_; }
@@ -132,9 +132,17 @@ class PadDetector {
   struct Window {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   };
-  /// The tracking window around the pad's square where `pose` puts it, if it
-  /// is worth searching first.
+  /// The box around the pad's discs where `pose` puts them, grown on every side
+  /// by `grow` of its larger side and at least `least` pixels, cut to the
+  /// frame; nothing when a part of the pad is behind the camera.
+  std::optional<Window> pad_box(const PadPose& pose, double grow, double least, int width,
+                                int height) const;
+  /// The tracking window around the pad where `pose` puts it, if it is worth
+  /// searching first.
   std::optional<Window> window_for(const PadPose& pose, int width, int height) const;
+  /// Whether a pad found in `window` at `pose` lies within it: else what the
+  /// window held was only a part of the pad.
+  bool window_holds(const Window& window, const PadPose& pose, int width, int height) const;
   /// An identification and its pose.
   struct Found {
     Identification id;
