@@ -43,6 +43,12 @@ class ValueNoise {
   explicit ValueNoise(int n) : n_(n) {}
 
   void add(Texels& tile, const std::vector<std::pair<int, float>>& octaves, FastRandom& rng) {
+    // Every lattice in one block (on a huge page: one page fault, not hundreds).
+    size_t values = 0;
+    for (const auto& [cells, amplitude] : octaves)
+      if (cells != n_) values += static_cast<size_t>(cells) * cells;
+    lattices_.reserve(std::max(values, HugePageAllocator<float>::kHuge / sizeof(float)));
+    pending_.reserve(octaves.size());  // (the lattices' places stay put)
     for (const auto& [cells, amplitude] : octaves) {
       if (cells != n_) {
         draw(cells, amplitude, rng);
@@ -58,7 +64,7 @@ class ValueNoise {
   struct Octave {
     int cells;
     float amplitude;
-    std::vector<float> lattice;          // cells × cells
+    float* lattice;                      // cells × cells, in lattices_
     std::vector<int> left, right;        // per texel column (and row): the lattice's either side
     std::vector<float> weight;           // per column (and row): the smoothstep weight
     std::vector<float> top, bottom;      // the lattice rows either side, along x
@@ -68,8 +74,10 @@ class ValueNoise {
     Octave& o = pending_.emplace_back();
     o.cells = cells;
     o.amplitude = amplitude;
-    o.lattice.resize(static_cast<size_t>(cells) * cells);
-    for (float& v : o.lattice) v = static_cast<float>(2 * rng.uniform() - 1);
+    const size_t first = lattices_.size(), size = static_cast<size_t>(cells) * cells;
+    lattices_.resize(first + size);  // (within the reserved block: no reallocation)
+    o.lattice = lattices_.data() + first;
+    for (size_t i = 0; i < size; ++i) o.lattice[i] = static_cast<float>(2 * rng.uniform() - 1);
     const int per_cell = n_ / cells;
     o.left.resize(n_);
     o.right.resize(n_);
@@ -92,8 +100,8 @@ class ValueNoise {
       for (Octave& o : pending_) {
         const int per_cell = n_ / o.cells;
         if (y % per_cell == 0) {  // the two lattice rows along x, once per cell row
-          const float* row0 = o.lattice.data() + static_cast<size_t>(o.left[y]) * o.cells;
-          const float* row1 = o.lattice.data() + static_cast<size_t>(o.right[y]) * o.cells;
+          const float* row0 = o.lattice + static_cast<size_t>(o.left[y]) * o.cells;
+          const float* row1 = o.lattice + static_cast<size_t>(o.right[y]) * o.cells;
           for (int x = 0; x < n_; ++x) {
             o.top[x] = row0[o.left[x]] + (row0[o.right[x]] - row0[o.left[x]]) * o.weight[x];
             o.bottom[x] = row1[o.left[x]] + (row1[o.right[x]] - row1[o.left[x]]) * o.weight[x];
@@ -108,10 +116,12 @@ class ValueNoise {
       }
     }
     pending_.clear();
+    lattices_.clear();
   }
 
   int n_;
   std::vector<Octave> pending_;
+  Texels lattices_;
 };
 
 /// Mean reflectance, limits and octaves (lattice cells a side of the 15.36 m
