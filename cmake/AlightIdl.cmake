@@ -32,10 +32,14 @@ function(alight_add_idl target)
       list(APPEND sources ${gen}/${pkg}/msg/${t}.cxx)
     endforeach()
     file(GLOB_RECURSE all_idls CONFIGURE_DEPENDS ${A_ROOT}/*.idl)
+    # Each run its own temporary folder (-t): fastddsgen preprocesses every IDL
+    # it reads, included ones too, into <temp>/<Type>.idl.cc, by default in
+    # /tmp, where two runs at once (packages built in parallel, or two builds)
+    # would overwrite each other's files and fail.
     add_custom_command(
       OUTPUT ${outs}
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}/${pkg}/msg
-      COMMAND ${ALIGHT_FASTDDSGEN} -cs -replace -typeros2 ${include_flags} -d ${gen}/${pkg}/msg ${idls} > /dev/null
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}/${pkg}/msg ${gen}/${pkg}/tmp
+      COMMAND ${ALIGHT_FASTDDSGEN} -cs -replace -typeros2 -t ${gen}/${pkg}/tmp ${include_flags} -d ${gen}/${pkg}/msg ${idls} > /dev/null
       DEPENDS ${all_idls}
       COMMENT "fastddsgen: ${pkg}"
       VERBATIM)
