@@ -125,6 +125,15 @@ TEST(EllipseFit, FindsTheEllipticEigenvectorInClosedFormAndWithRepeatedRoots) {
   expect_column({2.5, -1.0, -3.0});    // distinct roots: closed form
   expect_column({0.01, -1.0, -1.0});   // a double root: QR iteration
   expect_column({0.5, -2.0, -2.0 + 1e-9});  // nearly so
+  // A complex pair −1.5 ± 0.1i beside the real root 3 (the cubic's closed form
+  // then offers a near-double real root that is none): the real one's vector.
+  {
+    Eigen::Matrix3d B;
+    B << 3, 0, 0, 0, -1.5, -0.1, 0, 0.1, -1.5;
+    const auto a = elliptic_eigenvector(V * B * V.inverse());
+    ASSERT_TRUE(a);
+    EXPECT_NEAR(std::abs(a->dot(V.col(0))), 1.0, 1e-9);
+  }
   // No elliptic eigenvector at all.
   Eigen::Matrix3d W = V;
   W.col(0) = Eigen::Vector3d(1, 3, 0.5).normalized();  // 2 − 9 < 0

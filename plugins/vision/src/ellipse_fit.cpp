@@ -10,8 +10,8 @@
 
 namespace landing::vision {
 
-// Its eigenvalues are real (C₁⁻¹ times a positive definite matrix): Viète's
-// trigonometric solution of the cubic.
+// Halíř and Flusser's M is C₁⁻¹ times a positive definite matrix: its
+// eigenvalues are real, the cubic's roots in Viète's trigonometric form.
 std::optional<Eigen::Vector3d> elliptic_eigenvector(const Eigen::Matrix3d& M) {
   const auto best_of = [](const auto& candidates) -> std::optional<Eigen::Vector3d> {
     std::optional<Eigen::Vector3d> best;
@@ -50,6 +50,9 @@ std::optional<Eigen::Vector3d> elliptic_eigenvector(const Eigen::Matrix3d& M) {
       const double m = A.cwiseAbs().maxCoeff();
       ok = n > 1e-12 * (m * m) * (m * m);
       vectors[k] = v / std::sqrt(n);
+      // And it is an eigenpair (not so where roundoff, or points that leave
+      // the matrix short of definite, gave a complex pair).
+      ok = ok && (M * vectors[k] - lambda * vectors[k]).norm() <= 1e-6 * scale;
     }
     if (ok) return best_of(vectors);
   }
