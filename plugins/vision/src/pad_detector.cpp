@@ -148,8 +148,8 @@ std::optional<PadDetector::Window> PadDetector::window_for(const PadPose& pose, 
   if (!(options_.window_margin > 0)) return std::nullopt;
   const auto w =
       pad_box(pose, options_.window_margin, options_.window_margin_px, width, height);
-  // Worth it only when it leaves out much of the frame.
   if (!w) return std::nullopt;
+  // Worth it only when it leaves out much of the frame.
   const double area = static_cast<double>(w->x1 - w->x0) * (w->y1 - w->y0);
   if (w->x1 - w->x0 < 8 || w->y1 - w->y0 < 8 || area > 0.6 * width * height) return std::nullopt;
   return w;

@@ -71,10 +71,11 @@ struct DetectorOptions {
   int shadow_hold_frames = 200;
   double shadow_edge_strength = 4;   ///< least contrast to trace in the shadow pass [grey levels]
   /// Tracking window: a frame after one that found the pad is searched first
-  /// in the box around where that pose puts the pad's square, grown on every
-  /// side by this fraction of the box's larger side and at least
-  /// `window_margin_px`; the whole frame only when the window gives no pad (or
-  /// would cover most of the frame). Contours cut by the window's edge are
+  /// in the box around the circle enclosing every disc where that pose puts
+  /// it, grown on every side by this fraction of the box's larger side and at
+  /// least `window_margin_px`. The whole frame is searched when the window
+  /// would cover most of it, gives no pad, or gives a pose that puts part of
+  /// the pad outside the window. Contours cut by the window's edge are
   /// dropped, as at the image's. 0: always the whole frame.
   double window_margin = 0.25;
   double window_margin_px = 16;
