@@ -27,11 +27,6 @@ const char* kExitCodes =
     "  2  usage: the command line is wrong\n"
     "  3  failed: a stage's error, fault or deadline-miss policy stopped the graph\n";
 
-void print_problems(const std::vector<alight::Problem>& problems) {
-  for (const alight::Problem& p : problems) std::fprintf(stderr, "%s\n", p.str().c_str());
-  std::fprintf(stderr, "%zu problem%s found\n", problems.size(), problems.size() == 1 ? "" : "s");
-}
-
 std::vector<std::string> all_dirs(const std::vector<std::string>& extra) {
   std::vector<std::string> dirs = extra;
   for (const std::string& d : PluginRegistry::default_dirs()) dirs.push_back(d);
@@ -137,12 +132,6 @@ int main(int argc, char** argv) {
   load.plugin_dirs = plugin_dirs;
 
   if (*run) {
-    std::vector<alight::Problem> problems;
-    auto graph = alight::Graph::load(graph_file, load, problems);
-    if (!graph) {
-      print_problems(problems);
-      return alight::kExitInvalid;
-    }
     alight::RunOptions options;
     if (!clock.empty()) options.clock = clock == "sim" ? alight::ClockKind::kSim : alight::ClockKind::kRealtime;
     options.duration_s = duration;
@@ -155,10 +144,7 @@ int main(int argc, char** argv) {
     else if (dds == "off") options.dds = false;
     options.dds_domain = dds_domain;
     options.dds_profile = dds_profile;
-    alight::RunResult result = graph->run(options);
-    if (result.exit_code != alight::kExitOk)
-      std::fprintf(stderr, "alight: %s\n", result.stop_reason.c_str());
-    return result.exit_code;
+    return alight::run_file(graph_file, load, options);
   }
   if (*validate) {
     int status = alight::kExitOk;
@@ -168,7 +154,7 @@ int main(int argc, char** argv) {
       if (graph) {
         std::printf("%s: valid\n", f.c_str());
       } else {
-        print_problems(problems);
+        alight::print_problems(problems);
         status = alight::kExitInvalid;
       }
     }

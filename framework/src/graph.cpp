@@ -25,6 +25,23 @@ std::string Problem::str() const {
   return file + ":" + std::to_string(line) + ": " + message;
 }
 
+void print_problems(const std::vector<Problem>& problems, FILE* out) {
+  for (const Problem& p : problems) std::fprintf(out, "%s\n", p.str().c_str());
+  std::fprintf(out, "%zu problem%s found\n", problems.size(), problems.size() == 1 ? "" : "s");
+}
+
+int run_file(const std::string& path, const LoadOptions& load, const RunOptions& options) {
+  std::vector<Problem> problems;
+  auto graph = Graph::load(path, load, problems);
+  if (!graph) {
+    print_problems(problems);
+    return kExitInvalid;
+  }
+  const RunResult result = graph->run(options);
+  if (result.exit_code != kExitOk) std::fprintf(stderr, "alight: %s\n", result.stop_reason.c_str());
+  return result.exit_code;
+}
+
 Graph::Graph(std::unique_ptr<detail::Engine> engine) : engine_(std::move(engine)) {}
 Graph::~Graph() = default;
 

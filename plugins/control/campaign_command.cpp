@@ -1,6 +1,7 @@
 // `alight campaign`: Monte Carlo landings over the 20 m hemisphere, in winds to
 // 30 km/h with gusts to 45 km/h, with random sun and sensor seeds, run as
-// parallel `alight run` processes. Writes runs.csv, summary.json and plots.
+// parallel processes that do what `alight run` does, forked from this one.
+// Writes runs.csv, summary.json and plots.
 
 #include <alight/plugin.hpp>
 #include <alight/runtime.hpp>
@@ -120,7 +121,8 @@ std::vector<std::string> scenario_sets(const Scenario& s) {
 struct Job {
   std::string name;
   Scenario scenario;
-  std::vector<std::string> args;
+  std::vector<std::string> sets;  // the run's --set overrides
+  std::vector<std::string> args;  // the same run as `alight` arguments
   std::string report, log;
   pid_t pid = -1;
   std::chrono::steady_clock::time_point started;
@@ -129,6 +131,41 @@ struct Job {
   double cpu_s = 0, wall_s = 0;
   nlohmann::json result;
 };
+
+/// User plus system time [s].
+double cpu_seconds(const rusage& ru) {
+  return ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6 + ru.ru_stime.tv_sec + ru.ru_stime.tv_usec * 1e-6;
+}
+
+/// Whether this process has one thread: then a run may fork from it without exec.
+bool single_threaded() {
+  std::error_code ec;
+  size_t threads = 0;
+  for (fs::directory_iterator it("/proc/self/task", ec), end; !ec && it != end; it.increment(ec)) ++threads;
+  return !ec && threads == 1;
+}
+
+/// The run `j` of `graph` in a child process forked from this one, which has
+/// its plugins loaded already: what `alight run` with j.args does, without
+/// starting a new program (no exec, no dynamic linking, no plugin loading).
+/// Its output goes to j.log.
+pid_t fork_run(const std::string& graph, const Job& j) {
+  std::fflush(nullptr);  // nothing buffered here is written twice
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  const int log = open(j.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (log < 0 || dup2(log, STDOUT_FILENO) < 0 || dup2(log, STDERR_FILENO) < 0) _exit(alight::kExitInvalid);
+  close(log);
+  alight::LoadOptions load;
+  load.sets = j.sets;
+  alight::RunOptions options;
+  options.seed = j.scenario.seed;
+  options.report_file = j.report;
+  options.print_summary = false;
+  const int code = alight::run_file(graph, load, options);
+  std::fflush(nullptr);
+  _exit(code);  // not exit(): the parent's atexit handlers and static objects are its own
+}
 
 pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log) {
   posix_spawn_file_actions_t actions;
@@ -215,7 +252,7 @@ int campaign_main(int argc, char** argv) {
   load.sets = sets;
   auto probe = alight::Graph::load(graph, load, problems);
   if (!probe) {
-    for (const alight::Problem& p : problems) std::fprintf(stderr, "%s\n", p.str().c_str());
+    alight::print_problems(problems);
     return 1;
   }
   for (const char* needed : {"world.position_n", "judge.touchdown_ne_m"}) {
@@ -243,10 +280,11 @@ int campaign_main(int argc, char** argv) {
     j.scenario = s;
     j.report = abs_out + "/runs/" + name + ".json";
     j.log = abs_out + "/runs/" + name + ".log";
+    j.sets = applicable(scenario_sets(s));
+    for (const std::string& x : applicable(more)) j.sets.push_back(x);
+    j.sets.insert(j.sets.end(), sets.begin(), sets.end());
     j.args = {"run", graph, "--seed", std::to_string(s.seed), "--report", j.report, "--quiet"};
-    for (const std::string& x : applicable(scenario_sets(s))) j.args.insert(j.args.end(), {"--set", x});
-    for (const std::string& x : applicable(more)) j.args.insert(j.args.end(), {"--set", x});
-    for (const std::string& x : sets) j.args.insert(j.args.end(), {"--set", x});
+    for (const std::string& x : j.sets) j.args.insert(j.args.end(), {"--set", x});
     return j;
   };
   std::vector<Job> all;
@@ -271,6 +309,9 @@ int campaign_main(int argc, char** argv) {
                             "recorder.file=" + abs_out + "/blackout.csv"}));
   }
 
+  // Runs fork from this process, whose plugins the probe loaded, unless a
+  // thread runs here (a forked child would have only the forking one).
+  const bool in_process = single_threaded();
   const auto t0 = std::chrono::steady_clock::now();
   size_t next = 0, finished = 0, failures = 0, running = 0;
   const bool tty = isatty(STDERR_FILENO);
@@ -286,7 +327,7 @@ int campaign_main(int argc, char** argv) {
     while (running < static_cast<size_t>(jobs) && next < all.size()) {
       Job& j = all[next++];
       j.started = std::chrono::steady_clock::now();
-      j.pid = spawn(exe, j.args, j.log);
+      j.pid = in_process ? fork_run(graph, j) : spawn(exe, j.args, j.log);
       if (j.pid < 0) {
         j.done = true;
         ++finished, ++failures;
@@ -309,7 +350,7 @@ int campaign_main(int argc, char** argv) {
       --running;
       j.done = true;
       j.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      j.cpu_s = ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6 + ru.ru_stime.tv_sec + ru.ru_stime.tv_usec * 1e-6;
+      j.cpu_s = cpu_seconds(ru);
       j.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - j.started).count();
       std::ifstream in(j.report);
       if (in) j.result = nlohmann::json::parse(in, nullptr, false);
@@ -376,7 +417,12 @@ int campaign_main(int argc, char** argv) {
   summary["touchdown_error_m"] = {{"mean", mean(errors)}, {"p95", percentile(errors, 0.95)}, {"max", maxv(errors)}};
   summary["vz_mps"] = {{"min", minv(vz)}, {"max", maxv(vz)}};
   summary["vhor_mps"] = {{"mean", mean(vhor)}, {"max", maxv(vhor)}};
-  summary["realtime_factor"] = cpu_total > 0 ? sim_total / cpu_total : 0.0;  // simulated seconds per CPU second
+  // This process's own CPU time counts too: it loaded the plugins that forked runs use.
+  rusage self{};
+  getrusage(RUSAGE_SELF, &self);
+  const double own_cpu = cpu_seconds(self);
+  summary["realtime_factor"] = cpu_total > 0 ? sim_total / (cpu_total + own_cpu) : 0.0;  // simulated seconds per CPU second
+  summary["cpu_s"] = {{"runs", cpu_total}, {"campaign", own_cpu}};
   summary["seed"] = seed;
   summary["graph"] = graph;
   summary["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -120,6 +120,17 @@ TEST(Campaign, RunsLandingsInParallelAndWritesItsResults) {
     return out;
   };
   EXPECT_EQ(strip_cpu(first), strip_cpu(second));
+  // A run (forked from the campaign's process) flies again the same by hand,
+  // as its .cmd file says.
+  std::string cmd = testutil::read_file(dir + "/runs/run_0001.cmd");
+  const std::string report = dir + "/runs/run_0001.json", again_report = again + "/by_hand.json";
+  ASSERT_EQ(cmd.rfind("alight ", 0), 0u) << cmd;
+  ASSERT_NE(cmd.find(report), std::string::npos) << cmd;
+  cmd.replace(cmd.find(report), report.size(), again_report);
+  auto by_hand = testutil::run_command(std::string(ALIGHT_BIN) + cmd.substr(6));
+  ASSERT_EQ(by_hand.exit_code, 0) << by_hand.err;
+  EXPECT_EQ(nlohmann::json::parse(testutil::read_file(report))["landing"],
+            nlohmann::json::parse(testutil::read_file(again_report))["landing"]);
   fs::remove_all(dir);
   fs::remove_all(again);
 }

@@ -32,6 +32,9 @@ struct Problem {
   std::string str() const;
 };
 
+/// Each problem on a line of `out`, then how many there are.
+void print_problems(const std::vector<Problem>& problems, FILE* out = stderr);
+
 struct LoadOptions {
   /// "stage.param=value" overrides, applied after the graph file's values.
   std::vector<std::string> sets;
@@ -96,5 +99,9 @@ class Graph {
   explicit Graph(std::unique_ptr<detail::Engine> engine);
   std::unique_ptr<detail::Engine> engine_;
 };
+
+/// What `alight run FILE` does: loads and runs the graph file; prints its
+/// problems, or the stop reason of a failed run, on stderr. Returns the exit code.
+int run_file(const std::string& path, const LoadOptions& load, const RunOptions& options);
 
 }  // namespace alight
