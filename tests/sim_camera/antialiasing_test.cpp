@@ -153,7 +153,7 @@ TEST(Antialiasing, WholePatternKeepsItsAreaAndCentroidAtTwentyMetres) {
   }
 }
 
-TEST(Antialiasing, DiscsSmallerThanAPixelAreSupersampled) {
+TEST(Antialiasing, DiscsSmallerThanAPixelGiveEachPixelItsExactShare) {
   // One triplet of 2 cm discs on a 1 m square, 20 m below: discs of 0.46 px
   // radius (inner discs of 0.14 and 0.26 px), less than two pixels apart. Each
   // pixel gets the area of it that the discs cover, wherever the pixel grid
@@ -185,14 +185,13 @@ TEST(Antialiasing, DiscsSmallerThanAPixelAreSupersampled) {
         worst = std::max(worst, std::abs(w - exact_dark(*pad, camera, at, px_m, u, v)));
       }
     EXPECT_NEAR(dark, exact, 0.01 * exact) << "shift " << i;
-    EXPECT_LT(worst, 0.005) << "shift " << i;
+    EXPECT_LT(worst, 0.001) << "shift " << i;  // the reference's own sampling error: ~2e-4
   }
 }
 
 TEST(Antialiasing, DiscsFarBelowAPixelKeepTheirArea) {
-  // From 60 m the 2 cm discs are 0.15 px in radius: each is drawn as a
-  // box-filtered square of its area. The dark area stays the discs' area and
-  // each pixel gets about the share of it that falls in the pixel.
+  // From 60 m the 2 cm discs are 0.15 px in radius. The dark area stays the
+  // discs' area and each pixel gets the share of it that falls in the pixel.
   std::string error;
   const auto pad = landing::Pad::parse(R"(<pad name="tiny" size_m="2.0" inner_ratios="0 0.30 0.55">
     <triplet disc_radius_m="0.02" side_m="0.08" rotation_deg="0" codes="0 1 2"/></pad>)",
@@ -203,7 +202,7 @@ TEST(Antialiasing, DiscsFarBelowAPixelKeepTheirArea) {
   const double E = renderer.scene().lighting.ground_irradiance();
   const double white = 0.8 * E, black = 0.05 * E;
   const double height = 60, px_m = height / camera.fx();
-  ASSERT_LT(0.02 / px_m, PadRenderer::kPointBelowPx);
+  ASSERT_LT(0.02 / px_m, 0.25);
   double exact = 0;
   for (const landing::PadDisc& d : pad->discs())
     exact += M_PI * (d.radius * d.radius - d.inner_radius * d.inner_radius) / (px_m * px_m);
@@ -218,7 +217,7 @@ TEST(Antialiasing, DiscsFarBelowAPixelKeepTheirArea) {
         worst = std::max(worst, std::abs(w - exact_dark(*pad, camera, at, px_m, u, v)));
       }
     EXPECT_NEAR(dark, exact, 0.01 * exact) << i;
-    EXPECT_LT(worst, 0.1 * exact / 3) << i;  // within a tenth of one disc's area
+    EXPECT_LT(worst, 0.001) << i;  // a sixtieth of one disc's area
   }
 }
 

@@ -173,9 +173,10 @@ TEST(Shadow, FallsAlongTheSunAndDimsToSkylight) {
 }
 
 TEST(Tiles, GroundAndOneColourTilesAsPixelByPixel) {
-  // Far and oblique (mostly ground, the horizon in view), mid range, and close
-  // over the pattern (mostly one colour, long edges), with the shadow: the
-  // tile shortcuts give the frame of the long way, to rounding.
+  // Far and oblique (mostly ground, the horizon in view), mid range, close
+  // over the pattern (mostly one colour, long edges), and over the square's
+  // edge and corner (the border tiles), with the shadow: the tile shortcuts
+  // give the frame of the long way, to rounding.
   Scene scene;
   scene.lighting.sun_elevation = 1.2;
   Eigen::Matrix3d R_p_b;
@@ -186,7 +187,8 @@ TEST(Tiles, GroundAndOneColourTilesAsPixelByPixel) {
   slow.set_tile_shortcuts(false);
   const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> views = {
       {{0, -18, 3}, {0, 0, 0}},        {{2, -4, 4}, {0, 0, 0}},
-      {{0.1, -0.2, 1.0}, {0.2, 0, 0}}, {{-0.6, -0.4, 0.6}, {-0.64, -0.37, 0}}};
+      {{0.1, -0.2, 1.0}, {0.2, 0, 0}}, {{-0.6, -0.4, 0.6}, {-0.64, -0.37, 0}},
+      {{1.6, -2.0, 2.0}, {1.1, -0.8, 0}}, {{1.3, 1.4, 1.2}, {1.1, 1.1, 0}}};
   for (const auto& [centre, target] : views) {
     const CameraPose pose = CameraPose::looking_at(centre, target);
     const ShadowCaster caster(Silhouette::helicopter(), R_p_b, centre + Eigen::Vector3d(0, 0, 0.5),

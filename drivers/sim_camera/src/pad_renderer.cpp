@@ -79,44 +79,88 @@ struct Jacobian {
   float j[4];
   float sigma = -1;  // largest singular value [m/px], once computed
   float sigma_max() {
-    if (sigma < 0) {
-      const float t = j[0] * j[0] + j[1] * j[1] + j[2] * j[2] + j[3] * j[3];
-      const float det = j[0] * j[3] - j[2] * j[1];
-      sigma = std::max(std::sqrt(0.5f * (t + std::sqrt(std::max(0.0f, t * t - 4 * det * det)))),
-                       1e-12f);
-    }
+    if (sigma < 0) sigma = largest_singular_value(j[0], j[1], j[2], j[3]);
     return sigma;
+  }
+  /// Of the 2 × 2 matrix (j0 j2; j1 j3), at least 1e-12. Branch-free.
+  static float largest_singular_value(float j0, float j1, float j2, float j3) {
+    const float t = j0 * j0 + j1 * j1 + j2 * j2 + j3 * j3;
+    const float det = j0 * j3 - j2 * j1;
+    return std::max(std::sqrt(0.5f * (t + std::sqrt(std::max(0.0f, t * t - 4 * det * det)))), 1e-12f);
   }
 };
 
-/// The sum of the coverages of the n × n sub-pixels (n ≤ 16) of a pixel by the
-/// disc of radius R about the origin of (ex, ey), through the pixel's ground
-/// Jacobian j: each sub-pixel area-sampled with the edge linearised at its
-/// centre, those farther than `sure` from the edge wholly in or out. A row of
-/// sub-pixels at a time, branch-free (it vectorises).
-__attribute__((noinline, target_clones("arch=x86-64-v4", "avx2", "default"))) float
-subpixel_coverage(float ex, float ey, float R, const float* j, int n, float sure) {
-  constexpr int kMax = 16;
-  const float step = 1.0f / static_cast<float>(n);
-  const float j0 = j[0], j1 = j[1], j2 = j[2], j3 = j[3];
-  float sums[kMax] = {};
-  for (int b = 0; b < n; ++b) {
-    const float dv = (static_cast<float>(b) + 0.5f) * step - 0.5f;
-    for (int a = 0; a < kMax; ++a) {
-      const float du = (static_cast<float>(a) + 0.5f) * step - 0.5f;
-      const float sx = ex + j0 * du + j2 * dv, sy = ey + j1 * du + j3 * dv;
-      const float d = std::sqrt(sx * sx + sy * sy);
-      const bool centre = !(d > 1e-9f);
-      const float nx = centre ? 1.0f : sx / d, ny = centre ? 0.0f : sy / d;
-      const float edge =
-          edge_coverage_flat(R - d, (j0 * nx + j1 * ny) * step, (j2 * nx + j3 * ny) * step);
-      const float c = R - d >= sure ? 1.0f : (d - R >= sure ? 0.0f : edge);
-      sums[a] += a < n ? c : 0.0f;
-    }
+/// atan2(y, x) [rad] to 2e-7 rad, branch-free, in arithmetic alone (every
+/// compiled variant gives the same bits): the octant's ratio t ∈ [0, 1] into
+/// the series of Abramowitz and Stegun 4.4.49, then the octant's symmetries.
+inline float atan2_flat(float y, float x) {
+  const float ax = std::abs(x), ay = std::abs(y);
+  const float hi = std::max(ax, ay), lo = std::min(ax, ay);
+  const float t = hi > 0 ? lo / hi : 0.0f, s = t * t;
+  float r = -0.0028662257f;
+  r = r * s + 0.0161657367f;
+  r = r * s - 0.0429096138f;
+  r = r * s + 0.0752896400f;
+  r = r * s - 0.1065626393f;
+  r = r * s + 0.1420889944f;
+  r = r * s - 0.1999355085f;
+  r = r * s + 0.3333314528f;
+  r = t - t * s * r;
+  r = ay > ax ? static_cast<float>(M_PI_2) - r : r;
+  r = x < 0 ? static_cast<float>(M_PI) - r : r;
+  return y < 0 ? -r : r;
+}
+
+/// Exact coverage [0..1] of the pixel square by the disc of radius R about the
+/// origin of (ex, ey) (the pixel centre's ground point relative to the disc
+/// centre [m]), the pixel's ground Jacobian j taken as constant over it (for a
+/// circle of a few pixels at most, the perspective's change across it is far
+/// below a grey level).
+///
+/// In units of R the pixel is the parallelogram e + j·[−½, ½]² and the disc the
+/// unit circle. The area of their intersection is the sum over the
+/// parallelogram's edges a → b of the signed area of the unit disc within the
+/// triangle (0, a, b): the edge's chord q1 → q2 inside the circle (from
+/// |a + t (b − a)| = 1, t clamped to the edge) a triangle, the rest two
+/// circular sectors. Their angles, angle(a, q1) + angle(q2, b) =
+/// angle(a, b) − angle(q1, q2), sum over the edges to 2π where the centre lies
+/// inside the pixel, less Σ angle(q1, q2): one arctangent an edge. The sign of
+/// each angle(q1, q2) and the inside test come from the same side tests, so
+/// that where the centre crosses an edge the two jumps of 2π cancel exactly.
+inline float disc_coverage(float ex, float ey, float R, float j0, float j1, float j2, float j3) {
+  const float k = 1.0f / R;
+  const float cx = ex * k, cy = ey * k;
+  const float ux = 0.5f * j0 * k, uy = 0.5f * j1 * k;  // half a pixel along u …
+  const float vx = 0.5f * j2 * k, vy = 0.5f * j3 * k;  // … and along v
+  const float det = j0 * j3 - j2 * j1;
+  const float sense = det > 0 ? 1.0f : -1.0f;  // the corners' turn, as below
+  // The corners (−,−), (+,−), (+,+), (−,+).
+  const float px[4] = {cx - ux - vx, cx + ux - vx, cx + ux + vx, cx - ux + vx};
+  const float py[4] = {cy - uy - vy, cy + uy - vy, cy + uy + vy, cy - uy + vy};
+  float twice = 0;  // twice the signed area, but for the winding's 2π
+  int32_t inside = 1;
+  for (int e = 0; e < 4; ++e) {
+    const float ax = px[e], ay = py[e];
+    const float dx = px[(e + 1) & 3] - ax, dy = py[(e + 1) & 3] - ay;
+    // cross(q1, q2) = (t2 − t1) cross(a, d): its sign is the side of the edge the centre is on.
+    const float side = ax * dy - ay * dx;
+    const int32_t left = side * sense > 0;
+    inside &= left;
+    const float A = dx * dx + dy * dy, B = ax * dx + ay * dy, C = ax * ax + ay * ay - 1;
+    const float discriminant = B * B - A * C;
+    if (!(discriminant > 0)) continue;  // the edge's line misses the circle: no chord
+    const float root = std::sqrt(discriminant), inv = 1.0f / A;
+    const float t1 = std::clamp((-B - root) * inv, 0.0f, 1.0f);
+    const float t2 = std::clamp((-B + root) * inv, 0.0f, 1.0f);
+    if (!(t2 > t1)) continue;  // the chord lies beyond the edge's ends
+    const float q1x = ax + t1 * dx, q1y = ay + t1 * dy;
+    const float q2x = ax + t2 * dx, q2y = ay + t2 * dy;
+    const float angle = atan2_flat((t2 - t1) * std::abs(side), q1x * q2x + q1y * q2y);
+    twice += (t2 - t1) * side - (left ? sense : -sense) * angle;
   }
-  float sum = 0;
-  for (int a = 0; a < n; ++a) sum += sums[a];
-  return sum;
+  const float area = 0.5f * twice + (inside ? sense * static_cast<float>(M_PI) : 0.0f);
+  const float c = area / (det * k * k);  // over the pixel's area [R²], signed as det
+  return c > 0 ? std::min(c, 1.0f) : 0.0f;
 }
 
 /// Coverage [0..1] of the disc of radius R about the origin of (ex, ey) (the
@@ -126,9 +170,9 @@ inline float circle_coverage(float ex, float ey, float dist, float R, float w, J
   if (dist <= R - w) return 1.0f;
   const float* j = J.j;
   // w bounds the footprint: a circle of radius ≥ 3 w is ≥ 3 px, with no need for σ_max.
-  const float r_px = R >= PadRenderer::kSupersampleBelowPx * w ? PadRenderer::kSupersampleBelowPx
+  const float r_px = R >= PadRenderer::kExactBelowPx * w ? PadRenderer::kExactBelowPx
                                                                : R / J.sigma_max();
-  if (r_px >= PadRenderer::kSupersampleBelowPx) {
+  if (r_px >= PadRenderer::kExactBelowPx) {
     float nx = 1, ny = 0;
     if (dist > 1e-9f) {
       nx = ex / dist;
@@ -136,29 +180,8 @@ inline float circle_coverage(float ex, float ey, float dist, float R, float w, J
     }
     return edge_coverage(R - dist, j[0] * nx + j[1] * ny, j[2] * nx + j[3] * ny);
   }
-  const float det = j[0] * j[3] - j[2] * j[1];
-  if (r_px < PadRenderer::kPointBelowPx && std::abs(det) > 0) {
-    // Much smaller than the pixel: a square of the disc's area about its centre
-    // in pixel coordinates, box-filtered. Conserves the area exactly and varies
-    // continuously with the disc's position.
-    const float inv = 1.0f / det;
-    const float du = -(j[3] * ex - j[2] * ey) * inv,
-                dv = -(j[0] * ey - j[1] * ex) * inv;                      // disc centre [px]
-    const float area = static_cast<float>(M_PI) * R * R * std::abs(inv);  // [px²]
-    const float h = 0.5f * std::sqrt(area);
-    auto overlap = [h](float c) {
-      return std::max(0.0f, std::min(c + h, 0.5f) - std::max(c - h, -0.5f)) / (2 * h);
-    };
-    return std::min(area * overlap(du) * overlap(dv), 1.0f);
-  }
-  // Small in the image: n × n sub-pixels, each area-sampled the same way.
-  const int n = std::clamp(static_cast<int>(std::ceil(4.0f / std::max(r_px, 1e-3f))), 2, 16);
-  const float step = 1.0f / static_cast<float>(n);
-  // Most sub-pixels lie wholly in or out: farther from the edge than half the
-  // sum of the gradient's components (≤ σ_max step / √2), their coverage is
-  // exactly 1 or 0 (box_coverage beyond ±(p + q)/2), without the normal.
-  const float sure = 0.7072f * J.sigma_max() * step;
-  return subpixel_coverage(ex, ey, R, j, n, sure) * step * step;
+  // Small in the image: the exact area.
+  return disc_coverage(ex, ey, R, j[0], j[1], j[2], j[3]);
 }
 
 }  // namespace
@@ -425,6 +448,52 @@ struct RowLanes {
   }
 };
 
+/// The ground Jacobians (Jacobian::j's order) of pixels u0 … u0 + n − 1 of row
+/// v as N full lanes (lanes beyond n, in a cut tile, repeat the last), from
+/// each pixel's ray and its four neighbours'; `finite` where they are (not
+/// beside a pixel without a ray). Branch-free, for the loops over a tile's row.
+template <int N>
+struct RowJacobians {
+  float j0[N], j1[N], j2[N], j3[N];
+  int32_t finite[N];
+  __attribute__((always_inline)) RowJacobians(const PadRenderer::PoseConstants& k, int u0, int v,
+                                              int n) {
+    const float* xs = k.rays->x_row(v) + u0;
+    const float* ys = k.rays->y_row(v) + u0;
+    const ptrdiff_t row = k.rays->row_stride();
+    float x0[N], y0[N], xl[N], yl[N], xr[N], yr[N], xa[N], ya[N], xb[N], yb[N];
+    const auto load = [&](auto lane) {
+      for (int u = 0; u < N; ++u) {
+        const int i = lane(u);
+        x0[u] = xs[i];
+        y0[u] = ys[i];
+        xl[u] = xs[i - 1];
+        yl[u] = ys[i - 1];
+        xr[u] = xs[i + 1];
+        yr[u] = ys[i + 1];
+        xa[u] = xs[i - row];
+        ya[u] = ys[i - row];
+        xb[u] = xs[i + row];
+        yb[u] = ys[i + row];
+      }
+    };
+    if (n == N)  // a whole tile's row loads as vectors
+      load([](int u) { return u; });
+    else
+      load([n](int u) { return std::min(u, n - 1); });
+    for (int u = 0; u < N; ++u) {
+      float j[4];
+      ground_jacobian(k, x0[u], y0[u], xl[u], yl[u], xr[u], yr[u], xa[u], ya[u], xb[u], yb[u], j);
+      j0[u] = j[0];
+      j1[u] = j[1];
+      j2[u] = j[2];
+      j3[u] = j[3];
+      finite[u] = std::isfinite(j0[u]) & std::isfinite(j1[u]) & std::isfinite(j2[u]) &
+                  std::isfinite(j3[u]);
+    }
+  }
+};
+
 }  // namespace
 
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) uint32_t
@@ -470,50 +539,19 @@ PadRenderer::near_edges(const PoseConstants& k, int u0, int v, int n, const floa
                         const float* __restrict Y, const float* __restrict w,
                         const NearDiscs& near, float* __restrict rho) const {
   // edge_reflectance() for kTile pixels at once, branch-free (it vectorises),
-  // where every edge near is one of a circle of at least 3 px and the pixel
-  // lies inside the square (no ground in it): the same arithmetic, the same
-  // results. Lanes where that does not hold are left to edge_reflectance().
-  const float* xs = k.rays->x_row(v) + u0;
-  const float* ys = k.rays->y_row(v) + u0;
-  const ptrdiff_t row = k.rays->row_stride();
+  // where every edge near is one of a circle of at least 3 w (3 px or more) and
+  // the pixel lies inside the square (no ground in it): the same arithmetic,
+  // the same results. Lanes where that does not hold are left to
+  // edge_reflectance(). (The exact area of a small circle for all lanes at
+  // once is slower: most lanes of such a row need none.)
   const RowLanes<kTile> lanes(n, X, Y, w);
   const float *P = lanes.P, *Q = lanes.Q, *F = lanes.F;
-  float out[kTile];
+  const RowJacobians<kTile> jac(k, u0, v, n);
+  const float *j0 = jac.j0, *j1 = jac.j1, *j2 = jac.j2, *j3 = jac.j3;
+  float out[kTile], black[kTile];
   int32_t slow[kTile];
-  // Each pixel's ray and its neighbours' (lanes beyond n, in a cut tile, repeat
-  // the last; a whole tile's row loads as vectors).
-  float x0[kTile], y0[kTile], xl[kTile], yl[kTile], xr[kTile], yr[kTile], xa[kTile], ya[kTile],
-      xb[kTile], yb[kTile];
-  const auto load = [&](auto lane) {
-    for (int u = 0; u < kTile; ++u) {
-      const int i = lane(u);
-      x0[u] = xs[i];
-      y0[u] = ys[i];
-      xl[u] = xs[i - 1];
-      yl[u] = ys[i - 1];
-      xr[u] = xs[i + 1];
-      yr[u] = ys[i + 1];
-      xa[u] = xs[i - row];
-      ya[u] = ys[i - row];
-      xb[u] = xs[i + row];
-      yb[u] = ys[i + row];
-    }
-  };
-  if (n == kTile)
-    load([](int u) { return u; });
-  else
-    load([n](int u) { return std::min(u, n - 1); });
-  float j0[kTile], j1[kTile], j2[kTile], j3[kTile], black[kTile];
   for (int u = 0; u < kTile; ++u) {
-    float j[4];
-    ground_jacobian(k, x0[u], y0[u], xl[u], yl[u], xr[u], yr[u], xa[u], ya[u], xb[u], yb[u], j);
-    j0[u] = j[0];
-    j1[u] = j[1];
-    j2[u] = j[2];
-    j3[u] = j[3];
-    const bool finite = std::isfinite(j0[u]) & std::isfinite(j1[u]) & std::isfinite(j2[u]) &
-                        std::isfinite(j3[u]);
-    slow[u] = static_cast<int32_t>(!finite) | lanes.at_square_edge(u, half_);
+    slow[u] = static_cast<int32_t>(!jac.finite[u]) | lanes.at_square_edge(u, half_);
     black[u] = near.black;
   }
   for (int m = 0; m < near.count; ++m) {
@@ -548,6 +586,35 @@ PadRenderer::near_edges(const PoseConstants& k, int u0, int v, int n, const floa
     fallback |= static_cast<uint32_t>(slow[u] != 0) << u;
   }
   return fallback;
+}
+
+__attribute__((flatten, target_clones("arch=x86-64-v4", "avx2", "default"))) void
+PadRenderer::border_edges(const PoseConstants& k, int u0, int v, int n, const float* __restrict X,
+                          const float* __restrict Y, const float* __restrict w,
+                          float* __restrict rho) const {
+  // The mixed tiles' way for pixels with no disc within reach, branch-free:
+  // beyond the square (by the footprint) the ground, well inside it the white,
+  // between them edge_reflectance()'s arithmetic. The same results.
+  const RowLanes<kTile> lanes(n, X, Y, w);
+  const float *P = lanes.P, *Q = lanes.Q, *F = lanes.F;
+  const RowJacobians<kTile> jac(k, u0, v, n);
+  const float half = half_, white = white_;
+  float out[kTile];
+  for (int u = 0; u < kTile; ++u) {
+    const float ground = u < n ? rho[u] : 0.0f;
+    // Beside a pixel without a ray: an isotropic footprint, as edge_reflectance() does.
+    const bool finite = jac.finite[u];
+    const float j0 = finite ? jac.j0[u] : F[u] * 0.70710678f, j1 = finite ? jac.j1[u] : 0.0f;
+    const float j2 = finite ? jac.j2[u] : 0.0f, j3 = finite ? jac.j3[u] : F[u] * 0.70710678f;
+    const float ax = std::abs(P[u]), ay = std::abs(Q[u]);
+    const float cover_x = ax > half - F[u] ? edge_coverage_flat(half - ax, j0, j2) : 1.0f;
+    const float cover_y = ay > half - F[u] ? edge_coverage_flat(half - ay, j1, j3) : 1.0f;
+    const float square = cover_x * cover_y;
+    const float edge = square < 1 ? white * square + (1 - square) * ground : white * square;
+    const bool beyond = ax >= half + F[u] || ay >= half + F[u];
+    out[u] = beyond ? ground : edge;
+  }
+  for (int u = 0; u < n; ++u) rho[u] = out[u];
 }
 
 float PadRenderer::edge_reflectance(float X, float Y, float w, float dither, const PoseConstants& k,
@@ -656,7 +723,9 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
         full = shadow_full.data() + first;
         parts = shadow_parts.data() + first;
       }
-      const auto seen = [&](int i) { return kinds[i] == kTileMixed || kinds[i] == kTileGround; };
+      const auto seen = [&](int i) {
+        return kinds[i] == kTileMixed || kinds[i] == kTileGround || kinds[i] == kTileBorder;
+      };
       spans_of(tiles_x, kTile, W, seen, fetch_spans);
       spans_of(tiles_x, kTile, W, [&](int i) {
         return !seen(i) && (kinds[i] == kTileNear || (kShadow && !full[i] && parts[i]));
@@ -745,6 +814,10 @@ void PadRenderer::render_pose(const CameraPose& pose, const ShadowCaster* shadow
         }
         case kTileNear:
           near_tile(begin, end, nears[i]);
+          break;
+        case kTileBorder:
+          border_edges(k, begin, v, end - begin, ground_x + begin, ground_y + begin,
+                       footprint + begin, rho + begin);
           break;
         default:
           mixed_tile(begin, end);
@@ -903,14 +976,21 @@ void PadRenderer::classify_tiles(const std::vector<TileBounds>& bounds, int tile
         k = kTileGround;
         continue;
       }
+      const Eigen::Vector2f& c = b.centre;
+      const float reach = b.radius + m;  // of the tile's pixels' footprints from its centre
       if (!(b.hi_x + m <= half_ && b.lo_x - m >= -half_ && b.hi_y + m <= half_ &&
-            b.lo_y - m >= -half_))
+            b.lo_y - m >= -half_)) {
+        // Across the square's edge: a border tile where no disc is within reach.
+        const auto clear = [&](const Disc& d) {
+          const float ex = c.x() - d.cx, ey = c.y() - d.cy, far = d.r + reach;
+          return ex * ex + ey * ey > far * far;
+        };
+        if (std::all_of(discs_.begin(), discs_.end(), clear)) k = kTileBorder;
         continue;
+      }
       // Inside the square: one colour if no disc's edge (outer or inner) comes
       // within reach of the tile's centre (its corners' distance, plus the
       // margin). A grid lists every disc whose edge is within a cell of a cell.
-      const Eigen::Vector2f& c = b.centre;
-      const float reach = b.radius + m;
       const DiscGrid* grid = grid_for(reach);
       if (!grid) continue;
       // Else, when the edges of three discs at most are within reach, the

@@ -8,9 +8,9 @@
 /// of a disc, an inner disc or the square, the pixel's coverage of the shape is
 /// the exact coverage of a unit pixel square by the edge linearised at the pixel
 /// centre (signed distance in pad coordinates over the gradient of that distance
-/// in pixels, through the local ray Jacobian); circles under 3 px radius are
-/// supersampled with up to 16×16 such sub-pixels, and those under 0.25 px drawn
-/// as a box-filtered square of their projected area. Light: the sun (azimuth,
+/// in pixels, through the local ray Jacobian); for circles under 3 px radius,
+/// where the edge's curve matters, the exact area of the pixel inside the
+/// circle, the ray Jacobian constant over the pixel. Light: the sun (azimuth,
 /// elevation) and the sky on Lambertian surfaces, optionally minus the
 /// helicopter's shadow. The output is E·ρ [W/m²] per pixel; exposure_model.hpp
 /// turns it into grey levels. docs/camera.md has the details.
@@ -85,10 +85,9 @@ class PadRenderer {
   /// takes the long way, for tests to compare against.
   void set_tile_shortcuts(bool on) { tile_shortcuts_ = on; }
 
-  /// Circles smaller than this radius [px] are supersampled (up to 16 × 16) …
-  static constexpr float kSupersampleBelowPx = 3.0f;
-  /// … and below this one drawn as a box-filtered square of their area.
-  static constexpr float kPointBelowPx = 0.25f;
+  /// Circles smaller than this radius [px] give each pixel its exact area inside
+  /// them (larger ones: the edge linearised at the pixel).
+  static constexpr float kExactBelowPx = 3.0f;
 
   struct PoseConstants;  ///< internal
 
@@ -111,10 +110,11 @@ class PadRenderer {
   /// (white or black) alone, or else (mixed) needs a look pixel by pixel.
   /// kTileNear: inside the square, with the edges of a few discs (`near`) within
   /// reach and every other disc's wholly on one side (`black`: inside one's
-  /// ring); its pixels ask only those few.
+  /// ring); its pixels ask only those few. kTileBorder: across the square's
+  /// edge, no disc within reach: the ground, the white and the edge between.
   static constexpr int kTile = 8;  ///< classification tiles: pixels a side
   static constexpr uint8_t kTileMixed = 0, kTileNear = 1, kTileGround = 2, kTileWhite = 3,
-                           kTileBlack = 4;
+                           kTileBlack = 4, kTileBorder = 5;
   struct NearDiscs {
     uint16_t disc[3];
     uint8_t count = 0;
@@ -144,9 +144,15 @@ class PadRenderer {
                            const NearDiscs& near, float* rho) const;
   /// edge_reflectance() for pixels u0 … u0 + n − 1 (n ≤ kTile) of row v of a
   /// kTileNear tile at once, vectorised, into rho; returns the lanes (bit u)
-  /// it cannot do (small circles, the square's edge), which need edge_reflectance().
+  /// it cannot do (circles under 3 w, the square's edge, a pixel beside one
+  /// without a ray), which need edge_reflectance().
   uint32_t near_edges(const PoseConstants& k, int u0, int v, int n, const float* X,
                       const float* Y, const float* w, const NearDiscs& near, float* rho) const;
+  /// edge_reflectance() for pixels u0 … u0 + n − 1 (n ≤ kTile) of row v of a
+  /// kTileBorder tile at once, vectorised: rho holds the ground's reflectance
+  /// there and gets the pixels'.
+  void border_edges(const PoseConstants& k, int u0, int v, int n, const float* X, const float* Y,
+                    const float* w, float* rho) const;
   /// … else its coverage of each edge with the pixel's footprint; beyond the
   /// square's edge the ground's reflectance `ground` (NaN: looked up here).
   float edge_reflectance(float X, float Y, float w, float dither, const PoseConstants& k, int u,
