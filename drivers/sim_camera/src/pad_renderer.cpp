@@ -137,19 +137,23 @@ inline float disc_coverage(float ex, float ey, float R, float j0, float j1, floa
   // The corners (−,−), (+,−), (+,+), (−,+).
   const float px[4] = {cx - ux - vx, cx + ux - vx, cx + ux + vx, cx - ux + vx};
   const float py[4] = {cy - uy - vy, cy + uy - vy, cy + uy + vy, cy - uy + vy};
+  // The edges run along ±2u and ±2v: two squared lengths, two reciprocals.
+  const float length2[2] = {4 * (ux * ux + uy * uy), 4 * (vx * vx + vy * vy)};
+  const float inv_length2[2] = {1.0f / length2[0], 1.0f / length2[1]};
   float twice = 0;  // twice the signed area, but for the winding's 2π
   int32_t inside = 1;
   for (int e = 0; e < 4; ++e) {
     const float ax = px[e], ay = py[e];
-    const float dx = px[(e + 1) & 3] - ax, dy = py[(e + 1) & 3] - ay;
+    const float sign = e < 2 ? 2.0f : -2.0f;  // to the next corner: 2u, 2v, −2u, −2v
+    const float dx = sign * (e & 1 ? vx : ux), dy = sign * (e & 1 ? vy : uy);
     // cross(q1, q2) = (t2 − t1) cross(a, d): its sign is the side of the edge the centre is on.
     const float side = ax * dy - ay * dx;
     const int32_t left = side * sense > 0;
     inside &= left;
-    const float A = dx * dx + dy * dy, B = ax * dx + ay * dy, C = ax * ax + ay * ay - 1;
+    const float A = length2[e & 1], B = ax * dx + ay * dy, C = ax * ax + ay * ay - 1;
     const float discriminant = B * B - A * C;
     if (!(discriminant > 0)) continue;  // the edge's line misses the circle: no chord
-    const float root = std::sqrt(discriminant), inv = 1.0f / A;
+    const float root = std::sqrt(discriminant), inv = inv_length2[e & 1];
     const float t1 = std::clamp((-B - root) * inv, 0.0f, 1.0f);
     const float t2 = std::clamp((-B + root) * inv, 0.0f, 1.0f);
     if (!(t2 > t1)) continue;  // the chord lies beyond the edge's ends
@@ -597,8 +601,17 @@ PadRenderer::border_edges(const PoseConstants& k, int u0, int v, int n, const fl
   // between them edge_reflectance()'s arithmetic. The same results.
   const RowLanes<kTile> lanes(n, X, Y, w);
   const float *P = lanes.P, *Q = lanes.Q, *F = lanes.F;
-  const RowJacobians<kTile> jac(k, u0, v, n);
   const float half = half_, white = white_;
+  int32_t beyond[kTile], edges = 0;
+  for (int u = 0; u < kTile; ++u) {
+    beyond[u] = (std::abs(P[u]) >= half + F[u]) | (std::abs(Q[u]) >= half + F[u]);
+    edges |= lanes.at_square_edge(u, half) & !beyond[u] & (u < n);
+  }
+  if (!edges) {  // the edge passes by this row: the ground or the white
+    for (int u = 0; u < n; ++u) rho[u] = beyond[u] ? rho[u] : white;
+    return;
+  }
+  const RowJacobians<kTile> jac(k, u0, v, n);
   float out[kTile];
   for (int u = 0; u < kTile; ++u) {
     const float ground = u < n ? rho[u] : 0.0f;
@@ -611,8 +624,7 @@ PadRenderer::border_edges(const PoseConstants& k, int u0, int v, int n, const fl
     const float cover_y = ay > half - F[u] ? edge_coverage_flat(half - ay, j1, j3) : 1.0f;
     const float square = cover_x * cover_y;
     const float edge = square < 1 ? white * square + (1 - square) * ground : white * square;
-    const bool beyond = ax >= half + F[u] || ay >= half + F[u];
-    out[u] = beyond ? ground : edge;
+    out[u] = beyond[u] ? ground : edge;
   }
   for (int u = 0; u < n; ++u) rho[u] = out[u];
 }
