@@ -79,16 +79,19 @@ struct Jacobian {
   float j[4];
   float sigma = -1;  // largest singular value [m/px], once computed
   float sigma_max() {
-    if (sigma < 0) sigma = largest_singular_value(j[0], j[1], j[2], j[3]);
+    if (sigma < 0) {
+      const float t = j[0] * j[0] + j[1] * j[1] + j[2] * j[2] + j[3] * j[3];
+      const float det = j[0] * j[3] - j[2] * j[1];
+      sigma = std::max(std::sqrt(0.5f * (t + std::sqrt(std::max(0.0f, t * t - 4 * det * det)))),
+                       1e-12f);
+    }
     return sigma;
   }
-  /// Of the 2 × 2 matrix (j0 j2; j1 j3), at least 1e-12. Branch-free.
-  static float largest_singular_value(float j0, float j1, float j2, float j3) {
-    const float t = j0 * j0 + j1 * j1 + j2 * j2 + j3 * j3;
-    const float det = j0 * j3 - j2 * j1;
-    return std::max(std::sqrt(0.5f * (t + std::sqrt(std::max(0.0f, t * t - 4 * det * det)))), 1e-12f);
-  }
 };
+
+/// Beside a pixel without a ray (outside the lens model) the Jacobian is that
+/// of an isotropic footprint of bound w: this on the diagonal, 0 off it.
+inline float isotropic_jacobian(float w) { return w * 0.70710678f; }
 
 /// atan2(y, x) [rad] to 2e-7 rad, branch-free, in arithmetic alone (every
 /// compiled variant gives the same bits): the octant's ratio t ∈ [0, 1] into
@@ -617,8 +620,8 @@ PadRenderer::border_edges(const PoseConstants& k, int u0, int v, int n, const fl
     const float ground = u < n ? rho[u] : 0.0f;
     // Beside a pixel without a ray: an isotropic footprint, as edge_reflectance() does.
     const bool finite = jac.finite[u];
-    const float j0 = finite ? jac.j0[u] : F[u] * 0.70710678f, j1 = finite ? jac.j1[u] : 0.0f;
-    const float j2 = finite ? jac.j2[u] : 0.0f, j3 = finite ? jac.j3[u] : F[u] * 0.70710678f;
+    const float j0 = finite ? jac.j0[u] : isotropic_jacobian(F[u]), j1 = finite ? jac.j1[u] : 0.0f;
+    const float j2 = finite ? jac.j2[u] : 0.0f, j3 = finite ? jac.j3[u] : isotropic_jacobian(F[u]);
     const float ax = std::abs(P[u]), ay = std::abs(Q[u]);
     const float cover_x = ax > half - F[u] ? edge_coverage_flat(half - ax, j0, j2) : 1.0f;
     const float cover_y = ay > half - F[u] ? edge_coverage_flat(half - ay, j1, j3) : 1.0f;
@@ -643,7 +646,7 @@ float PadRenderer::edge_reflectance(float X, float Y, float w, float dither, con
   if (!(std::isfinite(J.j[0]) && std::isfinite(J.j[1]) && std::isfinite(J.j[2]) &&
         std::isfinite(J.j[3]))) {
     // Beside a pixel without a ray (outside the lens model): an isotropic footprint.
-    J.j[0] = J.j[3] = w * 0.70710678f;
+    J.j[0] = J.j[3] = isotropic_jacobian(w);
     J.j[1] = J.j[2] = 0;
   }
 
