@@ -155,7 +155,8 @@ def blackout(folder):
     ax[1].set_ylabel("height error [cm]")
     ax[1].set_xlabel("time [s]")
     ax[1].legend(fontsize=8)
-    end_err = err[b] if b < len(err) else math.nan
+    # At the black-out's last sample: at b the first fix after it has been fused.
+    end_err = err[b - 1] if b > a else math.nan
     fig.suptitle("Height estimate through %.1f s without vision: %.1f cm off at the end (cf. figure 8)" %
                  (t[b] - t[a], end_err), fontsize=10)
     fig.tight_layout()
