@@ -1,0 +1,166 @@
+#pragma once
+/// The MAVLink messages alight speaks (the "common" message set), each a
+/// plain struct with its Definition, pack() into the message's full payload
+/// (returning the bytes it puts: the definition's length) and unpack() from a
+/// payload, zeros read past its end (MAVLink 2 truncation). The static_asserts
+/// hold each Definition to the CRC_EXTRA the protocol publishes for it.
+
+#include <mavlink/codec.hpp>
+
+#include <array>
+#include <cstdint>
+
+namespace mavlink {
+
+// Enum values used here (common.xml).
+inline constexpr uint8_t kFrameBodyFrd = 12;            ///< MAV_FRAME_BODY_FRD
+inline constexpr uint8_t kTypeOnboardController = 18;   ///< MAV_TYPE_ONBOARD_CONTROLLER
+inline constexpr uint8_t kAutopilotInvalid = 8;         ///< MAV_AUTOPILOT_INVALID: not an autopilot
+inline constexpr uint8_t kStateActive = 4;              ///< MAV_STATE_ACTIVE
+inline constexpr uint8_t kComponentOnboardComputer = 191;  ///< MAV_COMP_ID_ONBOARD_COMPUTER
+inline constexpr uint8_t kTargetVisionFiducial = 2;     ///< LANDING_TARGET_TYPE_VISION_FIDUCIAL
+
+/// HEARTBEAT (#0): who a component is and that it is alive.
+struct Heartbeat {
+  static constexpr Field kFields[] = {{"uint32_t", "custom_mode"}, {"uint8_t", "type"},
+                                      {"uint8_t", "autopilot"},    {"uint8_t", "base_mode"},
+                                      {"uint8_t", "system_status"}, {"uint8_t", "mavlink_version"}};
+  static constexpr Definition kDefinition{0, "HEARTBEAT", kFields, 9, 9};
+
+  uint32_t custom_mode = 0;
+  uint8_t type = 0, autopilot = 0, base_mode = 0, system_status = 0, mavlink_version = 3;
+
+  size_t pack(std::span<uint8_t> p) const {
+    return Writer(p)
+        .put(custom_mode)
+        .put(type)
+        .put(autopilot)
+        .put(base_mode)
+        .put(system_status)
+        .put(mavlink_version)
+        .size();
+  }
+  static Heartbeat unpack(std::span<const uint8_t> p) {
+    Reader r(p);
+    Heartbeat m;
+    m.custom_mode = r.get<uint32_t>();
+    m.type = r.get<uint8_t>();
+    m.autopilot = r.get<uint8_t>();
+    m.base_mode = r.get<uint8_t>();
+    m.system_status = r.get<uint8_t>();
+    m.mavlink_version = r.get<uint8_t>();
+    return m;
+  }
+};
+static_assert(crc_extra(Heartbeat::kDefinition) == 50);
+
+/// HIGHRES_IMU (#105): the IMU in SI units, body frame (FRD).
+struct HighresImu {
+  static constexpr Field kFields[] = {
+      {"uint64_t", "time_usec"},   {"float", "xacc"},          {"float", "yacc"},
+      {"float", "zacc"},           {"float", "xgyro"},         {"float", "ygyro"},
+      {"float", "zgyro"},          {"float", "xmag"},          {"float", "ymag"},
+      {"float", "zmag"},           {"float", "abs_pressure"},  {"float", "diff_pressure"},
+      {"float", "pressure_alt"},   {"float", "temperature"},   {"uint16_t", "fields_updated"}};
+  static constexpr Definition kDefinition{105, "HIGHRES_IMU", kFields, 62, 63};
+  /// fields_updated bits (HIGHRES_IMU_UPDATED_FLAGS): accelerometer x, y, z; gyro x, y, z.
+  static constexpr uint16_t kAccel = 0x7, kGyro = 0x38;
+
+  uint64_t time_usec = 0;                  ///< [µs] since the sender's boot (or Unix epoch)
+  std::array<float, 3> acc{}, gyro{}, mag{};  ///< [m/s²], [rad/s], [gauss]
+  float abs_pressure = 0, diff_pressure = 0, pressure_alt = 0, temperature = 0;  ///< [hPa], [hPa], [m], [°C]
+  uint16_t fields_updated = 0;
+  uint8_t imu = 0;  ///< extension: which IMU (0: the first)
+
+  size_t pack(std::span<uint8_t> p) const {
+    Writer w(p);
+    w.put(time_usec);
+    for (const auto* v : {&acc, &gyro, &mag})
+      for (const float x : *v) w.put(x);
+    w.put(abs_pressure).put(diff_pressure).put(pressure_alt).put(temperature).put(fields_updated);
+    return w.put(imu).size();
+  }
+  static HighresImu unpack(std::span<const uint8_t> p) {
+    Reader r(p);
+    HighresImu m;
+    m.time_usec = r.get<uint64_t>();
+    for (auto* v : {&m.acc, &m.gyro, &m.mag})
+      for (float& x : *v) x = r.get<float>();
+    m.abs_pressure = r.get<float>();
+    m.diff_pressure = r.get<float>();
+    m.pressure_alt = r.get<float>();
+    m.temperature = r.get<float>();
+    m.fields_updated = r.get<uint16_t>();
+    m.imu = r.get<uint8_t>();
+    return m;
+  }
+};
+static_assert(crc_extra(HighresImu::kDefinition) == 93);
+
+/// LANDING_TARGET (#149): where the landing target is, seen from the vehicle.
+/// With position_valid, (x, y, z) is the target in `frame` [m] and `distance`
+/// its range; angle_x, angle_y its angular offset from the image centre [rad].
+struct LandingTarget {
+  static constexpr Field kFields[] = {{"uint64_t", "time_usec"}, {"float", "angle_x"},
+                                      {"float", "angle_y"},      {"float", "distance"},
+                                      {"float", "size_x"},       {"float", "size_y"},
+                                      {"uint8_t", "target_num"}, {"uint8_t", "frame"}};
+  static constexpr Definition kDefinition{149, "LANDING_TARGET", kFields, 30, 60};
+
+  uint64_t time_usec = 0;
+  float angle_x = 0, angle_y = 0, distance = 0, size_x = 0, size_y = 0;
+  uint8_t target_num = 0, frame = 0;
+  // Extensions (MAVLink 2).
+  float x = 0, y = 0, z = 0;
+  std::array<float, 4> q{1, 0, 0, 0};  ///< target orientation in `frame`, w x y z
+  uint8_t type = 0, position_valid = 0;
+
+  size_t pack(std::span<uint8_t> p) const {
+    Writer w(p);
+    w.put(time_usec).put(angle_x).put(angle_y).put(distance).put(size_x).put(size_y);
+    w.put(target_num).put(frame).put(x).put(y).put(z);
+    for (const float c : q) w.put(c);
+    return w.put(type).put(position_valid).size();
+  }
+  static LandingTarget unpack(std::span<const uint8_t> p) {
+    Reader r(p);
+    LandingTarget m;
+    m.time_usec = r.get<uint64_t>();
+    m.angle_x = r.get<float>();
+    m.angle_y = r.get<float>();
+    m.distance = r.get<float>();
+    m.size_x = r.get<float>();
+    m.size_y = r.get<float>();
+    m.target_num = r.get<uint8_t>();
+    m.frame = r.get<uint8_t>();
+    m.x = r.get<float>();
+    m.y = r.get<float>();
+    m.z = r.get<float>();
+    for (float& c : m.q) c = r.get<float>();
+    m.type = r.get<uint8_t>();
+    m.position_valid = r.get<uint8_t>();
+    return m;
+  }
+};
+static_assert(crc_extra(LandingTarget::kDefinition) == 200);
+
+/// A registry of the messages above.
+inline Registry common_messages() {
+  Registry r;
+  r.add(Heartbeat::kDefinition);
+  r.add(HighresImu::kDefinition);
+  r.add(LandingTarget::kDefinition);
+  return r;
+}
+
+/// A message packed and framed: the bytes to send.
+template <typename Message>
+size_t encode(const Message& m, uint8_t seq, uint8_t system, uint8_t component,
+              std::array<uint8_t, kMaxFrame>& out) {
+  std::array<uint8_t, 255> payload{};
+  m.pack(std::span<uint8_t>(payload.data(), Message::kDefinition.length));
+  return encode(Message::kDefinition, seq, system, component,
+                std::span<const uint8_t>(payload.data(), Message::kDefinition.length), out);
+}
+
+}  // namespace mavlink

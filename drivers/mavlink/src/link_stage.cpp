@@ -1,0 +1,219 @@
+// The plugin `mavlink`: the stage mavlink.link, alight's end of a MAVLink
+// link to an autopilot (ArduPilot, PX4) over UDP.
+
+#include <mavlink/codec.hpp>
+#include <mavlink/messages.hpp>
+#include <mavlink/udp.hpp>
+
+#include <landing/messages.hpp>
+
+#include <alight/alight.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <string>
+
+namespace mavlink {
+namespace {
+
+/// The pad seen from the vehicle as LANDING_TARGET: its centre in the body
+/// frame (FRD) from the vision pose (vehicle in the pad-centred NED frame),
+/// position_valid; the angles as a camera looking straight down (image x to
+/// the right, image y aft) would see it. Nullopt if that is not finite or
+/// the pad is not below the vehicle's horizon.
+std::optional<LandingTarget> landing_target(const landing::VisionPose& pose) {
+  const Eigen::Vector3d r_b = pose.q_n_b.normalized().conjugate() * (-pose.p_n);
+  const double distance = r_b.norm();
+  if (!r_b.allFinite() || !(distance > 0)) return std::nullopt;
+  LandingTarget t;
+  t.time_usec = static_cast<uint64_t>(std::max<int64_t>(pose.header.stamp.ns / 1000, 0));
+  t.frame = kFrameBodyFrd;
+  t.x = static_cast<float>(r_b.x());
+  t.y = static_cast<float>(r_b.y());
+  t.z = static_cast<float>(r_b.z());
+  t.distance = static_cast<float>(distance);
+  t.angle_x = static_cast<float>(std::atan2(r_b.y(), r_b.z()));
+  t.angle_y = static_cast<float>(std::atan2(-r_b.x(), r_b.z()));
+  t.type = kTargetVisionFiducial;
+  t.position_valid = 1;
+  return t;
+}
+
+}  // namespace
+
+/// alight's end of a MAVLink link to an autopilot, over UDP: sends the pad as
+/// LANDING_TARGET for each vision pose (the precision-landing input of
+/// ArduPilot's PLND_TYPE = 1), a HEARTBEAT as an onboard computer, and turns
+/// the autopilot's HIGHRES_IMU into IMU samples for the navigation filter.
+/// Inputs:  target (VisionPose, each; optional).
+/// Outputs: imu (ImuSample): one per HIGHRES_IMU received, stamped on arrival.
+/// Graph:   <stage name="autopilot" type="mavlink.link" rate_hz="200"/>
+class LinkStage final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override {
+    target_ = spec.input<landing::VisionPose>("target").optional().doc(
+        "vision pose: the pad is sent as LANDING_TARGET (body frame)");
+    imu_ = spec.output<landing::ImuSample>("imu").doc(
+        "the autopilot's HIGHRES_IMU, body FRD, stamped on arrival");
+    bind_ = spec.param<std::string>("bind", "127.0.0.1:14540")
+                .doc("local address to receive on, host:port (IPv4)");
+    remote_ = spec.param<std::string>("remote", "").doc(
+        "the autopilot's address, host:port; empty: whoever sends to us first (nothing is "
+        "sent before)");
+    system_ = spec.param<int>("system_id", 1).range(1, 255).doc(
+        "our MAVLink system id (the vehicle's, as the autopilot's)");
+    component_ = spec.param<int>("component_id", kComponentOnboardComputer)
+                     .range(1, 255)
+                     .doc("our MAVLink component id");
+    autopilot_ = spec.param<int>("autopilot_system", 0)
+                     .range(0, 255)
+                     .doc("read messages of this system only; 0: any");
+    imu_index_ = spec.param<int>("imu", 0).range(-1, 255).doc(
+        "which of the autopilot's IMUs (HIGHRES_IMU id); -1: any");
+    heartbeat_hz_ = spec.param<double>("heartbeat_hz", 1.0)
+                        .range(0, 50)
+                        .unit("Hz")
+                        .doc("our HEARTBEAT's rate; 0: none");
+  }
+
+  alight::Status start(alight::Context& ctx) override {
+    name_ = ctx.stage_name();
+    const auto local = parse_endpoint(*bind_);
+    if (!local) return alight::Status::error("bind: not an IPv4 host:port: '" + *bind_ + "'");
+    std::optional<sockaddr_in> remote;
+    if (!remote_->empty()) {
+      remote = parse_endpoint(*remote_);
+      if (!remote) return alight::Status::error("remote: not an IPv4 host:port: '" + *remote_ + "'");
+    }
+    std::string error;
+    if (!link_.open(*local, remote, error)) return alight::Status::error(error);
+    return alight::Status::ok();
+  }
+
+  alight::Status process(alight::Context& ctx) override {
+    std::string error;
+    // Every datagram waiting (a bounded number a run, so that a flood cannot hold the stage).
+    for (int i = 0; i < kMaxDatagrams; ++i) {
+      const long n = link_.receive(datagram_, error);
+      if (n < 0) return alight::Status::error(error);
+      if (n == 0) break;
+      parser_.feed(std::span<const uint8_t>(datagram_.data(), static_cast<size_t>(n)));
+    }
+    while (parser_.next(frame_)) handle(ctx);
+
+    const alight::Time now = ctx.now();
+    if (*heartbeat_hz_ > 0 &&
+        (heartbeats_ == 0 || alight::seconds(now - last_heartbeat_) >= 1.0 / *heartbeat_hz_)) {
+      Heartbeat h;
+      h.type = kTypeOnboardController;
+      h.autopilot = kAutopilotInvalid;
+      h.system_status = kStateActive;
+      if (send(ctx, h)) {
+        ++heartbeats_;
+        last_heartbeat_ = now;
+      }
+    }
+    if (target_.connected())
+      while (alight::Ref<landing::VisionPose> pose = target_.pop()) {
+        if (!pose->valid) continue;
+        const std::optional<LandingTarget> t = landing_target(*pose);
+        if (!t) {
+          ++bad_poses_;
+          continue;
+        }
+        if (send(ctx, *t))
+          ++targets_;
+        else
+          ++targets_unsent_;
+      }
+    return alight::Status::ok();
+  }
+
+  void report(alight::Report& r) const override {
+    const Parser::Counts& c = parser_.counts();
+    char json[512];
+    std::snprintf(json, sizeof json,
+                  R"({"frames":%llu,"crc_errors":%llu,"unknown":%llu,"skipped_bytes":%llu,)"
+                  R"("lost":%llu,"imu":%llu,"imu_rejected":%llu,"autopilot_heartbeats":%llu,)"
+                  R"("targets_sent":%llu,"targets_unsent":%llu,"bad_poses":%llu,"heartbeats_sent":%llu,)"
+                  R"("send_errors":%llu})",
+                  ull(c.frames), ull(c.crc_errors), ull(c.unknown), ull(c.skipped_bytes),
+                  ull(c.lost), ull(imu_samples_), ull(imu_rejected_), ull(autopilot_heartbeats_),
+                  ull(targets_), ull(targets_unsent_), ull(bad_poses_), ull(heartbeats_),
+                  ull(send_errors_));
+    r.add_json(name_, json);
+  }
+
+ private:
+  static constexpr int kMaxDatagrams = 64;
+  static unsigned long long ull(uint64_t v) { return static_cast<unsigned long long>(v); }
+
+  void handle(alight::Context& ctx) {
+    if (*autopilot_ != 0 && frame_.system != *autopilot_) return;
+    if (frame_.system == *system_ && frame_.component == *component_) return;  // our own echo
+    const std::span<const uint8_t> payload(frame_.payload);
+    if (frame_.id == Heartbeat::kDefinition.id) {
+      if (Heartbeat::unpack(payload).autopilot != kAutopilotInvalid) ++autopilot_heartbeats_;
+    } else if (frame_.id == HighresImu::kDefinition.id) {
+      const HighresImu m = HighresImu::unpack(payload);
+      if (*imu_index_ >= 0 && m.imu != *imu_index_) return;
+      landing::ImuSample s;
+      s.header.stamp = ctx.now();
+      s.has_accel = (m.fields_updated & HighresImu::kAccel) == HighresImu::kAccel;
+      s.has_gyro = (m.fields_updated & HighresImu::kGyro) == HighresImu::kGyro;
+      s.accel_b = Eigen::Vector3d(m.acc[0], m.acc[1], m.acc[2]);
+      s.gyro_b = Eigen::Vector3d(m.gyro[0], m.gyro[1], m.gyro[2]);
+      // A sample with a non-finite value it claims is not passed on.
+      if ((!s.has_accel && !s.has_gyro) || (s.has_accel && !s.accel_b.allFinite()) ||
+          (s.has_gyro && !s.gyro_b.allFinite())) {
+        if (imu_rejected_++ == 0)
+          ctx.warn("HIGHRES_IMU without a finite accelerometer or gyro reading: not used");
+        return;
+      }
+      imu_.send(std::move(s));
+      ++imu_samples_;
+    }
+  }
+
+  /// Frames and sends `m`; false when there is no remote yet or the send
+  /// failed (counted and told once: a link that drops a frame must not stop
+  /// the graph that flies).
+  template <typename Message>
+  bool send(alight::Context& ctx, const Message& m) {
+    std::array<uint8_t, kMaxFrame> bytes;
+    const size_t n = encode(m, seq_, static_cast<uint8_t>(*system_),
+                            static_cast<uint8_t>(*component_), bytes);
+    std::string error;
+    if (!link_.send(std::span<const uint8_t>(bytes.data(), n), error)) {
+      if (!error.empty() && send_errors_++ == 0) ctx.warn(error);
+      return false;
+    }
+    ++seq_;
+    return true;
+  }
+
+  alight::Input<landing::VisionPose> target_;
+  alight::Output<landing::ImuSample> imu_;
+  alight::Param<std::string> bind_, remote_;
+  alight::Param<int> system_, component_, autopilot_, imu_index_;
+  alight::Param<double> heartbeat_hz_;
+
+  std::string name_;
+  UdpLink link_;
+  Registry registry_ = common_messages();
+  Parser parser_{registry_};
+  Frame frame_;
+  std::array<uint8_t, 65536> datagram_{};
+  uint8_t seq_ = 0;
+  alight::Time last_heartbeat_{};
+  uint64_t heartbeats_ = 0, imu_samples_ = 0, imu_rejected_ = 0, autopilot_heartbeats_ = 0,
+           targets_ = 0, targets_unsent_ = 0, bad_poses_ = 0, send_errors_ = 0;
+};
+
+}  // namespace mavlink
+
+ALIGHT_PLUGIN("mavlink", "1.0",
+              ALIGHT_STAGE(mavlink::LinkStage, "mavlink.link",
+                           "MAVLink over UDP to an autopilot: LANDING_TARGET out, IMU in"))

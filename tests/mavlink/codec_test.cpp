@@ -1,0 +1,310 @@
+// MAVLink framing and messages: checksums, CRC_EXTRA, truncation, the parser
+// on whole, split, corrupted, foreign, MAVLink 1 and signed frames.
+
+#include <mavlink/codec.hpp>
+#include <mavlink/messages.hpp>
+#include <mavlink/udp.hpp>
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+namespace mavlink {
+namespace {
+
+std::vector<uint8_t> bytes_of(const auto& message, uint8_t seq = 0, uint8_t system = 1,
+                              uint8_t component = 1) {
+  std::array<uint8_t, kMaxFrame> out;
+  const size_t n = encode(message, seq, system, component, out);
+  return {out.begin(), out.begin() + static_cast<ptrdiff_t>(n)};
+}
+
+std::vector<Frame> parse_all(Parser& parser) {
+  std::vector<Frame> frames;
+  Frame f;
+  while (parser.next(f)) frames.push_back(f);
+  return frames;
+}
+
+/// Appends (or rewrites) the checksum of the MAVLink frame in `frame[0, end)`
+/// of message `d`: for frames built or changed by hand.
+void seal(std::vector<uint8_t>& frame, size_t end, const Definition& d) {
+  uint16_t crc = crc_accumulate(kCrcInit, std::span<const uint8_t>(frame.data() + 1, end - 1));
+  const uint8_t extra = crc_extra(d);
+  crc = crc_accumulate(crc, std::span<const uint8_t>(&extra, 1));
+  frame.resize(std::max(frame.size(), end + 2));
+  frame[end] = crc & 0xff;
+  frame[end + 1] = crc >> 8;
+}
+
+HighresImu sample_imu() {
+  HighresImu m;
+  m.time_usec = 123456789012ull;
+  m.acc = {0.25f, -0.5f, -9.81f};
+  m.gyro = {0.01f, -0.02f, 0.03f};
+  m.mag = {0.2f, 0.0f, 0.4f};
+  m.abs_pressure = 1013.25f;
+  m.temperature = 21.5f;
+  m.fields_updated = HighresImu::kAccel | HighresImu::kGyro;
+  m.imu = 1;
+  return m;
+}
+
+TEST(MavlinkCrc, CheckValueOfTheStandard) {
+  // CRC-16/MCRF4XX of "123456789" is 0x6F91 (the catalogue's check value).
+  EXPECT_EQ(crc_accumulate(kCrcInit, std::string_view("123456789")), 0x6F91);
+}
+
+TEST(MavlinkCrc, CrcExtraDependsOnEveryFieldOfTheDefinition) {
+  // (The published values themselves are static_asserts in messages.hpp.)
+  const uint8_t right = crc_extra(LandingTarget::kDefinition);
+  std::vector<Field> fields(std::begin(LandingTarget::kFields), std::end(LandingTarget::kFields));
+  std::swap(fields[1], fields[2]);  // angle_y before angle_x
+  EXPECT_NE(crc_extra("LANDING_TARGET", fields), right);
+  fields = {std::begin(HighresImu::kFields), std::end(HighresImu::kFields)};
+  EXPECT_NE(crc_extra("HIGHRES_IMU", fields), right);
+  fields[0].type = "uint32_t";
+  EXPECT_NE(crc_extra("HIGHRES_IMU", fields), crc_extra(HighresImu::kDefinition));
+  const Field array[] = {{"float", "q", 4}}, scalar[] = {{"float", "q"}};
+  EXPECT_NE(crc_extra("X", array), crc_extra("X", scalar));
+}
+
+TEST(MavlinkFrame, PackedLengthsAreTheDefinitions) {
+  std::array<uint8_t, 255> buffer{};
+  EXPECT_EQ(Heartbeat{}.pack(buffer), Heartbeat::kDefinition.length);
+  EXPECT_EQ(HighresImu{}.pack(buffer), HighresImu::kDefinition.length);
+  EXPECT_EQ(LandingTarget{}.pack(buffer), LandingTarget::kDefinition.length);
+  // The base (CRC_EXTRA's) fields end where the extensions begin.
+  for (const Definition& d :
+       {Heartbeat::kDefinition, HighresImu::kDefinition, LandingTarget::kDefinition}) {
+    size_t base = 0;
+    for (const Field& f : d.fields) {
+      const size_t size = f.type == "uint64_t" ? 8 : f.type == "float" || f.type == "uint32_t" ? 4
+                          : f.type == "uint16_t"                       ? 2
+                                                                       : 1;
+      base += size * std::max<size_t>(f.array, 1);
+    }
+    EXPECT_EQ(base, d.base_length) << d.name;
+  }
+  // A payload cut short reads as zeros beyond its end.
+  const LandingTarget t = LandingTarget::unpack(std::span<const uint8_t>(buffer.data(), 30));
+  EXPECT_EQ(t.position_valid, 0);
+  EXPECT_EQ(t.q[0], 0.0f);
+}
+
+TEST(MavlinkFrame, HeaderLayoutAndRoundTrip) {
+  const HighresImu m = sample_imu();
+  const std::vector<uint8_t> b = bytes_of(m, 7, 42, 200);
+  ASSERT_GE(b.size(), 12u);
+  EXPECT_EQ(b[0], 0xfd);
+  EXPECT_EQ(b[1], b.size() - 12);  // payload length
+  EXPECT_EQ(b[4], 7);             // seq
+  EXPECT_EQ(b[5], 42);            // system
+  EXPECT_EQ(b[6], 200);           // component
+  EXPECT_EQ(b[7] | b[8] << 8 | b[9] << 16, 105);
+  // time_usec first, little-endian; xacc after it.
+  uint64_t t = 0;
+  std::memcpy(&t, b.data() + 10, 8);
+  EXPECT_EQ(t, m.time_usec);
+  float xacc = 0;
+  std::memcpy(&xacc, b.data() + 18, 4);
+  EXPECT_EQ(xacc, 0.25f);
+
+  const Registry known = common_messages();
+  Parser parser(known);
+  parser.feed(b);
+  const std::vector<Frame> frames = parse_all(parser);
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].seq, 7);
+  EXPECT_EQ(frames[0].system, 42);
+  EXPECT_EQ(frames[0].component, 200);
+  ASSERT_EQ(frames[0].payload.size(), 63u);
+  const HighresImu back = HighresImu::unpack(frames[0].payload);
+  EXPECT_EQ(back.time_usec, m.time_usec);
+  EXPECT_EQ(back.acc, m.acc);
+  EXPECT_EQ(back.gyro, m.gyro);
+  EXPECT_EQ(back.mag, m.mag);
+  EXPECT_EQ(back.abs_pressure, m.abs_pressure);
+  EXPECT_EQ(back.temperature, m.temperature);
+  EXPECT_EQ(back.fields_updated, m.fields_updated);
+  EXPECT_EQ(back.imu, 1);
+}
+
+TEST(MavlinkFrame, TrailingZerosAreCutAndRestored) {
+  // LANDING_TARGET without its extensions: 30 payload bytes, not 60 (q's w = 1
+  // would be sent: zero it too).
+  LandingTarget t;
+  t.time_usec = 5;
+  t.angle_x = 0.1f;
+  t.distance = 3.0f;
+  t.frame = kFrameBodyFrd;
+  t.q = {0, 0, 0, 0};
+  const std::vector<uint8_t> b = bytes_of(t);
+  EXPECT_EQ(b[1], 30);
+  // With the position: the whole payload up to position_valid.
+  t.x = 1;
+  t.position_valid = 1;
+  EXPECT_EQ(bytes_of(t)[1], 60);
+
+  const Registry known = common_messages();
+  Parser parser(known);
+  parser.feed(bytes_of(t));
+  std::vector<Frame> frames = parse_all(parser);
+  ASSERT_EQ(frames.size(), 1u);
+  LandingTarget back = LandingTarget::unpack(frames[0].payload);
+  EXPECT_EQ(back.x, 1);
+  EXPECT_EQ(back.position_valid, 1);
+  EXPECT_EQ(back.distance, 3.0f);
+  EXPECT_EQ(back.frame, kFrameBodyFrd);
+
+  // All zero: one byte is kept.
+  EXPECT_EQ(bytes_of(Heartbeat{.mavlink_version = 0})[1], 1);
+}
+
+TEST(MavlinkParser, SplitAnywhereLikeASerialLine) {
+  const Registry known = common_messages();
+  std::vector<uint8_t> stream;
+  for (int i = 0; i < 5; ++i) {
+    const std::vector<uint8_t> b = bytes_of(sample_imu(), static_cast<uint8_t>(i));
+    stream.insert(stream.end(), b.begin(), b.end());
+  }
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 20; ++trial) {
+    Parser parser(known);
+    std::vector<Frame> frames;
+    for (size_t at = 0; at < stream.size();) {
+      const size_t n = std::min<size_t>(1 + rng() % 40, stream.size() - at);
+      parser.feed(std::span<const uint8_t>(stream.data() + at, n));
+      at += n;
+      for (Frame& f : parse_all(parser)) frames.push_back(f);
+    }
+    ASSERT_EQ(frames.size(), 5u) << "trial " << trial;
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(frames[i].seq, i);
+    EXPECT_EQ(parser.counts().skipped_bytes, 0u);
+    EXPECT_EQ(parser.counts().lost, 0u);
+  }
+}
+
+TEST(MavlinkParser, GarbageCorruptionAndForeignMessagesAreSkipped) {
+  const Registry known = common_messages();
+  std::vector<uint8_t> stream = {0x00, 0x55, 0xfd};  // noise, a lone start marker
+  std::vector<uint8_t> good = bytes_of(sample_imu(), 0);
+  std::vector<uint8_t> bad = bytes_of(sample_imu(), 1);
+  bad[20] ^= 0x40;  // a flipped bit in the payload
+  // A frame of a message not known here (id 253, STATUSTEXT): skipped whole.
+  std::vector<uint8_t> foreign = {0xfd, 3, 0, 0, 9, 1, 1, 253, 0, 0, 'a', 'b', 'c', 0x12, 0x34};
+  for (std::vector<uint8_t>* part : {&good, &bad, &foreign, &good})
+    stream.insert(stream.end(), part->begin(), part->end());
+  Parser parser(known);
+  parser.feed(stream);
+  const std::vector<Frame> frames = parse_all(parser);
+  ASSERT_EQ(frames.size(), 2u);
+  // (Start markers inside the corrupt and the foreign frame may count too.)
+  EXPECT_GE(parser.counts().crc_errors, 1u);
+  EXPECT_GE(parser.counts().unknown, 2u);  // the lone marker and the foreign frame
+  EXPECT_GE(parser.counts().skipped_bytes, 2u + bad.size() + foreign.size());
+  // seq 0, then 0 again: 255 frames "lost" by the sequence's wrap (the corrupt
+  // seq 1 never counted).
+  EXPECT_EQ(parser.counts().lost, 255u);
+}
+
+TEST(MavlinkParser, LostFramesFromSequenceGaps) {
+  const Registry known = common_messages();
+  Parser parser(known);
+  for (int seq : {250, 251, 254, 255, 0, 3})
+    parser.feed(bytes_of(sample_imu(), static_cast<uint8_t>(seq)));
+  // Another sender's sequence is its own.
+  parser.feed(bytes_of(sample_imu(), 100, 2, 1));
+  EXPECT_EQ(parse_all(parser).size(), 7u);
+  EXPECT_EQ(parser.counts().lost, 2u + 2u);  // 252, 253 and 1, 2
+}
+
+TEST(MavlinkParser, ReadsMavlink1AndSignedFrames) {
+  const Registry known = common_messages();
+  // MAVLink 1 HEARTBEAT: FE len seq sys comp id payload crc.
+  Heartbeat h;
+  h.type = 2;
+  h.autopilot = 3;  // ArduPilot
+  h.custom_mode = 4;
+  std::array<uint8_t, 9> payload{};
+  h.pack(payload);
+  std::vector<uint8_t> v1 = {0xfe, 9, 17, 1, 1, 0};
+  v1.insert(v1.end(), payload.begin(), payload.end());
+  seal(v1, v1.size(), Heartbeat::kDefinition);
+  // A signed MAVLink 2 frame: incompat_flags bit 0 (the checksum covers it)
+  // and 13 bytes of signature.
+  std::vector<uint8_t> v2 = bytes_of(sample_imu(), 5);
+  v2[2] = 0x01;
+  seal(v2, 10 + v2[1], HighresImu::kDefinition);
+  for (int i = 0; i < 13; ++i) v2.push_back(static_cast<uint8_t>(0xfd));  // start markers in it, too
+  v2.insert(v2.end(), v1.begin(), v1.end());
+
+  Parser parser(known);
+  parser.feed(v1);
+  parser.feed(v2);
+  const std::vector<Frame> frames = parse_all(parser);
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames[0].version, 1);
+  EXPECT_EQ(frames[0].seq, 17);
+  const Heartbeat back = Heartbeat::unpack(frames[0].payload);
+  EXPECT_EQ(back.type, 2);
+  EXPECT_EQ(back.autopilot, 3);
+  EXPECT_EQ(back.custom_mode, 4u);
+  EXPECT_TRUE(frames[1].signed_frame);
+  EXPECT_EQ(HighresImu::unpack(frames[1].payload).time_usec, sample_imu().time_usec);
+  EXPECT_EQ(frames[2].version, 1);
+  EXPECT_EQ(parser.counts().skipped_bytes, 0u);
+}
+
+TEST(MavlinkParser, UnknownIncompatibilityFlagIsNotRead) {
+  const Registry known = common_messages();
+  std::vector<uint8_t> b = bytes_of(sample_imu());
+  b[2] = 0x02;  // a flag this parser does not know, in a frame otherwise good
+  seal(b, 10 + b[1], HighresImu::kDefinition);
+  Parser parser(known);
+  parser.feed(b);
+  EXPECT_TRUE(parse_all(parser).empty());
+}
+
+TEST(MavlinkUdp, EndpointsParsedStrictly) {
+  ASSERT_TRUE(parse_endpoint("127.0.0.1:14540"));
+  EXPECT_EQ(to_string(*parse_endpoint("127.0.0.1:14540")), "127.0.0.1:14540");
+  for (const char* bad : {"", "127.0.0.1", ":14540", "127.0.0.1:", "127.0.0.1:70000",
+                          "127.0.0.1:14x", "localhost:14540", "1.2.3:5"})
+    EXPECT_FALSE(parse_endpoint(bad)) << bad;
+}
+
+TEST(MavlinkUdp, RepliesToWhoeverSpokeFirst) {
+  std::string error;
+  UdpLink a, b;
+  ASSERT_TRUE(a.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
+  const auto to_a = parse_endpoint("127.0.0.1:" + std::to_string(a.local_port()));
+  ASSERT_TRUE(b.open(*parse_endpoint("127.0.0.1:0"), to_a, error)) << error;
+  const uint8_t hello[] = {1, 2, 3};
+  EXPECT_FALSE(a.has_remote());
+  EXPECT_FALSE(a.send(hello, error));  // nobody to send to yet
+  ASSERT_TRUE(b.send(hello, error)) << error;
+  std::array<uint8_t, 16> buffer{};
+  long n = 0;
+  for (int i = 0; i < 1000 && n == 0; ++i) {
+    n = a.receive(buffer, error);
+    if (n == 0) usleep(1000);
+  }
+  ASSERT_EQ(n, 3);
+  EXPECT_TRUE(a.has_remote());
+  ASSERT_TRUE(a.send(hello, error)) << error;
+  n = 0;
+  for (int i = 0; i < 1000 && n == 0; ++i) {
+    n = b.receive(buffer, error);
+    if (n == 0) usleep(1000);
+  }
+  EXPECT_EQ(n, 3);
+  // A port in use: a clear error.
+  UdpLink c;
+  EXPECT_FALSE(c.open(*to_a, std::nullopt, error));
+  EXPECT_NE(error.find("127.0.0.1:" + std::to_string(a.local_port())), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace mavlink

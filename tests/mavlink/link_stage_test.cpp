@@ -1,0 +1,216 @@
+// The stage mavlink.link in a real-time graph against a stand-in autopilot on
+// 127.0.0.1: HIGHRES_IMU in as IMU samples, vision poses out as
+// LANDING_TARGET, HEARTBEATs both ways; bad parameters and bad input.
+
+#include <mavlink/codec.hpp>
+#include <mavlink/messages.hpp>
+#include <mavlink/udp.hpp>
+
+#include <alight/runtime.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+namespace mavlink {
+namespace {
+
+/// A free UDP port on 127.0.0.1 (bound and let go: a small race, fine for tests).
+uint16_t free_port() {
+  UdpLink probe;
+  std::string error;
+  EXPECT_TRUE(probe.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
+  return probe.local_port();
+}
+
+std::string graph_xml(uint16_t stage_port, const std::string& remote, const std::string& extra_params,
+                      const std::string& pose_params) {
+  return "<graph name=\"mavlink_test\" clock=\"realtime\">\n"
+         "<plugin name=\"mavlink\"/>\n<plugin name=\"mavtest\"/>\n"
+         "<stage name=\"pose\" type=\"mavtest.pose\" rate_hz=\"20\">" + pose_params + "</stage>\n"
+         "<stage name=\"autopilot\" type=\"mavlink.link\" rate_hz=\"200\">"
+         "<param name=\"bind\" value=\"127.0.0.1:" + std::to_string(stage_port) + "\"/>"
+         "<param name=\"remote\" value=\"" + remote + "\"/>" + extra_params + "</stage>\n"
+         "<stage name=\"sink\" type=\"mavtest.imu_sink\" trigger=\"imu\"/>\n"
+         "<connect from=\"pose.pose\" to=\"autopilot.target\" queue=\"8\"/>\n"
+         "<connect from=\"autopilot.imu\" to=\"sink.imu\" queue=\"64\"/>\n"
+         "</graph>\n";
+}
+
+std::unique_ptr<alight::Graph> load(const std::string& xml, std::string& problems_text) {
+  alight::LoadOptions options;
+  options.plugin_dirs = {MAVLINK_TEST_PLUGIN_DIR, ALIGHT_PLUGIN_DIR};
+  options.default_plugin_dirs = false;
+  std::vector<alight::Problem> problems;
+  auto graph = alight::Graph::load_string(xml, "mavlink_test.xml", options, problems);
+  for (const auto& p : problems) problems_text += p.str() + "\n";
+  return graph;
+}
+
+alight::RunResult run(alight::Graph& graph, double duration_s) {
+  return graph.run({.duration_s = duration_s,
+                    .print_summary = false,
+                    .realtime_priorities = false,
+                    .handle_signals = false,
+                    .dds = false});
+}
+
+TEST(MavlinkLink, ImuInLandingTargetOut) {
+  // The stand-in autopilot: its own socket, the stage told where it is.
+  std::string error;
+  UdpLink autopilot;
+  ASSERT_TRUE(autopilot.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
+  const uint16_t stage_port = free_port();
+  const std::string xml =
+      graph_xml(stage_port, "127.0.0.1:" + std::to_string(autopilot.local_port()), "",
+                "<param name=\"position_n_m\" value=\"1, -2, -6\"/>"
+                "<param name=\"euler_deg\" value=\"0, 0, 90\"/>"
+                "<param name=\"nan_every\" value=\"4\"/>");
+  std::string problems;
+  auto graph = load(xml, problems);
+  ASSERT_TRUE(graph) << problems;
+
+  alight::RunResult result;
+  std::thread flying([&] { result = run(*graph, 1.5); });
+
+  // Send HIGHRES_IMU at about 200 Hz (one with a NaN gyro among them), and
+  // a HEARTBEAT as ArduPilot; read what comes back.
+  const auto to_stage = parse_endpoint("127.0.0.1:" + std::to_string(stage_port));
+  UdpLink sender;
+  ASSERT_TRUE(sender.open(*parse_endpoint("127.0.0.1:0"), to_stage, error)) << error;
+  const Registry known = common_messages();
+  Parser parser(known);
+  std::vector<LandingTarget> targets;
+  std::vector<Heartbeat> heartbeats;
+  const auto read_replies = [&] {
+    std::array<uint8_t, 2048> in;
+    for (long got; (got = autopilot.receive(in, error)) > 0;)
+      parser.feed(std::span<const uint8_t>(in.data(), static_cast<size_t>(got)));
+    Frame f;
+    while (parser.next(f)) {
+      EXPECT_EQ(f.system, 1);
+      EXPECT_EQ(f.component, kComponentOnboardComputer);
+      if (f.id == LandingTarget::kDefinition.id) targets.push_back(LandingTarget::unpack(f.payload));
+      if (f.id == Heartbeat::kDefinition.id) heartbeats.push_back(Heartbeat::unpack(f.payload));
+    }
+  };
+  int sent = 0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(1300);
+  std::array<uint8_t, kMaxFrame> frame;
+  while (std::chrono::steady_clock::now() < until) {
+    HighresImu m;
+    m.time_usec = 1000 * static_cast<uint64_t>(sent);
+    m.acc = {0.5f, -0.25f, -9.75f};
+    m.gyro = {0.125f, 0.0f, -0.0625f};
+    m.fields_updated = HighresImu::kAccel | HighresImu::kGyro;
+    if (sent == 10) m.gyro[1] = NAN;
+    std::vector<uint8_t> datagram(frame.begin(), frame.begin() + encode(m, static_cast<uint8_t>(sent), 1, 1, frame));
+    if (sent % 50 == 0) {  // a heartbeat in the same datagram
+      Heartbeat h;
+      h.type = 2;
+      h.autopilot = 3;
+      const size_t n = encode(h, static_cast<uint8_t>(sent / 50), 1, 2, frame);
+      datagram.insert(datagram.end(), frame.begin(), frame.begin() + n);
+    }
+    sender.send(datagram, error);
+    ++sent;
+    read_replies();
+    usleep(5000);
+  }
+  flying.join();
+  read_replies();  // what came after the last datagram sent
+  ASSERT_EQ(result.exit_code, alight::kExitOk) << result.stop_reason;
+  const nlohmann::json report = nlohmann::json::parse(result.report_json);
+
+  // The pad from the vehicle: 1 m north, 2 m west, 6 m up of it, nose east:
+  // in the body frame 2 m forward, 1 m right, 6 m down.
+  ASSERT_GE(targets.size(), 10u);
+  for (const LandingTarget& t : targets) {
+    EXPECT_EQ(t.frame, kFrameBodyFrd);
+    EXPECT_EQ(t.position_valid, 1);
+    EXPECT_EQ(t.type, kTargetVisionFiducial);
+    EXPECT_NEAR(t.x, 2, 1e-5);
+    EXPECT_NEAR(t.y, 1, 1e-5);
+    EXPECT_NEAR(t.z, 6, 1e-5);
+    EXPECT_NEAR(t.distance, std::sqrt(41.0), 1e-5);
+    EXPECT_NEAR(t.angle_x, std::atan2(1.0, 6.0), 1e-6);   // to the right
+    EXPECT_NEAR(t.angle_y, std::atan2(-2.0, 6.0), 1e-6);  // ahead: towards the image's top
+  }
+  ASSERT_GE(heartbeats.size(), 1u);
+  EXPECT_EQ(heartbeats[0].type, kTypeOnboardController);
+  EXPECT_EQ(heartbeats[0].autopilot, kAutopilotInvalid);
+
+  SCOPED_TRACE(report.dump());
+  const auto& counts = report["autopilot"];
+  EXPECT_EQ(counts["crc_errors"], 0);
+  EXPECT_GE(counts["imu"].get<int>(), sent / 2);
+  EXPECT_EQ(counts["imu_rejected"], 1);  // the NaN gyro
+  EXPECT_GE(counts["autopilot_heartbeats"].get<int>(), 1);
+  EXPECT_GE(counts["bad_poses"].get<int>(), 2);  // every fourth pose has a NaN
+  EXPECT_EQ(counts["targets_sent"].get<size_t>(), targets.size());
+  const auto& sink = report["sink"];
+  EXPECT_EQ(sink["count"], counts["imu"]);
+  EXPECT_EQ(sink["has_accel"], true);
+  EXPECT_EQ(sink["has_gyro"], true);
+  EXPECT_EQ(sink["accel"], nlohmann::json::parse("[0.5,-0.25,-9.75]"));
+  EXPECT_EQ(sink["gyro"], nlohmann::json::parse("[0.125,0,-0.0625]"));
+}
+
+TEST(MavlinkLink, SendsNothingUntilTheAutopilotSpeaks) {
+  // Without a remote, the stage has no one to send to: nothing leaves it.
+  const uint16_t stage_port = free_port();
+  std::string problems;
+  auto graph = load(graph_xml(stage_port, "", "", ""), problems);
+  ASSERT_TRUE(graph) << problems;
+  const alight::RunResult result = run(*graph, 0.3);
+  ASSERT_EQ(result.exit_code, alight::kExitOk) << result.stop_reason;
+  const auto counts = nlohmann::json::parse(result.report_json)["autopilot"];
+  EXPECT_EQ(counts["heartbeats_sent"], 0);
+  EXPECT_EQ(counts["targets_sent"], 0);
+  EXPECT_GE(counts["targets_unsent"].get<int>(), 3);
+}
+
+TEST(MavlinkLink, BadAddressesAreClearErrors) {
+  // The graph's start fails, naming the stage, the parameter and its value.
+  const auto start_error = [](const std::string& xml) {
+    std::string problems;
+    auto graph = load(xml, problems);
+    EXPECT_TRUE(graph) << problems;
+    if (!graph) return std::string();
+    testing::internal::CaptureStderr();
+    const alight::RunResult result = run(*graph, 0.2);
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(result.exit_code, alight::kExitInvalid);
+    return err;
+  };
+  const uint16_t port = free_port();
+  std::string xml = graph_xml(port, "", "", "");
+  const std::string bind = "127.0.0.1:" + std::to_string(port);
+  xml.replace(xml.find(bind), bind.size(), "localhost:1");
+  std::string err = start_error(xml);
+  EXPECT_NE(err.find("stage 'autopilot': start failed: bind: not an IPv4 host:port: 'localhost:1'"),
+            std::string::npos)
+      << err;
+  err = start_error(graph_xml(port, "10.0.0.1", "", ""));
+  EXPECT_NE(err.find("stage 'autopilot': start failed: remote: not an IPv4 host:port: '10.0.0.1'"),
+            std::string::npos)
+      << err;
+  // A port already taken.
+  UdpLink taken;
+  std::string error;
+  ASSERT_TRUE(taken.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error));
+  err = start_error(graph_xml(taken.local_port(), "", "", ""));
+  EXPECT_NE(err.find("stage 'autopilot': start failed: bind 127.0.0.1:" +
+                     std::to_string(taken.local_port()) + ": Address already in use"),
+            std::string::npos)
+      << err;
+}
+
+}  // namespace
+}  // namespace mavlink

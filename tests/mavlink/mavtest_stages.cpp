@@ -1,0 +1,86 @@
+// Stages for the mavlink tests: a vision pose source and an IMU sample sink
+// that reports what it received.
+
+#include <landing/frames.hpp>
+#include <landing/messages.hpp>
+
+#include <alight/alight.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace mavtest {
+
+/// A fixed vision pose: the vehicle at position_n_m with attitude euler_deg.
+class PoseSource final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override {
+    out_ = spec.output<landing::VisionPose>("pose");
+    position_ = spec.param<std::vector<double>>("position_n_m", std::vector<double>{1, -2, -6})
+                    .size(3)
+                    .unit("m");
+    euler_ = spec.param<std::vector<double>>("euler_deg", std::vector<double>{0, 0, 0})
+                 .size(3)
+                 .unit("deg")
+                 .doc("roll, pitch, yaw");
+    nan_every_ = spec.param<int>("nan_every", 0).doc("every n-th pose has a NaN position (0: none)");
+  }
+  alight::Status process(alight::Context& ctx) override {
+    landing::VisionPose p;
+    p.header.stamp = ctx.release_time();
+    p.valid = true;
+    p.p_n = Eigen::Vector3d((*position_)[0], (*position_)[1], (*position_)[2]);
+    const auto& e = *euler_;
+    p.q_n_b = landing::q_from_euler({e[0] * M_PI / 180, e[1] * M_PI / 180, e[2] * M_PI / 180});
+    if (*nan_every_ > 0 && ctx.run_index() % static_cast<uint64_t>(*nan_every_) == 0)
+      p.p_n.x() = NAN;
+    out_.send(std::move(p));
+    return alight::Status::ok();
+  }
+
+ private:
+  alight::Output<landing::VisionPose> out_;
+  alight::Param<std::vector<double>> position_, euler_;
+  alight::Param<int> nan_every_;
+};
+
+/// Reports the count of IMU samples and the last one.
+class ImuSink final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override { in_ = spec.input<landing::ImuSample>("imu"); }
+  alight::Status start(alight::Context& ctx) override {
+    name_ = ctx.stage_name();
+    return alight::Status::ok();
+  }
+  alight::Status process(alight::Context&) override {
+    while (alight::Ref<landing::ImuSample> s = in_.pop()) {
+      ++count_;
+      last_ = *s;
+    }
+    return alight::Status::ok();
+  }
+  void report(alight::Report& r) const override {
+    char json[320];
+    std::snprintf(json, sizeof json,
+                  R"({"count":%d,"has_accel":%s,"has_gyro":%s,"accel":[%.9g,%.9g,%.9g],)"
+                  R"("gyro":[%.9g,%.9g,%.9g]})",
+                  count_, last_.has_accel ? "true" : "false", last_.has_gyro ? "true" : "false",
+                  last_.accel_b.x(), last_.accel_b.y(), last_.accel_b.z(), last_.gyro_b.x(),
+                  last_.gyro_b.y(), last_.gyro_b.z());
+    r.add_json(name_, json);
+  }
+
+ private:
+  alight::Input<landing::ImuSample> in_;
+  std::string name_;
+  landing::ImuSample last_;
+  int count_ = 0;
+};
+
+}  // namespace mavtest
+
+ALIGHT_PLUGIN("mavtest", "1.0",
+              ALIGHT_STAGE(mavtest::PoseSource, "mavtest.pose", "a fixed vision pose"),
+              ALIGHT_STAGE(mavtest::ImuSink, "mavtest.imu_sink", "reports IMU samples"))
