@@ -16,7 +16,9 @@ void FrameWriter::declare(alight::StageSpec& spec) {
   dir_ = spec.param<std::string>("dir", "frames").doc(
       "folder for the PNG files (created; relative to the working directory)");
   every_ = spec.param<int>("every", 1).at_least(1).doc("write every n-th frame");
-  from_s_ = spec.param<double>("from_s", 0.0).unit("s").doc("first frame stamp to write");
+  // (The default takes the first frame too: it is stamped before 0, in the
+  // middle of its exposure.)
+  from_s_ = spec.param<double>("from_s", -1e9).unit("s").doc("first frame stamp to write");
   to_s_ = spec.param<double>("to_s", 1e9).unit("s").doc("last frame stamp to write");
   max_frames_ = spec.param<int>("max_frames", 1000).at_least(1).doc("stop writing after this many");
 }
