@@ -3,7 +3,7 @@
 
 #include <mavlink/codec.hpp>
 #include <mavlink/messages.hpp>
-#include <mavlink/udp.hpp>
+#include <mavlink/transport.hpp>
 
 #include <gtest/gtest.h>
 

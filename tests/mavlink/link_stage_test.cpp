@@ -4,7 +4,7 @@
 
 #include <mavlink/codec.hpp>
 #include <mavlink/messages.hpp>
-#include <mavlink/udp.hpp>
+#include <mavlink/transport.hpp>
 
 #include <alight/runtime.hpp>
 
@@ -12,9 +12,13 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <pty.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <thread>
 
@@ -61,37 +65,39 @@ alight::RunResult run(alight::Graph& graph, double duration_s) {
                     .dds = false});
 }
 
-TEST(MavlinkLink, ImuInLandingTargetOut) {
-  // The stand-in autopilot: its own socket, the stage told where it is.
-  std::string error;
-  UdpLink autopilot;
-  ASSERT_TRUE(autopilot.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
-  const uint16_t stage_port = free_port();
-  const std::string xml =
-      graph_xml(stage_port, "127.0.0.1:" + std::to_string(autopilot.local_port()), "",
-                "<param name=\"position_n_m\" value=\"1, -2, -6\"/>"
-                "<param name=\"euler_deg\" value=\"0, 0, 90\"/>"
-                "<param name=\"nan_every\" value=\"4\"/>");
-  std::string problems;
-  auto graph = load(xml, problems);
-  ASSERT_TRUE(graph) << problems;
-
-  alight::RunResult result;
-  std::thread flying([&] { result = run(*graph, 1.5); });
-
-  // Send HIGHRES_IMU at about 200 Hz (one with a NaN gyro among them), and
-  // a HEARTBEAT as ArduPilot; read what comes back.
-  const auto to_stage = parse_endpoint("127.0.0.1:" + std::to_string(stage_port));
-  UdpLink sender;
-  ASSERT_TRUE(sender.open(*parse_endpoint("127.0.0.1:0"), to_stage, error)) << error;
-  const Registry known = common_messages();
-  Parser parser(known);
+/// The autopilot's end of the link, whatever carries the bytes: HIGHRES_IMU
+/// frames to send (the 11th with a NaN gyro, every 50th followed by a
+/// HEARTBEAT as ArduPilot), and what it hears back.
+struct StandInAutopilot {
+  Registry known = common_messages();
+  Parser parser{known};
   std::vector<LandingTarget> targets;
   std::vector<Heartbeat> heartbeats;
-  const auto read_replies = [&] {
-    std::array<uint8_t, 2048> in;
-    for (long got; (got = autopilot.receive(in, error)) > 0;)
-      parser.feed(std::span<const uint8_t>(in.data(), static_cast<size_t>(got)));
+  int sent = 0;
+
+  std::vector<uint8_t> next_bytes() {
+    std::array<uint8_t, kMaxFrame> frame;
+    HighresImu m;
+    m.time_usec = 1000 * static_cast<uint64_t>(sent);
+    m.acc = {0.5f, -0.25f, -9.75f};
+    m.gyro = {0.125f, 0.0f, -0.0625f};
+    m.fields_updated = HighresImu::kAccel | HighresImu::kGyro;
+    if (sent == 10) m.gyro[1] = NAN;
+    std::vector<uint8_t> bytes(frame.begin(),
+                               frame.begin() + encode(m, static_cast<uint8_t>(sent), 1, 1, frame));
+    if (sent % 50 == 0) {
+      Heartbeat h;
+      h.type = 2;
+      h.autopilot = 3;
+      const size_t n = encode(h, static_cast<uint8_t>(sent / 50), 1, 2, frame);
+      bytes.insert(bytes.end(), frame.begin(), frame.begin() + n);
+    }
+    ++sent;
+    return bytes;
+  }
+
+  void heard(std::span<const uint8_t> bytes) {
+    parser.feed(bytes);
     Frame f;
     while (parser.next(f)) {
       EXPECT_EQ(f.system, 1);
@@ -99,67 +105,136 @@ TEST(MavlinkLink, ImuInLandingTargetOut) {
       if (f.id == LandingTarget::kDefinition.id) targets.push_back(LandingTarget::unpack(f.payload));
       if (f.id == Heartbeat::kDefinition.id) heartbeats.push_back(Heartbeat::unpack(f.payload));
     }
-  };
-  int sent = 0;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(1300);
-  std::array<uint8_t, kMaxFrame> frame;
-  while (std::chrono::steady_clock::now() < until) {
-    HighresImu m;
-    m.time_usec = 1000 * static_cast<uint64_t>(sent);
-    m.acc = {0.5f, -0.25f, -9.75f};
-    m.gyro = {0.125f, 0.0f, -0.0625f};
-    m.fields_updated = HighresImu::kAccel | HighresImu::kGyro;
-    if (sent == 10) m.gyro[1] = NAN;
-    std::vector<uint8_t> datagram(frame.begin(), frame.begin() + encode(m, static_cast<uint8_t>(sent), 1, 1, frame));
-    if (sent % 50 == 0) {  // a heartbeat in the same datagram
-      Heartbeat h;
-      h.type = 2;
-      h.autopilot = 3;
-      const size_t n = encode(h, static_cast<uint8_t>(sent / 50), 1, 2, frame);
-      datagram.insert(datagram.end(), frame.begin(), frame.begin() + n);
+  }
+
+  /// What the stage must have sent and counted for the mavtest.pose below.
+  void check(const alight::RunResult& result) const {
+    ASSERT_EQ(result.exit_code, alight::kExitOk) << result.stop_reason;
+    const nlohmann::json report = nlohmann::json::parse(result.report_json);
+    // The pad from the vehicle: 1 m north, 2 m west, 6 m up of it, nose east:
+    // in the body frame 2 m forward, 1 m right, 6 m down.
+    ASSERT_GE(targets.size(), 10u);
+    for (const LandingTarget& t : targets) {
+      EXPECT_EQ(t.frame, kFrameBodyFrd);
+      EXPECT_EQ(t.position_valid, 1);
+      EXPECT_EQ(t.type, kTargetVisionFiducial);
+      EXPECT_NEAR(t.x, 2, 1e-5);
+      EXPECT_NEAR(t.y, 1, 1e-5);
+      EXPECT_NEAR(t.z, 6, 1e-5);
+      EXPECT_NEAR(t.distance, std::sqrt(41.0), 1e-5);
+      EXPECT_NEAR(t.angle_x, std::atan2(1.0, 6.0), 1e-6);   // to the right
+      EXPECT_NEAR(t.angle_y, std::atan2(-2.0, 6.0), 1e-6);  // ahead: towards the image's top
     }
-    sender.send(datagram, error);
-    ++sent;
+    ASSERT_GE(heartbeats.size(), 1u);
+    EXPECT_EQ(heartbeats[0].type, kTypeOnboardController);
+    EXPECT_EQ(heartbeats[0].autopilot, kAutopilotInvalid);
+
+    SCOPED_TRACE(report.dump());
+    const auto& counts = report["autopilot"];
+    EXPECT_EQ(counts["crc_errors"], 0);
+    EXPECT_EQ(counts["lost"], 0);
+    EXPECT_GE(counts["imu"].get<int>(), sent / 2);
+    EXPECT_EQ(counts["imu_rejected"], 1);  // the NaN gyro
+    EXPECT_GE(counts["autopilot_heartbeats"].get<int>(), 1);
+    EXPECT_GE(counts["bad_poses"].get<int>(), 2);  // every fourth pose has a NaN
+    EXPECT_EQ(counts["targets_sent"].get<size_t>(), targets.size());
+    const auto& sink = report["sink"];
+    EXPECT_EQ(sink["count"], counts["imu"]);
+    EXPECT_EQ(sink["has_accel"], true);
+    EXPECT_EQ(sink["has_gyro"], true);
+    EXPECT_EQ(sink["accel"], nlohmann::json::parse("[0.5,-0.25,-9.75]"));
+    EXPECT_EQ(sink["gyro"], nlohmann::json::parse("[0.125,0,-0.0625]"));
+  }
+};
+
+const std::string kPose =
+    "<param name=\"position_n_m\" value=\"1, -2, -6\"/>"
+    "<param name=\"euler_deg\" value=\"0, 0, 90\"/>"
+    "<param name=\"nan_every\" value=\"4\"/>";
+
+TEST(MavlinkLink, ImuInLandingTargetOverUdp) {
+  // The stand-in autopilot: its own socket, the stage told where it is.
+  std::string error;
+  UdpLink autopilot;
+  ASSERT_TRUE(autopilot.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
+  const uint16_t stage_port = free_port();
+  std::string problems;
+  auto graph = load(
+      graph_xml(stage_port, "127.0.0.1:" + std::to_string(autopilot.local_port()), "", kPose),
+      problems);
+  ASSERT_TRUE(graph) << problems;
+
+  alight::RunResult result;
+  std::thread flying([&] { result = run(*graph, 1.5); });
+  // HIGHRES_IMU at about 200 Hz from another socket; read what comes back.
+  const auto to_stage = parse_endpoint("127.0.0.1:" + std::to_string(stage_port));
+  UdpLink sender;
+  ASSERT_TRUE(sender.open(*parse_endpoint("127.0.0.1:0"), to_stage, error)) << error;
+  StandInAutopilot standin;
+  const auto read_replies = [&] {
+    std::array<uint8_t, 2048> in;
+    for (long got; (got = autopilot.receive(in, error)) > 0;)
+      standin.heard(std::span<const uint8_t>(in.data(), static_cast<size_t>(got)));
+  };
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(1300);
+  while (std::chrono::steady_clock::now() < until) {
+    sender.send(standin.next_bytes(), error);
     read_replies();
     usleep(5000);
   }
   flying.join();
   read_replies();  // what came after the last datagram sent
-  ASSERT_EQ(result.exit_code, alight::kExitOk) << result.stop_reason;
-  const nlohmann::json report = nlohmann::json::parse(result.report_json);
+  standin.check(result);
+}
 
-  // The pad from the vehicle: 1 m north, 2 m west, 6 m up of it, nose east:
-  // in the body frame 2 m forward, 1 m right, 6 m down.
-  ASSERT_GE(targets.size(), 10u);
-  for (const LandingTarget& t : targets) {
-    EXPECT_EQ(t.frame, kFrameBodyFrd);
-    EXPECT_EQ(t.position_valid, 1);
-    EXPECT_EQ(t.type, kTargetVisionFiducial);
-    EXPECT_NEAR(t.x, 2, 1e-5);
-    EXPECT_NEAR(t.y, 1, 1e-5);
-    EXPECT_NEAR(t.z, 6, 1e-5);
-    EXPECT_NEAR(t.distance, std::sqrt(41.0), 1e-5);
-    EXPECT_NEAR(t.angle_x, std::atan2(1.0, 6.0), 1e-6);   // to the right
-    EXPECT_NEAR(t.angle_y, std::atan2(-2.0, 6.0), 1e-6);  // ahead: towards the image's top
+TEST(MavlinkLink, ImuInLandingTargetOverASerialLine) {
+  // A pseudo-terminal stands in for the UART: the stage opens its slave end.
+  int master = -1, slave = -1;
+  char name[128] = {};
+  ASSERT_EQ(openpty(&master, &slave, name, nullptr, nullptr), 0) << std::strerror(errno);
+  ASSERT_EQ(fcntl(master, F_SETFL, fcntl(master, F_GETFL) | O_NONBLOCK), 0);
+  std::string problems;
+  auto graph = load(graph_xml(free_port(), "",
+                              std::string("<param name=\"serial\" value=\"") + name +
+                                  "\"/><param name=\"baud\" value=\"921600\"/>",
+                              kPose),
+                    problems);
+  ASSERT_TRUE(graph) << problems;
+
+  alight::RunResult result;
+  std::thread flying([&] { result = run(*graph, 1.5); });
+  StandInAutopilot standin;
+  const auto read_replies = [&] {
+    std::array<uint8_t, 2048> in;
+    for (ssize_t got; (got = read(master, in.data(), in.size())) > 0;)
+      standin.heard(std::span<const uint8_t>(in.data(), static_cast<size_t>(got)));
+  };
+  // The stage's first heartbeat says the line is raw: bytes written before
+  // might still meet the terminal's line editing.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(1300);
+  while (standin.heartbeats.empty() && std::chrono::steady_clock::now() < until) {
+    read_replies();
+    usleep(1000);
   }
-  ASSERT_GE(heartbeats.size(), 1u);
-  EXPECT_EQ(heartbeats[0].type, kTypeOnboardController);
-  EXPECT_EQ(heartbeats[0].autopilot, kAutopilotInvalid);
-
-  SCOPED_TRACE(report.dump());
-  const auto& counts = report["autopilot"];
-  EXPECT_EQ(counts["crc_errors"], 0);
-  EXPECT_GE(counts["imu"].get<int>(), sent / 2);
-  EXPECT_EQ(counts["imu_rejected"], 1);  // the NaN gyro
-  EXPECT_GE(counts["autopilot_heartbeats"].get<int>(), 1);
-  EXPECT_GE(counts["bad_poses"].get<int>(), 2);  // every fourth pose has a NaN
-  EXPECT_EQ(counts["targets_sent"].get<size_t>(), targets.size());
-  const auto& sink = report["sink"];
-  EXPECT_EQ(sink["count"], counts["imu"]);
-  EXPECT_EQ(sink["has_accel"], true);
-  EXPECT_EQ(sink["has_gyro"], true);
-  EXPECT_EQ(sink["accel"], nlohmann::json::parse("[0.5,-0.25,-9.75]"));
-  EXPECT_EQ(sink["gyro"], nlohmann::json::parse("[0.125,0,-0.0625]"));
+  // The frames in pieces of odd sizes, as a UART's reads return them.
+  std::vector<uint8_t> pending;
+  size_t piece = 1;
+  while (std::chrono::steady_clock::now() < until) {
+    const std::vector<uint8_t> bytes = standin.next_bytes();
+    pending.insert(pending.end(), bytes.begin(), bytes.end());
+    while (pending.size() >= piece) {
+      ASSERT_EQ(write(master, pending.data(), piece), static_cast<ssize_t>(piece));
+      pending.erase(pending.begin(), pending.begin() + static_cast<ptrdiff_t>(piece));
+      piece = piece % 37 + 7;
+    }
+    read_replies();
+    usleep(5000);
+  }
+  flying.join();
+  read_replies();
+  close(master);
+  close(slave);
+  standin.check(result);
 }
 
 TEST(MavlinkLink, SendsNothingUntilTheAutopilotSpeaks) {
@@ -199,6 +274,20 @@ TEST(MavlinkLink, BadAddressesAreClearErrors) {
       << err;
   err = start_error(graph_xml(port, "10.0.0.1", "", ""));
   EXPECT_NE(err.find("stage 'autopilot': start failed: remote: not an IPv4 host:port: '10.0.0.1'"),
+            std::string::npos)
+      << err;
+  // Serial lines: no such device, not a terminal, a rate that is not a standard one.
+  err = start_error(graph_xml(port, "", "<param name=\"serial\" value=\"/dev/alight-none\"/>", ""));
+  EXPECT_NE(err.find("start failed: serial: /dev/alight-none: No such file or directory"),
+            std::string::npos)
+      << err;
+  err = start_error(graph_xml(port, "", "<param name=\"serial\" value=\"/dev/null\"/>", ""));
+  EXPECT_NE(err.find("start failed: serial: /dev/null: not a serial line"), std::string::npos) << err;
+  err = start_error(graph_xml(port, "",
+                              "<param name=\"serial\" value=\"/dev/null\"/>"
+                              "<param name=\"baud\" value=\"100000\"/>",
+                              ""));
+  EXPECT_NE(err.find("start failed: serial: /dev/null: 100000 is not a standard baud rate"),
             std::string::npos)
       << err;
   // A port already taken.

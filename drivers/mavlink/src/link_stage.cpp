@@ -1,9 +1,9 @@
 // The plugin `mavlink`: the stage mavlink.link, alight's end of a MAVLink
-// link to an autopilot (ArduPilot, PX4) over UDP.
+// link to an autopilot (ArduPilot, PX4) over UDP or a serial line.
 
 #include <mavlink/codec.hpp>
 #include <mavlink/messages.hpp>
-#include <mavlink/udp.hpp>
+#include <mavlink/transport.hpp>
 
 #include <landing/messages.hpp>
 
@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -43,7 +44,7 @@ std::optional<LandingTarget> landing_target(const landing::VisionPose& pose) {
 
 }  // namespace
 
-/// alight's end of a MAVLink link to an autopilot, over UDP: sends the pad as
+/// alight's end of a MAVLink link to an autopilot, over UDP or a serial line: sends the pad as
 /// LANDING_TARGET for each vision pose (the precision-landing input of
 /// ArduPilot's PLND_TYPE = 1), a HEARTBEAT as an onboard computer, and turns
 /// the autopilot's HIGHRES_IMU into IMU samples for the navigation filter.
@@ -72,6 +73,11 @@ class LinkStage final : public alight::Stage {
                      .doc("read messages of this system only; 0: any");
     imu_index_ = spec.param<int>("imu", 0).range(-1, 255).doc(
         "which of the autopilot's IMUs (HIGHRES_IMU id); -1: any");
+    serial_ = spec.param<std::string>("serial", "").doc(
+        "serial device to the autopilot (e.g. /dev/ttyAMA0); empty: UDP (bind, remote)");
+    baud_ = spec.param<int>("baud", 57600).range(9600, 4000000).unit("bit/s").doc(
+        "the serial line's rate (a standard one)");
+    flow_control_ = spec.param<bool>("flow_control", false).doc("RTS/CTS on the serial line");
     heartbeat_hz_ = spec.param<double>("heartbeat_hz", 1.0)
                         .range(0, 50)
                         .unit("Hz")
@@ -80,6 +86,14 @@ class LinkStage final : public alight::Stage {
 
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
+    std::string error;
+    if (!serial_->empty()) {
+      auto serial = std::make_unique<SerialLink>();
+      if (!serial->open(ctx.resolve_path(*serial_), *baud_, *flow_control_, error))
+        return alight::Status::error("serial: " + error);
+      link_ = std::move(serial);
+      return alight::Status::ok();
+    }
     const auto local = parse_endpoint(*bind_);
     if (!local) return alight::Status::error("bind: not an IPv4 host:port: '" + *bind_ + "'");
     std::optional<sockaddr_in> remote;
@@ -87,16 +101,18 @@ class LinkStage final : public alight::Stage {
       remote = parse_endpoint(*remote_);
       if (!remote) return alight::Status::error("remote: not an IPv4 host:port: '" + *remote_ + "'");
     }
-    std::string error;
-    if (!link_.open(*local, remote, error)) return alight::Status::error(error);
+    auto udp = std::make_unique<UdpLink>();
+    if (!udp->open(*local, remote, error)) return alight::Status::error(error);
+    link_ = std::move(udp);
     return alight::Status::ok();
   }
 
   alight::Status process(alight::Context& ctx) override {
     std::string error;
-    // Every datagram waiting (a bounded number a run, so that a flood cannot hold the stage).
-    for (int i = 0; i < kMaxDatagrams; ++i) {
-      const long n = link_.receive(datagram_, error);
+    // Everything waiting (a bounded number of reads a run, so that a flood
+    // cannot hold the stage).
+    for (int i = 0; i < kMaxReads; ++i) {
+      const long n = link_->receive(datagram_, error);
       if (n < 0) return alight::Status::error(error);
       if (n == 0) break;
       parser_.feed(std::span<const uint8_t>(datagram_.data(), static_cast<size_t>(n)));
@@ -147,7 +163,7 @@ class LinkStage final : public alight::Stage {
   }
 
  private:
-  static constexpr int kMaxDatagrams = 64;
+  static constexpr int kMaxReads = 64;
   static unsigned long long ull(uint64_t v) { return static_cast<unsigned long long>(v); }
 
   void handle(alight::Context& ctx) {
@@ -186,7 +202,7 @@ class LinkStage final : public alight::Stage {
     const size_t n = encode(m, seq_, static_cast<uint8_t>(*system_),
                             static_cast<uint8_t>(*component_), bytes);
     std::string error;
-    if (!link_.send(std::span<const uint8_t>(bytes.data(), n), error)) {
+    if (!link_->send(std::span<const uint8_t>(bytes.data(), n), error)) {
       if (!error.empty() && send_errors_++ == 0) ctx.warn(error);
       return false;
     }
@@ -196,12 +212,13 @@ class LinkStage final : public alight::Stage {
 
   alight::Input<landing::VisionPose> target_;
   alight::Output<landing::ImuSample> imu_;
-  alight::Param<std::string> bind_, remote_;
-  alight::Param<int> system_, component_, autopilot_, imu_index_;
+  alight::Param<std::string> bind_, remote_, serial_;
+  alight::Param<int> system_, component_, autopilot_, imu_index_, baud_;
+  alight::Param<bool> flow_control_;
   alight::Param<double> heartbeat_hz_;
 
   std::string name_;
-  UdpLink link_;
+  std::unique_ptr<Transport> link_;
   Registry registry_ = common_messages();
   Parser parser_{registry_};
   Frame frame_;
@@ -216,4 +233,4 @@ class LinkStage final : public alight::Stage {
 
 ALIGHT_PLUGIN("mavlink", "1.0",
               ALIGHT_STAGE(mavlink::LinkStage, "mavlink.link",
-                           "MAVLink over UDP to an autopilot: LANDING_TARGET out, IMU in"))
+                           "MAVLink to an autopilot (UDP, serial): LANDING_TARGET out, IMU in"))

@@ -1,8 +1,10 @@
-#include <mavlink/udp.hpp>
+#include <mavlink/transport.hpp>
 
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -88,6 +90,104 @@ uint16_t UdpLink::local_port() const {
   socklen_t length = sizeof a;
   if (fd_ < 0 || ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &length) != 0) return 0;
   return ntohs(a.sin_port);
+}
+
+namespace {
+
+/// The termios speed constant of a baud rate, or 0 if it is not a standard one.
+speed_t speed_of(int baud) {
+  switch (baud) {
+    case 9600: return B9600;
+    case 19200: return B19200;
+    case 38400: return B38400;
+    case 57600: return B57600;
+    case 115200: return B115200;
+    case 230400: return B230400;
+    case 460800: return B460800;
+    case 500000: return B500000;
+    case 576000: return B576000;
+    case 921600: return B921600;
+    case 1000000: return B1000000;
+    case 1500000: return B1500000;
+    case 2000000: return B2000000;
+    case 3000000: return B3000000;
+    case 4000000: return B4000000;
+    default: return 0;
+  }
+}
+
+}  // namespace
+
+SerialLink::~SerialLink() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool SerialLink::open(const std::string& device, int baud, bool flow_control, std::string& error) {
+  device_ = device;
+  const speed_t speed = speed_of(baud);
+  if (!speed) {
+    error = device + ": " + std::to_string(baud) + " is not a standard baud rate";
+    return false;
+  }
+  fd_ = ::open(device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd_ < 0) {
+    error = device + ": " + std::strerror(errno);
+    return false;
+  }
+  termios t{};
+  if (::tcgetattr(fd_, &t) != 0) {
+    error = device + ": not a serial line (" + std::strerror(errno) + ")";
+    ::close(fd_);
+    fd_ = -1;
+    return false;
+  }
+  ::cfmakeraw(&t);  // 8 bits, no parity, no echo, no line editing or translation
+  t.c_cflag |= CLOCAL | CREAD;
+  t.c_cflag &= ~(CSTOPB | CRTSCTS);
+  if (flow_control) t.c_cflag |= CRTSCTS;
+  t.c_cc[VMIN] = 0;
+  t.c_cc[VTIME] = 0;
+  ::cfsetispeed(&t, speed);
+  ::cfsetospeed(&t, speed);
+  if (::tcsetattr(fd_, TCSANOW, &t) != 0) {
+    error = device + ": cannot set " + std::to_string(baud) + " baud (" + std::strerror(errno) + ")";
+    ::close(fd_);
+    fd_ = -1;
+    return false;
+  }
+  ::tcflush(fd_, TCIOFLUSH);
+  return true;
+}
+
+long SerialLink::receive(std::span<uint8_t> buffer, std::string& error) {
+  const ssize_t n = ::read(fd_, buffer.data(), buffer.size());
+  if (n < 0) {
+    if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return 0;
+    error = device_ + ": " + std::strerror(errno);
+    return -1;
+  }
+  return static_cast<long>(n);
+}
+
+bool SerialLink::send(std::span<const uint8_t> bytes, std::string& error) {
+  // A frame goes whole or not at all: half a frame would cost the next one too.
+  int queued = 0;
+  if (::ioctl(fd_, TIOCOUTQ, &queued) == 0 && queued > 4096) return false;
+  size_t at = 0;
+  while (at < bytes.size()) {
+    const ssize_t n = ::write(fd_, bytes.data() + at, bytes.size() - at);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      if (errno == EAGAIN || errno == EWOULDBLOCK) {
+        if (at == 0) return false;
+        continue;  // the rest of a frame begun: it fits in a moment
+      }
+      error = device_ + ": " + std::strerror(errno);
+      return false;
+    }
+    at += static_cast<size_t>(n);
+  }
+  return true;
 }
 
 }  // namespace mavlink

@@ -1,0 +1,77 @@
+#pragma once
+/// The byte links MAVLink runs over: a non-blocking UDP socket (bound to a
+/// local address, sending to a fixed remote address or, without one, to
+/// whoever last sent to it, as MAVLink's UDP ends do: the autopilot speaks
+/// first) and a serial line (raw, 8N1, at a given baud rate).
+
+#include <netinet/in.h>
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace mavlink {
+
+/// "host:port" (IPv4, dotted quad) as a socket address; nullopt if malformed.
+std::optional<sockaddr_in> parse_endpoint(std::string_view text);
+std::string to_string(const sockaddr_in& address);
+
+/// What the link stage needs of a link. Neither call blocks.
+class Transport {
+ public:
+  virtual ~Transport() = default;
+  /// Bytes waiting, into `buffer`: how many (0: none), −1 on an error (in `error`).
+  virtual long receive(std::span<uint8_t> buffer, std::string& error) = 0;
+  /// Sends `bytes` whole; false when it cannot now (no peer yet, a full
+  /// line) or on an error (then in `error`).
+  virtual bool send(std::span<const uint8_t> bytes, std::string& error) = 0;
+};
+
+class UdpLink final : public Transport {
+ public:
+  UdpLink() = default;
+  UdpLink(const UdpLink&) = delete;
+  UdpLink& operator=(const UdpLink&) = delete;
+  ~UdpLink() override;
+
+  /// Binds to `local`; sends to `remote` if given. False with `error` set on failure.
+  bool open(const sockaddr_in& local, const std::optional<sockaddr_in>& remote,
+            std::string& error);
+  /// One datagram, if one is waiting (its sender becomes the remote where
+  /// none was given).
+  long receive(std::span<uint8_t> buffer, std::string& error) override;
+  /// One datagram to the remote; false when there is none yet.
+  bool send(std::span<const uint8_t> bytes, std::string& error) override;
+  bool has_remote() const { return remote_.has_value(); }
+  /// The local port (the one chosen, when bound to port 0).
+  uint16_t local_port() const;
+
+ private:
+  int fd_ = -1;
+  std::optional<sockaddr_in> remote_;
+  bool fixed_remote_ = false;
+};
+
+/// A serial line (a UART to the autopilot's telemetry port, a USB adapter):
+/// raw bytes, 8 data bits, no parity, one stop bit, optional RTS/CTS.
+class SerialLink final : public Transport {
+ public:
+  SerialLink() = default;
+  SerialLink(const SerialLink&) = delete;
+  SerialLink& operator=(const SerialLink&) = delete;
+  ~SerialLink() override;
+
+  /// Opens `device` at `baud` (one of the standard rates, 9600 … 4000000).
+  bool open(const std::string& device, int baud, bool flow_control, std::string& error);
+  long receive(std::span<uint8_t> buffer, std::string& error) override;
+  /// Writes the frame whole, or nothing when the line's output buffer lacks room.
+  bool send(std::span<const uint8_t> bytes, std::string& error) override;
+
+ private:
+  int fd_ = -1;
+  std::string device_;
+};
+
+}  // namespace mavlink
