@@ -67,8 +67,11 @@ alight::RunResult run(alight::Graph& graph, double duration_s) {
 
 /// The autopilot's end of the link, whatever carries the bytes: HIGHRES_IMU
 /// frames to send (the 11th with a NaN gyro, every 50th followed by a
-/// HEARTBEAT as ArduPilot), and what it hears back.
+/// HEARTBEAT as ArduPilot; with `pose`, each followed by its ATTITUDE, nose
+/// east, and LOCAL_POSITION_NED, flying north at 1 m/s: x = 10 m + 1 m/s × t
+/// on the graph's real-time clock), and what it hears back.
 struct StandInAutopilot {
+  bool pose = false;
   Registry known = common_messages();
   Parser parser{known};
   std::vector<LandingTarget> targets;
@@ -92,6 +95,20 @@ struct StandInAutopilot {
       const size_t n = encode(h, static_cast<uint8_t>(sent / 50), 1, 2, frame);
       bytes.insert(bytes.end(), frame.begin(), frame.begin() + n);
     }
+    if (pose) {
+      Attitude a;
+      a.yaw = static_cast<float>(M_PI / 2);
+      size_t n = encode(a, static_cast<uint8_t>(sent), 1, 3, frame);
+      bytes.insert(bytes.end(), frame.begin(), frame.begin() + n);
+      const double t =
+          std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+      LocalPositionNed l;
+      l.x = static_cast<float>(10 + t);  // (float: ~0.1 mm for an uptime of days)
+      l.y = 20;
+      l.z = -6;
+      n = encode(l, static_cast<uint8_t>(sent), 1, 4, frame);
+      bytes.insert(bytes.end(), frame.begin(), frame.begin() + n);
+    }
     ++sent;
     return bytes;
   }
@@ -112,15 +129,26 @@ struct StandInAutopilot {
     ASSERT_EQ(result.exit_code, alight::kExitOk) << result.stop_reason;
     const nlohmann::json report = nlohmann::json::parse(result.report_json);
     // The pad from the vehicle: 1 m north, 2 m west, 6 m up of it, nose east:
-    // in the body frame 2 m forward, 1 m right, 6 m down.
+    // in the body frame 2 m forward, 1 m right, 6 m down. In the autopilot's
+    // frame (with `pose`): 1 m south, 2 m east and 6 m down of where it was at
+    // the exposure.
     ASSERT_GE(targets.size(), 10u);
     for (const LandingTarget& t : targets) {
-      EXPECT_EQ(t.frame, kFrameBodyFrd);
       EXPECT_EQ(t.position_valid, 1);
       EXPECT_EQ(t.type, kTargetVisionFiducial);
-      EXPECT_NEAR(t.x, 2, 1e-5);
-      EXPECT_NEAR(t.y, 1, 1e-5);
-      EXPECT_NEAR(t.z, 6, 1e-5);
+      if (pose) {
+        EXPECT_EQ(t.frame, kFrameLocalNed);
+        // Positions stamped on arrival, up to a stage period (5 ms: 5 mm)
+        // after they were sent; the float's step at 10⁴ m is 2 mm.
+        EXPECT_NEAR(t.x, 10 + 1e-6 * static_cast<double>(t.time_usec) - 1, 0.012);
+        EXPECT_NEAR(t.y, 22, 1e-4);
+        EXPECT_NEAR(t.z, 0, 1e-4);
+      } else {
+        EXPECT_EQ(t.frame, kFrameBodyFrd);
+        EXPECT_NEAR(t.x, 2, 1e-5);
+        EXPECT_NEAR(t.y, 1, 1e-5);
+        EXPECT_NEAR(t.z, 6, 1e-5);
+      }
       EXPECT_NEAR(t.distance, std::sqrt(41.0), 1e-5);
       EXPECT_NEAR(t.angle_x, std::atan2(1.0, 6.0), 1e-6);   // to the right
       EXPECT_NEAR(t.angle_y, std::atan2(-2.0, 6.0), 1e-6);  // ahead: towards the image's top
@@ -138,6 +166,8 @@ struct StandInAutopilot {
     EXPECT_GE(counts["autopilot_heartbeats"].get<int>(), 1);
     EXPECT_GE(counts["bad_poses"].get<int>(), 2);  // every fourth pose has a NaN
     EXPECT_EQ(counts["targets_sent"].get<size_t>(), targets.size());
+    // Poses from before the first positions cannot be placed.
+    if (pose) EXPECT_LE(counts["targets_unlocated"].get<int>(), 5);
     const auto& sink = report["sink"];
     EXPECT_EQ(sink["count"], counts["imu"]);
     EXPECT_EQ(sink["has_accel"], true);
@@ -150,18 +180,22 @@ struct StandInAutopilot {
 const std::string kPose =
     "<param name=\"position_n_m\" value=\"1, -2, -6\"/>"
     "<param name=\"euler_deg\" value=\"0, 0, 90\"/>"
-    "<param name=\"nan_every\" value=\"4\"/>";
+    "<param name=\"nan_every\" value=\"4\"/>"
+    "<param name=\"latency_ms\" value=\"100\"/>";
 
-TEST(MavlinkLink, ImuInLandingTargetOverUdp) {
+/// Over UDP: LANDING_TARGET in the body frame (ArduPilot's) or, with
+/// `local`, in the autopilot's local frame (PX4's).
+void fly_over_udp(bool local) {
   // The stand-in autopilot: its own socket, the stage told where it is.
   std::string error;
   UdpLink autopilot;
   ASSERT_TRUE(autopilot.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
   const uint16_t stage_port = free_port();
   std::string problems;
-  auto graph = load(
-      graph_xml(stage_port, "127.0.0.1:" + std::to_string(autopilot.local_port()), "", kPose),
-      problems);
+  auto graph = load(graph_xml(stage_port, "127.0.0.1:" + std::to_string(autopilot.local_port()),
+                              local ? "<param name=\"target_frame\" value=\"local_ned\"/>" : "",
+                              kPose),
+                    problems);
   ASSERT_TRUE(graph) << problems;
 
   alight::RunResult result;
@@ -171,6 +205,7 @@ TEST(MavlinkLink, ImuInLandingTargetOverUdp) {
   UdpLink sender;
   ASSERT_TRUE(sender.open(*parse_endpoint("127.0.0.1:0"), to_stage, error)) << error;
   StandInAutopilot standin;
+  standin.pose = local;
   const auto read_replies = [&] {
     std::array<uint8_t, 2048> in;
     for (long got; (got = autopilot.receive(in, error)) > 0;)
@@ -186,6 +221,10 @@ TEST(MavlinkLink, ImuInLandingTargetOverUdp) {
   read_replies();  // what came after the last datagram sent
   standin.check(result);
 }
+
+TEST(MavlinkLink, ImuInLandingTargetOverUdp) { fly_over_udp(false); }
+
+TEST(MavlinkLink, LandingTargetInTheAutopilotsFrameForPx4) { fly_over_udp(true); }
 
 TEST(MavlinkLink, ImuInLandingTargetOverASerialLine) {
   // A pseudo-terminal stands in for the UART: the stage opens its slave end.

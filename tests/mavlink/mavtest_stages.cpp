@@ -26,10 +26,12 @@ class PoseSource final : public alight::Stage {
                  .unit("deg")
                  .doc("roll, pitch, yaw");
     nan_every_ = spec.param<int>("nan_every", 0).doc("every n-th pose has a NaN position (0: none)");
+    latency_ms_ = spec.param<double>("latency_ms", 0.0).unit("ms").doc(
+        "stamped this much before its release, as vision's poses are");
   }
   alight::Status process(alight::Context& ctx) override {
     landing::VisionPose p;
-    p.header.stamp = ctx.release_time();
+    p.header.stamp = ctx.release_time() - alight::from_seconds(*latency_ms_ * 1e-3);
     p.valid = true;
     p.p_n = Eigen::Vector3d((*position_)[0], (*position_)[1], (*position_)[2]);
     const auto& e = *euler_;
@@ -44,6 +46,7 @@ class PoseSource final : public alight::Stage {
   alight::Output<landing::VisionPose> out_;
   alight::Param<std::vector<double>> position_, euler_;
   alight::Param<int> nan_every_;
+  alight::Param<double> latency_ms_;
 };
 
 /// Reports the count of IMU samples and the last one.

@@ -4,6 +4,9 @@
 #include <mavlink/codec.hpp>
 #include <mavlink/messages.hpp>
 #include <mavlink/transport.hpp>
+#include <mavlink/vehicle_track.hpp>
+
+#include <landing/frames.hpp>
 
 #include <landing/messages.hpp>
 
@@ -22,8 +25,7 @@ namespace {
 /// The pad seen from the vehicle as LANDING_TARGET: its centre in the body
 /// frame (FRD) from the vision pose (vehicle in the pad-centred NED frame),
 /// position_valid; the angles as a camera looking straight down (image x to
-/// the right, image y aft) would see it. Nullopt if that is not finite or
-/// the pad is not below the vehicle's horizon.
+/// the right, image y aft) would see it. Nullopt if that is not finite.
 std::optional<LandingTarget> landing_target(const landing::VisionPose& pose) {
   const Eigen::Vector3d r_b = pose.q_n_b.normalized().conjugate() * (-pose.p_n);
   const double distance = r_b.norm();
@@ -46,8 +48,10 @@ std::optional<LandingTarget> landing_target(const landing::VisionPose& pose) {
 
 /// alight's end of a MAVLink link to an autopilot, over UDP or a serial line: sends the pad as
 /// LANDING_TARGET for each vision pose (the precision-landing input of
-/// ArduPilot's PLND_TYPE = 1), a HEARTBEAT as an onboard computer, and turns
-/// the autopilot's HIGHRES_IMU into IMU samples for the navigation filter.
+/// ArduPilot's PLND_TYPE = 1; for PX4 in the autopilot's local frame, where
+/// its ATTITUDE and LOCAL_POSITION_NED put the vehicle at the frame's
+/// exposure), a HEARTBEAT as an onboard computer, and turns the autopilot's
+/// HIGHRES_IMU into IMU samples for the navigation filter.
 /// Inputs:  target (VisionPose, each; optional).
 /// Outputs: imu (ImuSample): one per HIGHRES_IMU received, stamped on arrival.
 /// Graph:   <stage name="autopilot" type="mavlink.link" rate_hz="200"/>
@@ -78,6 +82,10 @@ class LinkStage final : public alight::Stage {
     baud_ = spec.param<int>("baud", 57600).range(9600, 4000000).unit("bit/s").doc(
         "the serial line's rate (a standard one)");
     flow_control_ = spec.param<bool>("flow_control", false).doc("RTS/CTS on the serial line");
+    target_frame_ = spec.param<std::string>("target_frame", "body_frd")
+                        .one_of({"body_frd", "local_ned"})
+                        .doc("LANDING_TARGET's frame: body_frd (ArduPilot) or local_ned (PX4: "
+                             "the autopilot's own frame, from its ATTITUDE and LOCAL_POSITION_NED)");
     heartbeat_hz_ = spec.param<double>("heartbeat_hz", 1.0)
                         .range(0, 50)
                         .unit("Hz")
@@ -134,9 +142,13 @@ class LinkStage final : public alight::Stage {
     if (target_.connected())
       while (alight::Ref<landing::VisionPose> pose = target_.pop()) {
         if (!pose->valid) continue;
-        const std::optional<LandingTarget> t = landing_target(*pose);
+        std::optional<LandingTarget> t = landing_target(*pose);
         if (!t) {
           ++bad_poses_;
+          continue;
+        }
+        if (*target_frame_ == "local_ned" && !to_local_ned(*t, pose->header.stamp)) {
+          ++targets_unlocated_;
           continue;
         }
         if (send(ctx, *t))
@@ -154,11 +166,11 @@ class LinkStage final : public alight::Stage {
                   R"({"frames":%llu,"crc_errors":%llu,"unknown":%llu,"skipped_bytes":%llu,)"
                   R"("lost":%llu,"imu":%llu,"imu_rejected":%llu,"autopilot_heartbeats":%llu,)"
                   R"("targets_sent":%llu,"targets_unsent":%llu,"bad_poses":%llu,"heartbeats_sent":%llu,)"
-                  R"("send_errors":%llu})",
+                  R"("send_errors":%llu,"targets_unlocated":%llu,"autopilot_poses":%llu})",
                   ull(c.frames), ull(c.crc_errors), ull(c.unknown), ull(c.skipped_bytes),
                   ull(c.lost), ull(imu_samples_), ull(imu_rejected_), ull(autopilot_heartbeats_),
                   ull(targets_), ull(targets_unsent_), ull(bad_poses_), ull(heartbeats_),
-                  ull(send_errors_));
+                  ull(send_errors_), ull(targets_unlocated_), ull(autopilot_poses_));
     r.add_json(name_, json);
   }
 
@@ -172,6 +184,15 @@ class LinkStage final : public alight::Stage {
     const std::span<const uint8_t> payload(frame_.payload);
     if (frame_.id == Heartbeat::kDefinition.id) {
       if (Heartbeat::unpack(payload).autopilot != kAutopilotInvalid) ++autopilot_heartbeats_;
+    } else if (frame_.id == Attitude::kDefinition.id) {
+      const Attitude m = Attitude::unpack(payload);
+      const Eigen::Quaterniond q = landing::q_from_euler({m.roll, m.pitch, m.yaw});
+      if (q.coeffs().allFinite()) track_.add_attitude(ctx.now().ns, q);
+      ++autopilot_poses_;
+    } else if (frame_.id == LocalPositionNed::kDefinition.id) {
+      const LocalPositionNed m = LocalPositionNed::unpack(payload);
+      const Eigen::Vector3d p(m.x, m.y, m.z);
+      if (p.allFinite()) track_.add_position(ctx.now().ns, p);
     } else if (frame_.id == HighresImu::kDefinition.id) {
       const HighresImu m = HighresImu::unpack(payload);
       if (*imu_index_ >= 0 && m.imu != *imu_index_) return;
@@ -193,6 +214,19 @@ class LinkStage final : public alight::Stage {
     }
   }
 
+  /// `t` (body frame) into the autopilot's local NED frame, where the vehicle
+  /// was at `stamp`; false when the track does not know.
+  bool to_local_ned(LandingTarget& t, alight::Time stamp) const {
+    const std::optional<VehicleTrack::Pose> vehicle = track_.at(stamp.ns);
+    if (!vehicle) return false;
+    const Eigen::Vector3d r = vehicle->p + vehicle->q * Eigen::Vector3d(t.x, t.y, t.z);
+    t.frame = kFrameLocalNed;
+    t.x = static_cast<float>(r.x());
+    t.y = static_cast<float>(r.y());
+    t.z = static_cast<float>(r.z());
+    return true;
+  }
+
   /// Frames and sends `m`; false when there is no remote yet or the send
   /// failed (counted and told once: a link that drops a frame must not stop
   /// the graph that flies).
@@ -212,7 +246,7 @@ class LinkStage final : public alight::Stage {
 
   alight::Input<landing::VisionPose> target_;
   alight::Output<landing::ImuSample> imu_;
-  alight::Param<std::string> bind_, remote_, serial_;
+  alight::Param<std::string> bind_, remote_, serial_, target_frame_;
   alight::Param<int> system_, component_, autopilot_, imu_index_, baud_;
   alight::Param<bool> flow_control_;
   alight::Param<double> heartbeat_hz_;
@@ -222,11 +256,13 @@ class LinkStage final : public alight::Stage {
   Registry registry_ = common_messages();
   Parser parser_{registry_};
   Frame frame_;
+  VehicleTrack track_;
   std::array<uint8_t, 65536> datagram_{};
   uint8_t seq_ = 0;
   alight::Time last_heartbeat_{};
   uint64_t heartbeats_ = 0, imu_samples_ = 0, imu_rejected_ = 0, autopilot_heartbeats_ = 0,
-           targets_ = 0, targets_unsent_ = 0, bad_poses_ = 0, send_errors_ = 0;
+           targets_ = 0, targets_unsent_ = 0, bad_poses_ = 0, send_errors_ = 0,
+           targets_unlocated_ = 0, autopilot_poses_ = 0;
 };
 
 }  // namespace mavlink

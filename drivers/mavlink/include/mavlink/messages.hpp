@@ -13,6 +13,7 @@
 namespace mavlink {
 
 // Enum values used here (common.xml).
+inline constexpr uint8_t kFrameLocalNed = 1;            ///< MAV_FRAME_LOCAL_NED
 inline constexpr uint8_t kFrameBodyFrd = 12;            ///< MAV_FRAME_BODY_FRD
 inline constexpr uint8_t kTypeOnboardController = 18;   ///< MAV_TYPE_ONBOARD_CONTROLLER
 inline constexpr uint8_t kAutopilotInvalid = 8;         ///< MAV_AUTOPILOT_INVALID: not an autopilot
@@ -53,6 +54,66 @@ struct Heartbeat {
   }
 };
 static_assert(crc_extra(Heartbeat::kDefinition) == 50);
+
+/// ATTITUDE (#30): the autopilot's attitude estimate, Euler angles (ZYX) of
+/// the body (FRD) in its local NED frame.
+struct Attitude {
+  static constexpr Field kFields[] = {{"uint32_t", "time_boot_ms"}, {"float", "roll"},
+                                      {"float", "pitch"},           {"float", "yaw"},
+                                      {"float", "rollspeed"},       {"float", "pitchspeed"},
+                                      {"float", "yawspeed"}};
+  static constexpr Definition kDefinition{30, "ATTITUDE", kFields, 28, 28};
+
+  uint32_t time_boot_ms = 0;
+  float roll = 0, pitch = 0, yaw = 0;                    ///< [rad]
+  float rollspeed = 0, pitchspeed = 0, yawspeed = 0;     ///< [rad/s]
+
+  size_t pack(std::span<uint8_t> p) const {
+    return Writer(p)
+        .put(time_boot_ms)
+        .put(roll)
+        .put(pitch)
+        .put(yaw)
+        .put(rollspeed)
+        .put(pitchspeed)
+        .put(yawspeed)
+        .size();
+  }
+  static Attitude unpack(std::span<const uint8_t> p) {
+    Reader r(p);
+    Attitude m;
+    m.time_boot_ms = r.get<uint32_t>();
+    for (float* v : {&m.roll, &m.pitch, &m.yaw, &m.rollspeed, &m.pitchspeed, &m.yawspeed})
+      *v = r.get<float>();
+    return m;
+  }
+};
+static_assert(crc_extra(Attitude::kDefinition) == 39);
+
+/// LOCAL_POSITION_NED (#32): the autopilot's position and velocity in its
+/// local NED frame (from its EKF origin).
+struct LocalPositionNed {
+  static constexpr Field kFields[] = {{"uint32_t", "time_boot_ms"}, {"float", "x"},  {"float", "y"},
+                                      {"float", "z"},               {"float", "vx"}, {"float", "vy"},
+                                      {"float", "vz"}};
+  static constexpr Definition kDefinition{32, "LOCAL_POSITION_NED", kFields, 28, 28};
+
+  uint32_t time_boot_ms = 0;
+  float x = 0, y = 0, z = 0;     ///< [m]
+  float vx = 0, vy = 0, vz = 0;  ///< [m/s]
+
+  size_t pack(std::span<uint8_t> p) const {
+    return Writer(p).put(time_boot_ms).put(x).put(y).put(z).put(vx).put(vy).put(vz).size();
+  }
+  static LocalPositionNed unpack(std::span<const uint8_t> p) {
+    Reader r(p);
+    LocalPositionNed m;
+    m.time_boot_ms = r.get<uint32_t>();
+    for (float* v : {&m.x, &m.y, &m.z, &m.vx, &m.vy, &m.vz}) *v = r.get<float>();
+    return m;
+  }
+};
+static_assert(crc_extra(LocalPositionNed::kDefinition) == 185);
 
 /// HIGHRES_IMU (#105): the IMU in SI units, body frame (FRD).
 struct HighresImu {
@@ -148,6 +209,8 @@ static_assert(crc_extra(LandingTarget::kDefinition) == 200);
 inline Registry common_messages() {
   Registry r;
   r.add(Heartbeat::kDefinition);
+  r.add(Attitude::kDefinition);
+  r.add(LocalPositionNed::kDefinition);
   r.add(HighresImu::kDefinition);
   r.add(LandingTarget::kDefinition);
   return r;
