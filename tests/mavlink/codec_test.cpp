@@ -75,9 +75,13 @@ TEST(MavlinkFrame, PackedLengthsAreTheDefinitions) {
   EXPECT_EQ(Heartbeat{}.pack(buffer), Heartbeat::kDefinition.length);
   EXPECT_EQ(HighresImu{}.pack(buffer), HighresImu::kDefinition.length);
   EXPECT_EQ(LandingTarget{}.pack(buffer), LandingTarget::kDefinition.length);
+  EXPECT_EQ(Attitude{}.pack(buffer), Attitude::kDefinition.length);
+  EXPECT_EQ(LocalPositionNed{}.pack(buffer), LocalPositionNed::kDefinition.length);
+  EXPECT_EQ(SetAttitudeTarget{}.pack(buffer), SetAttitudeTarget::kDefinition.length);
   // The base (CRC_EXTRA's) fields end where the extensions begin.
   for (const Definition& d :
-       {Heartbeat::kDefinition, HighresImu::kDefinition, LandingTarget::kDefinition}) {
+       {Heartbeat::kDefinition, Attitude::kDefinition, LocalPositionNed::kDefinition,
+        HighresImu::kDefinition, SetAttitudeTarget::kDefinition, LandingTarget::kDefinition}) {
     size_t base = 0;
     for (const Field& f : d.fields) {
       const size_t size = f.type == "uint64_t" ? 8 : f.type == "float" || f.type == "uint32_t" ? 4

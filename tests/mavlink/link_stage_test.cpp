@@ -6,6 +6,8 @@
 #include <mavlink/messages.hpp>
 #include <mavlink/transport.hpp>
 
+#include <landing/frames.hpp>
+
 #include <alight/runtime.hpp>
 
 #include <nlohmann/json.hpp>
@@ -34,7 +36,7 @@ uint16_t free_port() {
 }
 
 std::string graph_xml(uint16_t stage_port, const std::string& remote, const std::string& extra_params,
-                      const std::string& pose_params) {
+                      const std::string& pose_params, const std::string& more = "") {
   return "<graph name=\"mavlink_test\" clock=\"realtime\">\n"
          "<plugin name=\"mavlink\"/>\n<plugin name=\"mavtest\"/>\n"
          "<stage name=\"pose\" type=\"mavtest.pose\" rate_hz=\"20\">" + pose_params + "</stage>\n"
@@ -43,8 +45,8 @@ std::string graph_xml(uint16_t stage_port, const std::string& remote, const std:
          "<param name=\"remote\" value=\"" + remote + "\"/>" + extra_params + "</stage>\n"
          "<stage name=\"sink\" type=\"mavtest.imu_sink\" trigger=\"imu\"/>\n"
          "<connect from=\"pose.pose\" to=\"autopilot.target\" queue=\"8\"/>\n"
-         "<connect from=\"autopilot.imu\" to=\"sink.imu\" queue=\"64\"/>\n"
-         "</graph>\n";
+         "<connect from=\"autopilot.imu\" to=\"sink.imu\" queue=\"64\"/>\n" +
+         more + "</graph>\n";
 }
 
 std::unique_ptr<alight::Graph> load(const std::string& xml, std::string& problems_text) {
@@ -76,6 +78,7 @@ struct StandInAutopilot {
   Parser parser{known};
   std::vector<LandingTarget> targets;
   std::vector<Heartbeat> heartbeats;
+  std::vector<SetAttitudeTarget> commands;
   int sent = 0;
 
   std::vector<uint8_t> next_bytes() {
@@ -121,6 +124,8 @@ struct StandInAutopilot {
       EXPECT_EQ(f.component, kComponentOnboardComputer);
       if (f.id == LandingTarget::kDefinition.id) targets.push_back(LandingTarget::unpack(f.payload));
       if (f.id == Heartbeat::kDefinition.id) heartbeats.push_back(Heartbeat::unpack(f.payload));
+      if (f.id == SetAttitudeTarget::kDefinition.id)
+        commands.push_back(SetAttitudeTarget::unpack(f.payload));
     }
   }
 
@@ -183,29 +188,31 @@ const std::string kPose =
     "<param name=\"nan_every\" value=\"4\"/>"
     "<param name=\"latency_ms\" value=\"100\"/>";
 
-/// Over UDP: LANDING_TARGET in the body frame (ArduPilot's) or, with
-/// `local`, in the autopilot's local frame (PX4's).
-void fly_over_udp(bool local) {
+/// Flies the graph against the stand-in autopilot over UDP for 1.5 s: with
+/// `local`, LANDING_TARGET in the autopilot's local frame (PX4's), else in the
+/// body frame (ArduPilot's); `more`: stages and connections added to the graph.
+StandInAutopilot fly_over_udp(bool local, const std::string& more = "") {
   // The stand-in autopilot: its own socket, the stage told where it is.
   std::string error;
   UdpLink autopilot;
-  ASSERT_TRUE(autopilot.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
+  EXPECT_TRUE(autopilot.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
   const uint16_t stage_port = free_port();
   std::string problems;
   auto graph = load(graph_xml(stage_port, "127.0.0.1:" + std::to_string(autopilot.local_port()),
                               local ? "<param name=\"target_frame\" value=\"local_ned\"/>" : "",
-                              kPose),
+                              kPose, more),
                     problems);
-  ASSERT_TRUE(graph) << problems;
+  StandInAutopilot standin;
+  standin.pose = local;
+  EXPECT_TRUE(graph) << problems;
+  if (!graph) return standin;
 
   alight::RunResult result;
   std::thread flying([&] { result = run(*graph, 1.5); });
   // HIGHRES_IMU at about 200 Hz from another socket; read what comes back.
   const auto to_stage = parse_endpoint("127.0.0.1:" + std::to_string(stage_port));
   UdpLink sender;
-  ASSERT_TRUE(sender.open(*parse_endpoint("127.0.0.1:0"), to_stage, error)) << error;
-  StandInAutopilot standin;
-  standin.pose = local;
+  EXPECT_TRUE(sender.open(*parse_endpoint("127.0.0.1:0"), to_stage, error)) << error;
   const auto read_replies = [&] {
     std::array<uint8_t, 2048> in;
     for (long got; (got = autopilot.receive(in, error)) > 0;)
@@ -220,11 +227,39 @@ void fly_over_udp(bool local) {
   flying.join();
   read_replies();  // what came after the last datagram sent
   standin.check(result);
+  return standin;
 }
 
 TEST(MavlinkLink, ImuInLandingTargetOverUdp) { fly_over_udp(false); }
 
 TEST(MavlinkLink, LandingTargetInTheAutopilotsFrameForPx4) { fly_over_udp(true); }
+
+TEST(MavlinkLink, ControllerCommandsAsAttitudeTargets) {
+  // The autopilot's nose east; the controller: roll 0.1, pitch −0.05 rad,
+  // turning right at 0.5 rad/s, sinking at 0.3 m/s.
+  const StandInAutopilot standin = fly_over_udp(
+      true,
+      "<stage name=\"control\" type=\"mavtest.command\" rate_hz=\"50\">"
+      "<param name=\"roll_pitch_yawrate_vz\" value=\"0.1, -0.05, 0.5, 0.3\"/></stage>\n"
+      "<connect from=\"control.command\" to=\"autopilot.command\" queue=\"8\"/>\n");
+  ASSERT_GE(standin.commands.size(), 40u);
+  double first_ms = -1, last_lead = 0;
+  for (const SetAttitudeTarget& m : standin.commands) {
+    EXPECT_EQ(m.type_mask, SetAttitudeTarget::kIgnoreBodyRates);
+    EXPECT_EQ(m.target_system, 1);
+    EXPECT_EQ(m.target_component, 1);
+    EXPECT_NEAR(m.thrust, 0.5 - 0.5 * 0.3 / 1.5, 1e-6);  // descending at 0.3 of 1.5 m/s
+    // The heading: from the autopilot's at the first command, at 0.5 rad/s,
+    // never more than 20° ahead of it.
+    if (first_ms < 0) first_ms = m.time_boot_ms;
+    const double lead = std::min(0.5 * 1e-3 * (m.time_boot_ms - first_ms), 20 * M_PI / 180);
+    const Eigen::Quaterniond q(m.q[0], m.q[1], m.q[2], m.q[3]);
+    EXPECT_NEAR(q.angularDistance(landing::q_from_euler({0.1, -0.05, M_PI / 2 + lead})), 0, 1e-4)
+        << "at " << m.time_boot_ms - first_ms << " ms";
+    last_lead = lead;
+  }
+  EXPECT_NEAR(last_lead, 20 * M_PI / 180, 1e-4);  // held at the limit by the end
+}
 
 TEST(MavlinkLink, ImuInLandingTargetOverASerialLine) {
   // A pseudo-terminal stands in for the UART: the stage opens its slave end.

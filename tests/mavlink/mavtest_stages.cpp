@@ -49,6 +49,31 @@ class PoseSource final : public alight::Stage {
   alight::Param<double> latency_ms_;
 };
 
+/// A fixed landing controller command.
+class CommandSource final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override {
+    out_ = spec.output<landing::ControlCommand>("command");
+    values_ = spec.param<std::vector<double>>("roll_pitch_yawrate_vz", std::vector<double>{0, 0, 0, 0})
+                  .size(4)
+                  .doc("roll, pitch [rad], yaw rate [rad/s], vertical speed (down) [m/s]");
+  }
+  alight::Status process(alight::Context& ctx) override {
+    landing::ControlCommand c;
+    c.header.stamp = ctx.release_time();
+    c.roll_rad = (*values_)[0];
+    c.pitch_rad = (*values_)[1];
+    c.yaw_rate_rad_s = (*values_)[2];
+    c.vz_mps = (*values_)[3];
+    out_.send(std::move(c));
+    return alight::Status::ok();
+  }
+
+ private:
+  alight::Output<landing::ControlCommand> out_;
+  alight::Param<std::vector<double>> values_;
+};
+
 /// Reports the count of IMU samples and the last one.
 class ImuSink final : public alight::Stage {
  public:
@@ -86,4 +111,5 @@ class ImuSink final : public alight::Stage {
 
 ALIGHT_PLUGIN("mavtest", "1.0",
               ALIGHT_STAGE(mavtest::PoseSource, "mavtest.pose", "a fixed vision pose"),
+              ALIGHT_STAGE(mavtest::CommandSource, "mavtest.command", "a fixed controller command"),
               ALIGHT_STAGE(mavtest::ImuSink, "mavtest.imu_sink", "reports IMU samples"))

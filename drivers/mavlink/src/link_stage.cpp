@@ -12,6 +12,7 @@
 
 #include <alight/alight.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -50,9 +51,10 @@ std::optional<LandingTarget> landing_target(const landing::VisionPose& pose) {
 /// LANDING_TARGET for each vision pose (the precision-landing input of
 /// ArduPilot's PLND_TYPE = 1; for PX4 in the autopilot's local frame, where
 /// its ATTITUDE and LOCAL_POSITION_NED put the vehicle at the frame's
-/// exposure), a HEARTBEAT as an onboard computer, and turns the autopilot's
-/// HIGHRES_IMU into IMU samples for the navigation filter.
-/// Inputs:  target (VisionPose, each; optional).
+/// exposure), a HEARTBEAT as an onboard computer, turns the autopilot's
+/// HIGHRES_IMU into IMU samples for the navigation filter, and passes the
+/// landing controller's commands on as SET_ATTITUDE_TARGET.
+/// Inputs:  target (VisionPose, each; optional), command (ControlCommand, each; optional).
 /// Outputs: imu (ImuSample): one per HIGHRES_IMU received, stamped on arrival.
 /// Graph:   <stage name="autopilot" type="mavlink.link" rate_hz="200"/>
 class LinkStage final : public alight::Stage {
@@ -60,6 +62,8 @@ class LinkStage final : public alight::Stage {
   void declare(alight::StageSpec& spec) override {
     target_ = spec.input<landing::VisionPose>("target").optional().doc(
         "vision pose: the pad is sent as LANDING_TARGET (body frame)");
+    command_ = spec.input<landing::ControlCommand>("command").optional().doc(
+        "the controller's attitude, yaw rate and vertical speed: sent as SET_ATTITUDE_TARGET");
     imu_ = spec.output<landing::ImuSample>("imu").doc(
         "the autopilot's HIGHRES_IMU, body FRD, stamped on arrival");
     bind_ = spec.param<std::string>("bind", "127.0.0.1:14540")
@@ -86,6 +90,18 @@ class LinkStage final : public alight::Stage {
                         .one_of({"body_frd", "local_ned"})
                         .doc("LANDING_TARGET's frame: body_frd (ArduPilot) or local_ned (PX4: "
                              "the autopilot's own frame, from its ATTITUDE and LOCAL_POSITION_NED)");
+    climb_max_ = spec.param<double>("climb_rate_max_mps", 2.5)
+                     .range(0.01, 50)
+                     .unit("m/s")
+                     .doc("the climb rate of thrust 1 (ArduPilot: WPNAV_SPEED_UP)");
+    descent_max_ = spec.param<double>("descent_rate_max_mps", 1.5)
+                       .range(0.01, 50)
+                       .unit("m/s")
+                       .doc("the descent rate of thrust 0 (ArduPilot: WPNAV_SPEED_DN)");
+    yaw_lead_ = spec.param<double>("yaw_lead_max_deg", 20.0)
+                    .range(0, 180)
+                    .unit("deg")
+                    .doc("how far the commanded heading may run ahead of the autopilot's");
     heartbeat_hz_ = spec.param<double>("heartbeat_hz", 1.0)
                         .range(0, 50)
                         .unit("Hz")
@@ -139,6 +155,14 @@ class LinkStage final : public alight::Stage {
         last_heartbeat_ = now;
       }
     }
+    if (command_.connected())
+      while (alight::Ref<landing::ControlCommand> c = command_.pop()) {
+        const std::optional<SetAttitudeTarget> m = attitude_target(*c);
+        if (m && send(ctx, *m))
+          ++commands_;
+        else
+          ++commands_unsent_;
+      }
     if (target_.connected())
       while (alight::Ref<landing::VisionPose> pose = target_.pop()) {
         if (!pose->valid) continue;
@@ -161,16 +185,18 @@ class LinkStage final : public alight::Stage {
 
   void report(alight::Report& r) const override {
     const Parser::Counts& c = parser_.counts();
-    char json[512];
+    char json[1024];
     std::snprintf(json, sizeof json,
                   R"({"frames":%llu,"crc_errors":%llu,"unknown":%llu,"skipped_bytes":%llu,)"
                   R"("lost":%llu,"imu":%llu,"imu_rejected":%llu,"autopilot_heartbeats":%llu,)"
                   R"("targets_sent":%llu,"targets_unsent":%llu,"bad_poses":%llu,"heartbeats_sent":%llu,)"
-                  R"("send_errors":%llu,"targets_unlocated":%llu,"autopilot_poses":%llu})",
+                  R"("send_errors":%llu,"targets_unlocated":%llu,"autopilot_poses":%llu,)"
+                  R"("commands_sent":%llu,"commands_unsent":%llu})",
                   ull(c.frames), ull(c.crc_errors), ull(c.unknown), ull(c.skipped_bytes),
                   ull(c.lost), ull(imu_samples_), ull(imu_rejected_), ull(autopilot_heartbeats_),
                   ull(targets_), ull(targets_unsent_), ull(bad_poses_), ull(heartbeats_),
-                  ull(send_errors_), ull(targets_unlocated_), ull(autopilot_poses_));
+                  ull(send_errors_), ull(targets_unlocated_), ull(autopilot_poses_),
+                  ull(commands_), ull(commands_unsent_));
     r.add_json(name_, json);
   }
 
@@ -187,8 +213,12 @@ class LinkStage final : public alight::Stage {
     } else if (frame_.id == Attitude::kDefinition.id) {
       const Attitude m = Attitude::unpack(payload);
       const Eigen::Quaterniond q = landing::q_from_euler({m.roll, m.pitch, m.yaw});
-      if (q.coeffs().allFinite()) track_.add_attitude(ctx.now().ns, q);
+      if (q.coeffs().allFinite()) {
+        track_.add_attitude(ctx.now().ns, q);
+        autopilot_yaw_ = m.yaw;
+      }
       ++autopilot_poses_;
+      autopilot_id_ = frame_.system;
     } else if (frame_.id == LocalPositionNed::kDefinition.id) {
       const LocalPositionNed m = LocalPositionNed::unpack(payload);
       const Eigen::Vector3d p(m.x, m.y, m.z);
@@ -227,6 +257,41 @@ class LinkStage final : public alight::Stage {
     return true;
   }
 
+  /// The controller's command as SET_ATTITUDE_TARGET, as ArduPilot's Guided
+  /// modes read it: roll and pitch, and a heading (the yaw rate integrated from
+  /// the autopilot's heading at the first command, never more than
+  /// yaw_lead_max_deg ahead of it), in the quaternion; the vertical speed as
+  /// the thrust's climb rate (0.5: none). Nullopt until the autopilot's
+  /// attitude is known, or for a command that is not finite.
+  std::optional<SetAttitudeTarget> attitude_target(const landing::ControlCommand& c) {
+    if (!autopilot_yaw_ || !(std::isfinite(c.roll_rad) && std::isfinite(c.pitch_rad) &&
+                             std::isfinite(c.yaw_rate_rad_s) && std::isfinite(c.vz_mps)))
+      return std::nullopt;
+    const double t = c.header.stamp.seconds();
+    if (!heading_) {
+      heading_ = *autopilot_yaw_;
+    } else {
+      *heading_ += c.yaw_rate_rad_s * std::clamp(t - last_command_s_, 0.0, 1.0);
+      const double lead = std::remainder(*heading_ - *autopilot_yaw_, 2 * M_PI);
+      const double most = *yaw_lead_ * M_PI / 180;
+      *heading_ = *autopilot_yaw_ + std::clamp(lead, -most, most);
+    }
+    last_command_s_ = t;
+    SetAttitudeTarget m;
+    m.time_boot_ms = static_cast<uint32_t>(std::max<int64_t>(c.header.stamp.ns / 1'000'000, 0));
+    const Eigen::Quaterniond q = landing::q_from_euler({c.roll_rad, c.pitch_rad, *heading_});
+    m.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()),
+           static_cast<float>(q.z())};
+    // vz is positive down: descending below 0.5, climbing above.
+    const double climb = -c.vz_mps;
+    m.thrust = static_cast<float>(
+        std::clamp(0.5 + 0.5 * climb / (climb > 0 ? *climb_max_ : *descent_max_), 0.0, 1.0));
+    m.type_mask = SetAttitudeTarget::kIgnoreBodyRates;
+    m.target_system = static_cast<uint8_t>(*autopilot_ != 0 ? *autopilot_ : autopilot_id_);
+    m.target_component = 1;  // MAV_COMP_ID_AUTOPILOT1
+    return m;
+  }
+
   /// Frames and sends `m`; false when there is no remote yet or the send
   /// failed (counted and told once: a link that drops a frame must not stop
   /// the graph that flies).
@@ -245,11 +310,12 @@ class LinkStage final : public alight::Stage {
   }
 
   alight::Input<landing::VisionPose> target_;
+  alight::Input<landing::ControlCommand> command_;
   alight::Output<landing::ImuSample> imu_;
   alight::Param<std::string> bind_, remote_, serial_, target_frame_;
   alight::Param<int> system_, component_, autopilot_, imu_index_, baud_;
   alight::Param<bool> flow_control_;
-  alight::Param<double> heartbeat_hz_;
+  alight::Param<double> heartbeat_hz_, climb_max_, descent_max_, yaw_lead_;
 
   std::string name_;
   std::unique_ptr<Transport> link_;
@@ -257,12 +323,15 @@ class LinkStage final : public alight::Stage {
   Parser parser_{registry_};
   Frame frame_;
   VehicleTrack track_;
+  std::optional<double> autopilot_yaw_, heading_;  // [rad]
+  double last_command_s_ = 0;
+  uint8_t autopilot_id_ = 1;
   std::array<uint8_t, 65536> datagram_{};
   uint8_t seq_ = 0;
   alight::Time last_heartbeat_{};
   uint64_t heartbeats_ = 0, imu_samples_ = 0, imu_rejected_ = 0, autopilot_heartbeats_ = 0,
            targets_ = 0, targets_unsent_ = 0, bad_poses_ = 0, send_errors_ = 0,
-           targets_unlocated_ = 0, autopilot_poses_ = 0;
+           targets_unlocated_ = 0, autopilot_poses_ = 0, commands_ = 0, commands_unsent_ = 0;
 };
 
 }  // namespace mavlink

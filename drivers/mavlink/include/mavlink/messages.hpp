@@ -158,6 +158,52 @@ struct HighresImu {
 };
 static_assert(crc_extra(HighresImu::kDefinition) == 93);
 
+/// SET_ATTITUDE_TARGET (#82): an attitude (body FRD in local NED) and a
+/// thrust for the autopilot's attitude controller (ArduPilot Copter: Guided
+/// and Guided_NoGPS; thrust as a climb rate by default, 0.5 holding height).
+struct SetAttitudeTarget {
+  static constexpr Field kFields[] = {
+      {"uint32_t", "time_boot_ms"},   {"float", "q", 4},          {"float", "body_roll_rate"},
+      {"float", "body_pitch_rate"},   {"float", "body_yaw_rate"}, {"float", "thrust"},
+      {"uint8_t", "target_system"},   {"uint8_t", "target_component"}, {"uint8_t", "type_mask"}};
+  static constexpr Definition kDefinition{82, "SET_ATTITUDE_TARGET", kFields, 39, 51};
+  /// type_mask bits: the fields to ignore.
+  static constexpr uint8_t kIgnoreBodyRates = 0x07, kIgnoreThrust = 0x40, kIgnoreAttitude = 0x80;
+
+  uint32_t time_boot_ms = 0;
+  std::array<float, 4> q{1, 0, 0, 0};  ///< w x y z
+  float body_roll_rate = 0, body_pitch_rate = 0, body_yaw_rate = 0;  ///< [rad/s]
+  float thrust = 0.5f;
+  uint8_t target_system = 0, target_component = 0, type_mask = 0;
+  std::array<float, 3> thrust_body{};  ///< extension
+
+  size_t pack(std::span<uint8_t> p) const {
+    Writer w(p);
+    w.put(time_boot_ms);
+    for (const float c : q) w.put(c);
+    w.put(body_roll_rate).put(body_pitch_rate).put(body_yaw_rate).put(thrust);
+    w.put(target_system).put(target_component).put(type_mask);
+    for (const float c : thrust_body) w.put(c);
+    return w.size();
+  }
+  static SetAttitudeTarget unpack(std::span<const uint8_t> p) {
+    Reader r(p);
+    SetAttitudeTarget m;
+    m.time_boot_ms = r.get<uint32_t>();
+    for (float& c : m.q) c = r.get<float>();
+    m.body_roll_rate = r.get<float>();
+    m.body_pitch_rate = r.get<float>();
+    m.body_yaw_rate = r.get<float>();
+    m.thrust = r.get<float>();
+    m.target_system = r.get<uint8_t>();
+    m.target_component = r.get<uint8_t>();
+    m.type_mask = r.get<uint8_t>();
+    for (float& c : m.thrust_body) c = r.get<float>();
+    return m;
+  }
+};
+static_assert(crc_extra(SetAttitudeTarget::kDefinition) == 49);
+
 /// LANDING_TARGET (#149): where the landing target is, seen from the vehicle.
 /// With position_valid, (x, y, z) is the target in `frame` [m] and `distance`
 /// its range; angle_x, angle_y its angular offset from the image centre [rad].
@@ -212,6 +258,7 @@ inline Registry common_messages() {
   r.add(Attitude::kDefinition);
   r.add(LocalPositionNed::kDefinition);
   r.add(HighresImu::kDefinition);
+  r.add(SetAttitudeTarget::kDefinition);
   r.add(LandingTarget::kDefinition);
   return r;
 }
