@@ -61,7 +61,7 @@ class LinkStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
     target_ = spec.input<landing::VisionPose>("target").optional().doc(
-        "vision pose: the pad is sent as LANDING_TARGET (body frame)");
+        "vision pose: the pad is sent as LANDING_TARGET (target_frame)");
     command_ = spec.input<landing::ControlCommand>("command").optional().doc(
         "the controller's attitude, yaw rate and vertical speed: sent as SET_ATTITUDE_TARGET");
     imu_ = spec.output<landing::ImuSample>("imu").doc(
@@ -338,4 +338,4 @@ class LinkStage final : public alight::Stage {
 
 ALIGHT_PLUGIN("mavlink", "1.0",
               ALIGHT_STAGE(mavlink::LinkStage, "mavlink.link",
-                           "MAVLink to an autopilot (UDP, serial): LANDING_TARGET out, IMU in"))
+                           "MAVLink to an autopilot (UDP, serial): LANDING_TARGET and attitude targets out, IMU in"))
