@@ -291,8 +291,9 @@ TEST(MavlinkUdp, RepliesToWhoeverSpokeFirst) {
   ASSERT_TRUE(b.send(hello, error)) << error;
   std::array<uint8_t, 16> buffer{};
   long n = 0;
+  int64_t arrival = 0;
   for (int i = 0; i < 1000 && n == 0; ++i) {
-    n = a.receive(buffer, error);
+    n = a.receive(buffer, error, arrival);
     if (n == 0) usleep(1000);
   }
   ASSERT_EQ(n, 3);
@@ -300,7 +301,7 @@ TEST(MavlinkUdp, RepliesToWhoeverSpokeFirst) {
   ASSERT_TRUE(a.send(hello, error)) << error;
   n = 0;
   for (int i = 0; i < 1000 && n == 0; ++i) {
-    n = b.receive(buffer, error);
+    n = b.receive(buffer, error, arrival);
     if (n == 0) usleep(1000);
   }
   EXPECT_EQ(n, 3);

@@ -70,10 +70,21 @@ alight::RunResult run(alight::Graph& graph, double duration_s) {
 /// The autopilot's end of the link, whatever carries the bytes: HIGHRES_IMU
 /// frames to send (the 11th with a NaN gyro, every 50th followed by a
 /// HEARTBEAT as ArduPilot; with `pose`, each followed by its ATTITUDE, nose
-/// east, and LOCAL_POSITION_NED, flying north at 1 m/s: x = 10 m + 1 m/s × t
-/// on the graph's real-time clock), and what it hears back.
+/// east, and LOCAL_POSITION_NED, flying north at 1 m/s: x = 10 m + 1 m/s × t,
+/// t from the stand-in's start), all stamped with the time of sending on a
+/// clock of its own (booted 1234.5 s after the graph's real-time clock's
+/// epoch); and what it hears back.
 struct StandInAutopilot {
   bool pose = false;
+  static constexpr int64_t kBootNs = 1'234'500'000'000;
+  const int64_t start_ns = steady_ns();
+  std::vector<int64_t> imu_sent_ns;  // the graph's clock, of the IMU samples it takes
+
+  static int64_t steady_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
   Registry known = common_messages();
   Parser parser{known};
   std::vector<LandingTarget> targets;
@@ -83,12 +94,16 @@ struct StandInAutopilot {
 
   std::vector<uint8_t> next_bytes() {
     std::array<uint8_t, kMaxFrame> frame;
+    const int64_t now_ns = steady_ns();
     HighresImu m;
-    m.time_usec = 1000 * static_cast<uint64_t>(sent);
+    m.time_usec = static_cast<uint64_t>((now_ns - kBootNs) / 1000);
     m.acc = {0.5f, -0.25f, -9.75f};
     m.gyro = {0.125f, 0.0f, -0.0625f};
     m.fields_updated = HighresImu::kAccel | HighresImu::kGyro;
-    if (sent == 10) m.gyro[1] = NAN;
+    if (sent == 10)
+      m.gyro[1] = NAN;
+    else
+      imu_sent_ns.push_back(now_ns);
     std::vector<uint8_t> bytes(frame.begin(),
                                frame.begin() + encode(m, static_cast<uint8_t>(sent), 1, 1, frame));
     if (sent % 50 == 0) {
@@ -99,14 +114,17 @@ struct StandInAutopilot {
       bytes.insert(bytes.end(), frame.begin(), frame.begin() + n);
     }
     if (pose) {
+      const auto boot_ms = static_cast<uint32_t>((now_ns - kBootNs) / 1'000'000);
       Attitude a;
+      a.time_boot_ms = boot_ms;
       a.yaw = static_cast<float>(M_PI / 2);
       size_t n = encode(a, static_cast<uint8_t>(sent), 1, 3, frame);
       bytes.insert(bytes.end(), frame.begin(), frame.begin() + n);
-      const double t =
-          std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
       LocalPositionNed l;
-      l.x = static_cast<float>(10 + t);  // (float: ~0.1 mm for an uptime of days)
+      l.time_boot_ms = boot_ms;
+      // Where it is at the time its stamp says (the millisecond it was sent in).
+      const int64_t stamp_ns = kBootNs + int64_t{boot_ms} * 1'000'000;
+      l.x = static_cast<float>(10 + 1e-9 * static_cast<double>(stamp_ns - start_ns));
       l.y = 20;
       l.z = -6;
       n = encode(l, static_cast<uint8_t>(sent), 1, 4, frame);
@@ -130,7 +148,8 @@ struct StandInAutopilot {
   }
 
   /// What the stage must have sent and counted for the mavtest.pose below.
-  void check(const alight::RunResult& result) const {
+  /// `late_ns`: how much later than taken an IMU sample's stamp may be.
+  void check(const alight::RunResult& result, int64_t late_ns) const {
     ASSERT_EQ(result.exit_code, alight::kExitOk) << result.stop_reason;
     const nlohmann::json report = nlohmann::json::parse(result.report_json);
     // The pad from the vehicle: 1 m north, 2 m west, 6 m up of it, nose east:
@@ -143,9 +162,10 @@ struct StandInAutopilot {
       EXPECT_EQ(t.type, kTargetVisionFiducial);
       if (pose) {
         EXPECT_EQ(t.frame, kFrameLocalNed);
-        // Positions stamped on arrival, up to a stage period (5 ms: 5 mm)
-        // after they were sent; the float's step at 10⁴ m is 2 mm.
-        EXPECT_NEAR(t.x, 10 + 1e-6 * static_cast<double>(t.time_usec) - 1, 0.012);
+        // Positions stamped with their own times (to the millisecond) mapped
+        // to the graph's clock, late by the least delayed message's delay.
+        const double t_s = 1e-6 * static_cast<double>(t.time_usec) - 1e-9 * static_cast<double>(start_ns);
+        EXPECT_NEAR(t.x, 10 + t_s - 1, 0.003);
         EXPECT_NEAR(t.y, 22, 1e-4);
         EXPECT_NEAR(t.z, 0, 1e-4);
       } else {
@@ -175,6 +195,17 @@ struct StandInAutopilot {
     if (pose) EXPECT_LE(counts["targets_unlocated"].get<int>(), 5);
     const auto& sink = report["sink"];
     EXPECT_EQ(sink["count"], counts["imu"]);
+    // Each IMU sample stamped when it was taken (sent, here), on the graph's
+    // clock: the autopilot's stamp plus the clocks' offset, seen with the
+    // least delay, never before it was taken.
+    const std::vector<int64_t> stamps = sink["stamps_ns"];
+    ASSERT_LE(stamps.size(), imu_sent_ns.size());
+    int late = 0;
+    for (size_t i = 0; i < stamps.size(); ++i) {
+      EXPECT_GE(stamps[i], imu_sent_ns[i] - 1000) << i;  // (time_usec: to the microsecond)
+      late += stamps[i] - imu_sent_ns[i] > late_ns;
+    }
+    EXPECT_EQ(late, 0) << "of " << stamps.size();
     EXPECT_EQ(sink["has_accel"], true);
     EXPECT_EQ(sink["has_gyro"], true);
     EXPECT_EQ(sink["accel"], nlohmann::json::parse("[0.5,-0.25,-9.75]"));
@@ -215,10 +246,16 @@ StandInAutopilot fly_over_udp(bool local, const std::string& more = "") {
   EXPECT_TRUE(sender.open(*parse_endpoint("127.0.0.1:0"), to_stage, error)) << error;
   const auto read_replies = [&] {
     std::array<uint8_t, 2048> in;
-    for (long got; (got = autopilot.receive(in, error)) > 0;)
+    int64_t arrival = 0;
+    for (long got; (got = autopilot.receive(in, error, arrival)) > 0;)
       standin.heard(std::span<const uint8_t>(in.data(), static_cast<size_t>(got)));
   };
+  // The stage's first heartbeat says it is listening: what is sent before may be lost.
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(1300);
+  while (standin.heartbeats.empty() && std::chrono::steady_clock::now() < until) {
+    read_replies();
+    usleep(1000);
+  }
   while (std::chrono::steady_clock::now() < until) {
     sender.send(standin.next_bytes(), error);
     read_replies();
@@ -226,7 +263,7 @@ StandInAutopilot fly_over_udp(bool local, const std::string& more = "") {
   }
   flying.join();
   read_replies();  // what came after the last datagram sent
-  standin.check(result);
+  standin.check(result, 1'000'000);  // the kernel's arrival stamps: to well under 1 ms
   return standin;
 }
 
@@ -308,7 +345,8 @@ TEST(MavlinkLink, ImuInLandingTargetOverASerialLine) {
   read_replies();
   close(master);
   close(slave);
-  standin.check(result);
+  // A serial line's bytes are stamped when read: up to the stage's period (5 ms) late.
+  standin.check(result, 6'000'000);
 }
 
 TEST(MavlinkLink, SendsNothingUntilTheAutopilotSpeaks) {

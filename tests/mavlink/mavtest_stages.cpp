@@ -74,7 +74,7 @@ class CommandSource final : public alight::Stage {
   alight::Param<std::vector<double>> values_;
 };
 
-/// Reports the count of IMU samples and the last one.
+/// Reports the count of IMU samples, the last one, and the first thousand's stamps.
 class ImuSink final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override { in_ = spec.input<landing::ImuSample>("imu"); }
@@ -86,6 +86,7 @@ class ImuSink final : public alight::Stage {
     while (alight::Ref<landing::ImuSample> s = in_.pop()) {
       ++count_;
       last_ = *s;
+      if (stamps_.size() < 1000) stamps_.push_back(s->header.stamp.ns);
     }
     return alight::Status::ok();
   }
@@ -97,11 +98,17 @@ class ImuSink final : public alight::Stage {
                   count_, last_.has_accel ? "true" : "false", last_.has_gyro ? "true" : "false",
                   last_.accel_b.x(), last_.accel_b.y(), last_.accel_b.z(), last_.gyro_b.x(),
                   last_.gyro_b.y(), last_.gyro_b.z());
-    r.add_json(name_, json);
+    std::string text(json);
+    text.pop_back();  // the closing brace
+    text += ",\"stamps_ns\":[";
+    for (size_t i = 0; i < stamps_.size(); ++i)
+      text += (i ? "," : "") + std::to_string(stamps_[i]);
+    r.add_json(name_, text + "]}");
   }
 
  private:
   alight::Input<landing::ImuSample> in_;
+  std::vector<int64_t> stamps_;
   std::string name_;
   landing::ImuSample last_;
   int count_ = 0;

@@ -1,6 +1,7 @@
 // The plugin `mavlink`: the stage mavlink.link, alight's end of a MAVLink
 // link to an autopilot (ArduPilot, PX4) over UDP or a serial line.
 
+#include <mavlink/clock_map.hpp>
 #include <mavlink/codec.hpp>
 #include <mavlink/messages.hpp>
 #include <mavlink/transport.hpp>
@@ -55,7 +56,8 @@ std::optional<LandingTarget> landing_target(const landing::VisionPose& pose) {
 /// HIGHRES_IMU into IMU samples for the navigation filter, and passes the
 /// landing controller's commands on as SET_ATTITUDE_TARGET.
 /// Inputs:  target (VisionPose, each; optional), command (ControlCommand, each; optional).
-/// Outputs: imu (ImuSample): one per HIGHRES_IMU received, stamped on arrival.
+/// Outputs: imu (ImuSample): one per HIGHRES_IMU received, stamped with its
+///          measurement time (the autopilot's clock mapped to the graph's).
 /// Graph:   <stage name="autopilot" type="mavlink.link" rate_hz="200"/>
 class LinkStage final : public alight::Stage {
  public:
@@ -65,7 +67,7 @@ class LinkStage final : public alight::Stage {
     command_ = spec.input<landing::ControlCommand>("command").optional().doc(
         "the controller's attitude, yaw rate and vertical speed: sent as SET_ATTITUDE_TARGET");
     imu_ = spec.output<landing::ImuSample>("imu").doc(
-        "the autopilot's HIGHRES_IMU, body FRD, stamped on arrival");
+        "the autopilot's HIGHRES_IMU, body FRD, stamped with its measurement time");
     bind_ = spec.param<std::string>("bind", "127.0.0.1:14540")
                 .doc("local address to receive on, host:port (IPv4)");
     remote_ = spec.param<std::string>("remote", "").doc(
@@ -102,6 +104,10 @@ class LinkStage final : public alight::Stage {
                     .range(0, 180)
                     .unit("deg")
                     .doc("how far the commanded heading may run ahead of the autopilot's");
+    stamps_ = spec.param<std::string>("stamps", "autopilot")
+                  .one_of({"autopilot", "arrival"})
+                  .doc("the autopilot's samples stamped with its own times mapped to the graph's clock "
+                       "(by the least delayed message), or with their arrival");
     heartbeat_hz_ = spec.param<double>("heartbeat_hz", 1.0)
                         .range(0, 50)
                         .unit("Hz")
@@ -135,13 +141,18 @@ class LinkStage final : public alight::Stage {
     std::string error;
     // Everything waiting (a bounded number of reads a run, so that a flood
     // cannot hold the stage).
+    // Each read's frames handled with its arrival time: on the graph's clock
+    // the kernel's stamp with the real-time clock, the run's time with sim.
+    const bool realtime = ctx.clock() == alight::ClockKind::kRealtime;
     for (int i = 0; i < kMaxReads; ++i) {
-      const long n = link_->receive(datagram_, error);
+      int64_t arrival = 0;
+      const long n = link_->receive(datagram_, error, arrival);
       if (n < 0) return alight::Status::error(error);
       if (n == 0) break;
       parser_.feed(std::span<const uint8_t>(datagram_.data(), static_cast<size_t>(n)));
+      arrival_ns_ = realtime ? std::min(arrival, ctx.now().ns) : ctx.now().ns;
+      while (parser_.next(frame_)) handle(ctx);
     }
-    while (parser_.next(frame_)) handle(ctx);
 
     const alight::Time now = ctx.now();
     if (*heartbeat_hz_ > 0 &&
@@ -214,7 +225,7 @@ class LinkStage final : public alight::Stage {
       const Attitude m = Attitude::unpack(payload);
       const Eigen::Quaterniond q = landing::q_from_euler({m.roll, m.pitch, m.yaw});
       if (q.coeffs().allFinite()) {
-        track_.add_attitude(ctx.now().ns, q);
+        track_.add_attitude(stamp(boot_clock_, 1'000'000 * int64_t{m.time_boot_ms}), q);
         autopilot_yaw_ = m.yaw;
       }
       ++autopilot_poses_;
@@ -222,12 +233,13 @@ class LinkStage final : public alight::Stage {
     } else if (frame_.id == LocalPositionNed::kDefinition.id) {
       const LocalPositionNed m = LocalPositionNed::unpack(payload);
       const Eigen::Vector3d p(m.x, m.y, m.z);
-      if (p.allFinite()) track_.add_position(ctx.now().ns, p);
+      if (p.allFinite())
+        track_.add_position(stamp(boot_clock_, 1'000'000 * int64_t{m.time_boot_ms}), p);
     } else if (frame_.id == HighresImu::kDefinition.id) {
       const HighresImu m = HighresImu::unpack(payload);
       if (*imu_index_ >= 0 && m.imu != *imu_index_) return;
       landing::ImuSample s;
-      s.header.stamp = ctx.now();
+      s.header.stamp.ns = stamp(imu_clock_, 1000 * static_cast<int64_t>(m.time_usec));
       s.has_accel = (m.fields_updated & HighresImu::kAccel) == HighresImu::kAccel;
       s.has_gyro = (m.fields_updated & HighresImu::kGyro) == HighresImu::kGyro;
       s.accel_b = Eigen::Vector3d(m.acc[0], m.acc[1], m.acc[2]);
@@ -242,6 +254,12 @@ class LinkStage final : public alight::Stage {
       imu_.send(std::move(s));
       ++imu_samples_;
     }
+  }
+
+  /// A sample's time on the graph's clock [ns]: its own (`remote_ns`, the
+  /// autopilot's clock) mapped through `clock`, or its arrival (arrival_ns_).
+  int64_t stamp(ClockMap& clock, int64_t remote_ns) const {
+    return *stamps_ == "autopilot" && remote_ns > 0 ? clock.map(remote_ns, arrival_ns_) : arrival_ns_;
   }
 
   /// `t` (body frame) into the autopilot's local NED frame, where the vehicle
@@ -312,7 +330,7 @@ class LinkStage final : public alight::Stage {
   alight::Input<landing::VisionPose> target_;
   alight::Input<landing::ControlCommand> command_;
   alight::Output<landing::ImuSample> imu_;
-  alight::Param<std::string> bind_, remote_, serial_, target_frame_;
+  alight::Param<std::string> bind_, remote_, serial_, target_frame_, stamps_;
   alight::Param<int> system_, component_, autopilot_, imu_index_, baud_;
   alight::Param<bool> flow_control_;
   alight::Param<double> heartbeat_hz_, climb_max_, descent_max_, yaw_lead_;
@@ -323,6 +341,9 @@ class LinkStage final : public alight::Stage {
   Parser parser_{registry_};
   Frame frame_;
   VehicleTrack track_;
+  // The autopilot's clocks: HIGHRES_IMU's time_usec, and time_boot_ms of the others.
+  ClockMap imu_clock_, boot_clock_;
+  int64_t arrival_ns_ = 0;  // of the frames being handled, on the graph's clock
   std::optional<double> autopilot_yaw_, heading_;  // [rad]
   double last_command_s_ = 0;
   uint8_t autopilot_id_ = 1;

@@ -10,8 +10,15 @@
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <ctime>
 
 namespace mavlink {
+
+int64_t monotonic_ns() {
+  timespec t{};
+  ::clock_gettime(CLOCK_MONOTONIC, &t);
+  return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
+}
 
 std::optional<sockaddr_in> parse_endpoint(std::string_view text) {
   const size_t colon = text.rfind(':');
@@ -46,6 +53,8 @@ bool UdpLink::open(const sockaddr_in& local, const std::optional<sockaddr_in>& r
     error = std::string("socket: ") + std::strerror(errno);
     return false;
   }
+  const int on = 1;  // the kernel stamps each datagram's arrival
+  ::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on);
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
     error = "bind " + to_string(local) + ": " + std::strerror(errno);
     ::close(fd_);
@@ -57,18 +66,36 @@ bool UdpLink::open(const sockaddr_in& local, const std::optional<sockaddr_in>& r
   return true;
 }
 
-long UdpLink::receive(std::span<uint8_t> buffer, std::string& error) {
+long UdpLink::receive(std::span<uint8_t> buffer, std::string& error, int64_t& arrival_ns) {
   sockaddr_in from{};
-  socklen_t length = sizeof from;
-  const ssize_t n = ::recvfrom(fd_, buffer.data(), buffer.size(), 0,
-                               reinterpret_cast<sockaddr*>(&from), &length);
+  iovec io{buffer.data(), buffer.size()};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+  msghdr message{};
+  message.msg_name = &from;
+  message.msg_namelen = sizeof from;
+  message.msg_iov = &io;
+  message.msg_iovlen = 1;
+  message.msg_control = control;
+  message.msg_controllen = sizeof control;
+  const ssize_t n = ::recvmsg(fd_, &message, 0);
   if (n < 0) {
     if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return 0;
     // A previous send's ICMP "port unreachable" comes back here on Linux: not fatal.
     if (errno == ECONNREFUSED) return 0;
-    error = std::string("recvfrom: ") + std::strerror(errno);
+    error = std::string("recvmsg: ") + std::strerror(errno);
     return -1;
   }
+  // The kernel's arrival stamp is on CLOCK_REALTIME: onto CLOCK_MONOTONIC by
+  // the two clocks' difference now.
+  arrival_ns = monotonic_ns();
+  for (cmsghdr* c = CMSG_FIRSTHDR(&message); c; c = CMSG_NXTHDR(&message, c))
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+      timespec stamp{}, real{};
+      std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
+      ::clock_gettime(CLOCK_REALTIME, &real);
+      const int64_t ago = (real.tv_sec - stamp.tv_sec) * 1'000'000'000LL + (real.tv_nsec - stamp.tv_nsec);
+      if (ago >= 0 && ago < 1'000'000'000LL) arrival_ns -= ago;
+    }
   if (!fixed_remote_) remote_ = from;
   return static_cast<long>(n);
 }
@@ -159,7 +186,8 @@ bool SerialLink::open(const std::string& device, int baud, bool flow_control, st
   return true;
 }
 
-long SerialLink::receive(std::span<uint8_t> buffer, std::string& error) {
+long SerialLink::receive(std::span<uint8_t> buffer, std::string& error, int64_t& arrival_ns) {
+  arrival_ns = monotonic_ns();  // (when read: bytes may have waited up to the reader's period)
   const ssize_t n = ::read(fd_, buffer.data(), buffer.size());
   if (n < 0) {
     if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return 0;

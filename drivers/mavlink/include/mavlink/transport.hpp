@@ -18,12 +18,17 @@ namespace mavlink {
 std::optional<sockaddr_in> parse_endpoint(std::string_view text);
 std::string to_string(const sockaddr_in& address);
 
+/// The time on CLOCK_MONOTONIC [ns].
+int64_t monotonic_ns();
+
 /// What the link stage needs of a link. Neither call blocks.
 class Transport {
  public:
   virtual ~Transport() = default;
-  /// Bytes waiting, into `buffer`: how many (0: none), −1 on an error (in `error`).
-  virtual long receive(std::span<uint8_t> buffer, std::string& error) = 0;
+  /// Bytes waiting, into `buffer`: how many (0: none), −1 on an error (in
+  /// `error`); `arrival_ns` gets when they arrived (CLOCK_MONOTONIC): the
+  /// kernel's stamp of a datagram, the time of the read of a serial line's bytes.
+  virtual long receive(std::span<uint8_t> buffer, std::string& error, int64_t& arrival_ns) = 0;
   /// Sends `bytes` whole; false when it cannot now (no peer yet, a full
   /// line) or on an error (then in `error`).
   virtual bool send(std::span<const uint8_t> bytes, std::string& error) = 0;
@@ -41,7 +46,7 @@ class UdpLink final : public Transport {
             std::string& error);
   /// One datagram, if one is waiting (its sender becomes the remote where
   /// none was given).
-  long receive(std::span<uint8_t> buffer, std::string& error) override;
+  long receive(std::span<uint8_t> buffer, std::string& error, int64_t& arrival_ns) override;
   /// One datagram to the remote; false when there is none yet.
   bool send(std::span<const uint8_t> bytes, std::string& error) override;
   bool has_remote() const { return remote_.has_value(); }
@@ -65,7 +70,7 @@ class SerialLink final : public Transport {
 
   /// Opens `device` at `baud` (one of the standard rates, 9600 … 4000000).
   bool open(const std::string& device, int baud, bool flow_control, std::string& error);
-  long receive(std::span<uint8_t> buffer, std::string& error) override;
+  long receive(std::span<uint8_t> buffer, std::string& error, int64_t& arrival_ns) override;
   /// Writes the frame whole, or nothing when the line's output buffer lacks room.
   bool send(std::span<const uint8_t> bytes, std::string& error) override;
 
