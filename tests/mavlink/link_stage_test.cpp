@@ -187,7 +187,7 @@ struct StandInAutopilot {
     EXPECT_EQ(counts["crc_errors"], 0);
     EXPECT_EQ(counts["lost"], 0);
     EXPECT_GE(counts["imu"].get<int>(), sent / 2);
-    EXPECT_EQ(counts["imu_rejected"], 1);  // the NaN gyro
+    EXPECT_EQ(counts["rejected"], 1);  // the NaN gyro
     EXPECT_GE(counts["autopilot_heartbeats"].get<int>(), 1);
     EXPECT_GE(counts["bad_poses"].get<int>(), 2);  // every fourth pose has a NaN
     EXPECT_EQ(counts["targets_sent"].get<size_t>(), targets.size());

@@ -8,7 +8,6 @@
 #include <mavlink/vehicle_track.hpp>
 
 #include <landing/frames.hpp>
-
 #include <landing/messages.hpp>
 
 #include <alight/alight.hpp>
@@ -199,12 +198,12 @@ class LinkStage final : public alight::Stage {
     char json[1024];
     std::snprintf(json, sizeof json,
                   R"({"frames":%llu,"crc_errors":%llu,"unknown":%llu,"skipped_bytes":%llu,)"
-                  R"("lost":%llu,"imu":%llu,"imu_rejected":%llu,"autopilot_heartbeats":%llu,)"
+                  R"("lost":%llu,"imu":%llu,"rejected":%llu,"autopilot_heartbeats":%llu,)"
                   R"("targets_sent":%llu,"targets_unsent":%llu,"bad_poses":%llu,"heartbeats_sent":%llu,)"
                   R"("send_errors":%llu,"targets_unlocated":%llu,"autopilot_poses":%llu,)"
                   R"("commands_sent":%llu,"commands_unsent":%llu})",
                   ull(c.frames), ull(c.crc_errors), ull(c.unknown), ull(c.skipped_bytes),
-                  ull(c.lost), ull(imu_samples_), ull(imu_rejected_), ull(autopilot_heartbeats_),
+                  ull(c.lost), ull(imu_samples_), ull(rejected_), ull(autopilot_heartbeats_),
                   ull(targets_), ull(targets_unsent_), ull(bad_poses_), ull(heartbeats_),
                   ull(send_errors_), ull(targets_unlocated_), ull(autopilot_poses_),
                   ull(commands_), ull(commands_unsent_));
@@ -224,17 +223,16 @@ class LinkStage final : public alight::Stage {
     } else if (frame_.id == Attitude::kDefinition.id) {
       const Attitude m = Attitude::unpack(payload);
       const Eigen::Quaterniond q = landing::q_from_euler({m.roll, m.pitch, m.yaw});
-      if (q.coeffs().allFinite()) {
-        track_.add_attitude(stamp(boot_clock_, 1'000'000 * int64_t{m.time_boot_ms}), q);
-        autopilot_yaw_ = m.yaw;
-      }
+      if (!q.coeffs().allFinite()) return reject(ctx, "ATTITUDE");
+      track_.add_attitude(stamp(boot_clock_, 1'000'000 * int64_t{m.time_boot_ms}), q);
+      autopilot_yaw_ = m.yaw;
       ++autopilot_poses_;
       autopilot_id_ = frame_.system;
     } else if (frame_.id == LocalPositionNed::kDefinition.id) {
       const LocalPositionNed m = LocalPositionNed::unpack(payload);
       const Eigen::Vector3d p(m.x, m.y, m.z);
-      if (p.allFinite())
-        track_.add_position(stamp(boot_clock_, 1'000'000 * int64_t{m.time_boot_ms}), p);
+      if (!p.allFinite()) return reject(ctx, "LOCAL_POSITION_NED");
+      track_.add_position(stamp(boot_clock_, 1'000'000 * int64_t{m.time_boot_ms}), p);
     } else if (frame_.id == HighresImu::kDefinition.id) {
       const HighresImu m = HighresImu::unpack(payload);
       if (*imu_index_ >= 0 && m.imu != *imu_index_) return;
@@ -246,14 +244,18 @@ class LinkStage final : public alight::Stage {
       s.gyro_b = Eigen::Vector3d(m.gyro[0], m.gyro[1], m.gyro[2]);
       // A sample with a non-finite value it claims is not passed on.
       if ((!s.has_accel && !s.has_gyro) || (s.has_accel && !s.accel_b.allFinite()) ||
-          (s.has_gyro && !s.gyro_b.allFinite())) {
-        if (imu_rejected_++ == 0)
-          ctx.warn("HIGHRES_IMU without a finite accelerometer or gyro reading: not used");
-        return;
-      }
+          (s.has_gyro && !s.gyro_b.allFinite()))
+        return reject(ctx, "HIGHRES_IMU");
       imu_.send(std::move(s));
       ++imu_samples_;
     }
+  }
+
+  /// An autopilot message with a value that is not finite: counted, not used,
+  /// told once.
+  void reject(alight::Context& ctx, const char* message) {
+    if (rejected_++ == 0)
+      ctx.warn(std::string(message) + " with a value that is not finite: not used (told once)");
   }
 
   /// A sample's time on the graph's clock [ns]: its own (`remote_ns`, the
@@ -350,7 +352,7 @@ class LinkStage final : public alight::Stage {
   std::array<uint8_t, 65536> datagram_{};
   uint8_t seq_ = 0;
   alight::Time last_heartbeat_{};
-  uint64_t heartbeats_ = 0, imu_samples_ = 0, imu_rejected_ = 0, autopilot_heartbeats_ = 0,
+  uint64_t heartbeats_ = 0, imu_samples_ = 0, rejected_ = 0, autopilot_heartbeats_ = 0,
            targets_ = 0, targets_unsent_ = 0, bad_poses_ = 0, send_errors_ = 0,
            targets_unlocated_ = 0, autopilot_poses_ = 0, commands_ = 0, commands_unsent_ = 0;
 };
