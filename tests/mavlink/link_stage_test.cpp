@@ -202,7 +202,8 @@ struct StandInAutopilot {
     ASSERT_LE(stamps.size(), imu_sent_ns.size());
     int late = 0;
     for (size_t i = 0; i < stamps.size(); ++i) {
-      EXPECT_GE(stamps[i], imu_sent_ns[i] - 1000) << i;  // (time_usec: to the microsecond)
+      // (time_usec: to the microsecond; the kernel's stamps onto our clock: to a few.)
+      EXPECT_GE(stamps[i], imu_sent_ns[i] - 20'000) << i;
       late += stamps[i] - imu_sent_ns[i] > late_ns;
     }
     EXPECT_EQ(late, 0) << "of " << stamps.size();

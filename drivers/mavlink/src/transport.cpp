@@ -9,6 +9,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <climits>
 #include <cstring>
 #include <ctime>
 
@@ -86,15 +87,26 @@ long UdpLink::receive(std::span<uint8_t> buffer, std::string& error, int64_t& ar
     return -1;
   }
   // The kernel's arrival stamp is on CLOCK_REALTIME: onto CLOCK_MONOTONIC by
-  // the two clocks' difference now.
+  // the two clocks' difference now, read between two monotonic readings (the
+  // closest pair of three tries: a preemption between them would skew it).
   arrival_ns = monotonic_ns();
   for (cmsghdr* c = CMSG_FIRSTHDR(&message); c; c = CMSG_NXTHDR(&message, c))
     if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
-      timespec stamp{}, real{};
+      timespec stamp{};
       std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
-      ::clock_gettime(CLOCK_REALTIME, &real);
-      const int64_t ago = (real.tv_sec - stamp.tv_sec) * 1'000'000'000LL + (real.tv_nsec - stamp.tv_nsec);
-      if (ago >= 0 && ago < 1'000'000'000LL) arrival_ns -= ago;
+      int64_t gap = INT64_MAX, mono_minus_real = 0;
+      for (int i = 0; i < 3; ++i) {
+        timespec real{};
+        const int64_t before = monotonic_ns();
+        ::clock_gettime(CLOCK_REALTIME, &real);
+        const int64_t after = monotonic_ns();
+        if (after - before < gap) {
+          gap = after - before;
+          mono_minus_real = before + gap / 2 - (real.tv_sec * 1'000'000'000LL + real.tv_nsec);
+        }
+      }
+      const int64_t stamped = stamp.tv_sec * 1'000'000'000LL + stamp.tv_nsec + mono_minus_real;
+      if (stamped <= arrival_ns && stamped > arrival_ns - 1'000'000'000LL) arrival_ns = stamped;
     }
   if (!fixed_remote_) remote_ = from;
   return static_cast<long>(n);
