@@ -8,4 +8,5 @@ set_target_properties(mavlink_link PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(mavlink_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mavlink_link PUBLIC Eigen3::Eigen)
 
-alight_add_plugin(mavlink SOURCES src/link_stage.cpp LIBS mavlink_link landing_common)
+alight_add_plugin(mavlink SOURCES src/link_stage.cpp src/inspect_command.cpp
+                  LIBS mavlink_link landing_common CLI11::CLI11)

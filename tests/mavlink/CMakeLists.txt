@@ -8,5 +8,5 @@ target_compile_definitions(mavlink_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS}
                            MAVLINK_TEST_PLUGIN_DIR="${MAVLINK_TEST_PLUGIN_DIR}")
 target_link_libraries(mavlink_tests PRIVATE mavlink_link landing_common alight_framework
                       nlohmann_json::nlohmann_json GTest::gtest_main)
-add_dependencies(mavlink_tests alight_plugin_mavlink alight_plugin_mavtest)
+add_dependencies(mavlink_tests alight alight_plugin_mavlink alight_plugin_mavtest)
 gtest_discover_tests(mavlink_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mavlink TIMEOUT 120)

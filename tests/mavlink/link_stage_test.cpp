@@ -414,5 +414,51 @@ TEST(MavlinkLink, BadAddressesAreClearErrors) {
       << err;
 }
 
+TEST(MavlinkCommand, TellsWhatArrives) {
+  // `alight mavlink` listening while a stand-in autopilot sends HIGHRES_IMU at
+  // about 200 Hz with a HEARTBEAT every 50th, and one frame corrupted.
+  const uint16_t port = free_port();
+  const std::string command = std::string(ALIGHT_BIN) + " mavlink --bind 127.0.0.1:" +
+                              std::to_string(port) + " --seconds 1.5 --json";
+  FILE* out = popen(command.c_str(), "r");
+  ASSERT_TRUE(out);
+  std::string error;
+  UdpLink sender;
+  ASSERT_TRUE(sender.open(*parse_endpoint("127.0.0.1:0"),
+                          parse_endpoint("127.0.0.1:" + std::to_string(port)), error));
+  StandInAutopilot standin;
+  const auto begin = std::chrono::steady_clock::now(), until = begin + std::chrono::milliseconds(1200);
+  while (std::chrono::steady_clock::now() < until) {
+    std::vector<uint8_t> bytes = standin.next_bytes();
+    if (standin.sent == 100) bytes[20] ^= 1;
+    sender.send(bytes, error);
+    usleep(5000);
+  }
+  const double sent_hz = (standin.sent - 1) /
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  std::string text;
+  char chunk[4096];
+  for (size_t n; (n = fread(chunk, 1, sizeof chunk, out)) > 0;) text.append(chunk, n);
+  ASSERT_EQ(pclose(out), 0) << text;
+  const nlohmann::json report = nlohmann::json::parse(text);
+  EXPECT_EQ(report["crc_errors"], 1) << text;
+  bool imu = false, heartbeat = false;
+  for (const auto& m : report["messages"]) {
+    if (m["id"] == 105) {
+      imu = true;
+      EXPECT_EQ(m["name"], "HIGHRES_IMU");
+      EXPECT_EQ(m["system"], 1);
+      EXPECT_EQ(m["component"], 1);
+      // (The first few may come before it listens.)
+      EXPECT_GE(m["count"].get<int>(), std::max(50, standin.sent - 40));
+      EXPECT_LE(m["count"].get<int>(), standin.sent - 1);  // one corrupted
+      EXPECT_NEAR(m["rate_hz"].get<double>(), sent_hz, 0.1 * sent_hz);
+    }
+    if (m["id"] == 0) heartbeat = m["component"] == 2;
+  }
+  EXPECT_TRUE(imu) << text;
+  EXPECT_TRUE(heartbeat) << text;
+}
+
 }  // namespace
 }  // namespace mavlink

@@ -1,0 +1,144 @@
+// `alight mavlink`: listen on a MAVLink link and say what arrives — the check
+// of an autopilot's wiring before a graph flies on it.
+
+#include <mavlink/codec.hpp>
+#include <mavlink/messages.hpp>
+#include <mavlink/transport.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+#include <tuple>
+
+namespace mavlink {
+namespace {
+
+constexpr int kExitOk = 0, kExitBadInput = 1, kExitUsage = 2;
+
+struct Seen {
+  uint64_t count = 0;
+  int64_t first_ns = 0, last_ns = 0;
+};
+
+}  // namespace
+
+int inspect_main(int argc, char** argv) {
+  CLI::App app{
+      "Listen on a MAVLink link for a while and tell what arrives: each sender's messages, their "
+      "counts and rates, and the link's errors. Sends nothing."};
+  std::string bind = "127.0.0.1:14540", serial;
+  int baud = 57600;
+  double seconds = 5;
+  bool json = false;
+  app.add_option("--bind", bind, "UDP address to listen on, host:port (default 127.0.0.1:14540)");
+  app.add_option("--serial", serial, "a serial device instead of UDP, e.g. /dev/ttyAMA0");
+  app.add_option("--baud", baud, "the serial line's rate (default 57600)");
+  app.add_option("--seconds", seconds, "how long to listen (default 5)")->check(CLI::PositiveNumber);
+  app.add_flag("--json", json, "one JSON object on stdout instead of a table");
+  app.footer("Exit codes: 0 listened, 1 the link could not be opened, 2 usage.");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+
+  std::string error;
+  std::unique_ptr<Transport> link;
+  if (!serial.empty()) {
+    auto s = std::make_unique<SerialLink>();
+    if (!s->open(serial, baud, false, error)) {
+      std::fprintf(stderr, "alight mavlink: %s\n", error.c_str());
+      return kExitBadInput;
+    }
+    link = std::move(s);
+  } else {
+    const auto local = parse_endpoint(bind);
+    if (!local) {
+      std::fprintf(stderr, "alight mavlink: --bind: not an IPv4 host:port: '%s'\n", bind.c_str());
+      return kExitUsage;
+    }
+    auto u = std::make_unique<UdpLink>();
+    if (!u->open(*local, std::nullopt, error)) {
+      std::fprintf(stderr, "alight mavlink: %s\n", error.c_str());
+      return kExitBadInput;
+    }
+    link = std::move(u);
+  }
+
+  const Registry known = common_messages();
+  Parser parser(known);
+  Frame frame;
+  std::map<std::tuple<int, int, uint32_t>, Seen> seen;  // (system, component, message)
+  std::array<uint8_t, 65536> buffer;
+  const int64_t start = monotonic_ns(), end = start + static_cast<int64_t>(seconds * 1e9);
+  while (monotonic_ns() < end) {
+    int64_t arrival = 0;
+    const long n = link->receive(buffer, error, arrival);
+    if (n < 0) {
+      std::fprintf(stderr, "alight mavlink: %s\n", error.c_str());
+      return kExitBadInput;
+    }
+    if (n == 0) {
+      usleep(1000);
+      continue;
+    }
+    parser.feed(std::span<const uint8_t>(buffer.data(), static_cast<size_t>(n)));
+    while (parser.next(frame)) {
+      Seen& s = seen[{frame.system, frame.component, frame.id}];
+      if (s.count++ == 0) s.first_ns = arrival;
+      s.last_ns = arrival;
+    }
+  }
+
+  const Parser::Counts& c = parser.counts();
+  const auto rate = [](const Seen& s) {
+    return s.count > 1 ? (s.count - 1) / (1e-9 * static_cast<double>(s.last_ns - s.first_ns)) : 0.0;
+  };
+  const auto name = [&](uint32_t id) {
+    const Registry::Known* k = known.find(id);
+    return k ? std::string(k->definition.name) : std::to_string(id);
+  };
+  if (json) {
+    std::printf("{\"seconds\":%g,\"frames\":%llu,\"crc_errors\":%llu,\"unknown\":%llu,"
+                "\"lost\":%llu,\"skipped_bytes\":%llu,\"messages\":[",
+                seconds, static_cast<unsigned long long>(c.frames),
+                static_cast<unsigned long long>(c.crc_errors),
+                static_cast<unsigned long long>(c.unknown), static_cast<unsigned long long>(c.lost),
+                static_cast<unsigned long long>(c.skipped_bytes));
+    bool first = true;
+    for (const auto& [key, s] : seen) {
+      const auto& [system, component, id] = key;
+      std::printf("%s{\"system\":%d,\"component\":%d,\"id\":%u,\"name\":\"%s\",\"count\":%llu,"
+                  "\"rate_hz\":%.3f}",
+                  first ? "" : ",", system, component, id, name(id).c_str(),
+                  static_cast<unsigned long long>(s.count), rate(s));
+      first = false;
+    }
+    std::printf("]}\n");
+    return kExitOk;
+  }
+  std::printf("listened %.1f s on %s: %llu frames, %llu checksum errors, %llu lost (sequence gaps), "
+              "%llu start markers of messages not known here\n",
+              seconds, serial.empty() ? bind.c_str() : serial.c_str(),
+              static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.crc_errors),
+              static_cast<unsigned long long>(c.lost), static_cast<unsigned long long>(c.unknown));
+  if (seen.empty()) {
+    std::printf("nothing this build reads arrived (it reads HEARTBEAT, ATTITUDE, LOCAL_POSITION_NED, "
+                "HIGHRES_IMU, SET_ATTITUDE_TARGET, LANDING_TARGET)\n");
+    return kExitOk;
+  }
+  std::printf("%6s %9s  %-20s %8s %9s\n", "system", "component", "message", "count", "rate/Hz");
+  for (const auto& [key, s] : seen) {
+    const auto& [system, component, id] = key;
+    std::printf("%6d %9d  %-20s %8llu %9.1f\n", system, component, name(id).c_str(),
+                static_cast<unsigned long long>(s.count), rate(s));
+  }
+  return kExitOk;
+}
+
+}  // namespace mavlink
