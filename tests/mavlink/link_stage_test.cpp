@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <fstream>
 #include <cerrno>
 #include <cstring>
 #include <cmath>
@@ -192,7 +193,9 @@ struct StandInAutopilot {
     EXPECT_GE(counts["bad_poses"].get<int>(), 2);  // every fourth pose has a NaN
     EXPECT_EQ(counts["targets_sent"].get<size_t>(), targets.size());
     // Poses from before the first positions cannot be placed.
-    if (pose) EXPECT_LE(counts["targets_unlocated"].get<int>(), 5);
+    if (pose) {
+      EXPECT_LE(counts["targets_unlocated"].get<int>(), 5);
+    }
     const auto& sink = report["sink"];
     EXPECT_EQ(sink["count"], counts["imu"]);
     // Each IMU sample stamped when it was taken (sent, here), on the graph's
@@ -418,10 +421,23 @@ TEST(MavlinkCommand, TellsWhatArrives) {
   // `alight mavlink` listening while a stand-in autopilot sends HIGHRES_IMU at
   // about 200 Hz with a HEARTBEAT every 50th, and one frame corrupted.
   const uint16_t port = free_port();
+  char err_path[] = "/tmp/alight-mavlink-XXXXXX";
+  const int err_fd = mkstemp(err_path);
+  ASSERT_GE(err_fd, 0);
+  close(err_fd);
   const std::string command = std::string(ALIGHT_BIN) + " mavlink --bind 127.0.0.1:" +
-                              std::to_string(port) + " --seconds 1.5 --json";
+                              std::to_string(port) + " --seconds 3 --json 2>" + err_path;
   FILE* out = popen(command.c_str(), "r");
   ASSERT_TRUE(out);
+  // It says on stderr when it listens (a sanitised build takes a while to start).
+  const auto said = [&] {
+    std::ifstream in(err_path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (int i = 0; i < 5000 && said().find("listening on") == std::string::npos; ++i) usleep(1000);
+  ASSERT_NE(said().find("alight mavlink: listening on 127.0.0.1:" + std::to_string(port) + " for 3 s"),
+            std::string::npos)
+      << said();
   std::string error;
   UdpLink sender;
   ASSERT_TRUE(sender.open(*parse_endpoint("127.0.0.1:0"),
@@ -439,7 +455,8 @@ TEST(MavlinkCommand, TellsWhatArrives) {
   std::string text;
   char chunk[4096];
   for (size_t n; (n = fread(chunk, 1, sizeof chunk, out)) > 0;) text.append(chunk, n);
-  ASSERT_EQ(pclose(out), 0) << text;
+  ASSERT_EQ(pclose(out), 0) << text << said();
+  unlink(err_path);
   const nlohmann::json report = nlohmann::json::parse(text);
   EXPECT_EQ(report["crc_errors"], 1) << text;
   bool imu = false, heartbeat = false;
@@ -449,9 +466,7 @@ TEST(MavlinkCommand, TellsWhatArrives) {
       EXPECT_EQ(m["name"], "HIGHRES_IMU");
       EXPECT_EQ(m["system"], 1);
       EXPECT_EQ(m["component"], 1);
-      // (The first few may come before it listens.)
-      EXPECT_GE(m["count"].get<int>(), std::max(50, standin.sent - 40));
-      EXPECT_LE(m["count"].get<int>(), standin.sent - 1);  // one corrupted
+      EXPECT_EQ(m["count"].get<int>(), standin.sent - 1);  // all but the corrupted one
       EXPECT_NEAR(m["rate_hz"].get<double>(), sent_hz, 0.1 * sent_hz);
     }
     if (m["id"] == 0) heartbeat = m["component"] == 2;

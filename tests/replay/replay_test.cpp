@@ -129,9 +129,11 @@ TEST(Replay, BadFoldersAndFilesAreClearErrors) {
   pgm("c.pgm", 16, 8);
   pgm("d.pgm", 8, 8);
   pgm("e.pgm", 16, 8);
+  pgm("frame_123456789012345678901234567890.pgm", 16, 8);  // a frame number too long: its index
   r = run_graph(replay_graph(frames));
   EXPECT_EQ(r.result.exit_code, 0) << r.err;
-  EXPECT_EQ(r.report.at("sink").at("count"), 3);
+  EXPECT_EQ(r.report.at("sink").at("count"), 4);
+  EXPECT_EQ(frame_numbers(r.report.at("sink")), (std::vector<uint64_t>{0, 1, 2, 3}));
   EXPECT_EQ(stage_report(r.report, "camera").at("errors"), 2);
   EXPECT_NE(r.err.find(frames + "/b.png: not a readable image"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(frames + "/d.pgm: 8x8, the frames before it 16x8"), std::string::npos)

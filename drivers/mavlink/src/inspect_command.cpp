@@ -70,6 +70,8 @@ int inspect_main(int argc, char** argv) {
     link = std::move(u);
   }
 
+  std::fprintf(stderr, "alight mavlink: listening on %s for %g s\n",
+               serial.empty() ? bind.c_str() : serial.c_str(), seconds);
   const Registry known = common_messages();
   Parser parser(known);
   Frame frame;

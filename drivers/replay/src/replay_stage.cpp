@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <filesystem>
 #include <string>
 #include <system_error>
@@ -29,9 +30,9 @@ bool is_image(const fs::path& p) {
 /// The frame number in a name of vision.frame_writer's form (frame_000123_t…), else −1.
 long long frame_number(const std::string& name) {
   if (name.rfind("frame_", 0) != 0) return -1;
-  size_t end = 6;
-  while (end < name.size() && std::isdigit(static_cast<unsigned char>(name[end]))) ++end;
-  return end > 6 ? std::stoll(name.substr(6, end - 6)) : -1;
+  long long number = -1;
+  const auto [end, ec] = std::from_chars(name.data() + 6, name.data() + name.size(), number);
+  return ec == std::errc() && number >= 0 ? number : -1;  // (too many digits: none)
 }
 
 }  // namespace
