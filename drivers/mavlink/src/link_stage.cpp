@@ -138,10 +138,9 @@ class LinkStage final : public alight::Stage {
 
   alight::Status process(alight::Context& ctx) override {
     std::string error;
-    // Everything waiting (a bounded number of reads a run, so that a flood
-    // cannot hold the stage).
-    // Each read's frames handled with its arrival time: on the graph's clock
-    // the kernel's stamp with the real-time clock, the run's time with sim.
+    // Everything waiting, a bounded number of reads a run (so that a flood
+    // cannot hold the stage), each read's frames with its arrival time: the
+    // kernel's stamp with the real-time clock, the run's time with sim.
     const bool realtime = ctx.clock() == alight::ClockKind::kRealtime;
     for (int i = 0; i < kMaxReads; ++i) {
       int64_t arrival = 0;
