@@ -3,7 +3,8 @@
 # types; tested directly), and the stage mavlink.link over it.
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-add_library(mavlink_link STATIC src/clock_map.cpp src/codec.cpp src/transport.cpp src/vehicle_track.cpp)
+add_library(mavlink_link STATIC src/clock_map.cpp src/codec.cpp src/signing.cpp src/transport.cpp
+            src/vehicle_track.cpp)
 set_target_properties(mavlink_link PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(mavlink_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mavlink_link PUBLIC Eigen3::Eigen)

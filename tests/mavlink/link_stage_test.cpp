@@ -4,6 +4,7 @@
 
 #include <mavlink/codec.hpp>
 #include <mavlink/messages.hpp>
+#include <mavlink/signing.hpp>
 #include <mavlink/transport.hpp>
 
 #include <landing/frames.hpp>
@@ -406,6 +407,23 @@ TEST(MavlinkLink, BadAddressesAreClearErrors) {
   EXPECT_NE(err.find("start failed: serial: /dev/null: 100000 is not a standard baud rate"),
             std::string::npos)
       << err;
+  // Signing keys: no such file, not a key.
+  err = start_error(graph_xml(port, "", "<param name=\"signing_key_file\" value=\"/nonexistent/key\"/>", ""));
+  EXPECT_NE(err.find("start failed: signing_key_file '/nonexistent/key': cannot read it"),
+            std::string::npos)
+      << err;
+  char key_path[] = "/tmp/alight-key-XXXXXX";
+  const int fd = mkstemp(key_path);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(write(fd, "12345", 5), 5);
+  close(fd);
+  err = start_error(graph_xml(
+      port, "", std::string("<param name=\"signing_key_file\" value=\"") + key_path + "\"/>", ""));
+  unlink(key_path);
+  EXPECT_NE(err.find(std::string("signing_key_file '") + key_path +
+                     "': not a key (64 hexadecimal digits)"),
+            std::string::npos)
+      << err;
   // A port already taken.
   UdpLink taken;
   std::string error;
@@ -415,6 +433,90 @@ TEST(MavlinkLink, BadAddressesAreClearErrors) {
                      std::to_string(taken.local_port()) + ": Address already in use"),
             std::string::npos)
       << err;
+}
+
+TEST(MavlinkLink, SignedLink) {
+  // A signing key shared by the stage and the stand-in autopilot: the stage
+  // reads only frames signed with it (each once), and signs its own.
+  char key_path[] = "/tmp/alight-key-XXXXXX";
+  const int fd = mkstemp(key_path);
+  ASSERT_GE(fd, 0);
+  const std::string key_hex(64, 'c');
+  ASSERT_EQ(write(fd, key_hex.data(), key_hex.size()), 64);
+  close(fd);
+  const SigningKey key = *parse_signing_key(key_hex);
+
+  std::string error;
+  UdpLink autopilot;
+  ASSERT_TRUE(autopilot.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
+  const uint16_t stage_port = free_port();
+  std::string problems;
+  auto graph = load(graph_xml(stage_port, "127.0.0.1:" + std::to_string(autopilot.local_port()),
+                              std::string("<param name=\"signing_key_file\" value=\"") + key_path +
+                                  "\"/>",
+                              ""),
+                    problems);
+  ASSERT_TRUE(graph) << problems;
+  alight::RunResult result;
+  std::thread flying([&] { result = run(*graph, 1.0); });
+
+  Registry known = common_messages();
+  Parser parser(known);
+  Verifier verifier(key);
+  int heard = 0, verified = 0;
+  const auto read_replies = [&] {
+    std::array<uint8_t, 2048> in;
+    int64_t arrival = 0;
+    for (long got; (got = autopilot.receive(in, error, arrival)) > 0;) {
+      parser.feed(std::span<const uint8_t>(in.data(), static_cast<size_t>(got)));
+      Frame f;
+      while (parser.next(f)) {
+        ++heard;
+        verified += f.signed_frame && verifier.check(f, 0) == Verifier::Verdict::kGood;
+      }
+    }
+  };
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(900);
+  while (heard == 0 && std::chrono::steady_clock::now() < until) {
+    read_replies();
+    usleep(1000);
+  }
+  UdpLink sender;
+  ASSERT_TRUE(sender.open(*parse_endpoint("127.0.0.1:0"),
+                          parse_endpoint("127.0.0.1:" + std::to_string(stage_port)), error));
+  Signer ours(key, 0), forger(*parse_signing_key(std::string(64, 'd')), 0);
+  const auto send = [&](Signer* signer, int i) {
+    HighresImu m;
+    m.acc = {0, 0, -9.8f};
+    m.fields_updated = HighresImu::kAccel;
+    std::array<uint8_t, kMaxFrame> bytes;
+    size_t n = encode(m, static_cast<uint8_t>(i), 1, 1, bytes);
+    const int64_t unix_ns = 1'800'000'000'000'000'000 + i * 1'000'000LL;
+    if (signer) n = signer->sign(bytes, n, HighresImu::kDefinition, unix_ns);
+    std::vector<uint8_t> datagram(bytes.begin(), bytes.begin() + static_cast<ptrdiff_t>(n));
+    sender.send(datagram, error);
+    usleep(3000);
+    return datagram;
+  };
+  std::vector<uint8_t> replay;
+  for (int i = 0; i < 50; ++i) {
+    const std::vector<uint8_t> sent = send(&ours, i);
+    if (i == 20) replay = sent;
+  }
+  for (int i = 50; i < 60; ++i) send(nullptr, i);
+  for (int i = 60; i < 65; ++i) send(&forger, i);
+  sender.send(replay, error);
+  flying.join();
+  read_replies();
+  unlink(key_path);
+  ASSERT_EQ(result.exit_code, alight::kExitOk) << result.stop_reason;
+  const nlohmann::json counts = nlohmann::json::parse(result.report_json)["autopilot"];
+  EXPECT_EQ(counts["imu"], 50) << counts.dump();
+  EXPECT_EQ(counts["unsigned_dropped"], 10);
+  EXPECT_EQ(counts["bad_signatures"], 5);
+  EXPECT_EQ(counts["replayed"], 1);
+  EXPECT_GE(heard, 1);
+  EXPECT_EQ(verified, heard);  // every frame it sent signed with the key
 }
 
 TEST(MavlinkCommand, TellsWhatArrives) {

@@ -104,6 +104,11 @@ bool Parser::next(Frame& frame) {
     frame.signed_frame = is_signed;
     frame.payload.assign(d->length, 0);  // truncated zeros restored
     std::copy_n(p + header, n, frame.payload.begin());
+    frame.wire.clear();
+    if (is_signed) {
+      frame.wire.assign(p, p + header + n + kChecksum);
+      std::copy_n(p + header + n + kChecksum, kSignature, frame.signature.begin());
+    }
     start_ += total;
     ++counts_.frames;
     note_sequence(frame);

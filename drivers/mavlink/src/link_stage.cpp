@@ -4,6 +4,7 @@
 #include <mavlink/clock_map.hpp>
 #include <mavlink/codec.hpp>
 #include <mavlink/messages.hpp>
+#include <mavlink/signing.hpp>
 #include <mavlink/transport.hpp>
 #include <mavlink/vehicle_track.hpp>
 
@@ -16,6 +17,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -107,6 +110,11 @@ class LinkStage final : public alight::Stage {
                   .one_of({"autopilot", "arrival"})
                   .doc("the autopilot's samples stamped with its own times mapped to the graph's clock "
                        "(by the least delayed message), or with their arrival");
+    signing_key_file_ = spec.param<std::string>("signing_key_file", "").doc(
+        "a file with the link's 32-byte secret key in hex: every frame sent is signed, every "
+        "frame received must be; empty: no signing");
+    accept_unsigned_ = spec.param<bool>("accept_unsigned", false)
+                           .doc("with a signing key, read unsigned frames too");
     heartbeat_hz_ = spec.param<double>("heartbeat_hz", 1.0)
                         .range(0, 50)
                         .unit("Hz")
@@ -115,6 +123,18 @@ class LinkStage final : public alight::Stage {
 
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
+    if (!signing_key_file_->empty()) {
+      const std::string path = ctx.resolve_path(*signing_key_file_);
+      std::ifstream in(path);
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      if (!in && text.empty()) return alight::Status::error("signing_key_file '" + path + "': cannot read it");
+      const std::optional<SigningKey> key = parse_signing_key(text);
+      if (!key)
+        return alight::Status::error("signing_key_file '" + path +
+                                     "': not a key (64 hexadecimal digits)");
+      signer_.emplace(*key, 0);
+      verifier_.emplace(*key);
+    }
     std::string error;
     if (!serial_->empty()) {
       auto serial = std::make_unique<SerialLink>();
@@ -194,28 +214,47 @@ class LinkStage final : public alight::Stage {
 
   void report(alight::Report& r) const override {
     const Parser::Counts& c = parser_.counts();
-    char json[1024];
+    char json[1280];
     std::snprintf(json, sizeof json,
                   R"({"frames":%llu,"crc_errors":%llu,"unknown":%llu,"skipped_bytes":%llu,)"
                   R"("lost":%llu,"imu":%llu,"rejected":%llu,"autopilot_heartbeats":%llu,)"
                   R"("targets_sent":%llu,"targets_unsent":%llu,"bad_poses":%llu,"heartbeats_sent":%llu,)"
                   R"("send_errors":%llu,"targets_unlocated":%llu,"autopilot_poses":%llu,)"
-                  R"("commands_sent":%llu,"commands_unsent":%llu})",
+                  R"("commands_sent":%llu,"commands_unsent":%llu,"unsigned_dropped":%llu,)"
+                  R"("bad_signatures":%llu,"replayed":%llu})",
                   ull(c.frames), ull(c.crc_errors), ull(c.unknown), ull(c.skipped_bytes),
                   ull(c.lost), ull(imu_samples_), ull(rejected_), ull(autopilot_heartbeats_),
                   ull(targets_), ull(targets_unsent_), ull(bad_poses_), ull(heartbeats_),
                   ull(send_errors_), ull(targets_unlocated_), ull(autopilot_poses_),
-                  ull(commands_), ull(commands_unsent_));
+                  ull(commands_), ull(commands_unsent_), ull(unsigned_dropped_),
+                  ull(bad_signatures_), ull(replayed_));
     r.add_json(name_, json);
   }
 
  private:
   static constexpr int kMaxReads = 64;
   static unsigned long long ull(uint64_t v) { return static_cast<unsigned long long>(v); }
+  /// Signatures are stamped with the time of day (CLOCK_REALTIME), whatever the graph's clock.
+  static int64_t realtime_ns() {
+    timespec t{};
+    clock_gettime(CLOCK_REALTIME, &t);
+    return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
+  }
 
   void handle(alight::Context& ctx) {
     if (*autopilot_ != 0 && frame_.system != *autopilot_) return;
     if (frame_.system == *system_ && frame_.component == *component_) return;  // our own echo
+    if (verifier_) {
+      if (!frame_.signed_frame) {
+        if (!*accept_unsigned_) return void(++unsigned_dropped_);
+      } else {
+        switch (verifier_->check(frame_, realtime_ns())) {
+          case Verifier::Verdict::kGood: break;
+          case Verifier::Verdict::kBadSignature: return void(++bad_signatures_);
+          case Verifier::Verdict::kReplayed: return void(++replayed_);
+        }
+      }
+    }
     const std::span<const uint8_t> payload(frame_.payload);
     if (frame_.id == Heartbeat::kDefinition.id) {
       if (Heartbeat::unpack(payload).autopilot != kAutopilotInvalid) ++autopilot_heartbeats_;
@@ -317,8 +356,9 @@ class LinkStage final : public alight::Stage {
   template <typename Message>
   bool send(alight::Context& ctx, const Message& m) {
     std::array<uint8_t, kMaxFrame> bytes;
-    const size_t n = encode(m, seq_, static_cast<uint8_t>(*system_),
-                            static_cast<uint8_t>(*component_), bytes);
+    size_t n = encode(m, seq_, static_cast<uint8_t>(*system_), static_cast<uint8_t>(*component_),
+                      bytes);
+    if (signer_) n = signer_->sign(bytes, n, Message::kDefinition, realtime_ns());
     std::string error;
     if (!link_->send(std::span<const uint8_t>(bytes.data(), n), error)) {
       if (!error.empty() && send_errors_++ == 0) ctx.warn(error);
@@ -331,9 +371,9 @@ class LinkStage final : public alight::Stage {
   alight::Input<landing::VisionPose> target_;
   alight::Input<landing::ControlCommand> command_;
   alight::Output<landing::ImuSample> imu_;
-  alight::Param<std::string> bind_, remote_, serial_, target_frame_, stamps_;
+  alight::Param<std::string> bind_, remote_, serial_, target_frame_, stamps_, signing_key_file_;
   alight::Param<int> system_, component_, autopilot_, imu_index_, baud_;
-  alight::Param<bool> flow_control_;
+  alight::Param<bool> flow_control_, accept_unsigned_;
   alight::Param<double> heartbeat_hz_, climb_max_, descent_max_, yaw_lead_;
 
   std::string name_;
@@ -342,6 +382,8 @@ class LinkStage final : public alight::Stage {
   Parser parser_{registry_};
   Frame frame_;
   VehicleTrack track_;
+  std::optional<Signer> signer_;
+  std::optional<Verifier> verifier_;
   // The autopilot's clocks: HIGHRES_IMU's time_usec, and time_boot_ms of the others.
   ClockMap imu_clock_, boot_clock_;
   int64_t arrival_ns_ = 0;  // of the frames being handled, on the graph's clock
@@ -353,7 +395,8 @@ class LinkStage final : public alight::Stage {
   alight::Time last_heartbeat_{};
   uint64_t heartbeats_ = 0, imu_samples_ = 0, rejected_ = 0, autopilot_heartbeats_ = 0,
            targets_ = 0, targets_unsent_ = 0, bad_poses_ = 0, send_errors_ = 0,
-           targets_unlocated_ = 0, autopilot_poses_ = 0, commands_ = 0, commands_unsent_ = 0;
+           targets_unlocated_ = 0, autopilot_poses_ = 0, commands_ = 0, commands_unsent_ = 0,
+           unsigned_dropped_ = 0, bad_signatures_ = 0, replayed_ = 0;
 };
 
 }  // namespace mavlink

@@ -79,8 +79,12 @@ struct Frame {
   uint8_t seq = 0;
   uint8_t system = 0, component = 0;
   uint32_t id = 0;
-  bool signed_frame = false;  ///< carried a signature (not checked)
+  bool signed_frame = false;  ///< carried a signature (checked by a Verifier, signing.hpp)
   std::vector<uint8_t> payload;
+  /// Of a signed frame: its bytes as sent (header, payload, checksum) and its
+  /// 13 signature bytes (link id, timestamp, signature).
+  std::vector<uint8_t> wire;
+  std::array<uint8_t, 13> signature{};
 };
 
 /// Little-endian field writer and reader over a payload (the byte order of
