@@ -31,13 +31,15 @@ int inspect_main(int argc, char** argv) {
   CLI::App app{
       "Listen on a MAVLink link for a while and tell what arrives: each sender's messages, their "
       "counts and rates, and the link's errors. Sends nothing."};
-  std::string bind = "127.0.0.1:14540", serial;
-  int baud = 57600;
+  LinkOptions options;
   double seconds = 5;
   bool json = false;
-  app.add_option("--bind", bind, "UDP address to listen on, host:port (default 127.0.0.1:14540)");
-  app.add_option("--serial", serial, "a serial device instead of UDP, e.g. /dev/ttyAMA0");
-  app.add_option("--baud", baud, "the serial line's rate (default 57600)");
+  app.add_option("--bind", options.bind, "UDP address to listen on, host:port (default 127.0.0.1:14540)")
+      ->check([](const std::string& text) {
+        return parse_endpoint(text) ? std::string() : "not an IPv4 host:port: '" + text + "'";
+      });
+  app.add_option("--serial", options.serial, "a serial device instead of UDP, e.g. /dev/ttyAMA0");
+  app.add_option("--baud", options.baud, "the serial line's rate (default 57600)");
   app.add_option("--seconds", seconds, "how long to listen (default 5)")->check(CLI::PositiveNumber);
   app.add_flag("--json", json, "one JSON object on stdout instead of a table");
   app.footer("Exit codes: 0 listened, 1 the link could not be opened, 2 usage.");
@@ -48,30 +50,13 @@ int inspect_main(int argc, char** argv) {
   }
 
   std::string error;
-  std::unique_ptr<Transport> link;
-  if (!serial.empty()) {
-    auto s = std::make_unique<SerialLink>();
-    if (!s->open(serial, baud, false, error)) {
-      std::fprintf(stderr, "alight mavlink: %s\n", error.c_str());
-      return kExitBadInput;
-    }
-    link = std::move(s);
-  } else {
-    const auto local = parse_endpoint(bind);
-    if (!local) {
-      std::fprintf(stderr, "alight mavlink: --bind: not an IPv4 host:port: '%s'\n", bind.c_str());
-      return kExitUsage;
-    }
-    auto u = std::make_unique<UdpLink>();
-    if (!u->open(*local, std::nullopt, error)) {
-      std::fprintf(stderr, "alight mavlink: %s\n", error.c_str());
-      return kExitBadInput;
-    }
-    link = std::move(u);
+  const std::unique_ptr<Transport> link = open_link(options, error);
+  if (!link) {
+    std::fprintf(stderr, "alight mavlink: %s\n", error.c_str());
+    return kExitBadInput;
   }
-
-  std::fprintf(stderr, "alight mavlink: listening on %s for %g s\n",
-               serial.empty() ? bind.c_str() : serial.c_str(), seconds);
+  const std::string where = options.serial.empty() ? options.bind : options.serial;
+  std::fprintf(stderr, "alight mavlink: listening on %s for %g s\n", where.c_str(), seconds);
   const Registry known = common_messages();
   Parser parser(known);
   Frame frame;
@@ -126,7 +111,7 @@ int inspect_main(int argc, char** argv) {
   }
   std::printf("listened %.1f s on %s: %llu frames, %llu checksum errors, %llu lost (sequence gaps), "
               "%llu start markers of messages not known here\n",
-              seconds, serial.empty() ? bind.c_str() : serial.c_str(),
+              seconds, where.c_str(),
               static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.crc_errors),
               static_cast<unsigned long long>(c.lost), static_cast<unsigned long long>(c.unknown));
   if (seen.empty()) {

@@ -17,7 +17,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -135,24 +134,17 @@ class LinkStage final : public alight::Stage {
       signer_.emplace(*key, 0);
       verifier_.emplace(*key);
     }
+    local_ned_ = *target_frame_ == "local_ned";
+    autopilot_stamps_ = *stamps_ == "autopilot";
+    LinkOptions link;
+    if (!serial_->empty()) link.serial = ctx.resolve_path(*serial_);
+    link.baud = *baud_;
+    link.flow_control = *flow_control_;
+    link.bind = *bind_;
+    link.remote = *remote_;
     std::string error;
-    if (!serial_->empty()) {
-      auto serial = std::make_unique<SerialLink>();
-      if (!serial->open(ctx.resolve_path(*serial_), *baud_, *flow_control_, error))
-        return alight::Status::error("serial: " + error);
-      link_ = std::move(serial);
-      return alight::Status::ok();
-    }
-    const auto local = parse_endpoint(*bind_);
-    if (!local) return alight::Status::error("bind: not an IPv4 host:port: '" + *bind_ + "'");
-    std::optional<sockaddr_in> remote;
-    if (!remote_->empty()) {
-      remote = parse_endpoint(*remote_);
-      if (!remote) return alight::Status::error("remote: not an IPv4 host:port: '" + *remote_ + "'");
-    }
-    auto udp = std::make_unique<UdpLink>();
-    if (!udp->open(*local, remote, error)) return alight::Status::error(error);
-    link_ = std::move(udp);
+    link_ = open_link(link, error);
+    if (!link_) return alight::Status::error(error);
     return alight::Status::ok();
   }
 
@@ -168,8 +160,8 @@ class LinkStage final : public alight::Stage {
       if (n < 0) return alight::Status::error(error);
       if (n == 0) break;
       parser_.feed(std::span<const uint8_t>(datagram_.data(), static_cast<size_t>(n)));
-      arrival_ns_ = realtime ? std::min(arrival, ctx.now().ns) : ctx.now().ns;
-      while (parser_.next(frame_)) handle(ctx);
+      arrival = realtime ? std::min(arrival, ctx.now().ns) : ctx.now().ns;
+      while (parser_.next(frame_)) handle(ctx, arrival);
     }
 
     const alight::Time now = ctx.now();
@@ -200,7 +192,7 @@ class LinkStage final : public alight::Stage {
           ++bad_poses_;
           continue;
         }
-        if (*target_frame_ == "local_ned" && !to_local_ned(*t, pose->header.stamp)) {
+        if (local_ned_ && !to_local_ned(*t, pose->header.stamp)) {
           ++targets_unlocated_;
           continue;
         }
@@ -214,34 +206,38 @@ class LinkStage final : public alight::Stage {
 
   void report(alight::Report& r) const override {
     const Parser::Counts& c = parser_.counts();
-    char json[1280];
-    std::snprintf(json, sizeof json,
-                  R"({"frames":%llu,"crc_errors":%llu,"unknown":%llu,"skipped_bytes":%llu,)"
-                  R"("lost":%llu,"imu":%llu,"rejected":%llu,"autopilot_heartbeats":%llu,)"
-                  R"("targets_sent":%llu,"targets_unsent":%llu,"bad_poses":%llu,"heartbeats_sent":%llu,)"
-                  R"("send_errors":%llu,"targets_unlocated":%llu,"autopilot_poses":%llu,)"
-                  R"("commands_sent":%llu,"commands_unsent":%llu,"unsigned_dropped":%llu,)"
-                  R"("bad_signatures":%llu,"replayed":%llu})",
-                  ull(c.frames), ull(c.crc_errors), ull(c.unknown), ull(c.skipped_bytes),
-                  ull(c.lost), ull(imu_samples_), ull(rejected_), ull(autopilot_heartbeats_),
-                  ull(targets_), ull(targets_unsent_), ull(bad_poses_), ull(heartbeats_),
-                  ull(send_errors_), ull(targets_unlocated_), ull(autopilot_poses_),
-                  ull(commands_), ull(commands_unsent_), ull(unsigned_dropped_),
-                  ull(bad_signatures_), ull(replayed_));
-    r.add_json(name_, json);
+    const std::pair<const char*, uint64_t> counts[] = {
+        {"frames", c.frames},
+        {"crc_errors", c.crc_errors},
+        {"unknown", c.unknown},
+        {"skipped_bytes", c.skipped_bytes},
+        {"lost", c.lost},
+        {"imu", imu_samples_},
+        {"rejected", rejected_},
+        {"autopilot_heartbeats", autopilot_heartbeats_},
+        {"autopilot_poses", autopilot_poses_},
+        {"targets_sent", targets_},
+        {"targets_unsent", targets_unsent_},
+        {"targets_unlocated", targets_unlocated_},
+        {"bad_poses", bad_poses_},
+        {"commands_sent", commands_},
+        {"commands_unsent", commands_unsent_},
+        {"heartbeats_sent", heartbeats_},
+        {"send_errors", send_errors_},
+        {"unsigned_dropped", unsigned_dropped_},
+        {"bad_signatures", bad_signatures_},
+        {"replayed", replayed_}};
+    std::string json = "{";
+    for (const auto& [key, value] : counts)
+      json += (json.size() > 1 ? ",\"" : "\"") + std::string(key) + "\":" + std::to_string(value);
+    r.add_json(name_, json + "}");
   }
 
  private:
   static constexpr int kMaxReads = 64;
-  static unsigned long long ull(uint64_t v) { return static_cast<unsigned long long>(v); }
-  /// Signatures are stamped with the time of day (CLOCK_REALTIME), whatever the graph's clock.
-  static int64_t realtime_ns() {
-    timespec t{};
-    clock_gettime(CLOCK_REALTIME, &t);
-    return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
-  }
 
-  void handle(alight::Context& ctx) {
+  /// The frame just parsed (frame_), arrived at `arrival` on the graph's clock [ns].
+  void handle(alight::Context& ctx, int64_t arrival) {
     if (*autopilot_ != 0 && frame_.system != *autopilot_) return;
     if (frame_.system == *system_ && frame_.component == *component_) return;  // our own echo
     if (verifier_) {
@@ -262,7 +258,7 @@ class LinkStage final : public alight::Stage {
       const Attitude m = Attitude::unpack(payload);
       const Eigen::Quaterniond q = landing::q_from_euler({m.roll, m.pitch, m.yaw});
       if (!q.coeffs().allFinite()) return reject(ctx, "ATTITUDE");
-      track_.add_attitude(stamp(boot_clock_, 1'000'000 * int64_t{m.time_boot_ms}), q);
+      track_.add_attitude(stamp(boot_clock_, 1'000'000 * int64_t{m.time_boot_ms}, arrival), q);
       autopilot_yaw_ = m.yaw;
       ++autopilot_poses_;
       autopilot_id_ = frame_.system;
@@ -270,12 +266,12 @@ class LinkStage final : public alight::Stage {
       const LocalPositionNed m = LocalPositionNed::unpack(payload);
       const Eigen::Vector3d p(m.x, m.y, m.z);
       if (!p.allFinite()) return reject(ctx, "LOCAL_POSITION_NED");
-      track_.add_position(stamp(boot_clock_, 1'000'000 * int64_t{m.time_boot_ms}), p);
+      track_.add_position(stamp(boot_clock_, 1'000'000 * int64_t{m.time_boot_ms}, arrival), p);
     } else if (frame_.id == HighresImu::kDefinition.id) {
       const HighresImu m = HighresImu::unpack(payload);
       if (*imu_index_ >= 0 && m.imu != *imu_index_) return;
       landing::ImuSample s;
-      s.header.stamp.ns = stamp(imu_clock_, 1000 * static_cast<int64_t>(m.time_usec));
+      s.header.stamp.ns = stamp(imu_clock_, 1000 * static_cast<int64_t>(m.time_usec), arrival);
       s.has_accel = (m.fields_updated & HighresImu::kAccel) == HighresImu::kAccel;
       s.has_gyro = (m.fields_updated & HighresImu::kGyro) == HighresImu::kGyro;
       s.accel_b = Eigen::Vector3d(m.acc[0], m.acc[1], m.acc[2]);
@@ -297,9 +293,9 @@ class LinkStage final : public alight::Stage {
   }
 
   /// A sample's time on the graph's clock [ns]: its own (`remote_ns`, the
-  /// autopilot's clock) mapped through `clock`, or its arrival (arrival_ns_).
-  int64_t stamp(ClockMap& clock, int64_t remote_ns) const {
-    return *stamps_ == "autopilot" && remote_ns > 0 ? clock.map(remote_ns, arrival_ns_) : arrival_ns_;
+  /// autopilot's clock) mapped through `clock`, or its `arrival`.
+  int64_t stamp(ClockMap& clock, int64_t remote_ns, int64_t arrival) const {
+    return autopilot_stamps_ && remote_ns > 0 ? clock.map(remote_ns, arrival) : arrival;
   }
 
   /// `t` (body frame) into the autopilot's local NED frame, where the vehicle
@@ -386,10 +382,10 @@ class LinkStage final : public alight::Stage {
   std::optional<Verifier> verifier_;
   // The autopilot's clocks: HIGHRES_IMU's time_usec, and time_boot_ms of the others.
   ClockMap imu_clock_, boot_clock_;
-  int64_t arrival_ns_ = 0;  // of the frames being handled, on the graph's clock
   std::optional<double> autopilot_yaw_, heading_;  // [rad]
   double last_command_s_ = 0;
   uint8_t autopilot_id_ = 1;
+  bool local_ned_ = false, autopilot_stamps_ = true;  // target_frame, stamps
   std::array<uint8_t, 65536> datagram_{};
   uint8_t seq_ = 0;
   alight::Time last_heartbeat_{};

@@ -15,11 +15,18 @@
 
 namespace mavlink {
 
-int64_t monotonic_ns() {
+namespace {
+
+int64_t clock_ns(clockid_t clock) {
   timespec t{};
-  ::clock_gettime(CLOCK_MONOTONIC, &t);
+  ::clock_gettime(clock, &t);
   return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
 }
+
+}  // namespace
+
+int64_t monotonic_ns() { return clock_ns(CLOCK_MONOTONIC); }
+int64_t realtime_ns() { return clock_ns(CLOCK_REALTIME); }
 
 std::optional<sockaddr_in> parse_endpoint(std::string_view text) {
   const size_t colon = text.rfind(':');
@@ -96,13 +103,10 @@ long UdpLink::receive(std::span<uint8_t> buffer, std::string& error, int64_t& ar
       std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
       int64_t gap = INT64_MAX, mono_minus_real = 0;
       for (int i = 0; i < 3; ++i) {
-        timespec real{};
-        const int64_t before = monotonic_ns();
-        ::clock_gettime(CLOCK_REALTIME, &real);
-        const int64_t after = monotonic_ns();
+        const int64_t before = monotonic_ns(), real = realtime_ns(), after = monotonic_ns();
         if (after - before < gap) {
           gap = after - before;
-          mono_minus_real = before + gap / 2 - (real.tv_sec * 1'000'000'000LL + real.tv_nsec);
+          mono_minus_real = before + gap / 2 - real;
         }
       }
       const int64_t stamped = stamp.tv_sec * 1'000'000'000LL + stamp.tv_nsec + mono_minus_real;
@@ -228,6 +232,33 @@ bool SerialLink::send(std::span<const uint8_t> bytes, std::string& error) {
     at += static_cast<size_t>(n);
   }
   return true;
+}
+
+std::unique_ptr<Transport> open_link(const LinkOptions& options, std::string& error) {
+  if (!options.serial.empty()) {
+    auto serial = std::make_unique<SerialLink>();
+    if (!serial->open(options.serial, options.baud, options.flow_control, error)) {
+      error = "serial: " + error;
+      return nullptr;
+    }
+    return serial;
+  }
+  const auto local = parse_endpoint(options.bind);
+  if (!local) {
+    error = "bind: not an IPv4 host:port: '" + options.bind + "'";
+    return nullptr;
+  }
+  std::optional<sockaddr_in> remote;
+  if (!options.remote.empty()) {
+    remote = parse_endpoint(options.remote);
+    if (!remote) {
+      error = "remote: not an IPv4 host:port: '" + options.remote + "'";
+      return nullptr;
+    }
+  }
+  auto udp = std::make_unique<UdpLink>();
+  if (!udp->open(*local, remote, error)) return nullptr;
+  return udp;
 }
 
 }  // namespace mavlink

@@ -7,6 +7,7 @@
 #include <netinet/in.h>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -18,8 +19,9 @@ namespace mavlink {
 std::optional<sockaddr_in> parse_endpoint(std::string_view text);
 std::string to_string(const sockaddr_in& address);
 
-/// The time on CLOCK_MONOTONIC [ns].
+/// The time on CLOCK_MONOTONIC, and on CLOCK_REALTIME (the time of day) [ns].
 int64_t monotonic_ns();
+int64_t realtime_ns();
 
 /// What the link stage needs of a link. Neither call blocks.
 class Transport {
@@ -78,5 +80,16 @@ class SerialLink final : public Transport {
   int fd_ = -1;
   std::string device_;
 };
+
+/// Where a link goes: a serial line if `serial` names one, else UDP.
+struct LinkOptions {
+  std::string serial;
+  int baud = 57600;
+  bool flow_control = false;
+  std::string bind = "127.0.0.1:14540", remote;  // remote empty: whoever speaks first
+};
+/// The link `options` name, opened; null with `error` naming the option and
+/// the problem ("bind: not an IPv4 host:port: '…'", "serial: /dev/…: …").
+std::unique_ptr<Transport> open_link(const LinkOptions& options, std::string& error);
 
 }  // namespace mavlink
