@@ -7,6 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <pty.h>
+#include <unistd.h>
+
+#include <chrono>
+
 #include <random>
 #include <vector>
 
@@ -309,6 +314,27 @@ TEST(MavlinkUdp, RepliesToWhoeverSpokeFirst) {
   UdpLink c;
   EXPECT_FALSE(c.open(*to_a, std::nullopt, error));
   EXPECT_NE(error.find("127.0.0.1:" + std::to_string(a.local_port())), std::string::npos) << error;
+}
+
+TEST(MavlinkSerial, AFullLineNeverHoldsTheSender) {
+  // Nobody reads the pseudo-terminal's other end: the line fills, and each
+  // send returns at once or after a short wait, false, whatever it wrote.
+  int master = -1, slave = -1;
+  char name[128] = {};
+  ASSERT_EQ(openpty(&master, &slave, name, nullptr, nullptr), 0);
+  SerialLink line;
+  std::string error;
+  ASSERT_TRUE(line.open(name, 921600, false, error)) << error;
+  const std::vector<uint8_t> frame = bytes_of(sample_imu());
+  const auto start = std::chrono::steady_clock::now();
+  int refused = 0;
+  for (int i = 0; i < 20000 && refused < 50; ++i) refused += !line.send(frame, error);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(refused, 50);
+  EXPECT_LT(seconds, 5.0);
+  close(master);
+  close(slave);
 }
 
 }  // namespace

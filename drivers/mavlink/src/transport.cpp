@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <termios.h>
@@ -213,6 +214,10 @@ long SerialLink::receive(std::span<uint8_t> buffer, std::string& error, int64_t&
   return static_cast<long>(n);
 }
 
+namespace {
+constexpr int kStallMs = 20;  // how long a frame begun may wait for room on the line
+}  // namespace
+
 bool SerialLink::send(std::span<const uint8_t> bytes, std::string& error) {
   // A frame goes whole or not at all: half a frame would cost the next one too.
   int queued = 0;
@@ -224,7 +229,12 @@ bool SerialLink::send(std::span<const uint8_t> bytes, std::string& error) {
       if (errno == EINTR) continue;
       if (errno == EAGAIN || errno == EWOULDBLOCK) {
         if (at == 0) return false;
-        continue;  // the rest of a frame begun: it fits in a moment
+        // The rest of a frame begun: wait for room, a little (a line held by
+        // flow control must not hold the stage), then give the frame up.
+        pollfd p{fd_, POLLOUT, 0};
+        if (::poll(&p, 1, kStallMs) > 0) continue;
+        error = device_ + ": output stalled mid-frame for " + std::to_string(kStallMs) + " ms";
+        return false;
       }
       error = device_ + ": " + std::strerror(errno);
       return false;
