@@ -19,6 +19,7 @@
 #include <pty.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <cerrno>
@@ -69,23 +70,50 @@ alight::RunResult run(alight::Graph& graph, double duration_s) {
                     .dds = false});
 }
 
+/// How the stand-in autopilot's clock stands to ours (the graph's real-time
+/// clock, CLOCK_MONOTONIC) when it starts. None of them depends on how long
+/// this machine has been up: each is set from the stand-in's own start.
+enum class AutopilotClock {
+  kAhead,       ///< up 11.6 days, beside a computer that may be up a minute
+  kJustBooted,  ///< up 50 ms
+  kWrapping,    ///< time_boot_ms wraps (2^32 ms) 0.6 s after the start
+  kRebooting,   ///< up 50 ms, and 0.7 s later booted again (its clocks from 30 ms)
+};
+
 /// The autopilot's end of the link, whatever carries the bytes: HIGHRES_IMU
 /// frames to send (the 11th with a NaN gyro, every 50th followed by a
-/// HEARTBEAT as ArduPilot; with `pose`, each followed by its ATTITUDE, nose
-/// east, and LOCAL_POSITION_NED, flying north at 1 m/s: x = 10 m + 1 m/s × t,
-/// t from the stand-in's start), all stamped with the time of sending on a
-/// clock of its own (booted 1234.5 s after the graph's real-time clock's
-/// epoch); and what it hears back.
+/// HEARTBEAT as ArduPilot and a TIMESYNC request as PX4; with `pose`, each
+/// followed by its ATTITUDE, nose east, and LOCAL_POSITION_NED, flying north
+/// at 1 m/s: x = 10 m + 1 m/s × t, t from the stand-in's start), all stamped
+/// with the time of sending on its own clock (`clock`); and what it hears back.
 struct StandInAutopilot {
   bool pose = false;
-  static constexpr int64_t kBootNs = 1'234'500'000'000;
+  AutopilotClock clock = AutopilotClock::kAhead;
   const int64_t start_ns = steady_ns();
   std::vector<int64_t> imu_sent_ns;  // the graph's clock, of the IMU samples it takes
+  struct Probe {
+    int64_t sent_ns, ts1;  // ours, and the autopilot's time it carried
+  };
+  std::vector<Probe> timesync_probes;
+  std::vector<std::pair<Timesync, int64_t>> timesync_answers;  // each with when it was heard
 
   static int64_t steady_ns() {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(
                std::chrono::steady_clock::now().time_since_epoch())
         .count();
+  }
+  /// The autopilot's clock at `now_ns` on ours [ns].
+  int64_t autopilot_ns(int64_t now_ns) const {
+    constexpr int64_t kMs = 1'000'000;
+    const int64_t since = now_ns - start_ns;
+    switch (clock) {
+      case AutopilotClock::kAhead: return since + 1'000'000'000 * kMs;
+      case AutopilotClock::kJustBooted: return since + 50 * kMs;
+      case AutopilotClock::kWrapping: return since + ((int64_t{1} << 32) - 600) * kMs;
+      case AutopilotClock::kRebooting:
+        return since < 700 * kMs ? since + 50 * kMs : since - 700 * kMs + 30 * kMs;
+    }
+    return since;
   }
   Registry known = common_messages();
   Parser parser{known};
@@ -97,8 +125,9 @@ struct StandInAutopilot {
   std::vector<uint8_t> next_bytes() {
     std::array<uint8_t, kMaxFrame> frame;
     const int64_t now_ns = steady_ns();
+    const int64_t own_ns = autopilot_ns(now_ns);
     HighresImu m;
-    m.time_usec = static_cast<uint64_t>((now_ns - kBootNs) / 1000);
+    m.time_usec = static_cast<uint64_t>(own_ns / 1000);
     m.acc = {0.5f, -0.25f, -9.75f};
     m.gyro = {0.125f, 0.0f, -0.0625f};
     m.fields_updated = HighresImu::kAccel | HighresImu::kGyro;
@@ -108,29 +137,36 @@ struct StandInAutopilot {
       imu_sent_ns.push_back(now_ns);
     std::vector<uint8_t> bytes(frame.begin(),
                                frame.begin() + encode(m, static_cast<uint8_t>(sent), 1, 1, frame));
+    // Each component numbers its frames on its own.
+    const auto append = [&](const auto& message, int seq, uint8_t component) {
+      const size_t n = encode(message, static_cast<uint8_t>(seq), 1, component, frame);
+      bytes.insert(bytes.end(), frame.begin(), frame.begin() + n);
+    };
     if (sent % 50 == 0) {
       Heartbeat h;
       h.type = 2;
       h.autopilot = 3;
-      const size_t n = encode(h, static_cast<uint8_t>(sent / 50), 1, 2, frame);
-      bytes.insert(bytes.end(), frame.begin(), frame.begin() + n);
+      append(h, sent / 25, 2);
+      Timesync t;
+      t.ts1 = own_ns;
+      timesync_probes.push_back({now_ns, own_ns});
+      append(t, sent / 25 + 1, 2);
     }
     if (pose) {
-      const auto boot_ms = static_cast<uint32_t>((now_ns - kBootNs) / 1'000'000);
+      // time_boot_ms: 32 bits of milliseconds, wrapping.
+      const auto boot_ms = static_cast<uint32_t>(static_cast<uint64_t>(own_ns / 1'000'000));
       Attitude a;
       a.time_boot_ms = boot_ms;
       a.yaw = static_cast<float>(M_PI / 2);
-      size_t n = encode(a, static_cast<uint8_t>(sent), 1, 3, frame);
-      bytes.insert(bytes.end(), frame.begin(), frame.begin() + n);
+      append(a, sent, 3);
       LocalPositionNed l;
       l.time_boot_ms = boot_ms;
-      // Where it is at the time its stamp says (the millisecond it was sent in).
-      const int64_t stamp_ns = kBootNs + int64_t{boot_ms} * 1'000'000;
+      // Where it is at the time its stamp says: the start of the millisecond it was sent in.
+      const int64_t stamp_ns = now_ns - own_ns % 1'000'000;
       l.x = static_cast<float>(10 + 1e-9 * static_cast<double>(stamp_ns - start_ns));
       l.y = 20;
       l.z = -6;
-      n = encode(l, static_cast<uint8_t>(sent), 1, 4, frame);
-      bytes.insert(bytes.end(), frame.begin(), frame.begin() + n);
+      append(l, sent, 4);
     }
     ++sent;
     return bytes;
@@ -146,6 +182,8 @@ struct StandInAutopilot {
       if (f.id == Heartbeat::kDefinition.id) heartbeats.push_back(Heartbeat::unpack(f.payload));
       if (f.id == SetAttitudeTarget::kDefinition.id)
         commands.push_back(SetAttitudeTarget::unpack(f.payload));
+      if (f.id == Timesync::kDefinition.id)
+        timesync_answers.emplace_back(Timesync::unpack(f.payload), steady_ns());
     }
   }
 
@@ -215,6 +253,21 @@ struct StandInAutopilot {
     EXPECT_EQ(sink["has_gyro"], true);
     EXPECT_EQ(sink["accel"], nlohmann::json::parse("[0.5,-0.25,-9.75]"));
     EXPECT_EQ(sink["gyro"], nlohmann::json::parse("[0.125,0,-0.0625]"));
+
+    // Each TIMESYNC request answered at once with our clock: a time between
+    // the request's sending and the answer's arrival, as PX4 needs it to put
+    // LANDING_TARGET's stamps on its own clock.
+    ASSERT_GE(timesync_answers.size(), 1u);
+    for (const auto& [answer, heard_ns] : timesync_answers) {
+      const auto probe = std::find_if(timesync_probes.begin(), timesync_probes.end(),
+                                      [&](const Probe& p) { return p.ts1 == answer.ts1; });
+      ASSERT_NE(probe, timesync_probes.end()) << answer.ts1;
+      EXPECT_GE(answer.tc1, probe->sent_ns);
+      EXPECT_LE(answer.tc1, heard_ns);
+      EXPECT_EQ(answer.target_system, 1);
+      EXPECT_EQ(answer.target_component, 2);
+    }
+    EXPECT_EQ(counts["timesyncs_answered"].get<size_t>(), timesync_answers.size());
   }
 };
 
@@ -227,7 +280,8 @@ const std::string kPose =
 /// Flies the graph against the stand-in autopilot over UDP for 1.5 s: with
 /// `local`, LANDING_TARGET in the autopilot's local frame (PX4's), else in the
 /// body frame (ArduPilot's); `more`: stages and connections added to the graph.
-StandInAutopilot fly_over_udp(bool local, const std::string& more = "") {
+StandInAutopilot fly_over_udp(bool local, const std::string& more = "",
+                              AutopilotClock clock = AutopilotClock::kAhead) {
   // The stand-in autopilot: its own socket, the stage told where it is.
   std::string error;
   UdpLink autopilot;
@@ -240,6 +294,7 @@ StandInAutopilot fly_over_udp(bool local, const std::string& more = "") {
                     problems);
   StandInAutopilot standin;
   standin.pose = local;
+  standin.clock = clock;
   EXPECT_TRUE(graph) << problems;
   if (!graph) return standin;
 
@@ -275,6 +330,17 @@ StandInAutopilot fly_over_udp(bool local, const std::string& more = "") {
 TEST(MavlinkLink, ImuInLandingTargetOverUdp) { fly_over_udp(false); }
 
 TEST(MavlinkLink, LandingTargetInTheAutopilotsFrameForPx4) { fly_over_udp(true); }
+
+// The autopilot's clock against ours, whatever either's epoch: the stamps
+// above hold for an autopilot booted a moment ago, one whose time_boot_ms
+// wraps, and one that reboots in flight (its samples from then on placed anew).
+TEST(MavlinkLink, AnAutopilotJustBooted) { fly_over_udp(true, "", AutopilotClock::kJustBooted); }
+TEST(MavlinkLink, AnAutopilotWhoseTimeBootMsWraps) {
+  fly_over_udp(true, "", AutopilotClock::kWrapping);
+}
+TEST(MavlinkLink, AnAutopilotThatRebootsInFlight) {
+  fly_over_udp(true, "", AutopilotClock::kRebooting);
+}
 
 TEST(MavlinkLink, ControllerCommandsAsAttitudeTargets) {
   // The autopilot's nose east; the controller: roll 0.1, pitch −0.05 rad,

@@ -54,8 +54,9 @@ std::optional<LandingTarget> landing_target(const landing::VisionPose& pose) {
 /// ArduPilot's PLND_TYPE = 1; for PX4 in the autopilot's local frame, where
 /// its ATTITUDE and LOCAL_POSITION_NED put the vehicle at the frame's
 /// exposure), a HEARTBEAT as an onboard computer, turns the autopilot's
-/// HIGHRES_IMU into IMU samples for the navigation filter, and passes the
-/// landing controller's commands on as SET_ATTITUDE_TARGET.
+/// HIGHRES_IMU into IMU samples for the navigation filter, passes the
+/// landing controller's commands on as SET_ATTITUDE_TARGET, and answers the
+/// autopilot's TIMESYNC requests with the graph's clock.
 /// Inputs:  target (VisionPose, each; optional), command (ControlCommand, each; optional).
 /// Outputs: imu (ImuSample): one per HIGHRES_IMU received, stamped with its
 ///          measurement time (the autopilot's clock mapped to the graph's).
@@ -226,7 +227,8 @@ class LinkStage final : public alight::Stage {
         {"send_errors", send_errors_},
         {"unsigned_dropped", unsigned_dropped_},
         {"bad_signatures", bad_signatures_},
-        {"replayed", replayed_}};
+        {"replayed", replayed_},
+        {"timesyncs_answered", timesyncs_answered_}};
     std::string json = "{";
     for (const auto& [key, value] : counts)
       json += (json.size() > 1 ? ",\"" : "\"") + std::string(key) + "\":" + std::to_string(value);
@@ -258,7 +260,7 @@ class LinkStage final : public alight::Stage {
       const Attitude m = Attitude::unpack(payload);
       const Eigen::Quaterniond q = landing::q_from_euler({m.roll, m.pitch, m.yaw});
       if (!q.coeffs().allFinite()) return reject(ctx, "ATTITUDE");
-      track_.add_attitude(stamp(boot_clock_, 1'000'000 * int64_t{m.time_boot_ms}, arrival), q);
+      track_.add_attitude(stamp(boot_clock_, boot_ns(m.time_boot_ms), arrival), q);
       autopilot_yaw_ = m.yaw;
       ++autopilot_poses_;
       autopilot_id_ = frame_.system;
@@ -266,12 +268,12 @@ class LinkStage final : public alight::Stage {
       const LocalPositionNed m = LocalPositionNed::unpack(payload);
       const Eigen::Vector3d p(m.x, m.y, m.z);
       if (!p.allFinite()) return reject(ctx, "LOCAL_POSITION_NED");
-      track_.add_position(stamp(boot_clock_, 1'000'000 * int64_t{m.time_boot_ms}, arrival), p);
+      track_.add_position(stamp(boot_clock_, boot_ns(m.time_boot_ms), arrival), p);
     } else if (frame_.id == HighresImu::kDefinition.id) {
       const HighresImu m = HighresImu::unpack(payload);
       if (*imu_index_ >= 0 && m.imu != *imu_index_) return;
       landing::ImuSample s;
-      s.header.stamp.ns = stamp(imu_clock_, 1000 * static_cast<int64_t>(m.time_usec), arrival);
+      s.header.stamp.ns = stamp(imu_clock_, usec_ns(m.time_usec), arrival);
       s.has_accel = (m.fields_updated & HighresImu::kAccel) == HighresImu::kAccel;
       s.has_gyro = (m.fields_updated & HighresImu::kGyro) == HighresImu::kGyro;
       s.accel_b = Eigen::Vector3d(m.acc[0], m.acc[1], m.acc[2]);
@@ -282,7 +284,31 @@ class LinkStage final : public alight::Stage {
         return reject(ctx, "HIGHRES_IMU");
       imu_.send(std::move(s));
       ++imu_samples_;
+    } else if (frame_.id == Timesync::kDefinition.id) {
+      answer_timesync(ctx, Timesync::unpack(payload));
     }
+  }
+
+  /// A TIMESYNC request answered at once with our clock (the graph's real-time
+  /// clock, on which LANDING_TARGET's time_usec is): the autopilot learns the
+  /// offset between its clock and ours from the round trip.
+  void answer_timesync(alight::Context& ctx, const Timesync& request) {
+    if (request.tc1 != 0) return;  // an answer, to someone's request
+    if (request.target_system != 0 && request.target_system != *system_) return;
+    Timesync answer;
+    answer.tc1 = monotonic_ns();
+    answer.ts1 = request.ts1;
+    answer.target_system = frame_.system;
+    answer.target_component = frame_.component;
+    if (send(ctx, answer)) ++timesyncs_answered_;
+  }
+
+  /// time_boot_ms [ns]; time_usec [ns], 0 (not stamped) beyond what 64 bits
+  /// of nanoseconds hold (580 years: not a clock).
+  static int64_t boot_ns(uint32_t time_boot_ms) { return int64_t{time_boot_ms} * 1'000'000; }
+  static int64_t usec_ns(uint64_t time_usec) {
+    constexpr uint64_t kMostUsec = static_cast<uint64_t>(INT64_MAX / 1000);
+    return time_usec <= kMostUsec ? static_cast<int64_t>(time_usec) * 1000 : 0;
   }
 
   /// An autopilot message with a value that is not finite: counted, not used,
@@ -381,7 +407,7 @@ class LinkStage final : public alight::Stage {
   std::optional<Signer> signer_;
   std::optional<Verifier> verifier_;
   // The autopilot's clocks: HIGHRES_IMU's time_usec, and time_boot_ms of the others.
-  ClockMap imu_clock_, boot_clock_;
+  ClockMap imu_clock_, boot_clock_{10.0, 1.0, kBootMsWrapNs};
   std::optional<double> autopilot_yaw_, heading_;  // [rad]
   double last_command_s_ = 0;
   uint8_t autopilot_id_ = 1;
@@ -392,7 +418,7 @@ class LinkStage final : public alight::Stage {
   uint64_t heartbeats_ = 0, imu_samples_ = 0, rejected_ = 0, autopilot_heartbeats_ = 0,
            targets_ = 0, targets_unsent_ = 0, bad_poses_ = 0, send_errors_ = 0,
            targets_unlocated_ = 0, autopilot_poses_ = 0, commands_ = 0, commands_unsent_ = 0,
-           unsigned_dropped_ = 0, bad_signatures_ = 0, replayed_ = 0;
+           unsigned_dropped_ = 0, bad_signatures_ = 0, replayed_ = 0, timesyncs_answered_ = 0;
 };
 
 }  // namespace mavlink

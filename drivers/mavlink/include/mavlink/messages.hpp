@@ -251,6 +251,33 @@ struct LandingTarget {
 };
 static_assert(crc_extra(LandingTarget::kDefinition) == 200);
 
+/// TIMESYNC (#111): a clock probe. A request has tc1 = 0 and the sender's
+/// time in ts1; the answer carries ts1 back and the answerer's time in tc1,
+/// both in ns. PX4 uses the answers to take a companion computer's stamps
+/// (LANDING_TARGET's time_usec) onto its own clock; without them it uses the
+/// arrival time.
+struct Timesync {
+  static constexpr Field kFields[] = {{"int64_t", "tc1"}, {"int64_t", "ts1"}};
+  static constexpr Definition kDefinition{111, "TIMESYNC", kFields, 16, 18};
+
+  int64_t tc1 = 0, ts1 = 0;  ///< [ns]
+  uint8_t target_system = 0, target_component = 0;  ///< extensions; 0: broadcast
+
+  size_t pack(std::span<uint8_t> p) const {
+    return Writer(p).put(tc1).put(ts1).put(target_system).put(target_component).size();
+  }
+  static Timesync unpack(std::span<const uint8_t> p) {
+    Reader r(p);
+    Timesync m;
+    m.tc1 = r.get<int64_t>();
+    m.ts1 = r.get<int64_t>();
+    m.target_system = r.get<uint8_t>();
+    m.target_component = r.get<uint8_t>();
+    return m;
+  }
+};
+static_assert(crc_extra(Timesync::kDefinition) == 34);
+
 /// A registry of the messages above.
 inline Registry common_messages() {
   Registry r;
@@ -258,6 +285,7 @@ inline Registry common_messages() {
   r.add(Attitude::kDefinition);
   r.add(LocalPositionNed::kDefinition);
   r.add(HighresImu::kDefinition);
+  r.add(Timesync::kDefinition);
   r.add(SetAttitudeTarget::kDefinition);
   r.add(LandingTarget::kDefinition);
   return r;
