@@ -21,6 +21,7 @@ install(DIRECTORY dds/profiles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/alight/dds)
 
 add_library(alight_framework SHARED
   src/dds_taps.cpp
+  src/checks.cpp
   src/describe.cpp
   src/engine.cpp
   src/executor.cpp

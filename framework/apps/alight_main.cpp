@@ -1,6 +1,7 @@
 // The `alight` command line: run, validate, plugins, and the subcommands that
 // plugins provide (render, detect, ...).
 
+#include <alight/cli_checks.hpp>
 #include <alight/runtime.hpp>
 
 #include "plugin_registry.hpp"
@@ -85,7 +86,7 @@ int main(int argc, char** argv) {
   run->add_option("--clock", clock, "sim (virtual time, as fast as possible) or realtime (default: the graph's)")
       ->check(CLI::IsMember({"sim", "realtime"}));
   run->add_option("--duration", duration, "Seconds of clock time to run (default: the graph's, else until stopped)")
-      ->check(CLI::PositiveNumber);
+      ->check(alight::within(alight::Bounds::above(0, alight::kMaxSeconds)));
   run->add_option("--seed", seed, "Seed for every stage's random numbers (default: the graph's, else 1)");
   run->add_option("--set", sets, "Override a parameter: stage.param=value (repeatable)");
   run->add_option("--report", report, "Write the JSON report to FILE");

@@ -169,12 +169,22 @@ RunResult Graph::run(const RunOptions& options) {
   if (duration_s) duration = from_seconds(*duration_s);
   e.seed_stages();
 
+  // What the run will write must be writable before it starts, not found
+  // unwritable after a flight.
   LogWriter log(e, options.log_dir);
   if (!log.error().empty()) {
-    std::fprintf(stderr, "alight: %s\n", log.error().c_str());
     result.exit_code = kExitInvalid;
     result.stop_reason = log.error();
     return result;
+  }
+  std::ofstream report_out;
+  if (!options.report_file.empty()) {
+    report_out.open(options.report_file);
+    if (!report_out) {
+      result.exit_code = kExitInvalid;
+      result.stop_reason = "cannot write the report '" + options.report_file + "': " + std::strerror(errno);
+      return result;
+    }
   }
 
   std::unique_ptr<detail::SimScheduler> sim;
@@ -274,6 +284,12 @@ RunResult Graph::run(const RunOptions& options) {
   }
   stop_all();
   log.write_stop(ended.ns, reason);
+  if (log.suppressed() > 0 && !log.path().empty())
+    std::fprintf(stderr,
+                 "alight: the deadline log %s holds the first %llu events of each kind a stage; %llu more were "
+                 "counted, not written (its \"suppressed\" lines; the report has every count)\n",
+                 log.path().c_str(), static_cast<unsigned long long>(LogWriter::kLinesPerKind),
+                 static_cast<unsigned long long>(log.suppressed()));
   if (taps) taps->stop();
   log.on_event = nullptr;
 
@@ -299,11 +315,12 @@ RunResult Graph::run(const RunOptions& options) {
   result.stop_reason = reason;
   result.report_json = detail::build_report(e, facts);
   if (options.print_summary) detail::print_summary(options.summary_out, e, facts);
-  if (!options.report_file.empty()) {
-    std::ofstream out(options.report_file);
-    out << result.report_json << "\n";
-    if (!out) {
-      std::fprintf(stderr, "alight: cannot write the report '%s'\n", options.report_file.c_str());
+  if (report_out.is_open()) {
+    report_out << result.report_json << "\n";
+    report_out.close();
+    if (!report_out) {
+      std::fprintf(stderr, "alight: cannot write the report '%s': %s\n", options.report_file.c_str(),
+                   std::strerror(errno));
       if (result.exit_code == kExitOk) result.exit_code = kExitInvalid;
     }
   }

@@ -6,6 +6,8 @@
 
 #include "plugin_registry.hpp"
 
+#include <alight/checks.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -56,6 +58,13 @@ bool valid_name(std::string_view n) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
   return true;
 }
+
+// What times and rates may be: within kMaxSeconds, so that every sum of them
+// the schedulers make fits alight's int64 nanoseconds.
+constexpr Bounds kSeconds = Bounds::above(0, kMaxSeconds);
+constexpr Bounds kPositiveMs = Bounds::above(0, kMaxSeconds * 1e3);
+constexpr Bounds kMs = Bounds::closed(0, kMaxSeconds * 1e3);
+constexpr Bounds kRateHz = Bounds::closed(1 / kMaxSeconds, 1e9);  // periods from 1 ns to kMaxSeconds
 
 Duration ms_to_duration(double ms) { return Duration{static_cast<int64_t>(std::llround(ms * 1e6))}; }
 
@@ -112,12 +121,13 @@ class Builder {
     return out;
   }
 
-  std::optional<double> positive(const XmlElement& e, std::string_view attr, std::string_view context,
-                                 bool allow_zero = false) {
+  /// A number attribute, which must lie within `bounds`.
+  std::optional<double> bounded(const XmlElement& e, std::string_view attr, std::string_view context,
+                                const Bounds& bounds) {
     auto v = number<double>(e, attr, context);
-    if (v && (*v < 0 || (!allow_zero && *v == 0))) {
-      problem(e, std::string(context) + "attribute " + std::string(attr) + ": " + format_value(*v) +
-                     (allow_zero ? " must not be negative" : " must be positive"));
+    if (!v) return v;
+    if (auto err = bounds.check(*v)) {
+      problem(e, std::string(context) + "attribute " + std::string(attr) + ": " + *err);
       return std::nullopt;
     }
     return v;
@@ -158,7 +168,7 @@ class Builder {
     if (auto c = choice<ClockKind>(root, "clock", "graph: ",
                                    {{"sim", ClockKind::kSim}, {"realtime", ClockKind::kRealtime}}))
       engine_->clock = *c;
-    if (auto d = positive(root, "duration_s", "graph: ")) engine_->duration_s = *d;
+    if (auto d = bounded(root, "duration_s", "graph: ", kSeconds)) engine_->duration_s = *d;
     if (auto s = number<int64_t>(root, "seed", "graph: ")) {
       if (*s < 0) problem(root, "graph: attribute seed: must not be negative");
       else engine_->seed = static_cast<uint64_t>(*s);
@@ -179,7 +189,7 @@ class Builder {
         engine_->dds.profile = f.lexically_normal().string();
       }
     }
-    if (auto r = positive(root, "dds_timing_hz", "graph: ")) engine_->dds.timing_hz = *r;
+    if (auto r = bounded(root, "dds_timing_hz", "graph: ", kRateHz)) engine_->dds.timing_hz = *r;
   }
 
   void plugin_dirs() {
@@ -356,7 +366,7 @@ class Builder {
   }
 
   void timing(const XmlElement& e, StageRuntime& st, const std::string& ctx) {
-    auto rate = positive(e, "rate_hz", ctx);
+    auto rate = bounded(e, "rate_hz", ctx, kRateHz);
     const std::string* trigger = e.attr("trigger");
     if (e.attr("rate_hz") && trigger) {
       problem(e, ctx + "give rate_hz or trigger, not both");
@@ -366,7 +376,6 @@ class Builder {
     if (rate) {
       st.rate_hz = *rate;
       st.period = Duration{static_cast<int64_t>(std::llround(1e9 / *rate))};
-      if (st.period.count() <= 0) problem(e, ctx + "rate_hz " + format_value(*rate) + " is too high");
     }
     if (trigger) {
       st.trigger = st.spec.find_input(*trigger);
@@ -376,12 +385,12 @@ class Builder {
         problem(e, ctx + "trigger '" + *trigger + "' is not an input of type '" + st.type + "'" + suggest(*trigger, names, "inputs"));
       }
     }
-    if (auto off = positive(e, "offset_ms", ctx, true)) {
+    if (auto off = bounded(e, "offset_ms", ctx, kMs)) {
       st.offset = ms_to_duration(*off);
       if (!rate) problem(e, ctx + "offset_ms applies to periodic stages (rate_hz) only");
       else if (st.offset >= st.period) problem(e, ctx + "offset_ms " + format_ms(st.offset) + " is not shorter than the period " + format_ms(st.period));
     }
-    if (auto d = positive(e, "deadline_ms", ctx)) {
+    if (auto d = bounded(e, "deadline_ms", ctx, kPositiveMs)) {
       st.deadline = ms_to_duration(*d);
       if (rate && *st.deadline > st.period)
         problem(e, ctx + "deadline " + format_ms(*st.deadline) + " is longer than the period " + format_ms(st.period) +
@@ -396,8 +405,8 @@ class Builder {
       st.on_error = *p;
     if (auto p = choice<ErrorPolicy>(e, "on_fault", ctx, {{"disable", ErrorPolicy::kDisable}, {"stop", ErrorPolicy::kStop}}))
       st.on_fault = *p;
-    if (auto x = positive(e, "sim_exec_ms", ctx, true)) st.sim_exec = ms_to_duration(*x);
-    if (auto x = positive(e, "sim_latency_ms", ctx, true)) st.sim_latency = ms_to_duration(*x);
+    if (auto x = bounded(e, "sim_exec_ms", ctx, kMs)) st.sim_exec = ms_to_duration(*x);
+    if (auto x = bounded(e, "sim_latency_ms", ctx, kMs)) st.sim_latency = ms_to_duration(*x);
     if (const std::string* th = e.attr("thread")) {
       int found = -1;
       for (size_t i = 0; i < engine_->threads.size(); ++i)
@@ -687,7 +696,7 @@ class Builder {
         problem(e, ctx + "declared twice (first at line " + std::to_string(p->where.line) + ")");
         return;
       }
-    auto budget = positive(e, "budget_ms", ctx);
+    auto budget = bounded(e, "budget_ms", ctx, kPositiveMs);
     StageRuntime* from = engine_->find_stage(*e.attr("from"));
     StageRuntime* to = engine_->find_stage(*e.attr("to"));
     for (auto [st, attr] : {std::pair{from, "from"}, std::pair{to, "to"}})
@@ -731,8 +740,8 @@ class Builder {
       problem(e, ctx + "topic '" + topic + "' is the timing monitor's own");
     t.qos = "telemetry";
     if (auto q = choice<std::string_view>(e, "qos", ctx, {{"telemetry", "telemetry"}, {"events", "events"}})) t.qos = *q;
-    t.rate_hz = positive(e, "rate_hz", ctx);
-    t.deadline_ms = positive(e, "deadline_ms", ctx);
+    t.rate_hz = bounded(e, "rate_hz", ctx, kRateHz);
+    t.deadline_ms = bounded(e, "deadline_ms", ctx, kPositiveMs);
     if (auto q = number<int64_t>(e, "queue", ctx)) {
       if (*q < 1 || *q > 65536) problem(e, ctx + "attribute queue: " + std::to_string(*q) + " is out of range [1, 65536]");
       else t.queue = static_cast<size_t>(*q);

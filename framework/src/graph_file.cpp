@@ -1,11 +1,13 @@
 #include "graph_file.hpp"
 
+#include <alight/checks.hpp>
+
 #include <tinyxml2.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -207,20 +209,20 @@ class Parser {
     const std::string& rel = *inc.attr("file");
     fs::path target = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(inc.dir) / rel;
     std::string target_str = target.lexically_normal().string();
-    std::ifstream in(target, std::ios::binary);
-    std::error_code ec;
-    if (!in || fs::is_directory(target, ec)) {
-      problem(inc.file, inc.line, "include '" + rel + "': file not found (" + target_str + ")");
-      return;
-    }
     std::string key = canonical(target_str);
     if (std::find(stack_.begin(), stack_.end(), key) != stack_.end()) {
       problem(inc.file, inc.line, "include '" + rel + "' includes itself (through " + fs::path(stack_.back()).filename().string() + ")");
       return;
     }
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string text = ss.str();
+    std::string reason;
+    const std::optional<std::string> read = read_file(target_str, kMaxTextFileBytes, reason);
+    if (!read) {
+      const bool missing = reason == std::strerror(ENOENT);
+      problem(inc.file, inc.line,
+              "include '" + rel + "': " + (missing ? "file not found" : "cannot read it: " + reason) + " (" + target_str + ")");
+      return;
+    }
+    const std::string& text = *read;
     tinyxml2::XMLDocument xml;
     const tinyxml2::XMLElement* root = open(text, target_str, xml);
     if (!root) return;
@@ -249,15 +251,13 @@ GraphDoc parse_graph_text(std::string_view text, const std::string& path, std::v
 }
 
 GraphDoc parse_graph_file(const std::string& path, std::vector<Problem>& problems) {
-  std::ifstream in(path, std::ios::binary);
-  std::error_code ec;
-  if (!in || fs::is_directory(path, ec)) {
-    problems.push_back(Problem{path, 0, "cannot read graph file"});
+  std::string reason;
+  const std::optional<std::string> text = read_file(path, kMaxTextFileBytes, reason);
+  if (!text) {
+    problems.push_back(Problem{path, 0, "cannot read graph file: " + reason});
     return {};
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_graph_text(ss.str(), path, problems);
+  return parse_graph_text(*text, path, problems);
 }
 
 }  // namespace alight::detail

@@ -73,6 +73,8 @@ int64_t event_time(const Event& e) {
 
 LogWriter::LogWriter(Engine& engine, const std::string& dir) : engine_(engine) {
   lost_reported_.assign(engine.stages.size(), 0);
+  written_.assign(engine.stages.size(), {});
+  suppressed_.assign(engine.stages.size(), {});
   if (dir.empty()) return;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -102,6 +104,11 @@ void LogWriter::write_start(const std::string& clock) {
 
 void LogWriter::write_stop(int64_t now_ns, const std::string& reason) {
   drain();
+  for (auto& s : engine_.stages)
+    for (size_t k = 0; k < kKinds; ++k)
+      if (uint64_t n = suppressed_[s->index][k])
+        line(R"({"event":"suppressed","stage":)" + json_string(s->name) + R"(,"kind":")" +
+             event_kind_name(static_cast<EventKind>(k)) + R"(","count":)" + std::to_string(n) + "}");
   line(R"({"t":)" + relative(now_ns) + R"(,"event":"stop","reason":)" + json_string(reason) + "}");
   if (file_) std::fflush(file_);
 }
@@ -157,7 +164,17 @@ size_t LogWriter::drain() {
   for (const Event& ev : batch_) {
     std::string text = format(ev);
     if (on_event) on_event(ev, text);
-    line(text);
+    const size_t kind = static_cast<size_t>(ev.kind);
+    uint64_t& written = written_[ev.stage][kind];
+    if (written < kLinesPerKind) {
+      line(text);
+      if (++written == kLinesPerKind)
+        line(R"({"t":)" + relative(event_time(ev)) + R"(,"event":"limit","stage":)" +
+             json_string(engine_.stages[ev.stage]->name) + R"(,"kind":")" + event_kind_name(ev.kind) +
+             R"(","written":)" + std::to_string(kLinesPerKind) + R"(,"note":"further events of this kind are counted, not written"})");
+    } else {
+      ++suppressed_[ev.stage][kind];
+    }
   }
   for (auto& s : engine_.stages) {
     uint64_t lost = s->stats.events_lost.load(std::memory_order_relaxed);
@@ -169,6 +186,13 @@ size_t LogWriter::drain() {
   }
   if (file_ && !batch_.empty()) std::fflush(file_);
   return batch_.size();
+}
+
+uint64_t LogWriter::suppressed() const {
+  uint64_t n = 0;
+  for (const auto& kinds : suppressed_)
+    for (uint64_t k : kinds) n += k;
+  return n;
 }
 
 void LogWriter::start_thread(Duration interval) {

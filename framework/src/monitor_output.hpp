@@ -4,6 +4,7 @@
 
 #include "engine.hpp"
 
+#include <array>
 #include <cstdio>
 #include <functional>
 #include <mutex>
@@ -17,6 +18,11 @@ namespace alight::detail {
 /// Drains the stages' event rings into `<dir>/deadline.jsonl`, one event a line,
 /// flushed after every batch. With no folder it drains and discards, so that
 /// rings never fill. Single consumer: drain() is serialised.
+///
+/// A stage that misses every deadline must not fill the disk: of each stage's
+/// events of one kind the first kLinesPerKind are written, the rest counted;
+/// a "limit" line says where that began, and write_stop() writes each count
+/// ("suppressed"). on_event still sees every event.
 class LogWriter {
  public:
   LogWriter(Engine& engine, const std::string& dir);
@@ -32,6 +38,9 @@ class LogWriter {
   /// Writes what is pending, sorted by time; returns how many events.
   size_t drain();
   void write_stop(int64_t now_ns, const std::string& reason);
+  /// How many events were counted but not written (all stages and kinds).
+  uint64_t suppressed() const;
+  static constexpr uint64_t kLinesPerKind = 1000;
   /// Drains every `interval` on a background thread (realtime runs).
   void start_thread(Duration interval);
   void stop_thread();
@@ -49,6 +58,8 @@ class LogWriter {
   std::string path_;
   std::string error_;
   std::vector<uint64_t> lost_reported_;
+  static constexpr size_t kKinds = static_cast<size_t>(EventKind::kDisabled) + 1;
+  std::vector<std::array<uint64_t, kKinds>> written_, suppressed_;  // by stage, by kind
   std::vector<Event> batch_;
   std::mutex drain_mutex_;
   std::thread thread_;

@@ -1,7 +1,14 @@
 #include "plugin_registry.hpp"
 
 #include <dlfcn.h>
+#include <elf.h>
+#include <fcntl.h>
+#include <link.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <algorithm>
 #include <deque>
@@ -11,6 +18,58 @@
 namespace fs = std::filesystem;
 
 namespace alight::detail {
+
+namespace {
+
+/// What keeps the file at `path` from being a whole shared library of this
+/// machine, read from its ELF headers; nothing when it looks whole. dlopen
+/// maps a library's segments without reading them: one cut short (a copy
+/// interrupted) would kill the process with SIGBUS at the first touch past
+/// its end, so every header, segment and section must lie within the file.
+std::optional<std::string> elf_problem(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) return std::string("cannot open it: ") + std::strerror(errno);
+  struct stat st {};
+  const bool stat_ok = ::fstat(fd, &st) == 0;
+  const uint64_t size = stat_ok ? static_cast<uint64_t>(st.st_size) : 0;
+  auto read_at = [&](void* out, size_t n, uint64_t offset) {
+    return offset <= size && n <= size - offset && ::pread(fd, out, n, static_cast<off_t>(offset)) == static_cast<ssize_t>(n);
+  };
+  auto reaches = [&](uint64_t offset, uint64_t length) { return offset > size || length > size - offset; };
+  auto truncated = [&](const std::string& what, uint64_t end) {
+    return "truncated: the file has " + std::to_string(size) + " bytes, " + what + " end at byte " + std::to_string(end);
+  };
+  std::optional<std::string> problem;
+  ElfW(Ehdr) h{};
+  if (!stat_ok) {
+    problem = std::string("cannot read it: ") + std::strerror(errno);
+  } else if (!read_at(&h, sizeof h, 0) || std::memcmp(h.e_ident, ELFMAG, SELFMAG) != 0) {
+    problem = "not an ELF file";
+  } else if (h.e_ident[EI_CLASS] != (sizeof(void*) == 8 ? ELFCLASS64 : ELFCLASS32) || h.e_type != ET_DYN) {
+    problem = "not a shared library of this machine's kind";
+  } else if (h.e_phentsize != sizeof(ElfW(Phdr)) || (h.e_shnum && h.e_shentsize != sizeof(ElfW(Shdr)))) {
+    problem = "its ELF headers are damaged";
+  } else if (reaches(h.e_phoff, uint64_t{h.e_phnum} * h.e_phentsize)) {
+    problem = truncated("its program headers", h.e_phoff + uint64_t{h.e_phnum} * h.e_phentsize);
+  } else if (reaches(h.e_shoff, uint64_t{h.e_shnum} * h.e_shentsize)) {
+    problem = truncated("its section headers", h.e_shoff + uint64_t{h.e_shnum} * h.e_shentsize);
+  }
+  for (unsigned i = 0; !problem && i < h.e_phnum; ++i) {
+    ElfW(Phdr) ph{};
+    if (!read_at(&ph, sizeof ph, h.e_phoff + uint64_t{i} * sizeof ph)) problem = "cannot read its program headers";
+    else if (reaches(ph.p_offset, ph.p_filesz)) problem = truncated("its segment " + std::to_string(i) + " would", ph.p_offset + ph.p_filesz);
+  }
+  for (unsigned i = 0; !problem && i < h.e_shnum; ++i) {
+    ElfW(Shdr) sh{};
+    if (!read_at(&sh, sizeof sh, h.e_shoff + uint64_t{i} * sizeof sh)) problem = "cannot read its section headers";
+    else if (sh.sh_type != SHT_NOBITS && reaches(sh.sh_offset, sh.sh_size))
+      problem = truncated("its section " + std::to_string(i) + " would", sh.sh_offset + sh.sh_size);
+  }
+  ::close(fd);
+  return problem;
+}
+
+}  // namespace
 
 PluginRegistry& PluginRegistry::instance() {
   static PluginRegistry registry;
@@ -25,6 +84,7 @@ std::optional<std::string> PluginRegistry::load_file(const std::string& path) {
   for (const LoadedPlugin& p : plugins_)
     if (p.path == canonical) return std::nullopt;
 
+  if (auto problem = elf_problem(canonical)) return "'" + path + "' is not a shared library (" + *problem + ")";
   void* handle = dlopen(canonical.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     std::string err = dlerror();

@@ -120,4 +120,81 @@ TEST(Cli, SigintStopsARealtimeRunCleanly) {
   std::filesystem::remove_all(dir);
 }
 
+// ---- Bad input: refused before any work, with the option or file named and why ----------
+
+TEST(Cli, RunRefusesADurationThatIsNotAFiniteTimeItCanCount) {
+  std::string dir = testutil::temp_dir();
+  std::string g = write_graph(dir, R"(<stage name="c" type="testkit.counter" rate_hz="10"/>)");
+  auto big = run_command(kAlight + " run " + g + kTestPlugins + " --duration 1e10");
+  EXPECT_EQ(big.exit_code, 2) << big.err;
+  EXPECT_NE(big.err.find("--duration: 1e+10 is out of range (0, 1e+09]"), std::string::npos) << big.err;
+  auto nan = run_command(kAlight + " run " + g + kTestPlugins + " --duration nan");
+  EXPECT_EQ(nan.exit_code, 2) << nan.err;
+  EXPECT_NE(nan.err.find("--duration: 'nan' is not a finite number"), std::string::npos) << nan.err;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, AnUnwritableReportOrLogIsFoundBeforeTheRunAndSaidOnce) {
+  std::string dir = testutil::temp_dir();
+  std::string g = write_graph(dir, R"(<stage name="c" type="testkit.counter" rate_hz="10"/>)");
+  auto report = run_command(kAlight + " run " + g + kTestPlugins + " --duration 100000 --report " + dir + "/no/r.json");
+  EXPECT_EQ(report.exit_code, 1) << report.err;
+  EXPECT_NE(report.err.find("alight: cannot write the report '" + dir + "/no/r.json': No such file or directory"),
+            std::string::npos)
+      << report.err;
+  EXPECT_EQ(report.out.find("ran"), std::string::npos) << "nothing ran: " << report.out;
+
+  testutil::write_file(dir + "/file", "");
+  auto log = run_command(kAlight + " run " + g + kTestPlugins + " --duration 1 --log-dir " + dir + "/file");
+  EXPECT_EQ(log.exit_code, 1) << log.err;
+  const std::string said = "cannot write the deadline log '" + dir + "/file/deadline.jsonl': Not a directory";
+  const size_t first = log.err.find(said);
+  EXPECT_NE(first, std::string::npos) << log.err;
+  EXPECT_EQ(log.err.find(said, first + 1), std::string::npos) << "said twice:\n" << log.err;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, GraphFilesThatAreNotRegularFilesAreRefusedWithWhatTheyAre) {
+  std::string dir = testutil::temp_dir();
+  auto zero = run_command(kAlight + " validate /dev/zero");
+  EXPECT_EQ(zero.exit_code, 1);
+  EXPECT_NE(zero.err.find("/dev/zero: cannot read graph file: a character device, not a file"), std::string::npos)
+      << zero.err;
+  auto folder = run_command(kAlight + " validate " + dir);
+  EXPECT_EQ(folder.exit_code, 1);
+  EXPECT_NE(folder.err.find(dir + ": cannot read graph file: a folder, not a file"), std::string::npos) << folder.err;
+  auto missing = run_command(kAlight + " validate " + dir + "/none.xml");
+  EXPECT_NE(missing.err.find("none.xml: cannot read graph file: No such file or directory"), std::string::npos)
+      << missing.err;
+  auto include = run_command(kAlight + " validate " + write_graph(dir, R"(<include file="/dev/zero"/>)") + kTestPlugins);
+  EXPECT_EQ(include.exit_code, 1);
+  EXPECT_NE(include.err.find("g.xml:2: include '/dev/zero': cannot read it: a character device, not a file"),
+            std::string::npos)
+      << include.err;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, AStageMissingEveryDeadlineWritesABoundedLogAndSaysSo) {
+  std::string dir = testutil::temp_dir();
+  std::string g = write_graph(
+      dir, R"(<stage name="w" type="testkit.workload" rate_hz="1000" sim_exec_ms="0.9" deadline_ms="0.5"/>)");
+  auto r = run_command(kAlight + " run " + g + kTestPlugins + " -q --duration 20 --log-dir " + dir + "/log");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto log = testutil::read_jsonl(dir + "/log/deadline.jsonl");
+  size_t misses = 0;
+  uint64_t suppressed = 0;
+  bool limit_said = false;
+  for (auto& e : log) {
+    misses += e["event"] == "deadline_miss";
+    limit_said = limit_said || e["event"] == "limit";
+    if (e["event"] == "suppressed") suppressed += e["count"].get<uint64_t>();
+  }
+  EXPECT_EQ(misses, 1000u);
+  EXPECT_TRUE(limit_said);
+  EXPECT_GE(misses + suppressed, 19990u);  // every run but one cut by the end
+  EXPECT_LT(log.size(), 1100u);
+  EXPECT_NE(r.err.find("more were counted, not written"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace

@@ -150,7 +150,7 @@ TEST(GraphValidation, UnreadableGraphFileIsAProblemNotACrash) {
   auto g = alight::Graph::load("/nonexistent/graph.xml", testutil::load_options(), problems);
   EXPECT_FALSE(g);
   ASSERT_EQ(problems.size(), 1u);
-  EXPECT_EQ(problems[0].str(), "/nonexistent/graph.xml: cannot read graph file");
+  EXPECT_EQ(problems[0].str(), "/nonexistent/graph.xml: cannot read graph file: No such file or directory");
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 namespace {
 
 using alight::detail::PluginRegistry;
@@ -24,6 +26,25 @@ TEST(PluginLoader, NotASharedLibrary) {
   auto err = PluginRegistry::instance().load_file(dir + "/text.so");
   ASSERT_TRUE(err);
   EXPECT_NE(err->find("is not a shared library"), std::string::npos) << *err;
+}
+
+// The first 5000 bytes of a real plugin: dlopen would map segments past the
+// end of the file and die of SIGBUS; the loader refuses it, naming it.
+TEST(PluginLoader, ATruncatedLibraryIsRefusedWithItsPath) {
+  const std::string dir = testutil::temp_dir();
+  const std::string whole = testutil::read_file(ALIGHT_TEST_PLUGIN_DIR "/testkit.so");
+  ASSERT_GT(whole.size(), 5000u);
+  testutil::write_file(dir + "/cut.so", whole.substr(0, 5000));
+  auto err = PluginRegistry::instance().load_file(dir + "/cut.so");
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("'" + dir + "/cut.so' is not a shared library (truncated: "), std::string::npos) << *err;
+  EXPECT_NE(err->find("(truncated: the file has 5000 bytes, "), std::string::npos) << *err;
+
+  // The commands that scan a folder say so and go on.
+  auto r = testutil::run_command(std::string(ALIGHT_BIN) + " plugins --plugin-dir " + dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find(dir + "/cut.so' is not a shared library (truncated"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(PluginLoader, NotAnAlightPlugin) {

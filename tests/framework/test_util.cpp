@@ -88,6 +88,17 @@ CommandResult run_command(const std::string& command) {
   return r;
 }
 
+std::string unexpected_refusals(const std::vector<std::pair<std::string, std::string>>& cases, int code) {
+  std::string out;
+  for (const auto& [command, message] : cases) {
+    const CommandResult r = run_command(command);
+    if (r.exit_code != code || r.err.find(message) == std::string::npos)
+      out += command + ": exit " + std::to_string(r.exit_code) + ", expected " + std::to_string(code) + " and '" +
+             message + "'; stderr: " + r.err + "\n";
+  }
+  return out;
+}
+
 std::string graph(const std::string& body, const std::string& attributes) {
   return "<graph " + attributes + ">\n" + body + "\n</graph>\n";
 }

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace testutil {
@@ -36,6 +37,10 @@ struct CommandResult {
 };
 /// Runs a shell command, capturing stdout and stderr.
 CommandResult run_command(const std::string& command);
+
+/// Runs each command of `cases`, which must exit `code` with its message on
+/// stderr; returns what went otherwise, a line each (empty: all as expected).
+std::string unexpected_refusals(const std::vector<std::pair<std::string, std::string>>& cases, int code = 2);
 
 /// Everything from "<graph" to "</graph>" with the testkit plugin folder named.
 std::string graph(const std::string& body, const std::string& attributes = "");
