@@ -5,7 +5,9 @@
 // failed, 2 for a wrong command line, 0 otherwise.
 
 #include <alight/alight.hpp>
+#include <alight/checks.hpp>
 #include <landing/camera_model.hpp>
+#include <landing/image_header.hpp>
 #include <landing/pad.hpp>
 #include <vision/pad_detector.hpp>
 
@@ -18,7 +20,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
-#include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +36,10 @@ const char* kUsage =
     "  consecutive frames of one camera, and the detector keeps what it learnt\n"
     "  of the pattern's levels from one to the next, as it does in flight.\n"
     "  Exit codes: 0 all processed, 1 a file could not be read, 2 usage.\n";
+
+/// The largest image file read [bytes]: more than a camera of
+/// CameraModel::kMaxPixels needs uncompressed.
+constexpr size_t kMaxImageFileBytes = size_t{256} << 20;
 
 int usage(const char* problem) {
   if (problem) std::fprintf(stderr, "alight detect: %s\n", problem);
@@ -97,27 +103,32 @@ int run(int argc, char** argv) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   bool failed = false;
   for (const std::string& path : images) {
-    cv::Mat img;
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) {
-      std::fprintf(stderr, "alight detect: %s: no such file\n", path.c_str());
+    // The size from the file's header first: an image is decoded only when
+    // it is the camera's size (a small file may hold a huge image).
+    std::string reason;
+    const std::optional<std::string> file = alight::read_file(path, kMaxImageFileBytes, reason);
+    const std::optional<landing::ImageSize> size = file ? landing::image_size(*file, reason) : std::nullopt;
+    if (!size) {
+      std::fprintf(stderr, "alight detect: %s: cannot read image: %s\n", path.c_str(), reason.c_str());
       failed = true;
       continue;
     }
+    if (size->width != camera->width() || size->height != camera->height()) {
+      std::fprintf(stderr, "alight detect: %s: image is %dx%d px, the camera %s is %dx%d\n",
+                   path.c_str(), size->width, size->height, camera_path.c_str(), camera->width(),
+                   camera->height());
+      failed = true;
+      continue;
+    }
+    cv::Mat img;
     try {
-      img = cv::imread(path, cv::IMREAD_GRAYSCALE);
+      img = cv::imdecode(cv::Mat(1, static_cast<int>(file->size()), CV_8U, const_cast<char*>(file->data())),
+                         cv::IMREAD_GRAYSCALE);
     } catch (const cv::Exception&) {
       img.release();
     }
-    if (img.empty() || img.depth() != CV_8U) {
-      std::fprintf(stderr, "alight detect: %s: cannot read image\n", path.c_str());
-      failed = true;
-      continue;
-    }
-    if (img.cols != camera->width() || img.rows != camera->height()) {
-      std::fprintf(stderr, "alight detect: %s: image is %dx%d px, the camera %s is %dx%d\n",
-                   path.c_str(), img.cols, img.rows, camera_path.c_str(), camera->width(),
-                   camera->height());
+    if (img.empty() || img.depth() != CV_8U || img.cols != size->width || img.rows != size->height) {
+      std::fprintf(stderr, "alight detect: %s: cannot read image: it does not decode\n", path.c_str());
       failed = true;
       continue;
     }

@@ -60,7 +60,7 @@ TEST(CameraModel, UndistortInvertsDistortAcrossTheImage) {
 TEST(CameraModel, BadCalibrationFilesNameTheFileAndTheProblem) {
   std::string error;
   EXPECT_FALSE(CameraModel::load("/nonexistent.yaml", error));
-  EXPECT_EQ(error, "/nonexistent.yaml: cannot read camera calibration file");
+  EXPECT_EQ(error, "/nonexistent.yaml: cannot read camera calibration file: No such file or directory");
   std::string path = testing::TempDir() + "cam.yaml";
   std::ofstream(path) << "%YAML:1.0\n---\nimage_width: 384\nimage_height: 288\n";
   EXPECT_FALSE(CameraModel::load(path, error));
@@ -73,6 +73,43 @@ TEST(CameraModel, BadCalibrationFilesNameTheFileAndTheProblem) {
                          "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 3\n   dt: d\n   data: [ 0, 0, 0 ]\n";
   EXPECT_FALSE(CameraModel::load(path, error));
   EXPECT_EQ(error, path + ": distortion_coefficients must hold 4 (k1 k2 p1 p2) or 5 (… k3) values, not 3");
+}
+
+/// A calibration file of the default camera's form with the given size and K.
+std::string calibration(const std::string& width, const std::string& height, const std::string& K) {
+  return "%YAML:1.0\n---\nimage_width: " + width + "\nimage_height: " + height +
+         "\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ " + K +
+         " ]\ndistortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ 0, 0, 0, 0, 0 ]\n";
+}
+
+TEST(CameraModel, RefusesCalibrationsItCannotUseBeforeAllocatingForThem) {
+  const std::string path = testing::TempDir() + "cam_bad.yaml";
+  const std::string good_K = "463.52, 0., 191.5, 0., 463.52, 143.5, 0., 0., 1.";
+  auto load_error = [&](const std::string& text) {
+    std::ofstream(path) << text;
+    std::string error;
+    EXPECT_FALSE(CameraModel::load(path, error)) << text;
+    return error.substr(std::min(error.size(), path.size() + 2));
+  };
+  std::ofstream(path) << calibration("384", "288", good_K);
+  std::string error;
+  ASSERT_TRUE(CameraModel::load(path, error)) << error;
+
+  EXPECT_EQ(load_error(calibration("384", "288", "463.52, 0.5, 191.5, 0., 463.52, 143.5, 0., 0., 1.")),
+            "camera_matrix must read [fx 0 cx; 0 fy cy; 0 0 1] (skew is not modelled): its element (0, 1) is 0.5, not 0");
+  EXPECT_EQ(load_error(calibration("384", "288", "463.52, 0., 191.5, 0., 463.52, 143.5, 0., 0., 0.")),
+            "camera_matrix must read [fx 0 cx; 0 fy cy; 0 0 1] (skew is not modelled): its element (2, 2) is 0, not 1");
+  EXPECT_EQ(load_error(calibration("384", "288", "1e-300, 0., 191.5, 0., 463.52, 143.5, 0., 0., 1.")),
+            "camera_matrix: fx: 1e-300 is out of range [1, 1e+06] px");
+  EXPECT_EQ(load_error(calibration("384", "288", "463.52, 0., -1e9, 0., 463.52, 143.5, 0., 0., 1.")),
+            "camera_matrix: cx: -1e+09 is out of range [0, 384] px");
+  EXPECT_EQ(load_error(calibration("384.7", "288", good_K)), "image_width must be a whole number of pixels, not 384.7");
+  EXPECT_EQ(load_error(calibration("abc", "288", good_K)), "image_width must be a number of pixels, not 'abc'");
+  EXPECT_EQ(load_error(calibration("100000", "100000", good_K)), "image_width: 100000 is out of range [1, 8192] px");
+  EXPECT_EQ(load_error(calibration("8192", "8192", good_K)),
+            "8192 x 8192 px is more than the 16777216 px of the largest image this reads");
+  EXPECT_FALSE(CameraModel::load("/dev/zero", error));
+  EXPECT_EQ(error, "/dev/zero: cannot read camera calibration file: a character device, not a file");
 }
 
 }  // namespace

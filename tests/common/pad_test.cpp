@@ -77,13 +77,37 @@ TEST(Pad, RejectsBadPadsClearly) {
   EXPECT_EQ(load_error(head + R"(<disc/></pad>)"), "p.xml:1: unknown element <disc> (allowed in <pad>: triplet)");
   EXPECT_EQ(load_error(head + R"(
     <triplet disc_radius_m="0.02" side_m="0.08" rotation_deg="0" codes="3 0 0"/></pad>)"),
-            "p.xml:2: <triplet>: code 3.000000 is not an index into inner_ratios");
+            "p.xml:2: <triplet>: code 3 is not an index into inner_ratios");
   EXPECT_EQ(load_error(R"(<pad name="x" size_m="0.5" inner_ratios="0 0.3">
     <triplet disc_radius_m="0.32" side_m="1.28" rotation_deg="0" codes="1 0 0"/></pad>)"),
-            "p.xml: the discs reach 1.059008 m from the centre, beyond the 0.500000 m square");
+            "p.xml: the discs reach 1.05901 m from the centre, beyond the 0.5 m square");
   std::string error;
   EXPECT_FALSE(Pad::load("/nonexistent/pad.xml", error));
-  EXPECT_EQ(error, "/nonexistent/pad.xml: cannot read pad file");
+  EXPECT_EQ(error, "/nonexistent/pad.xml: cannot read pad file: No such file or directory");
+}
+
+TEST(Pad, RefusesEndlessFilesAbsurdSizesAndTooManyTriplets) {
+  std::string error;
+  EXPECT_FALSE(Pad::load("/dev/zero", error));
+  EXPECT_EQ(error, "/dev/zero: cannot read pad file: a character device, not a file");
+  EXPECT_EQ(load_error(R"(<pad name="x" size_m="1e300" inner_ratios="0 0.3">
+    <triplet disc_radius_m="0.02" side_m="0.08" rotation_deg="0" codes="1 0 0"/></pad>)"),
+            "p.xml:1: <pad>: size_m: 1e+300 is out of range (0, 100] m");
+  EXPECT_EQ(load_error(R"(<pad name="x" size_m="2" inner_ratios="0 0.3">
+    <triplet disc_radius_m="0" side_m="0.08" rotation_deg="0" codes="1 0 0"/></pad>)"),
+            "p.xml:2: <triplet>: disc_radius_m: 0 is out of range (0, 100] m");
+  // 9880 triplets of distinct codes stop at the limit, at once.
+  std::string ratios = "0";
+  for (int i = 1; i < 40; ++i) ratios += " " + std::to_string(0.02 * i);
+  std::string many = R"(<pad name="x" size_m="100" inner_ratios=")" + ratios + R"(">)";
+  for (int a = 0; a < 40; ++a)  // codes a < b < c: no two alike under rotation
+    for (int b = a + 1; b < 40; ++b)
+      for (int c = b + 1; c < 40; ++c)
+        many += "\n<triplet disc_radius_m=\"0.001\" side_m=\"0.004\" rotation_deg=\"0\" codes=\"" + std::to_string(a) +
+                " " + std::to_string(b) + " " + std::to_string(c) + "\"/>";
+  many += "</pad>";
+  const std::string err = load_error(many);
+  EXPECT_NE(err.find("a pad has at most 64 triplets"), std::string::npos) << err;
 }
 
 }  // namespace

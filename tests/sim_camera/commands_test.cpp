@@ -143,6 +143,25 @@ TEST_F(Commands, RenderRejectsBadInputClearly) {
   EXPECT_FALSE(fs::exists(dir_ + "/x.png"));
 }
 
+TEST_F(Commands, RenderRefusesNumbersThatAreNotFinite) {
+  const std::string pose = " --rvec 3.14,0,0 --tvec 0,0,4 --out " + dir_ + "/x.png";
+  for (const char* option : {"--shutter-ms", "--gain", "--sun-azimuth-deg", "--sun-elevation-deg"}) {
+    const Command c = alight("render --camera " + kCamera + pose + " " + option + " nan");
+    EXPECT_EQ(c.exit_code, 2) << option << ": " << c.err;
+    EXPECT_NE(c.err.find(std::string(option) + ": 'nan' is not a finite number"), std::string::npos) << c.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ + "/x.png"));
+}
+
+TEST_F(Commands, PadRefusesAPadOfAbsurdSizeInsteadOfWritingACorruptDrawing) {
+  std::ofstream(dir_ + "/huge.xml") << R"(<pad name="p" size_m="1e300" inner_ratios="0 0.3">)"
+                                    << R"(<triplet disc_radius_m="0.02" side_m="0.08" rotation_deg="0" codes="1 0 0"/></pad>)";
+  const Command c = alight("pad --pad " + dir_ + "/huge.xml --out " + dir_ + "/pad.svg");
+  EXPECT_EQ(c.exit_code, 1);
+  EXPECT_NE(c.err.find("huge.xml:1: <pad>: size_m: 1e+300 is out of range (0, 100] m"), std::string::npos) << c.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/pad.svg"));
+}
+
 /// The parsed drawing: circles by fill, and the root's size attributes.
 struct Drawing {
   std::string width, height, view_box, text;

@@ -10,6 +10,7 @@
 
 #include <sys/wait.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -108,8 +109,9 @@ TEST_F(DetectCommand, ReportsBadFilesAndGoesOn) {
   const auto v = lines(r.out);
   ASSERT_EQ(v.size(), 1u);
   EXPECT_EQ(v[0]["found"], true);
-  EXPECT_NE(r.err.find(junk + ": cannot read image"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find(missing + ": no such file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(junk + ": cannot read image: not a PNG, JPEG, BMP or PGM/PPM image"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(missing + ": cannot read image: No such file or directory"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("small.png: image is 100x100 px"), std::string::npos) << r.err;
 }
 
@@ -134,6 +136,42 @@ TEST_F(DetectCommand, UsageErrorsExitTwo) {
   const Result h = alight("detect --help", dir_);
   EXPECT_EQ(h.exit_code, 0);
   EXPECT_NE(h.out.find("usage: alight detect"), std::string::npos);
+}
+
+// Sizes are checked before anything is decoded or allocated for them: a small
+// file of a huge image, a camera of 100000 x 100000 px, endless files.
+TEST_F(DetectCommand, HugeImagesAndCamerasAreRefusedAtOnce) {
+  std::vector<uchar> png;
+  cv::imencode(".png", cv::Mat(1, 1, CV_8U, cv::Scalar(0)), png);
+  const unsigned char big[8] = {0, 0, 0x4e, 0x20, 0, 0, 0x4e, 0x20};  // 20000 x 20000
+  std::copy(big, big + 8, png.begin() + 16);
+  std::ofstream((dir_ / "huge.png").string(), std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  const auto t0 = std::chrono::steady_clock::now();
+  const Result r = alight("detect --camera " + kCamera + " " + (dir_ / "huge.png").string() + " /dev/zero " +
+                              dir_.string(),
+                          dir_);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("huge.png: image is 20000x20000 px, the camera"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/dev/zero: cannot read image: a character device, not a file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(dir_.string() + ": cannot read image: a folder, not a file"), std::string::npos) << r.err;
+
+  std::ofstream((dir_ / "cam.yaml").string())
+      << "%YAML:1.0\n---\nimage_width: 100000\nimage_height: 100000\ncamera_matrix: !!opencv-matrix\n"
+         "   rows: 3\n   cols: 3\n   dt: d\n   data: [ 463.52, 0., 191.5, 0., 463.52, 143.5, 0., 0., 1. ]\n"
+         "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ 0, 0, 0, 0, 0 ]\n";
+  const Result c = alight("detect --camera " + (dir_ / "cam.yaml").string() + " x.png", dir_);
+  EXPECT_EQ(c.exit_code, 1);
+  EXPECT_NE(c.err.find("cam.yaml: image_width: 100000 is out of range [1, 8192] px"), std::string::npos) << c.err;
+  std::ofstream((dir_ / "abc.yaml").string()) << "%YAML:1.0\n---\nimage_width: abc\nimage_height: 288\n"
+                                                   "camera_matrix: 1\ndistortion_coefficients: 1\n";
+  const Result a = alight("detect --camera " + (dir_ / "abc.yaml").string() + " x.png", dir_);
+  EXPECT_EQ(a.exit_code, 1);
+  EXPECT_NE(a.err.find("abc.yaml: image_width must be a number of pixels, not 'abc'"), std::string::npos) << a.err;
+  const Result z = alight("detect --camera " + kCamera + " --pad /dev/zero x.png", dir_);
+  EXPECT_EQ(z.exit_code, 1);
+  EXPECT_NE(z.err.find("/dev/zero: cannot read pad file: a character device, not a file"), std::string::npos) << z.err;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
 }
 
 }  // namespace

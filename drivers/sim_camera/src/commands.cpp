@@ -10,6 +10,8 @@
 #include <landing/pad.hpp>
 #include <landing/png.hpp>
 
+#include <alight/cli_checks.hpp>
+
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -72,14 +74,16 @@ int render_main(int argc, char** argv) try {
       ->required();
   app.add_option("--tvec", tvec_text, "Pad origin in the camera frame TX,TY,TZ [m]")->required();
   app.add_option("--shutter-ms", shutter_ms, "Shutter time [ms] (default 4)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--gain", gain, "Iris/gain factor (default 1)")->check(CLI::PositiveNumber);
+      ->check(alight::within(alight::Bounds::above(0, 1e4)));
+  app.add_option("--gain", gain, "Iris/gain factor (default 1)")
+      ->check(alight::within(alight::Bounds::above(0, 1e4)));
   app.add_option("--ground", ground, "Ground texture: grass, snow or concrete (default grass)")
       ->check(CLI::IsMember({"grass", "snow", "concrete"}));
   app.add_option("--sun-azimuth-deg", sun_azimuth,
-                 "Towards the sun, clockwise from north [deg] (default 135)");
+                 "Towards the sun, clockwise from north [deg] (default 135)")
+      ->check(alight::within(alight::Bounds::closed(-360, 360)));
   app.add_option("--sun-elevation-deg", sun_elevation, "Sun above the horizon [deg] (default 45)")
-      ->check(CLI::Range(0.0, 90.0));
+      ->check(alight::within(alight::Bounds::closed(0, 90)));
   app.add_option("--seed", seed, "Seed of the ground texture and the noise (default 1)");
   app.add_flag("--no-noise", no_noise, "Without shot and read noise");
   app.add_option("--out", out_file, "PNG file to write, e.g. frame.png")->required();

@@ -30,7 +30,7 @@ std::string xml_escape(const std::string& s) {
 }
 
 std::string mm(double v) {
-  char buf[32];
+  char buf[320];  // the longest "%.3f" of a double: 309 digits, sign, point, 3 decimals
   std::snprintf(buf, sizeof buf, "%.3f", v);
   std::string s = buf;
   while (s.back() == '0') s.pop_back();

@@ -6,8 +6,12 @@
 
 #include <Eigen/Dense>
 
+#include <alight/checks.hpp>
+
 #include <cmath>
-#include <filesystem>
+#include <cstdint>
+#include <initializer_list>
+#include <tuple>
 
 namespace landing {
 
@@ -26,15 +30,56 @@ CameraModel CameraModel::pinhole(int width, int height, double fx, double fy, do
   return c;
 }
 
+namespace {
+
+/// The image size `key` of `fs`: a whole number of pixels within bounds.
+std::optional<int> pixels(const cv::FileStorage& fs, const char* key, const std::string& path, std::string& error) {
+  const cv::FileNode n = fs[key];
+  if (!n.isInt() && !n.isReal()) {
+    error = path + ": " + key + " must be a number of pixels" + (n.isString() ? ", not '" + n.string() + "'" : "");
+    return std::nullopt;
+  }
+  const double v = n.isInt() ? static_cast<double>(static_cast<int>(n)) : n.real();
+  if (auto err = alight::Bounds::closed(1, CameraModel::kMaxSide).check(v)) {
+    error = path + ": " + key + ": " + *err + " px";
+    return std::nullopt;
+  }
+  if (v != std::floor(v)) {
+    error = path + ": " + key + " must be a whole number of pixels, not " + alight::short_number(v);
+    return std::nullopt;
+  }
+  return static_cast<int>(v);
+}
+
+/// What is wrong with K, the pinhole's [fx 0 cx; 0 fy cy; 0 0 1], of an image of w × h px.
+std::optional<std::string> intrinsics_problem(const cv::Mat& K, int w, int h) {
+  const double fx = K.at<double>(0, 0), fy = K.at<double>(1, 1), cx = K.at<double>(0, 2), cy = K.at<double>(1, 2);
+  using Element = std::tuple<int, int, double>;  // row, column, the value it must have
+  for (const auto& [r, c, want] : std::initializer_list<Element>{{0, 1, 0}, {1, 0, 0}, {2, 0, 0}, {2, 1, 0}, {2, 2, 1}})
+    if (K.at<double>(r, c) != want)
+      return "camera_matrix must read [fx 0 cx; 0 fy cy; 0 0 1] (skew is not modelled): its element (" +
+             std::to_string(r) + ", " + std::to_string(c) + ") is " + alight::short_number(K.at<double>(r, c)) +
+             ", not " + alight::short_number(want);
+  const alight::Bounds focal = alight::Bounds::closed(CameraModel::kMinFocal, CameraModel::kMaxFocal);
+  using Value = std::tuple<const char*, double, alight::Bounds>;
+  for (const auto& [name, v, bounds] : std::initializer_list<Value>{
+           {"fx", fx, focal}, {"fy", fy, focal}, {"cx", cx, alight::Bounds::closed(0, w)}, {"cy", cy, alight::Bounds::closed(0, h)}})
+    if (auto err = bounds.check(v)) return std::string("camera_matrix: ") + name + ": " + *err + " px";
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<CameraModel> CameraModel::load(const std::string& path, std::string& error) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    error = path + ": cannot read camera calibration file";
+  std::string reason;
+  const std::optional<std::string> text = alight::read_file(path, alight::kMaxTextFileBytes, reason);
+  if (!text) {
+    error = path + ": cannot read camera calibration file: " + reason;
     return std::nullopt;
   }
   cv::FileStorage fs;
   try {
-    if (!fs.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_AUTO)) {
+    if (!fs.open(*text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_AUTO)) {
       error = path + ": not an OpenCV FileStorage file";
       return std::nullopt;
     }
@@ -48,14 +93,21 @@ std::optional<CameraModel> CameraModel::load(const std::string& path, std::strin
         error = path + ": missing '" + key + "'";
         return std::nullopt;
       }
-    int w = static_cast<int>(fs["image_width"]), h = static_cast<int>(fs["image_height"]);
+    const std::optional<int> w = pixels(fs, "image_width", path, error);
+    const std::optional<int> h = w ? pixels(fs, "image_height", path, error) : std::nullopt;
+    if (!w || !h) return std::nullopt;
+    if (static_cast<int64_t>(*w) * *h > kMaxPixels) {
+      error = path + ": " + std::to_string(*w) + " x " + std::to_string(*h) + " px is more than the " +
+              std::to_string(kMaxPixels) + " px of the largest image this reads";
+      return std::nullopt;
+    }
+    if (!fs["camera_matrix"].isMap() || !fs["distortion_coefficients"].isMap()) {
+      error = path + ": camera_matrix and distortion_coefficients must be !!opencv-matrix";
+      return std::nullopt;
+    }
     cv::Mat K, D;
     fs["camera_matrix"] >> K;
     fs["distortion_coefficients"] >> D;
-    if (w <= 0 || h <= 0) {
-      error = path + ": image_width and image_height must be positive";
-      return std::nullopt;
-    }
     if (K.rows != 3 || K.cols != 3) {
       error = path + ": camera_matrix must be 3x3";
       return std::nullopt;
@@ -69,14 +121,18 @@ std::optional<CameraModel> CameraModel::load(const std::string& path, std::strin
     }
     std::array<double, 5> d{};
     for (size_t i = 0; i < D.total(); ++i) d[i] = D.at<double>(static_cast<int>(i));
-    double fx = K.at<double>(0, 0), fy = K.at<double>(1, 1), cx = K.at<double>(0, 2), cy = K.at<double>(1, 2);
-    bool finite = std::isfinite(fx) && std::isfinite(fy) && std::isfinite(cx) && std::isfinite(cy);
+    bool finite = true;
+    for (int i = 0; i < 9; ++i) finite = finite && std::isfinite(K.at<double>(i / 3, i % 3));
     for (double x : d) finite = finite && std::isfinite(x);
-    if (!finite || fx <= 0 || fy <= 0) {
-      error = path + ": focal lengths must be positive and every value finite";
+    if (!finite) {
+      error = path + ": every value of camera_matrix and distortion_coefficients must be finite";
       return std::nullopt;
     }
-    return pinhole(w, h, fx, fy, cx, cy, d);
+    if (auto problem = intrinsics_problem(K, *w, *h)) {
+      error = path + ": " + *problem;
+      return std::nullopt;
+    }
+    return pinhole(*w, *h, K.at<double>(0, 0), K.at<double>(1, 1), K.at<double>(0, 2), K.at<double>(1, 2), d);
   } catch (const cv::Exception& e) {
     error = path + ": " + e.msg;
     return std::nullopt;

@@ -2,14 +2,12 @@
 
 #include <landing/data_paths.hpp>
 
+#include <alight/checks.hpp>
+
 #include <tinyxml2.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
-
-namespace fs = std::filesystem;
 
 namespace landing {
 namespace {
@@ -49,11 +47,17 @@ bool check_attributes(const tinyxml2::XMLElement& e, const std::vector<std::stri
   return true;
 }
 
-bool positive(const tinyxml2::XMLElement& e, const char* attr, double& out, const std::string& path, std::string& error) {
+/// One number of `attr` within `bounds` [m].
+bool length(const tinyxml2::XMLElement& e, const char* attr, const alight::Bounds& bounds, double& out,
+            const std::string& path, std::string& error) {
   auto v = numbers(e.Attribute(attr));
-  if (!v || v->size() != 1 || !((*v)[0] > 0)) {
-    error = at(path, e.GetLineNum()) + "<" + e.Name() + ">: " + attr + " must be one positive number, not '" +
+  if (!v || v->size() != 1) {
+    error = at(path, e.GetLineNum()) + "<" + e.Name() + ">: " + attr + " must be one number, not '" +
             (e.Attribute(attr) ? e.Attribute(attr) : "") + "'";
+    return false;
+  }
+  if (auto err = bounds.check((*v)[0])) {
+    error = at(path, e.GetLineNum()) + "<" + e.Name() + ">: " + attr + ": " + *err + " m";
     return false;
   }
   out = (*v)[0];
@@ -78,7 +82,7 @@ std::optional<Pad> Pad::parse(const std::string& xml, const std::string& path, s
   if (!check_attributes(*root, {"name", "size_m", "inner_ratios"}, path, error)) return std::nullopt;
   Pad pad;
   pad.name_ = root->Attribute("name");
-  if (!positive(*root, "size_m", pad.size_, path, error)) return std::nullopt;
+  if (!length(*root, "size_m", alight::Bounds::above(0, Pad::kMaxSize), pad.size_, path, error)) return std::nullopt;
   auto ratios = numbers(root->Attribute("inner_ratios"));
   if (!ratios || ratios->empty() || (*ratios)[0] != 0) {
     error = at(path, root->GetLineNum()) + "inner_ratios must be numbers starting with 0 (code 0: solid disc)";
@@ -100,7 +104,13 @@ std::optional<Pad> Pad::parse(const std::string& xml, const std::string& path, s
     PadTriplet t;
     t.id = static_cast<int>(pad.triplets_.size());
     double rotation_deg = 0;
-    if (!positive(*e, "disc_radius_m", t.disc_radius, path, error) || !positive(*e, "side_m", t.side, path, error))
+    if (pad.triplets_.size() == kMaxTriplets) {
+      error = at(path, e->GetLineNum()) + "a pad has at most " + std::to_string(kMaxTriplets) + " triplets";
+      return std::nullopt;
+    }
+    const alight::Bounds lengths = alight::Bounds::above(0, Pad::kMaxSize);
+    if (!length(*e, "disc_radius_m", lengths, t.disc_radius, path, error) ||
+        !length(*e, "side_m", lengths, t.side, path, error))
       return std::nullopt;
     auto rot = numbers(e->Attribute("rotation_deg"));
     if (!rot || rot->size() != 1) {
@@ -116,7 +126,7 @@ std::optional<Pad> Pad::parse(const std::string& xml, const std::string& path, s
     for (int j = 0; j < 3; ++j) {
       double c = (*codes)[j];
       if (c != std::floor(c) || c < 0 || c >= static_cast<double>(pad.inner_ratios_.size())) {
-        error = at(path, e->GetLineNum()) + "<triplet>: code " + std::to_string(c) + " is not an index into inner_ratios";
+        error = at(path, e->GetLineNum()) + "<triplet>: code " + alight::short_number(c) + " is not an index into inner_ratios";
         return std::nullopt;
       }
       t.codes[j] = static_cast<int>(c);
@@ -165,23 +175,21 @@ std::optional<Pad> Pad::parse(const std::string& xml, const std::string& path, s
       }
     }
   if (pad.extent() > pad.size_ / 2) {
-    error = path + ": the discs reach " + std::to_string(pad.extent()) + " m from the centre, beyond the " +
-            std::to_string(pad.size_) + " m square";
+    error = path + ": the discs reach " + alight::short_number(pad.extent()) + " m from the centre, beyond the " +
+            alight::short_number(pad.size_) + " m square";
     return std::nullopt;
   }
   return pad;
 }
 
 std::optional<Pad> Pad::load(const std::string& path, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  std::error_code ec;
-  if (!in || fs::is_directory(path, ec)) {
-    error = path + ": cannot read pad file";
+  std::string reason;
+  const std::optional<std::string> text = alight::read_file(path, alight::kMaxTextFileBytes, reason);
+  if (!text) {
+    error = path + ": cannot read pad file: " + reason;
     return std::nullopt;
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), path, error);
+  return parse(*text, path, error);
 }
 
 std::string Pad::default_path() { return data_file("pads", "witas5.xml"); }

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -14,7 +15,17 @@ namespace landing {
 
 class CameraModel {
  public:
-  /// Reads a calibration file; on failure returns nullopt with `error` naming the file and the problem.
+  /// The largest images read (a side, and all of them) [px], and the focal
+  /// lengths allowed [px]: what a file may say before anything is allocated for it.
+  static constexpr int kMaxSide = 8192;
+  static constexpr int64_t kMaxPixels = int64_t{1} << 24;
+  static constexpr double kMinFocal = 1, kMaxFocal = 1e6;
+
+  /// Reads a calibration file; on failure returns nullopt with `error` naming
+  /// the file and the problem. Refused: sizes that are not whole pixels or are
+  /// beyond kMaxSide and kMaxPixels, a camera_matrix with skew or a last row
+  /// other than [0 0 1], focal lengths outside [kMinFocal, kMaxFocal], a
+  /// principal point outside the image, values that are not finite.
   static std::optional<CameraModel> load(const std::string& path, std::string& error);
   /// The default calibration, cameras/default_384x288.yaml (see landing::data_file).
   static std::string default_path();

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,11 @@ class Pad {
   /// unknown elements or attributes, bad values).
   static std::optional<Pad> load(const std::string& path, std::string& error);
   static std::optional<Pad> parse(const std::string& xml, const std::string& path, std::string& error);
+
+  /// The most triplets a pad may have (identification and the checks here
+  /// grow with their square), and its largest side [m].
+  static constexpr size_t kMaxTriplets = 64;
+  static constexpr double kMaxSize = 100;
 
   /// The project's default pad file: pads/witas5.xml of the source tree or of
   /// the install prefix, found relative to the running executable.
