@@ -3,6 +3,7 @@
 // parallel processes that do what `alight run` does, forked from this one.
 // Writes runs.csv, summary.json and plots.
 
+#include <alight/cli_checks.hpp>
 #include <alight/plugin.hpp>
 #include <alight/runtime.hpp>
 
@@ -57,6 +58,11 @@ uint64_t mix(uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// What the options may ask for [runs, m, km/h].
+constexpr int kMaxRuns = 1'000'000;
+constexpr int kJobsPerCore = 4;
+constexpr double kMaxRange = 1000, kMaxWind = 200;
+
 struct Envelope {
   double min_range = 5, max_range = 20;       // [m]
   double min_elevation = 25, max_elevation = 80;  // [deg]
@@ -77,7 +83,9 @@ Scenario draw(uint64_t campaign_seed, int index, const Envelope& env) {
   s.heading_deg = 360 * u(rng);
   s.wind_kmh = env.max_wind * u(rng);
   s.wind_from_deg = 360 * u(rng);
-  s.gust_kmh = s.wind_kmh + (env.max_gust - env.max_wind) * u(rng) * (s.wind_kmh / env.max_wind);
+  // Gusts above the mean grow with it, to max_gust at max_wind (none without wind).
+  const double gust_share = u(rng) * (env.max_wind > 0 ? s.wind_kmh / env.max_wind : 0.0);
+  s.gust_kmh = s.wind_kmh + (env.max_gust - env.max_wind) * gust_share;
   s.turbulence_kmh = 0.15 * s.wind_kmh;
   s.sun_azimuth_deg = 360 * u(rng);
   s.sun_elevation_deg = 20 + 50 * u(rng);
@@ -217,17 +225,23 @@ int campaign_main(int argc, char** argv) {
   bool plots = true, extra = true;
   std::vector<std::string> sets;
   Envelope env;
+  using alight::Bounds;
+  using alight::within;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   app.add_option("--graph", graph, "Landing graph (graphs/sim_landing.xml)")->required();
-  app.add_option("--runs", runs, "Number of landings")->check(CLI::PositiveNumber);
+  app.add_option("--runs", runs, "Number of landings")->check(within(Bounds::closed(1, kMaxRuns)));
   app.add_option("--seed", seed, "Campaign seed: the same seed draws the same scenarios");
-  app.add_option("--jobs", jobs, "Runs in parallel (default: the number of cores)")->check(CLI::PositiveNumber);
+  app.add_option("--jobs", jobs, "Runs in parallel (default: the number of cores; at most 4 a core)")
+      ->check(within(Bounds::closed(1, kJobsPerCore * cores)));
   app.add_option("--out", out, "Output folder (runs.csv, summary.json, plots, runs/)")->required();
   app.add_option("--set", sets, "Extra override for every run: stage.param=value (repeatable)");
-  app.add_option("--timeout-s", timeout_s, "Wall-clock limit of one run [s]");
-  app.add_option("--max-range", env.max_range, "Largest start distance from the pad [m]");
-  app.add_option("--min-range", env.min_range, "Smallest start distance [m]");
-  app.add_option("--max-wind", env.max_wind, "Largest mean wind [km/h]");
-  app.add_option("--max-gust", env.max_gust, "Largest gust [km/h]");
+  app.add_option("--timeout-s", timeout_s, "Wall-clock limit of one run [s]")
+      ->check(within(Bounds::above(0, alight::kMaxSeconds)));
+  app.add_option("--max-range", env.max_range, "Largest start distance from the pad [m]")
+      ->check(within(Bounds::above(0, kMaxRange)));
+  app.add_option("--min-range", env.min_range, "Smallest start distance [m]")->check(within(Bounds::closed(0, kMaxRange)));
+  app.add_option("--max-wind", env.max_wind, "Largest mean wind [km/h]")->check(within(Bounds::closed(0, kMaxWind)));
+  app.add_option("--max-gust", env.max_gust, "Largest gust [km/h]")->check(within(Bounds::closed(0, kMaxWind)));
   app.add_flag("!--no-plots", plots, "Do not draw the plots");
   app.add_flag("!--no-extra", extra, "Skip the two extra flights recorded for the figures");
   try {
@@ -235,9 +249,14 @@ int campaign_main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  if (env.min_range > env.max_range) {
+    std::fprintf(stderr, "alight campaign: --min-range %s is more than --max-range %s\n",
+                 alight::short_number(env.min_range).c_str(), alight::short_number(env.max_range).c_str());
+    return 2;
+  }
   std::error_code ec;
-  if (!fs::is_regular_file(graph, ec)) {
-    std::fprintf(stderr, "alight campaign: cannot read graph '%s'\n", graph.c_str());
+  if (auto problem = alight::regular_file_problem(graph)) {
+    std::fprintf(stderr, "alight campaign: cannot read graph '%s': %s\n", graph.c_str(), problem->c_str());
     return 1;
   }
   fs::create_directories(fs::path(out) / "runs", ec);

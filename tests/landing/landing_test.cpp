@@ -155,4 +155,35 @@ TEST(Landing, TheMainJobLandsThroughTheCameraAndTheVisionSystem) {
   EXPECT_LT(r["paths"][0]["latency_ms"]["p99"].get<double>(), 150.0);
 }
 
+TEST(Campaign, RefusesOptionsOutOfRangeBeforeAnyRun) {
+  std::string dir = testutil::temp_dir();
+  const std::string base = std::string(ALIGHT_BIN) + " campaign --graph " + kTruthVision + " --runs 1 --out " + dir + "/c ";
+  EXPECT_EQ(testutil::unexpected_refusals({
+                {base + "--max-range -5", "--max-range: -5 is out of range (0, 1000]"},
+                {base + "--min-range 10 --max-range 5", "alight campaign: --min-range 10 is more than --max-range 5"},
+                {base + "--max-wind nan", "--max-wind: 'nan' is not a finite number"},
+                {base + "--max-wind 1e308", "--max-wind: 1e+308 is out of range [0, 200]"},
+                {base + "--timeout-s -1", "--timeout-s: -1 is out of range (0, 1e+09]"},
+                {base + "--timeout-s nan", "--timeout-s: 'nan' is not a finite number"},
+                {base + "--jobs 1000", "--jobs: 1000 is out of range [1, "},
+            }),
+            "");
+  EXPECT_FALSE(fs::exists(dir + "/c")) << "nothing may start";
+  fs::remove_all(dir);
+}
+
+TEST(Campaign, ANoWindCampaignFliesItsRuns) {
+  std::string dir = testutil::temp_dir();
+  auto r = testutil::run_command(std::string(ALIGHT_BIN) + " campaign --graph " + kTruthVision +
+                                 " --runs 1 --jobs 1 --max-wind 0 --max-gust 0 --max-range 8 --no-plots --no-extra --out " +
+                                 dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const std::string cmd = testutil::read_file(dir + "/runs/run_0000.cmd");
+  EXPECT_NE(cmd.find("'world.gust_kmh=0'"), std::string::npos) << cmd;
+  EXPECT_EQ(cmd.find("nan"), std::string::npos) << cmd;
+  auto summary = nlohmann::json::parse(testutil::read_file(dir + "/summary.json"));
+  EXPECT_EQ(summary["success_rate"], 1.0);
+  fs::remove_all(dir);
+}
+
 }  // namespace
