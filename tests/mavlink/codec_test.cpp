@@ -266,6 +266,42 @@ TEST(MavlinkParser, ReadsMavlink1AndSignedFrames) {
   EXPECT_EQ(parser.counts().skipped_bytes, 0u);
 }
 
+// Over UDP a HEARTBEAT with the signed flag but no signature must not take
+// 13 bytes of the next datagram as its signature: that cost the good frame in it.
+TEST(MavlinkParser, ADatagramIsWholeAFrameNeverContinuesIntoTheNext) {
+  const Registry known = common_messages();
+  std::vector<uint8_t> unsigned_but_flagged = bytes_of(Heartbeat{}, 1);
+  unsigned_but_flagged[2] = 0x01;
+  seal(unsigned_but_flagged, 10 + unsigned_but_flagged[1], Heartbeat::kDefinition);
+  const std::vector<uint8_t> good = bytes_of(sample_imu(), 2);
+
+  // Fed all at once, and fed and parsed one at a time as a link reads them:
+  // the ids of the frames read, and how many were cut short.
+  auto read = [&](Framing framing, bool one_by_one) {
+    Parser parser(known, framing);
+    std::vector<uint32_t> ids;
+    const std::vector<uint8_t>* datagrams[] = {&unsigned_but_flagged, &good};
+    for (const std::vector<uint8_t>* datagram : datagrams) {
+      parser.feed(*datagram);
+      if (one_by_one)
+        for (const Frame& f : parse_all(parser)) ids.push_back(f.id);
+    }
+    for (const Frame& f : parse_all(parser)) ids.push_back(f.id);
+    return std::pair(ids, parser.counts().truncated);
+  };
+  const auto imu_alone = std::pair(std::vector<uint32_t>{HighresImu::kDefinition.id}, uint64_t{1});
+  EXPECT_EQ(read(Framing::kDatagrams, false), imu_alone);
+  EXPECT_EQ(read(Framing::kDatagrams, true), imu_alone);
+  // A serial line is a stream: the frame continues into the next bytes read, as before.
+  EXPECT_EQ(read(Framing::kStream, true), std::pair(std::vector<uint32_t>{Heartbeat::kDefinition.id}, uint64_t{0}));
+
+  std::string error;
+  UdpLink link;
+  ASSERT_TRUE(link.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
+  EXPECT_EQ(link.framing(), Framing::kDatagrams);
+  EXPECT_EQ(SerialLink().framing(), Framing::kStream);
+}
+
 TEST(MavlinkParser, UnknownIncompatibilityFlagIsNotRead) {
   const Registry known = common_messages();
   std::vector<uint8_t> b = bytes_of(sample_imu());

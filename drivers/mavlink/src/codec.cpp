@@ -52,15 +52,31 @@ void Parser::feed(std::span<const uint8_t> bytes) {
   // Drop what is parsed before growing the buffer.
   if (start_ > 0) {
     buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<ptrdiff_t>(start_));
+    for (size_t& end : ends_) end -= start_;
     start_ = 0;
   }
   buffer_.insert(buffer_.end(), bytes.begin(), bytes.end());
+  if (framing_ == Framing::kDatagrams) ends_.push_back(buffer_.size());
 }
 
 bool Parser::next(Frame& frame) {
   while (start_ < buffer_.size()) {
+    const bool datagrams = framing_ == Framing::kDatagrams;
+    if (datagrams && start_ >= ends_.front()) {
+      ends_.erase(ends_.begin());
+      continue;
+    }
     const uint8_t* p = buffer_.data() + start_;
-    const size_t available = buffer_.size() - start_;
+    const size_t available = (datagrams ? ends_.front() : buffer_.size()) - start_;
+    // What the bytes at hand cannot finish: a stream waits for the rest; in a
+    // datagram there is no rest, and the marker is skipped.
+    const auto incomplete = [&] {
+      if (!datagrams) return true;
+      ++counts_.truncated;
+      ++start_;
+      ++counts_.skipped_bytes;
+      return false;
+    };
     if (p[0] != kMagic2 && p[0] != kMagic1) {
       ++start_;
       ++counts_.skipped_bytes;
@@ -68,7 +84,10 @@ bool Parser::next(Frame& frame) {
     }
     const bool v2 = p[0] == kMagic2;
     const size_t header = v2 ? kHeader2 : kHeader1;
-    if (available < header) return false;  // wait for the rest
+    if (available < header) {
+      if (incomplete()) return false;
+      continue;
+    }
     const size_t n = p[1];
     const uint32_t id = v2 ? (p[7] | (p[8] << 8) | (p[9] << 16)) : p[5];
     const Registry::Known* known = known_->find(id);
@@ -84,7 +103,10 @@ bool Parser::next(Frame& frame) {
     }
     const bool is_signed = v2 && (p[2] & kSigned);
     const size_t total = header + n + kChecksum + (is_signed ? kSignature : 0);
-    if (available < total) return false;
+    if (available < total) {
+      if (incomplete()) return false;
+      continue;
+    }
     uint16_t crc = crc_accumulate(kCrcInit, std::span<const uint8_t>(p + 1, header - 1 + n));
     crc = crc_accumulate(crc, std::span<const uint8_t>(&known->crc_extra, 1));
     const uint16_t sent = static_cast<uint16_t>(p[header + n] | (p[header + n + 1] << 8));

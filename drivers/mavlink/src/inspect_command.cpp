@@ -5,6 +5,8 @@
 #include <mavlink/messages.hpp>
 #include <mavlink/transport.hpp>
 
+#include <alight/cli_checks.hpp>
+
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
@@ -40,7 +42,8 @@ int inspect_main(int argc, char** argv) {
       });
   app.add_option("--serial", options.serial, "a serial device instead of UDP, e.g. /dev/ttyAMA0");
   app.add_option("--baud", options.baud, "the serial line's rate (default 57600)");
-  app.add_option("--seconds", seconds, "how long to listen (default 5)")->check(CLI::PositiveNumber);
+  app.add_option("--seconds", seconds, "how long to listen (default 5)")
+      ->check(alight::within(alight::Bounds::above(0, alight::kMaxSeconds)));
   app.add_flag("--json", json, "one JSON object on stdout instead of a table");
   app.footer("Exit codes: 0 listened, 1 the link could not be opened, 2 usage.");
   try {
@@ -58,7 +61,7 @@ int inspect_main(int argc, char** argv) {
   const std::string where = options.serial.empty() ? options.bind : options.serial;
   std::fprintf(stderr, "alight mavlink: listening on %s for %g s\n", where.c_str(), seconds);
   const Registry known = common_messages();
-  Parser parser(known);
+  Parser parser(known, link->framing());
   Frame frame;
   std::map<std::tuple<int, int, uint32_t>, Seen> seen;  // (system, component, message)
   std::array<uint8_t, 65536> buffer;
@@ -92,11 +95,11 @@ int inspect_main(int argc, char** argv) {
   };
   if (json) {
     std::printf("{\"seconds\":%g,\"frames\":%llu,\"crc_errors\":%llu,\"unknown\":%llu,"
-                "\"lost\":%llu,\"skipped_bytes\":%llu,\"messages\":[",
+                "\"lost\":%llu,\"truncated\":%llu,\"skipped_bytes\":%llu,\"messages\":[",
                 seconds, static_cast<unsigned long long>(c.frames),
                 static_cast<unsigned long long>(c.crc_errors),
                 static_cast<unsigned long long>(c.unknown), static_cast<unsigned long long>(c.lost),
-                static_cast<unsigned long long>(c.skipped_bytes));
+                static_cast<unsigned long long>(c.truncated), static_cast<unsigned long long>(c.skipped_bytes));
     bool first = true;
     for (const auto& [key, s] : seen) {
       const auto& [system, component, id] = key;

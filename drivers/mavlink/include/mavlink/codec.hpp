@@ -148,15 +148,23 @@ class Registry {
   std::vector<Known> known_;
 };
 
-/// Frames out of a byte stream (UDP datagrams, or a serial line's bytes in
-/// any pieces). Bytes before a start marker are skipped. A start marker whose
-/// message is not known here (its CRC_EXTRA unknown: it cannot be checked),
-/// or whose frame fails its checksum, is skipped alone and the search goes on
-/// from the next byte: a false marker never costs a good frame after it, and
-/// a frame is never waited for longer than its known message's length.
+/// How bytes reach a Parser: a stream (a serial line's bytes, in any pieces: a
+/// frame continues from one piece into the next) or datagrams (UDP: each piece
+/// fed is whole, and a frame never continues into the next one).
+enum class Framing { kStream, kDatagrams };
+
+/// Frames out of UDP datagrams or a serial line's bytes. Bytes before a start
+/// marker are skipped. A start marker whose message is not known here (its
+/// CRC_EXTRA unknown: it cannot be checked), or whose frame fails its
+/// checksum, is skipped alone and the search goes on from the next byte: a
+/// false marker never costs a good frame after it, and a frame is never
+/// waited for longer than its known message's length. With datagrams a frame
+/// that the end of its datagram cuts short is skipped the same way (counted as
+/// truncated): it is never completed with the next datagram's bytes.
 class Parser {
  public:
-  explicit Parser(const Registry& known) : known_(&known) {}
+  explicit Parser(const Registry& known, Framing framing = Framing::kStream) : known_(&known), framing_(framing) {}
+  /// Bytes read: one datagram, or a piece of the stream.
   void feed(std::span<const uint8_t> bytes);
   /// The next complete frame, if any.
   bool next(Frame& frame);
@@ -167,13 +175,16 @@ class Parser {
     uint64_t unknown = 0;        ///< start markers of messages not known (or of noise)
     uint64_t skipped_bytes = 0;  ///< bytes outside any frame
     uint64_t lost = 0;           ///< frames missed, from gaps in each sender's sequence numbers
+    uint64_t truncated = 0;      ///< frames cut short by the end of their datagram
   };
   const Counts& counts() const { return counts_; }
 
  private:
   const Registry* known_;
+  Framing framing_;
   std::vector<uint8_t> buffer_;
   size_t start_ = 0;  // first unparsed byte of buffer_
+  std::vector<size_t> ends_;  // datagrams: where each fed and not yet parsed ends in buffer_
   Counts counts_;
   // Last sequence number per sender (system << 8 | component), for the lost count.
   std::vector<std::pair<uint16_t, uint8_t>> last_seq_;

@@ -4,6 +4,8 @@
 /// whoever last sent to it, as MAVLink's UDP ends do: the autopilot speaks
 /// first) and a serial line (raw, 8N1, at a given baud rate).
 
+#include <mavlink/codec.hpp>
+
 #include <netinet/in.h>
 
 #include <cstdint>
@@ -34,6 +36,9 @@ class Transport {
   /// Sends `bytes` whole; false when it cannot now (no peer yet, a full
   /// line) or on an error (then in `error`).
   virtual bool send(std::span<const uint8_t> bytes, std::string& error) = 0;
+  /// How what receive() gives is to be parsed: each read a whole datagram, or
+  /// a piece of a stream (for the Parser's constructor).
+  virtual Framing framing() const = 0;
 };
 
 class UdpLink final : public Transport {
@@ -51,6 +56,7 @@ class UdpLink final : public Transport {
   long receive(std::span<uint8_t> buffer, std::string& error, int64_t& arrival_ns) override;
   /// One datagram to the remote; false when there is none yet.
   bool send(std::span<const uint8_t> bytes, std::string& error) override;
+  Framing framing() const override { return Framing::kDatagrams; }
   bool has_remote() const { return remote_.has_value(); }
   /// The local port (the one chosen, when bound to port 0).
   uint16_t local_port() const;
@@ -75,6 +81,7 @@ class SerialLink final : public Transport {
   long receive(std::span<uint8_t> buffer, std::string& error, int64_t& arrival_ns) override;
   /// Writes the frame whole, or nothing when the line's output buffer lacks room.
   bool send(std::span<const uint8_t> bytes, std::string& error) override;
+  Framing framing() const override { return Framing::kStream; }
 
  private:
   int fd_ = -1;
