@@ -8,7 +8,7 @@ add_library(alight_ground_lib STATIC idl.cpp mcap.cpp ground.cpp foxglove.cpp)
 # websocketpp 0.8 does not compile as C++20 (template-ids as constructor names).
 set_source_files_properties(foxglove.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 target_include_directories(alight_ground_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/framework/include)
-target_link_libraries(alight_ground_lib PUBLIC alight_dds_common nlohmann_json::nlohmann_json PkgConfig::ZSTD
+target_link_libraries(alight_ground_lib PUBLIC alight_framework alight_dds_common nlohmann_json::nlohmann_json PkgConfig::ZSTD
                       Threads::Threads)
 
 add_executable(alight-ground main.cpp)

@@ -7,6 +7,7 @@
 
 #include "alight_msgs/msg/TypeSchema.h"
 
+#include <alight/cli_checks.hpp>
 #include <alight/tap.hpp>
 
 #include <CLI/CLI.hpp>
@@ -345,12 +346,25 @@ int cmd_record(const Common& c, const std::string& file, std::vector<std::string
 // ---- replay --------------------------------------------------------------------------------
 
 
+/// Sleeps until `due`, in short steps that a stop signal ends.
+void sleep_until_or_stopped(Clock::time_point due) {
+  constexpr auto kStep = std::chrono::milliseconds(20);
+  for (auto now = Clock::now(); now < due && !g_stop.load(); now = Clock::now())
+    std::this_thread::sleep_for(std::min<Clock::duration>(due - now, kStep));
+}
+
+// A pause in a recording longer than this is replayed as kGapReplayed, with a
+// warning: a log_time that jumps by years must not put the replay to sleep for them.
+constexpr uint64_t kMaxGapNs = 60'000'000'000ull;
+constexpr uint64_t kGapReplayedNs = 1'000'000'000ull;
+
 int cmd_replay(const Common& c, const std::string& file, double rate, double start_delay_s) {
   mcap::Contents contents;
   if (auto err = mcap::read(file, contents)) {
     std::fprintf(stderr, "alight-ground replay: %s\n", err->c_str());
     return 1;
   }
+  for (const std::string& w : contents.warnings) std::fprintf(stderr, "alight-ground replay: warning: %s\n", w.c_str());
   alight::dds::ParticipantSetup setup{c.domain, c.profile, "alight-ground replay"};
   std::string error, description;
   fdds::DomainParticipant* p = alight::dds::create_participant(setup, nullptr, error, description);
@@ -406,18 +420,37 @@ int cmd_replay(const Common& c, const std::string& file, double rate, double sta
   std::fprintf(stderr, "alight-ground replay: %zu messages on %zu topics from %s\n", contents.messages.size(),
                writers.size(), file.c_str());
   // Let subscribers discover the writers before the first sample.
-  const auto wait_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(start_delay_s));
-  while (Clock::now() < wait_until && !g_stop.load()) sleep_ms(20);
-  uint64_t sent = 0;
+  sleep_until_or_stopped(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(start_delay_s)));
+  uint64_t sent = 0, unsendable = 0, gaps_cut = 0;
+  std::map<uint16_t, uint64_t> undefined;  // messages by channel id the file does not define
   if (!contents.messages.empty()) {
     const auto t0 = Clock::now();
-    const uint64_t first = contents.messages.front().log_time;
+    uint64_t last = contents.messages.front().log_time, at_ns = 0;  // recording time, gaps cut
     for (const mcap::Message& m : contents.messages) {
       if (g_stop.load()) break;
+      const uint64_t gap = m.log_time - last;
+      last = m.log_time;
+      if (gap > kMaxGapNs) {
+        if (gaps_cut++ == 0)
+          std::fprintf(stderr, "alight-ground replay: warning: the recording pauses %s s before message %" PRIu32
+                               " of channel %u; pauses over %s s are replayed as %s s\n",
+                       alight::short_number(gap * 1e-9).c_str(), m.sequence, m.channel_id,
+                       alight::short_number(kMaxGapNs * 1e-9).c_str(), alight::short_number(kGapReplayedNs * 1e-9).c_str());
+        at_ns += kGapReplayedNs;
+      } else {
+        at_ns += gap;
+      }
       auto it = writers.find(m.channel_id);
-      if (it == writers.end() || !it->second) continue;
-      const auto due = t0 + std::chrono::nanoseconds(static_cast<int64_t>((m.log_time - first) / rate));
-      std::this_thread::sleep_until(due);
+      if (it == writers.end()) {
+        ++(contents.channels.count(m.channel_id) ? unsendable : undefined[m.channel_id]);
+        continue;
+      }
+      if (!it->second) {
+        ++unsendable;
+        continue;
+      }
+      sleep_until_or_stopped(t0 + std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(at_ns) / rate)));
+      if (g_stop.load()) break;
       alight::dds::RawSample raw;
       raw.view = reinterpret_cast<const unsigned char*>(m.data.data());
       raw.view_size = m.data.size();
@@ -427,7 +460,14 @@ int cmd_replay(const Common& c, const std::string& file, double rate, double sta
   sleep_ms(200);  // let the last samples (and reliable resends) go out
   alight::dds::delete_participant(p);
   std::fprintf(stderr, "alight-ground replay: sent %" PRIu64 " messages\n", sent);
-  return 0;
+  if (gaps_cut > 1) std::fprintf(stderr, "alight-ground replay: warning: %" PRIu64 " pauses were cut\n", gaps_cut);
+  for (const auto& [channel, n] : undefined)
+    std::fprintf(stderr, "alight-ground replay: warning: %" PRIu64 " messages on channel %u, which the file does not "
+                         "define, were not sent\n", n, channel);
+  if (unsendable)
+    std::fprintf(stderr, "alight-ground replay: warning: %" PRIu64 " messages on channels that are not CDR or have no "
+                         "DDS type were not sent\n", unsendable);
+  return contents.warnings.empty() && undefined.empty() ? 0 : 1;
 }
 
 }  // namespace
@@ -435,6 +475,8 @@ int cmd_replay(const Common& c, const std::string& file, double rate, double sta
 int main(int argc, char** argv) {
   CLI::App app{"alight-ground: watch, record and replay a flight's DDS topics from a ground station (docs/ground.md)"};
   app.require_subcommand(1);
+  using alight::within;
+  const alight::Bounds kSeconds = alight::Bounds::closed(0, alight::kMaxSeconds);  // 0: no limit
   Common c;
   app.add_option("--domain", c.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
   app.add_option("--profile", c.profile,
@@ -443,7 +485,7 @@ int main(int argc, char** argv) {
   auto* list = app.add_subcommand("list", "Topics on the domain, with their types and QoS");
   double wait_s = 2.0;
   bool json = false;
-  list->add_option("--wait", wait_s, "Seconds of discovery before listing (default 2)");
+  list->add_option("--wait", wait_s, "Seconds of discovery before listing (default 2)")->check(within(kSeconds));
   list->add_flag("--json", json, "As JSON");
 
   auto* echo = app.add_subcommand("echo", "Print the samples of a topic, decoded with its schema");
@@ -454,35 +496,37 @@ int main(int argc, char** argv) {
   echo->add_option("topic", topic, "Topic, e.g. rt/landing/nav_state")->required();
   echo->add_flag("--json", json, "One JSON object a line");
   echo->add_option("--count", count, "Stop after N samples");
-  echo->add_option("--timeout", timeout_s, "Give up after S seconds (exit 1 if --count was not reached)");
+  echo->add_option("--timeout", timeout_s, "Give up after S seconds (exit 1 if --count was not reached)")
+      ->check(within(kSeconds));
   echo->add_option("--max-bytes", max_bytes, "Print byte arrays up to this length, summarise longer ones (default 64)");
 
   auto* stats = app.add_subcommand("stats", "Per topic: rate, gaps, and latency from the message stamps to reception");
   std::vector<std::string> topics;
   double duration_s = 0, interval_s = 1.0;
   stats->add_option("topics", topics, "Topics (default: all)");
-  stats->add_option("--duration", duration_s, "Seconds to measure (default: until Ctrl-C)");
-  stats->add_option("--interval", interval_s, "Seconds between printed tables (default 1)");
+  stats->add_option("--duration", duration_s, "Seconds to measure (default: until Ctrl-C)")->check(within(kSeconds));
+  stats->add_option("--interval", interval_s, "Seconds between printed tables (default 1)")->check(within(kSeconds));
   stats->add_flag("--json", json, "One JSON object at the end");
 
   auto* record = app.add_subcommand("record", "Record topics to an MCAP file (opens in Foxglove)");
   std::string file, compression = "zstd";
   record->add_option("file", file, "MCAP file to write")->required();
   record->add_option("topics", topics, "Topics (default: all)");
-  record->add_option("--duration", duration_s, "Seconds to record (default: until Ctrl-C)");
+  record->add_option("--duration", duration_s, "Seconds to record (default: until Ctrl-C)")->check(within(kSeconds));
   record->add_option("--compression", compression, "zstd (default) or none")->check(CLI::IsMember({"zstd", "none"}));
 
   auto* replay = app.add_subcommand("replay", "Publish an MCAP recording again, with its original timing");
   double rate = 1.0, start_delay_s = 1.0;
   replay->add_option("file", file, "MCAP file")->required();
-  replay->add_option("--rate", rate, "Speed factor (default 1)")->check(CLI::PositiveNumber);
-  replay->add_option("--start-delay", start_delay_s, "Seconds for subscribers to discover the writers (default 1)");
+  replay->add_option("--rate", rate, "Speed factor (default 1)")->check(within(alight::Bounds::closed(1e-3, 1e3)));
+  replay->add_option("--start-delay", start_delay_s, "Seconds for subscribers to discover the writers (default 1)")
+      ->check(within(alight::Bounds::closed(0, 3600)));
 
   auto* fox = app.add_subcommand("foxglove", "Relay the live topics to Foxglove (WebSocket, foxglove.websocket.v1)");
   FoxgloveOptions fo;
   fox->add_option("--port", fo.port, "TCP port (default 8765; 0: any free port)");
   fox->add_option("--address", fo.address, "Address to listen on (default 127.0.0.1)");
-  fox->add_option("--duration", fo.duration_s, "Seconds to run (default: until Ctrl-C)");
+  fox->add_option("--duration", fo.duration_s, "Seconds to run (default: until Ctrl-C)")->check(within(kSeconds));
 
   try {
     app.parse(argc, argv);

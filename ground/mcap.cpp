@@ -1,11 +1,12 @@
 #include "mcap.hpp"
 
+#include <alight/checks.hpp>
+
 #include <zstd.h>
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <sstream>
+#include <stdexcept>
 
 namespace alight::ground::mcap {
 
@@ -274,7 +275,7 @@ namespace {
 class Cursor {
  public:
   Cursor(const char* p, size_t n) : p_(p), n_(n) {}
-  bool left(size_t k) const { return pos_ + k <= n_; }
+  bool left(uint64_t k) const { return k <= n_ - pos_; }
   template <class T>
   T get() {
     need(sizeof(T));
@@ -283,7 +284,7 @@ class Cursor {
     pos_ += sizeof(T);
     return static_cast<T>(v);
   }
-  std::string bytes(size_t k) {
+  std::string bytes(uint64_t k) {
     need(k);
     std::string s(p_ + pos_, k);
     pos_ += k;
@@ -294,7 +295,7 @@ class Cursor {
   size_t size() const { return n_; }
 
  private:
-  void need(size_t k) const {
+  void need(uint64_t k) const {
     if (!left(k)) throw std::runtime_error("record ends early");
   }
   const char* p_;
@@ -302,12 +303,22 @@ class Cursor {
   size_t pos_ = 0;
 };
 
-void parse_records(const std::string& data, Contents& out, bool in_chunk) {
+/// What parse_records() saw of the file's structure.
+struct Seen {
+  bool data_end = false;
+  size_t end = 0;  // bytes of the data read, up to the end of the last whole record
+};
+
+Seen parse_records(const std::string& data, Contents& out, bool in_chunk, uint64_t& decompressed) {
   Cursor c(data.data(), data.size());
+  Seen seen;
   while (c.left(9)) {
     const uint8_t op = c.get<uint8_t>();
     const uint64_t len = c.get<uint64_t>();
-    if (!c.left(len)) throw std::runtime_error("a record runs past the end");
+    if (!c.left(len)) {
+      if (in_chunk) throw std::runtime_error("a record runs past the end of its chunk");
+      return seen;  // the file is cut short: what was whole is read, read() says so
+    }
     std::string body = c.bytes(len);
     Cursor r(body.data(), body.size());
     switch (op) {
@@ -359,8 +370,21 @@ void parse_records(const std::string& data, Contents& out, bool in_chunk) {
         std::string records = r.bytes(r.get<uint64_t>());
         std::string plain;
         if (compression.empty()) {
+          if (size != records.size()) throw std::runtime_error("an uncompressed chunk's sizes differ");
           plain = std::move(records);
         } else if (compression == "zstd") {
+          if (size > kMaxChunkBytes)
+            throw std::runtime_error("a chunk declares " + std::to_string(size) + " bytes decompressed, more than the " +
+                                     std::to_string(kMaxChunkBytes) + " a chunk may hold");
+          const unsigned long long framed = ZSTD_getFrameContentSize(records.data(), records.size());
+          if (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != size)
+            throw std::runtime_error("a zstd chunk declares " + std::to_string(size) + " bytes, its data " +
+                                     (framed == ZSTD_CONTENTSIZE_ERROR ? std::string("is not zstd")
+                                                                       : "holds " + std::to_string(framed)));
+          if (size > kMaxDecompressedBytes - decompressed)
+            throw std::runtime_error("its chunks decompress to more than " + std::to_string(kMaxDecompressedBytes) +
+                                     " bytes in all");
+          decompressed += size;
           plain.resize(size);
           size_t n = ZSTD_decompress(plain.data(), plain.size(), records.data(), records.size());
           if (ZSTD_isError(n) || n != size) throw std::runtime_error("a zstd chunk does not decompress");
@@ -368,30 +392,44 @@ void parse_records(const std::string& data, Contents& out, bool in_chunk) {
           throw std::runtime_error("chunk compression '" + compression + "' is not supported");
         }
         if (crc && crc32(plain.data(), plain.size()) != crc) throw std::runtime_error("a chunk's CRC does not match");
-        parse_records(plain, out, true);
+        parse_records(plain, out, true, decompressed);
         break;
       }
-      case kDataEnd: return;  // the summary repeats what the data section said
-      default: break;         // indexes, statistics, attachments, metadata: not needed to read
+      case kDataEnd:  // the summary repeats what the data section said
+        seen.data_end = true;
+        seen.end = c.pos();
+        return seen;
+      default: break;  // indexes, statistics, attachments, metadata: not needed to read
     }
+    seen.end = c.pos();
   }
+  return seen;
 }
 
 }  // namespace
 
 std::optional<std::string> read(const std::string& path, Contents& out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return "cannot read '" + path + "'";
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string data = ss.str();
-  if (data.size() < 2 * kMagicSize || data.compare(0, kMagicSize, kMagic, kMagicSize) != 0)
+  std::string reason;
+  const std::optional<std::string> data = alight::read_file(path, kMaxFileBytes, reason);
+  if (!data) return "cannot read '" + path + "': " + reason;
+  if (data->size() < kMagicSize || data->compare(0, kMagicSize, kMagic, kMagicSize) != 0)
     return "'" + path + "' is not an MCAP file";
+  Seen seen;
+  uint64_t decompressed = 0;
   try {
-    parse_records(data.substr(kMagicSize), out, false);
+    seen = parse_records(data->substr(kMagicSize), out, false, decompressed);
   } catch (const std::exception& e) {
     return "'" + path + "': " + e.what();
   }
+  // A recorder that died leaves a file without its end: say so, keep what it holds.
+  const bool ends_with_magic = data->size() >= 2 * kMagicSize &&
+                               data->compare(data->size() - kMagicSize, kMagicSize, kMagic, kMagicSize) == 0;
+  const std::string cut = "'" + path + "' is cut short (a recording that did not finish?): ";
+  if (!seen.data_end)
+    out.warnings.push_back(cut + "it ends after byte " + std::to_string(kMagicSize + seen.end) +
+                           " without its data end record; " + std::to_string(out.messages.size()) + " messages read");
+  else if (!ends_with_magic)
+    out.warnings.push_back(cut + "its data is whole but the summary and footer after it are missing");
   return std::nullopt;
 }
 

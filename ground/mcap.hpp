@@ -83,10 +83,20 @@ struct Contents {
   std::map<uint16_t, Channel> channels;
   std::vector<Message> messages;
   std::string profile, library;
+  /// What is wrong but did not stop the reading: a file cut short (no data
+  /// end record, no footer: a recorder that died), said with the path.
+  std::vector<std::string> warnings;
 };
 
-/// Reads every record of `path` (chunks decompressed and their CRCs checked).
-/// Returns the problem, or nothing.
+/// The largest file read [bytes], and the most a chunk may hold decompressed
+/// (the writer here makes 1 MiB chunks); every size a file declares is bounded
+/// by these and by the file's own size before anything is allocated for it.
+inline constexpr size_t kMaxFileBytes = size_t{1} << 30;
+inline constexpr size_t kMaxChunkBytes = size_t{64} << 20;
+inline constexpr uint64_t kMaxDecompressedBytes = uint64_t{2} << 30;  // all chunks of a file
+
+/// Reads every record of the regular file `path` (chunks decompressed and
+/// their CRCs checked). Returns the problem, with the path, or nothing.
 std::optional<std::string> read(const std::string& path, Contents& out);
 
 uint32_t crc32(const void* data, size_t size, uint32_t crc = 0);

@@ -411,6 +411,151 @@ json decode(const std::string& schema, const std::string& bytes) {
   return s.decode(schema, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), 1 << 20);
 }
 
+// ---- Bad recordings: bounded, said, and never a replay that sleeps for ever -------------
+
+namespace mcap = alight::ground::mcap;
+
+/// An MCAP record: opcode, little-endian length, content.
+std::string record(uint8_t op, const std::string& content) {
+  std::string r(1, static_cast<char>(op));
+  for (int i = 0; i < 8; ++i) r.push_back(static_cast<char>((content.size() >> (8 * i)) & 0xff));
+  return r + content;
+}
+template <class T>
+std::string le(T v) {
+  std::string s;
+  for (size_t i = 0; i < sizeof(T); ++i) s.push_back(static_cast<char>((static_cast<uint64_t>(v) >> (8 * i)) & 0xff));
+  return s;
+}
+std::string str(const std::string& v) { return le<uint32_t>(static_cast<uint32_t>(v.size())) + v; }
+const std::string kMcapMagic("\x89MCAP0\r\n", 8);
+
+/// A recording made by hand, messages outside chunks: magic, header, a CDR
+/// channel 1 of type testkit Count, the messages (channel, log_time), data end, magic.
+std::string recording(const std::vector<std::pair<uint16_t, uint64_t>>& messages, bool whole = true) {
+  std::string f = kMcapMagic + record(0x01, str("") + str("test"));
+  f += record(0x04, le<uint16_t>(1) + le<uint16_t>(0) + str("rt/test/count") + str("cdr") +
+                        str(str("dds_type") + str("testkit_msgs::msg::dds_::Count_")));
+  uint32_t seq = 0;
+  for (const auto& [channel, t] : messages)
+    f += record(0x05, le<uint16_t>(channel) + le<uint32_t>(++seq) + le<uint64_t>(t) + le<uint64_t>(t) + std::string(8, '\0'));
+  if (!whole) return f;
+  return f + record(0x0f, le<uint32_t>(0)) + kMcapMagic;
+}
+
+TEST(Mcap, EndlessFilesAndAbsurdChunkSizesAreRefusedBeforeAllocating) {
+  mcap::Contents c;
+  auto err = mcap::read("/dev/zero", c);
+  ASSERT_TRUE(err);
+  EXPECT_EQ(*err, "cannot read '/dev/zero': a character device, not a file");
+
+  // A chunk of the writer's, its uncompressed_size changed to 2^30 and 2^40.
+  std::string dir = testutil::temp_dir();
+  {
+    mcap::Writer w;
+    ASSERT_FALSE(w.open(dir + "/good.mcap"));
+    const uint16_t ch = w.add_channel(0, "rt/x", "cdr", {});
+    w.write(mcap::Message{ch, 1, 10, 10, "abcdefgh"});
+    ASSERT_FALSE(w.close());
+  }
+  const std::string good = testutil::read_file(dir + "/good.mcap");
+  const size_t chunk = good.find('\x06', 8 + 30);  // after magic and header: the chunk's opcode
+  ASSERT_EQ(chunk, 38u);
+  for (uint64_t declared : {uint64_t{1} << 30, uint64_t{1} << 40}) {
+    std::string bad = good;
+    bad.replace(chunk + 1 + 8 + 16, 8, le<uint64_t>(declared));
+    testutil::write_file(dir + "/bad.mcap", bad);
+    mcap::Contents b;
+    err = mcap::read(dir + "/bad.mcap", b);
+    ASSERT_TRUE(err) << declared;
+    EXPECT_NE(err->find("a chunk declares " + std::to_string(declared) + " bytes decompressed, more than the"),
+              std::string::npos)
+        << *err;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Mcap, ACutRecordingIsReadWithAWarning) {
+  std::string dir = testutil::temp_dir();
+  testutil::write_file(dir + "/cut.mcap", recording({{1, 10}, {1, 20}}, false));
+  mcap::Contents c;
+  ASSERT_FALSE(mcap::read(dir + "/cut.mcap", c));
+  EXPECT_EQ(c.messages.size(), 2u);
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_NE(c.warnings[0].find("cut.mcap' is cut short (a recording that did not finish?): it ends after byte"),
+            std::string::npos)
+      << c.warnings[0];
+  // Cut in the middle of its last record: the whole ones are read.
+  const std::string whole = recording({{1, 10}, {1, 20}}, false);
+  testutil::write_file(dir + "/mid.mcap", whole.substr(0, whole.size() - 5));
+  mcap::Contents m;
+  ASSERT_FALSE(mcap::read(dir + "/mid.mcap", m));
+  EXPECT_EQ(m.messages.size(), 1u);
+  EXPECT_EQ(m.warnings.size(), 1u);
+  // The data whole, no footer.
+  const std::string finished = recording({{1, 10}});
+  testutil::write_file(dir + "/nofooter.mcap", finished.substr(0, finished.size() - 8));
+  mcap::Contents n;
+  ASSERT_FALSE(mcap::read(dir + "/nofooter.mcap", n));
+  ASSERT_EQ(n.warnings.size(), 1u);
+  EXPECT_NE(n.warnings[0].find("the summary and footer after it are missing"), std::string::npos) << n.warnings[0];
+  mcap::Contents ok;
+  testutil::write_file(dir + "/whole.mcap", finished);
+  ASSERT_FALSE(mcap::read(dir + "/whole.mcap", ok));
+  EXPECT_TRUE(ok.warnings.empty());
+  fs::remove_all(dir);
+}
+
+TEST(Replay, ACutRecordingAndMessagesOnUndefinedChannelsAreSaidAndCounted) {
+  std::string dir = testutil::temp_dir();
+  testutil::write_file(dir + "/odd.mcap", recording({{1, 10}, {7, 20}, {7, 30}, {1, 40}}, false));
+  Proc replay(ground(test_domain()) + "replay --start-delay 0 " + dir + "/odd.mcap", dir);
+  EXPECT_EQ(replay.wait(10), 1) << replay.err();
+  EXPECT_NE(replay.err().find("warning: '" + dir + "/odd.mcap' is cut short"), std::string::npos) << replay.err();
+  EXPECT_NE(replay.err().find("warning: 2 messages on channel 7, which the file does not define, were not sent"),
+            std::string::npos)
+      << replay.err();
+  EXPECT_NE(replay.err().find("sent 2 messages"), std::string::npos) << replay.err();
+  fs::remove_all(dir);
+}
+
+TEST(Replay, AbsurdPausesAreCutWithAWarning) {
+  std::string dir = testutil::temp_dir();
+  testutil::write_file(dir + "/jump.mcap", recording({{1, 10}, {1, 10 + 1'000'000'000'000'000'000ull}}));
+  const auto t0 = std::chrono::steady_clock::now();
+  Proc jump(ground(test_domain()) + "replay --start-delay 0 " + dir + "/jump.mcap", dir);
+  EXPECT_EQ(jump.wait(10), 0) << jump.err();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 8.0);
+  EXPECT_NE(jump.err().find("warning: the recording pauses 1e+09 s before message 2 of channel 1; pauses over 60 s "
+                            "are replayed as 1 s"),
+            std::string::npos)
+      << jump.err();
+  fs::remove_all(dir);
+}
+
+TEST(Replay, ASignalEndsAPause) {
+  std::string dir = testutil::temp_dir();
+  // A pause of 50 s is replayed as it is, and SIGTERM ends it.
+  testutil::write_file(dir + "/pause.mcap", recording({{1, 10}, {1, 10 + 50'000'000'000ull}}));
+  Proc pause(ground(test_domain()) + "replay --start-delay 0 " + dir + "/pause.mcap", dir);
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  const auto signalled = std::chrono::steady_clock::now();
+  pause.signal(SIGTERM);
+  EXPECT_EQ(pause.wait(5), 0) << pause.err();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count(), 2.0);
+  fs::remove_all(dir);
+}
+
+TEST(GroundOptions, NumbersOutOfRangeAreRefusedNamingTheOption) {
+  EXPECT_EQ(testutil::unexpected_refusals({
+                {kGround + " record x.mcap --duration -1", "--duration: -1 is out of range [0, 1e+09]"},
+                {kGround + " record x.mcap --duration nan", "--duration: 'nan' is not a finite number"},
+                {kGround + " replay x.mcap --rate nan", "--rate: 'nan' is not a finite number"},
+                {kGround + " replay x.mcap --start-delay 1e300", "--start-delay: 1e+300 is out of range [0, 3600]"},
+            }),
+            "");
+}
+
 }  // namespace
 
 TEST(LandingCodecs, MessagesDecodeWithTheirPublishedIdl) {
