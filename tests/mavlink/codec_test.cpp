@@ -8,9 +8,13 @@
 #include <gtest/gtest.h>
 
 #include <pty.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 
 #include <random>
 #include <vector>
@@ -300,6 +304,15 @@ TEST(MavlinkParser, ADatagramIsWholeAFrameNeverContinuesIntoTheNext) {
   ASSERT_TRUE(link.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
   EXPECT_EQ(link.framing(), Framing::kDatagrams);
   EXPECT_EQ(SerialLink().framing(), Framing::kStream);
+}
+
+TEST(MavlinkCommand, RefusesATimeThatIsNotFinite) {
+  const std::string err = testing::TempDir() + "mavlink_seconds.err";
+  const int status = std::system((std::string(ALIGHT_BIN) + " mavlink --seconds nan 2>" + err).c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::ifstream in(err);
+  const std::string said((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(said.find("--seconds: 'nan' is not a finite number"), std::string::npos) << said;
 }
 
 TEST(MavlinkParser, UnknownIncompatibilityFlagIsNotRead) {

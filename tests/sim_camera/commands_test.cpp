@@ -160,6 +160,9 @@ TEST_F(Commands, PadRefusesAPadOfAbsurdSizeInsteadOfWritingACorruptDrawing) {
   EXPECT_EQ(c.exit_code, 1);
   EXPECT_NE(c.err.find("huge.xml:1: <pad>: size_m: 1e+300 is out of range (0, 100] m"), std::string::npos) << c.err;
   EXPECT_FALSE(fs::exists(dir_ + "/pad.svg"));
+  const Command w = alight("pad --out " + dir_ + "/no/pad.svg");
+  EXPECT_EQ(w.exit_code, 1);
+  EXPECT_NE(w.err.find("no/pad.svg: cannot write the drawing: No such file or directory"), std::string::npos) << w.err;
 }
 
 /// The parsed drawing: circles by fill, and the root's size attributes.

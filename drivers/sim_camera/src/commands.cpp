@@ -14,8 +14,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -156,7 +158,7 @@ int pad_main(int argc, char** argv) try {
   out << pad_svg(*pad);
   out.close();
   if (!out) {
-    std::fprintf(stderr, "alight pad: %s: cannot write the drawing\n", out_file.c_str());
+    std::fprintf(stderr, "alight pad: %s: cannot write the drawing: %s\n", out_file.c_str(), std::strerror(errno));
     return kExitBadInput;
   }
   return kExitOk;
