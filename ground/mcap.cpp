@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+#include <string_view>
 
 namespace alight::ground::mcap {
 
@@ -309,7 +310,7 @@ struct Seen {
   size_t end = 0;  // bytes of the data read, up to the end of the last whole record
 };
 
-Seen parse_records(const std::string& data, Contents& out, bool in_chunk, uint64_t& decompressed) {
+Seen parse_records(std::string_view data, Contents& out, bool in_chunk, uint64_t& decompressed) {
   Cursor c(data.data(), data.size());
   Seen seen;
   while (c.left(9)) {
@@ -417,7 +418,7 @@ std::optional<std::string> read(const std::string& path, Contents& out) {
   Seen seen;
   uint64_t decompressed = 0;
   try {
-    seen = parse_records(data->substr(kMagicSize), out, false, decompressed);
+    seen = parse_records(std::string_view(*data).substr(kMagicSize), out, false, decompressed);
   } catch (const std::exception& e) {
     return "'" + path + "': " + e.what();
   }

@@ -5,6 +5,7 @@
 
 #include <envelope/envelope.hpp>
 
+#include <alight/cli_checks.hpp>
 #include <alight/plugin.hpp>
 #include <landing/data_paths.hpp>
 
@@ -129,15 +130,15 @@ int run(int argc, char** argv) {
                "A coarse grid (2, 5, 10, 20 m × 30, 60, 90° × 3 azimuths), 50 samples and 3 frames "
                "per position, unless given");
   auto* samples_opt = app.add_option("--samples", samples, "Paper method: samples per position (default 1000)")
-                          ->check(CLI::PositiveNumber);
+                          ->check(alight::within(alight::Bounds::closed(1, 1e6)));
   auto* frames_opt = app.add_option("--frames", frames, "End-to-end: rendered frames per position (default 10)")
-                         ->check(CLI::PositiveNumber);
+                         ->check(alight::within(alight::Bounds::closed(1, 1e4)));
   app.add_option("--seed", seed, "Seed of the feature noise and of the frames' sensor noise");
   app.add_option("--camera", camera_file, "Camera calibration (default cameras/default_384x288.yaml)");
   app.add_option("--pad", pad_file, "Pad file (default: the project's default pad)");
   app.add_option("--edge-rms-px", paper.edge_rms_px,
                  "Paper method: fit residual of the edge points [px] (default 0.05)")
-      ->check(CLI::PositiveNumber);
+      ->check(alight::within(alight::Bounds::above(0, 100)));
   app.add_flag("--no-plots", no_plots, "Only the CSV and the summary");
   app.footer("Exit codes: 0 done, 1 bad input, cannot write or cannot plot, 2 usage.");
   try {

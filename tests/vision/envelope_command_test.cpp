@@ -102,4 +102,13 @@ TEST_F(EnvelopeCommand, RejectsAnUnknownOption) {
   EXPECT_EQ(alight("envelope --help >/dev/null 2>&1"), 0);
 }
 
+TEST_F(EnvelopeCommand, RejectsNumbersThatAreNotFiniteBeforeAnyWork) {
+  for (const char* option : {"--edge-rms-px nan", "--edge-rms-px 1e300", "--samples 0", "--frames 100000000"})
+    EXPECT_EQ(alight(std::string("envelope --no-plots --out ") + (dir_ / "e").string() + " " + option +
+                     " >/dev/null 2>&1"),
+              2)
+        << option;
+  EXPECT_FALSE(fs::exists(dir_ / "e"));
+}
+
 }  // namespace
