@@ -420,6 +420,42 @@ TEST(MavlinkLink, ImuInLandingTargetOverASerialLine) {
   standin.check(result, 6'000'000);
 }
 
+TEST(MavlinkLink, ADatagramCutShortCostsNoFrameOfTheNext) {
+  // A HEARTBEAT flagged signed but without its signature, then a HIGHRES_IMU,
+  // each a datagram of its own: the first is cut short by its datagram's end
+  // and skipped, the second read whole.
+  const uint16_t stage_port = free_port();
+  std::string problems;
+  auto graph = load(graph_xml(stage_port, "", "", ""), problems);
+  ASSERT_TRUE(graph) << problems;
+  alight::RunResult result;
+  std::thread flying([&] { result = run(*graph, 1.0); });
+  std::string error;
+  UdpLink sender;
+  ASSERT_TRUE(sender.open(*parse_endpoint("127.0.0.1:0"),
+                          parse_endpoint("127.0.0.1:" + std::to_string(stage_port)), error))
+      << error;
+  std::array<uint8_t, kMaxFrame> frame;
+  std::vector<uint8_t> flagged(frame.begin(), frame.begin() + encode(Heartbeat{}, 0, 1, 1, frame));
+  flagged[2] = 0x01;  // incompatibility flags: signed
+  HighresImu imu;
+  imu.time_usec = 1;
+  imu.fields_updated = HighresImu::kAccel | HighresImu::kGyro;
+  const std::vector<uint8_t> good(frame.begin(), frame.begin() + encode(imu, 1, 1, 1, frame));
+  usleep(300'000);  // the stage listening (pairs sent before it is are lost whole)
+  for (int i = 0; i < 5; ++i) {
+    sender.send(flagged, error);
+    sender.send(good, error);
+    usleep(20'000);
+  }
+  flying.join();
+  ASSERT_EQ(result.exit_code, alight::kExitOk) << result.stop_reason;
+  const auto counts = nlohmann::json::parse(result.report_json)["autopilot"];
+  EXPECT_GE(counts["imu"].get<int>(), 1) << counts.dump();
+  EXPECT_EQ(counts["imu"], counts["truncated"]) << counts.dump();
+  EXPECT_EQ(counts["crc_errors"], 0) << counts.dump();
+}
+
 TEST(MavlinkLink, SendsNothingUntilTheAutopilotSpeaks) {
   // Without a remote, the stage has no one to send to: nothing leaves it.
   const uint16_t stage_port = free_port();
@@ -473,9 +509,13 @@ TEST(MavlinkLink, BadAddressesAreClearErrors) {
   EXPECT_NE(err.find("start failed: serial: /dev/null: 100000 is not a standard baud rate"),
             std::string::npos)
       << err;
-  // Signing keys: no such file, not a key.
+  // Signing keys: no such file, an endless device, not a key.
   err = start_error(graph_xml(port, "", "<param name=\"signing_key_file\" value=\"/nonexistent/key\"/>", ""));
-  EXPECT_NE(err.find("start failed: signing_key_file '/nonexistent/key': cannot read it"),
+  EXPECT_NE(err.find("start failed: signing_key_file '/nonexistent/key': No such file or directory"),
+            std::string::npos)
+      << err;
+  err = start_error(graph_xml(port, "", "<param name=\"signing_key_file\" value=\"/dev/zero\"/>", ""));
+  EXPECT_NE(err.find("start failed: signing_key_file '/dev/zero': a character device, not a file"),
             std::string::npos)
       << err;
   char key_path[] = "/tmp/alight-key-XXXXXX";

@@ -12,12 +12,12 @@
 #include <landing/messages.hpp>
 
 #include <alight/alight.hpp>
+#include <alight/checks.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -125,10 +125,10 @@ class LinkStage final : public alight::Stage {
     name_ = ctx.stage_name();
     if (!signing_key_file_->empty()) {
       const std::string path = ctx.resolve_path(*signing_key_file_);
-      std::ifstream in(path);
-      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      if (!in && text.empty()) return alight::Status::error("signing_key_file '" + path + "': cannot read it");
-      const std::optional<SigningKey> key = parse_signing_key(text);
+      std::string reason;
+      const std::optional<std::string> text = alight::read_file(path, kMaxKeyFileBytes, reason);
+      if (!text) return alight::Status::error("signing_key_file '" + path + "': " + reason);
+      const std::optional<SigningKey> key = parse_signing_key(*text);
       if (!key)
         return alight::Status::error("signing_key_file '" + path +
                                      "': not a key (64 hexadecimal digits)");
@@ -146,6 +146,8 @@ class LinkStage final : public alight::Stage {
     std::string error;
     link_ = open_link(link, error);
     if (!link_) return alight::Status::error(error);
+    // A datagram is whole: a frame it cuts short never continues into the next.
+    parser_ = Parser(registry_, link_->framing());
     return alight::Status::ok();
   }
 
@@ -213,6 +215,7 @@ class LinkStage final : public alight::Stage {
         {"unknown", c.unknown},
         {"skipped_bytes", c.skipped_bytes},
         {"lost", c.lost},
+        {"truncated", c.truncated},
         {"imu", imu_samples_},
         {"rejected", rejected_},
         {"autopilot_heartbeats", autopilot_heartbeats_},
@@ -237,6 +240,7 @@ class LinkStage final : public alight::Stage {
 
  private:
   static constexpr int kMaxReads = 64;
+  static constexpr size_t kMaxKeyFileBytes = 4096;  // a key is 64 hex digits and a newline
 
   /// The frame just parsed (frame_), arrived at `arrival` on the graph's clock [ns].
   void handle(alight::Context& ctx, int64_t arrival) {
