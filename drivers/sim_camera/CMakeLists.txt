@@ -8,6 +8,7 @@ add_library(sim_camera_render STATIC
   src/exposure_model.cpp
   src/ground_texture.cpp
   src/helicopter_shadow.cpp
+  src/image_effects.cpp
   src/motion_blur.cpp
   src/pad_renderer.cpp
   src/pad_svg.cpp
@@ -15,7 +16,8 @@ add_library(sim_camera_render STATIC
 )
 set_target_properties(sim_camera_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(sim_camera_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sim_camera_render PUBLIC landing_common)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+target_link_libraries(sim_camera_render PUBLIC landing_common PRIVATE opencv_imgcodecs opencv_core)
 
 
 alight_add_plugin(sim_camera SOURCES src/camera_stage.cpp src/commands.cpp

@@ -10,6 +10,7 @@ add_library(landing_vision STATIC
   src/intensity.cpp
   src/pad_detector.cpp
   src/pad_identifier.cpp
+  src/pad_pattern.cpp
   src/pose_estimator.cpp
   src/undistortion_map.cpp
   src/vehicle_pose.cpp)
@@ -26,5 +27,6 @@ alight_add_plugin(vision SOURCES vision_stages.cpp frame_writer.cpp
                   LIBS landing_vision opencv_core)
 # `alight detect` reads image files through OpenCV's codecs: a plugin apart,
 # so that graphs with the vision stages do not load them.
-alight_add_plugin(vision_tools SOURCES detect_command.cpp
-                  LIBS landing_vision opencv_imgcodecs opencv_core nlohmann_json::nlohmann_json)
+alight_add_plugin(vision_tools SOURCES detect_command.cpp debug_overlay.cpp
+                  LIBS landing_vision opencv_imgcodecs opencv_imgproc opencv_core
+                       nlohmann_json::nlohmann_json)

@@ -11,6 +11,8 @@
 #include <landing/pad.hpp>
 #include <vision/pad_detector.hpp>
 
+#include "debug_overlay.hpp"
+
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -28,10 +30,15 @@ namespace {
 
 const char* kUsage =
     "usage: alight detect --camera CAM.yaml [--pad FILE] [--mode paper|full] [--sequence]\n"
-    "                     IMAGE...\n"
+    "                     [--debug-out DIR] IMAGE...\n"
     "  Finds the landing pad in each image and prints one JSON line per image:\n"
     "  image, found, and when found triplet, rvec, tvec (pad in camera, m),\n"
-    "  camera_position_m (camera in the pad frame), rms_px; and time_ms.\n"
+    "  camera_position_m (camera in the pad frame), rms_px; else why not (reason);\n"
+    "  and time_ms.\n"
+    "  --debug-out DIR: for each image DIR/NAME.png, what the detector did: the\n"
+    "  threshold (dark pixels tinted blue), contours (green), ellipses (yellow),\n"
+    "  candidate triples (magenta), the identified triplet (red), the pad where\n"
+    "  the pose puts it (cyan), and a line on the result or why nothing was found.\n"
     "  Each image is processed on its own, unless --sequence: the images are\n"
     "  consecutive frames of one camera, and the detector keeps what it learnt\n"
     "  of the pattern's levels from one to the next, as it does in flight.\n"
@@ -52,7 +59,7 @@ nlohmann::json vec(const Eigen::Vector3d& v) {
 }
 
 int run(int argc, char** argv) {
-  std::string camera_path, pad_path, mode = "full";
+  std::string camera_path, pad_path, mode = "full", debug_dir;
   bool sequence = false;
   std::vector<std::string> images;
   for (int i = 1; i < argc; ++i) {
@@ -72,6 +79,8 @@ int run(int argc, char** argv) {
     } else if (a == "--mode") {
       if (!value(mode) || (mode != "paper" && mode != "full"))
         return usage("--mode is paper or full");
+    } else if (a == "--debug-out") {
+      if (!value(debug_dir)) return usage("--debug-out needs a folder");
     } else if (a == "--sequence") {
       sequence = true;
     } else if (a.size() > 1 && a[0] == '-') {
@@ -99,6 +108,17 @@ int run(int argc, char** argv) {
   options.mode = mode == "paper" ? landing::vision::DetectorMode::kPaper
                                  : landing::vision::DetectorMode::kFull;
   landing::vision::PadDetector detector(*camera, *pad, options);
+  landing::vision::DetectionTrace trace;
+  if (!debug_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(debug_dir, ec);
+    if (ec || !std::filesystem::is_directory(debug_dir)) {
+      std::fprintf(stderr, "alight detect: --debug-out %s: cannot make the folder (%s)\n",
+                   debug_dir.c_str(), ec ? ec.message().c_str() : "not a folder");
+      return 1;
+    }
+    detector.set_trace(&trace);
+  }
 
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   bool failed = false;
@@ -150,8 +170,19 @@ int run(int argc, char** argv) {
       j["camera_position_m"] = vec(r.pose.pose.camera_position());
       j["rms_px"] = r.pose.rms_px;
       j["ellipses"] = r.ellipses_used;
+    } else if (!debug_dir.empty()) {
+      j["reason"] = trace.reason;
     }
     j["time_ms"] = ms;
+    if (!debug_dir.empty()) {
+      const std::filesystem::path out =
+          std::filesystem::path(debug_dir) / (std::filesystem::path(path).stem().string() + ".png");
+      const cv::Mat overlay = landing::vision::debug_overlay(img, *camera, *pad, r, trace);
+      if (!cv::imwrite(out.string(), overlay)) {
+        std::fprintf(stderr, "alight detect: %s: cannot write the overlay\n", out.c_str());
+        failed = true;
+      }
+    }
     std::printf("%s\n", j.dump().c_str());
     std::fflush(stdout);
   }

@@ -35,6 +35,10 @@ int main(int argc, char** argv) {
       blur = std::atof(argv[++i]);
     } else if (a == "--random" && i + 1 < argc) {
       random = std::atoi(argv[++i]);
+    } else if (a == "--no-verify") {
+      options.verify = false;
+    } else if (a == "--no-contour-levels") {
+      options.contour_levels = false;
     } else if (a == "--verbose") {
       verbose = true;
     } else {
@@ -115,9 +119,11 @@ int main(int argc, char** argv) {
     std::vector<synth::Outcome> out;
     const auto s =
         synth::evaluate(camera, *pad, synth::grid({d}, elevations, azimuths), options, scene, &out);
-    std::printf("%-8.1f %-6d %6d %6d %8d %10.3f %10.3f %9.3f %9.3f\n", d, s.cases, s.in_view,
+    std::printf("%-8.1f %-6d %6d %6d %8d %10.3f %10.3f %9.3f %9.3f", d, s.cases, s.in_view,
                 s.found_in_view, s.wrong, 100 * s.median_position, 100 * s.p95_position,
                 s.median_attitude / deg, s.p95_attitude / deg);
+    for (const auto& [reason, n] : s.refused) std::printf("  refused (%s): %d", reason.c_str(), n);
+    std::printf("\n");
     if (verbose)
       for (const auto& o : out)
         std::printf(

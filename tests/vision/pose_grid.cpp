@@ -45,6 +45,7 @@ Summary evaluate(const landing::CameraModel& camera, const landing::Pad& pad,
     for (int k = 0; k < static_cast<int>(pad.triplets().size()); ++k)
       o.triplet_in_view = o.triplet_in_view || triplet_in_view(camera, pad, truth, k);
     o.found = r.found;
+    if (!r.found && r.refused) ++s.refused[r.refused];
     ++s.cases;
     if (o.triplet_in_view) ++s.in_view;
     if (r.found) {

@@ -6,6 +6,8 @@
 
 #include <vision/pad_detector.hpp>
 
+#include <map>
+#include <string>
 #include <vector>
 
 namespace synth {
@@ -33,6 +35,7 @@ struct Summary {
   int cases = 0, in_view = 0, found_in_view = 0, found = 0, wrong = 0;
   double median_position = 0, p95_position = 0;  ///< relative to range
   double median_attitude = 0, p95_attitude = 0;  ///< [rad]
+  std::map<std::string, int> refused;  ///< poses found and refused, by reason
   double detection_rate() const {
     return in_view ? static_cast<double>(found_in_view) / in_view : 0;
   }

@@ -115,35 +115,36 @@ namespace {
 TEST(Search, TheSkyBrighterThanThePadDoesNotHideIt) {
   // 5 m from the pad, 15° above it: the top of the frame is sky, brighter than
   // the pad's white, and the brightest surface's threshold is too high for the
-  // discs. The search's lower thresholds find the pad; without them, nothing.
+  // discs' edges. Edge points at each contour's own mid-level find the pad
+  // without the search's lower thresholds (before they did: 0 of 6), and
+  // with them.
   std::string error;
   const auto camera = landing::CameraModel::load(landing::CameraModel::default_path(), error);
   const auto pad = landing::Pad::load(landing::Pad::default_path(), error);
   ASSERT_TRUE(camera && pad) << error;
   const PadRenderer renderer(*camera, *pad, Scene{});
-  int found = 0, found_without = 0, frames = 0;
-  for (double azimuth : {0.0, 1.0, 2.0, 3.0, 4.0, 5.0}) {
-    const double el = 15 * kDeg;
-    const Eigen::Vector3d c(5 * std::cos(el) * std::cos(azimuth), 5 * std::cos(el) * std::sin(azimuth),
-                            5 * std::sin(el));
-    const Shot s{CameraPose::looking_at(c, Eigen::Vector3d::Zero()), std::nullopt};
-    const auto pixels = frame(renderer, s, false, 100 + frames);
-    landing::vision::PadDetector with(*camera, *pad), without(*camera, *pad, [] {
+  for (const bool lower_thresholds : {true, false}) {
+    SCOPED_TRACE(lower_thresholds ? "with the lower thresholds" : "without them");
+    int found = 0, frames = 0;
+    for (double azimuth : {0.0, 1.0, 2.0, 3.0, 4.0, 5.0}) {
+      const double el = 15 * kDeg;
+      const Eigen::Vector3d c(5 * std::cos(el) * std::cos(azimuth),
+                              5 * std::cos(el) * std::sin(azimuth), 5 * std::sin(el));
+      const Shot s{CameraPose::looking_at(c, Eigen::Vector3d::Zero()), std::nullopt};
+      const auto pixels = frame(renderer, s, false, 100 + frames);
       landing::vision::DetectorOptions o;
-      o.search_threshold_factors.clear();
-      return o;
-    }());
-    const auto r = with.detect(view(pixels, *camera));
-    found_without += without.detect(view(pixels, *camera)).found;
-    ++frames;
-    if (!r.found) continue;
-    ++found;
-    const Eigen::Vector3d measured = -r.pose.pose.R().transpose() * r.pose.pose.t;
-    EXPECT_LT((measured - c).norm(), 0.05) << azimuth;
+      if (!lower_thresholds) o.search_threshold_factors.clear();
+      landing::vision::PadDetector detector(*camera, *pad, o);
+      const auto r = detector.detect(view(pixels, *camera));
+      ++frames;
+      if (!r.found) continue;
+      ++found;
+      const Eigen::Vector3d measured = -r.pose.pose.R().transpose() * r.pose.pose.t;
+      EXPECT_LT((measured - c).norm(), 0.05) << azimuth;
+    }
+    // Measured: 6 of 6 either way.
+    EXPECT_GE(found, 5);
   }
-  // Measured: 6 of 6 found, 0 of 6 without the lower thresholds.
-  EXPECT_GE(found, 5);
-  EXPECT_LE(found_without, 1);
 }
 
 }  // namespace

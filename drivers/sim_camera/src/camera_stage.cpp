@@ -5,6 +5,7 @@
 #include <sim_camera/exposure_model.hpp>
 #include <sim_camera/fast_random.hpp>
 #include <sim_camera/helicopter_shadow.hpp>
+#include <sim_camera/image_effects.hpp>
 #include <sim_camera/motion_blur.hpp>
 #include <sim_camera/pad_renderer.hpp>
 
@@ -120,6 +121,19 @@ class CameraStage final : public alight::Stage {
             .unit("px")
             .doc("motion blur as one streaked frame when the image moves alike within this; "
                  "0: sub-exposures always");
+    defocus_ = spec.param<double>("defocus_px", 0.0)
+                   .range(0, 20)
+                   .unit("px")
+                   .doc("defocus: σ of a Gaussian blur of the scene light; 0: sharp");
+    vignetting_ = spec.param<double>("vignetting", 0.0)
+                      .range(0, 0.9)
+                      .doc("light lost at the farthest image corner (radial falloff); 0: none");
+    gamma_ = spec.param<double>("gamma", 1.0)
+                 .range(0.2, 5)
+                 .doc("output gamma: levels 255 (DN/255)^(1/gamma) (2.2: video); 1: linear");
+    jpeg_quality_ = spec.param<int>("jpeg_quality", 0)
+                        .range(0, 100)
+                        .doc("each frame through JPEG at this quality; 0: not compressed");
     white_ = spec.param<double>("white_reflectance", 0.8).range(0, 1).doc("the pad's white");
     black_ = spec.param<double>("black_reflectance", 0.05).range(0, 1).doc("the discs' black");
   }
@@ -142,6 +156,8 @@ class CameraStage final : public alight::Stage {
     if (auto problem = sensor_.check()) return alight::Status::error(*problem);
     if (*black_ >= *white_)
       return alight::Status::error("black_reflectance must be below white_reflectance");
+    effects_ = ImageEffects{*defocus_, *vignetting_, *gamma_, *jpeg_quality_};
+    if (auto problem = effects_.check()) return alight::Status::error(*problem);
 
     Scene scene;
     scene.ground = *parse_ground(*ground_);
@@ -224,6 +240,10 @@ class CameraStage final : public alight::Stage {
     }
     renderer_->render(poses, caster ? &*caster : nullptr, radiance_);
     blur_streaks(radiance_, renderer_->width(), renderer_->height(), plan, scratch_);
+    const landing::CameraModel& camera = renderer_->camera();
+    if (effects_.optics())
+      apply_optics(effects_, camera.width(), camera.height(), camera.cx(), camera.cy(), radiance_,
+                   scratch_);
 
     landing::Image image;
     image.header.stamp = t_end - alight::from_seconds(0.5 * exposure.shutter_s);
@@ -234,6 +254,9 @@ class CameraStage final : public alight::Stage {
     image.height = renderer_->height();
     image.pixels.resize(radiance_.size());
     expose(radiance_, sensor_, exposure, hash64(ctx.seed(), frame_), image.pixels);
+    if (effects_.encoding())
+      if (auto problem = apply_encoding(effects_, image.width, image.height, image.pixels))
+        return alight::Status::error(*problem);
     image.shutter_s = exposure.shutter_s;
     image.gain = exposure.gain;
     image.frame = frame_++;
@@ -263,14 +286,16 @@ class CameraStage final : public alight::Stage {
   alight::Param<std::string> camera_file_, pad_file_, ground_;
   alight::Param<std::vector<double>> mount_;
   alight::Param<double> sun_azimuth_, sun_elevation_, sun_irradiance_, sky_irradiance_, shutter_ms_,
-      gain_, response_, full_well_, read_noise_, blur_px_, streak_tolerance_, white_, black_;
+      gain_, response_, full_well_, read_noise_, blur_px_, streak_tolerance_, white_, black_,
+      defocus_, vignetting_, gamma_;
   alight::Param<bool> shadow_, noise_;
-  alight::Param<int> blur_samples_;
+  alight::Param<int> blur_samples_, jpeg_quality_;
   alight::Param<int64_t> ground_seed_;
 
   std::string name_;
   std::unique_ptr<PadRenderer> renderer_;
   SensorModel sensor_;
+  ImageEffects effects_;
   Silhouette silhouette_;
   Eigen::Vector3d mount_b_ = Eigen::Vector3d::Zero();
   std::vector<float> radiance_, scratch_;

@@ -3,6 +3,7 @@
 
 #include <sim_camera/camera_pose.hpp>
 #include <sim_camera/exposure_model.hpp>
+#include <sim_camera/image_effects.hpp>
 #include <sim_camera/pad_renderer.hpp>
 #include <sim_camera/pad_svg.hpp>
 
@@ -14,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -68,6 +70,7 @@ int render_main(int argc, char** argv) try {
   double shutter_ms = 4, gain = 1, sun_azimuth = 135, sun_elevation = 45;
   uint64_t seed = 1;
   bool no_noise = false;
+  ImageEffects effects;
   app.add_option("--camera", camera_file, "Camera calibration, OpenCV FileStorage YAML")
       ->required();
   app.add_option("--pad", pad_file, "Pad file (default: the project's default pad)");
@@ -88,6 +91,13 @@ int render_main(int argc, char** argv) try {
       ->check(alight::within(alight::Bounds::closed(0, 90)));
   app.add_option("--seed", seed, "Seed of the ground texture and the noise (default 1)");
   app.add_flag("--no-noise", no_noise, "Without shot and read noise");
+  app.add_option("--defocus-px", effects.defocus_px,
+                 "Defocus: σ of a Gaussian blur of the scene light [px] (default 0: sharp)");
+  app.add_option("--vignetting", effects.vignetting,
+                 "Light lost at the farthest image corner, 0-0.9 (default 0)");
+  app.add_option("--gamma", effects.gamma, "Output gamma, e.g. 2.2 (default 1: linear)");
+  app.add_option("--jpeg-quality", effects.jpeg_quality,
+                 "Compress the frame as JPEG at this quality 1-100 (default 0: not)");
   app.add_option("--out", out_file, "PNG file to write, e.g. frame.png")->required();
   app.footer(
       "Exit codes: 0 written, 1 bad input (unreadable or invalid file, cannot write), 2 usage.");
@@ -96,6 +106,12 @@ int render_main(int argc, char** argv) try {
   if (std::filesystem::path(out_file).extension() != ".png") {
     std::fprintf(stderr, "alight render: --out %s: the frame is written as PNG: name it *.png\n",
                  out_file.c_str());
+    return kExitUsage;
+  }
+  if (auto problem = effects.check()) {
+    // The stage's parameter name as the option's: defocus_px → --defocus-px.
+    std::replace(problem->begin(), problem->begin() + problem->find(' '), '_', '-');
+    std::fprintf(stderr, "alight render: --%s\n", problem->c_str());
     return kExitUsage;
   }
   const auto rvec = three_numbers(rvec_text), tvec = three_numbers(tvec_text);
@@ -123,11 +139,18 @@ int render_main(int argc, char** argv) try {
   scene.lighting.sun_azimuth = sun_azimuth * M_PI / 180;
   scene.lighting.sun_elevation = sun_elevation * M_PI / 180;
   const PadRenderer renderer(*camera, *pad, scene);
-  const std::vector<float> radiance = renderer.render(CameraPose::from_rvec_tvec(*rvec, *tvec));
+  std::vector<float> radiance = renderer.render(CameraPose::from_rvec_tvec(*rvec, *tvec));
+  std::vector<float> scratch;
+  apply_optics(effects, camera->width(), camera->height(), camera->cx(), camera->cy(), radiance,
+               scratch);
   SensorModel sensor;
   sensor.noise = !no_noise;
   std::vector<uint8_t> image(static_cast<size_t>(camera->width()) * camera->height());
   expose(radiance, sensor, Exposure{shutter_ms * 1e-3, gain}, seed, image);
+  if (auto problem = apply_encoding(effects, camera->width(), camera->height(), image)) {
+    std::fprintf(stderr, "alight render: %s\n", problem->c_str());
+    return kExitBadInput;
+  }
   if (auto problem = landing::write_grey_png(out_file, camera->width(), camera->height(), image.data())) {
     std::fprintf(stderr, "alight render: %s\n", problem->c_str());
     return kExitBadInput;

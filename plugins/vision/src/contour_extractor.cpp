@@ -52,6 +52,18 @@ void ContourExtractor::extract(const GreyView& image, double threshold, ContourS
     return x >= 0 && y >= 0 && x < W && y < H && image.data[y * image.stride + x] < t_cmp;
   };
   const double min_edge = options_.min_edge_strength;
+  // The contrast across a crack: between its two pixels, or between the next
+  // pixels out on either side where that is more. A blurred edge (defocus,
+  // motion, a camera's own smoothing) spreads its step over several pixels;
+  // the wider span still sees it whole, and noise is no larger across it.
+  auto contrast = [&](int dark_x, int dark_y, int light_x, int light_y) -> int {
+    const int adjacent = level(light_x, light_y) - level(dark_x, dark_y);
+    const int ox = light_x - dark_x, oy = light_y - dark_y;  // dark → light, one step
+    const int lx = light_x + ox, ly = light_y + oy, dx = dark_x - ox, dy = dark_y - oy;
+    if (lx < 0 || ly < 0 || lx >= W || ly >= H || dx < 0 || dy < 0 || dx >= W || dy >= H)
+      return adjacent;
+    return std::max(adjacent, level(lx, ly) - level(dx, dy));
+  };
 
   // Follows the contour through the vertical crack at (cx, cy) (between pixels
   // cx − 1 and cx of row cy), whose dark side is east when `dark_east`.
@@ -93,7 +105,7 @@ void ContourExtractor::extract(const GreyView& image, double threshold, ContourS
       if (on_border) {
         border = true;
       } else {
-        contrast_sum += level(light_x, light_y) - level(dark_x, dark_y);
+        contrast_sum += contrast(dark_x, dark_y, light_x, light_y);
         ++inner_cracks;
       }
       min_x = std::min(min_x, dark_x);
@@ -140,7 +152,9 @@ void ContourExtractor::extract(const GreyView& image, double threshold, ContourS
     const bool dark_west = x > 0 && row[x - 1] < t_cmp;
     const bool dark_east = x < W && row[x] < t_cmp;
     if (dark_west == dark_east) return;
-    if (x > 0 && x < W && std::abs(int(row[x]) - int(row[x - 1])) < min_edge) return;
+    if (x > 0 && x < W &&
+        (dark_east ? contrast(x, y, x - 1, y) : contrast(x - 1, y, x, y)) < min_edge)
+      return;
     trace(x, y, dark_east);
   };
 
@@ -174,13 +188,33 @@ void ContourExtractor::extract(const GreyView& image, double threshold, ContourS
 
 namespace {
 
+/// The pixels of a crack's line that belong to its edge: from the crack out to
+/// either side while the levels keep falling towards the dark side and rising
+/// towards the light one (within `tolerance`, for noise), at most `reach`
+/// pixels: [*from, *to] in steps k from the crack's first pixel (0; its second
+/// is 1). A thin ring or gap beside the edge ends it, so that neither its levels
+/// nor its crossings are taken for the edge's.
+template <typename At>
+void edge_span(const At& at, int lo, int hi, int reach, int& from, int& to) {
+  const bool dark_first = at(0) < at(1);
+  const int tolerance = 2 + std::abs(at(1) - at(0)) / 10;
+  // Towards lower k, then towards higher k, from the crack's two pixels.
+  const int falling_down = dark_first ? 1 : -1;  // sign of the change that continues the edge
+  from = 0;
+  while (from - 1 >= lo && from > 1 - reach &&
+         falling_down * (at(from) - at(from - 1)) >= -tolerance)
+    --from;
+  to = 1;
+  while (to + 1 <= hi && to < reach && falling_down * (at(to + 1) - at(to)) >= -tolerance) ++to;
+}
+
 /// Subpixel points of a contour's cracks. `local`: each point where the grey
 /// level crosses the mid-level of its own neighbourhood (the darkest of the
 /// three pixels on the dark side, the lightest of the three on the light side),
 /// looked for two pixels either side; else where it crosses `threshold`, one
 /// pixel either side.
 void edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
-                 double threshold, bool local, uint32_t step,
+                 double threshold, bool local, int reach, uint32_t step,
                  std::vector<Eigen::Vector2d>& out) {
   const int W = image.width, H = image.height;
   for (uint32_t i = contour.begin; i < contour.end; i += step) {
@@ -208,11 +242,13 @@ void edge_points(const GreyView& image, const ContourSet& set, const Contour& co
       }
       t = 0.5 * (in + outside);
     }
-    const int reach = local ? 2 : 1;
+    int from = 0, to = 1;
+    const bool spanned = reach > 1 && !local;
+    if (spanned) edge_span(at, lo, hi, reach, from, to);
     for (int pair = 0; pair <= 2 * reach; ++pair) {
       // The pairs (0, 1), (−1, 0), (1, 2), (−2, −1), (2, 3): nearest first.
       const int k = pair == 0 ? 0 : (pair % 2 ? -(pair + 1) / 2 : pair / 2);
-      if (k < lo || k + 1 > hi) continue;
+      if (k < lo || k + 1 > hi || (spanned && (k < from || k + 1 > to))) continue;
       const int a = at(k), b = at(k + 1);
       if ((a < t) == (b < t)) continue;
       const double f = first + k + (a - t) / static_cast<double>(a - b);
@@ -224,14 +260,63 @@ void edge_points(const GreyView& image, const ContourSet& set, const Contour& co
 
 }  // namespace
 
+EdgeProfile edge_profile(const GreyView& image, const ContourSet& set, const Contour& contour,
+                         int reach) {
+  const int W = image.width, H = image.height;
+  constexpr int kMost = 256;
+  double blurs[kMost], darks[kMost], lights[kMost];
+  int n = 0;
+  const uint32_t stride = std::max(1u, (contour.length() + kMost - 1) / kMost);
+  for (uint32_t i = contour.begin; i < contour.end && n < kMost; i += stride) {
+    const Crack& c = set.cracks[i];
+    const bool vertical = c.vertical;
+    const int first = vertical ? c.x - 1 : c.y - 1, size = vertical ? W : H;
+    if (first < 0 || first + 1 >= size) continue;
+    const ptrdiff_t step_k = vertical ? 1 : image.stride;
+    const uint8_t* line = image.data + (vertical ? static_cast<ptrdiff_t>(c.y) * image.stride + first
+                                                 : static_cast<ptrdiff_t>(first) * image.stride + c.x);
+    // Pixel k is k steps from the crack's first pixel (0) towards its second (1).
+    const auto at = [&](int k) -> int { return line[k * step_k]; };
+    int lo = 0, hi = 1;
+    edge_span(at, -first, size - 1 - first, reach, lo, hi);
+    const bool dark_first = line[0] < line[step_k];
+    int dark = 255, light = 0, slope = 0;
+    for (int k = lo; k <= hi; ++k) {
+      const int v = line[k * step_k];
+      if ((k <= 0) == dark_first)
+        dark = std::min(dark, v);
+      else
+        light = std::max(light, v);
+      if (k >= -2 && k <= 2 && k + 1 <= hi)
+        slope = std::max(slope, std::abs(v - static_cast<int>(line[(k + 1) * step_k])));
+    }
+    if (slope == 0 || light <= dark) continue;
+    blurs[n] = (light - dark) / (slope * std::sqrt(2 * M_PI));
+    darks[n] = dark;
+    lights[n] = light;
+    ++n;
+  }
+  EdgeProfile p;
+  if (n == 0) return p;
+  const auto median = [n](double* v) {
+    std::nth_element(v, v + n / 2, v + n);
+    return v[n / 2];
+  };
+  p.blur = median(blurs);
+  p.dark = median(darks);
+  p.light = median(lights);
+  p.samples = n;
+  return p;
+}
+
 void edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
-                 double threshold, std::vector<Eigen::Vector2d>& out, uint32_t step) {
-  edge_points(image, set, contour, threshold, false, std::max(step, 1u), out);
+                 double threshold, std::vector<Eigen::Vector2d>& out, uint32_t step, int reach) {
+  edge_points(image, set, contour, threshold, false, reach, std::max(step, 1u), out);
 }
 
 void local_edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
                        std::vector<Eigen::Vector2d>& out, uint32_t step) {
-  edge_points(image, set, contour, 0, true, std::max(step, 1u), out);
+  edge_points(image, set, contour, 0, true, 2, std::max(step, 1u), out);
 }
 
 }  // namespace landing::vision

@@ -4,61 +4,67 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string_view>
 
 namespace landing::vision {
 namespace {
 
-/// The colour of the pad at p (true: black) and how far p is from an edge
-/// between colours (disc and inner-disc boundaries, the square's border) [m].
-bool pad_colour(const Pad& pad, const Eigen::Vector2d& p, double& clearance) {
-  bool black = false;
-  clearance = pad.size() / 2 - std::max(std::abs(p.x()), std::abs(p.y()));
-  for (const PadDisc& d : pad.discs()) {
-    const double r = (p - d.center).norm();
-    clearance = std::min(clearance, std::abs(r - d.radius));
-    if (d.inner_radius > 0) clearance = std::min(clearance, std::abs(r - d.inner_radius));
-    if (r < d.radius && r >= d.inner_radius) black = true;
-  }
-  return black;
+/// How far a pass got: contours, ellipses, triples, hypotheses.
+int progress(const DetectionTrace::Pass& p) {
+  return p.refused ? 5 : p.identify.hypotheses > 0 ? 4 : p.identify.triples > 0 ? 3 : p.ellipses > 0 ? 2
+         : p.contours > 0                                          ? 1
+                                                                   : 0;
 }
 
 }  // namespace
+
+std::string describe_miss(const DetectionTrace& trace) {
+  if (trace.passes.empty()) return "no pass ran";
+  const DetectionTrace::Pass* best = &trace.passes.front();
+  for (const DetectionTrace::Pass& p : trace.passes)
+    if (progress(p) > progress(*best)) best = &p;
+  const DetectionTrace::Pass& p = *best;
+  const IdentifyStats& s = p.identify;
+  char line[320];
+  int n = std::snprintf(line, sizeof line, "%zu pass%s; the furthest, %s at threshold %.0f: ",
+                        trace.passes.size(), trace.passes.size() == 1 ? "" : "es", p.name,
+                        p.threshold);
+  const auto add = [&](const char* format, auto... values) {
+    if (n >= 0 && n < static_cast<int>(sizeof line))
+      n += std::snprintf(line + n, sizeof line - n, format, values...);
+  };
+  if (p.refused) {
+    add("a pose found and refused: %s", p.refused);
+    if (std::string_view(p.refused) == "pattern")
+      add(" (%d of %d discs in view dark against their white, %d centres of the wrong colour)",
+          p.pattern.contrasted, p.pattern.expected, p.pattern.contradicted);
+  } else if (p.contours == 0)
+    add("no contour with enough contrast");
+  else if (p.ellipses == 0)
+    add("%d contours, none an ellipse", p.contours);
+  else if (s.triples == 0)
+    add("%d contours, %d ellipses (%d dark discs), no three shaped like a triplet", p.contours,
+        p.ellipses, s.discs);
+  else {
+    add("%d ellipses, %d triples, %d hypotheses:", p.ellipses, s.triples, s.hypotheses);
+    if (s.bad_fits) add(" %d fit no pose,", s.bad_fits);
+    if (s.contradicted) add(" %d contradicted by the pad,", s.contradicted);
+    if (s.missed) add(" %d missed too much of it,", s.missed);
+    if (s.ambiguous) add(" %d triples ambiguous,", s.ambiguous);
+    if (s.conflicts) add(" refused beside a larger look-alike,");
+    if (n > 0 && n < static_cast<int>(sizeof line) && line[n - 1] == ',') line[--n] = '\0';
+  }
+  return line;
+}
 
 PadDetector::PadDetector(const CameraModel& camera, const Pad& pad, DetectorOptions options)
     : camera_(camera),
       pad_(pad),
       options_(options),
       undistort_(camera),
-      extractor_(options.contours) {
-  // Where to read the pattern's black and white levels: points well inside
-  // one colour, around every disc.
-  for (const PadDisc& d : pad_.discs()) {
-    std::vector<Eigen::Vector2d> candidates;
-    if (d.inner_radius > 0) {
-      candidates.push_back(d.center);
-      for (int i = 0; i < 8; ++i) {
-        const double a = i * M_PI / 4;
-        candidates.push_back(d.center + 0.5 * (d.radius + d.inner_radius) *
-                                            Eigen::Vector2d(std::cos(a), std::sin(a)));
-      }
-    } else {
-      candidates.push_back(d.center);
-      for (int i = 0; i < 6; ++i) {
-        const double a = i * M_PI / 3;
-        candidates.push_back(d.center +
-                             0.45 * d.radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
-      }
-    }
-    for (int i = 0; i < 8; ++i) {
-      const double a = (i + 0.5) * M_PI / 4;
-      candidates.push_back(d.center + 1.45 * d.radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
-    }
-    for (const Eigen::Vector2d& p : candidates) {
-      double clearance;
-      const bool black = pad_colour(pad_, p, clearance);
-      if (clearance >= 0.2 * d.radius) level_samples_.push_back(LevelSample{p, clearance, black});
-    }
-  }
+      extractor_(options.contours),
+      pattern_(pad) {
   contours_.cracks.reserve(1 << 16);
 }
 
@@ -74,18 +80,25 @@ std::optional<MeasuredEllipse> PadDetector::measure(const Contour& c, double thr
   points_.clear();
   const uint32_t most = options_.max_fit_points;
   const uint32_t step = most > 0 ? (c.length() + most - 1) / most : 1;
-  if (local)
+  if (local) {
     local_edge_points(view_, contours_, c, points_, step);
-  else
+  } else if (options_.contour_levels) {
+    // At the contour's own mid-level: a threshold off it dilates or erodes
+    // every shape alike (by up to σ per tenth of the contrast on a blurred edge).
+    const EdgeProfile p = edge_profile(view_, contours_, c, edge_reach_);
+    const double level = p.samples > 0 ? p.mid_level() : threshold;
+    edge_points(view_, contours_, c, level, points_, step, edge_reach_);
+  } else {
     edge_points(view_, contours_, c, threshold, points_, step);
+  }
   for (Eigen::Vector2d& p : points_) p = undistort_(p + origin_);
   auto fit = fit_ellipse(points_, options_.fit);
   if (!fit) return std::nullopt;
-  if (options_.curvature_bias != 0) {
+  if (curvature_bias_ != 0) {
     Ellipse& e = fit->ellipse;
     const double a = e.a, b = e.b;
-    e.a = a + options_.curvature_bias * a / (b * b);
-    e.b = b + options_.curvature_bias * b / (a * a);
+    e.a = a + curvature_bias_ * a / (b * b);
+    e.b = b + curvature_bias_ * b / (a * a);
     fit->conic = conic_from_ellipse(e);
     fit->conic /= fit->conic.norm();
   }
@@ -97,8 +110,42 @@ std::optional<MeasuredEllipse> PadDetector::measure(const Contour& c, double thr
   return m;
 }
 
+double PadDetector::frame_blur(int reach) const {
+  // The same lens for the whole frame: the median over its longest contours.
+  constexpr uint32_t kLeastCracks = 40;
+  constexpr size_t kMost = 15;
+  double blurs[kMost];
+  size_t n = 0;
+  for (const Contour& c : contours_.contours)
+    if (c.length() >= kLeastCracks && n < kMost) {
+      const EdgeProfile p = edge_profile(view_, contours_, c, reach);
+      if (p.samples > 0) blurs[n++] = p.blur;
+    }
+  if (n == 0) return options_.sharp_edge_blur;
+  std::nth_element(blurs, blurs + n / 2, blurs + n);
+  return blurs[n / 2];
+}
+
+void PadDetector::measure_blur() {
+  // A wider look where the edges are wide: the levels beside an edge blurred
+  // by σ are reached about 2.5 σ from it.
+  double blur = frame_blur(kProfileReach);
+  edge_reach_ = kProfileReach;
+  const int wide = std::min(kMostProfileReach, static_cast<int>(std::ceil(2.5 * blur)) + 1);
+  if (wide > edge_reach_) {
+    blur = frame_blur(wide);
+    edge_reach_ = wide;
+  }
+  blur_ = blur;
+  const double sharp = options_.sharp_edge_blur;
+  curvature_bias_ = options_.curvature_bias == 0
+                        ? 0
+                        : options_.curvature_bias + std::max(0.0, 0.5 * (blur * blur - sharp * sharp));
+}
+
 void PadDetector::fit_contours(double threshold, bool local) {
   extractor_.extract(view_, threshold, contours_);
+  measure_blur();
   ellipses_.clear();
   for (size_t i = 0; i < contours_.contours.size(); ++i) {
     const Contour& c = contours_.contours[i];
@@ -166,52 +213,38 @@ bool PadDetector::window_holds(const Window& window, const PadPose& pose, int wi
          box->y1 <= window.y1;
 }
 
-bool PadDetector::pattern_levels(const GreyView& image, const PadPose& pose, double& white,
-                                 double& black, double& lit_black) {
-  const Eigen::Matrix3d R = pose.R();
-  const double f = std::sqrt(camera_.fx() * camera_.fy());
-  white_values_.clear();
-  black_values_.clear();
-  for (const LevelSample& s : level_samples_) {
-    const Eigen::Vector3d pc = R * Eigen::Vector3d(s.p.x(), s.p.y(), 0) + pose.t;
-    if (pc.z() <= 0) continue;
-    // Clearance in pixels, shrunk by the foreshortening of the pad plane.
-    const double incidence = std::abs(R.col(2).dot(pc.normalized()));
-    if (s.clearance * f / pc.z() * incidence < 1.5) continue;
-    const auto px = camera_.project(pc);
-    if (!px || px->x() < 1 || px->y() < 1 || px->x() > image.width - 2 ||
-        px->y() > image.height - 2)
-      continue;
-    (s.black ? black_values_ : white_values_).push_back(sample(image, *px));
+std::vector<CircleObservation> PadDetector::observations(
+    const Identification& id, const std::vector<MeasuredEllipse>& ellipses) const {
+  std::vector<CircleObservation> obs;
+  if (options_.mode == DetectorMode::kPaper) {
+    for (const PadMatch& m : id.base) obs.push_back(observation(pad_, m, ellipses[m.ellipse]));
+  } else {
+    for (const PadMatch& m : id.matches)
+      if (m.ellipse >= 0) obs.push_back(observation(pad_, m, ellipses[m.ellipse]));
   }
-  if (white_values_.size() < 3 || black_values_.size() < 3) return false;
-  white = median(white_values_);
-  black = median(black_values_);
-  // The black in full light: shadowed samples are the darker ones.
-  std::sort(black_values_.begin(), black_values_.end());
-  lit_black = black_values_[black_values_.size() * 9 / 10];
-  return white - black >= options_.min_pattern_contrast;
+  return obs;
+}
+
+PoseOptions PadDetector::final_pose_options() const {
+  PoseOptions po;
+  if (options_.mode == DetectorMode::kPaper) {
+    po.residuals = PoseResiduals::kPaper;
+  } else {
+    po.residuals = PoseResiduals::kShape;
+    po.huber = options_.huber;
+  }
+  return po;
 }
 
 std::optional<PoseResult> PadDetector::final_pose(const Identification& id,
                                                   const std::vector<MeasuredEllipse>& ellipses,
                                                   const PadPose& initial, int& used) const {
-  std::vector<CircleObservation> obs;
-  PoseOptions po;
-  if (options_.mode == DetectorMode::kPaper) {
-    po.residuals = PoseResiduals::kPaper;
-    for (const PadMatch& m : id.base) obs.push_back(observation(pad_, m, ellipses[m.ellipse]));
-  } else {
-    po.residuals = PoseResiduals::kShape;
-    po.huber = options_.huber;
-    for (const PadMatch& m : id.matches)
-      if (m.ellipse >= 0) obs.push_back(observation(pad_, m, ellipses[m.ellipse]));
-  }
+  const std::vector<CircleObservation> obs = observations(id, ellipses);
   used = static_cast<int>(obs.size());
-  return refine_pose(camera_.K(), obs, initial, po);
+  return refine_pose(camera_.K(), obs, initial, final_pose_options());
 }
 
-std::optional<PadDetector::Found> PadDetector::find(const GreyView& image,
+std::optional<PadDetector::Found> PadDetector::find(const char* pass, const GreyView& image,
                                                     const std::optional<Window>& window,
                                                     double threshold, bool local,
                                                     DetectionResult& out) {
@@ -227,14 +260,140 @@ std::optional<PadDetector::Found> PadDetector::find(const GreyView& image,
   out.threshold = threshold;
   out.contours = static_cast<int>(contours_.contours.size());
   out.ellipses = static_cast<int>(ellipses_.size());
-  auto id = identify_pad(ellipses_, pad_, camera_, options_.identify);
-  if (!id) return std::nullopt;
-  out.hypotheses += id->hypotheses;
-  Found f{*id, {}, 0};
-  auto pose = final_pose(f.id, ellipses_, f.id.pose.pose, f.used);
-  if (!pose) return std::nullopt;
-  f.pose = *pose;
+  IdentifyStats stats;
+  auto id = identify_pad(ellipses_, pad_, camera_, options_.identify, blur_, &stats,
+                         trace_ != nullptr);
+  out.hypotheses += stats.hypotheses;
+  std::optional<Found> f;
+  if (id) {
+    f = Found{*id, {}, 0, id->matches, {}, {}, false, local};
+    if (auto pose = final_pose(f->id, ellipses_, f->id.pose.pose, f->used))
+      f->pose = *pose;
+    else
+      f.reset();
+  }
+  const char* refused = f ? verify(image, *f, out) : nullptr;
+  if (refused) {
+    out.refused = refused;
+    ++refusals_;
+  }
+  if (trace_) {
+    trace_pass(pass, threshold, local, f && !refused, stats);
+    DetectionTrace::Pass& p = trace_->passes.back();
+    p.x0 = static_cast<int>(origin_.x());
+    p.y0 = static_cast<int>(origin_.y());
+    p.x1 = p.x0 + view_.width;
+    p.y1 = p.y0 + view_.height;
+    p.refused = refused;
+    if (f) p.pattern = f->pattern;
+  }
+  if (refused) return std::nullopt;
   return f;
+}
+
+// Samples for the verification this many blurs from an edge: a dark ring of
+// width w blurred by σ keeps 84 % of its contrast at its middle for w = 2.4 σ.
+constexpr double kVerifyClearBlurs = 1.2;
+
+const char* PadDetector::verify(const GreyView& image, Found& f, DetectionResult& out) const {
+  // The pattern where the pose puts it.
+  f.has_levels = pattern_.levels(image, camera_, f.pose.pose, f.levels);
+  if (!options_.verify) return nullptr;
+  if (!f.has_levels) return "pattern";
+  f.pattern = pattern_.check(image, camera_, f.pose.pose, f.levels, kVerifyClearBlurs * blur_,
+                             options_.verify_contrast);
+  out.pattern = f.pattern;
+  if (!f.pattern.holds(options_.verify_share)) return "pattern";
+  if (const char* r = disagreeing_triplets(f)) return r;
+  return resolve_tilt(f);
+}
+
+const char* PadDetector::disagreeing_triplets(const Found& f) const {
+  const Eigen::Vector3d camera = f.pose.pose.camera_position();
+  const double range = camera.norm();
+  const Eigen::Matrix3d K = camera_.K();
+  PoseOptions paper;
+  paper.residuals = PoseResiduals::kPaper;
+  for (const PadTriplet& t : pad_.triplets()) {
+    if (t.id == f.id.triplet) continue;
+    std::array<CircleObservation, 3> obs;
+    int n = 0;
+    for (const PadMatch& m : f.matches)
+      if (m.triplet == t.id && !m.inner && n < 3) obs[n++] = observation(pad_, m, ellipses_[m.ellipse]);
+    if (n < 3) continue;
+    const auto alone = refine_pose(K, obs, f.pose.pose, paper);
+    if (!alone) return "triplets disagree";
+    const double apart = (alone->pose.camera_position() - camera).norm();
+    // The camera position's σ from that triplet alone: the pose's covariance
+    // carried to −Rᵀt (its translation part dominates; the rotation's share
+    // is bounded by the range times the rotation's σ).
+    const double sigma_t = std::sqrt(alone->covariance.block<3, 3>(3, 3).trace());
+    const double sigma_r = std::sqrt(alone->covariance.block<3, 3>(0, 0).trace()) * range;
+    const double allowed =
+        std::max(options_.agree_range * range, options_.agree_sigmas * std::hypot(sigma_t, sigma_r));
+    if (!(apart <= allowed)) return "triplets disagree";
+  }
+  return nullptr;
+}
+
+const char* PadDetector::resolve_tilt(Found& f) const {
+  const std::vector<CircleObservation> obs = observations(f.id, ellipses_);
+  const auto other = refine_pose(camera_.K(), obs, mirrored_tilt(f.pose.pose), final_pose_options());
+  if (!other || !(other->pose.t.z() > 0) || other->pose.R().col(2).dot(other->pose.t) >= 0)
+    return nullptr;  // no other pose with the printed face towards the camera
+  const Eigen::AngleAxisd turn(other->pose.R() * f.pose.pose.R().transpose());
+  if (std::abs(turn.angle()) < options_.tilt_same_deg * M_PI / 180) return nullptr;
+  // How differently the two poses draw the circles matched.
+  double separation = 0;
+  const Eigen::Matrix3d K = camera_.K();
+  for (const CircleObservation& o : obs) {
+    const auto a = predict_ellipse(K, f.pose.pose, o.center_p, o.radius);
+    const auto b = predict_ellipse(K, other->pose, o.center_p, o.radius);
+    if (!a || !b) return nullptr;
+    separation = std::max({separation, (a->center - b->center).norm(), std::abs(a->a - b->a),
+                           std::abs(a->b - b->b)});
+  }
+  if (separation < options_.tilt_separation_px) return "tilt ambiguous";
+  // The costs' difference in units of the better fit's own residual level
+  // (the σ of the circles rescaled by its RMS): a χ² of one degree of freedom.
+  const auto preference = [](const PoseResult& better, const PoseResult& worse) {
+    const int dof = std::max(better.residuals - 6, 1);
+    return (worse.cost - better.cost) / std::max(better.cost / dof, 1e-12);
+  };
+  if (other->cost < f.pose.cost) {
+    if (preference(*other, f.pose) < options_.tilt_decisive) return "tilt ambiguous";
+    f.pose = *other;  // the other tilt explains the circles far better
+    return nullptr;
+  }
+  return preference(f.pose, *other) < options_.tilt_decisive ? "tilt ambiguous" : nullptr;
+}
+
+void PadDetector::trace_pass(const char* name, double threshold, bool local, bool found,
+                             const IdentifyStats& stats) {
+  DetectionTrace::Pass p;
+  p.name = name;
+  p.threshold = threshold;
+  p.local = local;
+  p.contours = static_cast<int>(contours_.contours.size());
+  p.ellipses = static_cast<int>(ellipses_.size());
+  p.identify = stats;
+  p.found = found;
+  trace_->passes.push_back(p);
+  // What the drawing shows: the pass that found the pad, else the last one.
+  const bool earlier_found = std::any_of(trace_->passes.begin(), trace_->passes.end() - 1,
+                                         [](const DetectionTrace::Pass& q) { return q.found; });
+  if (earlier_found) return;
+  trace_->contours.clear();
+  for (const Contour& c : contours_.contours) {
+    std::vector<Eigen::Vector2d> points;
+    if (local)
+      local_edge_points(view_, contours_, c, points);
+    else
+      edge_points(view_, contours_, c, threshold, points);
+    for (Eigen::Vector2d& q : points) q += origin_;
+    trace_->contours.push_back(std::move(points));
+  }
+  trace_->ellipses = ellipses_;
 }
 
 double PadDetector::shadow_pass_threshold(const GreyView& image, double lit_white,
@@ -256,121 +415,130 @@ double PadDetector::shadow_pass_threshold(const GreyView& image, double lit_whit
   return best;  // levels below `best` are dark
 }
 
-DetectionResult PadDetector::detect(const GreyView& image) {
-  DetectionResult out;
-  // The brightest surface, where the threshold or the report needs it.
-  std::optional<SurfaceLevels> surface;
-  const auto brightest = [&]() -> const SurfaceLevels& {
-    if (!surface) surface = brightest_surface(image, options_.surface);
-    return *surface;
-  };
-  const bool recent = frames_lost_ <= options_.hold_frames;
-  double threshold;
-  if (options_.fixed_threshold > 0)
-    threshold = options_.fixed_threshold;
-  else if (pattern_threshold_ && recent)
-    threshold = *pattern_threshold_;
-  else
-    threshold = brightest().threshold;
+double PadDetector::initial_threshold(const GreyView& image, const SurfaceLevels*& surface) {
+  if (options_.fixed_threshold > 0) return options_.fixed_threshold;
+  if (pattern_threshold_ && frames_lost_ <= options_.hold_frames) return *pattern_threshold_;
+  surface_ = brightest_surface(image, options_.surface);
+  surface = &*surface_;
+  return surface_->threshold;
+}
 
+std::optional<PadDetector::Found> PadDetector::search(const GreyView& image, double threshold,
+                                                      DetectionResult& out) {
   // Where the last frame's pose puts the pad first, then the whole frame.
   std::optional<Found> found;
   if (window_ && frames_lost_ == 0) {
-    found = find(image, window_, threshold, false, out);
+    found = find("window", image, window_, threshold, false, out);
     if (found && !window_holds(*window_, found->pose.pose, image.width, image.height))
       found.reset();
     out.windowed = found.has_value();
   }
   window_.reset();
-  if (!found) found = find(image, std::nullopt, threshold, false, out);
+  if (found) return found;
+  if ((found = find("frame", image, std::nullopt, threshold, false, out))) return found;
   // Searching (no pattern levels to go by): the brightest surface may not be
   // the pad's white — the sky low over the horizon, snow. Lower thresholds then.
-  const bool searching = options_.fixed_threshold <= 0 && !(pattern_threshold_ && recent);
-  for (size_t i = 0; !found && searching && i < options_.search_threshold_factors.size(); ++i)
-    found = find(image, std::nullopt, threshold * options_.search_threshold_factors[i], false, out);
-  bool shadow_pass = false;
-  if (!found && options_.fixed_threshold <= 0 && options_.shadow_threshold > 0 && lit_levels_ &&
-      frames_lost_ <= options_.shadow_hold_frames) {
-    // A shadow across the pattern (the helicopter's own, low over the pad) can
-    // darken its white below the threshold, so that black discs and the shadow
-    // merge into shapes that are no ellipses. The shadowed white stays lighter
-    // than the black in full light: trace just above that black, where the
-    // shadow is light and every disc dark, and place each edge point at the
-    // mid-level of its own neighbourhood.
-    const auto [lit_white, lit_black] = *lit_levels_;
-    const double low = shadow_pass_threshold(image, lit_white, lit_black);
-    if (low < threshold) {
-      const double edge = extractor_.options().min_edge_strength;
-      extractor_.options().min_edge_strength = std::min(edge, options_.shadow_edge_strength);
-      found = find(image, std::nullopt, low, true, out);
-      extractor_.options().min_edge_strength = edge;
-      shadow_pass = found.has_value();
+  const bool searching = options_.fixed_threshold <= 0 &&
+                         !(pattern_threshold_ && frames_lost_ <= options_.hold_frames);
+  for (size_t i = 0; searching && i < options_.search_threshold_factors.size(); ++i)
+    if ((found = find("search", image, std::nullopt,
+                      threshold * options_.search_threshold_factors[i], false, out)))
+      return found;
+  if (options_.fixed_threshold > 0 || !(options_.shadow_threshold > 0) || !lit_levels_ ||
+      frames_lost_ > options_.shadow_hold_frames)
+    return std::nullopt;
+  // A shadow across the pattern (the helicopter's own, low over the pad) can
+  // darken its white below the threshold, so that black discs and the shadow
+  // merge into shapes that are no ellipses. The shadowed white stays lighter
+  // than the black in full light: trace just above that black, where the
+  // shadow is light and every disc dark, and place each edge point at the
+  // mid-level of its own neighbourhood.
+  const auto [lit_white, lit_black] = *lit_levels_;
+  const double low = shadow_pass_threshold(image, lit_white, lit_black);
+  if (!(low < threshold)) return std::nullopt;
+  const double edge = extractor_.options().min_edge_strength;
+  extractor_.options().min_edge_strength = std::min(edge, options_.shadow_edge_strength);
+  found = find("shadow", image, std::nullopt, low, true, out);
+  extractor_.options().min_edge_strength = edge;
+  return found;
+}
+
+bool PadDetector::follow_pattern_levels(Found& f, double threshold, DetectionResult& out) {
+  if (options_.fixed_threshold > 0 || !f.has_levels) return false;
+  const double white = f.levels.white, black = f.levels.black;
+  if (white - black < options_.min_pattern_contrast) return false;
+  const double mid = 0.5 * (white + black);
+  // Edge points at a threshold far from the pattern's mid-level are off by the
+  // edges' blur: measured again at it (not needed when each contour's edge
+  // points are at its own mid-level).
+  if (!options_.contour_levels && !f.shadow_pass &&
+      std::abs(mid - threshold) > options_.rethreshold * (white - black)) {
+    std::vector<MeasuredEllipse> refitted = ellipses_;
+    Identification kept = f.id;
+    kept.matches.clear();
+    bool base_ok = true;
+    for (const PadMatch& m : f.id.matches) {
+      const Contour& c = contours_.contours[ellipses_[m.ellipse].contour];
+      if (auto e = measure(c, mid, false)) {
+        e->contour = ellipses_[m.ellipse].contour;
+        refitted[m.ellipse] = *e;
+        kept.matches.push_back(m);
+      } else {
+        for (const PadMatch& b : f.id.base) base_ok = base_ok && b.ellipse != m.ellipse;
+      }
+    }
+    if (!base_ok) kept.matches.clear();
+    int used = 0;
+    auto pose = kept.matches.empty() ? std::nullopt : final_pose(kept, refitted, f.pose.pose, used);
+    if (pose) {
+      f.pose = *pose;
+      f.used = used;
+      f.matches = kept.matches;
+      ellipses_ = std::move(refitted);
+      out.threshold = mid;
     }
   }
+  pattern_threshold_ = mid;
+  // The levels in full light, for a shadow pass: from frames that did not
+  // need one (a shadowed pattern's median white is no longer the lit white).
+  if (!f.shadow_pass) lit_levels_ = std::pair{white, f.levels.lit_black};
+  out.background = white;
+  out.black = black;
+  return true;
+}
+
+DetectionResult PadDetector::detect(const GreyView& image) {
+  DetectionResult out;
+  if (trace_) trace_->clear();
+  surface_.reset();
+  const SurfaceLevels* surface = nullptr;
+  const double threshold = initial_threshold(image, surface);
+  std::optional<Found> found = search(image, threshold, out);
+  const auto background = [&] {
+    if (!surface_) surface_ = brightest_surface(image, options_.surface);
+    return surface_->white;
+  };
   if (!found) {
     ++frames_lost_;
-    out.background = brightest().white;
+    out.background = background();
+    if (trace_) trace_->reason = describe_miss(*trace_);
     return out;
   }
-  const Identification* id = &found->id;
-  std::optional<PoseResult> pose = found->pose;
-  int used = found->used;
-  std::vector<PadMatch> matches = id->matches;
-  out.shadow_pass = shadow_pass;
-
-  // The pattern's own levels: the threshold for the next frame, and for this
-  // one if it moved enough to shift the edges.
-  double white = 0, black = 0, lit_black = 0;
-  if (options_.fixed_threshold <= 0 &&
-      pattern_levels(image, pose->pose, white, black, lit_black)) {
-    const double mid = 0.5 * (white + black);
-    if (!shadow_pass && std::abs(mid - threshold) > options_.rethreshold * (white - black)) {
-      std::vector<MeasuredEllipse> refitted = ellipses_;
-      Identification kept = *id;
-      kept.matches.clear();
-      bool base_ok = true;
-      for (const PadMatch& m : id->matches) {
-        const Contour& c = contours_.contours[ellipses_[m.ellipse].contour];
-        if (auto e = measure(c, mid, false)) {
-          e->contour = ellipses_[m.ellipse].contour;
-          refitted[m.ellipse] = *e;
-          kept.matches.push_back(m);
-        } else {
-          for (const PadMatch& b : id->base) base_ok = base_ok && b.ellipse != m.ellipse;
-        }
-      }
-      if (!base_ok) kept.matches.clear();
-      int used2 = 0;
-      auto pose2 =
-          kept.matches.empty() ? std::nullopt : final_pose(kept, refitted, pose->pose, used2);
-      if (pose2) {
-        pose = pose2;
-        used = used2;
-        matches = kept.matches;
-        ellipses_ = std::move(refitted);
-        out.threshold = mid;
-      }
-    }
-    pattern_threshold_ = mid;
-    // The levels in full light, for a shadow pass: from frames that did not
-    // need one (a shadowed pattern's median white is no longer the lit white).
-    if (!shadow_pass) lit_levels_ = std::pair{white, lit_black};
-    out.background = white;
-    out.black = black;
-  } else {
-    out.background = brightest().white;
-  }
+  out.refused = nullptr;  // a refusal in an earlier pass, superseded
+  out.pattern = found->pattern;
+  out.shadow_pass = found->shadow_pass;
+  if (!follow_pattern_levels(*found, threshold, out)) out.background = background();
   frames_lost_ = 0;
-  window_ = window_for(pose->pose, image.width, image.height);
+  window_ = window_for(found->pose.pose, image.width, image.height);
   out.found = true;
-  out.triplet = id->triplet;
-  out.pose = *pose;
-  out.ellipses_used = used;
+  out.triplet = found->id.triplet;
+  out.pose = found->pose;
+  out.ellipses_used = found->used;
   if (options_.mode == DetectorMode::kPaper)
-    out.matches.assign(id->base.begin(), id->base.end());
+    out.matches.assign(found->id.base.begin(), found->id.base.end());
   else
-    out.matches = std::move(matches);
-  if (auto c = camera_.project(pose->pose.t)) out.center_px = *c;
+    out.matches = std::move(found->matches);
+  if (auto c = camera_.project(found->pose.pose.t)) out.center_px = *c;
   return out;
 }
 

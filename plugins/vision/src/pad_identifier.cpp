@@ -85,7 +85,15 @@ CircleObservation observation(const Pad& pad, const PadMatch& m, const MeasuredE
 
 std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> ellipses,
                                            const Pad& pad, const CameraModel& camera,
-                                           const IdentifierOptions& o) {
+                                           const IdentifierOptions& options, double blur_px,
+                                           IdentifyStats* stats_out, bool list_triples) {
+  IdentifierOptions o = options;
+  o.min_hole_px = std::max(o.min_hole_px, o.min_hole_blurs * blur_px);
+  o.min_ring_px = std::max(o.min_ring_px, o.min_ring_blurs * blur_px);
+  o.min_disc_px = std::max(o.min_disc_px, o.min_disc_blurs * blur_px);
+  IdentifyStats unused;
+  IdentifyStats& stats = stats_out ? *stats_out : unused;
+  stats = IdentifyStats{};
   // Dark discs, largest first, each with its concentric hole if any.
   const auto& ratios = pad.inner_ratios();
   std::vector<Disc> discs;
@@ -130,6 +138,7 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
   std::sort(discs.begin(), discs.end(),
             [](const Disc& a, const Disc& b) { return a.geometry.a > b.geometry.a; });
   if (static_cast<int>(discs.size()) > o.max_candidates) discs.resize(o.max_candidates);
+  stats.discs = static_cast<int>(discs.size());
   if (discs.size() < 3) return std::nullopt;
   uint32_t all_codes = 0;
   for (const PadTriplet& t : pad.triplets())
@@ -196,6 +205,11 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
   }
   std::stable_sort(triples.begin(), triples.end(),
                    [](const Triple& a, const Triple& b) { return a.size > b.size; });
+  stats.triples = static_cast<int>(triples.size());
+  if (list_triples)
+    for (const Triple& t : triples)
+      stats.triple_ellipses.push_back({discs[t.disc[0]].ellipse, discs[t.disc[1]].ellipse,
+                                       discs[t.disc[2]].ellipse});
 
   const Eigen::Matrix3d K = camera.K();
   int hypotheses = 0;
@@ -243,7 +257,10 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
         } else {
           pe = predict_ellipse(K, pose, d.center, d.radius);
           if (!pe) continue;
-          counted = pe->b >= o.min_disc_px &&
+          // A coded disc's darkness is its ring: one too thin for the frame's
+          // blur shows as a grey blob, traced or not.
+          const double ring = d.code == 0 ? pe->b : (1 - ratios[d.code]) * pe->b;
+          counted = pe->b >= o.min_disc_px && ring >= o.min_ring_px &&
                     in_image(camera, pose, R, d.center, d.radius, o.border_margin);
           if (counted) ++ev.expected;
           // Circles not expected (cut by the border, tiny) are still claimed if
@@ -346,7 +363,10 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
                                ellipses[d.ellipse]);
         }
         const auto coarse = coarse_pose(K, obs);
-        if (!coarse) continue;
+        if (!coarse) {
+          ++stats.bad_fits;
+          continue;
+        }
         // Both tilts of a distant target: the coarse pose's may be the wrong one.
         std::optional<PoseResult> best;
         for (const PadPose& init : {*coarse, mirrored_tilt(*coarse)}) {
@@ -354,12 +374,19 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
           if (r && r->pose.t.z() > 0 && (!best || r->cost < best->cost)) best = r;
           if (best && best->rms_whitened < o.unambiguous_rms) break;
         }
-        if (!best) continue;
-        if (best->rms_whitened > o.max_rms_whitened && best->rms_px > o.max_rms_px) continue;
+        if (getenv("ALIGHT_DEBUG_ID") && best) { fprintf(stderr, "HYP k=%d rot=%d rms_w=%.2f rms_px=%.3f face=%.3f\n", t.id, rot, best->rms_whitened, best->rms_px, best->pose.R().col(2).dot(best->pose.t)); for (int m=0;m<3;++m){const auto&e=ellipses[discs[tr.disc[m]].ellipse]; fprintf(stderr,"   e c=(%.2f,%.2f) a=%.2f b=%.2f sc=%.4f sa=%.4f pts=%d res=%.3f\n", e.fit.ellipse.center.x(), e.fit.ellipse.center.y(), e.fit.ellipse.a, e.fit.ellipse.b, e.sigma_center, e.sigma_axis, e.fit.points, e.fit.rms_residual);} }
         // The printed face must be towards the camera.
-        if (best->pose.R().col(2).dot(best->pose.t) >= 0) continue;
+        if (!best || (best->rms_whitened > o.max_rms_whitened && best->rms_px > o.max_rms_px) ||
+            best->pose.R().col(2).dot(best->pose.t) >= 0) {
+          ++stats.bad_fits;
+          continue;
+        }
         Evaluation ev = evaluate(best->pose, t.id, rot, tr, certain);
         contradicted = contradicted || ev.contradictions > 0;
+        if (ev.contradictions > 0)
+          ++stats.contradicted;
+        else if (!ev.valid)
+          ++stats.missed;
         if (ev.valid) survivors.push_back(Candidate{t.id, rot, *best, std::move(ev)});
       }
     }
@@ -371,8 +398,10 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
     }
     std::sort(survivors.begin(), survivors.end(),
               [](const Candidate& a, const Candidate& b) { return a.ev.score > b.ev.score; });
-    if (survivors.size() > 1 && survivors[1].ev.score > survivors[0].ev.score - o.ambiguity_margin)
+    if (survivors.size() > 1 && survivors[1].ev.score > survivors[0].ev.score - o.ambiguity_margin) {
+      ++stats.ambiguous;
       continue;
+    }
     const Candidate& c = survivors[0];
     if (!conflicts.empty()) {
       const auto extent = predict_ellipse(K, c.pose.pose, Eigen::Vector2d::Zero(), pad.extent());
@@ -382,7 +411,11 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
         const Eigen::Vector2d q = extent->shape().inverse() * (p - extent->center);
         conflict = q.norm() <= 1;
       }
-      if (conflict) return std::nullopt;
+      if (conflict) {
+        ++stats.conflicts;
+        stats.hypotheses = hypotheses;
+        return std::nullopt;
+      }
     }
     Identification id;
     id.triplet = c.triplet;
@@ -397,8 +430,10 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
     id.matched = c.ev.matched;
     id.missed = c.ev.missed;
     id.hypotheses = hypotheses;
+    stats.hypotheses = hypotheses;
     return id;
   }
+  stats.hypotheses = hypotheses;
   return std::nullopt;
 }
 

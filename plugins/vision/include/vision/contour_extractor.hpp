@@ -13,8 +13,9 @@
 ///
 /// Two parameters, as in the paper: the binarisation threshold T and the edge
 /// strength, the least grey-level contrast across a crack (between its two
-/// pixels) at which a trace starts; a contour whose mean contrast is below it is
-/// dropped. Subpixel edge points (edge_points()) interpolate, across each crack,
+/// pixels, or the next two out where that is more: a blurred edge spreads its
+/// step over several pixels) at which a trace starts; a contour whose mean
+/// contrast is below it is dropped. Subpixel edge points (edge_points()) interpolate, across each crack,
 /// where the grey level crosses T.
 
 #include <vision/image_view.hpp>
@@ -83,11 +84,31 @@ class ContourExtractor {
 /// Subpixel points of `contour`, one for each crack not on the image border:
 /// the point on the line through the crack's two pixel centres where the
 /// linearly interpolated grey level equals `threshold` (which may differ from
-/// the one traced at; the crossing is then looked for one pixel either side).
-/// Appends to `out`, in contour order, in pixel coordinates. With `step` > 1,
-/// of every step-th crack only.
+/// the one traced at; the crossing is then looked for `reach` pixels either
+/// side, nearest first). Appends to `out`, in contour order, in pixel
+/// coordinates. With `step` > 1, of every step-th crack only.
 void edge_points(const GreyView& image, const ContourSet& set, const Contour& contour,
-                 double threshold, std::vector<Eigen::Vector2d>& out, uint32_t step = 1);
+                 double threshold, std::vector<Eigen::Vector2d>& out, uint32_t step = 1,
+                 int reach = 1);
+
+/// A contour's edge as the grey levels across it show it: how blurred it is,
+/// and the levels on its two sides.
+struct EdgeProfile {
+  /// σ of a Gaussian edge profile with the same contrast and steepest slope,
+  /// (light − dark) / (slope √(2π)) [px]. A sharp edge of area-sampled pixels
+  /// reads about 0.6 px; a Gaussian defocus of σ_d about √(σ_d² + 0.6²).
+  double blur = 0;
+  double dark = 0, light = 0;  ///< the levels beside the edge [grey levels]
+  int samples = 0;             ///< cracks looked at (0: nothing known)
+  double mid_level() const { return 0.5 * (dark + light); }
+};
+
+/// The medians over a contour's cracks (up to 256 of them, spread along it):
+/// along each crack's line, the darkest level on its dark side and the
+/// lightest on its light side within `reach` pixels of it, and the largest step
+/// between neighbours within two.
+EdgeProfile edge_profile(const GreyView& image, const ContourSet& set, const Contour& contour,
+                         int reach = 4);
 
 /// The same, each point where the grey level crosses the mid-level of its own
 /// neighbourhood: halfway between the darkest of the three pixels on the

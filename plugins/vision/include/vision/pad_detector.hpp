@@ -21,11 +21,13 @@
 #include <vision/image_view.hpp>
 #include <vision/intensity.hpp>
 #include <vision/noise_model.hpp>
+#include <vision/pad_pattern.hpp>
 #include <vision/pad_identifier.hpp>
 #include <vision/pose_estimator.hpp>
 #include <vision/undistortion_map.hpp>
 
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -54,6 +56,39 @@ struct DetectorOptions {
   /// 0.075 was measured on area-sampled frames (docs/vision.md); about σ²/2
   /// of the point-spread function plus the interpolation's share.
   double curvature_bias = 0.075;
+  /// A blurred frame (defocus, motion, a camera's smoothing) spreads its edges
+  /// more: κ grows by (σ² − σ₀²)/2, σ the frame's edge blur (edge_blur() of
+  /// its longest contours, the median) and σ₀ = this, what a sharp edge of
+  /// area-sampled pixels reads [px] (measured, docs/vision.md).
+  double sharp_edge_blur = 0.58;
+  /// Verification (docs/vision.md): before a pose is reported, the image must
+  /// show the pad's pattern where the pose puts it (PadPattern::check): no
+  /// disc centre of the wrong colour, and at least this share of the discs in
+  /// view dark against their white (a shadow or an object may hide some).
+  double verify_share = 0.6;
+  bool verify = true;  ///< false: poses reported unchecked (for studies only)
+  /// A disc counts as dark against its white when its contrast ratio
+  /// (white − black) / white reaches this share of the pattern's.
+  double verify_contrast = 0.4;
+  /// Every other triplet whose three discs were matched must put the camera
+  /// where the pose does: within this fraction of the range, or within
+  /// `agree_sigmas` of that triplet's own uncertainty, whichever is looser.
+  double agree_range = 0.03;
+  double agree_sigmas = 5;
+  /// The other tilt (mirrored_tilt, refined on the same circles) must fit
+  /// worse by this χ² (the costs' difference over the better fit's cost per
+  /// degree of freedom: its residuals' own level), and predict ellipses that
+  /// differ by at least `tilt_separation_px` somewhere: else the image cannot
+  /// tell the two apart, and nothing is reported. The better of the two is
+  /// taken. Poses within `tilt_same_deg` of each other are one.
+  double tilt_decisive = 25;
+  double tilt_separation_px = 0.25;
+  double tilt_same_deg = 2;
+  /// Edge points where the grey level crosses each contour's own mid-level
+  /// (EdgeProfile: the median levels beside its edge), not the threshold it was
+  /// traced at: shapes keep their size whatever the threshold, the lighting
+  /// across the frame (shadows, vignetting) and the blur.
+  bool contour_levels = true;
   /// While searching (no recent pattern levels), a frame that gives no pad at
   /// the brightest surface's threshold is traced again at these fractions of
   /// it: the brightest surface may be the sky, or snow, not the pad's white.
@@ -100,9 +135,43 @@ struct DetectionResult {
   int hypotheses = 0;               ///< identification poses tried
   bool shadow_pass = false;         ///< found by the shadow pass (DetectorOptions::shadow_threshold)
   bool windowed = false;            ///< found in the tracking window (DetectorOptions::window_margin)
+  /// Why nothing was reported though a pose was found: nullptr when found, or
+  /// when no pose was found at all. "pattern" (the image does not show the
+  /// pad there), "triplets disagree", "tilt ambiguous".
+  const char* refused = nullptr;
+  PatternVerdict pattern;           ///< the verification of the pose reported (or refused)
   std::vector<PadMatch>
       matches;  ///< the circles in the final pose (ellipse: index into ellipses())
 };
+
+/// What one detection tried, for tools (`alight detect --debug-out`) and
+/// tests: each pass over the frame and what it gave, and the contours,
+/// ellipses and candidate triples of the pass that found the pad (or of the
+/// last one). Filled only when a trace is set: flights pay nothing for it.
+struct DetectionTrace {
+  struct Pass {
+    const char* name = "";  ///< "window", "frame", "search", "shadow", "refit"
+    double threshold = 0;   ///< [grey levels]
+    bool local = false;     ///< edge points at their local mid-levels
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< the part of the frame searched [px]
+    int contours = 0, ellipses = 0;
+    IdentifyStats identify;  ///< what the identification made of the ellipses
+    bool found = false;
+    const char* refused = nullptr;  ///< a pose found but refused: why (DetectionResult::refused)
+    PatternVerdict pattern;         ///< of the pose found
+  };
+  std::vector<Pass> passes;
+  /// Of the pass that found the pad, else the last: each kept contour's edge
+  /// points in image pixels (as measured, distorted), and its ellipses (ideal pixels).
+  std::vector<std::vector<Eigen::Vector2d>> contours;
+  std::vector<MeasuredEllipse> ellipses;
+  std::string reason;  ///< one line: why nothing was found (empty when found)
+
+  void clear() { *this = DetectionTrace{}; }
+};
+
+/// One line on why a traced frame gave no pad: how far its furthest pass got.
+std::string describe_miss(const DetectionTrace& trace);
 
 class PadDetector {
  public:
@@ -110,12 +179,16 @@ class PadDetector {
 
   /// Processes one frame. Precondition: the image has the camera's size.
   DetectionResult detect(const GreyView& image);
+  /// From now on, each detect() fills `trace` (nullptr: no more).
+  void set_trace(DetectionTrace* trace) { trace_ = trace; }
   /// Forgets the pattern levels and the tracking window of earlier frames.
   void reset();
 
   const CameraModel& camera() const { return camera_; }
   const Pad& pad() const { return pad_; }
   const DetectorOptions& options() const { return options_; }
+  /// Poses found but refused by the verification, since construction.
+  uint64_t refusals() const { return refusals_; }
   /// The ellipses of the last frame (ideal pixels), for tools and tests.
   const std::vector<MeasuredEllipse>& ellipses() const { return ellipses_; }
   /// The contours of the last search, in the pixels of the part of the frame
@@ -124,11 +197,6 @@ class PadDetector {
   Eigen::Vector2d contours_origin() const { return origin_; }
 
  private:
-  struct LevelSample {
-    Eigen::Vector2d p;  // on the pad [m]
-    double clearance;   // to the nearest edge of another colour [m]
-    bool black;
-  };
   /// A part of the frame, [x0, x1) × [y0, y1) [px].
   struct Window {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
@@ -149,24 +217,56 @@ class PadDetector {
     Identification id;
     PoseResult pose;
     int used = 0;
+    std::vector<PadMatch> matches;  ///< the circles in the pose
+    PatternVerdict pattern;
+    PatternLevels levels;
+    bool has_levels = false;
+    bool shadow_pass = false;
   };
   /// Contours of `window` of the frame (all of it: none) at `threshold`
   /// (edge points at it, or at their local levels), ellipses, identification,
   /// pose; counts into `out`.
-  std::optional<Found> find(const GreyView& image, const std::optional<Window>& window,
-                            double threshold, bool local, DetectionResult& out);
+  std::optional<Found> find(const char* pass, const GreyView& image,
+                            const std::optional<Window>& window, double threshold, bool local,
+                            DetectionResult& out);
   /// The shadow pass's threshold (DetectorOptions::shadow_threshold).
   double shadow_pass_threshold(const GreyView& image, double lit_white, double lit_black);
   void fit_contours(double threshold, bool local);
+  /// The frame's edge blur (EdgeProfile::blur), the median over its longest contours [px].
+  double frame_blur(int reach) const;
+  /// The blur of the contours just traced: how far to look beside their edges
+  /// (edge_reach_) and κ (curvature_bias_, curvature_bias grown by the blur).
+  void measure_blur();
+  static constexpr int kProfileReach = 4, kMostProfileReach = 9;  // [px]
   /// The ellipse of contour `c` of view_ (edge points in the whole frame's pixels).
   std::optional<MeasuredEllipse> measure(const Contour& c, double threshold, bool local);
-  /// The pattern's median white and black where the pose puts them, and its
-  /// black in full light (the 90th percentile of the black samples).
-  bool pattern_levels(const GreyView& image, const PadPose& pose, double& white, double& black,
-                      double& lit_black);
+  /// The threshold to trace at: fixed, the pattern's from recent frames, or
+  /// the brightest surface's.
+  double initial_threshold(const GreyView& image, const SurfaceLevels*& surface);
+  /// The passes over the frame until one gives a pose that verifies: the
+  /// tracking window, the whole frame, lower thresholds while searching, the
+  /// shadow pass.
+  std::optional<Found> search(const GreyView& image, double threshold, DetectionResult& out);
+  /// Why `found` must not be reported (nullptr: it may): the pattern check
+  /// (its levels and verdict kept in `found`), the other triplets' agreement,
+  /// the tilt ambiguity.
+  const char* verify(const GreyView& image, Found& found, DetectionResult& out) const;
+  /// Whether a triplet matched whole puts the camera elsewhere than the pose.
+  const char* disagreeing_triplets(const Found& found) const;
+  /// The other tilt of a planar pose: taken when it fits far better, refused
+  /// when the image cannot tell the two apart.
+  const char* resolve_tilt(Found& found) const;
+  /// The pose's circles as observations.
+  std::vector<CircleObservation> observations(const Identification& id,
+                                              const std::vector<MeasuredEllipse>& ellipses) const;
+  /// Re-measures the matched contours at the pattern's mid-level (contour
+  /// levels off) and refines again; the pattern's levels for the next frame.
+  /// False when the pattern's levels are not to be trusted.
+  bool follow_pattern_levels(Found& found, double threshold, DetectionResult& out);
   std::optional<PoseResult> final_pose(const Identification& id,
                                        const std::vector<MeasuredEllipse>& ellipses,
                                        const PadPose& initial, int& used) const;
+  PoseOptions final_pose_options() const;
 
   CameraModel camera_;
   Pad pad_;
@@ -179,12 +279,20 @@ class PadDetector {
   std::optional<Window> window_;  // to search first in the next frame
   std::vector<MeasuredEllipse> ellipses_;
   std::vector<Eigen::Vector2d> points_;
-  std::vector<LevelSample> level_samples_;
-  std::vector<double> white_values_, black_values_;
+  PadPattern pattern_;
+  std::optional<SurfaceLevels> surface_;  // this frame's brightest surface, once needed
   std::array<uint32_t, 256> histogram_{};
   std::optional<double> pattern_threshold_;
   std::optional<std::pair<double, double>> lit_levels_;  // white, black in full light
   int frames_lost_ = 0;
+  uint64_t refusals_ = 0;  // poses found and refused
+  double curvature_bias_ = 0;  // of the contours traced last [px²]
+  int edge_reach_ = kProfileReach;  // [px]
+  double blur_ = 0;                 // the frame's edge blur [px]
+  DetectionTrace* trace_ = nullptr;
+  /// The trace's record of a pass, and its contours and ellipses.
+  void trace_pass(const char* name, double threshold, bool local, bool found,
+                  const IdentifyStats& stats);
 };
 
 }  // namespace landing::vision

@@ -52,6 +52,15 @@ struct IdentifierOptions {
   double shape_tolerance = 0.45;    ///< ‖S̄⁻¹ S − I‖ allowed per disc
   double min_hole_px = 1.3;         ///< a hole needs this semi-minor axis to be seen [px]
   double min_ring_px = 1.0;         ///< and a ring at least this thick around it [px]
+  /// … and, in a blurred frame (edge blur σ), a semi-minor axis of this many σ
+  /// and a ring of this many σ: a light disc of radius ρ blurred by σ rises
+  /// above the mid-level only for ρ > 1.18 σ, a dark ring of width w stays
+  /// below it only for w > 1.35 σ (with a margin for noise).
+  double min_hole_blurs = 1.5, min_ring_blurs = 1.7;
+  /// … and an outer disc is expected only with a semi-minor axis of this many
+  /// σ (a dark disc reaches below the mid-level for ρ > 1.18 σ; a margin for
+  /// its contour to be traced and fitted).
+  double min_disc_blurs = 2.0;
   double min_disc_px = 2.5;     ///< an outer disc needs this semi-minor axis to be expected [px]
   double max_rms_whitened = 5;  ///< gate on the three-disc fit (σ units) …
   double max_rms_px = 0.15;     ///< … or on its pixel RMS, whichever is looser [px]
@@ -88,11 +97,31 @@ struct Identification {
   int hypotheses = 0;                         ///< poses tried
 };
 
+/// What the identification made of a frame's ellipses: for reports and for
+/// telling why nothing was identified.
+struct IdentifyStats {
+  int discs = 0;         ///< dark-disc candidates (stand-ins for holes included)
+  int triples = 0;       ///< triples shaped like a triplet
+  int hypotheses = 0;    ///< (triplet, disc 0) poses tried
+  int bad_fits = 0;      ///< hypotheses whose three discs fit no pose
+  int contradicted = 0;  ///< hypotheses the rest of the pad contradicted (codes, holes)
+  int missed = 0;        ///< hypotheses with too many of the pad's circles missing
+  int ambiguous = 0;     ///< triples with two surviving hypotheses of similar score
+  int conflicts = 0;     ///< identifications refused by a larger look-alike around them
+  /// The candidate triples as ellipse indices (filled only when asked for).
+  std::vector<std::array<int, 3>> triple_ellipses;
+};
+
 /// The largest triplet that the evidence identifies without ambiguity, or
 /// nothing. `camera` gives the image size and lens for visibility checks.
+/// `blur_px`: the frame's edge blur (EdgeProfile::blur), which decides the
+/// holes that can be seen. `stats`, when given, gets what was tried (and the
+/// triples when `list_triples`).
 std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> ellipses,
                                            const Pad& pad, const CameraModel& camera,
-                                           const IdentifierOptions& options);
+                                           const IdentifierOptions& options, double blur_px = 0,
+                                           IdentifyStats* stats = nullptr,
+                                           bool list_triples = false);
 
 /// The pad circle `m` (its centre in the pad plane and radius) [m].
 CircleObservation observation(const Pad& pad, const PadMatch& m, const MeasuredEllipse& e);
