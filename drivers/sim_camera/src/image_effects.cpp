@@ -1,11 +1,13 @@
 #include <sim_camera/image_effects.hpp>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <csetjmp>
+#include <cstdio>
+#include <cstdlib>
+
+#include <jpeglib.h>
 
 namespace sim_camera {
 namespace {
@@ -39,6 +41,78 @@ void blur_pass(std::span<const float> in, std::span<float> out, int width, int h
       out[first + i * step] = sum;
     }
   }
+}
+
+/// libjpeg's errors end here, not in its default exit().
+struct JpegErrors {
+  jpeg_error_mgr manager;
+  std::jmp_buf escape;
+  char message[JMSG_LENGTH_MAX];
+};
+void on_jpeg_error(j_common_ptr info) {
+  auto* errors = reinterpret_cast<JpegErrors*>(info->err);
+  (*info->err->format_message)(info, errors->message);
+  std::longjmp(errors->escape, 1);
+}
+
+/// `pixels` through libjpeg's baseline codec at `quality` and back. (libjpeg
+/// directly: OpenCV's codecs would load their hundred-odd libraries into
+/// every graph with a simulated camera.)
+std::optional<std::string> jpeg_round_trip(int quality, int width, int height,
+                                           std::span<uint8_t> pixels) {
+  unsigned char* encoded = nullptr;
+  unsigned long encoded_size = 0;
+  JpegErrors errors;
+  jpeg_compress_struct out;
+  jpeg_decompress_struct in;
+  out.err = jpeg_std_error(&errors.manager);
+  in.err = out.err;
+  errors.manager.error_exit = on_jpeg_error;
+  bool out_made = false, in_made = false;
+  if (setjmp(errors.escape)) {
+    if (out_made) jpeg_destroy_compress(&out);
+    if (in_made) jpeg_destroy_decompress(&in);
+    std::free(encoded);
+    return std::string("JPEG: ") + errors.message;
+  }
+  jpeg_create_compress(&out);
+  out_made = true;
+  jpeg_mem_dest(&out, &encoded, &encoded_size);
+  out.image_width = static_cast<JDIMENSION>(width);
+  out.image_height = static_cast<JDIMENSION>(height);
+  out.input_components = 1;
+  out.in_color_space = JCS_GRAYSCALE;
+  jpeg_set_defaults(&out);
+  jpeg_set_quality(&out, quality, TRUE);
+  jpeg_start_compress(&out, TRUE);
+  while (out.next_scanline < out.image_height) {
+    JSAMPROW row = pixels.data() + static_cast<size_t>(out.next_scanline) * width;
+    jpeg_write_scanlines(&out, &row, 1);
+  }
+  jpeg_finish_compress(&out);
+  jpeg_destroy_compress(&out);
+  out_made = false;
+
+  jpeg_create_decompress(&in);
+  in_made = true;
+  jpeg_mem_src(&in, encoded, encoded_size);
+  jpeg_read_header(&in, TRUE);
+  in.out_color_space = JCS_GRAYSCALE;
+  jpeg_start_decompress(&in);
+  if (in.output_width != static_cast<JDIMENSION>(width) ||
+      in.output_height != static_cast<JDIMENSION>(height) || in.output_components != 1) {
+    jpeg_destroy_decompress(&in);
+    std::free(encoded);
+    return "JPEG decoding gave another size";
+  }
+  while (in.output_scanline < in.output_height) {
+    JSAMPROW row = pixels.data() + static_cast<size_t>(in.output_scanline) * width;
+    jpeg_read_scanlines(&in, &row, 1);
+  }
+  jpeg_finish_decompress(&in);
+  jpeg_destroy_decompress(&in);
+  std::free(encoded);
+  return std::nullopt;
 }
 
 }  // namespace
@@ -83,16 +157,7 @@ std::optional<std::string> apply_encoding(const ImageEffects& effects, int width
       curve[v] = static_cast<uint8_t>(std::lround(255 * std::pow(v / 255.0, 1 / effects.gamma)));
     for (uint8_t& p : pixels) p = curve[p];
   }
-  if (effects.jpeg_quality > 0) {
-    const cv::Mat frame(height, width, CV_8UC1, pixels.data());
-    std::vector<uint8_t> encoded;
-    if (!cv::imencode(".jpg", frame, encoded, {cv::IMWRITE_JPEG_QUALITY, effects.jpeg_quality}))
-      return "JPEG encoding failed";
-    const cv::Mat decoded = cv::imdecode(encoded, cv::IMREAD_GRAYSCALE);
-    if (decoded.rows != height || decoded.cols != width || !decoded.isContinuous())
-      return "JPEG decoding gave another size";
-    std::copy(decoded.data, decoded.data + pixels.size(), pixels.begin());
-  }
+  if (effects.jpeg_quality > 0) return jpeg_round_trip(effects.jpeg_quality, width, height, pixels);
   return std::nullopt;
 }
 

@@ -58,6 +58,7 @@ void ContourExtractor::extract(const GreyView& image, double threshold, ContourS
   // the wider span still sees it whole, and noise is no larger across it.
   auto contrast = [&](int dark_x, int dark_y, int light_x, int light_y) -> int {
     const int adjacent = level(light_x, light_y) - level(dark_x, dark_y);
+    if (adjacent >= 2 * min_edge) return adjacent;  // a sharp edge: the wider span adds nothing to the test
     const int ox = light_x - dark_x, oy = light_y - dark_y;  // dark → light, one step
     const int lx = light_x + ox, ly = light_y + oy, dx = dark_x - ox, dy = dark_y - oy;
     if (lx < 0 || ly < 0 || lx >= W || ly >= H || dx < 0 || dy < 0 || dx >= W || dy >= H)
@@ -242,6 +243,15 @@ void edge_points(const GreyView& image, const ContourSet& set, const Contour& co
       }
       t = 0.5 * (in + outside);
     }
+    // The crack's own pair first; the edge's span only when the crossing is elsewhere.
+    if (!local && lo <= 0 && hi >= 1) {
+      const int a = at(0), b = at(1);
+      if ((a < t) != (b < t)) {
+        const double f = first + (a - t) / static_cast<double>(a - b);
+        out.emplace_back(vertical ? f : x, vertical ? y : f);
+        continue;
+      }
+    }
     int from = 0, to = 1;
     const bool spanned = reach > 1 && !local;
     if (spanned) edge_span(at, lo, hi, reach, from, to);
@@ -261,13 +271,15 @@ void edge_points(const GreyView& image, const ContourSet& set, const Contour& co
 }  // namespace
 
 EdgeProfile edge_profile(const GreyView& image, const ContourSet& set, const Contour& contour,
-                         int reach) {
+                         int reach, int most) {
   const int W = image.width, H = image.height;
   constexpr int kMost = 256;
+  most = std::clamp(most, 1, kMost);
   double blurs[kMost], darks[kMost], lights[kMost];
   int n = 0;
-  const uint32_t stride = std::max(1u, (contour.length() + kMost - 1) / kMost);
-  for (uint32_t i = contour.begin; i < contour.end && n < kMost; i += stride) {
+  const uint32_t spread = static_cast<uint32_t>(most);
+  const uint32_t stride = std::max(1u, (contour.length() + spread - 1) / spread);
+  for (uint32_t i = contour.begin; i < contour.end && n < most; i += stride) {
     const Crack& c = set.cracks[i];
     const bool vertical = c.vertical;
     const int first = vertical ? c.x - 1 : c.y - 1, size = vertical ? W : H;

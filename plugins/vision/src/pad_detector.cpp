@@ -69,6 +69,7 @@ PadDetector::PadDetector(const CameraModel& camera, const Pad& pad, DetectorOpti
 }
 
 void PadDetector::reset() {
+  last_pose_.reset();
   pattern_threshold_.reset();
   lit_levels_.reset();
   window_.reset();
@@ -85,7 +86,7 @@ std::optional<MeasuredEllipse> PadDetector::measure(const Contour& c, double thr
   } else if (options_.contour_levels) {
     // At the contour's own mid-level: a threshold off it dilates or erodes
     // every shape alike (by up to σ per tenth of the contrast on a blurred edge).
-    const EdgeProfile p = edge_profile(view_, contours_, c, edge_reach_);
+    const EdgeProfile p = edge_profile(view_, contours_, c, edge_reach_, kLevelCracks);
     const double level = p.samples > 0 ? p.mid_level() : threshold;
     edge_points(view_, contours_, c, level, points_, step, edge_reach_);
   } else {
@@ -113,12 +114,12 @@ std::optional<MeasuredEllipse> PadDetector::measure(const Contour& c, double thr
 double PadDetector::frame_blur(int reach) const {
   // The same lens for the whole frame: the median over its longest contours.
   constexpr uint32_t kLeastCracks = 40;
-  constexpr size_t kMost = 15;
+  constexpr size_t kMost = 5;  // contours, each read at 32 cracks
   double blurs[kMost];
   size_t n = 0;
   for (const Contour& c : contours_.contours)
     if (c.length() >= kLeastCracks && n < kMost) {
-      const EdgeProfile p = edge_profile(view_, contours_, c, reach);
+      const EdgeProfile p = edge_profile(view_, contours_, c, reach, 32);
       if (p.samples > 0) blurs[n++] = p.blur;
     }
   if (n == 0) return options_.sharp_edge_blur;
@@ -127,12 +128,20 @@ double PadDetector::frame_blur(int reach) const {
 }
 
 void PadDetector::measure_blur() {
+  // The lens does not change from frame to frame: while the pad is tracked,
+  // the blur measured a few frames ago serves.
+  if (frames_lost_ == 0 && last_pose_ && frames_since_blur_ < kBlurEveryFrames) {
+    ++frames_since_blur_;
+    return;
+  }
+  frames_since_blur_ = 0;
   // A wider look where the edges are wide: the levels beside an edge blurred
   // by σ are reached about 2.5 σ from it.
   double blur = frame_blur(kProfileReach);
   edge_reach_ = kProfileReach;
+  // Within kProfileReach the blur of σ ≤ 1.4 px reads true; beyond, look wider.
   const int wide = std::min(kMostProfileReach, static_cast<int>(std::ceil(2.5 * blur)) + 1);
-  if (wide > edge_reach_) {
+  if (blur > kWideBlur && wide > edge_reach_) {
     blur = frame_blur(wide);
     edge_reach_ = wide;
   }
@@ -295,17 +304,28 @@ std::optional<PadDetector::Found> PadDetector::find(const char* pass, const Grey
 // width w blurred by σ keeps 84 % of its contrast at its middle for w = 2.4 σ.
 constexpr double kVerifyClearBlurs = 1.2;
 
-const char* PadDetector::verify(const GreyView& image, Found& f, DetectionResult& out) const {
+const char* PadDetector::verify(const GreyView& image, Found& f, DetectionResult& out) {
   // The pattern where the pose puts it.
-  f.has_levels = pattern_.levels(image, camera_, f.pose.pose, f.levels);
+  pattern_.look(image, camera_, f.pose.pose);
+  f.has_levels = pattern_.levels(f.levels);
   if (!options_.verify) return nullptr;
   if (!f.has_levels) return "pattern";
-  f.pattern = pattern_.check(image, camera_, f.pose.pose, f.levels, kVerifyClearBlurs * blur_,
-                             options_.verify_contrast);
+  f.pattern = pattern_.check(f.levels, kVerifyClearBlurs * blur_, options_.verify_contrast);
   out.pattern = f.pattern;
   if (!f.pattern.holds(options_.verify_share)) return "pattern";
+  // A pose that continues the last frame's verified one is that pose's
+  // identification and tilt: neither changes from one frame to the next.
+  if (continues_last_pose(f.pose.pose)) return nullptr;
   if (const char* r = disagreeing_triplets(f)) return r;
   return resolve_tilt(f);
+}
+
+bool PadDetector::continues_last_pose(const PadPose& pose) const {
+  if (!last_pose_ || frames_lost_ > 0) return false;
+  const Eigen::AngleAxisd turn(pose.R() * last_pose_->R().transpose());
+  const Eigen::Vector3d c = pose.camera_position(), c0 = last_pose_->camera_position();
+  return std::abs(turn.angle()) <= options_.continue_deg * M_PI / 180 &&
+         (c - c0).norm() <= options_.continue_range * c0.norm();
 }
 
 const char* PadDetector::disagreeing_triplets(const Found& f) const {
@@ -336,9 +356,15 @@ const char* PadDetector::disagreeing_triplets(const Found& f) const {
   return nullptr;
 }
 
+// The other tilt starts where weak perspective puts it, a few iterations from
+// its minimum.
+constexpr int kTiltIterations = 12;
+
 const char* PadDetector::resolve_tilt(Found& f) const {
   const std::vector<CircleObservation> obs = observations(f.id, ellipses_);
-  const auto other = refine_pose(camera_.K(), obs, mirrored_tilt(f.pose.pose), final_pose_options());
+  PoseOptions options = final_pose_options();
+  options.max_iterations = kTiltIterations;
+  const auto other = refine_pose(camera_.K(), obs, mirrored_tilt(f.pose.pose), options);
   if (!other || !(other->pose.t.z() > 0) || other->pose.R().col(2).dot(other->pose.t) >= 0)
     return nullptr;  // no other pose with the printed face towards the camera
   const Eigen::AngleAxisd turn(other->pose.R() * f.pose.pose.R().transpose());
@@ -520,6 +546,7 @@ DetectionResult PadDetector::detect(const GreyView& image) {
   };
   if (!found) {
     ++frames_lost_;
+    last_pose_.reset();
     out.background = background();
     if (trace_) trace_->reason = describe_miss(*trace_);
     return out;
@@ -529,6 +556,7 @@ DetectionResult PadDetector::detect(const GreyView& image) {
   out.shadow_pass = found->shadow_pass;
   if (!follow_pattern_levels(*found, threshold, out)) out.background = background();
   frames_lost_ = 0;
+  last_pose_ = found->pose.pose;
   window_ = window_for(found->pose.pose, image.width, image.height);
   out.found = true;
   out.triplet = found->id.triplet;

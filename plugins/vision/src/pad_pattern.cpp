@@ -67,7 +67,7 @@ PadPattern::PadPattern(const Pad& pad) {
       const double a = (i + 0.5) * M_PI / 4;
       candidates.push_back({d.center + 1.45 * d.radius * Eigen::Vector2d(std::cos(a), std::sin(a)), false});
     }
-    Disc disc{samples_.size(), 0, d.center, d.radius};
+    Disc disc{samples_.size(), 0, d.center, d.radius, false};
     for (const auto& [p, center] : candidates) {
       double clearance;
       const bool black = pad_colour(pad, p, clearance);
@@ -78,16 +78,32 @@ PadPattern::PadPattern(const Pad& pad) {
   }
 }
 
-bool PadPattern::levels(const GreyView& image, const CameraModel& camera, const PadPose& pose,
-                        PatternLevels& out) const {
+void PadPattern::look(const GreyView& image, const CameraModel& camera, const PadPose& pose) {
   const Eigen::Matrix3d R = pose.R();
+  looks_.resize(samples_.size());
+  for (size_t i = 0; i < samples_.size(); ++i) {
+    const Sample& s = samples_[i];
+    const auto v = seen(camera, R, pose.t, s.p, s.clearance, image.width, image.height);
+    looks_[i] = v ? Look{sample(image, v->px), v->clearance_px} : Look{};
+  }
+  for (Disc& d : discs_) {
+    // Wholly in view: its whole outline within the image.
+    d.whole = true;
+    for (int i = 0; i < 8 && d.whole; ++i) {
+      const double a = i * M_PI / 4;
+      d.whole = seen(camera, R, pose.t, d.center + d.radius * Eigen::Vector2d(std::cos(a), std::sin(a)),
+                     1.0, image.width, image.height)
+                    .has_value();
+    }
+  }
+}
+
+bool PadPattern::levels(PatternLevels& out) const {
   white_.clear();
   black_.clear();
-  for (const Sample& s : samples_) {
-    const auto v = seen(camera, R, pose.t, s.p, s.clearance, image.width, image.height);
-    if (!v || v->clearance_px < kLevelClearancePx) continue;
-    (s.black ? black_ : white_).push_back(sample(image, v->px));
-  }
+  for (size_t i = 0; i < samples_.size(); ++i)
+    if (looks_[i].clearance_px >= kLevelClearancePx)
+      (samples_[i].black ? black_ : white_).push_back(looks_[i].level);
   if (white_.size() < 3 || black_.size() < 3) return false;
   out.white = median(white_);
   out.black = median(black_);
@@ -96,38 +112,26 @@ bool PadPattern::levels(const GreyView& image, const CameraModel& camera, const 
   return true;
 }
 
-PatternVerdict PadPattern::check(const GreyView& image, const CameraModel& camera,
-                                 const PadPose& pose, const PatternLevels& levels,
-                                 double clear_px, double contrast_share) const {
+PatternVerdict PadPattern::check(const PatternLevels& levels, double clear_px,
+                                 double contrast_share) const {
   PatternVerdict v;
   if (!(levels.white > levels.black) || !(levels.white > 0)) return v;
   const double pattern_contrast = (levels.white - levels.black) / levels.white;
   const double clear = std::max(clear_px, kCheckClearancePx);
-  const Eigen::Matrix3d R = pose.R();
   for (const Disc& d : discs_) {
-    // Only a disc wholly in view: its whole outline within the image.
-    bool whole = true;
-    for (int i = 0; i < 8 && whole; ++i) {
-      const double a = i * M_PI / 4;
-      whole = seen(camera, R, pose.t, d.center + d.radius * Eigen::Vector2d(std::cos(a), std::sin(a)),
-                   1.0, image.width, image.height)
-                  .has_value();
-    }
-    if (!whole) continue;
+    if (!d.whole) continue;
     white_.clear();
     black_.clear();
     double centre = -1;
     bool centre_black = false;
     for (size_t i = d.begin; i < d.end; ++i) {
+      if (looks_[i].clearance_px < clear) continue;
       const Sample& s = samples_[i];
-      const auto seen_at = seen(camera, R, pose.t, s.p, s.clearance, image.width, image.height);
-      if (!seen_at || seen_at->clearance_px < clear) continue;
-      const double level = sample(image, seen_at->px);
       if (s.center) {
-        centre = level;
+        centre = looks_[i].level;
         centre_black = s.black;
       } else {
-        (s.black ? black_ : white_).push_back(level);
+        (s.black ? black_ : white_).push_back(looks_[i].level);
       }
     }
     if (white_.size() < 3 || black_.empty()) continue;  // too small to be checked

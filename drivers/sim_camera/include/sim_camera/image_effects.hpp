@@ -11,7 +11,7 @@
 /// principal point and r_c that of the farthest image corner. Encoding acts on
 /// the 8-bit frame after it (apply_encoding): the gamma curve
 /// DN' = 255 (DN / 255)^(1/γ) as a camera's video output applies it, then a
-/// JPEG round trip at `jpeg_quality` (OpenCV's codec).
+/// JPEG round trip at `jpeg_quality` (libjpeg's baseline codec).
 
 #include <cstdint>
 #include <optional>

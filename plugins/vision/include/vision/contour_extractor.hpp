@@ -103,12 +103,12 @@ struct EdgeProfile {
   double mid_level() const { return 0.5 * (dark + light); }
 };
 
-/// The medians over a contour's cracks (up to 256 of them, spread along it):
+/// The medians over a contour's cracks (`most` of them, at most 256, spread along it):
 /// along each crack's line, the darkest level on its dark side and the
 /// lightest on its light side within `reach` pixels of it, and the largest step
 /// between neighbours within two.
 EdgeProfile edge_profile(const GreyView& image, const ContourSet& set, const Contour& contour,
-                         int reach = 4);
+                         int reach = 4, int most = 32);
 
 /// The same, each point where the grey level crosses the mid-level of its own
 /// neighbourhood: halfway between the darkest of the three pixels on the

@@ -84,6 +84,11 @@ struct DetectorOptions {
   double tilt_decisive = 25;
   double tilt_separation_px = 0.25;
   double tilt_same_deg = 2;
+  /// A pose within this angle [deg] and this fraction of the range of the
+  /// last frame's verified pose continues it: its triplets and tilt are not
+  /// checked again (20 Hz of a helicopter's motion changes neither).
+  double continue_deg = 5;
+  double continue_range = 0.05;
   /// Edge points where the grey level crosses each contour's own mid-level
   /// (EdgeProfile: the median levels beside its edge), not the threshold it was
   /// traced at: shapes keep their size whatever the threshold, the lighting
@@ -238,6 +243,9 @@ class PadDetector {
   /// (edge_reach_) and κ (curvature_bias_, curvature_bias grown by the blur).
   void measure_blur();
   static constexpr int kProfileReach = 4, kMostProfileReach = 9;  // [px]
+  static constexpr double kWideBlur = 1.4;                          // [px]
+  static constexpr int kLevelCracks = 16;      // a contour's levels: the medians of so many cracks
+  static constexpr int kBlurEveryFrames = 10;  // while tracking, the blur measured so often
   /// The ellipse of contour `c` of view_ (edge points in the whole frame's pixels).
   std::optional<MeasuredEllipse> measure(const Contour& c, double threshold, bool local);
   /// The threshold to trace at: fixed, the pattern's from recent frames, or
@@ -250,12 +258,14 @@ class PadDetector {
   /// Why `found` must not be reported (nullptr: it may): the pattern check
   /// (its levels and verdict kept in `found`), the other triplets' agreement,
   /// the tilt ambiguity.
-  const char* verify(const GreyView& image, Found& found, DetectionResult& out) const;
+  const char* verify(const GreyView& image, Found& found, DetectionResult& out);
   /// Whether a triplet matched whole puts the camera elsewhere than the pose.
   const char* disagreeing_triplets(const Found& found) const;
   /// The other tilt of a planar pose: taken when it fits far better, refused
   /// when the image cannot tell the two apart.
   const char* resolve_tilt(Found& found) const;
+  /// Whether `pose` continues the last frame's verified pose (options' continue_*).
+  bool continues_last_pose(const PadPose& pose) const;
   /// The pose's circles as observations.
   std::vector<CircleObservation> observations(const Identification& id,
                                               const std::vector<MeasuredEllipse>& ellipses) const;
@@ -277,6 +287,7 @@ class PadDetector {
   GreyView view_;                 // what contours_ were traced in: the frame, or a window of it
   Eigen::Vector2d origin_{0, 0};  // view_'s first pixel in the frame
   std::optional<Window> window_;  // to search first in the next frame
+  std::optional<PadPose> last_pose_;  // the last frame's, when it was found
   std::vector<MeasuredEllipse> ellipses_;
   std::vector<Eigen::Vector2d> points_;
   PadPattern pattern_;
@@ -289,6 +300,7 @@ class PadDetector {
   double curvature_bias_ = 0;  // of the contours traced last [px²]
   int edge_reach_ = kProfileReach;  // [px]
   double blur_ = 0;                 // the frame's edge blur [px]
+  int frames_since_blur_ = 0;
   DetectionTrace* trace_ = nullptr;
   /// The trace's record of a pass, and its contours and ellipses.
   void trace_pass(const char* name, double threshold, bool local, bool found,

@@ -46,22 +46,21 @@ class PadPattern {
  public:
   explicit PadPattern(const Pad& pad);
 
-  /// The pattern's median white and black where `pose` puts it, from samples
-  /// at least 1.5 px from an edge; false when fewer than three of each are in
-  /// the image.
-  bool levels(const GreyView& image, const CameraModel& camera, const PadPose& pose,
-              PatternLevels& out) const;
+  /// Reads `image` at every sample where `pose` puts it: what levels() and
+  /// check() go by.
+  void look(const GreyView& image, const CameraModel& camera, const PadPose& pose);
 
-  /// Each disc that `pose` puts whole in the image with room for its samples
-  /// (`clear_px` from every edge, ≥ 1 px; more in a blurred frame): its black
-  /// against its white surround, and its centre's colour, each judged by the
-  /// disc's own levels (a shadow darkens both). A disc is contrasted when
-  /// (white − black) / white reaches `contrast_share` of the pattern's
-  /// (`levels`); its centre contradicts when it lies on the other side of the
-  /// disc's mid-level.
-  PatternVerdict check(const GreyView& image, const CameraModel& camera, const PadPose& pose,
-                       const PatternLevels& levels, double clear_px,
-                       double contrast_share) const;
+  /// The pattern's median white and black, from samples at least 1.5 px from
+  /// an edge; false when fewer than three of each are in the image.
+  bool levels(PatternLevels& out) const;
+
+  /// Each disc wholly in the image with room for its samples (`clear_px` from
+  /// every edge, ≥ 1 px; more in a blurred frame): its black against its white
+  /// surround, and its centre's colour, each judged by the disc's own levels
+  /// (a shadow darkens both). A disc is contrasted when (white − black) /
+  /// white reaches `contrast_share` of the pattern's (`levels`); its centre
+  /// contradicts when it lies on the other side of the disc's mid-level.
+  PatternVerdict check(const PatternLevels& levels, double clear_px, double contrast_share) const;
 
  private:
   struct Sample {
@@ -74,9 +73,15 @@ class PadPattern {
     size_t begin, end;  // its samples
     Eigen::Vector2d center;
     double radius;
+    bool whole;  // in view, at the last look()
+  };
+  struct Look {
+    double level = 0;         // [grey levels]
+    double clearance_px = -1;  // < 0: not in the image
   };
   std::vector<Sample> samples_;
   std::vector<Disc> discs_;
+  std::vector<Look> looks_;  // of samples_, at the last look()
   mutable std::vector<double> white_, black_;  // scratch
 };
 
