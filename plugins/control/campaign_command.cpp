@@ -25,6 +25,7 @@
 #include <fstream>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -46,6 +47,13 @@ struct Scenario {
   double range_m = 0, elevation_deg = 0, azimuth_deg = 0, heading_deg = 0;
   double wind_kmh = 0, wind_from_deg = 0, gust_kmh = 0, turbulence_kmh = 0;
   double sun_azimuth_deg = 0, sun_elevation_deg = 0;
+  /// The camera's imaging (--imaging degraded): ordinary cameras' faults.
+  struct Imaging {
+    bool noise = true;
+    double gamma = 1, vignetting = 0, defocus_px = 0;
+    int jpeg_quality = 0;
+  };
+  std::optional<Imaging> imaging;
   double n() const { return range_m * std::cos(elevation_deg * kDeg) * std::cos(azimuth_deg * kDeg); }
   double e() const { return range_m * std::cos(elevation_deg * kDeg) * std::sin(azimuth_deg * kDeg); }
   double h() const { return std::max(2.0, range_m * std::sin(elevation_deg * kDeg)); }
@@ -92,6 +100,22 @@ Scenario draw(uint64_t campaign_seed, int index, const Envelope& env) {
   return s;
 }
 
+/// A camera as ordinary ones are, drawn for run `index` from a generator of
+/// its own (the scenarios' draws are those of a clean campaign): noise or none
+/// (an ISP's denoiser), a video gamma or linear, JPEG at quality 50–90 or
+/// none, vignetting to 50 % at the corners, defocus to σ = 1.5 px.
+Scenario::Imaging draw_imaging(uint64_t campaign_seed, int index) {
+  std::mt19937_64 rng(mix(campaign_seed * 1000003 + static_cast<uint64_t>(index)) ^ 0x696d6167696e67ull);
+  std::uniform_real_distribution<double> u(0, 1);
+  Scenario::Imaging i;
+  i.noise = u(rng) < 0.5;
+  i.gamma = u(rng) < 0.5 ? 2.2 : 1.0;
+  i.jpeg_quality = u(rng) < 0.5 ? static_cast<int>(50 + 40 * u(rng)) : 0;
+  i.vignetting = 0.5 * u(rng);
+  i.defocus_px = 1.5 * u(rng);
+  return i;
+}
+
 std::string num(double x) {
   char b[32];
   std::snprintf(b, sizeof b, "%.6g", x);
@@ -124,6 +148,14 @@ std::vector<std::string> scenario_sets(const Scenario& s) {
       "control.sun_azimuth_deg=" + num(s.sun_azimuth_deg),
       "control.sun_elevation_deg=" + num(s.sun_elevation_deg),
   };
+}
+
+std::vector<std::string> imaging_sets(const Scenario::Imaging& i) {
+  return {"camera.noise=" + std::string(i.noise ? "true" : "false"),
+          "camera.gamma=" + num(i.gamma),
+          "camera.jpeg_quality=" + std::to_string(i.jpeg_quality),
+          "camera.vignetting=" + num(i.vignetting),
+          "camera.defocus_px=" + num(i.defocus_px)};
 }
 
 struct Job {
@@ -223,6 +255,7 @@ int campaign_main(int argc, char** argv) {
   uint64_t seed = 1;
   double timeout_s = 600;
   bool plots = true, extra = true;
+  std::string imaging = "clean";
   std::vector<std::string> sets;
   Envelope env;
   using alight::Bounds;
@@ -242,6 +275,10 @@ int campaign_main(int argc, char** argv) {
   app.add_option("--min-range", env.min_range, "Smallest start distance [m]")->check(within(Bounds::closed(0, kMaxRange)));
   app.add_option("--max-wind", env.max_wind, "Largest mean wind [km/h]")->check(within(Bounds::closed(0, kMaxWind)));
   app.add_option("--max-gust", env.max_gust, "Largest gust [km/h]")->check(within(Bounds::closed(0, kMaxWind)));
+  app.add_option("--imaging", imaging,
+                 "clean: the simulated camera as it is; degraded: each run's camera drawn as ordinary "
+                 "ones are (noise or none, gamma 2.2, JPEG 50-90, vignetting, defocus to 1.5 px)")
+      ->check(CLI::IsMember({"clean", "degraded"}));
   app.add_flag("!--no-plots", plots, "Do not draw the plots");
   app.add_flag("!--no-extra", extra, "Skip the two extra flights recorded for the figures");
   try {
@@ -300,6 +337,8 @@ int campaign_main(int argc, char** argv) {
     j.report = abs_out + "/runs/" + name + ".json";
     j.log = abs_out + "/runs/" + name + ".log";
     j.sets = applicable(scenario_sets(s));
+    if (s.imaging)
+      for (const std::string& x : applicable(imaging_sets(*s.imaging))) j.sets.push_back(x);
     for (const std::string& x : applicable(more)) j.sets.push_back(x);
     j.sets.insert(j.sets.end(), sets.begin(), sets.end());
     j.args = {"run", graph, "--seed", std::to_string(s.seed), "--report", j.report, "--quiet"};
@@ -310,8 +349,10 @@ int campaign_main(int argc, char** argv) {
   for (int i = 0; i < runs; ++i) {
     char name[32];
     std::snprintf(name, sizeof name, "run_%04d", i);
-    all.push_back(make_job(name, draw(seed, i, env), i == 0 ? std::vector<std::string>{"recorder.file=" + abs_out + "/history.csv"}
-                                                            : std::vector<std::string>{}));
+    Scenario s = draw(seed, i, env);
+    if (imaging == "degraded") s.imaging = draw_imaging(seed, i);
+    all.push_back(make_job(name, s, i == 0 ? std::vector<std::string>{"recorder.file=" + abs_out + "/history.csv"}
+                                           : std::vector<std::string>{}));
   }
   if (extra) {
     // Figure 8: a calm landing from the default start with 5 s without vision during the descent.
@@ -393,7 +434,8 @@ int campaign_main(int argc, char** argv) {
   std::ofstream csv(abs_out + "/runs.csv");
   csv << "run,seed,start_n_m,start_e_m,start_h_m,range_m,elevation_deg,azimuth_deg,wind_kmh,wind_from_deg,gust_kmh,"
          "sun_azimuth_deg,sun_elevation_deg,success,vz_cms,v_north_cms,v_east_cms,vhor_cms,td_n_cm,td_e_cm,target_n_cm,"
-         "target_e_cm,error_cm,heading_deg,target_heading_deg,sim_s,cpu_s,exit_code\n";
+         "target_e_cm,error_cm,heading_deg,target_heading_deg,sim_s,cpu_s,exit_code"
+      << (imaging == "degraded" ? ",noise,gamma,jpeg_quality,vignetting,defocus_px" : "") << "\n";
   std::vector<double> errors, vz, vhor;
   double sim_total = 0, cpu_total = 0;
   int counted = 0, successes = 0;
@@ -416,7 +458,11 @@ int campaign_main(int argc, char** argv) {
         << (l.is_object() && l.contains("target_ne_m") ? num(l["target_ne_m"][1].get<double>() * 100) : "") << ","
         << get("touchdown_error_m", 100) << "," << get("heading_deg", 1) << "," << get("target_heading_deg", 1) << ","
         << (j.result.is_object() ? num(j.result.value("duration_s", 0.0)) : "") << "," << num(j.cpu_s) << ","
-        << j.exit_code << "\n";
+        << j.exit_code;
+    if (s.imaging)
+      csv << "," << s.imaging->noise << "," << num(s.imaging->gamma) << "," << s.imaging->jpeg_quality << ","
+          << num(s.imaging->vignetting) << "," << num(s.imaging->defocus_px);
+    csv << "\n";
     ++counted;
     successes += ok;
     if (touched) {
@@ -432,6 +478,7 @@ int campaign_main(int argc, char** argv) {
   auto minv = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); };
   nlohmann::ordered_json summary;
   summary["runs"] = counted;
+  summary["imaging"] = imaging;
   summary["success_rate"] = counted ? static_cast<double>(successes) / counted : 0.0;
   summary["touchdown_error_m"] = {{"mean", mean(errors)}, {"p95", percentile(errors, 0.95)}, {"max", maxv(errors)}};
   summary["vz_mps"] = {{"min", minv(vz)}, {"max", maxv(vz)}};

@@ -67,7 +67,8 @@ class Canvas {
   cv::Mat image_;
 };
 
-/// The pass the drawing shows: the one that found the pad, else the last.
+/// The pass the drawing shows: the one that found the pad, else the last
+/// (whose contours and ellipses the trace keeps).
 const DetectionTrace::Pass* shown_pass(const DetectionTrace& trace) {
   for (const DetectionTrace::Pass& p : trace.passes)
     if (p.found) return &p;

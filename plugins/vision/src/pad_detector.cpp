@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string_view>
+#include <tuple>
 
 namespace landing::vision {
 namespace {
@@ -22,8 +23,12 @@ int progress(const DetectionTrace::Pass& p) {
 std::string describe_miss(const DetectionTrace& trace) {
   if (trace.passes.empty()) return "no pass ran";
   const DetectionTrace::Pass* best = &trace.passes.front();
+  // The pass that got furthest; of those, the one with the most to show.
+  const auto weight = [](const DetectionTrace::Pass& p) {
+    return std::tuple(progress(p), p.identify.hypotheses, p.identify.triples, p.ellipses);
+  };
   for (const DetectionTrace::Pass& p : trace.passes)
-    if (progress(p) > progress(*best)) best = &p;
+    if (weight(p) > weight(*best)) best = &p;
   const DetectionTrace::Pass& p = *best;
   const IdentifyStats& s = p.identify;
   char line[320];
@@ -164,6 +169,52 @@ void PadDetector::fit_contours(double threshold, bool local) {
     if (!m) continue;
     m->contour = static_cast<int>(i);
     ellipses_.push_back(*m);
+  }
+  if (options_.edge_offset) correct_edge_offset();
+}
+
+void PadDetector::correct_edge_offset() {
+  // A coded disc's two edges, its outline and its hole's, move the same
+  // distance δ towards the dark side when the edge is placed off the light's
+  // true mid-level (a camera's gamma curve on a blurred edge, flare): the disc
+  // shrinks by δ, the hole grows by δ. The pad file knows the holes' ratios c:
+  // with the radii ρ = √(l_a l_b) measured, (ρ_h − δ) = c (ρ_d + δ), so
+  // δ = (ρ_h − c ρ_d) / (1 + c), the median over the frame's coded discs.
+  double offsets[kMostOffsets];
+  int n = 0;
+  const auto& ratios = pad_.inner_ratios();
+  for (const MeasuredEllipse& d : ellipses_) {
+    if (d.hole || n == kMostOffsets) continue;
+    const Ellipse& e = d.fit.ellipse;
+    if (e.b < options_.edge_offset_min_px) continue;
+    for (const MeasuredEllipse& h : ellipses_) {
+      if (!h.hole) continue;
+      const Ellipse& g = h.fit.ellipse;
+      if ((g.center - e.center).norm() > 0.6 + 0.15 * e.b || g.a > 0.9 * e.a) continue;
+      const double rd = std::sqrt(e.a * e.b), rh = std::sqrt(g.a * g.b);
+      // The code whose ratio is nearest, if near enough to be that one.
+      double c = 0;
+      for (size_t k = 1; k < ratios.size(); ++k)
+        if (std::abs(rh / rd - ratios[k]) < std::abs(rh / rd - c)) c = ratios[k];
+      // A ring thin for the blur is lighter than the black: its edges meet.
+      const bool thick = (1 - c) * rd >= kOffsetRingBlurs * blur_;
+      if (c > 0 && thick && std::abs(rh / rd - c) < kOffsetRatioTolerance && n < kMostOffsets)
+        offsets[n++] = (rh - c * rd) / (1 + c);
+    }
+  }
+  edge_offset_ = 0;
+  if (n == 0) return;
+  std::nth_element(offsets, offsets + n / 2, offsets + n);
+  edge_offset_ = std::clamp(offsets[n / 2], -kMostOffsetPx, kMostOffsetPx);
+  if (std::abs(edge_offset_) < kLeastOffsetPx) return;
+  for (MeasuredEllipse& m : ellipses_) {
+    Ellipse& e = m.fit.ellipse;
+    const double grow = m.hole ? -edge_offset_ : edge_offset_;
+    if (e.b + grow < 0.5) continue;
+    e.a += grow;
+    e.b += grow;
+    m.fit.conic = conic_from_ellipse(e);
+    m.fit.conic /= m.fit.conic.norm();
   }
 }
 
@@ -329,8 +380,11 @@ bool PadDetector::continues_last_pose(const PadPose& pose) const {
 }
 
 const char* PadDetector::disagreeing_triplets(const Found& f) const {
-  const Eigen::Vector3d camera = f.pose.pose.camera_position();
-  const double range = camera.norm();
+  // Each other triplet matched whole, on its own, must see the pad centre at
+  // the distance and in the direction the pose does. Its tilt alone is weak
+  // (a small triplet seen from above), its scale is not: a triplet taken for
+  // its neighbour is off by a factor of two.
+  const double range = f.pose.pose.t.norm();
   const Eigen::Matrix3d K = camera_.K();
   PoseOptions paper;
   paper.residuals = PoseResiduals::kPaper;
@@ -343,15 +397,11 @@ const char* PadDetector::disagreeing_triplets(const Found& f) const {
     if (n < 3) continue;
     const auto alone = refine_pose(K, obs, f.pose.pose, paper);
     if (!alone) return "triplets disagree";
-    const double apart = (alone->pose.camera_position() - camera).norm();
-    // The camera position's σ from that triplet alone: the pose's covariance
-    // carried to −Rᵀt (its translation part dominates; the rotation's share
-    // is bounded by the range times the rotation's σ).
-    const double sigma_t = std::sqrt(alone->covariance.block<3, 3>(3, 3).trace());
-    const double sigma_r = std::sqrt(alone->covariance.block<3, 3>(0, 0).trace()) * range;
-    const double allowed =
-        std::max(options_.agree_range * range, options_.agree_sigmas * std::hypot(sigma_t, sigma_r));
-    if (!(apart <= allowed)) return "triplets disagree";
+    const Eigen::Vector3d& t_k = alone->pose.t;
+    const double angle = std::acos(std::clamp(t_k.normalized().dot(f.pose.pose.t.normalized()), -1.0, 1.0));
+    if (!(std::abs(t_k.norm() / range - 1) <= options_.agree_scale) ||
+        !(angle <= options_.agree_direction_deg * M_PI / 180))
+      return "triplets disagree";
   }
   return nullptr;
 }

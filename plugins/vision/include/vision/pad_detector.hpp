@@ -70,11 +70,12 @@ struct DetectorOptions {
   /// A disc counts as dark against its white when its contrast ratio
   /// (white − black) / white reaches this share of the pattern's.
   double verify_contrast = 0.4;
-  /// Every other triplet whose three discs were matched must put the camera
-  /// where the pose does: within this fraction of the range, or within
-  /// `agree_sigmas` of that triplet's own uncertainty, whichever is looser.
-  double agree_range = 0.03;
-  double agree_sigmas = 5;
+  /// Every other triplet whose three discs were matched must, on its own, put
+  /// the pad centre at the pose's distance to within this fraction and in its
+  /// direction to within `agree_direction_deg` (neighbouring triplets differ
+  /// by a factor of two in size: one taken for another is off by that much).
+  double agree_scale = 0.25;
+  double agree_direction_deg = 2;
   /// The other tilt (mirrored_tilt, refined on the same circles) must fit
   /// worse by this χ² (the costs' difference over the better fit's cost per
   /// degree of freedom: its residuals' own level), and predict ellipses that
@@ -94,10 +95,18 @@ struct DetectorOptions {
   /// traced at: shapes keep their size whatever the threshold, the lighting
   /// across the frame (shadows, vignetting) and the blur.
   bool contour_levels = true;
+  /// The edges' offset from the light's mid-level (a gamma curve on blurred
+  /// edges, flare), measured on the coded discs (outline and hole move
+  /// opposite ways: PadDetector::correct_edge_offset) and taken off every
+  /// ellipse. Discs with a semi-minor axis below `edge_offset_min_px` do not count.
+  bool edge_offset = true;
+  double edge_offset_min_px = 4;
   /// While searching (no recent pattern levels), a frame that gives no pad at
   /// the brightest surface's threshold is traced again at these fractions of
-  /// it: the brightest surface may be the sky, or snow, not the pad's white.
-  std::vector<double> search_threshold_factors{0.8, 0.64};
+  /// it: below, for a brightest surface that is the sky, or snow, not the
+  /// pad's white; above, for a black lifted towards the white (a camera's
+  /// gamma curve puts a matte black at a third of the white, not a tenth; flare).
+  std::vector<double> search_threshold_factors{1.25, 0.8, 0.64};
   /// Shadow pass: when a frame gives no pad at the pattern's threshold, trace
   /// again just above the pattern's black in full light, where a shadowed
   /// white is still light, with edge points at their local mid-levels. The
@@ -237,6 +246,11 @@ class PadDetector {
   /// The shadow pass's threshold (DetectorOptions::shadow_threshold).
   double shadow_pass_threshold(const GreyView& image, double lit_white, double lit_black);
   void fit_contours(double threshold, bool local);
+  /// The edge offset (DetectorOptions::edge_offset) of ellipses_, taken off them.
+  void correct_edge_offset();
+  static constexpr int kMostOffsets = 32;
+  static constexpr double kOffsetRatioTolerance = 0.12, kMostOffsetPx = 1.5, kLeastOffsetPx = 0.02,
+                          kOffsetRingBlurs = 4;
   /// The frame's edge blur (EdgeProfile::blur), the median over its longest contours [px].
   double frame_blur(int reach) const;
   /// The blur of the contours just traced: how far to look beside their edges
@@ -300,6 +314,7 @@ class PadDetector {
   double curvature_bias_ = 0;  // of the contours traced last [px²]
   int edge_reach_ = kProfileReach;  // [px]
   double blur_ = 0;                 // the frame's edge blur [px]
+  double edge_offset_ = 0;          // of the last contours [px]
   int frames_since_blur_ = 0;
   DetectionTrace* trace_ = nullptr;
   /// The trace's record of a pass, and its contours and ellipses.
