@@ -6,6 +6,7 @@ find_package(Ceres REQUIRED)
 add_library(landing_vision STATIC
   src/conic.cpp
   src/contour_extractor.cpp
+  src/denoise.cpp
   src/ellipse_fit.cpp
   src/intensity.cpp
   src/pad_detector.cpp

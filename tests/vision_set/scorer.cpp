@@ -55,9 +55,11 @@ std::optional<std::vector<Entry>> read_manifest(const std::string& folder, std::
         e.truth.rvec = vector3(j.at("rvec"));
         e.truth.t = vector3(j.at("tvec"));
         e.range_m = e.truth.camera_position().norm();
-        for (const auto& t : j.at("triplets"))
-          e.in_scope = e.in_scope || (t.at("in_view").get<bool>() &&
-                                      t.at("min_radius_px").get<double>() >= kScopeRadiusPx);
+        for (const auto& t : j.at("triplets")) {
+          const auto& radius = t.at("min_radius_px");  // null: a disc behind the camera
+          e.in_scope = e.in_scope || (t.at("in_view").get<bool>() && radius.is_number() &&
+                                      radius.get<double>() >= kScopeRadiusPx);
+        }
       }
       entries.push_back(std::move(e));
     }

@@ -1,5 +1,7 @@
 #include <vision/pad_detector.hpp>
 
+#include <vision/denoise.hpp>
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -583,10 +585,34 @@ bool PadDetector::follow_pattern_levels(Found& f, double threshold, DetectionRes
   return true;
 }
 
-DetectionResult PadDetector::detect(const GreyView& image) {
+GreyView PadDetector::denoised(const GreyView& image) {
+  if (!(options_.denoise_snr > 0)) return image;
+  // The noise does not change from one frame to the next while the pad is
+  // tracked: measured every few frames then.
+  if (!(frames_lost_ == 0 && last_pose_ && frames_since_noise_ < kNoiseEveryFrames)) {
+    noise_ = noise_sigma(image);
+    frames_since_noise_ = 0;
+  } else {
+    ++frames_since_noise_;
+  }
+  // The contrast the outlines have: the pattern's, or about the brightest surface's.
+  double contrast;
+  if (lit_levels_ && frames_lost_ <= options_.hold_frames)
+    contrast = lit_levels_->first - lit_levels_->second;
+  else
+    contrast = (surface_ ? *surface_ : *(surface_ = brightest_surface(image, options_.surface))).white;
+  smoothed_ = noise_ > 0 && contrast < options_.denoise_snr * noise_;
+  return smoothed_ ? smooth(image, denoised_, denoise_scratch_) : image;
+}
+
+DetectionResult PadDetector::detect(const GreyView& raw) {
   DetectionResult out;
   if (trace_) trace_->clear();
   surface_.reset();
+  const GreyView image = denoised(raw);
+  if (smoothed_) surface_.reset();  // the brightest surface of the smoothed frame
+  out.smoothed = smoothed_;
+  out.noise = noise_;
   const SurfaceLevels* surface = nullptr;
   const double threshold = initial_threshold(image, surface);
   std::optional<Found> found = search(image, threshold, out);

@@ -100,6 +100,10 @@ struct DetectorOptions {
   /// opposite ways: PadDetector::correct_edge_offset) and taken off every
   /// ellipse. Discs with a semi-minor axis below `edge_offset_min_px` do not count.
   bool edge_offset = true;
+  /// A frame whose noise (noise_sigma) is more than the outlines' contrast
+  /// over this is smoothed (denoise.hpp) before it is traced: traced raw, its
+  /// outlines fray into pieces. 0: never.
+  double denoise_snr = 25;
   double edge_offset_min_px = 4;
   /// While searching (no recent pattern levels), a frame that gives no pad at
   /// the brightest surface's threshold is traced again at these fractions of
@@ -154,6 +158,8 @@ struct DetectionResult {
   /// pad there), "triplets disagree", "tilt ambiguous".
   const char* refused = nullptr;
   PatternVerdict pattern;           ///< the verification of the pose reported (or refused)
+  double noise = 0;                 ///< the frame's noise σ [grey levels] (DetectorOptions::denoise_snr)
+  bool smoothed = false;            ///< traced smoothed, for its noise
   std::vector<PadMatch>
       matches;  ///< the circles in the final pose (ellipse: index into ellipses())
 };
@@ -262,6 +268,9 @@ class PadDetector {
   static constexpr int kBlurEveryFrames = 10;  // while tracking, the blur measured so often
   /// The ellipse of contour `c` of view_ (edge points in the whole frame's pixels).
   std::optional<MeasuredEllipse> measure(const Contour& c, double threshold, bool local);
+  /// The frame to trace: `image`, or smoothed when it is too noisy.
+  GreyView denoised(const GreyView& image);
+  static constexpr int kNoiseEveryFrames = 10;
   /// The threshold to trace at: fixed, the pattern's from recent frames, or
   /// the brightest surface's.
   double initial_threshold(const GreyView& image, const SurfaceLevels*& surface);
@@ -315,6 +324,11 @@ class PadDetector {
   int edge_reach_ = kProfileReach;  // [px]
   double blur_ = 0;                 // the frame's edge blur [px]
   double edge_offset_ = 0;          // of the last contours [px]
+  double noise_ = 0;                // the frame's noise σ [grey levels]
+  int frames_since_noise_ = 0;
+  bool smoothed_ = false;
+  std::vector<uint8_t> denoised_;
+  std::vector<uint16_t> denoise_scratch_;
   int frames_since_blur_ = 0;
   DetectionTrace* trace_ = nullptr;
   /// The trace's record of a pass, and its contours and ellipses.
