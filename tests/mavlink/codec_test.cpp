@@ -2,6 +2,7 @@
 // on whole, split, corrupted, foreign, MAVLink 1 and signed frames.
 
 #include <mavlink/codec.hpp>
+#include <mavlink/dialect.hpp>
 #include <mavlink/messages.hpp>
 #include <mavlink/transport.hpp>
 
@@ -77,6 +78,74 @@ TEST(MavlinkCrc, CrcExtraDependsOnEveryFieldOfTheDefinition) {
   EXPECT_NE(crc_extra("HIGHRES_IMU", fields), crc_extra(HighresImu::kDefinition));
   const Field array[] = {{"float", "q", 4}}, scalar[] = {{"float", "q"}};
   EXPECT_NE(crc_extra("X", array), crc_extra("X", scalar));
+}
+
+TEST(MavlinkDialect, TheCommonDialectAsPublished) {
+  // The table the build made of mavlink-mappings: the whole dialect, by rising id.
+  EXPECT_EQ(common_dialect_source().substr(0, 17), "mavlink-mappings ");
+  ASSERT_GE(common_dialect().size(), 220u);
+  for (size_t i = 1; i < common_dialect().size(); ++i)
+    EXPECT_LT(common_dialect()[i - 1].definition.id, common_dialect()[i].definition.id);
+  // CRC_EXTRA computed from the published fields is the published one, for every message.
+  for (const PublishedMessage& m : common_dialect())
+    EXPECT_EQ(crc_extra(m.definition), m.crc_extra) << m.definition.name;
+  const PublishedMessage* status = find_published(285);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->definition.name, "GIMBAL_DEVICE_ATTITUDE_STATUS");
+  EXPECT_EQ(status->definition.base_length, 40);
+  EXPECT_EQ(status->definition.length, 49);
+  EXPECT_EQ(status->crc_extra, 137);
+  EXPECT_EQ(find_published(12345), nullptr);
+  // alight's own messages as the dialect has them (the build holds them so too).
+  for (const Definition& d :
+       {Heartbeat::kDefinition, Attitude::kDefinition, LocalPositionNed::kDefinition,
+        HighresImu::kDefinition, Timesync::kDefinition, SetAttitudeTarget::kDefinition,
+        LandingTarget::kDefinition}) {
+    const PublishedMessage* p = find_published(d.id);
+    ASSERT_TRUE(p) << d.name;
+    EXPECT_EQ(p->definition.name, d.name);
+    EXPECT_EQ(p->definition.base_length, d.base_length) << d.name;
+    EXPECT_EQ(p->definition.length, d.length) << d.name;
+    EXPECT_EQ(p->crc_extra, crc_extra(d)) << d.name;
+  }
+  // A parser with the whole dialect reads a message alight has no struct for.
+  const Registry all = common_dialect_registry();
+  std::array<uint8_t, 255> payload{};
+  payload[0] = 7;
+  std::array<uint8_t, kMaxFrame> frame;
+  const Definition& sys_status = find_published(1)->definition;
+  const size_t n = encode(sys_status, 3, 1, 1, std::span<const uint8_t>(payload.data(), sys_status.length), frame);
+  Parser parser(all);
+  parser.feed(std::span<const uint8_t>(frame.data(), n));
+  const std::vector<Frame> frames = parse_all(parser);
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].id, 1u);
+  EXPECT_EQ(frames[0].payload.size(), sys_status.length);
+}
+
+TEST(MavlinkParser, FramesOfUnknownIdsToldByNumber) {
+  // A message no dialect here has (id 12345), whole, between two known ones;
+  // and a false start marker in noise that does not end where a frame could.
+  const Field fields[] = {{"uint32_t", "x"}};
+  const Definition foreign{12345, "FOREIGN", fields, 4, 4};
+  std::array<uint8_t, kMaxFrame> frame;
+  const std::array<uint8_t, 4> payload{1, 2, 3, 4};
+  const size_t n = encode(foreign, 0, 9, 8, payload, frame);
+  std::vector<uint8_t> bytes = bytes_of(Heartbeat{});
+  bytes.insert(bytes.end(), frame.begin(), frame.begin() + static_cast<ptrdiff_t>(n));
+  const std::vector<uint8_t> after = bytes_of(Heartbeat{}, 1);
+  bytes.insert(bytes.end(), after.begin(), after.end());
+  const Registry known = common_dialect_registry();
+  Parser parser(known, Framing::kDatagrams);
+  parser.feed(bytes);
+  const std::vector<uint8_t> noise{0xfd, 4, 0, 0, 0, 1, 1, 0x39, 0x30, 0, 9, 9, 9};
+  parser.feed(noise);
+  EXPECT_EQ(parse_all(parser).size(), 2u);
+  ASSERT_EQ(parser.unknown_frames().size(), 1u);
+  EXPECT_EQ(parser.unknown_frames()[0].id, 12345u);
+  EXPECT_EQ(parser.unknown_frames()[0].system, 9);
+  EXPECT_EQ(parser.unknown_frames()[0].component, 8);
+  EXPECT_EQ(parser.unknown_frames()[0].count, 1u);
 }
 
 TEST(MavlinkFrame, PackedLengthsAreTheDefinitions) {

@@ -7,6 +7,8 @@
 #include <mavlink/signing.hpp>
 #include <mavlink/transport.hpp>
 
+#include "temporary_folder.hpp"
+
 #include <landing/frames.hpp>
 
 #include <alight/runtime.hpp>
@@ -37,6 +39,17 @@ uint16_t free_port() {
   EXPECT_TRUE(probe.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
   return probe.local_port();
 }
+
+/// The stand-in autopilot's socket on 127.0.0.1, at a port of its own.
+struct AutopilotSocket {
+  mutable UdpLink link;
+  AutopilotSocket() {
+    std::string error;
+    EXPECT_TRUE(link.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
+  }
+  /// Where the stage is to send ("remote").
+  std::string address() const { return "127.0.0.1:" + std::to_string(link.local_port()); }
+};
 
 std::string graph_xml(uint16_t stage_port, const std::string& remote, const std::string& extra_params,
                       const std::string& pose_params, const std::string& more = "") {
@@ -284,11 +297,10 @@ StandInAutopilot fly_over_udp(bool local, const std::string& more = "",
                               AutopilotClock clock = AutopilotClock::kAhead) {
   // The stand-in autopilot: its own socket, the stage told where it is.
   std::string error;
-  UdpLink autopilot;
-  EXPECT_TRUE(autopilot.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
+  const AutopilotSocket autopilot;
   const uint16_t stage_port = free_port();
   std::string problems;
-  auto graph = load(graph_xml(stage_port, "127.0.0.1:" + std::to_string(autopilot.local_port()),
+  auto graph = load(graph_xml(stage_port, autopilot.address(),
                               local ? "<param name=\"target_frame\" value=\"local_ned\"/>" : "",
                               kPose, more),
                     problems);
@@ -307,7 +319,7 @@ StandInAutopilot fly_over_udp(bool local, const std::string& more = "",
   const auto read_replies = [&] {
     std::array<uint8_t, 2048> in;
     int64_t arrival = 0;
-    for (long got; (got = autopilot.receive(in, error, arrival)) > 0;)
+    for (long got; (got = autopilot.link.receive(in, error, arrival)) > 0;)
       standin.heard(std::span<const uint8_t>(in.data(), static_cast<size_t>(got)));
   };
   // The stage's first heartbeat says it is listening: what is sent before may be lost.
@@ -553,11 +565,10 @@ TEST(MavlinkLink, SignedLink) {
   const SigningKey key = *parse_signing_key(key_hex);
 
   std::string error;
-  UdpLink autopilot;
-  ASSERT_TRUE(autopilot.open(*parse_endpoint("127.0.0.1:0"), std::nullopt, error)) << error;
+  const AutopilotSocket autopilot;
   const uint16_t stage_port = free_port();
   std::string problems;
-  auto graph = load(graph_xml(stage_port, "127.0.0.1:" + std::to_string(autopilot.local_port()),
+  auto graph = load(graph_xml(stage_port, autopilot.address(),
                               std::string("<param name=\"signing_key_file\" value=\"") + key_path +
                                   "\"/>",
                               ""),
@@ -573,7 +584,7 @@ TEST(MavlinkLink, SignedLink) {
   const auto read_replies = [&] {
     std::array<uint8_t, 2048> in;
     int64_t arrival = 0;
-    for (long got; (got = autopilot.receive(in, error, arrival)) > 0;) {
+    for (long got; (got = autopilot.link.receive(in, error, arrival)) > 0;) {
       parser.feed(std::span<const uint8_t>(in.data(), static_cast<size_t>(got)));
       Frame f;
       while (parser.next(f)) {
@@ -615,6 +626,7 @@ TEST(MavlinkLink, SignedLink) {
   flying.join();
   read_replies();
   unlink(key_path);
+  unlink((std::string(key_path) + ".timestamp").c_str());
   ASSERT_EQ(result.exit_code, alight::kExitOk) << result.stop_reason;
   const nlohmann::json counts = nlohmann::json::parse(result.report_json)["autopilot"];
   EXPECT_EQ(counts["imu"], 50) << counts.dump();
@@ -623,6 +635,163 @@ TEST(MavlinkLink, SignedLink) {
   EXPECT_EQ(counts["replayed"], 1);
   EXPECT_GE(heard, 1);
   EXPECT_EQ(verified, heard);  // every frame it sent signed with the key
+}
+
+/// A signed link's run against a stand-in autopilot that sends a signed
+/// HIGHRES_IMU at each of `their_unix_ns` (after the stage's first frame):
+/// the signature timestamps of the stage's frames, in order, and its stderr.
+struct SignedRun {
+  std::vector<uint64_t> stamps;  // of the stage's frames, all checked with `key`
+  uint64_t theirs_max = 0;       // the newest timestamp the stand-in signed with
+  int bad = 0;                   // stage frames unsigned or not signed with the key
+  nlohmann::json counts;
+  std::string stderr_text;
+};
+SignedRun run_signed(const std::string& signing_params, const SigningKey& key,
+                     const std::vector<int64_t>& their_unix_ns, double seconds = 0.6) {
+  SignedRun out;
+  std::string error;
+  const AutopilotSocket autopilot;
+  const uint16_t stage_port = free_port();
+  std::string problems;
+  // Heartbeats at 20 Hz: frames enough to see the timestamps rise.
+  auto graph = load(graph_xml(stage_port, autopilot.address(),
+                              signing_params + "<param name=\"heartbeat_hz\" value=\"20\"/>", ""),
+                    problems);
+  EXPECT_TRUE(graph) << problems;
+  if (!graph) return out;
+  testing::internal::CaptureStderr();
+  alight::RunResult result;
+  std::thread flying([&] { result = run(*graph, seconds); });
+  Registry known = common_messages();
+  Parser parser(known, Framing::kDatagrams);
+  Verifier verifier(key);
+  const auto read_replies = [&] {
+    std::array<uint8_t, 2048> in;
+    int64_t arrival = 0;
+    for (long got; (got = autopilot.link.receive(in, error, arrival)) > 0;) {
+      parser.feed(std::span<const uint8_t>(in.data(), static_cast<size_t>(got)));
+      for (Frame f; parser.next(f);) {
+        if (f.signed_frame && verifier.check(f, 0) == Verifier::Verdict::kGood)
+          out.stamps.push_back(timestamp_of(f));
+        else
+          ++out.bad;
+      }
+    }
+  };
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(seconds * 900));
+  while (out.stamps.empty() && std::chrono::steady_clock::now() < until) {
+    read_replies();
+    usleep(1000);
+  }
+  UdpLink sender;
+  EXPECT_TRUE(sender.open(*parse_endpoint("127.0.0.1:0"),
+                          parse_endpoint("127.0.0.1:" + std::to_string(stage_port)), error));
+  Signer theirs(key, 1);
+  for (size_t i = 0; i < their_unix_ns.size(); ++i) {
+    HighresImu m;
+    m.fields_updated = HighresImu::kAccel;
+    std::array<uint8_t, kMaxFrame> bytes;
+    const size_t n = theirs.sign(bytes, encode(m, static_cast<uint8_t>(i), 1, 1, bytes),
+                                 HighresImu::kDefinition, their_unix_ns[i]);
+    sender.send(std::span<const uint8_t>(bytes.data(), n), error);
+    out.theirs_max = theirs.last();
+    usleep(20'000);
+    read_replies();
+  }
+  while (std::chrono::steady_clock::now() < until) {
+    read_replies();
+    usleep(1000);
+  }
+  flying.join();
+  read_replies();
+  out.stderr_text = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(result.exit_code, alight::kExitOk) << result.stop_reason << out.stderr_text;
+  out.counts = nlohmann::json::parse(result.report_json)["autopilot"];
+  return out;
+}
+
+TEST(MavlinkLink, SigningTimestampSurvivesARestartWithAnOldClock) {
+  // The last run signed an hour ahead of this machine's clock now (a companion
+  // computer booted with a clock an hour old): an autopilot that saw those
+  // timestamps refuses any below them. The kept timestamp carries us past them.
+  TemporaryFolder keys;
+  const std::string key_hex(64, 'e');
+  const SigningKey key = *parse_signing_key(key_hex);
+  const std::string key_file = keys.write("link.key", key_hex + "\n");
+  const uint64_t kept = signing_timestamp(realtime_ns()) + 3600ull * 100'000;
+  keys.write("link.key.timestamp", std::to_string(kept) + "\n");
+  const std::string params = "<param name=\"signing_key_file\" value=\"" + key_file + "\"/>";
+  const SignedRun first = run_signed(params, key, {});
+  ASSERT_GE(first.stamps.size(), 5u) << first.counts.dump();
+  EXPECT_EQ(first.bad, 0);
+  EXPECT_GT(first.stamps.front(), kept);
+  EXPECT_TRUE(std::is_sorted(first.stamps.begin(), first.stamps.end()));
+  EXPECT_EQ(first.stderr_text.find("warning"), std::string::npos) << first.stderr_text;
+  // Saved at the stop: at least the last timestamp sent.
+  const uint64_t saved = std::stoull(keys.read("link.key.timestamp"));
+  EXPECT_GE(saved, first.stamps.back());
+
+  // Restarted: above everything the first run sent. Then the autopilot signs
+  // two hours ahead of us: our frames from then on carry timestamps above its.
+  const int64_t ahead_ns = realtime_ns() + 7'200'000'000'000LL;
+  const SignedRun second = run_signed(params, key, {ahead_ns, ahead_ns + 1'000'000});
+  ASSERT_GE(second.stamps.size(), 5u) << second.counts.dump();
+  EXPECT_EQ(second.bad, 0);
+  EXPECT_GT(second.stamps.front(), first.stamps.back());
+  EXPECT_EQ(second.counts["imu"], 2) << second.counts.dump();
+  EXPECT_TRUE(std::is_sorted(second.stamps.begin(), second.stamps.end()));
+  EXPECT_GT(second.stamps.back(), second.theirs_max);  // taken up
+  EXPECT_GE(std::stoull(keys.read("link.key.timestamp")), second.stamps.back());
+}
+
+TEST(MavlinkLink, SignedWithAPassphraseFileAndNoTimestampKept) {
+  // The key a ground station makes of the passphrase; the timestamp file
+  // corrupt, then missing: each said, and the clock used.
+  TemporaryFolder keys;
+  const std::string passphrase_file = keys.write("link.passphrase", "correct horse battery staple\n");
+  keys.write("link.passphrase.timestamp", "garbage\n");
+  const SigningKey key = key_from_passphrase("correct horse battery staple");
+  const std::string params = "<param name=\"signing_passphrase_file\" value=\"" + passphrase_file + "\"/>";
+  SignedRun signed_run = run_signed(params, key, {realtime_ns()});
+  ASSERT_GE(signed_run.stamps.size(), 5u) << signed_run.counts.dump();
+  EXPECT_EQ(signed_run.bad, 0);
+  EXPECT_EQ(signed_run.counts["imu"], 1) << signed_run.counts.dump();
+  EXPECT_NE(signed_run.stderr_text.find("warning: autopilot: signing timestamp '" + passphrase_file +
+                                 ".timestamp': not a signing timestamp"),
+            std::string::npos)
+      << signed_run.stderr_text;
+  const uint64_t now = signing_timestamp(realtime_ns());
+  EXPECT_LE(signed_run.stamps.back(), now);  // from the clock
+  EXPECT_GT(signed_run.stamps.front(), now - 100'000);
+  unlink((passphrase_file + ".timestamp").c_str());
+  signed_run = run_signed(params, key, {});
+  EXPECT_NE(signed_run.stderr_text.find(".timestamp': No such file or directory; starting from the clock's"),
+            std::string::npos)
+      << signed_run.stderr_text;
+  EXPECT_EQ(signed_run.bad, 0);
+  // Both a key and a passphrase: which one is meant is not guessed.
+  std::string problems;
+  const std::string key_file = keys.write("link.key", std::string(64, 'a'));
+  auto graph = load(graph_xml(free_port(), "", params + "<param name=\"signing_key_file\" value=\"" + key_file + "\"/>", ""),
+                    problems);
+  ASSERT_TRUE(graph) << problems;
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(run(*graph, 0.2).exit_code, alight::kExitInvalid);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("signing_key_file and signing_passphrase_file: give one of them"), std::string::npos) << err;
+}
+
+TEST(MavlinkCommand, KeyFromPassphrase) {
+  // As MAVProxy's `signing setup PASSPHRASE` and QGroundControl make it: SHA-256.
+  const std::string command = "printf 'abc\\n' | " + std::string(ALIGHT_BIN) + " mavlink --key-from-passphrase";
+  FILE* out = popen(command.c_str(), "r");
+  ASSERT_TRUE(out);
+  char line[128] = {};
+  ASSERT_TRUE(fgets(line, sizeof line, out));
+  EXPECT_EQ(pclose(out), 0);
+  EXPECT_EQ(std::string(line), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad\n");
+  EXPECT_NE(std::system(("printf '' | " + std::string(ALIGHT_BIN) + " mavlink --key-from-passphrase 2>/dev/null").c_str()), 0);
 }
 
 TEST(MavlinkCommand, TellsWhatArrives) {

@@ -1,12 +1,21 @@
-// MAVLink 2 signing: SHA-256 against FIPS 180-4's examples, keys, and signed
-// frames checked, tampered with and played again.
+// MAVLink 2 signing: the SHA-256 wrapper (OpenSSL's) against FIPS 180-4's
+// examples, keys from hex and from passphrases, signed frames checked,
+// tampered with and played again, timestamps taken up from the other end and
+// kept in a file across restarts.
 
 #include <mavlink/codec.hpp>
 #include <mavlink/messages.hpp>
 #include <mavlink/signing.hpp>
 
+#include "temporary_folder.hpp"
+
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
 #include <string>
 
 namespace mavlink {
@@ -54,6 +63,21 @@ TEST(Signing, KeysFromHex) {
   EXPECT_FALSE(parse_signing_key("0011"));
   EXPECT_FALSE(parse_signing_key(std::string(63, '0') + "g"));
   EXPECT_FALSE(parse_signing_key(std::string(66, '0')));
+}
+
+TEST(Signing, KeysFromPassphrasesAsGroundStationsMakeThem) {
+  // SHA-256 of the passphrase's bytes (MAVProxy's passphrase_to_key, QGroundControl's
+  // QCryptographicHash::Sha256 of the key text).
+  EXPECT_EQ(hex(key_from_passphrase("abc")),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(hex(key_from_passphrase("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq")),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  // A file's passphrase: one line end dropped, nothing else.
+  EXPECT_EQ(passphrase_of_file_text("abc\n"), "abc");
+  EXPECT_EQ(passphrase_of_file_text("abc\r\n"), "abc");
+  EXPECT_EQ(passphrase_of_file_text(" abc \n\n"), " abc \n");
+  EXPECT_FALSE(passphrase_of_file_text("\n"));
+  EXPECT_FALSE(passphrase_of_file_text(""));
 }
 
 struct SignedStream {
@@ -123,6 +147,111 @@ TEST(Signing, SignedFramesCheckedTamperedAndPlayedAgain) {
   const std::vector<Frame> plain = s.parse({bytes.begin(), bytes.begin() + static_cast<ptrdiff_t>(n)});
   ASSERT_EQ(plain.size(), 1u);
   EXPECT_EQ(verifier.check(plain[0], s.unix_ns), Verifier::Verdict::kBadSignature);
+}
+
+TEST(Signing, EveryByteOfTheMacCounts) {
+  SignedStream s;
+  Verifier verifier(s.key);
+  const Frame good = s.parse(s.frame(1.0f))[0];
+  for (size_t i = 7; i < 13; ++i)
+    for (const uint8_t flip : {0x01, 0x80}) {
+      Frame tampered = good;
+      tampered.signature[i] ^= flip;
+      EXPECT_EQ(verifier.check(tampered, s.unix_ns), Verifier::Verdict::kBadSignature) << i;
+    }
+  // The timestamp and the link id are signed too.
+  for (const size_t i : {0u, 1u, 6u}) {
+    Frame tampered = good;
+    tampered.signature[i] ^= 0x01;
+    EXPECT_EQ(verifier.check(tampered, s.unix_ns), Verifier::Verdict::kBadSignature) << i;
+  }
+  EXPECT_EQ(verifier.check(good, s.unix_ns), Verifier::Verdict::kGood);
+}
+
+TEST(Signing, OurTimestampTakesUpTheOtherEndsNewest) {
+  // Our clock a day behind the autopilot's: once a frame of its is accepted,
+  // ours sign above its timestamp, not at our clock's.
+  SignedStream autopilot;
+  const int64_t ours_ns = autopilot.unix_ns - 86'400'000'000'000LL;
+  Verifier verifier(autopilot.key);
+  const Frame theirs = autopilot.parse(autopilot.frame(1.0f))[0];
+  ASSERT_EQ(verifier.check(theirs, ours_ns), Verifier::Verdict::kGood);
+  Signer signer(autopilot.key, 0);
+  signer.take_up(timestamp_of(theirs));
+  EXPECT_EQ(verifier.latest(), timestamp_of(theirs));
+  std::array<uint8_t, kMaxFrame> bytes;
+  const size_t n = signer.sign(bytes, encode(Heartbeat{}, 0, 1, 191, bytes), Heartbeat::kDefinition, ours_ns);
+  SignedStream reader;
+  const std::vector<Frame> frames = reader.parse({bytes.begin(), bytes.begin() + static_cast<ptrdiff_t>(n)});
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(timestamp_of(frames[0]), timestamp_of(theirs) + 1);
+  // Taking up an older one changes nothing.
+  signer.take_up(1);
+  EXPECT_EQ(signer.last(), timestamp_of(theirs) + 1);
+  // A recording of another stream two minutes old, played to us: refused by
+  // our own timestamp, though our clock is a day behind it.
+  SignedStream recorded;
+  recorded.signer = Signer(recorded.key, 5);
+  recorded.unix_ns = autopilot.unix_ns - 120'000'000'000LL;
+  const Frame old = recorded.parse(recorded.frame(2.0f))[0];
+  Verifier fresh(autopilot.key);
+  EXPECT_EQ(fresh.check(old, ours_ns, signer.last()), Verifier::Verdict::kReplayed);
+  EXPECT_EQ(Verifier(autopilot.key).check(old, ours_ns), Verifier::Verdict::kGood);  // by the clock alone
+}
+
+TEST(Signing, AFloorKeptAcrossARestart) {
+  // A computer that boots with its clock in 2020, after signing in 2027: its
+  // frames carry timestamps above the kept one, not 2020's.
+  SignedStream s;
+  const uint64_t kept = signing_timestamp(s.unix_ns);
+  Signer restarted(s.key, 0, kept);
+  std::array<uint8_t, kMaxFrame> bytes;
+  const int64_t year_2020_ns = 1'590'000'000'000'000'000;
+  const size_t n = restarted.sign(bytes, encode(Heartbeat{}, 0, 1, 191, bytes), Heartbeat::kDefinition,
+                                  year_2020_ns);
+  const std::vector<Frame> frames = s.parse({bytes.begin(), bytes.begin() + static_cast<ptrdiff_t>(n)});
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(timestamp_of(frames[0]), kept + 1);
+}
+
+TEST(SigningTimestampFile, SavedWholeAndReadBack) {
+  TemporaryFolder folder;
+  const std::string file = folder.path + "/link.key.timestamp";
+  std::string reason;
+  ASSERT_TRUE(save_signing_timestamp(file, 123456789012345ull, reason)) << reason;
+  EXPECT_EQ(load_signing_timestamp(file, reason), 123456789012345ull) << reason;
+  ASSERT_TRUE(save_signing_timestamp(file, kMaxSigningTimestamp, reason)) << reason;
+  EXPECT_EQ(load_signing_timestamp(file, reason), kMaxSigningTimestamp);
+  // Readable by its owner only, and no temporary file left beside it.
+  struct stat st{};
+  ASSERT_EQ(stat(file.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+  EXPECT_EQ(std::system(("test $(ls " + folder.path + " | wc -l) -eq 1").c_str()), 0);
+}
+
+TEST(SigningTimestampFile, MissingOrCorruptIsSaid) {
+  TemporaryFolder folder;
+  std::string reason;
+  EXPECT_FALSE(load_signing_timestamp(folder.path + "/none", reason));
+  EXPECT_EQ(reason, "No such file or directory");
+  EXPECT_FALSE(load_signing_timestamp("/dev/zero", reason));  // never read for ever
+  EXPECT_EQ(reason, "not a regular file");
+  EXPECT_FALSE(load_signing_timestamp(folder.path, reason));
+  const auto corrupt = [&](const std::string& text) {
+    const std::string file = folder.write("t", text);
+    reason.clear();
+    const bool loaded = load_signing_timestamp(file, reason).has_value();
+    EXPECT_NE(reason.find("not a signing timestamp"), std::string::npos) << text;
+    return loaded;
+  };
+  EXPECT_FALSE(corrupt(""));
+  EXPECT_FALSE(corrupt("12x\n"));
+  EXPECT_FALSE(corrupt("-5\n"));
+  EXPECT_FALSE(corrupt("281474976710656\n"));  // 2^48
+  EXPECT_FALSE(corrupt(std::string(100, '1')));
+  // A folder it cannot write to: said, not thrown.
+  EXPECT_FALSE(save_signing_timestamp("/proc/alight-none/t", 1, reason));
+  EXPECT_NE(reason.find("cannot create a file beside it"), std::string::npos) << reason;
 }
 
 TEST(Signing, TimestampsRiseEvenWhenTheClockDoesNot) {

@@ -36,16 +36,19 @@ size_t encode(const Definition& message, uint8_t seq, uint8_t system, uint8_t co
 }
 
 void Registry::add(const Definition& d) {
-  known_.erase(std::remove_if(known_.begin(), known_.end(),
-                              [&](const Known& k) { return k.definition.id == d.id; }),
-               known_.end());
-  known_.push_back({d, crc_extra(d)});
+  // Kept by rising id: a frame's message found by bisection (the whole dialect is 223).
+  const auto at = std::lower_bound(known_.begin(), known_.end(), d.id,
+                                   [](const Known& k, uint32_t id) { return k.definition.id < id; });
+  if (at != known_.end() && at->definition.id == d.id)
+    *at = {d, crc_extra(d)};
+  else
+    known_.insert(at, {d, crc_extra(d)});
 }
 
 const Registry::Known* Registry::find(uint32_t id) const {
-  for (const Known& k : known_)
-    if (k.definition.id == id) return &k;
-  return nullptr;
+  const auto at = std::lower_bound(known_.begin(), known_.end(), id,
+                                   [](const Known& k, uint32_t v) { return k.definition.id < v; });
+  return at != known_.end() && at->definition.id == id ? &*at : nullptr;
 }
 
 void Parser::feed(std::span<const uint8_t> bytes) {
@@ -96,7 +99,10 @@ bool Parser::next(Frame& frame) {
     // one: not a frame to read. Only the start marker is skipped, so that a
     // false one (noise, a byte inside another frame) costs no frame after it.
     if (!d || n > d->length) {
-      if (!d) ++counts_.unknown;
+      if (!d) {
+        ++counts_.unknown;
+        note_unknown(p, available);
+      }
       ++start_;
       ++counts_.skipped_bytes;
       continue;
@@ -137,6 +143,18 @@ bool Parser::next(Frame& frame) {
     return true;
   }
   return false;
+}
+
+void Parser::note_unknown(const uint8_t* p, size_t available) {
+  const bool v2 = p[0] == kMagic2;
+  const size_t total = (v2 ? kHeader2 : kHeader1) + p[1] + kChecksum + (v2 && (p[2] & kSigned) ? kSignature : 0);
+  const bool whole = available == total || (available > total && (p[total] == kMagic2 || p[total] == kMagic1));
+  if (!whole) return;
+  const uint8_t system = v2 ? p[5] : p[3], component = v2 ? p[6] : p[4];
+  const uint32_t id = v2 ? (p[7] | (p[8] << 8) | (p[9] << 16)) : p[5];
+  for (UnknownFrames& u : unknown_frames_)
+    if (u.system == system && u.component == component && u.id == id) return void(++u.count);
+  if (unknown_frames_.size() < kMostUnknownKinds) unknown_frames_.push_back({system, component, id, 1});
 }
 
 void Parser::note_sequence(const Frame& frame) {

@@ -2,7 +2,8 @@
 // of an autopilot's wiring before a graph flies on it.
 
 #include <mavlink/codec.hpp>
-#include <mavlink/messages.hpp>
+#include <mavlink/dialect.hpp>
+#include <mavlink/signing.hpp>
 #include <mavlink/transport.hpp>
 
 #include <alight/cli_checks.hpp>
@@ -12,6 +13,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <string>
@@ -27,6 +29,21 @@ struct Seen {
   int64_t first_ns = 0, last_ns = 0;
 };
 
+/// `--key-from-passphrase`: the key a ground station makes of the passphrase
+/// on the first line of standard input, in hex on standard output.
+int key_from_passphrase_main() {
+  std::string line;
+  std::getline(std::cin, line);
+  if (line.ends_with('\r')) line.pop_back();
+  if (line.empty()) {
+    std::fprintf(stderr, "alight mavlink --key-from-passphrase: no passphrase on standard input\n");
+    return kExitUsage;
+  }
+  for (const uint8_t b : key_from_passphrase(line)) std::printf("%02x", b);
+  std::printf("\n");
+  return kExitOk;
+}
+
 }  // namespace
 
 int inspect_main(int argc, char** argv) {
@@ -35,7 +52,7 @@ int inspect_main(int argc, char** argv) {
       "counts and rates, and the link's errors. Sends nothing."};
   LinkOptions options;
   double seconds = 5;
-  bool json = false;
+  bool json = false, passphrase = false;
   app.add_option("--bind", options.bind, "UDP address to listen on, host:port (default 127.0.0.1:14540)")
       ->check([](const std::string& text) {
         return parse_endpoint(text) ? std::string() : "not an IPv4 host:port: '" + text + "'";
@@ -45,12 +62,17 @@ int inspect_main(int argc, char** argv) {
   app.add_option("--seconds", seconds, "how long to listen (default 5)")
       ->check(alight::within(alight::Bounds::above(0, alight::kMaxSeconds)));
   app.add_flag("--json", json, "one JSON object on stdout instead of a table");
+  app.add_flag("--key-from-passphrase", passphrase,
+               "listen to nothing: print the signing key (64 hex digits, for signing_key_file) that "
+               "MAVProxy, QGroundControl and Mission Planner make of the passphrase on the first "
+               "line of standard input: its SHA-256");
   app.footer("Exit codes: 0 listened, 1 the link could not be opened, 2 usage.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
+  if (passphrase) return key_from_passphrase_main();
 
   std::string error;
   const std::unique_ptr<Transport> link = open_link(options, error);
@@ -60,7 +82,8 @@ int inspect_main(int argc, char** argv) {
   }
   const std::string where = options.serial.empty() ? options.bind : options.serial;
   std::fprintf(stderr, "alight mavlink: listening on %s for %g s\n", where.c_str(), seconds);
-  const Registry known = common_messages();
+  // Every message of the common dialect (the published definitions, generated at build time).
+  const Registry known = common_dialect_registry();
   Parser parser(known, link->framing());
   Frame frame;
   std::map<std::tuple<int, int, uint32_t>, Seen> seen;  // (system, component, message)
@@ -87,12 +110,16 @@ int inspect_main(int argc, char** argv) {
 
   const Parser::Counts& c = parser.counts();
   const auto rate = [](const Seen& s) {
-    return s.count > 1 ? (s.count - 1) / (1e-9 * static_cast<double>(s.last_ns - s.first_ns)) : 0.0;
+    return s.count > 1 && s.last_ns > s.first_ns ? (s.count - 1) / (1e-9 * static_cast<double>(s.last_ns - s.first_ns)) : 0.0;
   };
+  // Messages not in the dialect (unchecked: whole-looking frames of unknown ids) by number.
+  for (const Parser::UnknownFrames& u : parser.unknown_frames())
+    seen[{u.system, u.component, u.id}].count += u.count;
   const auto name = [&](uint32_t id) {
     const Registry::Known* k = known.find(id);
     return k ? std::string(k->definition.name) : std::to_string(id);
   };
+  const auto checked = [&](uint32_t id) { return known.find(id) != nullptr; };
   if (json) {
     std::printf("{\"seconds\":%g,\"frames\":%llu,\"crc_errors\":%llu,\"unknown\":%llu,"
                 "\"lost\":%llu,\"truncated\":%llu,\"skipped_bytes\":%llu,\"messages\":[",
@@ -104,9 +131,9 @@ int inspect_main(int argc, char** argv) {
     for (const auto& [key, s] : seen) {
       const auto& [system, component, id] = key;
       std::printf("%s{\"system\":%d,\"component\":%d,\"id\":%u,\"name\":\"%s\",\"count\":%llu,"
-                  "\"rate_hz\":%.3f}",
+                  "\"rate_hz\":%.3f,\"checked\":%s}",
                   first ? "" : ",", system, component, id, name(id).c_str(),
-                  static_cast<unsigned long long>(s.count), rate(s));
+                  static_cast<unsigned long long>(s.count), rate(s), checked(id) ? "true" : "false");
       first = false;
     }
     std::printf("]}\n");
@@ -118,15 +145,15 @@ int inspect_main(int argc, char** argv) {
               static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.crc_errors),
               static_cast<unsigned long long>(c.lost), static_cast<unsigned long long>(c.unknown));
   if (seen.empty()) {
-    std::printf("nothing this build reads arrived (it reads HEARTBEAT, ATTITUDE, LOCAL_POSITION_NED, "
-                "HIGHRES_IMU, SET_ATTITUDE_TARGET, LANDING_TARGET)\n");
+    std::printf("no MAVLink frame arrived\n");
     return kExitOk;
   }
   std::printf("%6s %9s  %-20s %8s %9s\n", "system", "component", "message", "count", "rate/Hz");
   for (const auto& [key, s] : seen) {
     const auto& [system, component, id] = key;
-    std::printf("%6d %9d  %-20s %8llu %9.1f\n", system, component, name(id).c_str(),
-                static_cast<unsigned long long>(s.count), rate(s));
+    std::printf("%6d %9d  %-20s %8llu %9.1f%s\n", system, component, name(id).c_str(),
+                static_cast<unsigned long long>(s.count), rate(s),
+                checked(id) ? "" : "  (not in the common dialect: checksum not checked)");
   }
   return kExitOk;
 }

@@ -113,6 +113,9 @@ class LinkStage final : public alight::Stage {
     signing_key_file_ = spec.param<std::string>("signing_key_file", "").doc(
         "a file with the link's 32-byte secret key in hex: every frame sent is signed, every "
         "frame received must be; empty: no signing");
+    signing_passphrase_file_ = spec.param<std::string>("signing_passphrase_file", "").doc(
+        "instead of signing_key_file: a file with the passphrase a ground station set the key "
+        "with (the key is its SHA-256, as MAVProxy and QGroundControl make it)");
     accept_unsigned_ = spec.param<bool>("accept_unsigned", false)
                            .doc("with a signing key, read unsigned frames too");
     heartbeat_hz_ = spec.param<double>("heartbeat_hz", 1.0)
@@ -123,18 +126,7 @@ class LinkStage final : public alight::Stage {
 
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
-    if (!signing_key_file_->empty()) {
-      const std::string path = ctx.resolve_path(*signing_key_file_);
-      std::string reason;
-      const std::optional<std::string> text = alight::read_file(path, kMaxKeyFileBytes, reason);
-      if (!text) return alight::Status::error("signing_key_file '" + path + "': " + reason);
-      const std::optional<SigningKey> key = parse_signing_key(*text);
-      if (!key)
-        return alight::Status::error("signing_key_file '" + path +
-                                     "': not a key (64 hexadecimal digits)");
-      signer_.emplace(*key, 0);
-      verifier_.emplace(*key);
-    }
+    if (alight::Status s = start_signing(ctx); !s.is_ok()) return s;
     local_ned_ = *target_frame_ == "local_ned";
     autopilot_stamps_ = *stamps_ == "autopilot";
     LinkOptions link;
@@ -168,6 +160,10 @@ class LinkStage final : public alight::Stage {
     }
 
     const alight::Time now = ctx.now();
+    if (signer_ && alight::seconds(now - last_timestamp_save_) >= kTimestampSaveIntervalS) {
+      save_timestamp(ctx);
+      last_timestamp_save_ = now;
+    }
     if (*heartbeat_hz_ > 0 &&
         (heartbeats_ == 0 || alight::seconds(now - last_heartbeat_) >= 1.0 / *heartbeat_hz_)) {
       Heartbeat h;
@@ -207,6 +203,10 @@ class LinkStage final : public alight::Stage {
     return alight::Status::ok();
   }
 
+  void stop(alight::Context& ctx) override {
+    if (signer_) save_timestamp(ctx);
+  }
+
   void report(alight::Report& r) const override {
     const Parser::Counts& c = parser_.counts();
     const std::pair<const char*, uint64_t> counts[] = {
@@ -231,6 +231,7 @@ class LinkStage final : public alight::Stage {
         {"unsigned_dropped", unsigned_dropped_},
         {"bad_signatures", bad_signatures_},
         {"replayed", replayed_},
+        {"timestamp_save_errors", timestamp_save_errors_},
         {"timesyncs_answered", timesyncs_answered_}};
     std::string json = "{";
     for (const auto& [key, value] : counts)
@@ -241,6 +242,56 @@ class LinkStage final : public alight::Stage {
  private:
   static constexpr int kMaxReads = 64;
   static constexpr size_t kMaxKeyFileBytes = 4096;  // a key is 64 hex digits and a newline
+  // Our signing timestamp is saved this often, and at stop; a restart starts
+  // this much past the saved one (the most signed since the last save).
+  static constexpr double kTimestampSaveIntervalS = 5;
+  static constexpr uint64_t kTimestampSaveInterval = 500'000;  // [10 µs]
+
+  /// The key (signing_key_file, or signing_passphrase_file's SHA-256) and our
+  /// timestamp kept next to it: the later of the clock's and the saved one
+  /// (a missing or unreadable file is told and the clock used); the file is
+  /// written at once, so that a place it cannot be kept is a start error.
+  alight::Status start_signing(alight::Context& ctx) {
+    const bool by_key = !signing_key_file_->empty(), by_passphrase = !signing_passphrase_file_->empty();
+    if (!by_key && !by_passphrase) return alight::Status::ok();
+    if (by_key && by_passphrase)
+      return alight::Status::error("signing_key_file and signing_passphrase_file: give one of them");
+    const std::string option = by_key ? "signing_key_file" : "signing_passphrase_file";
+    const std::string path = ctx.resolve_path(by_key ? *signing_key_file_ : *signing_passphrase_file_);
+    std::string reason;
+    const std::optional<std::string> text = alight::read_file(path, kMaxKeyFileBytes, reason);
+    if (!text) return alight::Status::error(option + " '" + path + "': " + reason);
+    std::optional<SigningKey> key;
+    if (by_key) {
+      key = parse_signing_key(*text);
+      if (!key) return alight::Status::error(option + " '" + path + "': not a key (64 hexadecimal digits)");
+    } else {
+      const std::optional<std::string> passphrase = passphrase_of_file_text(*text);
+      if (!passphrase) return alight::Status::error(option + " '" + path + "': empty");
+      key = key_from_passphrase(*passphrase);
+    }
+    timestamp_path_ = path + ".timestamp";
+    uint64_t floor = 0;
+    if (const std::optional<uint64_t> saved = load_signing_timestamp(timestamp_path_, reason))
+      floor = *saved + kTimestampSaveInterval;
+    else
+      ctx.warn("signing timestamp '" + timestamp_path_ + "': " + reason +
+               "; starting from the clock's (an autopilot that saw later timestamps from us "
+               "refuses our frames until the clock passes them)");
+    signer_.emplace(*key, 0, floor);
+    verifier_.emplace(*key);
+    if (!save_signing_timestamp(timestamp_path_, std::max(floor, signing_timestamp(realtime_ns())), reason))
+      return alight::Status::error("signing timestamp '" + timestamp_path_ + "': cannot be kept: " + reason);
+    return alight::Status::ok();
+  }
+
+  /// Our last signing timestamp into its file (a failure told once, counted).
+  void save_timestamp(alight::Context& ctx) {
+    std::string reason;
+    const uint64_t timestamp = std::max(signer_->last(), signing_timestamp(realtime_ns()));
+    if (!save_signing_timestamp(timestamp_path_, timestamp, reason) && timestamp_save_errors_++ == 0)
+      ctx.warn("signing timestamp '" + timestamp_path_ + "': not saved: " + reason + " (told once)");
+  }
 
   /// The frame just parsed (frame_), arrived at `arrival` on the graph's clock [ns].
   void handle(alight::Context& ctx, int64_t arrival) {
@@ -250,8 +301,10 @@ class LinkStage final : public alight::Stage {
       if (!frame_.signed_frame) {
         if (!*accept_unsigned_) return void(++unsigned_dropped_);
       } else {
-        switch (verifier_->check(frame_, realtime_ns())) {
-          case Verifier::Verdict::kGood: break;
+        switch (verifier_->check(frame_, realtime_ns(), signer_->last())) {
+          case Verifier::Verdict::kGood:
+            signer_->take_up(timestamp_of(frame_));  // ours never behind the other end's
+            break;
           case Verifier::Verdict::kBadSignature: return void(++bad_signatures_);
           case Verifier::Verdict::kReplayed: return void(++replayed_);
         }
@@ -397,7 +450,8 @@ class LinkStage final : public alight::Stage {
   alight::Input<landing::VisionPose> target_;
   alight::Input<landing::ControlCommand> command_;
   alight::Output<landing::ImuSample> imu_;
-  alight::Param<std::string> bind_, remote_, serial_, target_frame_, stamps_, signing_key_file_;
+  alight::Param<std::string> bind_, remote_, serial_, target_frame_, stamps_, signing_key_file_,
+      signing_passphrase_file_;
   alight::Param<int> system_, component_, autopilot_, imu_index_, baud_;
   alight::Param<bool> flow_control_, accept_unsigned_;
   alight::Param<double> heartbeat_hz_, climb_max_, descent_max_, yaw_lead_;
@@ -410,6 +464,8 @@ class LinkStage final : public alight::Stage {
   VehicleTrack track_;
   std::optional<Signer> signer_;
   std::optional<Verifier> verifier_;
+  std::string timestamp_path_;  // our signing timestamp, next to the key
+  alight::Time last_timestamp_save_{};
   // The autopilot's clocks: HIGHRES_IMU's time_usec, and time_boot_ms of the others.
   ClockMap imu_clock_, boot_clock_{10.0, 1.0, kBootMsWrapNs};
   std::optional<double> autopilot_yaw_, heading_;  // [rad]
@@ -422,7 +478,8 @@ class LinkStage final : public alight::Stage {
   uint64_t heartbeats_ = 0, imu_samples_ = 0, rejected_ = 0, autopilot_heartbeats_ = 0,
            targets_ = 0, targets_unsent_ = 0, bad_poses_ = 0, send_errors_ = 0,
            targets_unlocated_ = 0, autopilot_poses_ = 0, commands_ = 0, commands_unsent_ = 0,
-           unsigned_dropped_ = 0, bad_signatures_ = 0, replayed_ = 0, timesyncs_answered_ = 0;
+           unsigned_dropped_ = 0, bad_signatures_ = 0, replayed_ = 0, timesyncs_answered_ = 0,
+           timestamp_save_errors_ = 0;
 };
 
 }  // namespace mavlink

@@ -1,39 +1,50 @@
 #include <mavlink/signing.hpp>
 
+#include <openssl/crypto.h>
+#include <openssl/evp.h>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
-#include <cmath>
+#include <cerrno>
+#include <charconv>
+#include <cstdlib>
 #include <cstring>
 
 namespace mavlink {
-namespace {
 
-/// SHA-256's constants, as FIPS 180-4 defines them: the first 32 bits of the
-/// fractional parts of the square roots (H0) and cube roots (K) of the first
-/// primes, computed here in extended precision.
-struct Constants {
-  std::array<uint32_t, 64> k;
-  std::array<uint32_t, 8> h0;
-  Constants() {
-    int primes[64], n = 0;
-    for (int c = 2; n < 64; ++c) {
-      bool prime = true;
-      for (int d = 2; d * d <= c && prime; ++d) prime = c % d != 0;
-      if (prime) primes[n++] = c;
-    }
-    const auto fraction_bits = [](long double x) {
-      return static_cast<uint32_t>((x - std::floor(x)) * 4294967296.0L);
-    };
-    for (int i = 0; i < 64; ++i) k[i] = fraction_bits(std::cbrt(static_cast<long double>(primes[i])));
-    for (int i = 0; i < 8; ++i) h0[i] = fraction_bits(std::sqrt(static_cast<long double>(primes[i])));
+// One EVP context a hasher, made once: signing a frame allocates nothing.
+struct Sha256::Context {
+  EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+  Context() {
+    // Without a context or SHA-256 nothing can be signed or checked: a broken
+    // installation, not a run-time condition.
+    if (!ctx || EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr) != 1) std::abort();
   }
+  ~Context() { EVP_MD_CTX_free(ctx); }
 };
-const Constants& constants() {
-  static const Constants c;
-  return c;
+
+Sha256::Sha256() : context_(std::make_unique<Context>()) {}
+Sha256::~Sha256() = default;
+Sha256::Sha256(Sha256&&) noexcept = default;
+Sha256& Sha256::operator=(Sha256&&) noexcept = default;
+
+void Sha256::update(std::span<const uint8_t> data) {
+  if (!data.empty()) EVP_DigestUpdate(context_->ctx, data.data(), data.size());
 }
 
-uint32_t rotr(uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
+std::array<uint8_t, 32> Sha256::finish() {
+  std::array<uint8_t, 32> out{};
+  unsigned length = 0;
+  EVP_DigestFinal_ex(context_->ctx, out.data(), &length);
+  EVP_DigestInit_ex(context_->ctx, EVP_sha256(), nullptr);
+  return out;
+}
+
+namespace {
 
 constexpr size_t kHeader = 10, kChecksum = 2;
 constexpr uint8_t kSignedFlag = 0x01;
@@ -50,74 +61,18 @@ uint64_t get48(const uint8_t* in) {
 }
 
 /// The 6 signature bytes of `frame` (header, payload, checksum) with link id and timestamp.
-std::array<uint8_t, 6> signature(const SigningKey& key, std::span<const uint8_t> frame,
+std::array<uint8_t, 6> signature(Sha256& sha, const SigningKey& key, std::span<const uint8_t> frame,
                                  std::span<const uint8_t> link_and_time) {
-  Sha256 h;
-  h.update(key);
-  h.update(frame);
-  h.update(link_and_time);
-  const std::array<uint8_t, 32> digest = h.finish();
+  sha.update(key);
+  sha.update(frame);
+  sha.update(link_and_time);
+  const std::array<uint8_t, 32> digest = sha.finish();
   std::array<uint8_t, 6> s;
   std::copy_n(digest.begin(), 6, s.begin());
   return s;
 }
 
 }  // namespace
-
-Sha256::Sha256() : h_(constants().h0) {}
-
-void Sha256::block(const uint8_t* p) {
-  const auto& k = constants().k;
-  uint32_t w[64];
-  for (int t = 0; t < 16; ++t)
-    w[t] = static_cast<uint32_t>(p[4 * t]) << 24 | static_cast<uint32_t>(p[4 * t + 1]) << 16 |
-           static_cast<uint32_t>(p[4 * t + 2]) << 8 | p[4 * t + 3];
-  for (int t = 16; t < 64; ++t) {
-    const uint32_t s0 = rotr(w[t - 15], 7) ^ rotr(w[t - 15], 18) ^ (w[t - 15] >> 3);
-    const uint32_t s1 = rotr(w[t - 2], 17) ^ rotr(w[t - 2], 19) ^ (w[t - 2] >> 10);
-    w[t] = w[t - 16] + s0 + w[t - 7] + s1;
-  }
-  uint32_t a = h_[0], b = h_[1], c = h_[2], d = h_[3], e = h_[4], f = h_[5], g = h_[6], hh = h_[7];
-  for (int t = 0; t < 64; ++t) {
-    const uint32_t t1 = hh + (rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25)) + ((e & f) ^ (~e & g)) + k[t] + w[t];
-    const uint32_t t2 = (rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22)) + ((a & b) ^ (a & c) ^ (b & c));
-    hh = g;
-    g = f;
-    f = e;
-    e = d + t1;
-    d = c;
-    c = b;
-    b = a;
-    a = t1 + t2;
-  }
-  const uint32_t v[8] = {a, b, c, d, e, f, g, hh};
-  for (int i = 0; i < 8; ++i) h_[i] += v[i];
-}
-
-void Sha256::update(std::span<const uint8_t> data) {
-  length_ += data.size();
-  for (const uint8_t byte : data) {
-    pending_[used_++] = byte;
-    if (used_ == 64) {
-      block(pending_.data());
-      used_ = 0;
-    }
-  }
-}
-
-std::array<uint8_t, 32> Sha256::finish() {
-  const uint64_t bits = length_ * 8;
-  const uint8_t one = 0x80, zero = 0;
-  update(std::span<const uint8_t>(&one, 1));
-  while (used_ != 56) update(std::span<const uint8_t>(&zero, 1));
-  uint8_t size[8];
-  for (int i = 0; i < 8; ++i) size[i] = static_cast<uint8_t>(bits >> (56 - 8 * i));
-  update(size);
-  std::array<uint8_t, 32> out;
-  for (int i = 0; i < 8; ++i)
-    for (int j = 0; j < 4; ++j) out[4 * i + j] = static_cast<uint8_t>(h_[i] >> (24 - 8 * j));
-  return out;
-}
 
 std::optional<SigningKey> parse_signing_key(std::string_view text) {
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front()))) text.remove_prefix(1);
@@ -137,10 +92,33 @@ std::optional<SigningKey> parse_signing_key(std::string_view text) {
   return key;
 }
 
+SigningKey key_from_passphrase(std::string_view passphrase) {
+  Sha256 sha;
+  sha.update(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(passphrase.data()),
+                                      passphrase.size()));
+  return sha.finish();
+}
+
+std::optional<std::string> passphrase_of_file_text(std::string_view text) {
+  if (text.ends_with("\r\n"))
+    text.remove_suffix(2);
+  else if (text.ends_with('\n'))
+    text.remove_suffix(1);
+  if (text.empty()) return std::nullopt;
+  return std::string(text);
+}
+
 uint64_t signing_timestamp(int64_t unix_ns) {
   const int64_t since = unix_ns - kEpoch2015 * 1'000'000'000LL;
   return since > 0 ? static_cast<uint64_t>(since / 10'000) : 0;
 }
+
+uint64_t timestamp_of(const Frame& frame) { return get48(frame.signature.data() + 1); }
+
+Signer::Signer(const SigningKey& key, uint8_t link_id, uint64_t floor)
+    : key_(key), link_id_(link_id), last_(std::min(floor, kMaxSigningTimestamp)) {}
+
+void Signer::take_up(uint64_t timestamp) { last_ = std::max(last_, std::min(timestamp, kMaxSigningTimestamp)); }
 
 size_t Signer::sign(std::array<uint8_t, kMaxFrame>& frame, size_t length, const Definition& d,
                     int64_t unix_ns) {
@@ -151,25 +129,25 @@ size_t Signer::sign(std::array<uint8_t, kMaxFrame>& frame, size_t length, const 
   crc = crc_accumulate(crc, std::span<const uint8_t>(&extra, 1));
   frame[body] = static_cast<uint8_t>(crc & 0xffu);
   frame[body + 1] = static_cast<uint8_t>(crc >> 8);
-  last_ = std::max(signing_timestamp(unix_ns), last_ + 1);
+  last_ = std::min(std::max(signing_timestamp(unix_ns), last_ + 1), kMaxSigningTimestamp);
   uint8_t* tail = frame.data() + length;
   tail[0] = link_id_;
   put48(tail + 1, last_);
-  const std::array<uint8_t, 6> s = signature(key_, std::span<const uint8_t>(frame.data(), length),
+  const std::array<uint8_t, 6> s = signature(sha_, key_, std::span<const uint8_t>(frame.data(), length),
                                              std::span<const uint8_t>(tail, 7));
   std::copy(s.begin(), s.end(), tail + 7);
   return length + 13;
 }
 
-Verifier::Verdict Verifier::check(const Frame& frame, int64_t unix_ns) {
+Verifier::Verdict Verifier::check(const Frame& frame, int64_t unix_ns, uint64_t own_timestamp) {
   if (!frame.signed_frame || frame.wire.size() < kHeader + kChecksum) return Verdict::kBadSignature;
   const uint8_t* tail = frame.signature.data();
-  const std::array<uint8_t, 6> s =
-      signature(key_, frame.wire, std::span<const uint8_t>(tail, 7));
-  if (!std::equal(s.begin(), s.end(), tail + 7)) return Verdict::kBadSignature;
+  const std::array<uint8_t, 6> s = signature(sha_, key_, frame.wire, std::span<const uint8_t>(tail, 7));
+  // In constant time: how many leading bytes of a forgery are right must not show in the time taken.
+  if (CRYPTO_memcmp(s.data(), tail + 7, s.size()) != 0) return Verdict::kBadSignature;
   const uint8_t link = tail[0];
   const uint64_t timestamp = get48(tail + 1);
-  const uint64_t local = std::max(latest_, signing_timestamp(unix_ns));
+  const uint64_t local = std::max({latest_, signing_timestamp(unix_ns), own_timestamp});
   constexpr uint64_t kMinute = 60ull * 100'000;  // [10 µs]
   auto stream = std::find_if(streams_.begin(), streams_.end(), [&](const Stream& st) {
     return st.system == frame.system && st.component == frame.component && st.link == link;
@@ -182,6 +160,53 @@ Verifier::Verdict Verifier::check(const Frame& frame, int64_t unix_ns) {
     stream->last = timestamp;
   latest_ = std::max(latest_, timestamp);
   return Verdict::kGood;
+}
+
+std::optional<uint64_t> load_signing_timestamp(const std::string& path, std::string& reason) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) {
+    reason = std::strerror(errno);
+    return std::nullopt;
+  }
+  struct stat st{};
+  char text[64] = {};
+  ssize_t n = -1;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode))
+    reason = "not a regular file";
+  else if ((n = ::read(fd, text, sizeof text)) < 0)
+    reason = std::strerror(errno);
+  ::close(fd);
+  if (n < 0) return std::nullopt;
+  std::string_view digits(text, static_cast<size_t>(n));
+  if (digits.ends_with('\n')) digits.remove_suffix(1);
+  uint64_t value = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size() ||
+      value > kMaxSigningTimestamp) {
+    reason = "not a signing timestamp (a decimal number of 10 µs since 2015, 48 bits)";
+    return std::nullopt;
+  }
+  return value;
+}
+
+bool save_signing_timestamp(const std::string& path, uint64_t timestamp, std::string& reason) {
+  std::string temporary = path + ".XXXXXX";
+  const int fd = ::mkostemp(temporary.data(), O_CLOEXEC);
+  if (fd < 0) {
+    reason = std::string("cannot create a file beside it: ") + std::strerror(errno);
+    return false;
+  }
+  const std::string text = std::to_string(timestamp) + "\n";
+  const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()) &&
+                       ::fsync(fd) == 0;
+  const int error = errno;
+  ::close(fd);
+  if (!written || ::rename(temporary.c_str(), path.c_str()) != 0) {
+    reason = std::strerror(written ? errno : error);
+    ::unlink(temporary.c_str());
+    return false;
+  }
+  return true;
 }
 
 }  // namespace mavlink

@@ -179,6 +179,18 @@ class Parser {
   };
   const Counts& counts() const { return counts_; }
 
+  /// Frames of messages not known here that look whole — their length ends at
+  /// their datagram's end or at another start marker — by sender and id (at
+  /// most kMostUnknownKinds kinds): unchecked (without the message's CRC_EXTRA
+  /// nothing can be), and skipped as unknown start markers all the same.
+  struct UnknownFrames {
+    uint8_t system = 0, component = 0;
+    uint32_t id = 0;
+    uint64_t count = 0;
+  };
+  static constexpr size_t kMostUnknownKinds = 256;
+  const std::vector<UnknownFrames>& unknown_frames() const { return unknown_frames_; }
+
  private:
   const Registry* known_;
   Framing framing_;
@@ -188,7 +200,9 @@ class Parser {
   Counts counts_;
   // Last sequence number per sender (system << 8 | component), for the lost count.
   std::vector<std::pair<uint16_t, uint8_t>> last_seq_;
+  std::vector<UnknownFrames> unknown_frames_;
   void note_sequence(const Frame& frame);
+  void note_unknown(const uint8_t* p, size_t available);
 };
 
 }  // namespace mavlink
