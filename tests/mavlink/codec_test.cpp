@@ -4,7 +4,10 @@
 #include <mavlink/codec.hpp>
 #include <mavlink/dialect.hpp>
 #include <mavlink/messages.hpp>
+#include <mavlink/signing.hpp>
 #include <mavlink/transport.hpp>
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
@@ -16,6 +19,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <map>
+#include <set>
 
 #include <random>
 #include <vector>
@@ -453,6 +459,205 @@ TEST(MavlinkSerial, AFullLineNeverHoldsTheSender) {
   EXPECT_LT(seconds, 5.0);
   close(master);
   close(slave);
+}
+
+
+// Golden frames from another implementation: node-mavlink's
+// (tests/mavlink/js/golden_frames.js wrote tests/mavlink/golden_frames.txt).
+namespace golden {
+
+// Each message's fields by their MAVLink names.
+template <typename V> void visit(Heartbeat& m, V&& v) {
+  v("custom_mode", m.custom_mode), v("type", m.type), v("autopilot", m.autopilot);
+  v("base_mode", m.base_mode), v("system_status", m.system_status), v("mavlink_version", m.mavlink_version);
+}
+template <typename V> void visit(Attitude& m, V&& v) {
+  v("time_boot_ms", m.time_boot_ms), v("roll", m.roll), v("pitch", m.pitch), v("yaw", m.yaw);
+  v("rollspeed", m.rollspeed), v("pitchspeed", m.pitchspeed), v("yawspeed", m.yawspeed);
+}
+template <typename V> void visit(LocalPositionNed& m, V&& v) {
+  v("time_boot_ms", m.time_boot_ms), v("x", m.x), v("y", m.y), v("z", m.z);
+  v("vx", m.vx), v("vy", m.vy), v("vz", m.vz);
+}
+template <typename V> void visit(HighresImu& m, V&& v) {
+  v("time_usec", m.time_usec);
+  v("xacc", m.acc[0]), v("yacc", m.acc[1]), v("zacc", m.acc[2]);
+  v("xgyro", m.gyro[0]), v("ygyro", m.gyro[1]), v("zgyro", m.gyro[2]);
+  v("xmag", m.mag[0]), v("ymag", m.mag[1]), v("zmag", m.mag[2]);
+  v("abs_pressure", m.abs_pressure), v("diff_pressure", m.diff_pressure);
+  v("pressure_alt", m.pressure_alt), v("temperature", m.temperature);
+  v("fields_updated", m.fields_updated), v("id", m.imu);
+}
+template <typename V> void visit(Timesync& m, V&& v) {
+  v("tc1", m.tc1), v("ts1", m.ts1), v("target_system", m.target_system);
+  v("target_component", m.target_component);
+}
+template <typename V> void visit(SetAttitudeTarget& m, V&& v) {
+  v("time_boot_ms", m.time_boot_ms), v("q", m.q), v("body_roll_rate", m.body_roll_rate);
+  v("body_pitch_rate", m.body_pitch_rate), v("body_yaw_rate", m.body_yaw_rate), v("thrust", m.thrust);
+  v("target_system", m.target_system), v("target_component", m.target_component);
+  v("type_mask", m.type_mask), v("thrust_body", m.thrust_body);
+}
+template <typename V> void visit(LandingTarget& m, V&& v) {
+  v("time_usec", m.time_usec), v("angle_x", m.angle_x), v("angle_y", m.angle_y);
+  v("distance", m.distance), v("size_x", m.size_x), v("size_y", m.size_y);
+  v("target_num", m.target_num), v("frame", m.frame), v("x", m.x), v("y", m.y), v("z", m.z);
+  v("q", m.q), v("type", m.type), v("position_valid", m.position_valid);
+}
+template <typename V> void visit(GimbalDeviceSetAttitude& m, V&& v) {
+  v("q", m.q), v("angular_velocity_x", m.angular_velocity_x);
+  v("angular_velocity_y", m.angular_velocity_y), v("angular_velocity_z", m.angular_velocity_z);
+  v("flags", m.flags), v("target_system", m.target_system), v("target_component", m.target_component);
+}
+template <typename V> void visit(GimbalDeviceAttitudeStatus& m, V&& v) {
+  v("time_boot_ms", m.time_boot_ms), v("q", m.q), v("angular_velocity_x", m.angular_velocity_x);
+  v("angular_velocity_y", m.angular_velocity_y), v("angular_velocity_z", m.angular_velocity_z);
+  v("failure_flags", m.failure_flags), v("flags", m.flags), v("target_system", m.target_system);
+  v("target_component", m.target_component), v("delta_yaw", m.delta_yaw);
+  v("delta_yaw_velocity", m.delta_yaw_velocity), v("gimbal_device_id", m.gimbal_device_id);
+}
+
+/// A JSON value as the field's type: 64-bit integers come as decimal
+/// strings, NaN as "NaN".
+template <typename T>
+T value_of(const nlohmann::json& j) {
+  if constexpr (std::is_floating_point_v<T>) {
+    if (j.is_string()) return j == "NaN" ? std::numeric_limits<T>::quiet_NaN() : T(std::stod(j.get<std::string>()));
+    return static_cast<T>(j.get<double>());
+  } else if (j.is_string()) {
+    return std::is_signed_v<T> ? static_cast<T>(std::stoll(j.get<std::string>()))
+                               : static_cast<T>(std::stoull(j.get<std::string>()));
+  } else {
+    return j.get<T>();
+  }
+}
+
+template <typename T>
+void assign(T& field, const nlohmann::json& j) {
+  if constexpr (std::is_arithmetic_v<T>) {
+    field = value_of<T>(j);
+  } else {
+    ASSERT_EQ(j.size(), field.size());
+    for (size_t i = 0; i < field.size(); ++i) field[i] = value_of<typename T::value_type>(j[i]);
+  }
+}
+
+template <typename T>
+void expect_same(const T& field, const nlohmann::json& j, const std::string& where) {
+  if constexpr (std::is_floating_point_v<T>) {
+    const T want = value_of<T>(j);
+    if (std::isnan(want))
+      EXPECT_TRUE(std::isnan(field)) << where;
+    else
+      EXPECT_EQ(field, want) << where;  // the same float: both round the same double
+  } else if constexpr (std::is_arithmetic_v<T>) {
+    EXPECT_EQ(field, value_of<T>(j)) << where;
+  } else {
+    ASSERT_EQ(j.size(), field.size()) << where;
+    for (size_t i = 0; i < field.size(); ++i) expect_same(field[i], j[i], where + "[" + std::to_string(i) + "]");
+  }
+}
+
+std::vector<uint8_t> from_hex(const std::string& hex) {
+  std::vector<uint8_t> bytes;
+  for (size_t i = 0; i + 1 < hex.size(); i += 2) bytes.push_back(static_cast<uint8_t>(std::stoi(hex.substr(i, 2), nullptr, 16)));
+  return bytes;
+}
+
+/// One golden frame of message M: read by alight's parser (and checked with
+/// the key) to the same fields; made by alight's encoder and signer from
+/// them, byte for byte.
+template <typename M>
+void check(const nlohmann::json& record) {
+  const std::string where = record["message"].get<std::string>() + " seq " + std::to_string(record["seq"].get<int>());
+  SCOPED_TRACE(where);
+  const std::vector<uint8_t> bytes = from_hex(record["hex"]);
+  const nlohmann::json& fields = record["fields"];
+  const bool is_signed = record.contains("signature");
+  const Registry known = common_messages();
+  Parser parser(known, Framing::kDatagrams);
+  parser.feed(bytes);
+  const std::vector<Frame> frames = parse_all(parser);
+  ASSERT_EQ(frames.size(), 1u) << record["hex"];
+  const Frame& f = frames[0];
+  EXPECT_EQ(f.id, record["id"].get<uint32_t>());
+  EXPECT_EQ(f.seq, record["seq"].get<int>());
+  EXPECT_EQ(f.system, record["system"].get<int>());
+  EXPECT_EQ(f.component, record["component"].get<int>());
+  ASSERT_EQ(f.signed_frame, is_signed);
+  M decoded = M::unpack(f.payload);
+  visit(decoded, [&](const char* name, const auto& field) {
+    ASSERT_TRUE(fields.contains(name)) << name;
+    expect_same(field, fields[name], where + " " + name);
+  });
+
+  M m;
+  visit(m, [&](const char* name, auto& field) { assign(field, fields[name]); });
+  std::array<uint8_t, kMaxFrame> out;
+  size_t n = encode(m, static_cast<uint8_t>(record["seq"].get<int>()), static_cast<uint8_t>(record["system"].get<int>()),
+                    static_cast<uint8_t>(record["component"].get<int>()), out);
+  if (is_signed) {
+    const nlohmann::json& s = record["signature"];
+    // The key as ground stations make it of the passphrase, as node-mavlink made it.
+    const SigningKey key = key_from_passphrase(s["passphrase"].get<std::string>());
+    EXPECT_EQ(key, *parse_signing_key(s["key"].get<std::string>()));
+    const int64_t unix_ns = s["unix_ms"].get<int64_t>() * 1'000'000;
+    Verifier verifier(key);
+    EXPECT_EQ(verifier.check(f, unix_ns), Verifier::Verdict::kGood);
+    EXPECT_EQ(timestamp_of(f), s["timestamp"].get<uint64_t>());
+    EXPECT_EQ(f.signature[0], s["link"].get<int>());
+    Signer signer(key, static_cast<uint8_t>(s["link"].get<int>()));
+    n = signer.sign(out, n, M::kDefinition, unix_ns);
+  }
+  EXPECT_EQ(std::vector<uint8_t>(out.begin(), out.begin() + static_cast<ptrdiff_t>(n)), bytes);
+}
+
+}  // namespace golden
+
+TEST(MavlinkGolden, TheFileIsWhatNodeMavlinkWrites) {
+  // The committed frames written again by the pinned node-mavlink: the same bytes.
+  char out[] = "/tmp/alight-golden-XXXXXX";
+  const int fd = mkstemp(out);
+  ASSERT_GE(fd, 0);
+  close(fd);
+  const std::string js = MAVLINK_JS_DIR;
+  ASSERT_EQ(std::system((std::string(MAVLINK_NODE) + " " + js + "/golden_frames.js " + out + " >/dev/null").c_str()), 0);
+  const auto text = [](const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(text(out), text(std::string(ALIGHT_SOURCE_DIR) + "/tests/mavlink/golden_frames.txt"));
+  unlink(out);
+}
+
+TEST(MavlinkGolden, NodeMavlinksFramesReadAndMadeAlike) {
+  std::ifstream in(std::string(ALIGHT_SOURCE_DIR) + "/tests/mavlink/golden_frames.txt");
+  ASSERT_TRUE(in) << "tests/mavlink/golden_frames.txt";
+  const std::map<std::string, void (*)(const nlohmann::json&)> checks = {
+      {"HEARTBEAT", &golden::check<Heartbeat>},
+      {"ATTITUDE", &golden::check<Attitude>},
+      {"LOCAL_POSITION_NED", &golden::check<LocalPositionNed>},
+      {"HIGHRES_IMU", &golden::check<HighresImu>},
+      {"TIMESYNC", &golden::check<Timesync>},
+      {"SET_ATTITUDE_TARGET", &golden::check<SetAttitudeTarget>},
+      {"LANDING_TARGET", &golden::check<LandingTarget>},
+      {"GIMBAL_DEVICE_SET_ATTITUDE", &golden::check<GimbalDeviceSetAttitude>},
+      {"GIMBAL_DEVICE_ATTITUDE_STATUS", &golden::check<GimbalDeviceAttitudeStatus>}};
+  std::set<std::string> seen;
+  int frames = 0, signed_frames = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const nlohmann::json record = nlohmann::json::parse(line);
+    const auto check = checks.find(record["message"]);
+    ASSERT_NE(check, checks.end()) << record["message"];
+    check->second(record);
+    seen.insert(record["message"]);
+    ++frames;
+    signed_frames += record.contains("signature");
+  }
+  EXPECT_EQ(seen.size(), checks.size());  // every message alight speaks
+  EXPECT_GE(frames, 20);
+  EXPECT_EQ(signed_frames * 2, frames);
 }
 
 }  // namespace

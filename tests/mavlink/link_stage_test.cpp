@@ -794,6 +794,98 @@ TEST(MavlinkCommand, KeyFromPassphrase) {
   EXPECT_NE(std::system(("printf '' | " + std::string(ALIGHT_BIN) + " mavlink --key-from-passphrase 2>/dev/null").c_str()), 0);
 }
 
+/// The stage against node-mavlink's stand-in autopilot
+/// (tests/mavlink/js/standin_autopilot.js): a graph with the pose and command
+/// sources flown for 3 s while the stand-in sends for 1.2 s; its report
+/// (what it sent, heard, and every failure of its checks) and the stage's counts.
+struct InteropRun {
+  nlohmann::json standin, counts;
+};
+InteropRun fly_against_node_mavlink(const std::string& target_frame, const std::string& key_hex = "") {
+  InteropRun out;
+  TemporaryFolder keys;
+  std::string params = "<param name=\"target_frame\" value=\"" + target_frame +
+                       "\"/><param name=\"heartbeat_hz\" value=\"5\"/>";
+  if (!key_hex.empty())
+    params += "<param name=\"signing_key_file\" value=\"" + keys.write("link.key", key_hex) + "\"/>";
+  const uint16_t stage_port = free_port();
+  std::string problems;
+  auto graph = load(graph_xml(stage_port, "", params, kPose,
+                              "<stage name=\"control\" type=\"mavtest.command\" rate_hz=\"50\">"
+                              "<param name=\"roll_pitch_yawrate_vz\" value=\"0.1, -0.05, 0.5, 0.3\"/></stage>\n"
+                              "<connect from=\"control.command\" to=\"autopilot.command\" queue=\"8\"/>\n"),
+                    problems);
+  EXPECT_TRUE(graph) << problems;
+  if (!graph) return out;
+  alight::RunResult result;
+  std::thread flying([&] { result = run(*graph, 3.0); });
+  usleep(200'000);  // the stage bound (what the stand-in sends before is lost)
+  const std::string command = std::string("cd ") + MAVLINK_JS_DIR + " && " + MAVLINK_NODE +
+                              " standin_autopilot.js --stage 127.0.0.1:" + std::to_string(stage_port) +
+                              " --seconds 1.2 --frame " + target_frame +
+                              (key_hex.empty() ? "" : " --key " + key_hex) + " 2>" + keys.path + "/stderr";
+  std::string text;
+  if (FILE* standin = popen(command.c_str(), "r")) {
+    char chunk[4096];
+    for (size_t n; (n = fread(chunk, 1, sizeof chunk, standin)) > 0;) text.append(chunk, n);
+    EXPECT_EQ(pclose(standin), 0) << keys.read("stderr");
+  }
+  flying.join();
+  EXPECT_EQ(result.exit_code, alight::kExitOk) << result.stop_reason;
+  out.standin = nlohmann::json::parse(text, nullptr, false);
+  if (out.standin.is_discarded()) {
+    ADD_FAILURE() << "the stand-in said no JSON: " << text << keys.read("stderr");
+    out.standin = nlohmann::json::object();
+  }
+  if (result.exit_code == alight::kExitOk) out.counts = nlohmann::json::parse(result.report_json)["autopilot"];
+  return out;
+}
+
+/// What every run against the stand-in must show: its checks all passed on
+/// frames of every kind the stage sends, and the stage read all it was sent.
+void expect_interop(const InteropRun& r) {
+  SCOPED_TRACE(r.standin.dump());
+  SCOPED_TRACE(r.counts.dump());
+  ASSERT_TRUE(r.standin.contains("failures"));
+  EXPECT_TRUE(r.standin["failures"].empty());
+  EXPECT_EQ(r.standin["splitter"]["invalid"], 0);  // node-mavlink found no wrong checksum
+  EXPECT_EQ(r.standin["splitter"]["unknown"], 0);
+  const nlohmann::json& heard = r.standin["received"];
+  EXPECT_GE(heard.value("HEARTBEAT", 0), 4);
+  EXPECT_GE(heard.value("LANDING_TARGET", 0), 10);
+  EXPECT_GE(heard.value("SET_ATTITUDE_TARGET", 0), 40);
+  EXPECT_GE(r.standin["probes"].get<int>(), 5);
+  EXPECT_EQ(heard.value("TIMESYNC", 0), r.standin["probes"]);  // every request answered
+  EXPECT_EQ(r.counts["crc_errors"], 0);
+  EXPECT_EQ(r.counts["unknown"], 0);
+  EXPECT_EQ(r.counts["imu"], r.standin["imu_good"]);  // each of its IMU samples, once
+  EXPECT_EQ(r.counts["rejected"], 0);
+  EXPECT_GE(r.counts["autopilot_heartbeats"].get<int>(), 2);
+  EXPECT_EQ(r.counts["timesyncs_answered"], r.standin["probes"]);
+  // (The stage flies on after the stand-in has stopped listening.)
+  EXPECT_GE(r.counts["targets_sent"], heard.value("LANDING_TARGET", 0));
+  EXPECT_GE(r.counts["commands_sent"], heard.value("SET_ATTITUDE_TARGET", 0));
+}
+
+TEST(MavlinkInterop, NodeMavlinkAutopilotUnsignedBodyFrame) {
+  const InteropRun r = fly_against_node_mavlink("body_frd");
+  expect_interop(r);
+  EXPECT_EQ(r.counts["unsigned_dropped"], 0);
+  EXPECT_EQ(r.counts["lost"], 0);  // its sequence numbers followed without a gap
+}
+
+TEST(MavlinkInterop, NodeMavlinkAutopilotSignedLocalFrame) {
+  // Signed both ways, the stand-in's clock an hour ahead: the stage's
+  // timestamps take its up; its unsigned, forged and replayed frames refused.
+  const InteropRun r = fly_against_node_mavlink("local_ned", std::string(32, 'a') + std::string(32, '5'));
+  expect_interop(r);
+  EXPECT_EQ(r.counts["unsigned_dropped"], 10);
+  EXPECT_EQ(r.counts["bad_signatures"], 5);
+  EXPECT_EQ(r.counts["replayed"], 1);
+  EXPECT_GT(r.standin.value("/signed_timestamps/stage_last"_json_pointer, 0),
+            r.standin.value("/signed_timestamps/ours_last"_json_pointer, 0));
+}
+
 TEST(MavlinkCommand, TellsWhatArrives) {
   // `alight mavlink` listening while a stand-in autopilot sends HIGHRES_IMU at
   // about 200 Hz with a HEARTBEAT every 50th, and one frame corrupted.

@@ -59,6 +59,8 @@ static_assert(as_published(HighresImu::kDefinition));
 static_assert(as_published(Timesync::kDefinition));
 static_assert(as_published(SetAttitudeTarget::kDefinition));
 static_assert(as_published(LandingTarget::kDefinition));
+static_assert(as_published(GimbalDeviceSetAttitude::kDefinition));
+static_assert(as_published(GimbalDeviceAttitudeStatus::kDefinition));
 
 }  // namespace
 

@@ -20,6 +20,7 @@ inline constexpr uint8_t kAutopilotInvalid = 8;         ///< MAV_AUTOPILOT_INVAL
 inline constexpr uint8_t kStateActive = 4;              ///< MAV_STATE_ACTIVE
 inline constexpr uint8_t kComponentOnboardComputer = 191;  ///< MAV_COMP_ID_ONBOARD_COMPUTER
 inline constexpr uint8_t kTargetVisionFiducial = 2;     ///< LANDING_TARGET_TYPE_VISION_FIDUCIAL
+inline constexpr uint8_t kComponentGimbal = 154;        ///< MAV_COMP_ID_GIMBAL
 
 /// HEARTBEAT (#0): who a component is and that it is alive.
 struct Heartbeat {
@@ -278,6 +279,96 @@ struct Timesync {
 };
 static_assert(crc_extra(Timesync::kDefinition) == 34);
 
+/// GIMBAL_DEVICE_FLAGS (gimbal protocol v2).
+inline constexpr uint16_t kGimbalRetract = 1, kGimbalNeutral = 2, kGimbalRollLock = 4,
+                          kGimbalPitchLock = 8, kGimbalYawLock = 16, kGimbalYawInVehicleFrame = 32,
+                          kGimbalYawInEarthFrame = 64;
+
+/// GIMBAL_DEVICE_SET_ATTITUDE (#284): the attitude (and rates) a gimbal
+/// device is to take, from its gimbal manager. With
+/// GIMBAL_DEVICE_FLAGS_YAW_IN_VEHICLE_FRAME the yaw is from the vehicle's
+/// heading; roll and pitch are from the horizon when their LOCK flags are
+/// set (the stabilising default). NaN: a value to ignore.
+struct GimbalDeviceSetAttitude {
+  static constexpr Field kFields[] = {
+      {"float", "q", 4},          {"float", "angular_velocity_x"}, {"float", "angular_velocity_y"},
+      {"float", "angular_velocity_z"}, {"uint16_t", "flags"},      {"uint8_t", "target_system"},
+      {"uint8_t", "target_component"}};
+  static constexpr Definition kDefinition{284, "GIMBAL_DEVICE_SET_ATTITUDE", kFields, 32, 32};
+
+  std::array<float, 4> q{1, 0, 0, 0};  ///< w x y z
+  float angular_velocity_x = 0, angular_velocity_y = 0, angular_velocity_z = 0;  ///< [rad/s]
+  uint16_t flags = 0;  ///< GIMBAL_DEVICE_FLAGS
+  uint8_t target_system = 0, target_component = 0;
+
+  size_t pack(std::span<uint8_t> p) const {
+    Writer w(p);
+    for (const float c : q) w.put(c);
+    w.put(angular_velocity_x).put(angular_velocity_y).put(angular_velocity_z);
+    return w.put(flags).put(target_system).put(target_component).size();
+  }
+  static GimbalDeviceSetAttitude unpack(std::span<const uint8_t> p) {
+    Reader r(p);
+    GimbalDeviceSetAttitude m;
+    for (float& c : m.q) c = r.get<float>();
+    m.angular_velocity_x = r.get<float>();
+    m.angular_velocity_y = r.get<float>();
+    m.angular_velocity_z = r.get<float>();
+    m.flags = r.get<uint16_t>();
+    m.target_system = r.get<uint8_t>();
+    m.target_component = r.get<uint8_t>();
+    return m;
+  }
+};
+static_assert(crc_extra(GimbalDeviceSetAttitude::kDefinition) == 99);
+
+/// GIMBAL_DEVICE_ATTITUDE_STATUS (#285): a gimbal device's attitude as it
+/// measures it, in the frames its flags say (as GIMBAL_DEVICE_SET_ATTITUDE).
+struct GimbalDeviceAttitudeStatus {
+  static constexpr Field kFields[] = {
+      {"uint32_t", "time_boot_ms"},    {"float", "q", 4},             {"float", "angular_velocity_x"},
+      {"float", "angular_velocity_y"}, {"float", "angular_velocity_z"}, {"uint32_t", "failure_flags"},
+      {"uint16_t", "flags"},           {"uint8_t", "target_system"},  {"uint8_t", "target_component"}};
+  static constexpr Definition kDefinition{285, "GIMBAL_DEVICE_ATTITUDE_STATUS", kFields, 40, 49};
+
+  uint32_t time_boot_ms = 0;
+  std::array<float, 4> q{1, 0, 0, 0};  ///< w x y z
+  float angular_velocity_x = 0, angular_velocity_y = 0, angular_velocity_z = 0;  ///< [rad/s]
+  uint32_t failure_flags = 0;  ///< GIMBAL_DEVICE_ERROR_FLAGS
+  uint16_t flags = 0;          ///< GIMBAL_DEVICE_FLAGS
+  uint8_t target_system = 0, target_component = 0;
+  // Extensions.
+  float delta_yaw = 0, delta_yaw_velocity = 0;  ///< [rad], [rad/s]: vehicle to earth frame
+  uint8_t gimbal_device_id = 0;
+
+  size_t pack(std::span<uint8_t> p) const {
+    Writer w(p);
+    w.put(time_boot_ms);
+    for (const float c : q) w.put(c);
+    w.put(angular_velocity_x).put(angular_velocity_y).put(angular_velocity_z);
+    w.put(failure_flags).put(flags).put(target_system).put(target_component);
+    return w.put(delta_yaw).put(delta_yaw_velocity).put(gimbal_device_id).size();
+  }
+  static GimbalDeviceAttitudeStatus unpack(std::span<const uint8_t> p) {
+    Reader r(p);
+    GimbalDeviceAttitudeStatus m;
+    m.time_boot_ms = r.get<uint32_t>();
+    for (float& c : m.q) c = r.get<float>();
+    m.angular_velocity_x = r.get<float>();
+    m.angular_velocity_y = r.get<float>();
+    m.angular_velocity_z = r.get<float>();
+    m.failure_flags = r.get<uint32_t>();
+    m.flags = r.get<uint16_t>();
+    m.target_system = r.get<uint8_t>();
+    m.target_component = r.get<uint8_t>();
+    m.delta_yaw = r.get<float>();
+    m.delta_yaw_velocity = r.get<float>();
+    m.gimbal_device_id = r.get<uint8_t>();
+    return m;
+  }
+};
+static_assert(crc_extra(GimbalDeviceAttitudeStatus::kDefinition) == 137);
+
 /// A registry of the messages above.
 inline Registry common_messages() {
   Registry r;
@@ -288,6 +379,8 @@ inline Registry common_messages() {
   r.add(Timesync::kDefinition);
   r.add(SetAttitudeTarget::kDefinition);
   r.add(LandingTarget::kDefinition);
+  r.add(GimbalDeviceSetAttitude::kDefinition);
+  r.add(GimbalDeviceAttitudeStatus::kDefinition);
   return r;
 }
 
