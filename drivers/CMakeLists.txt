@@ -1,4 +1,4 @@
-foreach(driver sim sim_camera mavlink replay)
+foreach(driver sim sim_camera mavlink gimbal replay)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${driver}/CMakeLists.txt)
     add_subdirectory(${driver})
   endif()

@@ -53,7 +53,7 @@ endif()
 
 # The landing system's suites, one folder an area (added as they exist).
 if(ALIGHT_BUILD_TESTS)
-  foreach(area common sim sim_camera vision vision_render nav control dds landing mavlink replay)
+  foreach(area common sim sim_camera vision vision_render nav control dds landing mavlink gimbal replay)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
       add_subdirectory(${area})
     endif()

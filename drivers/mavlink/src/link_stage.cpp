@@ -3,6 +3,7 @@
 
 #include <mavlink/clock_map.hpp>
 #include <mavlink/codec.hpp>
+#include <mavlink/stage_support.hpp>
 #include <mavlink/messages.hpp>
 #include <mavlink/signing.hpp>
 #include <mavlink/transport.hpp>
@@ -70,11 +71,7 @@ class LinkStage final : public alight::Stage {
         "the controller's attitude, yaw rate and vertical speed: sent as SET_ATTITUDE_TARGET");
     imu_ = spec.output<landing::ImuSample>("imu").doc(
         "the autopilot's HIGHRES_IMU, body FRD, stamped with its measurement time");
-    bind_ = spec.param<std::string>("bind", "127.0.0.1:14540")
-                .doc("local address to receive on, host:port (IPv4)");
-    remote_ = spec.param<std::string>("remote", "").doc(
-        "the autopilot's address, host:port; empty: whoever sends to us first (nothing is "
-        "sent before)");
+    link_params_.declare(spec, "127.0.0.1:14540", "the autopilot");
     system_ = spec.param<int>("system_id", 1).range(1, 255).doc(
         "our MAVLink system id (the vehicle's, as the autopilot's)");
     component_ = spec.param<int>("component_id", kComponentOnboardComputer)
@@ -85,11 +82,6 @@ class LinkStage final : public alight::Stage {
                      .doc("read messages of this system only; 0: any");
     imu_index_ = spec.param<int>("imu", 0).range(-1, 255).doc(
         "which of the autopilot's IMUs (HIGHRES_IMU id); -1: any");
-    serial_ = spec.param<std::string>("serial", "").doc(
-        "serial device to the autopilot (e.g. /dev/ttyAMA0); empty: UDP (bind, remote)");
-    baud_ = spec.param<int>("baud", 57600).range(9600, 4000000).unit("bit/s").doc(
-        "the serial line's rate (a standard one)");
-    flow_control_ = spec.param<bool>("flow_control", false).doc("RTS/CTS on the serial line");
     target_frame_ = spec.param<std::string>("target_frame", "body_frd")
                         .one_of({"body_frd", "local_ned"})
                         .doc("LANDING_TARGET's frame: body_frd (ArduPilot) or local_ned (PX4: "
@@ -129,14 +121,8 @@ class LinkStage final : public alight::Stage {
     if (alight::Status s = start_signing(ctx); !s.is_ok()) return s;
     local_ned_ = *target_frame_ == "local_ned";
     autopilot_stamps_ = *stamps_ == "autopilot";
-    LinkOptions link;
-    if (!serial_->empty()) link.serial = ctx.resolve_path(*serial_);
-    link.baud = *baud_;
-    link.flow_control = *flow_control_;
-    link.bind = *bind_;
-    link.remote = *remote_;
     std::string error;
-    link_ = open_link(link, error);
+    link_ = open_link(link_params_.options(ctx), error);
     if (!link_) return alight::Status::error(error);
     // A datagram is whole: a frame it cuts short never continues into the next.
     parser_ = Parser(registry_, link_->framing());
@@ -144,20 +130,11 @@ class LinkStage final : public alight::Stage {
   }
 
   alight::Status process(alight::Context& ctx) override {
+    // Everything waiting, a bounded number of reads a run, each read's frames with its arrival.
     std::string error;
-    // Everything waiting, a bounded number of reads a run (so that a flood
-    // cannot hold the stage), each read's frames with its arrival time: the
-    // kernel's stamp with the real-time clock, the run's time with sim.
-    const bool realtime = ctx.clock() == alight::ClockKind::kRealtime;
-    for (int i = 0; i < kMaxReads; ++i) {
-      int64_t arrival = 0;
-      const long n = link_->receive(datagram_, error, arrival);
-      if (n < 0) return alight::Status::error(error);
-      if (n == 0) break;
-      parser_.feed(std::span<const uint8_t>(datagram_.data(), static_cast<size_t>(n)));
-      arrival = realtime ? std::min(arrival, ctx.now().ns) : ctx.now().ns;
-      while (parser_.next(frame_)) handle(ctx, arrival);
-    }
+    if (!read_frames(ctx, *link_, parser_, frame_, datagram_, kMaxReads, error,
+                     [&](int64_t arrival) { handle(ctx, arrival); }))
+      return alight::Status::error(error);
 
     const alight::Time now = ctx.now();
     if (signer_ && alight::seconds(now - last_timestamp_save_) >= kTimestampSaveIntervalS) {
@@ -209,7 +186,7 @@ class LinkStage final : public alight::Stage {
 
   void report(alight::Report& r) const override {
     const Parser::Counts& c = parser_.counts();
-    const std::pair<const char*, uint64_t> counts[] = {
+    r.add_json(name_, counts_json({
         {"frames", c.frames},
         {"crc_errors", c.crc_errors},
         {"unknown", c.unknown},
@@ -232,11 +209,7 @@ class LinkStage final : public alight::Stage {
         {"bad_signatures", bad_signatures_},
         {"replayed", replayed_},
         {"timestamp_save_errors", timestamp_save_errors_},
-        {"timesyncs_answered", timesyncs_answered_}};
-    std::string json = "{";
-    for (const auto& [key, value] : counts)
-      json += (json.size() > 1 ? ",\"" : "\"") + std::string(key) + "\":" + std::to_string(value);
-    r.add_json(name_, json + "}");
+        {"timesyncs_answered", timesyncs_answered_}}));
   }
 
  private:
@@ -450,10 +423,10 @@ class LinkStage final : public alight::Stage {
   alight::Input<landing::VisionPose> target_;
   alight::Input<landing::ControlCommand> command_;
   alight::Output<landing::ImuSample> imu_;
-  alight::Param<std::string> bind_, remote_, serial_, target_frame_, stamps_, signing_key_file_,
-      signing_passphrase_file_;
-  alight::Param<int> system_, component_, autopilot_, imu_index_, baud_;
-  alight::Param<bool> flow_control_, accept_unsigned_;
+  LinkParams link_params_;
+  alight::Param<std::string> target_frame_, stamps_, signing_key_file_, signing_passphrase_file_;
+  alight::Param<int> system_, component_, autopilot_, imu_index_;
+  alight::Param<bool> accept_unsigned_;
   alight::Param<double> heartbeat_hz_, climb_max_, descent_max_, yaw_lead_;
 
   std::string name_;
