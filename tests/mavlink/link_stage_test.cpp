@@ -3,6 +3,7 @@
 // LANDING_TARGET, HEARTBEATs both ways; bad parameters and bad input.
 
 #include <mavlink/codec.hpp>
+#include <mavlink/dialect.hpp>
 #include <mavlink/messages.hpp>
 #include <mavlink/signing.hpp>
 #include <mavlink/transport.hpp>
@@ -24,6 +25,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <map>
 #include <cerrno>
 #include <cstring>
 #include <cmath>
@@ -942,6 +944,46 @@ TEST(MavlinkCommand, TellsWhatArrives) {
   }
   EXPECT_TRUE(imu) << text;
   EXPECT_TRUE(heartbeat) << text;
+}
+
+TEST(MavlinkCommand, NamesEveryCommonMessageAndUnknownIdsByNumber) {
+  // SYS_STATUS and GIMBAL_DEVICE_ATTITUDE_STATUS (no structs of alight's: the
+  // generated dialect's), and a message of id 12345 that no dialect here has.
+  const uint16_t port = free_port();
+  const std::string command = std::string(ALIGHT_BIN) + " mavlink --bind 127.0.0.1:" + std::to_string(port) +
+                              " --seconds 1.5 --json 2>/dev/null";
+  FILE* out = popen(command.c_str(), "r");
+  ASSERT_TRUE(out);
+  usleep(500'000);  // listening (what is sent before is lost, and counted below as such)
+  std::string error;
+  UdpLink sender;
+  ASSERT_TRUE(sender.open(*parse_endpoint("127.0.0.1:0"), parse_endpoint("127.0.0.1:" + std::to_string(port)), error));
+  const Field foreign_fields[] = {{"uint32_t", "x"}};
+  const Definition foreign{12345, "FOREIGN", foreign_fields, 4, 4};
+  std::array<uint8_t, 255> payload{};
+  payload.fill(7);
+  for (int i = 0; i < 10; ++i)
+    for (const Definition* d : {&find_published(1)->definition, &find_published(285)->definition, &foreign}) {
+      std::array<uint8_t, kMaxFrame> frame;
+      const size_t n = encode(*d, static_cast<uint8_t>(i), 1, 1, std::span<const uint8_t>(payload.data(), d->length), frame);
+      sender.send(std::span<const uint8_t>(frame.data(), n), error);
+      usleep(10'000);
+    }
+  std::string text;
+  char chunk[4096];
+  for (size_t n; (n = fread(chunk, 1, sizeof chunk, out)) > 0;) text.append(chunk, n);
+  ASSERT_EQ(pclose(out), 0) << text;
+  const nlohmann::json report = nlohmann::json::parse(text);
+  std::map<uint32_t, nlohmann::json> by_id;
+  for (const auto& m : report["messages"]) by_id[m["id"].get<uint32_t>()] = m;
+  ASSERT_TRUE(by_id.count(1) && by_id.count(285) && by_id.count(12345)) << text;
+  EXPECT_EQ(by_id[1]["name"], "SYS_STATUS");
+  EXPECT_EQ(by_id[1]["checked"], true);
+  EXPECT_EQ(by_id[285]["name"], "GIMBAL_DEVICE_ATTITUDE_STATUS");
+  EXPECT_EQ(by_id[12345]["name"], "12345");  // by number, unchecked
+  EXPECT_EQ(by_id[12345]["checked"], false);
+  EXPECT_EQ(by_id[1]["count"], by_id[12345]["count"]);
+  EXPECT_EQ(report["crc_errors"], 0);
 }
 
 }  // namespace
