@@ -30,21 +30,24 @@ constexpr bool every_crc_extra_as_published() {
 static_assert(every_crc_extra_as_published(),
               "crc_extra() disagrees with a published CRC_EXTRA of the common dialect");
 
-constexpr const PublishedMessage* published(uint32_t id) {
-  for (const PublishedMessage& m : kCommonDialect)
-    if (m.definition.id == id) return &m;
-  return nullptr;
+// By index, not by pointer: a pointer compared in a constant expression is
+// not one under UBSan's null checks (the debug build's).
+constexpr size_t kNone = std::size(kCommonDialect);
+constexpr size_t published(uint32_t id) {
+  for (size_t i = 0; i < std::size(kCommonDialect); ++i)
+    if (kCommonDialect[i].definition.id == id) return i;
+  return kNone;
 }
 
 /// One of alight's messages as its definition says it, against the published one: the
 /// same id, name, fields (type, name, array length, in wire order), lengths and CRC_EXTRA.
 constexpr bool as_published(const Definition& ours) {
-  const PublishedMessage* p = published(ours.id);
-  if (!p) return false;
-  const Definition& theirs = p->definition;
+  const size_t i = published(ours.id);
+  if (i == kNone) return false;
+  const Definition& theirs = kCommonDialect[i].definition;
   if (ours.name != theirs.name || ours.base_length != theirs.base_length ||
       ours.length != theirs.length || ours.fields.size() != theirs.fields.size() ||
-      crc_extra(ours) != p->crc_extra)
+      crc_extra(ours) != kCommonDialect[i].crc_extra)
     return false;
   for (size_t i = 0; i < ours.fields.size(); ++i)
     if (ours.fields[i].type != theirs.fields[i].type || ours.fields[i].name != theirs.fields[i].name ||
