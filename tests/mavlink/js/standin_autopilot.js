@@ -38,7 +38,7 @@ const startNs = process.hrtime.bigint();
 const bootUs = () => (process.hrtime.bigint() - startNs) / 1000n + 86_400_000_000n;
 const bootMs = () => Number(bootUs() / 1000n) >>> 0;
 
-const probes = new Map();    // ts1 -> when sent (hrtime ns: CLOCK_MONOTONIC, the stage's clock)
+const probes = new Map();    // ts1 -> {sentNs (hrtime: CLOCK_MONOTONIC, the stage's clock), signature timestamp}
 const ourSigned = [];        // {sentNs, timestamp} of our signed frames
 let imuGood = 0, replay = null;
 
@@ -66,8 +66,8 @@ async function fly() {
     }
     if (tick % 20 === 0) {
       const ts1 = process.hrtime.bigint();
-      probes.set(ts1, ts1);
-      sendCounted('TIMESYNC', { tc1: 0n, ts1, target_system: 0, target_component: 0 });
+      const request = sendCounted('TIMESYNC', { tc1: 0n, ts1, target_system: 0, target_component: 0 });
+      probes.set(ts1, { sentNs: ts1, timestamp: key ? request.readUIntLE(request.length - 12, 6) : 0 });
     }
     if (tick % 100 === 0)
       sendCounted('HEARTBEAT', { custom_mode: 0, type: 2, autopilot: 3, base_mode: 81, system_status: 4, mavlink_version: 3 });
@@ -101,9 +101,13 @@ function check() {
     if (key) {
       if (r.signature.timestamp <= lastTimestamp) end.fail(`${what}: timestamp ${r.signature.timestamp} not above ${lastTimestamp}`);
       lastTimestamp = r.signature.timestamp;
-      // Once a signed frame of ours had time to arrive, ours is the newest the stage accepted:
-      // its own timestamps must be above it.
-      const seen = ourSigned.filter((s) => s.sentNs + 50_000_000n < r.at_ns);
+      // Our timestamps taken up: a TIMESYNC answer's is above its request's (which the stage
+      // read before answering); any frame's above those of ours sent half a second before it
+      // arrived (read by then, however loaded the machine).
+      const request = r.name === 'TIMESYNC' ? probes.get(r.fields.ts1) : undefined;
+      if (request && r.signature.timestamp <= request.timestamp)
+        end.fail(`${what}: timestamp ${r.signature.timestamp} not above its request's ${request.timestamp}`);
+      const seen = ourSigned.filter((s) => s.sentNs + 500_000_000n < r.at_ns);
       if (seen.length && r.signature.timestamp <= seen[seen.length - 1].timestamp)
         end.fail(`${what}: timestamp ${r.signature.timestamp} not above ours ${seen[seen.length - 1].timestamp}`);
     }
@@ -130,8 +134,8 @@ function check() {
         end.fail(`${what}: ${text(f)} (roll ${e.roll}, pitch ${e.pitch}, yaw ${e.yaw})`);
     } else if (r.name === 'TIMESYNC') {
       // An answer: our ts1 back, the stage's time between our sending and its arrival.
-      const sent = probes.get(f.ts1);
-      if (sent === undefined || f.tc1 < sent || f.tc1 > r.at_ns || f.target_system !== 1 || f.target_component !== 1)
+      const probe = probes.get(f.ts1);
+      if (probe === undefined || f.tc1 < probe.sentNs || f.tc1 > r.at_ns || f.target_system !== 1 || f.target_component !== 1)
         end.fail(`${what}: ${text(f)}`);
     } else {
       end.fail(`${what}: not expected`);
