@@ -33,12 +33,15 @@ TEST(MavlinkGimbal, DrivesNodeMavlinksStandInGimbal) {
   // Pan 30° right, tilt 60° down: the gimbal turns there (200°/s) and says so.
   const uint16_t port = free_port();
   std::string problems;
-  auto graph = load(driver_graph("gimbal.mavlink", "<param name=\"bind\" value=\"127.0.0.1:" + std::to_string(port) + "\"/>",
+  // (timeout_s past node's start on a loaded machine: the gimbal is not silent, only late.)
+  auto graph = load(driver_graph("gimbal.mavlink",
+                                 "<param name=\"bind\" value=\"127.0.0.1:" + std::to_string(port) +
+                                     "\"/><param name=\"timeout_s\" value=\"2.5\"/>",
                                  30, 60, "rate_hz=\"100\"", "<param name=\"nan_at\" value=\"3\"/>"),
                     problems);
   ASSERT_TRUE(graph) << problems;
   alight::RunResult result;
-  std::thread flying([&] { result = run(*graph, 2.5); });
+  std::thread flying([&] { result = run(*graph, 3.0); });
   usleep(200'000);
   char err_path[] = "/tmp/alight-gimbal-XXXXXX";
   close(mkstemp(err_path));

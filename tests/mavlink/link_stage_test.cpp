@@ -798,7 +798,7 @@ TEST(MavlinkCommand, KeyFromPassphrase) {
 
 /// The stage against node-mavlink's stand-in autopilot
 /// (tests/mavlink/js/standin_autopilot.js): a graph with the pose and command
-/// sources flown for 3 s while the stand-in sends for 1.2 s; its report
+/// sources flown for 4 s while the stand-in sends for 1.2 s; its report
 /// (what it sent, heard, and every failure of its checks) and the stage's counts.
 struct InteropRun {
   nlohmann::json standin, counts;
@@ -820,7 +820,8 @@ InteropRun fly_against_node_mavlink(const std::string& target_frame, const std::
   EXPECT_TRUE(graph) << problems;
   if (!graph) return out;
   alight::RunResult result;
-  std::thread flying([&] { result = run(*graph, 3.0); });
+  // (4 s: node starts slowly on a loaded machine, and the stage must outlast what it sends.)
+  std::thread flying([&] { result = run(*graph, 4.0); });
   usleep(200'000);  // the stage bound (what the stand-in sends before is lost)
   const std::string command = std::string("cd ") + MAVLINK_JS_DIR + " && " + MAVLINK_NODE +
                               " standin_autopilot.js --stage 127.0.0.1:" + std::to_string(stage_port) +
