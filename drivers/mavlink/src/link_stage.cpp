@@ -3,6 +3,7 @@
 
 #include <mavlink/clock_map.hpp>
 #include <mavlink/codec.hpp>
+#include <mavlink/stage_support.hpp>
 #include <mavlink/messages.hpp>
 #include <mavlink/signing.hpp>
 #include <mavlink/transport.hpp>
@@ -70,11 +71,7 @@ class LinkStage final : public alight::Stage {
         "the controller's attitude, yaw rate and vertical speed: sent as SET_ATTITUDE_TARGET");
     imu_ = spec.output<landing::ImuSample>("imu").doc(
         "the autopilot's HIGHRES_IMU, body FRD, stamped with its measurement time");
-    bind_ = spec.param<std::string>("bind", "127.0.0.1:14540")
-                .doc("local address to receive on, host:port (IPv4)");
-    remote_ = spec.param<std::string>("remote", "").doc(
-        "the autopilot's address, host:port; empty: whoever sends to us first (nothing is "
-        "sent before)");
+    link_params_.declare(spec, "127.0.0.1:14540", "the autopilot");
     system_ = spec.param<int>("system_id", 1).range(1, 255).doc(
         "our MAVLink system id (the vehicle's, as the autopilot's)");
     component_ = spec.param<int>("component_id", kComponentOnboardComputer)
@@ -85,11 +82,6 @@ class LinkStage final : public alight::Stage {
                      .doc("read messages of this system only; 0: any");
     imu_index_ = spec.param<int>("imu", 0).range(-1, 255).doc(
         "which of the autopilot's IMUs (HIGHRES_IMU id); -1: any");
-    serial_ = spec.param<std::string>("serial", "").doc(
-        "serial device to the autopilot (e.g. /dev/ttyAMA0); empty: UDP (bind, remote)");
-    baud_ = spec.param<int>("baud", 57600).range(9600, 4000000).unit("bit/s").doc(
-        "the serial line's rate (a standard one)");
-    flow_control_ = spec.param<bool>("flow_control", false).doc("RTS/CTS on the serial line");
     target_frame_ = spec.param<std::string>("target_frame", "body_frd")
                         .one_of({"body_frd", "local_ned"})
                         .doc("LANDING_TARGET's frame: body_frd (ArduPilot) or local_ned (PX4: "
@@ -113,6 +105,9 @@ class LinkStage final : public alight::Stage {
     signing_key_file_ = spec.param<std::string>("signing_key_file", "").doc(
         "a file with the link's 32-byte secret key in hex: every frame sent is signed, every "
         "frame received must be; empty: no signing");
+    signing_passphrase_file_ = spec.param<std::string>("signing_passphrase_file", "").doc(
+        "instead of signing_key_file: a file with the passphrase a ground station set the key "
+        "with (the key is its SHA-256, as MAVProxy and QGroundControl make it)");
     accept_unsigned_ = spec.param<bool>("accept_unsigned", false)
                            .doc("with a signing key, read unsigned frames too");
     heartbeat_hz_ = spec.param<double>("heartbeat_hz", 1.0)
@@ -123,28 +118,11 @@ class LinkStage final : public alight::Stage {
 
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
-    if (!signing_key_file_->empty()) {
-      const std::string path = ctx.resolve_path(*signing_key_file_);
-      std::string reason;
-      const std::optional<std::string> text = alight::read_file(path, kMaxKeyFileBytes, reason);
-      if (!text) return alight::Status::error("signing_key_file '" + path + "': " + reason);
-      const std::optional<SigningKey> key = parse_signing_key(*text);
-      if (!key)
-        return alight::Status::error("signing_key_file '" + path +
-                                     "': not a key (64 hexadecimal digits)");
-      signer_.emplace(*key, 0);
-      verifier_.emplace(*key);
-    }
+    if (alight::Status s = start_signing(ctx); !s.is_ok()) return s;
     local_ned_ = *target_frame_ == "local_ned";
     autopilot_stamps_ = *stamps_ == "autopilot";
-    LinkOptions link;
-    if (!serial_->empty()) link.serial = ctx.resolve_path(*serial_);
-    link.baud = *baud_;
-    link.flow_control = *flow_control_;
-    link.bind = *bind_;
-    link.remote = *remote_;
     std::string error;
-    link_ = open_link(link, error);
+    link_ = open_link(link_params_.options(ctx), error);
     if (!link_) return alight::Status::error(error);
     // A datagram is whole: a frame it cuts short never continues into the next.
     parser_ = Parser(registry_, link_->framing());
@@ -152,22 +130,17 @@ class LinkStage final : public alight::Stage {
   }
 
   alight::Status process(alight::Context& ctx) override {
+    // Everything waiting, a bounded number of reads a run, each read's frames with its arrival.
     std::string error;
-    // Everything waiting, a bounded number of reads a run (so that a flood
-    // cannot hold the stage), each read's frames with its arrival time: the
-    // kernel's stamp with the real-time clock, the run's time with sim.
-    const bool realtime = ctx.clock() == alight::ClockKind::kRealtime;
-    for (int i = 0; i < kMaxReads; ++i) {
-      int64_t arrival = 0;
-      const long n = link_->receive(datagram_, error, arrival);
-      if (n < 0) return alight::Status::error(error);
-      if (n == 0) break;
-      parser_.feed(std::span<const uint8_t>(datagram_.data(), static_cast<size_t>(n)));
-      arrival = realtime ? std::min(arrival, ctx.now().ns) : ctx.now().ns;
-      while (parser_.next(frame_)) handle(ctx, arrival);
-    }
+    if (!read_frames(ctx, *link_, parser_, frame_, datagram_, kMaxReads, error,
+                     [&](int64_t arrival) { handle(ctx, arrival); }))
+      return alight::Status::error(error);
 
     const alight::Time now = ctx.now();
+    if (signer_ && alight::seconds(now - last_timestamp_save_) >= kTimestampSaveIntervalS) {
+      save_timestamp(ctx);
+      last_timestamp_save_ = now;
+    }
     if (*heartbeat_hz_ > 0 &&
         (heartbeats_ == 0 || alight::seconds(now - last_heartbeat_) >= 1.0 / *heartbeat_hz_)) {
       Heartbeat h;
@@ -207,9 +180,13 @@ class LinkStage final : public alight::Stage {
     return alight::Status::ok();
   }
 
+  void stop(alight::Context& ctx) override {
+    if (signer_) save_timestamp(ctx);
+  }
+
   void report(alight::Report& r) const override {
     const Parser::Counts& c = parser_.counts();
-    const std::pair<const char*, uint64_t> counts[] = {
+    r.add_json(name_, counts_json({
         {"frames", c.frames},
         {"crc_errors", c.crc_errors},
         {"unknown", c.unknown},
@@ -231,16 +208,63 @@ class LinkStage final : public alight::Stage {
         {"unsigned_dropped", unsigned_dropped_},
         {"bad_signatures", bad_signatures_},
         {"replayed", replayed_},
-        {"timesyncs_answered", timesyncs_answered_}};
-    std::string json = "{";
-    for (const auto& [key, value] : counts)
-      json += (json.size() > 1 ? ",\"" : "\"") + std::string(key) + "\":" + std::to_string(value);
-    r.add_json(name_, json + "}");
+        {"timestamp_save_errors", timestamp_save_errors_},
+        {"timesyncs_answered", timesyncs_answered_}}));
   }
 
  private:
   static constexpr int kMaxReads = 64;
   static constexpr size_t kMaxKeyFileBytes = 4096;  // a key is 64 hex digits and a newline
+  // Our signing timestamp is saved this often, and at stop; a restart starts
+  // this much past the saved one (the most signed since the last save).
+  static constexpr double kTimestampSaveIntervalS = 5;
+  static constexpr uint64_t kTimestampSaveInterval = 500'000;  // [10 µs]
+
+  /// The key (signing_key_file, or signing_passphrase_file's SHA-256) and our
+  /// timestamp kept next to it: the later of the clock's and the saved one
+  /// (a missing or unreadable file is told and the clock used); the file is
+  /// written at once, so that a place it cannot be kept is a start error.
+  alight::Status start_signing(alight::Context& ctx) {
+    const bool by_key = !signing_key_file_->empty(), by_passphrase = !signing_passphrase_file_->empty();
+    if (!by_key && !by_passphrase) return alight::Status::ok();
+    if (by_key && by_passphrase)
+      return alight::Status::error("signing_key_file and signing_passphrase_file: give one of them");
+    const std::string option = by_key ? "signing_key_file" : "signing_passphrase_file";
+    const std::string path = ctx.resolve_path(by_key ? *signing_key_file_ : *signing_passphrase_file_);
+    std::string reason;
+    const std::optional<std::string> text = alight::read_file(path, kMaxKeyFileBytes, reason);
+    if (!text) return alight::Status::error(option + " '" + path + "': " + reason);
+    std::optional<SigningKey> key;
+    if (by_key) {
+      key = parse_signing_key(*text);
+      if (!key) return alight::Status::error(option + " '" + path + "': not a key (64 hexadecimal digits)");
+    } else {
+      const std::optional<std::string> passphrase = passphrase_of_file_text(*text);
+      if (!passphrase) return alight::Status::error(option + " '" + path + "': empty");
+      key = key_from_passphrase(*passphrase);
+    }
+    timestamp_path_ = path + ".timestamp";
+    uint64_t floor = 0;
+    if (const std::optional<uint64_t> saved = load_signing_timestamp(timestamp_path_, reason))
+      floor = *saved + kTimestampSaveInterval;
+    else
+      ctx.warn("signing timestamp '" + timestamp_path_ + "': " + reason +
+               "; starting from the clock's (an autopilot that saw later timestamps from us "
+               "refuses our frames until the clock passes them)");
+    signer_.emplace(*key, 0, floor);
+    verifier_.emplace(*key);
+    if (!save_signing_timestamp(timestamp_path_, std::max(floor, signing_timestamp(realtime_ns())), reason))
+      return alight::Status::error("signing timestamp '" + timestamp_path_ + "': cannot be kept: " + reason);
+    return alight::Status::ok();
+  }
+
+  /// Our last signing timestamp into its file (a failure told once, counted).
+  void save_timestamp(alight::Context& ctx) {
+    std::string reason;
+    const uint64_t timestamp = std::max(signer_->last(), signing_timestamp(realtime_ns()));
+    if (!save_signing_timestamp(timestamp_path_, timestamp, reason) && timestamp_save_errors_++ == 0)
+      ctx.warn("signing timestamp '" + timestamp_path_ + "': not saved: " + reason + " (told once)");
+  }
 
   /// The frame just parsed (frame_), arrived at `arrival` on the graph's clock [ns].
   void handle(alight::Context& ctx, int64_t arrival) {
@@ -250,8 +274,10 @@ class LinkStage final : public alight::Stage {
       if (!frame_.signed_frame) {
         if (!*accept_unsigned_) return void(++unsigned_dropped_);
       } else {
-        switch (verifier_->check(frame_, realtime_ns())) {
-          case Verifier::Verdict::kGood: break;
+        switch (verifier_->check(frame_, realtime_ns(), signer_->last())) {
+          case Verifier::Verdict::kGood:
+            signer_->take_up(timestamp_of(frame_));  // ours never behind the other end's
+            break;
           case Verifier::Verdict::kBadSignature: return void(++bad_signatures_);
           case Verifier::Verdict::kReplayed: return void(++replayed_);
         }
@@ -397,9 +423,10 @@ class LinkStage final : public alight::Stage {
   alight::Input<landing::VisionPose> target_;
   alight::Input<landing::ControlCommand> command_;
   alight::Output<landing::ImuSample> imu_;
-  alight::Param<std::string> bind_, remote_, serial_, target_frame_, stamps_, signing_key_file_;
-  alight::Param<int> system_, component_, autopilot_, imu_index_, baud_;
-  alight::Param<bool> flow_control_, accept_unsigned_;
+  LinkParams link_params_;
+  alight::Param<std::string> target_frame_, stamps_, signing_key_file_, signing_passphrase_file_;
+  alight::Param<int> system_, component_, autopilot_, imu_index_;
+  alight::Param<bool> accept_unsigned_;
   alight::Param<double> heartbeat_hz_, climb_max_, descent_max_, yaw_lead_;
 
   std::string name_;
@@ -410,6 +437,8 @@ class LinkStage final : public alight::Stage {
   VehicleTrack track_;
   std::optional<Signer> signer_;
   std::optional<Verifier> verifier_;
+  std::string timestamp_path_;  // our signing timestamp, next to the key
+  alight::Time last_timestamp_save_{};
   // The autopilot's clocks: HIGHRES_IMU's time_usec, and time_boot_ms of the others.
   ClockMap imu_clock_, boot_clock_{10.0, 1.0, kBootMsWrapNs};
   std::optional<double> autopilot_yaw_, heading_;  // [rad]
@@ -422,7 +451,8 @@ class LinkStage final : public alight::Stage {
   uint64_t heartbeats_ = 0, imu_samples_ = 0, rejected_ = 0, autopilot_heartbeats_ = 0,
            targets_ = 0, targets_unsent_ = 0, bad_poses_ = 0, send_errors_ = 0,
            targets_unlocated_ = 0, autopilot_poses_ = 0, commands_ = 0, commands_unsent_ = 0,
-           unsigned_dropped_ = 0, bad_signatures_ = 0, replayed_ = 0, timesyncs_answered_ = 0;
+           unsigned_dropped_ = 0, bad_signatures_ = 0, replayed_ = 0, timesyncs_answered_ = 0,
+           timestamp_save_errors_ = 0;
 };
 
 }  // namespace mavlink
