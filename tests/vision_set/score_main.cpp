@@ -10,6 +10,7 @@
 #include "scorer.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 int main(int argc, char** argv) {
@@ -25,8 +26,29 @@ int main(int argc, char** argv) {
                                                        : landing::vision::DetectorMode::kFull;
     } else if (a == "--failures") {
       failures = true;
+    } else if (a == "--option" && i + 1 < argc) {
+      // A detector option for a study: NAME=VALUE.
+      const std::string kv = argv[++i];
+      const size_t eq = kv.find('=');
+      const std::string name = kv.substr(0, eq);
+      const double v = std::atof(kv.substr(eq + 1).c_str());
+      if (name == "denoise_snr") options.denoise_snr = v;
+      else if (name == "verify") options.verify = v != 0;
+      else if (name == "tilt_decisive") options.tilt_decisive = v;
+      else if (name == "tilt_separation_px") options.tilt_separation_px = v;
+      else if (name == "min_edge_strength") options.contours.min_edge_strength = v;
+      else if (name == "max_rms_px") options.identify.max_rms_px = v;
+      else if (name == "max_rms_whitened") options.identify.max_rms_whitened = v;
+      else if (name == "edge_offset") options.edge_offset = v != 0;
+      else if (name == "contour_levels") options.contour_levels = v != 0;
+      else if (name == "verify_share") options.verify_share = v;
+      else if (name == "max_residual") options.fit.max_residual = v;
+      else {
+        std::fprintf(stderr, "vision_set_score: no option %s\n", name.c_str());
+        return 2;
+      }
     } else {
-      std::fprintf(stderr, "usage: vision_set_score [--set DIR] [--mode paper|full] [--failures]\n");
+      std::fprintf(stderr, "usage: vision_set_score [--set DIR] [--mode paper|full] [--failures] [--option NAME=VALUE]...\n");
       return 2;
     }
   }

@@ -522,6 +522,7 @@ std::optional<PadDetector::Found> PadDetector::search(const GreyView& image, dou
     if ((found = find("search", image, std::nullopt,
                       threshold * options_.search_threshold_factors[i], false, out)))
       return found;
+  if (searching && (found = search_shadowed(image, out))) return found;
   if (options_.fixed_threshold > 0 || !(options_.shadow_threshold > 0) || !lit_levels_ ||
       frames_lost_ > options_.shadow_hold_frames)
     return std::nullopt;
@@ -537,6 +538,32 @@ std::optional<PadDetector::Found> PadDetector::search(const GreyView& image, dou
   const double edge = extractor_.options().min_edge_strength;
   extractor_.options().min_edge_strength = std::min(edge, options_.shadow_edge_strength);
   found = find("shadow", image, std::nullopt, low, true, out);
+  extractor_.options().min_edge_strength = edge;
+  return found;
+}
+
+std::optional<PadDetector::Found> PadDetector::search_shadowed(const GreyView& image,
+                                                               DetectionResult& out) {
+  // A shadow across the pattern, seen without a frame in full light before it
+  // (the shadow pass's levels): the pattern's black is about the frame's
+  // darkest level (its low percentile), its white about the brightest
+  // surface's, and a shadowed white lies well above the black. Traced just
+  // above the black, each edge point at its own neighbourhood's mid-level.
+  if (options_.dark_search_fractions.empty()) return std::nullopt;
+  level_histogram(image, 2, histogram_);
+  uint32_t total = 0;
+  for (const uint32_t n : histogram_) total += n;
+  uint32_t below = 0;
+  int black = 0;
+  while (black < 255 && below + histogram_[black] < options_.dark_search_percentile * total)
+    below += histogram_[black++];
+  const double white = (surface_ ? *surface_ : *(surface_ = brightest_surface(image, options_.surface))).white;
+  if (!(white - black >= options_.min_pattern_contrast)) return std::nullopt;
+  const double edge = extractor_.options().min_edge_strength;
+  extractor_.options().min_edge_strength = std::min(edge, options_.shadow_edge_strength);
+  std::optional<Found> found;
+  for (const double fraction : options_.dark_search_fractions)
+    if ((found = find("dark", image, std::nullopt, black + fraction * (white - black), true, out))) break;
   extractor_.options().min_edge_strength = edge;
   return found;
 }

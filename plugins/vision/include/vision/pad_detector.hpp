@@ -111,6 +111,12 @@ struct DetectorOptions {
   /// pad's white; above, for a black lifted towards the white (a camera's
   /// gamma curve puts a matte black at a third of the white, not a tenth; flare).
   std::vector<double> search_threshold_factors{1.25, 0.8, 0.64};
+  /// Last while searching, for a shadow across the pattern with no frame in
+  /// full light before it: traced just above the frame's black (the level of
+  /// its darkest `dark_search_percentile`) at these fractions of the way to
+  /// the brightest surface's white, edge points at their local mid-levels.
+  std::vector<double> dark_search_fractions{0.12, 0.25};
+  double dark_search_percentile = 0.01;
   /// Shadow pass: when a frame gives no pad at the pattern's threshold, trace
   /// again just above the pattern's black in full light, where a shadowed
   /// white is still light, with edge points at their local mid-levels. The
@@ -278,6 +284,8 @@ class PadDetector {
   /// tracking window, the whole frame, lower thresholds while searching, the
   /// shadow pass.
   std::optional<Found> search(const GreyView& image, double threshold, DetectionResult& out);
+  /// The search's last passes, just above the frame's black (DetectorOptions::dark_search_fractions).
+  std::optional<Found> search_shadowed(const GreyView& image, DetectionResult& out);
   /// Why `found` must not be reported (nullptr: it may): the pattern check
   /// (its levels and verdict kept in `found`), the other triplets' agreement,
   /// the tilt ambiguity.
