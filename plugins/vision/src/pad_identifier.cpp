@@ -91,6 +91,7 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
   o.min_hole_px = std::max(o.min_hole_px, o.min_hole_blurs * blur_px);
   o.min_ring_px = std::max(o.min_ring_px, o.min_ring_blurs * blur_px);
   o.min_disc_px = std::max(o.min_disc_px, o.min_disc_blurs * blur_px);
+  o.max_rms_px += o.max_rms_blurs * blur_px;
   IdentifyStats unused;
   IdentifyStats& stats = stats_out ? *stats_out : unused;
   stats = IdentifyStats{};

@@ -82,8 +82,8 @@ struct DetectorOptions {
   /// differ by at least `tilt_separation_px` somewhere: else the image cannot
   /// tell the two apart, and nothing is reported. The better of the two is
   /// taken. Poses within `tilt_same_deg` of each other are one.
-  double tilt_decisive = 25;
-  double tilt_separation_px = 0.25;
+  double tilt_decisive = 9;
+  double tilt_separation_px = 0.1;
   double tilt_same_deg = 2;
   /// A pose within this angle [deg] and this fraction of the range of the
   /// last frame's verified pose continues it: its triplets and tilt are not

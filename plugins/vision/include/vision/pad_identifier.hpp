@@ -63,7 +63,11 @@ struct IdentifierOptions {
   double min_disc_blurs = 2.0;
   double min_disc_px = 2.5;     ///< an outer disc needs this semi-minor axis to be expected [px]
   double max_rms_whitened = 5;  ///< gate on the three-disc fit (σ units) …
-  double max_rms_px = 0.15;     ///< … or on its pixel RMS, whichever is looser [px]
+  double max_rms_px = 0.15;     ///< … or on its pixel RMS, whichever is looser [px] …
+  /// … grown by this many times the frame's edge blur: a blurred edge, and a
+  /// camera's gamma curve on it, bias the three ellipses' sizes by tenths of
+  /// a pixel, a wrong hypothesis misfits by pixels.
+  double max_rms_blurs = 0.3;
   /// The coarse pose's tilt is kept without trying the mirrored one when its
   /// fit is this good (σ units); the two differ by far more at short range.
   double unambiguous_rms = 1.5;
