@@ -170,6 +170,8 @@ int run(int argc, char** argv) {
       j["camera_position_m"] = vec(r.pose.pose.camera_position());
       j["rms_px"] = r.pose.rms_px;
       j["ellipses"] = r.ellipses_used;
+      j["verified"] = {{"discs", r.pattern.expected}, {"contrasted", r.pattern.contrasted},
+                       {"contradicted", r.pattern.contradicted}};
     } else if (!debug_dir.empty()) {
       j["reason"] = trace.reason;
     }

@@ -179,4 +179,64 @@ std::optional<FittedEllipse> fit_ellipse(std::span<const Eigen::Vector2d> points
   return f;
 }
 
+namespace {
+
+double sampson_distance(const Eigen::Vector2d& p, const Eigen::Matrix3d& C) {
+  const Eigen::Vector3d x(p.x(), p.y(), 1);
+  const Eigen::Vector3d g = C * x;
+  const double grad = 2 * std::hypot(g[0], g[1]);
+  return grad > 0 ? std::abs(x.dot(g)) / grad : INFINITY;
+}
+
+}  // namespace
+
+std::optional<FittedEllipse> fit_ellipse_robust(std::span<const Eigen::Vector2d> points,
+                                                const EllipseFitOptions& o,
+                                                const RobustFitOptions& robust, uint64_t seed,
+                                                std::vector<Eigen::Vector2d>& inliers) {
+  const size_t n = points.size();
+  if (static_cast<int>(n) < std::max(2 * o.min_points, 12)) return std::nullopt;
+  uint64_t state = seed * 0x9e3779b97f4a7c15ull + 1;
+  const auto draw = [&](size_t below) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<size_t>((state >> 33) % below);
+  };
+  std::optional<Eigen::Matrix3d> best;
+  size_t best_count = 0;
+  std::array<Eigen::Vector2d, 6> six;
+  for (int s = 0; s < robust.samples; ++s) {
+    // Six points spread along the outline: one from each sixth, at random.
+    for (size_t k = 0; k < 6; ++k) six[k] = points[(k * n) / 6 + draw(std::max<size_t>(n / 6, 1))];
+    const auto C = fit_conic(six);
+    if (!C) continue;
+    size_t count = 0;
+    for (const Eigen::Vector2d& p : points) count += sampson_distance(p, *C) <= robust.inlier_px;
+    if (count > best_count) {
+      best_count = count;
+      best = C;
+    }
+  }
+  if (!best || best_count < robust.least_share * n) return std::nullopt;
+  inliers.clear();
+  for (const Eigen::Vector2d& p : points)
+    if (sampson_distance(p, *best) <= robust.inlier_px) inliers.push_back(p);
+  auto fit = fit_ellipse(inliers, o, false);
+  if (!fit) return std::nullopt;
+  // How far round the ellipse the inliers go: the largest gap in their
+  // angles about its centre, in its own frame, taken from a full turn.
+  const Ellipse& e = fit->ellipse;
+  const double c = std::cos(e.angle), s = std::sin(e.angle);
+  std::vector<double> angles;
+  angles.reserve(inliers.size());
+  for (const Eigen::Vector2d& p : inliers) {
+    const Eigen::Vector2d d = p - e.center;
+    angles.push_back(std::atan2((-s * d.x() + c * d.y()) / e.b, (c * d.x() + s * d.y()) / e.a));
+  }
+  std::sort(angles.begin(), angles.end());
+  double gap = angles.front() + 2 * M_PI - angles.back();
+  for (size_t i = 1; i < angles.size(); ++i) gap = std::max(gap, angles[i] - angles[i - 1]);
+  if (2 * M_PI - gap < robust.least_turn) return std::nullopt;
+  return fit;
+}
+
 }  // namespace landing::vision

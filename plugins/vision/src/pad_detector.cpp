@@ -100,7 +100,14 @@ std::optional<MeasuredEllipse> PadDetector::measure(const Contour& c, double thr
     edge_points(view_, contours_, c, threshold, points_, step);
   }
   for (Eigen::Vector2d& p : points_) p = undistort_(p + origin_);
-  auto fit = fit_ellipse(points_, options_.fit);
+  FitRejection why = FitRejection::kNone;
+  auto fit = fit_ellipse(points_, options_.fit, true, &why);
+  // An outline that is no ellipse may be one that something touches (a
+  // shadow's bar, a skid): the ellipse most of its points fit, a few a frame.
+  if (!fit && (why == FitRejection::kResidual || why == FitRejection::kArea) && robust_left_ > 0) {
+    --robust_left_;
+    fit = fit_ellipse_robust(points_, options_.fit, options_.robust, c.begin, robust_points_);
+  }
   if (!fit) return std::nullopt;
   if (curvature_bias_ != 0) {
     Ellipse& e = fit->ellipse;
@@ -162,6 +169,7 @@ void PadDetector::measure_blur() {
 void PadDetector::fit_contours(double threshold, bool local) {
   extractor_.extract(view_, threshold, contours_);
   measure_blur();
+  robust_left_ = options_.robust_fits;
   ellipses_.clear();
   for (size_t i = 0; i < contours_.contours.size(); ++i) {
     const Contour& c = contours_.contours[i];

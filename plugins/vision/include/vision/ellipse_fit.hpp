@@ -15,6 +15,7 @@
 
 #include <optional>
 #include <span>
+#include <vector>
 
 namespace landing::vision {
 
@@ -66,6 +67,26 @@ struct FittedEllipse {
 std::optional<FittedEllipse> fit_ellipse(std::span<const Eigen::Vector2d> points,
                                          const EllipseFitOptions& options, bool ordered = true,
                                          FitRejection* why = nullptr);
+
+/// For an outline that is mostly an ellipse and partly something else (a
+/// disc merged with a shadow's bar, a skid across its edge): the ellipse that
+/// most points fit, by sampling (RANSAC). Consensus sets are drawn as sixes
+/// of points, each fitted directly; a point is in one when within `inlier_px`
+/// of its conic (Sampson distance). The largest set is refitted (and checked
+/// as fit_ellipse does, its area left out) when it holds at least
+/// `least_share` of the points and they go round at least `least_turn` of the
+/// ellipse [rad], as a disc partly hidden still shows most of its outline.
+/// Deterministic: the draws come from `seed`.
+struct RobustFitOptions {
+  int samples = 48;
+  double inlier_px = 0.6;
+  double least_share = 0.55;
+  double least_turn = 4.0;  ///< ≈ 230°
+};
+std::optional<FittedEllipse> fit_ellipse_robust(std::span<const Eigen::Vector2d> points,
+                                                const EllipseFitOptions& options,
+                                                const RobustFitOptions& robust, uint64_t seed,
+                                                std::vector<Eigen::Vector2d>& scratch);
 
 /// RMS Sampson distance |ũᵀCũ| / ‖∇(ũᵀCũ)‖ of the points to conic C [px].
 double rms_sampson_distance(std::span<const Eigen::Vector2d> points, const Eigen::Matrix3d& C);

@@ -65,7 +65,7 @@ struct DetectorOptions {
   /// show the pad's pattern where the pose puts it (PadPattern::check): no
   /// disc centre of the wrong colour, and at least this share of the discs in
   /// view dark against their white (a shadow or an object may hide some).
-  double verify_share = 0.6;
+  double verify_share = 0.8;
   bool verify = true;  ///< false: poses reported unchecked (for studies only)
   /// A disc counts as dark against its white when its contrast ratio
   /// (white − black) / white reaches this share of the pattern's.
@@ -104,6 +104,11 @@ struct DetectorOptions {
   /// over this is smoothed (denoise.hpp) before it is traced: traced raw, its
   /// outlines fray into pieces. 0: never.
   double denoise_snr = 25;
+  /// Outlines that are no ellipse get a robust fit (fit_ellipse_robust), this
+  /// many a pass at most (in the order traced): a disc a shadow's bar or an
+  /// object touches still shows most of its outline.
+  int robust_fits = 12;
+  RobustFitOptions robust;
   double edge_offset_min_px = 4;
   /// While searching (no recent pattern levels), a frame that gives no pad at
   /// the brightest surface's threshold is traced again at these fractions of
@@ -332,6 +337,8 @@ class PadDetector {
   int edge_reach_ = kProfileReach;  // [px]
   double blur_ = 0;                 // the frame's edge blur [px]
   double edge_offset_ = 0;          // of the last contours [px]
+  int robust_left_ = 0;             // robust fits left in this pass
+  std::vector<Eigen::Vector2d> robust_points_;
   double noise_ = 0;                // the frame's noise σ [grey levels]
   int frames_since_noise_ = 0;
   bool smoothed_ = false;
