@@ -98,12 +98,16 @@ std::string dump(const Fixture& f, const std::vector<uint8_t>& pixels, int n) {
   return ": " + path;
 }
 
-/// Camera centres around the pad: ranges 3–12 m, elevations 40–80°, four azimuths.
+/// Camera centres around the pad: ranges 3–12 m, elevations 40–80°, four
+/// azimuths. (Not 12 m at 80°: looking almost straight down from afar the
+/// tilt is barely seen, and a blurred frame's pose is refused as uncertain —
+/// Verification.NeverTheOtherTiltOfADistantPad holds those to "right or nothing".)
 std::vector<Eigen::Vector3d> views() {
   std::vector<Eigen::Vector3d> v;
   for (const double range : {3.0, 6.0, 12.0})
     for (const double elevation : {40.0, 80.0})
       for (const double azimuth : {10.0, 100.0, 190.0, 280.0}) {
+        if (range > 10 && elevation > 60) continue;
         const double e = elevation * kDeg, a = azimuth * kDeg;
         v.emplace_back(range * std::cos(e) * std::cos(a), range * std::cos(e) * std::sin(a),
                        range * std::sin(e));

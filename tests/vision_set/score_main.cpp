@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
       else if (name == "contour_levels") options.contour_levels = v != 0;
       else if (name == "verify_share") options.verify_share = v;
       else if (name == "max_residual") options.fit.max_residual = v;
+      else if (name == "max_position_sigma") options.max_position_sigma = v;
       else {
         std::fprintf(stderr, "vision_set_score: no option %s\n", name.c_str());
         return 2;

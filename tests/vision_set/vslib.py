@@ -275,7 +275,7 @@ def pvs(v):
     return "<%.9f, %.9f, %.9f>" % tuple(v)
 
 
-AA_OPTS = ["+A0.3", "+AM1", "+R3", "-J"]
+AA_OPTS = ["+A0.2", "+AM1", "+R4", "-J", "Antialias_Gamma=1.0"]
 
 
 def povray(scene_text, out_png, W, H, workdir, aa=True, bits=16, log=None):

@@ -374,11 +374,22 @@ const char* PadDetector::verify(const GreyView& image, Found& f, DetectionResult
   f.pattern = pattern_.check(f.levels, kVerifyClearBlurs * blur_, options_.verify_contrast);
   out.pattern = f.pattern;
   if (!f.pattern.holds(options_.verify_share)) return "pattern";
+  if (position_sigma(f.pose) > options_.max_position_sigma * f.pose.pose.t.norm()) return "uncertain";
   // A pose that continues the last frame's verified one is that pose's
   // identification and tilt: neither changes from one frame to the next.
   if (continues_last_pose(f.pose.pose)) return nullptr;
   if (const char* r = disagreeing_triplets(f)) return r;
   return resolve_tilt(f);
+}
+
+double PadDetector::position_sigma(const PoseResult& pose) {
+  // The covariance of the σ-weighted fit, scaled by its residuals' own level
+  // where that is worse than the σ say; the camera centre −Rᵀt moves with t
+  // and, by the range, with the rotation.
+  const double scale = std::max(1.0, pose.rms_whitened * pose.rms_whitened);
+  const double t = pose.covariance.block<3, 3>(3, 3).trace();
+  const double r = pose.covariance.block<3, 3>(0, 0).trace() * pose.pose.t.squaredNorm();
+  return std::sqrt(scale * (t + r));
 }
 
 bool PadDetector::continues_last_pose(const PadPose& pose) const {

@@ -11,40 +11,54 @@
 #declare F_ID = finish { ambient 1 diffuse 0 specular 0 phong 0 reflection 0 }
 
 // ---------------------------------------------------------------- grass
+// fine blades (granite, 1.8 cm) of moderate contrast, clumps (bozo, 12 cm),
+// dry and bare patches (bozo, 1.6 m)
 #declare P_GrassGreen = pigment { granite scale 0.018 turbulence 0.4
-  colour_map { [0.00 rgb <0.020,0.040,0.010>] [0.35 rgb <0.045,0.090,0.022>]
-               [0.70 rgb <0.075,0.150,0.038>] [1.00 rgb <0.130,0.230,0.065>] } }
+  colour_map { [0.00 rgb <0.055,0.105,0.027>] [0.40 rgb <0.066,0.127,0.033>]
+               [0.75 rgb <0.077,0.150,0.039>] [1.00 rgb <0.100,0.185,0.050>] } }
 #declare P_GrassDry = pigment { granite scale 0.018 turbulence 0.4
-  colour_map { [0.00 rgb <0.060,0.060,0.025>] [0.50 rgb <0.140,0.130,0.060>]
-               [1.00 rgb <0.240,0.210,0.100>] } }
+  colour_map { [0.00 rgb <0.105,0.100,0.045>] [0.50 rgb <0.130,0.120,0.055>]
+               [1.00 rgb <0.165,0.150,0.072>] } }
 #declare P_Soil = pigment { granite scale 0.01
-  colour_map { [0.0 rgb <0.05,0.04,0.03>] [1.0 rgb <0.11,0.09,0.06>] } }
+  colour_map { [0.0 rgb <0.06,0.05,0.035>] [1.0 rgb <0.10,0.085,0.06>] } }
+#declare P_Clumps = pigment { bozo scale 0.12
+  pigment_map { [0.0 P_GrassGreen scale 0.8] [1.0 P_GrassGreen scale 1.2 rotate 40 translate 3] } }
 #declare T_Grass = texture {
   pigment { bozo scale 1.6 turbulence 0.7 octaves 4
-    pigment_map { [0.00 P_GrassGreen] [0.55 P_GrassGreen] [0.80 P_GrassDry]
+    pigment_map { [0.00 P_Clumps] [0.55 P_Clumps] [0.80 P_GrassDry]
                   [0.92 P_GrassDry] [1.00 P_Soil] } translate GSEED }
-  normal { wrinkles 0.9 scale 0.012 translate GSEED }
+  normal { wrinkles 0.6 scale 0.012 translate GSEED }
   finish { F_M } }
 
 // ---------------------------------------------------------------- tarmac
+// fine aggregate (granite, 1 cm) of low contrast with rare light stones,
+// stains (bozo, 0.4 m) and patches (bozo, 2.5 m)
 #declare P_TarA = pigment { granite scale 0.010
-  colour_map { [0.00 rgb 0.030] [0.45 rgb 0.055] [0.80 rgb 0.085] [0.93 rgb 0.150] [1.00 rgb 0.260] } }
+  colour_map { [0.00 rgb 0.080] [0.50 rgb 0.089] [0.85 rgb 0.099] [0.95 rgb 0.130] [1.00 rgb 0.200] } }
 #declare P_TarB = pigment { granite scale 0.012
-  colour_map { [0.00 rgb 0.050] [0.45 rgb 0.085] [0.80 rgb 0.120] [0.93 rgb 0.190] [1.00 rgb 0.300] } }
-#declare T_Tarmac = texture {
-  pigment { bozo scale 2.5 turbulence 0.5
-    pigment_map { [0.0 P_TarA] [0.6 P_TarA] [1.0 P_TarB] } translate GSEED }
-  normal { granite 0.35 scale 0.008 translate GSEED }
-  finish { F_M } }
+  colour_map { [0.00 rgb 0.106] [0.50 rgb 0.116] [0.85 rgb 0.127] [0.95 rgb 0.160] [1.00 rgb 0.240] } }
+#declare P_TarC = pigment { granite scale 0.010
+  colour_map { [0.00 rgb 0.055] [0.50 rgb 0.066] [0.85 rgb 0.080] [1.00 rgb 0.120] } }
+#declare T_Tarmac =
+  texture {
+    pigment { bozo scale 2.5 turbulence 0.5
+      pigment_map { [0.0 P_TarA] [0.45 P_TarA] [0.75 P_TarB] [1.0 P_TarB] } translate GSEED }
+    normal { granite 0.15 scale 0.008 translate GSEED }
+    finish { F_M } }
+  texture {
+    pigment { bozo scale 0.4 turbulence 0.8
+      pigment_map { [0.0 P_TarC] [0.15 P_TarC] [0.25 rgbt <0,0,0,1>] [1.0 rgbt <0,0,0,1>] } translate GSEED*1.7 }
+    finish { F_M } }
 
 // ---------------------------------------------------------------- gravel
-#declare P_Stones = pigment { crackle solid scale 0.04
-  colour_map { [0.00 rgb <0.17,0.16,0.14>] [0.30 rgb <0.22,0.21,0.19>]
-               [0.65 rgb <0.28,0.27,0.25>] [1.00 rgb <0.36,0.35,0.32>] } }
+// stones (crackle cells, 4.5 cm) with dark joints
+#declare P_Stones = pigment { crackle solid scale 0.045
+  colour_map { [0.00 rgb <0.19,0.18,0.16>] [0.30 rgb <0.23,0.22,0.20>]
+               [0.65 rgb <0.27,0.26,0.24>] [1.00 rgb <0.32,0.31,0.29>] } }
 #declare T_Gravel = texture {
-  pigment { crackle scale 0.04
-    pigment_map { [0.00 rgb 0.09] [0.06 P_Stones] [1.00 P_Stones] } translate GSEED }
-  normal { crackle 0.6 scale 0.04 translate GSEED }
+  pigment { crackle scale 0.045
+    pigment_map { [0.00 rgb 0.14] [0.06 P_Stones] [1.00 P_Stones] } translate GSEED }
+  normal { crackle 0.35 scale 0.045 translate GSEED }
   finish { F_M } }
 
 // ---------------------------------------------------------------- helicopter

@@ -67,6 +67,12 @@ struct DetectorOptions {
   /// view dark against their white (a shadow or an object may hide some).
   double verify_share = 0.8;
   bool verify = true;  ///< false: poses reported unchecked (for studies only)
+  /// A pose whose own uncertainty (position_sigma: 1σ of the camera's position,
+  /// the fit's covariance scaled by its residuals) exceeds this fraction of the
+  /// range is not reported: an error of a tenth of the range must lie beyond
+  /// 3σ of what is reported. Far off and looking straight down, the tilt —
+  /// and with it where the camera is above the pad — is barely seen.
+  double max_position_sigma = 0.03;
   /// A disc counts as dark against its white when its contrast ratio
   /// (white − black) / white reaches this share of the pattern's.
   double verify_contrast = 0.4;
@@ -166,7 +172,8 @@ struct DetectionResult {
   bool windowed = false;            ///< found in the tracking window (DetectorOptions::window_margin)
   /// Why nothing was reported though a pose was found: nullptr when found, or
   /// when no pose was found at all. "pattern" (the image does not show the
-  /// pad there), "triplets disagree", "tilt ambiguous".
+  /// pad there), "uncertain" (DetectorOptions::max_position_sigma),
+  /// "triplets disagree", "tilt ambiguous".
   const char* refused = nullptr;
   PatternVerdict pattern;           ///< the verification of the pose reported (or refused)
   double noise = 0;                 ///< the frame's noise σ [grey levels] (DetectorOptions::denoise_snr)
@@ -300,6 +307,8 @@ class PadDetector {
   /// The other tilt of a planar pose: taken when it fits far better, refused
   /// when the image cannot tell the two apart.
   const char* resolve_tilt(Found& found) const;
+  /// The 1σ of the camera's position of `pose` [m] (DetectorOptions::max_position_sigma).
+  static double position_sigma(const PoseResult& pose);
   /// Whether `pose` continues the last frame's verified pose (options' continue_*).
   bool continues_last_pose(const PadPose& pose) const;
   /// The pose's circles as observations.
