@@ -67,12 +67,9 @@ class Canvas {
   cv::Mat image_;
 };
 
-/// The pass the drawing shows: the one that found the pad, else the last
-/// (whose contours and ellipses the trace keeps).
+/// The pass the drawing shows: the one whose contours the trace kept.
 const DetectionTrace::Pass* shown_pass(const DetectionTrace& trace) {
-  for (const DetectionTrace::Pass& p : trace.passes)
-    if (p.found) return &p;
-  return trace.passes.empty() ? nullptr : &trace.passes.back();
+  return trace.shown >= 0 ? &trace.passes[trace.shown] : nullptr;
 }
 
 }  // namespace

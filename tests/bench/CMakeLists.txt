@@ -32,6 +32,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
 if(TARGET sim_camera_render AND TARGET landing_vision)
   add_executable(bench_vision bench_vision.cpp)
-  target_link_libraries(bench_vision PRIVATE landing_vision sim_camera_render opencv_core opencv_imgproc
+  target_link_libraries(bench_vision PRIVATE landing_vision sim_camera_render vision_set_scoring opencv_core opencv_imgproc
                         opencv_calib3d opencv_aruco PkgConfig::APRILTAG benchmark::benchmark)
 endif()

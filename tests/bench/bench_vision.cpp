@@ -28,6 +28,8 @@
 #include <sim_camera/pad_renderer.hpp>
 #include <vision/pad_detector.hpp>
 
+#include "scorer.hpp"
+
 #include <landing/camera_model.hpp>
 #include <landing/pad.hpp>
 
@@ -39,6 +41,7 @@
 #include <opencv2/aruco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <Eigen/Geometry>
@@ -435,6 +438,32 @@ void BM_Aruco(benchmark::State& state, const landing::Pad* pad, int width, int h
 
 }  // namespace
 
+/// The detector on the independent image set (tests/vision_set, POV-Ray):
+/// every image of one camera, each on its own (the detector reset before it,
+/// as they are unrelated views), found or not.
+void BM_AlightIndependent(benchmark::State& state, const std::string& camera_file) {
+  std::string error;
+  const auto entries = vision_set::read_manifest(VISION_SET_DIR, error);
+  if (!entries) return state.SkipWithError(error.c_str());
+  auto camera = landing::CameraModel::load(std::string(VISION_SET_DIR) + "/" + camera_file, error);
+  auto pad = landing::Pad::load(landing::Pad::default_path(), error);
+  if (!camera || !pad) return state.SkipWithError(error.c_str());
+  std::vector<cv::Mat> images;
+  for (const auto& e : *entries)
+    if (e.camera == camera_file) images.push_back(cv::imread(std::string(VISION_SET_DIR) + "/" + e.file, cv::IMREAD_GRAYSCALE));
+  if (images.empty()) return state.SkipWithError("no images of that camera");
+  landing::vision::PadDetector detector(*camera, *pad);
+  size_t i = 0, found = 0, frames = 0;
+  for (auto _ : state) {
+    const cv::Mat& img = images[i++ % images.size()];
+    detector.reset();
+    found += detector.detect({img.data, img.cols, img.rows, static_cast<ptrdiff_t>(img.step)}).found;
+    ++frames;
+  }
+  state.counters["images"] = static_cast<double>(images.size());
+  state.counters["found"] = static_cast<double>(found) / std::max<size_t>(frames, 1);
+}
+
 int main(int argc, char** argv) {
   cv::setNumThreads(1);
   std::string error;
@@ -453,6 +482,12 @@ int main(int argc, char** argv) {
       const std::string full = std::string(name) + "/" + std::to_string(w) + "x" + std::to_string(h);
       benchmark::RegisterBenchmark(full.c_str(), fn, &*pad, w, h)->Unit(benchmark::kMillisecond);
     }
+  for (const char* camera : {"cameras/pal_384x288.yaml", "cameras/wide_640x480.yaml", "cameras/hd_1280x720.yaml"}) {
+    const std::string name = std::string("BM_AlightIndependent/") +
+                             std::string(camera).substr(8, std::string(camera).size() - 13);
+    benchmark::RegisterBenchmark(name.c_str(), BM_AlightIndependent, std::string(camera))
+        ->Unit(benchmark::kMillisecond);
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

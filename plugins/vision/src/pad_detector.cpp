@@ -13,11 +13,16 @@
 namespace landing::vision {
 namespace {
 
-/// How far a pass got: contours, ellipses, triples, hypotheses.
+/// How far a pass got: contours, ellipses, triples, hypotheses, a pose.
 int progress(const DetectionTrace::Pass& p) {
   return p.refused ? 5 : p.identify.hypotheses > 0 ? 4 : p.identify.triples > 0 ? 3 : p.ellipses > 0 ? 2
          : p.contours > 0                                          ? 1
                                                                    : 0;
+}
+
+/// The pass that got furthest; of those, the one with the most to show.
+auto weight(const DetectionTrace::Pass& p) {
+  return std::tuple(p.found, progress(p), p.identify.hypotheses, p.identify.triples, p.ellipses);
 }
 
 }  // namespace
@@ -25,10 +30,6 @@ int progress(const DetectionTrace::Pass& p) {
 std::string describe_miss(const DetectionTrace& trace) {
   if (trace.passes.empty()) return "no pass ran";
   const DetectionTrace::Pass* best = &trace.passes.front();
-  // The pass that got furthest; of those, the one with the most to show.
-  const auto weight = [](const DetectionTrace::Pass& p) {
-    return std::tuple(progress(p), p.identify.hypotheses, p.identify.triples, p.ellipses);
-  };
   for (const DetectionTrace::Pass& p : trace.passes)
     if (weight(p) > weight(*best)) best = &p;
   const DetectionTrace::Pass& p = *best;
@@ -476,10 +477,9 @@ void PadDetector::trace_pass(const char* name, double threshold, bool local, boo
   p.identify = stats;
   p.found = found;
   trace_->passes.push_back(p);
-  // What the drawing shows: the pass that found the pad, else the last one.
-  const bool earlier_found = std::any_of(trace_->passes.begin(), trace_->passes.end() - 1,
-                                         [](const DetectionTrace::Pass& q) { return q.found; });
-  if (earlier_found) return;
+  // What the drawing shows: the pass that found the pad, else the one that got furthest.
+  if (trace_->shown >= 0 && !(weight(p) > weight(trace_->passes[trace_->shown]))) return;
+  trace_->shown = static_cast<int>(trace_->passes.size()) - 1;
   trace_->contours.clear();
   for (const Contour& c : contours_.contours) {
     std::vector<Eigen::Vector2d> points;

@@ -199,8 +199,10 @@ struct DetectionTrace {
     PatternVerdict pattern;         ///< of the pose found
   };
   std::vector<Pass> passes;
-  /// Of the pass that found the pad, else the last: each kept contour's edge
-  /// points in image pixels (as measured, distorted), and its ellipses (ideal pixels).
+  /// Of the pass that found the pad, else of the one that got furthest
+  /// (passes[shown]): each kept contour's edge points in image pixels (as
+  /// measured, distorted), and its ellipses (ideal pixels).
+  int shown = -1;
   std::vector<std::vector<Eigen::Vector2d>> contours;
   std::vector<MeasuredEllipse> ellipses;
   std::string reason;  ///< one line: why nothing was found (empty when found)
