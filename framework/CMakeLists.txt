@@ -25,6 +25,7 @@ add_library(alight_framework SHARED
   src/describe.cpp
   src/engine.cpp
   src/executor.cpp
+  src/faults.cpp
   src/graph.cpp
   src/graph_builder.cpp
   src/graph_file.cpp

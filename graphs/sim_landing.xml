@@ -18,16 +18,19 @@
   <stage name="ptu" type="sim.ptu" rate_hz="100" thread="world"/>
   <stage name="camera" type="sim.camera" rate_hz="20" deadline_ms="20" thread="vision"/>
 
-  <!-- Vision (section 2): pad, pose, vehicle pose; exposure and pan/tilt control. -->
-  <stage name="detector" type="vision.detector" trigger="image" deadline_ms="50" sim_latency_ms="110" thread="vision"/>
-  <stage name="to_body" type="vision.to_body" trigger="detection" thread="vision"/>
-  <stage name="exposure" type="exposure.control" trigger="detection" thread="vision"/>
-  <stage name="ptu_control" type="ptu.control" trigger="detection" thread="vision"/>
-  <stage name="gate" type="control.vision_gate" trigger="in" thread="nav"/>
+  <!-- Vision (section 2): pad, pose, vehicle pose; exposure and pan/tilt control.
+       A stage of the landing system that throws is disabled, not the flight
+       stopped: lost vision makes the controller abort to a hover, a silent
+       controller makes the autopilot hold (docs/faults.md). -->
+  <stage name="detector" type="vision.detector" trigger="image" deadline_ms="50" sim_latency_ms="110" thread="vision" on_fault="disable"/>
+  <stage name="to_body" type="vision.to_body" trigger="detection" thread="vision" on_fault="disable"/>
+  <stage name="exposure" type="exposure.control" trigger="detection" thread="vision" on_fault="disable"/>
+  <stage name="ptu_control" type="ptu.control" trigger="detection" thread="vision" on_fault="disable"/>
+  <stage name="gate" type="control.vision_gate" trigger="in" thread="nav" on_fault="disable"/>
 
   <!-- Fusion (section 3) and control (section 4). -->
-  <stage name="nav" type="nav.filter" rate_hz="50" deadline_ms="5" thread="nav"/>
-  <stage name="control" type="control.landing" rate_hz="50" deadline_ms="5" thread="nav"/>
+  <stage name="nav" type="nav.filter" rate_hz="50" deadline_ms="5" thread="nav" on_fault="disable"/>
+  <stage name="control" type="control.landing" rate_hz="50" deadline_ms="5" thread="nav" on_fault="disable"/>
 
   <!-- Judging and recording (use the truth; nothing above does). -->
   <stage name="judge" type="control.landing_report" trigger="truth" thread="world"/>

@@ -29,6 +29,7 @@ if(ALIGHT_BUILD_TESTS)
     framework/alloc_test.cpp
     framework/cli_test.cpp
     framework/connection_test.cpp
+    framework/fault_test.cpp
     framework/graph_validation_test.cpp
     framework/graphs_test.cpp
     framework/histogram_test.cpp

@@ -94,6 +94,10 @@ int main(int argc, char** argv) {
   run->add_option("--plugin-dir", plugin_dirs, "Also look for plugins in DIR (repeatable)");
   run->add_flag("--no-rt-priorities", no_rt, "Ignore the graph's SCHED_FIFO thread priorities");
   run->add_flag("-q,--quiet", quiet, "No summary table on stdout");
+  std::vector<std::string> faults;
+  run->add_option("--fault", faults,
+                  "Inject a fault: KIND[:TARGET][@START[+DURATION]][,p=P][,ms=M], KIND one of drop:STAGE.PORT, "
+                  "stall:STAGE, throw:STAGE, delay:STAGE (ms), freeze[:THREAD+THREAD] (ms) (repeatable; docs/faults.md)");
   std::string dds, dds_profile;
   std::optional<int> dds_domain;
   run->add_option("--dds", dds, "Publish the taps and the timing monitor on DDS: on or off (default: the graph's "
@@ -138,6 +142,7 @@ int main(int argc, char** argv) {
     options.duration_s = duration;
     options.seed = seed;
     options.report_file = report;
+    options.faults = faults;
     options.log_dir = log_dir;
     options.print_summary = !quiet;
     options.realtime_priorities = !no_rt;

@@ -3,6 +3,7 @@
 // paths and threads, as the graph loader builds it and the schedulers run it.
 // Internal to the framework library.
 
+#include "faults.hpp"
 #include "monitor.hpp"
 
 #include <alight/runtime.hpp>
@@ -120,6 +121,7 @@ class OutputPortImpl final : public OutputPort {
   MessagePool pool;
   std::vector<Connection*> connections;
   bool tapped = false;
+  std::vector<ArmedFault*> drop_faults;  // --fault drop:STAGE.PORT
   TapChannel* tap = nullptr;  // while DDS taps publish: the first tap of this port
   uint64_t seq = 0;
 };
@@ -209,6 +211,8 @@ struct StageRuntime {
   ErrorPolicy on_fault = ErrorPolicy::kStop;
   Duration sim_exec{0};
   Duration sim_latency{0};  // outputs reach readers this much after the run completes (sim)
+  std::vector<ArmedFault*> run_faults;  // --fault stall|throw|delay:STAGE
+  int64_t fault_delay_ns = 0;           // this run's outputs arrive this much later (an injected delay, sim)
   int thread = 0;
   int rank = 0;          // topological order over undelayed connections
   uint32_t origin_id = 0;  // nonzero when a path starts here
@@ -301,6 +305,8 @@ class Engine {
   std::vector<ThreadConfig> threads;  // [0] is the default thread "main"
   std::vector<TapConfig> taps;
   DdsConfig dds;
+  std::vector<std::unique_ptr<ArmedFault>> faults;  // injected (alight run --fault)
+  ArmedFault* freeze = nullptr;                      // the `step` fault, when one is armed
 
   Scheduler* scheduler = nullptr;
   RunControl control;

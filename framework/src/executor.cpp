@@ -1,10 +1,40 @@
 #include "executor.hpp"
 
 #include <chrono>
+#include <stdexcept>
+#include <thread>
 
 namespace alight::detail {
 
 thread_local const StageRuntime* tls_running_stage = nullptr;
+
+namespace {
+
+/// What the faults injected into `s` (alight run --fault) do to its run released
+/// `since_start_ns` after the run's start.
+struct Injected {
+  bool stall = false, raise = false;
+  int64_t delay_ns = 0;
+};
+
+Injected inject_faults(StageRuntime& s, int64_t since_start_ns) {
+  Injected in;
+  for (ArmedFault* f : s.run_faults) {
+    if (!f->strikes(since_start_ns)) continue;
+    switch (f->spec.kind) {
+      case FaultKind::kStall: in.stall = true; break;
+      case FaultKind::kThrow:
+        in.raise = true;
+        if (!f->spec.duration_s) f->end_ns = since_start_ns;  // once
+        break;
+      case FaultKind::kDelay: in.delay_ns += static_cast<int64_t>(f->spec.ms * 1e6); break;
+      default: break;  // drops strike at the ports, freezes in the schedulers
+    }
+  }
+  return in;
+}
+
+}  // namespace
 
 void Executor::run(StageRuntime& s, Time release, Time start) {
   s.release = release;
@@ -14,8 +44,17 @@ void Executor::run(StageRuntime& s, Time release, Time start) {
   bool faulted = false;
   const char* fault_text = nullptr;
   std::string fault_message;
+  const Injected injected = inject_faults(s, (release - engine_.start_time).count());
+  if (injected.stall) {
+    tls_running_stage = nullptr;
+    return;  // a stalled stage does not run at all
+  }
+  s.fault_delay_ns = injected.delay_ns;
+  if (injected.delay_ns > 0 && engine_.clock == ClockKind::kRealtime)
+    std::this_thread::sleep_for(std::chrono::nanoseconds(injected.delay_ns));  // a slow run
   auto t0 = std::chrono::steady_clock::now();
   try {
+    if (injected.raise) throw std::runtime_error("injected fault");
     status = s.stage->process(s.ctx);
   } catch (const std::exception& ex) {
     faulted = true;

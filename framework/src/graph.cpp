@@ -45,6 +45,8 @@ int run_file(const std::string& path, const LoadOptions& load, const RunOptions&
 Graph::Graph(std::unique_ptr<detail::Engine> engine) : engine_(std::move(engine)) {}
 Graph::~Graph() = default;
 
+bool Graph::has_stage(std::string_view stage) const { return engine_->find_stage(stage) != nullptr; }
+
 bool Graph::has_param(std::string_view stage, std::string_view param) const {
   const detail::StageRuntime* s = engine_->find_stage(stage);
   return s && s->spec.find_param(param);
@@ -168,6 +170,11 @@ RunResult Graph::run(const RunOptions& options) {
   std::optional<Duration> duration;
   if (duration_s) duration = from_seconds(*duration_s);
   e.seed_stages();
+  if (auto problem = detail::arm_faults(e, options.faults)) {
+    result.exit_code = kExitInvalid;
+    result.stop_reason = *problem;
+    return result;
+  }
 
   // What the run will write must be writable before it starts, not found
   // unwritable after a flight.

@@ -301,6 +301,16 @@ std::string build_report(const Engine& engine, const RunFacts& facts) {
                      {"superseded", c->superseded.load()}});
   }
   r["connections"] = conns;
+  if (!engine.faults.empty()) {
+    // What was injected, and how often it struck (a freeze: whether the run reached it).
+    nlohmann::ordered_json faults = nlohmann::ordered_json::array();
+    for (const auto& f : engine.faults) {
+      const bool step = f->spec.kind == FaultKind::kFreeze;
+      faults.push_back({{"fault", f->spec.text},
+                        {"hits", step ? uint64_t{facts.duration_s * 1e9 > static_cast<double>(f->start_ns)} : f->hits}});
+    }
+    r["faults"] = faults;
+  }
   for (const auto& [key, text] : facts.sections) {
     auto parsed = nlohmann::ordered_json::parse(text, nullptr, false);
     r[key] = parsed.is_discarded() ? nlohmann::ordered_json(text) : parsed;

@@ -139,6 +139,11 @@ void OutputPortImpl::publish_impl(EnvelopeBase* e) {
     e->release();
     return;
   }
+  for (ArmedFault* f : drop_faults)
+    if (f->strikes((s.release - s.engine->start_time).count())) {
+      e->release();  // lost on the way: no reader and no tap sees it (its seq is skipped)
+      return;
+    }
   for (TapChannel* t = tap; t; t = t->next) t->offer(e);
   s.engine->scheduler->deliver(*this, e);
 }

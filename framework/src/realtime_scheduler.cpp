@@ -203,6 +203,13 @@ void RealtimeScheduler::worker_main(Worker& w) {
   while (!stop_.load(std::memory_order_acquire)) {
     while (StageRuntime* s = w.ready.pop()) w.local_ready.push_back(s);
     int64_t now = monotonic_now().ns;
+    if (const ArmedFault* f = engine_.freeze; f && f->freezes(w.index, now - t0)) {
+      // This thread is frozen (an injected fault): it sleeps through it.
+      const int64_t thaw = t0 + f->end_ns;
+      timespec ts{static_cast<time_t>(thaw / 1'000'000'000), static_cast<long>(thaw % 1'000'000'000)};
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+      continue;
+    }
 
     // Earliest release first, among triggered stages that are ready and
     // periodic stages that are due.

@@ -57,6 +57,15 @@ void SimScheduler::run(std::optional<Duration> duration, LogWriter& log) {
       now_ = Time{end};
       break;
     }
+    if (const ArmedFault* f = engine_.freeze;
+        f && ev.kind != Kind::kDeliver && f->freezes(ev.stage->thread, ev.t - engine_.start_time.ns)) {
+      // The stage's thread is frozen (an injected fault): what was due happens when it thaws, late.
+      // Messages still arrive in its queues meanwhile.
+      ev.t = engine_.start_time.ns + f->end_ns;
+      heap_.push_back(ev);
+      std::push_heap(heap_.begin(), heap_.end(), Later{});
+      continue;
+    }
     now_ = Time{ev.t};
     phase_ = ev.phase;
     StageRuntime& s = *ev.stage;
@@ -133,8 +142,9 @@ void SimScheduler::deliver(OutputPortImpl& out, EnvelopeBase* e) {
 }
 
 void SimScheduler::deliver_after_latency(OutputPortImpl& out, EnvelopeBase* e) {
-  if (out.stage->sim_latency.count() > 0)
-    push(Kind::kDeliver, now_.ns + out.stage->sim_latency.count(), 0, *out.stage, 0, &out, e);
+  const int64_t latency = out.stage->sim_latency.count() + out.stage->fault_delay_ns;
+  if (latency > 0)
+    push(Kind::kDeliver, now_.ns + latency, 0, *out.stage, 0, &out, e);
   else
     deliver_now(out, e);
 }

@@ -158,9 +158,76 @@ std::vector<std::string> imaging_sets(const Scenario::Imaging& i) {
           "camera.defocus_px=" + num(i.defocus_px)};
 }
 
+/// The faults a run may be given (--faults): the kinds, and for run `index`
+/// one of them with its time, length and strength drawn from a generator of
+/// its own (docs/faults.md). Each is `alight run` --fault and --set options.
+const std::vector<std::string> kFaultKinds = {"camera_drop", "camera_freeze", "detector_latency",
+                                              "imu_spike",   "imu_nan",       "imu_dropout",
+                                              "ptu_stall",   "stage_throw",   "clock_step"};
+
+struct DrawnFault {
+  std::string kind;
+  std::vector<std::string> faults, sets;
+  std::string text() const {
+    std::string t;
+    for (const std::string& x : faults) t += (t.empty() ? "" : " ") + x;
+    for (const std::string& x : sets) t += (t.empty() ? "" : " ") + x;
+    return t;
+  }
+};
+
+DrawnFault draw_fault(uint64_t campaign_seed, int index, const std::vector<std::string>& kinds) {
+  std::mt19937_64 rng(mix(campaign_seed * 1000003 + static_cast<uint64_t>(index)) ^ 0x6661756c7473ull);
+  std::uniform_real_distribution<double> u(0, 1);
+  auto in = [&](double lo, double hi) { return num(lo + (hi - lo) * u(rng)); };
+  DrawnFault f;
+  f.kind = kinds[static_cast<size_t>(index) % kinds.size()];
+  // Most landings are in the air from 0 to 60-90 s: faults strike in its first 50 s.
+  const std::string at = in(5, 50);
+  const std::string imu = u(rng) < 0.5 ? "gyro" : "accel";
+  if (f.kind == "camera_drop") {
+    f.faults = {"drop:camera.image@" + at + "+" + in(1, 10) + ",p=" + in(0.3, 1)};
+  } else if (f.kind == "camera_freeze") {
+    f.sets = {"camera.freeze_s=" + at + "," + in(0.5, 5)};
+  } else if (f.kind == "detector_latency") {
+    f.faults = {"delay:detector@" + at + "+" + in(1, 10) + ",ms=" + in(100, 1000) + ",p=" + in(0.2, 1)};
+  } else if (f.kind == "imu_spike") {
+    f.sets = {imu + ".spike_probability=" + in(0.001, 0.02),
+              imu + ".spike_size=" + (imu == "gyro" ? in(10, 200) : in(5, 50))};
+  } else if (f.kind == "imu_nan") {
+    f.sets = {imu + ".nan_probability=" + in(0.001, 0.02)};
+  } else if (f.kind == "imu_dropout") {
+    f.faults = {"drop:" + imu + ".imu@" + at + "+" + in(0.1, 3)};
+  } else if (f.kind == "ptu_stall") {
+    f.faults = {"stall:ptu@" + at + "+" + in(1, 10)};
+  } else if (f.kind == "stage_throw") {
+    static const char* stages[] = {"detector", "to_body", "exposure", "ptu_control", "gate", "nav", "control"};
+    f.faults = {std::string("throw:") + stages[rng() % 7] + "@" + at};
+  } else if (f.kind == "clock_step") {
+    // The landing system's threads stop (a stalled companion computer); the world flies on.
+    f.faults = {"freeze:vision+nav@" + at + ",ms=" + in(100, 2000)};
+  }
+  return f;
+}
+
+/// How a run ended: landed on the pad; not landed but hovering safely at the
+/// end (aborted, or held by the autopilot's failsafe); or failed (touched down
+/// off the pad or too hard, crashed, stopped, still moving at the end).
+std::string outcome(const nlohmann::json& report, int exit_code) {
+  if (!report.is_object() || exit_code != 0) return "failed";
+  const nlohmann::json& l = report.contains("landing") ? report["landing"] : nlohmann::json();
+  if (l.is_object() && l.value("success", false)) return "landed";
+  const nlohmann::json& w = report.contains("world") ? report["world"] : nlohmann::json();
+  if (!w.is_object() || w.value("touchdowns", 1) != 0 || !w.contains("final_v_n")) return "failed";
+  const auto& v = w["final_v_n"];
+  const double speed = std::hypot(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+  return speed < 1.0 ? "hovering" : "failed";
+}
+
 struct Job {
   std::string name;
   Scenario scenario;
+  std::optional<DrawnFault> fault;
   std::vector<std::string> sets;  // the run's --set overrides
   std::vector<std::string> args;  // the same run as `alight` arguments
   std::string report, log;
@@ -202,6 +269,7 @@ pid_t fork_run(const std::string& graph, const Job& j) {
   options.seed = j.scenario.seed;
   options.report_file = j.report;
   options.print_summary = false;
+  if (j.fault) options.faults = j.fault->faults;
   const int code = alight::run_file(graph, load, options);
   std::fflush(nullptr);
   _exit(code);  // not exit(): the parent's atexit handlers and static objects are its own
@@ -256,7 +324,7 @@ int campaign_main(int argc, char** argv) {
   double timeout_s = 600;
   bool plots = true, extra = true;
   std::string imaging = "clean";
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, fault_kinds;
   Envelope env;
   using alight::Bounds;
   using alight::within;
@@ -279,6 +347,16 @@ int campaign_main(int argc, char** argv) {
                  "clean: the simulated camera as it is; degraded: each run's camera drawn as ordinary "
                  "ones are (noise or none, gamma 2.2, JPEG 50-90, vignetting, defocus to 1.5 px)")
       ->check(CLI::IsMember({"clean", "degraded"}));
+  app.add_option("--faults", fault_kinds,
+                 "Give each run one fault, the kinds in turn, each drawn from the run's seed: all, or some of "
+                 "camera_drop camera_freeze detector_latency imu_spike imu_nan imu_dropout ptu_stall stage_throw "
+                 "clock_step (docs/faults.md)")
+      ->delimiter(',')
+      ->check(CLI::IsMember([] {
+        std::vector<std::string> v = kFaultKinds;
+        v.push_back("all");
+        return v;
+      }()));
   app.add_flag("!--no-plots", plots, "Do not draw the plots");
   app.add_flag("!--no-extra", extra, "Skip the two extra flights recorded for the figures");
   try {
@@ -286,6 +364,7 @@ int campaign_main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  if (std::find(fault_kinds.begin(), fault_kinds.end(), "all") != fault_kinds.end()) fault_kinds = kFaultKinds;
   if (env.min_range > env.max_range) {
     std::fprintf(stderr, "alight campaign: --min-range %s is more than --max-range %s\n",
                  alight::short_number(env.min_range).c_str(), alight::short_number(env.max_range).c_str());
@@ -329,6 +408,7 @@ int campaign_main(int argc, char** argv) {
   };
   const std::string exe = fs::read_symlink("/proc/self/exe", ec).string();
   const std::string abs_out = fs::absolute(out).string();
+  const std::string abs_graph = fs::absolute(graph).string();  // each run's .cmd works from anywhere
 
   auto make_job = [&](const std::string& name, const Scenario& s, std::vector<std::string> more) {
     Job j;
@@ -340,9 +420,23 @@ int campaign_main(int argc, char** argv) {
     if (s.imaging)
       for (const std::string& x : applicable(imaging_sets(*s.imaging))) j.sets.push_back(x);
     for (const std::string& x : applicable(more)) j.sets.push_back(x);
+    if (!fault_kinds.empty() && s.index >= 0) {
+      j.fault = draw_fault(seed, s.index, fault_kinds);
+      j.fault->sets = applicable(j.fault->sets);
+      // A fault on a stage the graph does not have is not given (a step has no stage).
+      std::erase_if(j.fault->faults, [&](const std::string& f) {
+        const size_t colon = f.find(':');
+        if (colon == std::string::npos) return false;
+        const std::string target = f.substr(colon + 1, f.find_first_of(".@,", colon + 1) - colon - 1);
+        return !probe->has_stage(target);
+      });
+      for (const std::string& x : j.fault->sets) j.sets.push_back(x);
+    }
     j.sets.insert(j.sets.end(), sets.begin(), sets.end());
-    j.args = {"run", graph, "--seed", std::to_string(s.seed), "--report", j.report, "--quiet"};
+    j.args = {"run", abs_graph, "--seed", std::to_string(s.seed), "--report", j.report, "--quiet"};
     for (const std::string& x : j.sets) j.args.insert(j.args.end(), {"--set", x});
+    if (j.fault)
+      for (const std::string& x : j.fault->faults) j.args.insert(j.args.end(), {"--fault", x});
     return j;
   };
   std::vector<Job> all;
@@ -435,7 +529,9 @@ int campaign_main(int argc, char** argv) {
   csv << "run,seed,start_n_m,start_e_m,start_h_m,range_m,elevation_deg,azimuth_deg,wind_kmh,wind_from_deg,gust_kmh,"
          "sun_azimuth_deg,sun_elevation_deg,success,vz_cms,v_north_cms,v_east_cms,vhor_cms,td_n_cm,td_e_cm,target_n_cm,"
          "target_e_cm,error_cm,heading_deg,target_heading_deg,sim_s,cpu_s,exit_code"
-      << (imaging == "degraded" ? ",noise,gamma,jpeg_quality,vignetting,defocus_px" : "") << "\n";
+      << (imaging == "degraded" ? ",noise,gamma,jpeg_quality,vignetting,defocus_px" : "")
+      << (fault_kinds.empty() ? "" : ",fault_kind,fault,outcome") << "\n";
+  nlohmann::ordered_json by_fault = nlohmann::ordered_json::object();
   std::vector<double> errors, vz, vhor;
   double sim_total = 0, cpu_total = 0;
   int counted = 0, successes = 0;
@@ -462,6 +558,18 @@ int campaign_main(int argc, char** argv) {
     if (s.imaging)
       csv << "," << s.imaging->noise << "," << num(s.imaging->gamma) << "," << s.imaging->jpeg_quality << ","
           << num(s.imaging->vignetting) << "," << num(s.imaging->defocus_px);
+    if (j.fault) {
+      // What was injected, and whether it struck before the run ended (its hits, from the report).
+      std::string struck;
+      if (j.result.is_object() && j.result.contains("faults"))
+        for (const auto& f : j.result["faults"]) struck += " hits=" + std::to_string(f.value("hits", 0));
+      const std::string how = outcome(j.result, j.exit_code);
+      csv << "," << j.fault->kind << ",\"" << j.fault->text() << struck << "\"," << how;
+      nlohmann::ordered_json& k = by_fault[j.fault->kind];
+      if (k.is_null()) k = {{"runs", 0}, {"landed", 0}, {"hovering", 0}, {"failed", 0}};
+      k["runs"] = k["runs"].get<int>() + 1;
+      k[how] = k[how].get<int>() + 1;
+    }
     csv << "\n";
     ++counted;
     successes += ok;
@@ -479,6 +587,7 @@ int campaign_main(int argc, char** argv) {
   nlohmann::ordered_json summary;
   summary["runs"] = counted;
   summary["imaging"] = imaging;
+  if (!fault_kinds.empty()) summary["faults"] = by_fault;
   summary["success_rate"] = counted ? static_cast<double>(successes) / counted : 0.0;
   summary["touchdown_error_m"] = {{"mean", mean(errors)}, {"p95", percentile(errors, 0.95)}, {"max", maxv(errors)}};
   summary["vz_mps"] = {{"min", minv(vz)}, {"max", maxv(vz)}};

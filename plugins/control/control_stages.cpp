@@ -43,6 +43,9 @@ class LandingStage final : public alight::Stage {
     pause_max_ = spec.param<double>("touchdown_pause_max_s", d.touchdown_pause_max_s).range(0, 120).unit("s").doc("TOUCH_DOWN may pause its sink in gusts this long in all (0: never)");
     touchdown_gain_ = spec.param<double>("touchdown_gain_factor", d.touchdown_gain_factor).range(0.5, 10).doc("velocity gains × this in TOUCH_DOWN and SHUT_OFF");
     throttle_ramp_ = spec.param<double>("throttle_ramp_s", d.throttle_ramp_s).range(0.05, 30).unit("s").doc("throttle from 1 to 0 in SHUT_OFF");
+    nav_timeout_ = spec.param<double>("nav_timeout_s", 0.2).range(0, 60).unit("s").doc(
+        "with no estimate newer than this, command nothing (the autopilot's failsafe then holds) rather than steer "
+        "by an old one (0: never)");
   }
 
   alight::Status start(alight::Context& ctx) override {
@@ -73,7 +76,17 @@ class LandingStage final : public alight::Stage {
   alight::Status process(alight::Context& ctx) override {
     NavInput in;
     in.t = ctx.release_time().seconds();
-    if (const landing::NavState* n = nav_in_.latest()) {
+    const landing::NavState* n = nav_in_.latest();
+    if (n) seen_nav_ = true;
+    if (seen_nav_ && *nav_timeout_ > 0 && (!n || in.t - n->header.stamp.seconds() > *nav_timeout_)) {
+      // The estimate has stopped: steering by it would fly blind. Say so once a silence.
+      if (!nav_silent_) ctx.warn("navigation silent: no commands until it speaks again");
+      nav_silent_ = true;
+      ++silent_runs_;
+      return alight::Status::ok();
+    }
+    nav_silent_ = false;
+    if (n) {
       in.valid = n->valid;
       in.p = n->p_n;
       in.v = n->v_n;
@@ -87,6 +100,7 @@ class LandingStage final : public alight::Stage {
       std::snprintf(line, sizeof line, "mode %s", mode_name(controller_->mode()));
       ctx.info(line);
     }
+    if (c.hand_over) ++handed_over_runs_;
     landing::ControlCommand cmd;
     cmd.pitch_rad = c.pitch;
     cmd.roll_rad = c.roll;
@@ -94,7 +108,7 @@ class LandingStage final : public alight::Stage {
     cmd.vz_mps = c.vz;
     cmd.throttle = c.throttle;
     cmd.engine_on = c.engine_on;
-    command_out_.send(std::move(cmd));
+    if (!c.hand_over) command_out_.send(std::move(cmd));
     landing::LandingStatus st;
     st.mode = static_cast<int>(controller_->mode());
     st.target_n = controller_->target();
@@ -110,6 +124,8 @@ class LandingStage final : public alight::Stage {
     for (auto [m, t] : controller_->timeline()) modes.push_back({{"mode", mode_name(m)}, {"t_s", t}});
     r.add_json(name_, nlohmann::json{{"modes", modes},
                                      {"retries", controller_->retries()},
+                                     {"nav_silent_runs", silent_runs_},
+                                     {"handed_over_runs", handed_over_runs_},
                                      {"touchdown_heading_deg", controller_->touchdown_heading() / kDeg}}
                           .dump());
   }
@@ -120,10 +136,12 @@ class LandingStage final : public alight::Stage {
   alight::Output<landing::LandingStatus> status_out_;
   alight::Param<std::vector<double>> touchdown_;
   alight::Param<double> h_d1_, h_d2_, gear_, wind_from_, wind_kmh_, sun_az_, sun_el_, find_timeout_, approach_speed_,
-      touchdown_vz_, shutoff_height_, throttle_ramp_, pause_max_, touchdown_gain_;
+      touchdown_vz_, shutoff_height_, throttle_ramp_, pause_max_, touchdown_gain_, nav_timeout_;
   alight::Param<int> max_retries_;
   std::optional<LandingController> controller_;
   std::string name_;
+  bool seen_nav_ = false, nav_silent_ = false;
+  uint64_t silent_runs_ = 0, handed_over_runs_ = 0;
 };
 
 /// Judges a simulated landing against the truth, in the form of the paper's

@@ -29,6 +29,11 @@ class FilterStage final : public alight::Stage {
 
     gyro_rate_ = spec.param<double>("gyro_rate_hz", 200.0).range(1, 1e5).unit("Hz").doc("gyro sample rate (prefilter design)");
     accel_rate_ = spec.param<double>("accel_rate_hz", 66.0).range(1, 1e5).unit("Hz").doc("accelerometer sample rate (prefilter design)");
+    gyro_spike_ = spec.param<double>("gyro_spike_deg_s", 15.0).range(0, 1e5).unit("deg/s").doc(
+        "a gyro sample this far from the median of the last five is a spike, replaced by the median; set it above "
+        "the vibration's level (0: keep every sample)");
+    accel_spike_ = spec.param<double>("accel_spike_mps2", 5.0).range(0, 1e5).unit("m/s²").doc(
+        "the same for the accelerometer");
     prefilter_ = spec.param<double>("prefilter_hz", 25.0).range(0, 1e4).unit("Hz").doc("prefilter cutoff (0: none)");
     accel_noise_ = spec.param<double>("accel_noise", d.accel_noise).at_least(1e-6).unit("m/s²/√Hz").doc("specific-force noise density");
     gyro_noise_ = spec.param<double>("gyro_noise", d.gyro_noise).at_least(1e-8).unit("rad/s/√Hz").doc("gyro noise density incl. unmodelled bias");
@@ -71,6 +76,8 @@ class FilterStage final : public alight::Stage {
       gyro_filter_.emplace(*prefilter_, *gyro_rate_);
       accel_filter_.emplace(*prefilter_, *accel_rate_);
     }
+    if (*gyro_spike_ > 0) gyro_spikes_.emplace(*gyro_spike_ * M_PI / 180);
+    if (*accel_spike_ > 0) accel_spikes_.emplace(*accel_spike_);
     name_ = ctx.stage_name();
     return alight::Status::ok();
   }
@@ -83,7 +90,8 @@ class FilterStage final : public alight::Stage {
         ++bad;
         continue;
       }
-      gyro_ = gyro_filter_ ? gyro_filter_->step(s->gyro_b) : s->gyro_b;
+      const Eigen::Vector3d w = gyro_spikes_ ? gyro_spikes_->step(s->gyro_b) : s->gyro_b;
+      gyro_ = gyro_filter_ ? gyro_filter_->step(w) : w;
     }
     while (alight::Ref<landing::ImuSample> s = accel_in_.pop()) {
       if (!s->has_accel) continue;
@@ -91,7 +99,8 @@ class FilterStage final : public alight::Stage {
         ++bad;
         continue;
       }
-      accel_ = accel_filter_ ? accel_filter_->step(s->accel_b) : s->accel_b;
+      const Eigen::Vector3d f = accel_spikes_ ? accel_spikes_->step(s->accel_b) : s->accel_b;
+      accel_ = accel_filter_ ? accel_filter_->step(f) : f;
     }
     bad_samples_ += bad;
     if (gyro_ && accel_) filter_->predict(ctx.release_time().seconds(), *gyro_, *accel_);
@@ -138,10 +147,13 @@ class FilterStage final : public alight::Stage {
 
   void report(alight::Report& r) const override {
     if (!filter_) return;
-    char json[256];
+    char json[320];
     std::snprintf(json, sizeof json,
-                  R"({"accepted":%u,"rejected":%u,"too_old":%u,"initialisations":%u,"resets_after_t_lim2":%u,"bad_inputs":%u})",
-                  filter_->accepted(), filter_->rejected(), too_old_, initialisations_, filter_->resets(), bad_samples_);
+                  R"({"accepted":%u,"rejected":%u,"too_old":%u,"initialisations":%u,"resets_after_t_lim2":%u,"bad_inputs":%u,)"
+                  R"("imu_spikes":%llu})",
+                  filter_->accepted(), filter_->rejected(), too_old_, initialisations_, filter_->resets(), bad_samples_,
+                  static_cast<unsigned long long>((gyro_spikes_ ? gyro_spikes_->rejected() : 0) +
+                                                  (accel_spikes_ ? accel_spikes_->rejected() : 0)));
     r.add_json(name_, json);
   }
 
@@ -149,13 +161,14 @@ class FilterStage final : public alight::Stage {
   alight::Input<landing::ImuSample> gyro_in_, accel_in_;
   alight::Input<landing::VisionPose> vision_in_;
   alight::Output<landing::NavState> state_out_;
-  alight::Param<double> gyro_rate_, accel_rate_, prefilter_, accel_noise_, gyro_noise_, bias_sigma_, bias_tau_,
+  alight::Param<double> gyro_rate_, accel_rate_, gyro_spike_, accel_spike_, prefilter_, accel_noise_, gyro_noise_, bias_sigma_, bias_tau_,
       delta_max_, chi2_, chi2_pose_, t_lim1_, t_lim2_, latitude_;
   alight::Param<std::string> gate_;
   alight::Param<bool> fuse_attitude_, delay_comp_, earth_rate_;
 
   std::optional<Eskf> filter_;
   std::optional<Butterworth2> gyro_filter_, accel_filter_;
+  std::optional<SpikeRejector> gyro_spikes_, accel_spikes_;
   std::optional<Eigen::Vector3d> gyro_, accel_;
   std::string name_;
   unsigned too_old_ = 0, initialisations_ = 0, bad_samples_ = 0;

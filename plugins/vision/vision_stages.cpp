@@ -12,12 +12,28 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <optional>
 #include <vector>
 
 
 namespace landing::vision {
+
+namespace {
+/// FNV-1a over the pixels, eight at a time: equal for equal frames.
+uint64_t pixel_digest(const std::vector<uint8_t>& pixels) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  size_t i = 0;
+  for (; i + 8 <= pixels.size(); i += 8) {
+    uint64_t word;
+    std::memcpy(&word, pixels.data() + i, 8);
+    h = (h ^ word) * 0x100000001b3ull;
+  }
+  for (; i < pixels.size(); ++i) h = (h ^ pixels[i]) * 0x100000001b3ull;
+  return h ^ pixels.size();
+}
+}  // namespace
 
 /// Finds the pad in each image and measures its pose (paper section 2, figure 3).
 /// Inputs: image (Image, triggers). Outputs: detection (PadDetection).
@@ -108,6 +124,17 @@ class Detector final : public alight::Stage {
           std::to_string(img.pixels.size()) + " bytes) for a camera of " +
           std::to_string(cam.width()) + "x" + std::to_string(cam.height()));
     }
+    // A frame identical to the last one to the bit is a frozen camera re-sending
+    // its last buffer (a sensor's noise never repeats): its pose would be old
+    // with a new stamp, so it says nothing.
+    const uint64_t digest = pixel_digest(img.pixels);
+    const bool repeated = last_digest_ && digest == *last_digest_;
+    last_digest_ = digest;
+    if (repeated) {
+      ++frozen_;
+      detection_.send(std::move(out));
+      return alight::Status::ok();
+    }
     const DetectionResult r =
         detector_->detect(GreyView{img.pixels.data(), img.width, img.height, img.width});
     ++frames_;
@@ -131,8 +158,8 @@ class Detector final : public alight::Stage {
 
   void report(alight::Report& r) const override {
     char json[128];
-    std::snprintf(json, sizeof json, R"({"frames":%llu,"found":%llu,"windowed":%llu})",
-                  static_cast<unsigned long long>(frames_),
+    std::snprintf(json, sizeof json, R"({"frames":%llu,"frozen":%llu,"found":%llu,"windowed":%llu})",
+                  static_cast<unsigned long long>(frames_), static_cast<unsigned long long>(frozen_),
                   static_cast<unsigned long long>(found_),
                   static_cast<unsigned long long>(windowed_));
     r.add_json(name_, json);
@@ -147,6 +174,8 @@ class Detector final : public alight::Stage {
   std::optional<PadDetector> detector_;
   std::string name_;
   uint64_t frames_ = 0, found_ = 0, windowed_ = 0;  // frames, with the pad, found in the window
+  uint64_t frozen_ = 0;                              // frames repeating the last one (not looked at)
+  std::optional<uint64_t> last_digest_;
 };
 
 /// The vehicle's pose in the navigation frame from a detection: the pad's pose

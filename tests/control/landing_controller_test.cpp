@@ -207,6 +207,23 @@ TEST(LandingController, AbortsOnALostEstimateAndRetries) {
   EXPECT_LT(f.heli.touchdown_ne.norm(), 0.25);
 }
 
+TEST(LandingController, HandsOverToTheAutopilotWithNoPositionToHold) {
+  // A lost estimate aborts: first a climb clear of the ground, then, still
+  // without a position, no command (the autopilot holds); the estimate back, it steers again.
+  LandingController c(point_model_options());
+  NavInput nav;
+  nav.valid = true;
+  nav.p = {-10, 0, -6};
+  for (nav.t = 0; nav.t < 2; nav.t += 0.02) EXPECT_FALSE(c.step(nav).hand_over);
+  nav.valid = false;
+  const double lost = nav.t, climb = point_model_options().abort_climb_s;
+  for (; nav.t < lost + climb - 0.05; nav.t += 0.02) EXPECT_FALSE(c.step(nav).hand_over) << nav.t;
+  EXPECT_EQ(c.mode(), Mode::kAbort);
+  for (nav.t += 0.1; nav.t < lost + climb + 2; nav.t += 0.02) EXPECT_TRUE(c.step(nav).hand_over) << nav.t;
+  nav.valid = true;
+  EXPECT_FALSE(c.step(nav).hand_over);
+}
+
 TEST(LandingController, GivesUpWhenThePadIsNeverFound) {
   ControllerOptions o = point_model_options();
   o.find_timeout_s = 10;
@@ -215,6 +232,7 @@ TEST(LandingController, GivesUpWhenThePadIsNeverFound) {
   f.fly(20, [](double) { return false; });
   EXPECT_EQ(f.controller.mode(), Mode::kFailed);
   EXPECT_FALSE(f.heli.on_ground);
+  EXPECT_TRUE(f.controller.step(NavInput{.t = f.t + 0.02}).hand_over) << "the autopilot holds";
 }
 
 TEST(TouchdownHeading, HeadsIntoTheWindWithTheSunFromTheSide) {

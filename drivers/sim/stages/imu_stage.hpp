@@ -9,7 +9,9 @@
 #include <alight/alight.hpp>
 
 #include <cmath>
+#include <limits>
 #include <optional>
+#include <random>
 #include <string>
 
 namespace sim {
@@ -100,11 +102,23 @@ class ImuStage final : public alight::Stage {
                        .range(0, 1e3)
                        .unit("g")
                        .doc("accelerometer measuring range (0: unlimited)");
+    // Faults of a real sensor, off by default (docs/faults.md).
+    spike_probability_ = spec.param<double>("spike_probability", 0.0)
+                             .range(0, 1)
+                             .doc("a fault: the chance that a sample has a spike on one axis");
+    spike_size_ = spec.param<double>("spike_size", 0.0)
+                      .range(0, 1e6)
+                      .unit("deg/s or m/s2")
+                      .doc("a spike's size, in the sensor's unit (gyro: deg/s, accelerometer: m/s2), either sign");
+    nan_probability_ = spec.param<double>("nan_probability", 0.0)
+                           .range(0, 1)
+                           .doc("a fault: the chance that a sample has NaN on one axis");
   }
 
   alight::Status start(alight::Context& ctx) override {
     using namespace tactical;
     gyro_ = *sensor_ == "gyro";
+    name_ = ctx.stage_name();
     // A parameter of the other triad has no effect here: say so rather than ignore it.
     std::string unused;
     auto check = [&](const alight::Param<double>& p, double def, const char* name) {
@@ -145,6 +159,7 @@ class ImuStage final : public alight::Stage {
                        *accel_resolution_, *accel_range_);
     }
     model_.emplace(p, ctx.seed());
+    faults_.seed(ctx.seed() ^ 0x676c69746368ull);  // their own draws: the noise is the same with or without
     return alight::Status::ok();
   }
 
@@ -172,11 +187,34 @@ class ImuStage final : public alight::Stage {
       s.has_accel = true;
       s.accel_b = model_->sample(truth->specific_force_b, dt);
     }
+    Eigen::Vector3d& value = gyro_ ? s.gyro_b : s.accel_b;
+    glitch(value);
     imu_.send(std::move(s));
     return alight::Status::ok();
   }
 
+  void report(alight::Report& r) const override {
+    if (spikes_ + nans_ == 0) return;
+    r.add_json(name_, "{\"spikes\":" + std::to_string(spikes_) + ",\"nans\":" + std::to_string(nans_) + "}");
+  }
+
  private:
+  /// The injected faults of one sample: a spike or a NaN on a random axis.
+  void glitch(Eigen::Vector3d& value) {
+    if (*spike_probability_ == 0 && *nan_probability_ == 0) return;
+    std::uniform_real_distribution<double> u(0, 1);
+    const int axis = static_cast<int>(faults_() % 3);
+    if (u(faults_) < *spike_probability_) {
+      const double size = gyro_ ? deg_to_rad(*spike_size_) : *spike_size_;
+      value[axis] += u(faults_) < 0.5 ? -size : size;
+      ++spikes_;
+    }
+    if (u(faults_) < *nan_probability_) {
+      value[axis] = std::numeric_limits<double>::quiet_NaN();
+      ++nans_;
+    }
+  }
+
   alight::Input<landing::VehicleTruth> truth_;
   alight::Output<landing::ImuSample> imu_;
   alight::Param<std::string> sensor_;
@@ -190,6 +228,10 @@ class ImuStage final : public alight::Stage {
   Eigen::Vector3d earth_rate_n_ = Eigen::Vector3d::Zero();
   std::optional<ImuSensorModel> model_;
   std::optional<alight::Time> last_;
+  alight::Param<double> spike_probability_, spike_size_, nan_probability_;
+  std::mt19937_64 faults_;
+  uint64_t spikes_ = 0, nans_ = 0;
+  std::string name_;
 };
 
 }  // namespace sim

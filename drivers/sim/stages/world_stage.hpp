@@ -2,6 +2,7 @@
 // sim.world: the simulated helicopter and its wind.
 
 #include <landing/messages.hpp>
+#include <sim/hover_controller.hpp>
 #include <sim/vehicle_model.hpp>
 #include <sim/wind_model.hpp>
 
@@ -79,6 +80,12 @@ class WorldStage final : public alight::Stage {
                   .range(0.01, 10)
                   .unit("s")
                   .doc("time constant of the vertical-speed response");
+    command_timeout_ = spec.param<double>("command_timeout_s", 1.0)
+                           .range(0, 60)
+                           .unit("s")
+                           .doc("the autopilot's failsafe: airborne without a new command for this long, it holds "
+                                "its position (as PX4 holds on losing offboard control, from its own navigation); "
+                                "a new command takes over again (0: never)");
     max_tilt_ = spec.param<double>("max_tilt_deg", rad_to_deg(kInner.max_tilt_command))
                     .range(1, 60)
                     .unit("deg")
@@ -202,9 +209,14 @@ class WorldStage final : public alight::Stage {
   alight::Status process(alight::Context& ctx) override {
     const alight::Time now = ctx.release_time();
     alight::Status status = alight::Status::ok();
-    if (command_.connected() && command_.fresh()) status = take_command(*command_.latest());
+    if (command_.connected() && command_.fresh()) {
+      status = take_command(*command_.latest());
+      last_command_ = now;
+      hold_.reset();
+    }
     if (last_) {
       const double dt = alight::seconds(now - *last_);
+      failsafe(now, dt);
       vehicle_->step(dt, command_value_, wind_->wind_n());
       const VehicleState& s = vehicle_->state();
       wind_->step(dt, -s.p_n.z(), s.v_n);
@@ -226,11 +238,12 @@ class WorldStage final : public alight::Stage {
     std::snprintf(
         json, sizeof json,
         R"({"steps":%llu,"substeps":%llu,"contact_substeps":%llu,"final_p_n":[%.6f,%.6f,%.6f],)"
-        R"("final_v_n":[%.6f,%.6f,%.6f],"touchdowns":%llu,"max_contact_force_n":%.3f,"max_penetration_m":%.6f})",
+        R"("final_v_n":[%.6f,%.6f,%.6f],"touchdowns":%llu,"max_contact_force_n":%.3f,"max_penetration_m":%.6f,)"
+        R"("failsafes":%llu,"failsafe_s":%.3f})",
         static_cast<unsigned long long>(c.steps), static_cast<unsigned long long>(c.substeps),
         static_cast<unsigned long long>(c.contact_substeps), s.p_n.x(), s.p_n.y(), s.p_n.z(),
         s.v_n.x(), s.v_n.y(), s.v_n.z(), static_cast<unsigned long long>(touchdowns_),
-        max_contact_force_, max_penetration_);
+        max_contact_force_, max_penetration_, static_cast<unsigned long long>(failsafes_), failsafe_s_);
     r.add_json(name_, json);
     char text[256];
     std::snprintf(text, sizeof text,
@@ -256,6 +269,27 @@ class WorldStage final : public alight::Stage {
     command_value_ = VehicleCommand{c.pitch_rad, c.roll_rad, c.yaw_rate_rad_s,
                                     c.vz_mps,    c.throttle, c.engine_on};
     return alight::Status::ok();
+  }
+
+  /// The autopilot's answer to a silent companion computer: hold where it is.
+  void failsafe(alight::Time now, double dt) {
+    const bool silent = *command_timeout_ > 0 && last_command_ &&
+                        alight::seconds(now - *last_command_) > *command_timeout_;
+    if (!silent || !command_value_.engine_on || vehicle_->outputs().on_ground) return;
+    const VehicleState& s = vehicle_->state();
+    if (!hold_) {
+      HoverParams h;
+      h.target_n = s.p_n;
+      h.target_heading = euler_from_rotation(s.q_n_b.toRotationMatrix()).z();
+      hold_.emplace(h);
+      ++failsafes_;
+    }
+    const bool engine = command_value_.engine_on;
+    const double throttle = command_value_.throttle;
+    command_value_ = hold_->update(dt, s.p_n, s.v_n, s.q_n_b);
+    command_value_.engine_on = engine;
+    command_value_.throttle = throttle;
+    failsafe_s_ += dt;
   }
 
   void publish(alight::Time now) {
@@ -310,6 +344,11 @@ class WorldStage final : public alight::Stage {
   std::optional<WindModel> wind_;
   VehicleCommand command_value_;
   std::optional<alight::Time> last_;
+  alight::Param<double> command_timeout_;
+  std::optional<alight::Time> last_command_;
+  std::optional<HoverController> hold_;  // while the failsafe holds
+  uint64_t failsafes_ = 0;
+  double failsafe_s_ = 0;
   std::unique_ptr<FILE, FileCloser> file_;
   std::string name_;
   uint64_t touchdowns_ = 0;

@@ -134,6 +134,13 @@ class CameraStage final : public alight::Stage {
     jpeg_quality_ = spec.param<int>("jpeg_quality", 0)
                         .range(0, 100)
                         .doc("each frame through JPEG at this quality; 0: not compressed");
+    freeze_ = spec.param<std::vector<double>>("freeze_s", std::vector<double>{0, 0})
+                  .size(2)
+                  .range(0, 1e9)
+                  .unit("s")
+                  .doc("a fault: from the first time for the second's length, every frame repeats the last one's "
+                       "pixels with a new stamp and frame number, as a hung image pipeline re-delivers its last "
+                       "buffer (0, 0: never)");
     white_ = spec.param<double>("white_reflectance", 0.8).range(0, 1).doc("the pad's white");
     black_ = spec.param<double>("black_reflectance", 0.05).range(0, 1).doc("the discs' black");
   }
@@ -203,6 +210,7 @@ class CameraStage final : public alight::Stage {
 
     // The exposure ends at this release; the image is stamped with its middle.
     const alight::Time t_end = ctx.release_time();
+    if (frozen(t_end) && !last_pixels_.empty()) return send_frozen(t_end);
     const double t_open = t_end.seconds() - exposure.shutter_s;
     const Eigen::Quaterniond q0 = truth->q_n_b.normalized();
     auto vehicle_at = [&](double t, Eigen::Vector3d& p_n, Eigen::Quaterniond& q_n_b) {
@@ -260,6 +268,10 @@ class CameraStage final : public alight::Stage {
     image.shutter_s = exposure.shutter_s;
     image.gain = exposure.gain;
     image.frame = frame_++;
+    if ((*freeze_)[1] > 0) {
+      last_pixels_ = image.pixels;
+      last_exposure_ = exposure;
+    }
     sub_exposures_ += poses.size();
     if (poses.size() > 1) ++blurred_;
     if (plan.streaked()) ++streaked_;
@@ -268,23 +280,44 @@ class CameraStage final : public alight::Stage {
   }
 
   void report(alight::Report& r) const override {
-    char json[256];
+    char json[320];
     std::snprintf(
         json, sizeof json,
-        R"({"frames":%llu,"skipped_no_truth":%llu,"blurred":%llu,"streaked":%llu,"sub_exposures":%llu})",
+        R"({"frames":%llu,"skipped_no_truth":%llu,"blurred":%llu,"streaked":%llu,"sub_exposures":%llu,"frozen":%llu})",
         static_cast<unsigned long long>(frame_), static_cast<unsigned long long>(skipped_),
         static_cast<unsigned long long>(blurred_), static_cast<unsigned long long>(streaked_),
-        static_cast<unsigned long long>(sub_exposures_));
+        static_cast<unsigned long long>(sub_exposures_), static_cast<unsigned long long>(frozen_));
     r.add_json(name_, json);
   }
 
  private:
+  bool frozen(alight::Time t) const {
+    const double from = (*freeze_)[0], length = (*freeze_)[1];
+    return length > 0 && t.seconds() >= from && t.seconds() < from + length;
+  }
+
+  /// The last frame's pixels again, stamped as a new one.
+  alight::Status send_frozen(alight::Time t_end) {
+    landing::Image image;
+    image.header.stamp = t_end - alight::from_seconds(0.5 * last_exposure_.shutter_s);
+    if (image.header.stamp.ns == 0) image.header.stamp.ns = -1;
+    image.width = renderer_->width();
+    image.height = renderer_->height();
+    image.pixels = last_pixels_;
+    image.shutter_s = last_exposure_.shutter_s;
+    image.gain = last_exposure_.gain;
+    image.frame = frame_++;
+    ++frozen_;
+    image_.send(std::move(image));
+    return alight::Status::ok();
+  }
+
   alight::Input<landing::VehicleTruth> truth_;
   alight::Input<landing::PtuState> ptu_;
   alight::Input<landing::ExposureCommand> exposure_;
   alight::Output<landing::Image> image_;
   alight::Param<std::string> camera_file_, pad_file_, ground_;
-  alight::Param<std::vector<double>> mount_;
+  alight::Param<std::vector<double>> mount_, freeze_;
   alight::Param<double> sun_azimuth_, sun_elevation_, sun_irradiance_, sky_irradiance_, shutter_ms_,
       gain_, response_, full_well_, read_noise_, blur_px_, streak_tolerance_, white_, black_,
       defocus_, vignetting_, gamma_;
@@ -299,7 +332,9 @@ class CameraStage final : public alight::Stage {
   Silhouette silhouette_;
   Eigen::Vector3d mount_b_ = Eigen::Vector3d::Zero();
   std::vector<float> radiance_, scratch_;
-  uint64_t frame_ = 0, skipped_ = 0, blurred_ = 0, streaked_ = 0, sub_exposures_ = 0;
+  uint64_t frame_ = 0, skipped_ = 0, blurred_ = 0, streaked_ = 0, sub_exposures_ = 0, frozen_ = 0;
+  std::vector<uint8_t> last_pixels_;  // kept while a freeze is configured
+  Exposure last_exposure_{};
 };
 
 }  // namespace sim_camera

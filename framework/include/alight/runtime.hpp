@@ -54,6 +54,7 @@ struct RunOptions {
   FILE* summary_out = stdout;
   bool realtime_priorities = true;   // apply the graph's thread priorities (realtime clock)
   bool handle_signals = true;        // stop cleanly on SIGINT/SIGTERM
+  std::vector<std::string> faults;   // faults to inject, KIND[:TARGET][@START[+DURATION]][,p=P][,ms=M] (docs/faults.md)
   // DDS taps (docs/ground.md); each overrides the graph's attribute of the same name.
   std::optional<bool> dds;            // publish taps and timing: default the graph's `dds` (auto: when it has taps)
   std::optional<int> dds_domain;      // DDS domain id, 0..232 (default: the graph's, else 0)
@@ -91,6 +92,7 @@ class Graph {
   /// Whether the graph has a stage `stage` with a parameter `param` (tools that
   /// build --set overrides for several graphs ask first).
   bool has_param(std::string_view stage, std::string_view param) const;
+  bool has_stage(std::string_view stage) const;
 
   /// For tools: the engine behind the graph.
   detail::Engine& engine() { return *engine_; }

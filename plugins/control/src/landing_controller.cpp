@@ -244,13 +244,16 @@ Command LandingController::step(const NavInput& nav) {
           enter(Mode::kAim, nav.t);
         }
       } else {
+        // Climb clear of the ground, then, with no position to hold, hand over.
         valid_since_ = -1;
         cmd.vz = nav.t - mode_t0_ < o.abort_climb_s ? -o.abort_climb : 0.0;
+        cmd.hand_over = nav.t - mode_t0_ >= o.abort_climb_s;
       }
       break;
 
     case Mode::kFailed:
-      break;  // hover in place, level
+      cmd.hand_over = true;  // level with no climb would drift with the wind
+      break;
   }
   cmd.engine_on = engine_on_;
   return cmd;

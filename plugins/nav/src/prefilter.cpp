@@ -1,5 +1,7 @@
 #include <nav/prefilter.hpp>
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace nav {
@@ -26,6 +28,27 @@ Eigen::Vector3d Butterworth2::step(const Eigen::Vector3d& x) {
   y2_ = y1_;
   y1_ = y;
   return y;
+}
+
+Eigen::Vector3d SpikeRejector::step(const Eigen::Vector3d& x) {
+  window_[next_] = x;
+  next_ = (next_ + 1) % kWindow;
+  if (filled_ < kWindow) {
+    ++filled_;
+    return x;  // too few to tell a spike from the signal
+  }
+  Eigen::Vector3d median;
+  for (int axis = 0; axis < 3; ++axis) {
+    std::array<double, kWindow> v;
+    for (int i = 0; i < kWindow; ++i) v[i] = window_[i][axis];
+    std::nth_element(v.begin(), v.begin() + kWindow / 2, v.end());
+    median[axis] = v[kWindow / 2];
+  }
+  if (((x - median).cwiseAbs().array() > threshold_).any()) {
+    ++rejected_;
+    return median;
+  }
+  return x;
 }
 
 }  // namespace nav

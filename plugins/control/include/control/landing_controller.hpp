@@ -113,6 +113,10 @@ struct Command {
   double vz = 0;                             ///< NED [m/s]
   double throttle = 1;
   bool engine_on = true;
+  /// Beyond the paper: the controller cannot steer (no position to hold, or it
+  /// has given up): send nothing, and the autopilot's failsafe holds with its
+  /// own navigation.
+  bool hand_over = false;
 };
 
 /// The heading to land on: nose into the wind (never tail wind) and the sun from
