@@ -13,6 +13,10 @@ endif()
 option(ALIGHT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ALIGHT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 set(ALIGHT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+# The libFuzzer targets of fuzz/ (docs/fuzzing.md): clang only. Everything is then
+# built with coverage for the fuzzer and with ASan + UBSan, and of the plugins and
+# drivers only what the targets link (tests and benchmarks: off in the preset).
+option(ALIGHT_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -23,8 +27,19 @@ if(ALIGHT_SANITIZE)
   add_compile_options(-fsanitize=${ALIGHT_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${ALIGHT_SANITIZE})
 endif()
-# -Wno-restrict: GCC 12 false positives on std::string concatenation (GCC bug 105329).
-add_compile_options(-Wall -Wextra -Wno-missing-field-initializers -Wno-restrict)
+if(ALIGHT_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ALIGHT_BUILD_FUZZERS needs clang (libFuzzer): use the preset fuzz")
+  endif()
+  # Every undefined behaviour aborts, so that the fuzzer keeps the input.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 false positives on std::string concatenation (GCC bug 105329).
+  add_compile_options(-Wno-restrict)
+endif()
 
 # One layout for the build tree and an install prefix: executables in bin/,
 # libalight.so in lib/, plugins in lib/alight/plugins/. `alight` finds its
@@ -65,6 +80,10 @@ add_subdirectory(framework)
 add_subdirectory(plugins)
 add_subdirectory(drivers)
 add_subdirectory(ground)
+
+if(ALIGHT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 if(ALIGHT_BUILD_TESTS OR ALIGHT_BUILD_BENCHMARKS)
   enable_testing()

@@ -1,4 +1,9 @@
-foreach(driver sim sim_camera mavlink replay)
+# Of the drivers, the fuzz targets (fuzz/) link the MAVLink library only.
+set(drivers sim sim_camera mavlink replay)
+if(ALIGHT_BUILD_FUZZERS)
+  set(drivers mavlink)
+endif()
+foreach(driver ${drivers})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${driver}/CMakeLists.txt)
     add_subdirectory(${driver})
   endif()

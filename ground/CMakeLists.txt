@@ -4,12 +4,17 @@ find_package(websocketpp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
-add_library(alight_ground_lib STATIC idl.cpp mcap.cpp ground.cpp foxglove.cpp)
+# The file formats alone (OMG IDL, CDR, MCAP), without DDS: what the fuzz targets read.
+add_library(alight_ground_formats STATIC idl.cpp mcap.cpp)
+target_include_directories(alight_ground_formats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/framework/include)
+target_link_libraries(alight_ground_formats PUBLIC alight_framework nlohmann_json::nlohmann_json PkgConfig::ZSTD)
+
+add_library(alight_ground_lib STATIC ground.cpp foxglove.cpp)
 # websocketpp 0.8 does not compile as C++20 (template-ids as constructor names).
 set_source_files_properties(foxglove.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 target_include_directories(alight_ground_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/framework/include)
-target_link_libraries(alight_ground_lib PUBLIC alight_framework alight_dds_common nlohmann_json::nlohmann_json PkgConfig::ZSTD
-                      Threads::Threads)
+target_link_libraries(alight_ground_lib PUBLIC alight_ground_formats alight_framework alight_dds_common
+                      nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(alight-ground main.cpp)
 target_link_libraries(alight-ground PRIVATE alight_ground_lib CLI11::CLI11)

@@ -413,18 +413,22 @@ std::optional<std::string> read(const std::string& path, Contents& out) {
   std::string reason;
   const std::optional<std::string> data = alight::read_file(path, kMaxFileBytes, reason);
   if (!data) return "cannot read '" + path + "': " + reason;
-  if (data->size() < kMagicSize || data->compare(0, kMagicSize, kMagic, kMagicSize) != 0)
-    return "'" + path + "' is not an MCAP file";
+  return parse(*data, path, out);
+}
+
+std::optional<std::string> parse(std::string_view data, const std::string& path, Contents& out) {
+  const std::string_view magic(kMagic, kMagicSize);
+  if (data.size() > kMaxFileBytes) return "'" + path + "' is larger than " + std::to_string(kMaxFileBytes) + " bytes";
+  if (data.substr(0, kMagicSize) != magic) return "'" + path + "' is not an MCAP file";
   Seen seen;
   uint64_t decompressed = 0;
   try {
-    seen = parse_records(std::string_view(*data).substr(kMagicSize), out, false, decompressed);
+    seen = parse_records(data.substr(kMagicSize), out, false, decompressed);
   } catch (const std::exception& e) {
     return "'" + path + "': " + e.what();
   }
   // A recorder that died leaves a file without its end: say so, keep what it holds.
-  const bool ends_with_magic = data->size() >= 2 * kMagicSize &&
-                               data->compare(data->size() - kMagicSize, kMagicSize, kMagic, kMagicSize) == 0;
+  const bool ends_with_magic = data.size() >= 2 * kMagicSize && data.substr(data.size() - kMagicSize) == magic;
   const std::string cut = "'" + path + "' is cut short (a recording that did not finish?): ";
   if (!seen.data_end)
     out.warnings.push_back(cut + "it ends after byte " + std::to_string(kMagicSize + seen.end) +

@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace alight::ground::mcap {
@@ -98,6 +99,8 @@ inline constexpr uint64_t kMaxDecompressedBytes = uint64_t{2} << 30;  // all chu
 /// Reads every record of the regular file `path` (chunks decompressed and
 /// their CRCs checked). Returns the problem, with the path, or nothing.
 std::optional<std::string> read(const std::string& path, Contents& out);
+/// The same of a file's bytes `data` (at most kMaxFileBytes), named `path` in the problem and warnings.
+std::optional<std::string> parse(std::string_view data, const std::string& path, Contents& out);
 
 uint32_t crc32(const void* data, size_t size, uint32_t crc = 0);
 

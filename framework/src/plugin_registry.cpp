@@ -188,6 +188,10 @@ std::optional<TapCodecEntry> PluginRegistry::find_codec(std::string_view message
 
 std::optional<std::string> PluginRegistry::load_named(const std::string& name,
                                                       const std::vector<std::string>& dirs) {
+  // A name, not a path: a stage type "../../lib/libz.x" guessed its plugin as a
+  // library outside the plugin folders, and loaded it.
+  if (name.empty() || name.find('/') != std::string::npos)
+    return "plugin name '" + name + "' is not a file name (a path goes in <plugin path=\"...\"/>)";
   for (const std::string& dir : dirs) {
     fs::path candidate = fs::path(dir) / (name + ".so");
     std::error_code ec;

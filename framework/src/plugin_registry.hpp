@@ -42,7 +42,8 @@ class PluginRegistry {
   /// Loads one plugin file. Returns what is wrong, or nothing. Loading the same
   /// file twice is not an error.
   std::optional<std::string> load_file(const std::string& path);
-  /// Loads `<dir>/<name>.so` from the first of `dirs` that has it.
+  /// Loads `<dir>/<name>.so` from the first of `dirs` that has it; `name` is a
+  /// file name, never a path.
   std::optional<std::string> load_named(const std::string& name, const std::vector<std::string>& dirs);
   /// Loads every `*.so` in `dirs`; problems are appended to `errors`.
   void load_all(const std::vector<std::string>& dirs, std::vector<std::string>& errors);

@@ -80,6 +80,16 @@ TEST(PluginLoader, NamedPluginNotFoundListsWhereItLooked) {
   EXPECT_EQ(*err, "plugin 'vision9' not found (looked for vision9.so in: /a, /b)");
 }
 
+// A plugin name is a file name in the plugin folders: "../x" reached a library
+// outside them, and a stage type "../bad_plugins/bad_abi.t" (whose plugin is
+// guessed from the part before the dot) loaded it.
+TEST(PluginLoader, APluginNameIsNeverAPath) {
+  auto err = PluginRegistry::instance().load_named("../bad_plugins/bad_abi", {ALIGHT_TEST_PLUGIN_DIR});
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("plugin name '../bad_plugins/bad_abi' is not a file name"), std::string::npos) << *err;
+  EXPECT_TRUE(PluginRegistry::instance().load_named("", {ALIGHT_TEST_PLUGIN_DIR}));
+}
+
 TEST(PluginLoader, GraphReportsAPluginProblemAtItsLine) {
   std::vector<alight::Problem> problems;
   auto g = testutil::load(testutil::graph(R"(<plugin path=")" ALIGHT_BAD_PLUGIN_DIR R"(/bad_abi.so"/>

@@ -77,9 +77,13 @@ std::optional<CameraModel> CameraModel::load(const std::string& path, std::strin
     error = path + ": cannot read camera calibration file: " + reason;
     return std::nullopt;
   }
+  return parse(*text, path, error);
+}
+
+std::optional<CameraModel> CameraModel::parse(const std::string& text, const std::string& path, std::string& error) {
   cv::FileStorage fs;
   try {
-    if (!fs.open(*text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_AUTO)) {
+    if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_AUTO)) {
       error = path + ": not an OpenCV FileStorage file";
       return std::nullopt;
     }

@@ -27,6 +27,8 @@ class CameraModel {
   /// other than [0 0 1], focal lengths outside [kMinFocal, kMaxFocal], a
   /// principal point outside the image, values that are not finite.
   static std::optional<CameraModel> load(const std::string& path, std::string& error);
+  /// The same of a file's text, named `path` in the error.
+  static std::optional<CameraModel> parse(const std::string& text, const std::string& path, std::string& error);
   /// The default calibration, cameras/default_384x288.yaml (see landing::data_file).
   static std::string default_path();
   static CameraModel pinhole(int width, int height, double fx, double fy, double cx, double cy,

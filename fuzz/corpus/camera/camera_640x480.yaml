@@ -1,0 +1,15 @@
+%YAML:1.0
+---
+# A camera of another size, for the wrong-size test.
+image_width: 640
+image_height: 480
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 772.5, 0., 319.5, 0., 772.5, 239.5, 0., 0., 1. ]
+distortion_coefficients: !!opencv-matrix
+   rows: 1
+   cols: 5
+   dt: d
+   data: [ 0., 0., 0., 0., 0. ]
