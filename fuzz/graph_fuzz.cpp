@@ -21,7 +21,13 @@ namespace {
 
 const std::array<const char*, 4> kFiles = {"top.xml", "a.xml", "b.xml", "sub/c.xml"};
 
-void write(const std::filesystem::path& path, std::string_view text) {
+// Writes `text` to `path` when it differs from what the last call wrote there:
+// removed first, since ext4 flushes a file rewritten in place to the disk when
+// it is closed (3 ms a file).
+void write(const std::filesystem::path& path, std::string_view text, std::string& last) {
+  if (text == last) return;
+  last = text;
+  std::filesystem::remove(path);
   FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) std::abort();
   std::fwrite(text.data(), 1, text.size(), f);
@@ -33,10 +39,12 @@ void write(const std::filesystem::path& path, std::string_view text) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const std::filesystem::path dir = [] {
     std::filesystem::create_directories(alight::fuzz::temp_dir() / "sub");
+    for (const char* f : kFiles) std::fclose(std::fopen((alight::fuzz::temp_dir() / f).c_str(), "wb"));
     return alight::fuzz::temp_dir();
   }();
   const std::vector<std::string_view> parts = alight::fuzz::split_at_nul(data, size);
-  for (size_t i = 0; i < kFiles.size(); ++i) write(dir / kFiles[i], i < parts.size() ? parts[i] : "");
+  static std::array<std::string, kFiles.size()> written;
+  for (size_t i = 0; i < kFiles.size(); ++i) write(dir / kFiles[i], i < parts.size() ? parts[i] : "", written[i]);
 
   std::vector<alight::Problem> problems;
   alight::detail::GraphDoc doc = alight::detail::parse_graph_text(parts[0], (dir / kFiles[0]).string(), problems);

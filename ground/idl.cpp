@@ -93,6 +93,12 @@ struct ParseError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// How deep modules, sequences, arrays and structs may nest, in the text and in
+/// a decoded sample: far beyond any real message (a ROS 2 message nests a few
+/// levels), and within the stack (a schema arrives from any peer on the
+/// domain: 30000 nested modules overflowed it).
+constexpr int kMaxNesting = 64;
+
 }  // namespace
 
 // ---- Parser -------------------------------------------------------------------------------
@@ -152,6 +158,7 @@ class IdlParser {
     }
     if (is("module")) {
       next();
+      if (scope_.size() == static_cast<size_t>(kMaxNesting)) fail("modules nested more than " + std::to_string(kMaxNesting) + " deep");
       scope_.push_back(ident());
       expect("{");
       while (!is("}")) {
@@ -171,6 +178,9 @@ class IdlParser {
       }
       if (is(":")) fail("struct inheritance is not supported");
       expect("{");
+      // Every member takes at least a byte of a sample, so that a sample's size
+      // bounds the values decoded from it (a billion empty structs took none).
+      if (is("}")) fail("a struct needs at least one member");
       while (!is("}")) {
         annotations();
         IdlType type = type_spec();
@@ -227,18 +237,23 @@ class IdlParser {
     while (is("[")) {
       next();
       if (peek().kind != Token::kNumber) fail("expected an array size");
-      type.dims.push_back(std::stoul(next().text));
+      const size_t n = std::stoul(peek().text);
+      if (n == 0) fail("an array size must be positive");
+      if (type.dims.size() == static_cast<size_t>(kMaxNesting)) fail("more than " + std::to_string(kMaxNesting) + " array dimensions");
+      type.dims.push_back(n);
+      next();
       expect("]");
     }
   }
 
-  IdlType type_spec() {
+  IdlType type_spec(int depth = 0) {
     IdlType t;
     if (is("sequence")) {
       next();
       expect("<");
+      if (depth == kMaxNesting) fail("sequences nested more than " + std::to_string(kMaxNesting) + " deep");
       t.kind = Prim::kSequence;
-      t.element = std::make_shared<IdlType>(type_spec());
+      t.element = std::make_shared<IdlType>(type_spec(depth + 1));
       if (is(",")) {
         next();
         next();  // the bound
@@ -346,7 +361,6 @@ class CdrDecoder {
   }
 
   nlohmann::ordered_json structure(const std::string& name, int depth = 0) {
-    if (depth > 32) throw std::runtime_error("types nested too deeply");
     const IdlStruct* st = schema_.find(name);
     if (!st) throw std::runtime_error("unknown struct '" + name + "'");
     nlohmann::ordered_json j = nlohmann::ordered_json::object();
@@ -373,7 +387,10 @@ class CdrDecoder {
  private:
   void align(size_t a) { pos_ = (pos_ + a - 1) / a * a; }
 
+  // `depth`: the structs, arrays and sequences around this value (typedefs of
+  // typedefs nest them beyond what the text does).
   nlohmann::ordered_json value(const IdlType& t, size_t dim, int depth) {
+    if (depth > kMaxNesting) throw std::runtime_error("types nested too deeply");
     if (dim < t.dims.size()) {
       const size_t count = t.dims[dim];
       if (dim + 1 == t.dims.size() && (t.kind == Prim::kOctet || t.kind == Prim::kUint8) && count > max_bytes_) {
@@ -382,7 +399,7 @@ class CdrDecoder {
         return "<" + std::to_string(count) + " bytes>";
       }
       nlohmann::ordered_json a = nlohmann::ordered_json::array();
-      for (size_t i = 0; i < count; ++i) a.push_back(value(t, dim + 1, depth));
+      for (size_t i = 0; i < count; ++i) a.push_back(value(t, dim + 1, depth + 1));
       return a;
     }
     switch (t.kind) {
@@ -423,7 +440,7 @@ class CdrDecoder {
           return "<" + std::to_string(count) + " bytes>";
         }
         nlohmann::ordered_json a = nlohmann::ordered_json::array();
-        for (uint32_t i = 0; i < count; ++i) a.push_back(value(e, 0, depth));
+        for (uint32_t i = 0; i < count; ++i) a.push_back(value(e, 0, depth + 1));
         return a;
       }
     }

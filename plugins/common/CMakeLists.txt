@@ -7,7 +7,7 @@ find_package(ZLIB REQUIRED)
 add_library(landing_common STATIC src/pad.cpp src/camera_model.cpp src/data_paths.cpp src/image_header.cpp src/png.cpp)
 set_target_properties(landing_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(landing_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(landing_common PUBLIC alight::framework Eigen3::Eigen opencv_core PRIVATE tinyxml2::tinyxml2 ZLIB::ZLIB)
+target_link_libraries(landing_common PUBLIC alight::framework Eigen3::Eigen opencv_core PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_definitions(landing_common PRIVATE ALIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Data files beside the binaries, as an install has them: <prefix>/share/alight/{pads,cameras}.

@@ -75,6 +75,35 @@ TEST(CameraModel, BadCalibrationFilesNameTheFileAndTheProblem) {
   EXPECT_EQ(error, path + ": distortion_coefficients must hold 4 (k1 k2 p1 p2) or 5 (… k3) values, not 3");
 }
 
+// OpenCV's XML reader read past the end of a malformed document and died of
+// SIGSEGV (found by fuzz/camera_fuzz.cpp): XML and JSON are checked first, and
+// well-formed ones still read.
+TEST(CameraModel, MalformedXmlOrJsonIsRefusedAndWellFormedOnesRead) {
+  std::string error;
+  EXPECT_FALSE(CameraModel::parse("<?xml s=", "cam.xml", error));
+  EXPECT_EQ(error.rfind("cam.xml: not a readable calibration file (malformed XML (line 1: ", 0), 0u) << error;
+  EXPECT_FALSE(CameraModel::parse("\xef\xbb\xbf <?xml s=", "cam.xml", error));
+  EXPECT_FALSE(CameraModel::parse("{\"image_width\": 9", "cam.json", error));
+  EXPECT_EQ(error, "cam.json: not a readable calibration file (malformed JSON)");
+  const std::string matrices = "<camera_matrix type_id=\"opencv-matrix\"><rows>3</rows><cols>3</cols><dt>d</dt>"
+                               "<data>90. 0. 47.5 0. 90. 35.5 0. 0. 1.</data></camera_matrix>"
+                               "<distortion_coefficients type_id=\"opencv-matrix\"><rows>1</rows><cols>4</cols><dt>d</dt>"
+                               "<data>-0.1 0.01 0 0</data></distortion_coefficients>";
+  auto xml = CameraModel::parse("<?xml version=\"1.0\"?>\n<opencv_storage><image_width>96</image_width>"
+                                "<image_height>72</image_height>" + matrices + "</opencv_storage>\n",
+                                "cam.xml", error);
+  ASSERT_TRUE(xml) << error;
+  EXPECT_EQ(xml->width(), 96);
+  EXPECT_EQ(xml->distortion()[0], -0.1);
+  auto json = CameraModel::parse(
+      "{\"image_width\": 96, \"image_height\": 72, \"camera_matrix\": {\"type_id\": \"opencv-matrix\", \"rows\": 3, "
+      "\"cols\": 3, \"dt\": \"d\", \"data\": [90, 0, 47.5, 0, 90, 35.5, 0, 0, 1]}, \"distortion_coefficients\": "
+      "{\"type_id\": \"opencv-matrix\", \"rows\": 1, \"cols\": 4, \"dt\": \"d\", \"data\": [0, 0, 0, 0]}}",
+      "cam.json", error);
+  ASSERT_TRUE(json) << error;
+  EXPECT_EQ(json->cx(), 47.5);
+}
+
 /// A calibration file of the default camera's form with the given size and K.
 std::string calibration(const std::string& width, const std::string& height, const std::string& K) {
   return "%YAML:1.0\n---\nimage_width: " + width + "\nimage_height: " + height +
@@ -108,6 +137,13 @@ TEST(CameraModel, RefusesCalibrationsItCannotUseBeforeAllocatingForThem) {
   EXPECT_EQ(load_error(calibration("100000", "100000", good_K)), "image_width: 100000 is out of range [1, 8192] px");
   EXPECT_EQ(load_error(calibration("8192", "8192", good_K)),
             "8192 x 8192 px is more than the 16777216 px of the largest image this reads");
+  // Two numbers an element (dt "2d"): K's checks read every other one, and the
+  // NaNs between them were taken.
+  EXPECT_EQ(load_error("%YAML:1.0\n---\nimage_width: 96\nimage_height: 72\ncamera_matrix: !!opencv-matrix\n   rows: 3\n"
+                       "   cols: 3\n   dt: \"2d\"\n   data: [ 90., 0., 47.5, .NaN, .NaN, .NaN, 0., 90., 35.5, .NaN, .NaN, .NaN,"
+                       " 0., 0., 1., .NaN, .NaN, .NaN ]\ndistortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 4\n"
+                       "   dt: d\n   data: [ 0., 0., 0., 0. ]\n"),
+            "camera_matrix and distortion_coefficients must hold one number an element (dt: d)");
   EXPECT_FALSE(CameraModel::load("/dev/zero", error));
   EXPECT_EQ(error, "/dev/zero: cannot read camera calibration file: a character device, not a file");
 }

@@ -443,6 +443,57 @@ std::string recording(const std::vector<std::pair<uint16_t, uint64_t>>& messages
   return f + record(0x0f, le<uint32_t>(0)) + kMcapMagic;
 }
 
+// ---- Schemas from the domain: any peer may publish one (found by fuzz/idl_fuzz.cpp) ------
+
+std::string repeat(const std::string& s, int n) {
+  std::string out;
+  for (int i = 0; i < n; ++i) out += s;
+  return out;
+}
+
+TEST(Idl, DeepNestingIsRefusedNotAStackOverflow) {
+  alight::ground::IdlSchema modules;
+  auto err = modules.parse(repeat("module a { ", 30000));
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("modules nested more than 64 deep"), std::string::npos) << *err;
+  alight::ground::IdlSchema sequences;
+  err = sequences.parse("struct S { " + repeat("sequence<", 20000) + "long" + repeat(">", 20000) + " x; };");
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("sequences nested more than 64 deep"), std::string::npos) << *err;
+}
+
+// Typedefs of typedefs nest a type beyond what the text shows: the decoder
+// counts every level, and a sample of counts 1, 1, 1, ... ends in an error.
+TEST(Idl, SequencesNestedThroughTypedefsDecodeToAnErrorNotAStackOverflow) {
+  std::string idl = "typedef sequence<long> T0;\n";
+  for (int i = 1; i < 5000; ++i)
+    idl += "typedef sequence<T" + std::to_string(i - 1) + "> T" + std::to_string(i) + ";\n";
+  idl += "struct S { T4999 x; };";
+  alight::ground::IdlSchema s;
+  ASSERT_FALSE(s.parse(idl));
+  std::string sample("\0\1\0\0", 4);
+  for (int i = 0; i < 5000; ++i) sample += std::string("\1\0\0\0", 4);
+  try {
+    s.decode("S", reinterpret_cast<const unsigned char*>(sample.data()), sample.size());
+    ADD_FAILURE() << "decoded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "types nested too deeply");
+  }
+}
+
+// Every member takes a byte of the sample at least: a struct without members
+// (or an array of none) would let 4 000 000 000 values decode from 4 bytes.
+TEST(Idl, EmptyStructsAndArraysAreRefused) {
+  alight::ground::IdlSchema empty;
+  auto err = empty.parse("module m { struct E { }; struct S { E e[4000000000]; }; };");
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("line 1: a struct needs at least one member"), std::string::npos) << *err;
+  alight::ground::IdlSchema none;
+  err = none.parse("struct S { long x[0]; };");
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("an array size must be positive"), std::string::npos) << *err;
+}
+
 TEST(Mcap, EndlessFilesAndAbsurdChunkSizesAreRefusedBeforeAllocating) {
   mcap::Contents c;
   auto err = mcap::read("/dev/zero", c);

@@ -8,9 +8,13 @@
 
 #include <alight/checks.hpp>
 
+#include <nlohmann/json.hpp>
+#include <tinyxml2.h>
+
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <string_view>
 #include <tuple>
 
 namespace landing {
@@ -68,6 +72,33 @@ std::optional<std::string> intrinsics_problem(const cv::Mat& K, int w, int h) {
   return std::nullopt;
 }
 
+/// The FileStorage format of `text` (by its first character: '<' XML, '{' JSON,
+/// else YAML), or what is wrong with it. OpenCV 4.6's XML reader reads past the
+/// end of a malformed document (8 bytes "<?xml s=" crashed it: fuzz/camera_fuzz.cpp),
+/// so XML and JSON reach OpenCV only well-formed, and always with their format
+/// said: OpenCV's own guess is never asked.
+std::optional<int> storage_format(const std::string& text, std::string& problem) {
+  std::string_view t = text;
+  if (t.substr(0, 3) == "\xef\xbb\xbf") t.remove_prefix(3);  // a UTF-8 byte order mark
+  const size_t first = t.find_first_not_of(" \t\r\n");
+  if (first != std::string_view::npos && t[first] == '<') {
+    tinyxml2::XMLDocument xml;
+    if (xml.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
+      problem = "malformed XML (line " + std::to_string(xml.ErrorLineNum()) + ": " + xml.ErrorName() + ")";
+      return std::nullopt;
+    }
+    return cv::FileStorage::FORMAT_XML;
+  }
+  if (first != std::string_view::npos && t[first] == '{') {
+    if (!nlohmann::json::accept(text)) {
+      problem = "malformed JSON";
+      return std::nullopt;
+    }
+    return cv::FileStorage::FORMAT_JSON;
+  }
+  return cv::FileStorage::FORMAT_YAML;
+}
+
 }  // namespace
 
 std::optional<CameraModel> CameraModel::load(const std::string& path, std::string& error) {
@@ -81,9 +112,15 @@ std::optional<CameraModel> CameraModel::load(const std::string& path, std::strin
 }
 
 std::optional<CameraModel> CameraModel::parse(const std::string& text, const std::string& path, std::string& error) {
+  std::string problem;
+  const std::optional<int> format = storage_format(text, problem);
+  if (!format) {
+    error = path + ": not a readable calibration file (" + problem + ")";
+    return std::nullopt;
+  }
   cv::FileStorage fs;
   try {
-    if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_AUTO)) {
+    if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | *format)) {
       error = path + ": not an OpenCV FileStorage file";
       return std::nullopt;
     }
@@ -114,6 +151,11 @@ std::optional<CameraModel> CameraModel::parse(const std::string& text, const std
     fs["distortion_coefficients"] >> D;
     if (K.rows != 3 || K.cols != 3) {
       error = path + ": camera_matrix must be 3x3";
+      return std::nullopt;
+    }
+    // dt "2d" makes pairs: read as one value each, K's checks saw every other one.
+    if (K.channels() != 1 || D.channels() != 1) {
+      error = path + ": camera_matrix and distortion_coefficients must hold one number an element (dt: d)";
       return std::nullopt;
     }
     K.convertTo(K, CV_64F);
