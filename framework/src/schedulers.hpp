@@ -23,7 +23,8 @@ class SimScheduler final : public Scheduler {
   explicit SimScheduler(Engine& engine);
   ~SimScheduler() override;
 
-  Time now() const override { return now_; }
+  /// Also read by the DdsTaps thread (its timing messages), hence the atomic copy.
+  Time now() const override { return Time{now_ns_.load(std::memory_order_relaxed)}; }
   ClockKind kind() const override { return ClockKind::kSim; }
   void deliver(OutputPortImpl& out, EnvelopeBase* e) override;
 
@@ -63,7 +64,12 @@ class SimScheduler final : public Scheduler {
   Executor executor_;
   std::vector<StageState> state_;
   std::vector<Event> heap_;
-  Time now_;
+  Time now_;                          // the scheduler's thread's
+  std::atomic<int64_t> now_ns_{0};    // now_, for now() on any thread
+  void set_now(Time t) {
+    now_ = t;
+    now_ns_.store(t.ns, std::memory_order_relaxed);
+  }
   uint32_t phase_ = 0;
   uint64_t seq_ = 0;
   StageRuntime* running_ = nullptr;

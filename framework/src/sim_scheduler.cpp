@@ -37,7 +37,7 @@ void SimScheduler::push(Kind kind, int64_t t, uint32_t phase, StageRuntime& s, i
 }
 
 void SimScheduler::run(std::optional<Duration> duration, LogWriter& log) {
-  now_ = Time{0};
+  set_now(Time{0});
   engine_.start_time = now_;
   for (auto& s : engine_.stages)
     if (!s->trigger) push(Kind::kRelease, s->offset.count(), 0, *s, s->offset.count());
@@ -54,10 +54,10 @@ void SimScheduler::run(std::optional<Duration> duration, LogWriter& log) {
     Event ev = heap_.back();
     heap_.pop_back();
     if (ev.t >= end) {
-      now_ = Time{end};
+      set_now(Time{end});
       break;
     }
-    now_ = Time{ev.t};
+    set_now(Time{ev.t});
     phase_ = ev.phase;
     StageRuntime& s = *ev.stage;
     StageState& st = state_[s.index];
@@ -83,7 +83,7 @@ void SimScheduler::run(std::optional<Duration> duration, LogWriter& log) {
     }
     if ((++handled & 1023) == 0) log.drain();  // bounded loss if the process dies
   }
-  if (heap_.empty() && duration) now_ = Time{end};
+  if (heap_.empty() && duration) set_now(Time{end});
 }
 
 void SimScheduler::start_run(StageRuntime& s, Time release) {

@@ -104,6 +104,15 @@ TEST(CameraModel, MalformedXmlOrJsonIsRefusedAndWellFormedOnesRead) {
   EXPECT_EQ(json->cx(), 47.5);
 }
 
+// OpenCV's YAML reader throws a std::length_error (not a cv::Exception) on an
+// empty key after a nested one: it ended alight in std::terminate (found by
+// fuzz/camera_fuzz.cpp).
+TEST(CameraModel, AnyExceptionOfOpenCvIsAnError) {
+  std::string error;
+  EXPECT_FALSE(CameraModel::parse("%YAML:1.0\n---\nm:\n   rows: 1\n   :x\n", "cam.yaml", error));
+  EXPECT_EQ(error.rfind("cam.yaml: not a readable calibration file (", 0), 0u) << error;
+}
+
 /// A calibration file of the default camera's form with the given size and K.
 std::string calibration(const std::string& width, const std::string& height, const std::string& K) {
   return "%YAML:1.0\n---\nimage_width: " + width + "\nimage_height: " + height +

@@ -128,14 +128,17 @@ TEST(DdsTaps, SubscriberInAnotherProcessReceivesTheTapsAtTheirRates) {
   json s = parse_last_json(stats.out());
   ASSERT_TRUE(s.contains("rt/test/count")) << stats.out();
   ASSERT_TRUE(s.contains("rt/test/count_10hz")) << stats.out();
-  EXPECT_NEAR(s["rt/test/count"]["rate_hz"].get<double>(), 100.0, 10.0) << s.dump(2);
-  EXPECT_NEAR(s["rt/test/count_10hz"]["rate_hz"].get<double>(), 10.0, 1.5) << s.dump(2);
-  EXPECT_GT(s["rt/test/count"]["count"].get<int>(), 150);
+  if (testutil::kFullSpeed) {
+    EXPECT_NEAR(s["rt/test/count"]["rate_hz"].get<double>(), 100.0, 10.0) << s.dump(2);
+    EXPECT_NEAR(s["rt/test/count_10hz"]["rate_hz"].get<double>(), 10.0, 1.5) << s.dump(2);
+    EXPECT_GT(s["rt/test/count"]["count"].get<int>(), 150);
+  }
   EXPECT_EQ(s["rt/test/count"]["clock"], "wall");
-  EXPECT_LT(s["rt/test/count"]["latency_ms"]["p50"].get<double>(), 20.0);
+  if (testutil::kFullSpeed) EXPECT_LT(s["rt/test/count"]["latency_ms"]["p50"].get<double>(), 20.0);
   EXPECT_GE(s["rt/test/count"]["latency_ms"]["p50"].get<double>(), 0.0);
   // Best effort over UDP: a loaded machine may lose the odd sample, never many.
-  EXPECT_LE(s["rt/test/count"]["gaps"].get<int>(), s["rt/test/count"]["count"].get<int>() / 50) << s.dump(2);
+  if (testutil::kFullSpeed)
+    EXPECT_LE(s["rt/test/count"]["gaps"].get<int>(), s["rt/test/count"]["count"].get<int>() / 50) << s.dump(2);
   ASSERT_TRUE(s.contains("rt/alight/timing")) << "the timing monitor's topic";
   EXPECT_GE(s["rt/alight/timing"]["count"].get<int>(), 2);
   // The vehicle's report counts what it published.
@@ -145,10 +148,12 @@ TEST(DdsTaps, SubscriberInAnotherProcessReceivesTheTapsAtTheirRates) {
   EXPECT_EQ(report["dds"]["transport"], "loopback");
   const json& taps = report["dds"]["taps"];
   ASSERT_EQ(taps.size(), 2u);
-  EXPECT_GE(taps[0]["published"].get<int>(), 395);
   EXPECT_EQ(taps[0]["dropped"].get<int>(), 0);
-  EXPECT_NEAR(taps[1]["published"].get<double>(), 40, 2);
-  EXPECT_GT(taps[1]["decimated"].get<int>(), 350);
+  if (testutil::kFullSpeed) {
+    EXPECT_GE(taps[0]["published"].get<int>(), 395);
+    EXPECT_NEAR(taps[1]["published"].get<double>(), 40, 2);
+    EXPECT_GT(taps[1]["decimated"].get<int>(), 350);
+  }
   EXPECT_NE(vehicle.out().find("DDS taps on domain"), std::string::npos) << vehicle.out();
 }
 
@@ -369,7 +374,7 @@ TEST(DdsTaps, DeadlineEventsReachALateJoiner) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   json first = json::parse(r.out.substr(0, r.out.find('\n')));
   EXPECT_EQ(first["msg"]["kind"], "deadline_miss");
-  EXPECT_EQ(first["msg"]["stage"], "w");
+  if (testutil::kFullSpeed) EXPECT_EQ(first["msg"]["stage"], "w");  // under TSan, the others miss too
   EXPECT_NEAR(first["msg"]["limit"].get<double>(), 5.0, 1e-9);
   EXPECT_GT(first["msg"]["value"].get<double>(), 0.0);
   EXPECT_NE(first["msg"]["json"].get<std::string>().find("\"event\":\"deadline_miss\""), std::string::npos);
@@ -589,7 +594,8 @@ TEST(Replay, ASignalEndsAPause) {
   // A pause of 50 s is replayed as it is, and SIGTERM ends it.
   testutil::write_file(dir + "/pause.mcap", recording({{1, 10}, {1, 10 + 50'000'000'000ull}}));
   Proc pause(ground(test_domain()) + "replay --start-delay 0 " + dir + "/pause.mcap", dir);
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  // (Under TSan its start, to the handler of SIGTERM, takes seconds.)
+  std::this_thread::sleep_for(std::chrono::milliseconds(testutil::kFullSpeed ? 700 : 5000));
   const auto signalled = std::chrono::steady_clock::now();
   pause.signal(SIGTERM);
   EXPECT_EQ(pause.wait(5), 0) << pause.err();

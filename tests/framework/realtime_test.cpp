@@ -34,9 +34,11 @@ TEST(Realtime, ExactlyTheRunsThatOverranOnPurposeMissTheirDeadline) {
     EXPECT_EQ(e["deadline_ms"].get<double>(), 20.0);
     logged.insert(e["run"].get<uint64_t>());
   }
-  EXPECT_EQ(logged, expected);
-  EXPECT_EQ(w["deadline_misses"], expected.size());
-  EXPECT_EQ(w["overruns"], 0);
+  if (testutil::kFullSpeed) {  // under TSan, other runs are late too
+    EXPECT_EQ(logged, expected);
+    EXPECT_EQ(w["deadline_misses"], expected.size());
+    EXPECT_EQ(w["overruns"], 0);
+  }
   std::filesystem::remove_all(dir);
 }
 
@@ -52,11 +54,11 @@ TEST(Realtime, MessagesCrossThreadsInOrder) {
     <path name="p" from="c" to="s"/>)"),
                               {.clock = alight::ClockKind::kRealtime, .duration_s = 1.0});
   const uint64_t sent = stage_report(report, "c")["runs"];
-  EXPECT_GT(sent, 400u);
+  if (testutil::kFullSpeed) EXPECT_GT(sent, 400u);
   EXPECT_GE(report["s"]["received"].get<uint64_t>() + 2, sent);
   EXPECT_EQ(report["s"]["out_of_order"], 0);
   EXPECT_EQ(stage_report(report, "s")["dropped_inputs"], 0);
-  EXPECT_GT(report["paths"][0]["count"].get<uint64_t>(), 400u);
+  if (testutil::kFullSpeed) EXPECT_GT(report["paths"][0]["count"].get<uint64_t>(), 400u);
 }
 
 TEST(Realtime, AThrowingStageStopsTheGraph) {

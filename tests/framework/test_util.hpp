@@ -11,6 +11,16 @@
 
 namespace testutil {
 
+/// False under ThreadSanitizer (the preset tsan), which runs everything 5 to 15
+/// times slower: a test then still runs its threads, which is what TSan checks,
+/// and its results, but not the rates, latencies and deadlines that only a
+/// build at full speed keeps.
+#if defined(__SANITIZE_THREAD__)
+inline constexpr bool kFullSpeed = false;
+#else
+inline constexpr bool kFullSpeed = true;
+#endif
+
 /// Load options that find the testkit and the built plugins, and nothing else.
 alight::LoadOptions load_options(std::vector<std::string> sets = {});
 

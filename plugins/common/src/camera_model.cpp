@@ -127,6 +127,11 @@ std::optional<CameraModel> CameraModel::parse(const std::string& text, const std
   } catch (const cv::Exception& e) {
     error = path + ": not a readable calibration file (" + e.msg + ")";
     return std::nullopt;
+  } catch (const std::exception& e) {
+    // OpenCV's YAML reader lets through a std::length_error of its own on a
+    // damaged key ("   :lcs o4" ended alight in std::terminate: fuzz/camera_fuzz.cpp).
+    error = path + ": not a readable calibration file (" + e.what() + ")";
+    return std::nullopt;
   }
   try {
     for (const char* key : {"image_width", "image_height", "camera_matrix", "distortion_coefficients"})
@@ -181,6 +186,9 @@ std::optional<CameraModel> CameraModel::parse(const std::string& text, const std
     return pinhole(*w, *h, K.at<double>(0, 0), K.at<double>(1, 1), K.at<double>(0, 2), K.at<double>(1, 2), d);
   } catch (const cv::Exception& e) {
     error = path + ": " + e.msg;
+    return std::nullopt;
+  } catch (const std::exception& e) {
+    error = path + ": " + e.what();
     return std::nullopt;
   }
 }
