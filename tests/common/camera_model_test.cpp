@@ -153,6 +153,11 @@ TEST(CameraModel, RefusesCalibrationsItCannotUseBeforeAllocatingForThem) {
                        " 0., 0., 1., .NaN, .NaN, .NaN ]\ndistortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 4\n"
                        "   dt: d\n   data: [ 0., 0., 0., 0. ]\n"),
             "camera_matrix and distortion_coefficients must hold one number an element (dt: d)");
+  // A matrix's declared size is bounded before OpenCV allocates it (cols
+  // 2147483647 asked for 48 GB; found by fuzz/camera_fuzz.cpp).
+  std::string huge = calibration("384", "288", good_K);
+  huge.replace(huge.find("cols: 3"), 7, "cols: 2147483647");
+  EXPECT_EQ(load_error(huge), "camera_matrix must give its rows and cols, 9 values at most");
   EXPECT_FALSE(CameraModel::load("/dev/zero", error));
   EXPECT_EQ(error, "/dev/zero: cannot read camera calibration file: a character device, not a file");
 }

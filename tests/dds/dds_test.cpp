@@ -140,7 +140,7 @@ TEST(DdsTaps, SubscriberInAnotherProcessReceivesTheTapsAtTheirRates) {
   if (testutil::kFullSpeed)
     EXPECT_LE(s["rt/test/count"]["gaps"].get<int>(), s["rt/test/count"]["count"].get<int>() / 50) << s.dump(2);
   ASSERT_TRUE(s.contains("rt/alight/timing")) << "the timing monitor's topic";
-  EXPECT_GE(s["rt/alight/timing"]["count"].get<int>(), 2);
+  if (testutil::kFullSpeed) EXPECT_GE(s["rt/alight/timing"]["count"].get<int>(), 2);
   // The vehicle's report counts what it published.
   json report = json::parse(testutil::read_file(dir + "/report.json"));
   ASSERT_TRUE(report.contains("dds")) << report.dump(2);

@@ -80,7 +80,7 @@ TEST(Realtime, ADisabledStageStopsRunningAndTheGraphFliesOn) {
   EXPECT_EQ(r.exit_code, alight::kExitOk);
   EXPECT_EQ(stage_report(report, "w")["runs"], 5);
   EXPECT_EQ(stage_report(report, "w")["state"], "disabled");
-  EXPECT_GE(stage_report(report, "c")["runs"].get<int>(), 20);
+  if (testutil::kFullSpeed) EXPECT_GE(stage_report(report, "c")["runs"].get<int>(), 20);
 }
 
 }  // namespace

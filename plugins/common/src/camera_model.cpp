@@ -16,6 +16,7 @@
 #include <initializer_list>
 #include <string_view>
 #include <tuple>
+#include <utility>
 
 namespace landing {
 
@@ -150,6 +151,16 @@ std::optional<CameraModel> CameraModel::parse(const std::string& text, const std
     if (!fs["camera_matrix"].isMap() || !fs["distortion_coefficients"].isMap()) {
       error = path + ": camera_matrix and distortion_coefficients must be !!opencv-matrix";
       return std::nullopt;
+    }
+    // What a matrix declares, bounded before OpenCV allocates it for the data
+    // (cols 2^31 asked for 48 GB: fuzz/camera_fuzz.cpp).
+    for (const auto& [key, most] : {std::pair{"camera_matrix", 9}, std::pair{"distortion_coefficients", 5}}) {
+      const cv::FileNode rows = fs[key]["rows"], cols = fs[key]["cols"];
+      const int64_t r = rows.isInt() ? static_cast<int>(rows) : 0, c = cols.isInt() ? static_cast<int>(cols) : 0;
+      if (r < 1 || c < 1 || r * c > most) {
+        error = path + ": " + key + " must give its rows and cols, " + std::to_string(most) + " values at most";
+        return std::nullopt;
+      }
     }
     cv::Mat K, D;
     fs["camera_matrix"] >> K;

@@ -43,6 +43,7 @@ client.on("advertise", (channels) => {
     result.topics[ch.topic] = { count: 0, schema: ch.schemaName };
   }
 });
+let finished = false;  // messages still in flight after the unsubscribe must not print again
 client.on("message", ({ subscriptionId, data }) => {
   const s = subs.get(subscriptionId);
   if (!s) return;
@@ -50,7 +51,8 @@ client.on("message", ({ subscriptionId, data }) => {
   const t = result.topics[s.topic];
   t.count += 1;
   t.last = JSON.parse(JSON.stringify(msg, (_k, v) => (typeof v === "bigint" ? v.toString() : v)));
-  if (done()) {
+  if (!finished && done()) {
+    finished = true;
     clearTimeout(timer);
     for (const id of subs.keys()) client.unsubscribe(id);
     console.log(JSON.stringify(result));
