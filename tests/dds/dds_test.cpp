@@ -134,13 +134,18 @@ TEST(DdsTaps, SubscriberInAnotherProcessReceivesTheTapsAtTheirRates) {
     EXPECT_GT(s["rt/test/count"]["count"].get<int>(), 150);
   }
   EXPECT_EQ(s["rt/test/count"]["clock"], "wall");
-  if (testutil::kFullSpeed) EXPECT_LT(s["rt/test/count"]["latency_ms"]["p50"].get<double>(), 20.0);
+  if (testutil::kFullSpeed) {
+    EXPECT_LT(s["rt/test/count"]["latency_ms"]["p50"].get<double>(), 20.0);
+  }
   EXPECT_GE(s["rt/test/count"]["latency_ms"]["p50"].get<double>(), 0.0);
   // Best effort over UDP: a loaded machine may lose the odd sample, never many.
-  if (testutil::kFullSpeed)
+  if (testutil::kFullSpeed) {
     EXPECT_LE(s["rt/test/count"]["gaps"].get<int>(), s["rt/test/count"]["count"].get<int>() / 50) << s.dump(2);
+  }
   ASSERT_TRUE(s.contains("rt/alight/timing")) << "the timing monitor's topic";
-  if (testutil::kFullSpeed) EXPECT_GE(s["rt/alight/timing"]["count"].get<int>(), 2);
+  if (testutil::kFullSpeed) {
+    EXPECT_GE(s["rt/alight/timing"]["count"].get<int>(), 2);
+  }
   // The vehicle's report counts what it published.
   json report = json::parse(testutil::read_file(dir + "/report.json"));
   ASSERT_TRUE(report.contains("dds")) << report.dump(2);
@@ -374,7 +379,9 @@ TEST(DdsTaps, DeadlineEventsReachALateJoiner) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   json first = json::parse(r.out.substr(0, r.out.find('\n')));
   EXPECT_EQ(first["msg"]["kind"], "deadline_miss");
-  if (testutil::kFullSpeed) EXPECT_EQ(first["msg"]["stage"], "w");  // under TSan, the others miss too
+  if (testutil::kFullSpeed) {  // under TSan, the others miss too
+    EXPECT_EQ(first["msg"]["stage"], "w");
+  }
   EXPECT_NEAR(first["msg"]["limit"].get<double>(), 5.0, 1e-9);
   EXPECT_GT(first["msg"]["value"].get<double>(), 0.0);
   EXPECT_NE(first["msg"]["json"].get<std::string>().find("\"event\":\"deadline_miss\""), std::string::npos);

@@ -97,7 +97,9 @@ uint64_t allocations_during_run(alight::ClockKind clock, double seconds) {
   g_counting.store(false);
   EXPECT_EQ(r.exit_code, 0);
   auto report = nlohmann::json::parse(r.report_json);
-  if (testutil::kFullSpeed) EXPECT_GT(report["s"]["received"].get<uint64_t>(), static_cast<uint64_t>(seconds * 500));
+  if (testutil::kFullSpeed) {
+    EXPECT_GT(report["s"]["received"].get<uint64_t>(), static_cast<uint64_t>(seconds * 500));
+  }
   return g_allocations.load();
 }
 

@@ -54,11 +54,15 @@ TEST(Realtime, MessagesCrossThreadsInOrder) {
     <path name="p" from="c" to="s"/>)"),
                               {.clock = alight::ClockKind::kRealtime, .duration_s = 1.0});
   const uint64_t sent = stage_report(report, "c")["runs"];
-  if (testutil::kFullSpeed) EXPECT_GT(sent, 400u);
+  if (testutil::kFullSpeed) {
+    EXPECT_GT(sent, 400u);
+  }
   EXPECT_GE(report["s"]["received"].get<uint64_t>() + 2, sent);
   EXPECT_EQ(report["s"]["out_of_order"], 0);
   EXPECT_EQ(stage_report(report, "s")["dropped_inputs"], 0);
-  if (testutil::kFullSpeed) EXPECT_GT(report["paths"][0]["count"].get<uint64_t>(), 400u);
+  if (testutil::kFullSpeed) {
+    EXPECT_GT(report["paths"][0]["count"].get<uint64_t>(), 400u);
+  }
 }
 
 TEST(Realtime, AThrowingStageStopsTheGraph) {
@@ -80,7 +84,9 @@ TEST(Realtime, ADisabledStageStopsRunningAndTheGraphFliesOn) {
   EXPECT_EQ(r.exit_code, alight::kExitOk);
   EXPECT_EQ(stage_report(report, "w")["runs"], 5);
   EXPECT_EQ(stage_report(report, "w")["state"], "disabled");
-  if (testutil::kFullSpeed) EXPECT_GE(stage_report(report, "c")["runs"].get<int>(), 20);
+  if (testutil::kFullSpeed) {
+    EXPECT_GE(stage_report(report, "c")["runs"].get<int>(), 20);
+  }
 }
 
 }  // namespace

@@ -207,7 +207,9 @@ struct StandInAutopilot {
         // Positions stamped with their own times (to the millisecond) mapped
         // to the graph's clock, late by the least delayed message's delay.
         const double t_s = 1e-6 * static_cast<double>(t.time_usec) - 1e-9 * static_cast<double>(start_ns);
-        if (testutil::kFullSpeed) EXPECT_NEAR(t.x, 10 + t_s - 1, 0.003);
+        if (testutil::kFullSpeed) {
+          EXPECT_NEAR(t.x, 10 + t_s - 1, 0.003);
+        }
         EXPECT_NEAR(t.y, 22, 1e-4);
         EXPECT_NEAR(t.z, 0, 1e-4);
       } else {
@@ -247,10 +249,14 @@ struct StandInAutopilot {
     int late = 0;
     for (size_t i = 0; i < stamps.size(); ++i) {
       // (time_usec: to the microsecond; the kernel's stamps onto our clock: to a few.)
-      if (testutil::kFullSpeed) EXPECT_GE(stamps[i], imu_sent_ns[i] - 20'000) << i;
+      if (testutil::kFullSpeed) {
+        EXPECT_GE(stamps[i], imu_sent_ns[i] - 20'000) << i;
+      }
       late += stamps[i] - imu_sent_ns[i] > late_ns;
     }
-    if (testutil::kFullSpeed) EXPECT_EQ(late, 0) << "of " << stamps.size();
+    if (testutil::kFullSpeed) {
+      EXPECT_EQ(late, 0) << "of " << stamps.size();
+    }
     EXPECT_EQ(sink["has_accel"], true);
     EXPECT_EQ(sink["has_gyro"], true);
     EXPECT_EQ(sink["accel"], nlohmann::json::parse("[0.5,-0.25,-9.75]"));
@@ -677,7 +683,9 @@ TEST(MavlinkCommand, TellsWhatArrives) {
       EXPECT_EQ(m["system"], 1);
       EXPECT_EQ(m["component"], 1);
       EXPECT_EQ(m["count"].get<int>(), standin.sent - 1);  // all but the corrupted one
-      if (testutil::kFullSpeed) EXPECT_NEAR(m["rate_hz"].get<double>(), sent_hz, 0.1 * sent_hz);
+      if (testutil::kFullSpeed) {
+        EXPECT_NEAR(m["rate_hz"].get<double>(), sent_hz, 0.1 * sent_hz);
+      }
     }
     if (m["id"] == 0) heartbeat = m["component"] == 2;
   }
