@@ -2,7 +2,7 @@
 /// A calibrated camera: pinhole intrinsics with OpenCV's radial-tangential lens
 /// distortion (k1, k2, p1, p2, k3), read from the FileStorage YAML that OpenCV's
 /// calibration tool writes (`image_width`, `image_height`, `camera_matrix`,
-/// `distortion_coefficients`).
+/// `distortion_coefficients`; its XML and JSON too, checked well-formed first).
 
 #include <Eigen/Core>
 
