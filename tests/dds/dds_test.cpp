@@ -128,16 +128,24 @@ TEST(DdsTaps, SubscriberInAnotherProcessReceivesTheTapsAtTheirRates) {
   json s = parse_last_json(stats.out());
   ASSERT_TRUE(s.contains("rt/test/count")) << stats.out();
   ASSERT_TRUE(s.contains("rt/test/count_10hz")) << stats.out();
-  EXPECT_NEAR(s["rt/test/count"]["rate_hz"].get<double>(), 100.0, 10.0) << s.dump(2);
-  EXPECT_NEAR(s["rt/test/count_10hz"]["rate_hz"].get<double>(), 10.0, 1.5) << s.dump(2);
-  EXPECT_GT(s["rt/test/count"]["count"].get<int>(), 150);
+  if (testutil::kFullSpeed) {
+    EXPECT_NEAR(s["rt/test/count"]["rate_hz"].get<double>(), 100.0, 10.0) << s.dump(2);
+    EXPECT_NEAR(s["rt/test/count_10hz"]["rate_hz"].get<double>(), 10.0, 1.5) << s.dump(2);
+    EXPECT_GT(s["rt/test/count"]["count"].get<int>(), 150);
+  }
   EXPECT_EQ(s["rt/test/count"]["clock"], "wall");
-  EXPECT_LT(s["rt/test/count"]["latency_ms"]["p50"].get<double>(), 20.0);
+  if (testutil::kFullSpeed) {
+    EXPECT_LT(s["rt/test/count"]["latency_ms"]["p50"].get<double>(), 20.0);
+  }
   EXPECT_GE(s["rt/test/count"]["latency_ms"]["p50"].get<double>(), 0.0);
   // Best effort over UDP: a loaded machine may lose the odd sample, never many.
-  EXPECT_LE(s["rt/test/count"]["gaps"].get<int>(), s["rt/test/count"]["count"].get<int>() / 50) << s.dump(2);
+  if (testutil::kFullSpeed) {
+    EXPECT_LE(s["rt/test/count"]["gaps"].get<int>(), s["rt/test/count"]["count"].get<int>() / 50) << s.dump(2);
+  }
   ASSERT_TRUE(s.contains("rt/alight/timing")) << "the timing monitor's topic";
-  EXPECT_GE(s["rt/alight/timing"]["count"].get<int>(), 2);
+  if (testutil::kFullSpeed) {
+    EXPECT_GE(s["rt/alight/timing"]["count"].get<int>(), 2);
+  }
   // The vehicle's report counts what it published.
   json report = json::parse(testutil::read_file(dir + "/report.json"));
   ASSERT_TRUE(report.contains("dds")) << report.dump(2);
@@ -145,10 +153,12 @@ TEST(DdsTaps, SubscriberInAnotherProcessReceivesTheTapsAtTheirRates) {
   EXPECT_EQ(report["dds"]["transport"], "loopback");
   const json& taps = report["dds"]["taps"];
   ASSERT_EQ(taps.size(), 2u);
-  EXPECT_GE(taps[0]["published"].get<int>(), 395);
   EXPECT_EQ(taps[0]["dropped"].get<int>(), 0);
-  EXPECT_NEAR(taps[1]["published"].get<double>(), 40, 2);
-  EXPECT_GT(taps[1]["decimated"].get<int>(), 350);
+  if (testutil::kFullSpeed) {
+    EXPECT_GE(taps[0]["published"].get<int>(), 395);
+    EXPECT_NEAR(taps[1]["published"].get<double>(), 40, 2);
+    EXPECT_GT(taps[1]["decimated"].get<int>(), 350);
+  }
   EXPECT_NE(vehicle.out().find("DDS taps on domain"), std::string::npos) << vehicle.out();
 }
 
@@ -369,7 +379,9 @@ TEST(DdsTaps, DeadlineEventsReachALateJoiner) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   json first = json::parse(r.out.substr(0, r.out.find('\n')));
   EXPECT_EQ(first["msg"]["kind"], "deadline_miss");
-  EXPECT_EQ(first["msg"]["stage"], "w");
+  if (testutil::kFullSpeed) {  // under TSan, the others miss too
+    EXPECT_EQ(first["msg"]["stage"], "w");
+  }
   EXPECT_NEAR(first["msg"]["limit"].get<double>(), 5.0, 1e-9);
   EXPECT_GT(first["msg"]["value"].get<double>(), 0.0);
   EXPECT_NE(first["msg"]["json"].get<std::string>().find("\"event\":\"deadline_miss\""), std::string::npos);
@@ -441,6 +453,57 @@ std::string recording(const std::vector<std::pair<uint16_t, uint64_t>>& messages
     f += record(0x05, le<uint16_t>(channel) + le<uint32_t>(++seq) + le<uint64_t>(t) + le<uint64_t>(t) + std::string(8, '\0'));
   if (!whole) return f;
   return f + record(0x0f, le<uint32_t>(0)) + kMcapMagic;
+}
+
+// ---- Schemas from the domain: any peer may publish one (found by fuzz/idl_fuzz.cpp) ------
+
+std::string repeat(const std::string& s, int n) {
+  std::string out;
+  for (int i = 0; i < n; ++i) out += s;
+  return out;
+}
+
+TEST(Idl, DeepNestingIsRefusedNotAStackOverflow) {
+  alight::ground::IdlSchema modules;
+  auto err = modules.parse(repeat("module a { ", 30000));
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("modules nested more than 64 deep"), std::string::npos) << *err;
+  alight::ground::IdlSchema sequences;
+  err = sequences.parse("struct S { " + repeat("sequence<", 20000) + "long" + repeat(">", 20000) + " x; };");
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("sequences nested more than 64 deep"), std::string::npos) << *err;
+}
+
+// Typedefs of typedefs nest a type beyond what the text shows: the decoder
+// counts every level, and a sample of counts 1, 1, 1, ... ends in an error.
+TEST(Idl, SequencesNestedThroughTypedefsDecodeToAnErrorNotAStackOverflow) {
+  std::string idl = "typedef sequence<long> T0;\n";
+  for (int i = 1; i < 5000; ++i)
+    idl += "typedef sequence<T" + std::to_string(i - 1) + "> T" + std::to_string(i) + ";\n";
+  idl += "struct S { T4999 x; };";
+  alight::ground::IdlSchema s;
+  ASSERT_FALSE(s.parse(idl));
+  std::string sample("\0\1\0\0", 4);
+  for (int i = 0; i < 5000; ++i) sample += std::string("\1\0\0\0", 4);
+  try {
+    s.decode("S", reinterpret_cast<const unsigned char*>(sample.data()), sample.size());
+    ADD_FAILURE() << "decoded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "types nested too deeply");
+  }
+}
+
+// Every member takes a byte of the sample at least: a struct without members
+// (or an array of none) would let 4 000 000 000 values decode from 4 bytes.
+TEST(Idl, EmptyStructsAndArraysAreRefused) {
+  alight::ground::IdlSchema empty;
+  auto err = empty.parse("module m { struct E { }; struct S { E e[4000000000]; }; };");
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("line 1: a struct needs at least one member"), std::string::npos) << *err;
+  alight::ground::IdlSchema none;
+  err = none.parse("struct S { long x[0]; };");
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("an array size must be positive"), std::string::npos) << *err;
 }
 
 TEST(Mcap, EndlessFilesAndAbsurdChunkSizesAreRefusedBeforeAllocating) {
@@ -538,7 +601,8 @@ TEST(Replay, ASignalEndsAPause) {
   // A pause of 50 s is replayed as it is, and SIGTERM ends it.
   testutil::write_file(dir + "/pause.mcap", recording({{1, 10}, {1, 10 + 50'000'000'000ull}}));
   Proc pause(ground(test_domain()) + "replay --start-delay 0 " + dir + "/pause.mcap", dir);
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  // (Under TSan its start, to the handler of SIGTERM, takes seconds.)
+  std::this_thread::sleep_for(std::chrono::milliseconds(testutil::kFullSpeed ? 700 : 5000));
   const auto signalled = std::chrono::steady_clock::now();
   pause.signal(SIGTERM);
   EXPECT_EQ(pause.wait(5), 0) << pause.err();

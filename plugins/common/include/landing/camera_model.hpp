@@ -2,7 +2,7 @@
 /// A calibrated camera: pinhole intrinsics with OpenCV's radial-tangential lens
 /// distortion (k1, k2, p1, p2, k3), read from the FileStorage YAML that OpenCV's
 /// calibration tool writes (`image_width`, `image_height`, `camera_matrix`,
-/// `distortion_coefficients`).
+/// `distortion_coefficients`; its XML and JSON too, checked well-formed first).
 
 #include <Eigen/Core>
 
@@ -27,6 +27,8 @@ class CameraModel {
   /// other than [0 0 1], focal lengths outside [kMinFocal, kMaxFocal], a
   /// principal point outside the image, values that are not finite.
   static std::optional<CameraModel> load(const std::string& path, std::string& error);
+  /// The same of a file's text, named `path` in the error.
+  static std::optional<CameraModel> parse(const std::string& text, const std::string& path, std::string& error);
   /// The default calibration, cameras/default_384x288.yaml (see landing::data_file).
   static std::string default_path();
   static CameraModel pinhole(int width, int height, double fx, double fy, double cx, double cy,
