@@ -12,7 +12,15 @@ add_dependencies(dds_tests alight alight-ground alight_plugin_testkit alight_plu
 # run with nothing else beside them: with the sim tests on the other core, the
 # machine's noise alone moved a deadline-miss count by four (2026-12-16).
 set(dds_timed "DdsTaps.AStalledSubscriberChangesNoOnboardTiming:DdsTaps.RecordThenReplay*")
+# Under AddressSanitizer: Fast DDS 2.9 deletes its statistics writers through a
+# base of another size (StatisticsWriterImpl, allocated 88 bytes, freed as a
+# 56-byte RTPSWriter: new-delete-type-mismatch inside libfastrtps, at every
+# participant's deletion). That one check is off for these tests only.
+set(dds_env "")
+if(ALIGHT_SANITIZE MATCHES "address")
+  set(dds_env ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:new_delete_type_mismatch=0")
+endif()
 gtest_discover_tests(dds_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${dds_timed}"
-                     PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK dds)
+                     PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK dds ${dds_env})
 gtest_discover_tests(dds_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${dds_timed}"
-                     PROPERTIES LABELS dds TIMEOUT 120 RUN_SERIAL TRUE)
+                     PROPERTIES LABELS dds TIMEOUT 120 RUN_SERIAL TRUE ${dds_env})

@@ -15,7 +15,7 @@ namespace testutil {
 /// times slower: a test then still runs its threads, which is what TSan checks,
 /// and its results, but not the rates, latencies and deadlines that only a
 /// build at full speed keeps.
-#if defined(__SANITIZE_THREAD__)
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
 inline constexpr bool kFullSpeed = false;
 #else
 inline constexpr bool kFullSpeed = true;
