@@ -51,6 +51,7 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -438,30 +439,71 @@ void BM_Aruco(benchmark::State& state, const landing::Pad* pad, int width, int h
 
 }  // namespace
 
-/// The detector on the independent image set (tests/vision_set, POV-Ray):
-/// every image of one camera, each on its own (the detector reset before it,
-/// as they are unrelated views), found or not.
-void BM_AlightIndependent(benchmark::State& state, const std::string& camera_file) {
-  std::string error;
-  const auto entries = vision_set::read_manifest(VISION_SET_DIR, error);
-  if (!entries) return state.SkipWithError(error.c_str());
-  auto camera = landing::CameraModel::load(std::string(VISION_SET_DIR) + "/" + camera_file, error);
-  auto pad = landing::Pad::load(landing::Pad::default_path(), error);
-  if (!camera || !pad) return state.SkipWithError(error.c_str());
+/// The images of one camera of the independent set (tests/vision_set, POV-Ray).
+struct IndependentImages {
   std::vector<cv::Mat> images;
+  std::optional<landing::CameraModel> camera;
+  std::string error;
+};
+
+const IndependentImages& independent_images(const std::string& camera_file) {
+  static std::map<std::string, IndependentImages> cache;
+  auto [it, fresh] = cache.try_emplace(camera_file);
+  IndependentImages& set = it->second;
+  if (!fresh) return set;
+  const auto entries = vision_set::read_manifest(VISION_SET_DIR, set.error);
+  if (!entries) return set;
+  set.camera = landing::CameraModel::load(std::string(VISION_SET_DIR) + "/" + camera_file, set.error);
   for (const auto& e : *entries)
-    if (e.camera == camera_file) images.push_back(cv::imread(std::string(VISION_SET_DIR) + "/" + e.file, cv::IMREAD_GRAYSCALE));
-  if (images.empty()) return state.SkipWithError("no images of that camera");
-  landing::vision::PadDetector detector(*camera, *pad);
+    if (e.camera == camera_file)
+      set.images.push_back(cv::imread(std::string(VISION_SET_DIR) + "/" + e.file, cv::IMREAD_GRAYSCALE));
+  if (set.error.empty() && set.images.empty()) set.error = "no images of that camera";
+  return set;
+}
+
+/// The detector on the independent image set: every image of one camera, each
+/// on its own (the detector reset before it, as they are unrelated views),
+/// found or not — a search each time.
+void BM_AlightIndependent(benchmark::State& state, const std::string& camera_file) {
+  const IndependentImages& set = independent_images(camera_file);
+  std::string error;
+  auto pad = landing::Pad::load(landing::Pad::default_path(), error);
+  if (!set.error.empty() || !pad) return state.SkipWithError((set.error + error).c_str());
+  landing::vision::PadDetector detector(*set.camera, *pad);
   size_t i = 0, found = 0, frames = 0;
   for (auto _ : state) {
-    const cv::Mat& img = images[i++ % images.size()];
+    const cv::Mat& img = set.images[i++ % set.images.size()];
     detector.reset();
     found += detector.detect({img.data, img.cols, img.rows, static_cast<ptrdiff_t>(img.step)}).found;
     ++frames;
   }
-  state.counters["images"] = static_cast<double>(images.size());
+  state.counters["images"] = static_cast<double>(set.images.size());
   state.counters["found"] = static_cast<double>(found) / std::max<size_t>(frames, 1);
+}
+
+/// AprilTag 3's detector over the same images: none has a tag, so this is
+/// what its search of those pixels costs (quads found and refused), the
+/// comparison for a search of ours.
+void BM_AprilTagIndependent(benchmark::State& state, const std::string& camera_file) {
+  const IndependentImages& set = independent_images(camera_file);
+  if (!set.error.empty()) return state.SkipWithError(set.error.c_str());
+  apriltag_family_t* tf = tag36h11_create();
+  apriltag_detector_t* td = apriltag_detector_create();
+  apriltag_detector_add_family(td, tf);
+  td->nthreads = 1;
+  td->quad_decimate = 2.0f;  // the library's default
+  size_t i = 0, detections = 0;
+  for (auto _ : state) {
+    const cv::Mat& img = set.images[i++ % set.images.size()];
+    image_u8_t im{img.cols, img.rows, static_cast<int32_t>(img.step), img.data};
+    zarray_t* found = apriltag_detector_detect(td, &im);
+    detections += zarray_size(found);
+    apriltag_detections_destroy(found);
+  }
+  state.counters["images"] = static_cast<double>(set.images.size());
+  state.counters["detections"] = static_cast<double>(detections);
+  apriltag_detector_destroy(td);
+  tag36h11_destroy(tf);
 }
 
 int main(int argc, char** argv) {
@@ -486,6 +528,9 @@ int main(int argc, char** argv) {
     const std::string name = std::string("BM_AlightIndependent/") +
                              std::string(camera).substr(8, std::string(camera).size() - 13);
     benchmark::RegisterBenchmark(name.c_str(), BM_AlightIndependent, std::string(camera))
+        ->Unit(benchmark::kMillisecond);
+    const std::string peer = std::string("BM_AprilTagIndependent/") + name.substr(name.find('/') + 1);
+    benchmark::RegisterBenchmark(peer.c_str(), BM_AprilTagIndependent, std::string(camera))
         ->Unit(benchmark::kMillisecond);
   }
   benchmark::Initialize(&argc, argv);
