@@ -19,6 +19,10 @@ add_custom_target(alight_dds_profiles ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/dds/profiles ${PROJECT_BINARY_DIR}/share/alight/dds)
 install(DIRECTORY dds/profiles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/alight/dds)
 
+# The version, from project(... VERSION): alight/version.hpp in the build tree.
+set(ALIGHT_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+configure_file(version.hpp.in ${ALIGHT_GENERATED_INCLUDE_DIR}/alight/version.hpp @ONLY)
+
 add_library(alight_framework SHARED
   src/dds_taps.cpp
   src/checks.cpp
@@ -39,11 +43,13 @@ add_library(alight_framework SHARED
 add_library(alight::framework ALIAS alight_framework)
 set_target_properties(alight_framework PROPERTIES OUTPUT_NAME alight VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(alight_framework PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${ALIGHT_GENERATED_INCLUDE_DIR}>
+  $<INSTALL_INTERFACE:include>)
 target_link_libraries(alight_framework PUBLIC Threads::Threads
                       PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json alight_dds_common ${CMAKE_DL_LIBS})
 install(TARGETS alight_framework LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/alight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${ALIGHT_GENERATED_INCLUDE_DIR}/alight/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/alight)
 
 # Internal headers, for the command line and the tests.
 add_library(alight_framework_internal INTERFACE)
@@ -53,6 +59,5 @@ target_link_libraries(alight_framework_internal INTERFACE alight_framework)
 add_dependencies(alight_framework alight_dds_profiles)
 
 add_executable(alight apps/alight_main.cpp apps/plugins_command.cpp)
-target_compile_definitions(alight PRIVATE ALIGHT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(alight PRIVATE alight_framework_internal CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS alight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,6 +9,7 @@
 
 #include <alight/cli_checks.hpp>
 #include <alight/tap.hpp>
+#include <alight/version.hpp>
 
 #include <CLI/CLI.hpp>
 #include <fastcdr/Cdr.h>
@@ -474,6 +475,7 @@ int cmd_replay(const Common& c, const std::string& file, double rate, double sta
 
 int main(int argc, char** argv) {
   CLI::App app{"alight-ground: watch, record and replay a flight's DDS topics from a ground station (docs/ground.md)"};
+  app.set_version_flag("--version", std::string("alight-ground ") + ALIGHT_VERSION);
   app.require_subcommand(1);
   using alight::within;
   const alight::Bounds kSeconds = alight::Bounds::closed(0, alight::kMaxSeconds);  // 0: no limit

@@ -1,6 +1,7 @@
 #include "mcap.hpp"
 
 #include <alight/checks.hpp>
+#include <alight/version.hpp>
 
 #include <zstd.h>
 
@@ -97,7 +98,7 @@ std::optional<std::string> Writer::open(const std::string& path, const std::stri
   put(std::string(kMagic, kMagicSize));
   std::string h;
   str(h, "");  // profile: none of the well-known ones (ros2 would mean ros2msg schemas)
-  str(h, "alight-ground");
+  str(h, "alight-ground " ALIGHT_VERSION);
   put(record(kHeader, h));
   return std::nullopt;
 }

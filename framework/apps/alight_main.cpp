@@ -2,7 +2,9 @@
 // plugins provide (render, detect, ...).
 
 #include <alight/cli_checks.hpp>
+#include <alight/plugin.hpp>
 #include <alight/runtime.hpp>
+#include <alight/version.hpp>
 
 #include "plugin_registry.hpp"
 
@@ -69,7 +71,7 @@ int main(int argc, char** argv) {
   }
 
   CLI::App app{"alight: a real-time data-flow runtime. Stages come from plugins; graph files wire them."};
-  app.set_version_flag("--version", "alight " ALIGHT_VERSION);
+  app.set_version_flag("--version", "alight " ALIGHT_VERSION " (plugin ABI " + std::to_string(ALIGHT_ABI_VERSION) + ")");
   app.require_subcommand(1);
   app.footer(std::string("\n") + kExitCodes + "\n" + (argc <= 2 ? plugin_commands_help() : ""));
 

@@ -2,6 +2,8 @@
 
 #include "monitor_output.hpp"
 
+#include <alight/version.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -246,6 +248,7 @@ uint64_t superseded_inputs(const StageRuntime& s) {
 
 std::string build_report(const Engine& engine, const RunFacts& facts) {
   nlohmann::ordered_json r;
+  r["version"] = ALIGHT_VERSION;  // of the alight that wrote the report
   r["graph"] = engine.name;
   r["file"] = engine.file;
   r["clock"] = facts.clock;

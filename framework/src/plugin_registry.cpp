@@ -1,5 +1,7 @@
 #include "plugin_registry.hpp"
 
+#include <alight/version.hpp>
+
 #include <dlfcn.h>
 #include <elf.h>
 #include <fcntl.h>
@@ -115,7 +117,7 @@ std::optional<std::string> PluginRegistry::load_file(const std::string& path) {
   }
   if (d->abi_version != ALIGHT_ABI_VERSION) {
     return "plugin '" + path + "' was built for alight ABI " + std::to_string(d->abi_version) +
-           ", this alight has ABI " + std::to_string(ALIGHT_ABI_VERSION) + ": rebuild the plugin";
+           ", this alight (" ALIGHT_VERSION ") has ABI " + std::to_string(ALIGHT_ABI_VERSION) + ": rebuild the plugin";
   }
   std::string plugin_name = d->name ? d->name : "?";
   for (size_t i = 0; i < d->stage_count; ++i) {

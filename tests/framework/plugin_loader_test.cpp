@@ -3,6 +3,8 @@
 #include "plugin_registry.hpp"
 #include "test_util.hpp"
 
+#include <alight/version.hpp>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -54,7 +56,7 @@ TEST(PluginLoader, NotAnAlightPlugin) {
 
 TEST(PluginLoader, AbiMismatch) {
   std::string err = load_error("bad_abi.so");
-  EXPECT_NE(err.find("was built for alight ABI 42, this alight has ABI 1: rebuild the plugin"), std::string::npos) << err;
+  EXPECT_NE(err.find("was built for alight ABI 42, this alight (" ALIGHT_VERSION ") has ABI 1: rebuild the plugin"), std::string::npos) << err;
 }
 
 TEST(PluginLoader, MissingSymbol) {
