@@ -4,7 +4,7 @@ find_package(websocketpp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
-add_library(alight_ground_lib STATIC idl.cpp mcap.cpp ground.cpp foxglove.cpp)
+add_library(alight_ground_lib STATIC idl.cpp mcap.cpp ground.cpp foxglove.cpp ros2.cpp)
 # websocketpp 0.8 does not compile as C++20 (template-ids as constructor names).
 set_source_files_properties(foxglove.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 target_include_directories(alight_ground_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/framework/include)

@@ -148,6 +148,7 @@ void Ground::on_publisher_discovery(fdds::DomainParticipant* p, eprosima::fastrt
       dds::WriterQosInfo q = dds::writer_qos_info(d);
       writer_qos_[topic] = q;
       t.qos = q.qos_class();
+      t.writer_qos = q;
       t.deadline_ns = q.deadline == eprosima::fastrtps::c_TimeInfinite ? 0 : q.deadline.to_ns();
     }
     ++t.writers;

@@ -38,6 +38,7 @@ struct TopicInfo {
   std::string topic, dds_type, qos;  // qos: "telemetry" or "events"
   int writers = 0;
   int64_t deadline_ns = 0;  // offered by the writer; 0 = none
+  dds::WriterQosInfo writer_qos;  // of the first writer discovered
   bool subscribed = false;
 };
 

@@ -213,14 +213,28 @@ class IdlParser {
       expect(";");
       schema_.typedefs_[name] = std::move(type);
     } else if (is("const")) {
+      next();
+      IdlConstant c;
+      c.type = type_spec();
+      c.name = ident();
+      expect("=");
+      // The value as written (a literal, or an expression of literals).
       while (!is(";")) {
         if (peek().kind == Token::kEnd) fail("constant not closed");
-        next();
+        c.value += next().text;
       }
       next();
+      std::string module;
+      for (const std::string& m : scope_) module += (module.empty() ? "" : "::") + m;
+      schema_.constants_[module].push_back(std::move(c));
     } else {
       fail("expected module, struct, enum, typedef or const");
     }
+  }
+
+  size_t bound() {
+    if (peek().kind != Token::kNumber) fail("expected a bound");
+    return std::stoul(next().text);
   }
 
   void array_dims(IdlType& type) {
@@ -241,7 +255,7 @@ class IdlParser {
       t.element = std::make_shared<IdlType>(type_spec());
       if (is(",")) {
         next();
-        next();  // the bound
+        t.bound = bound();
       }
       expect(">");
       return t;
@@ -251,7 +265,7 @@ class IdlParser {
       t.kind = Prim::kString;
       if (is("<")) {
         next();
-        next();
+        t.bound = bound();
         expect(">");
       }
       return t;
@@ -323,6 +337,12 @@ std::optional<std::string> IdlSchema::parse(const std::string& text) {
     return std::string(e.what());
   }
   return std::nullopt;
+}
+
+const std::vector<IdlConstant>& IdlSchema::constants(const std::string& module) const {
+  static const std::vector<IdlConstant> kNone;
+  auto it = constants_.find(module);
+  return it == constants_.end() ? kNone : it->second;
 }
 
 const IdlStruct* IdlSchema::find(const std::string& name) const {

@@ -23,11 +23,20 @@ struct IdlType {
   std::string name;                      // kStruct, kEnum: the fully qualified name
   std::shared_ptr<IdlType> element;      // kSequence
   std::vector<size_t> dims;              // a fixed-size array of this type, outermost first
+  size_t bound = 0;                      // kSequence, kString: the most elements (characters); 0: no bound
 };
 
 struct IdlMember {
   std::string name;
   IdlType type;
+};
+
+/// `const TYPE NAME = VALUE;` in a module. ROS 2 puts the constants of a message
+/// `pkg::msg::T` into the module `pkg::msg::T_Constants`.
+struct IdlConstant {
+  IdlType type;
+  std::string name;
+  std::string value;  // as written; a string literal without its quotes
 };
 
 struct IdlStruct {
@@ -41,6 +50,8 @@ class IdlSchema {
   /// Parses `text` and adds its types. Returns the problem ("line 3: expected ';'"), or nothing.
   std::optional<std::string> parse(const std::string& text);
   const IdlStruct* find(const std::string& name) const;
+  /// The constants declared in module `module` ("pkg::msg::T_Constants"), in file order.
+  const std::vector<IdlConstant>& constants(const std::string& module) const;
 
   /// Decodes one CDR sample (with its 4-byte encapsulation header) of struct `root`.
   /// Octet sequences longer than `max_bytes` become a string "<N bytes>". Throws
@@ -58,6 +69,7 @@ class IdlSchema {
   std::map<std::string, IdlStruct> structs_;
   std::map<std::string, std::vector<std::string>> enums_;
   std::map<std::string, IdlType> typedefs_;
+  std::map<std::string, std::vector<IdlConstant>> constants_;  // by module
 };
 
 }  // namespace alight::ground

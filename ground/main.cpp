@@ -4,6 +4,7 @@
 #include "foxglove.hpp"
 #include "ground.hpp"
 #include "mcap.hpp"
+#include "ros2.hpp"
 
 #include "alight_msgs/msg/TypeSchema.h"
 
@@ -23,14 +24,18 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cinttypes>
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 namespace {
@@ -44,8 +49,36 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 
 struct Common {
   int domain = 0;
-  std::string profile;
+  std::string profile;  // DDS: "loopback" or a Fast DDS XML profiles file
 };
+
+constexpr int kMaxDomain = 232;  // the largest id dds::create_participant takes
+
+const char* kExitCodes =
+    "Exit codes:\n"
+    "  0  success\n"
+    "  1  failed: DDS could not start, a file could not be read or written, echo's --count was not reached,\n"
+    "     a replayed file was cut short or has messages on undefined channels (all said on stderr)\n"
+    "  2  usage: the command line is wrong, or ROS_DOMAIN_ID is not a domain id\n"
+    "--domain and --dds-profile may come before or after the command.\n";
+
+/// The domain from ROS_DOMAIN_ID when --domain is not given: unset or empty, as ROS 2
+/// reads it, leaves the default. False, with the reason, unless it is a domain id in
+/// decimal digits alone.
+bool domain_from_environment(int& domain, std::string& error) {
+  const char* env = std::getenv("ROS_DOMAIN_ID");
+  if (!env || !*env) return true;
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::isdigit(static_cast<unsigned char>(*env)) ? std::strtol(env, &end, 10) : -1;
+  if (errno || v < 0 || *end || v > kMaxDomain) {
+    error = std::string("ROS_DOMAIN_ID='") + env + "' is not a domain id (0 to " +
+            std::to_string(kMaxDomain) + ")";
+    return false;
+  }
+  domain = static_cast<int>(v);
+  return true;
+}
 
 bool elapsed(Clock::time_point start, double seconds) {
   return seconds > 0 && Clock::now() - start >= std::chrono::duration<double>(seconds);
@@ -272,10 +305,15 @@ int cmd_stats(const Common& c, std::vector<std::string> topics, double duration_
 
 // ---- record --------------------------------------------------------------------------------
 
+/// The MCAP profile of a recording: none (Foxglove's best: omgidl schemas, the IDL as
+/// published) or ros2 (ros2msg schemas and offered_qos_profiles, for ROS 2's tools).
+enum class RecordProfile { kNone, kRos2 };
+
 int cmd_record(const Common& c, const std::string& file, std::vector<std::string> topics, double duration_s,
-               const std::string& compression) {
+               const std::string& compression, RecordProfile profile) {
+  const bool ros2 = profile == RecordProfile::kRos2;
   mcap::Writer w;
-  if (auto err = w.open(file, compression == "none" ? "" : compression)) {
+  if (auto err = w.open(file, compression == "none" ? "" : compression, ros2 ? "ros2" : "")) {
     std::fprintf(stderr, "alight-ground record: %s\n", err->c_str());
     return 1;
   }
@@ -287,7 +325,14 @@ int cmd_record(const Common& c, const std::string& file, std::vector<std::string
   std::map<std::string, uint16_t> channel_ids;  // by topic
   std::map<std::string, uint32_t> sequences;
   std::map<std::string, std::deque<Sample>> pending;  // waiting for their schema
-  std::map<std::string, std::string> qos_of;
+  std::map<std::string, TopicInfo> info_of;  // by topic
+  auto add_schema = [&](const SchemaInfo& schema) {
+    if (!ros2) return w.add_schema(schema.schema_name, "omgidl", schema.text);
+    const Ros2Schema r = ros2_schema(schema);
+    if (!r.note.empty())
+      std::fprintf(stderr, "alight-ground record: %s recorded as ros2idl: %s\n", r.name.c_str(), r.note.c_str());
+    return w.add_schema(r.name, r.encoding, r.data);
+  };
   auto channel_for = [&](const Sample& s, bool schemaless_ok) -> uint16_t {
     if (auto it = channel_ids.find(s.topic); it != channel_ids.end()) return it->second;
     auto schema = g.schema(s.dds_type);
@@ -295,12 +340,18 @@ int cmd_record(const Common& c, const std::string& file, std::vector<std::string
     uint16_t sid = 0;
     if (schema) {
       auto it = schema_ids.find(s.dds_type);
-      if (it == schema_ids.end()) it = schema_ids.emplace(s.dds_type, w.add_schema(schema->schema_name, "omgidl", schema->text)).first;
+      if (it == schema_ids.end()) it = schema_ids.emplace(s.dds_type, add_schema(*schema)).first;
       sid = it->second;
+    } else if (ros2) {
+      std::fprintf(stderr, "alight-ground record: %s recorded without a schema (none came in 5 s): ROS 2's "
+                           "player needs its type installed\n", s.topic.c_str());
     }
-    if (qos_of.empty() || !qos_of.count(s.topic))
-      for (auto& t : g.topics()) qos_of[t.topic] = t.qos;
-    uint16_t id = w.add_channel(sid, s.topic, "cdr", {{"dds_type", s.dds_type}, {"qos", qos_of[s.topic]}});
+    if (!info_of.count(s.topic))
+      for (auto& t : g.topics()) info_of[t.topic] = t;
+    const TopicInfo& t = info_of[s.topic];
+    std::map<std::string, std::string> metadata{{"dds_type", s.dds_type}, {"qos", t.qos}};
+    if (ros2) metadata["offered_qos_profiles"] = offered_qos_profiles(t.writer_qos);
+    uint16_t id = w.add_channel(sid, s.topic, "cdr", metadata);
     channel_ids[s.topic] = id;
     return id;
   };
@@ -392,7 +443,12 @@ int cmd_replay(const Common& c, const std::string& file, double rate, double sta
   for (auto& [id, ch] : contents.channels) {
     if (ch.message_encoding != "cdr") continue;
     std::string type = ch.metadata.count("dds_type") ? ch.metadata.at("dds_type") : "";
-    if (type.empty() && contents.schemas.count(ch.schema_id)) type = alight::ros2_dds_type_name(contents.schemas[ch.schema_id].name);
+    if (type.empty() && contents.schemas.count(ch.schema_id)) {
+      // An IDL name, or a ROS 2 resource name (the ros2 profile: a bag of ROS 2's too).
+      std::string name = contents.schemas[ch.schema_id].name;
+      for (size_t at; (at = name.find('/')) != std::string::npos;) name.replace(at, 1, "::");
+      type = alight::ros2_dds_type_name(name);
+    }
     if (type.empty()) continue;
     dds_types[id] = type;
     alight::dds::WriterOptions o;
@@ -401,9 +457,14 @@ int cmd_replay(const Common& c, const std::string& file, double rate, double sta
     writers[id] = writer(ch.topic, type, o);
   }
   std::vector<unsigned char> buf;
+  std::set<std::string> not_idl;  // schemas the ground's decoder cannot take (ros2msg)
   for (auto& [id, ch] : contents.channels) {
     if (!contents.schemas.count(ch.schema_id) || !dds_types.count(id)) continue;
     const mcap::Schema& s = contents.schemas[ch.schema_id];
+    if (s.encoding != "omgidl") {
+      not_idl.insert(s.name + " (" + s.encoding + ")");
+      continue;
+    }
     alight_msgs::msg::TypeSchema ts;
     ts.dds_type(dds_types[id]);
     ts.schema_name(s.name);
@@ -416,6 +477,9 @@ int cmd_replay(const Common& c, const std::string& file, double rate, double sta
       schema_writer->write(&raw);
     }
   }
+  for (const std::string& n : not_idl)
+    std::fprintf(stderr, "alight-ground replay: note: the schema of %s is not OMG IDL and is not published on %s: "
+                         "ROS 2 tools decode its samples, alight-ground does not\n", n.c_str(), alight::dds::kSchemaTopic);
   std::sort(contents.messages.begin(), contents.messages.end(),
             [](const mcap::Message& a, const mcap::Message& b) { return a.log_time < b.log_time; });
   std::fprintf(stderr, "alight-ground replay: %zu messages on %zu topics from %s\n", contents.messages.size(),
@@ -479,9 +543,14 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   using alight::within;
   const alight::Bounds kSeconds = alight::Bounds::closed(0, alight::kMaxSeconds);  // 0: no limit
+  // Inherited by every command: the options below are taken after the command too, and
+  // every --help ends with the exit codes.
+  app.fallthrough();
+  app.footer(std::string("\n") + kExitCodes);
   Common c;
-  app.add_option("--domain", c.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
-  app.add_option("--profile", c.profile,
+  auto* domain = app.add_option("--domain", c.domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)")
+                     ->check(CLI::Range(0, kMaxDomain));
+  app.add_option("--dds-profile", c.profile,
                  "loopback, or a Fast DDS XML profiles file (default: FASTRTPS_DEFAULT_PROFILES_FILE, else loopback)");
 
   auto* list = app.add_subcommand("list", "Topics on the domain, with their types and QoS");
@@ -516,6 +585,11 @@ int main(int argc, char** argv) {
   record->add_option("topics", topics, "Topics (default: all)");
   record->add_option("--duration", duration_s, "Seconds to record (default: until Ctrl-C)")->check(within(kSeconds));
   record->add_option("--compression", compression, "zstd (default) or none")->check(CLI::IsMember({"zstd", "none"}));
+  std::string record_profile = "none";
+  record->add_option("--profile", record_profile,
+                     "MCAP profile: none (default: OMG IDL schemas, what Foxglove reads best) or ros2 (ros2msg "
+                     "schemas and offered_qos_profiles, for ROS 2's bag tools)")
+      ->check(CLI::IsMember({"none", "ros2"}));
 
   auto* replay = app.add_subcommand("replay", "Publish an MCAP recording again, with its original timing");
   double rate = 1.0, start_delay_s = 1.0;
@@ -535,12 +609,21 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  if (domain->count() == 0) {
+    std::string error;
+    if (!domain_from_environment(c.domain, error)) {
+      std::fprintf(stderr, "alight-ground: %s\n", error.c_str());
+      return 2;
+    }
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   if (*list) return cmd_list(c, wait_s, json);
   if (*echo) return cmd_echo(c, topic, json, count, timeout_s, max_bytes);
   if (*stats) return cmd_stats(c, topics, duration_s, interval_s, json);
-  if (*record) return cmd_record(c, file, topics, duration_s, compression);
+  if (*record)
+    return cmd_record(c, file, topics, duration_s, compression,
+                      record_profile == "ros2" ? RecordProfile::kRos2 : RecordProfile::kNone);
   if (*replay) return cmd_replay(c, file, rate, start_delay_s);
   if (*fox) {
     Ground g;

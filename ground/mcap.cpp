@@ -88,7 +88,8 @@ void Writer::put(const std::string& bytes) {
   offset_ += bytes.size();
 }
 
-std::optional<std::string> Writer::open(const std::string& path, const std::string& compression, size_t chunk_size) {
+std::optional<std::string> Writer::open(const std::string& path, const std::string& compression,
+                                       const std::string& profile, size_t chunk_size) {
   if (compression != "" && compression != "zstd") return "unknown compression '" + compression + "' (zstd or none)";
   file_ = std::fopen(path.c_str(), "wb");
   if (!file_) return "cannot write '" + path + "': " + std::strerror(errno);
@@ -97,7 +98,7 @@ std::optional<std::string> Writer::open(const std::string& path, const std::stri
   chunk_size_ = chunk_size;
   put(std::string(kMagic, kMagicSize));
   std::string h;
-  str(h, "");  // profile: none of the well-known ones (ros2 would mean ros2msg schemas)
+  str(h, profile);
   str(h, "alight-ground " ALIGHT_VERSION);
   put(record(kHeader, h));
   return std::nullopt;

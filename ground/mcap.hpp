@@ -1,6 +1,7 @@
 #pragma once
 // MCAP files (https://mcap.dev/spec), written and read to the specification: magic,
-// header, schemas (OMG IDL, encoding "omgidl"), channels (message encoding "cdr"),
+// header (no profile, or "ros2"), schemas (OMG IDL "omgidl", or ROS 2 .msg "ros2msg"
+// under the ros2 profile), channels (message encoding "cdr"),
 // messages in chunks (uncompressed or zstd) each followed by its message indexes,
 // a chunk index, statistics and the other summary records, summary offsets, footer.
 
@@ -42,9 +43,11 @@ class Writer {
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  /// Opens `path` and writes magic and header. Returns the problem, or nothing.
+  /// Opens `path` and writes magic and header, with `profile` ("": none; "ros2": the
+  /// caller writes ros2msg schemas and offered_qos_profiles, as the registry says).
+  /// Returns the problem, or nothing.
   std::optional<std::string> open(const std::string& path, const std::string& compression = "zstd",
-                                  size_t chunk_size = 1 << 20);
+                                  const std::string& profile = "", size_t chunk_size = 1 << 20);
   uint16_t add_schema(const std::string& name, const std::string& encoding, const std::string& data);
   uint16_t add_channel(uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
                        const std::map<std::string, std::string>& metadata);
