@@ -1,9 +1,12 @@
 // alight-ground's command line: the exit codes in every --help, --domain and
 // --dds-profile after the command as before it, ROS_DOMAIN_ID when --domain is not
-// given; and `record --profile ros2` of a landing in flight, read back with @mcap/core
-// and Foxglove's ROS 2 readers (js/check_ros2_mcap.js). Everything on loopback.
+// given; `record --profile ros2` of a landing in flight, read back with @mcap/core and
+// Foxglove's ROS 2 readers (js/check_ros2_mcap.js); the replay of a bag as ROS 2 writes
+// one. Everything on loopback.
 
 #include "../framework/test_util.hpp"
+
+#include "mcap.hpp"
 
 #include <alight/version.hpp>
 
@@ -154,5 +157,38 @@ TEST(GroundRecord, Ros2ProfileFollowsTheRegistryAndRos2ReadersDecodeEveryMessage
     EXPECT_TRUE(info["qos"].is_null()) << topic;
   }
   EXPECT_EQ(plain["topics"]["rt/landing/imu"]["schema"], "sensor_msgs::msg::Imu");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(GroundReplay, ABagWithRos2NamesAndNoDdsTypesReplaysUnderRos2TypeNames) {
+  namespace mcap = alight::ground::mcap;
+  const std::string dir = testutil::temp_dir();
+  // As ROS 2's recorder writes a bag: ros2 profile, ros2msg schemas, no alight metadata.
+  mcap::Writer w;
+  ASSERT_FALSE(w.open(dir + "/bag.mcap", "zstd", "ros2"));
+  const uint16_t schema = w.add_schema("std_msgs/msg/Header", "ros2msg", "builtin_interfaces/Time stamp\nstring frame_id\n");
+  const uint16_t channel = w.add_channel(schema, "rt/bag/header", "cdr", {{"offered_qos_profiles", ""}});
+  // A Header: stamp {1, 2}, frame_id "bag", little-endian CDR.
+  const std::string header("\x00\x01\x00\x00\x01\x00\x00\x00\x02\x00\x00\x00\x04\x00\x00\x00" "bag\x00", 20);
+  for (uint32_t i = 0; i < 40; ++i) {
+    mcap::Message m;
+    m.channel_id = channel;
+    m.sequence = i + 1;
+    m.log_time = m.publish_time = 1'000'000'000ull + i * 100'000'000ull;  // 10 Hz for 4 s
+    m.data = header;
+    w.write(m);
+  }
+  ASSERT_FALSE(w.close());
+  const std::string d = std::to_string(kDomain + 2);
+  const auto r = testutil::run_command("(timeout 60 " + kGround + " list --wait 3 --json --domain " + d + " > " + dir +
+                                       "/list.json & timeout 60 " + kGround + " replay " + dir + "/bag.mcap --domain " +
+                                       d + "; a=$?; wait; exit $a)");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("note: the schema of std_msgs/msg/Header (ros2msg) is not OMG IDL"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sent 40 messages"), std::string::npos) << r.err;
+  std::string dds_type;
+  for (const json& t : json::parse(testutil::read_file(dir + "/list.json")))
+    if (t["topic"] == "rt/bag/header") dds_type = t["dds_type"];
+  EXPECT_EQ(dds_type, "std_msgs::msg::dds_::Header_") << testutil::read_file(dir + "/list.json");
   std::filesystem::remove_all(dir);
 }
