@@ -9,6 +9,7 @@
 #include "plugin_registry.hpp"
 
 #include <alight/tap_cdr.hpp>
+#include <alight/version.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -459,8 +460,10 @@ TEST(Mcap, EndlessFilesAndAbsurdChunkSizesAreRefusedBeforeAllocating) {
     ASSERT_FALSE(w.close());
   }
   const std::string good = testutil::read_file(dir + "/good.mcap");
-  const size_t chunk = good.find('\x06', 8 + 30);  // after magic and header: the chunk's opcode
-  ASSERT_EQ(chunk, 38u);
+  // Magic, then the header (opcode, length, profile "", library): the chunk's opcode after it.
+  const size_t header_end = 8 + 1 + 8 + 4 + 4 + std::string("alight-ground " ALIGHT_VERSION).size();
+  const size_t chunk = good.find('\x06', header_end);
+  ASSERT_EQ(chunk, header_end);
   for (uint64_t declared : {uint64_t{1} << 30, uint64_t{1} << 40}) {
     std::string bad = good;
     bad.replace(chunk + 1 + 8 + 16, 8, le<uint64_t>(declared));
