@@ -213,23 +213,36 @@ class IdlParser {
       expect(";");
       schema_.typedefs_[name] = std::move(type);
     } else if (is("const")) {
-      next();
-      IdlConstant c;
-      c.type = type_spec();
-      c.name = ident();
-      expect("=");
-      // The value as written (a literal, or an expression of literals).
-      while (!is(";")) {
-        if (peek().kind == Token::kEnd) fail("constant not closed");
-        c.value += next().text;
-      }
-      next();
-      std::string module;
-      for (const std::string& m : scope_) module += (module.empty() ? "" : "::") + m;
-      schema_.constants_[module].push_back(std::move(c));
+      constant();
     } else {
       fail("expected module, struct, enum, typedef or const");
     }
+  }
+
+  /// `const TYPE NAME = VALUE;`, kept for the module it is in. A constant of a type
+  /// this reader does not know is passed over, as the decoder needs no constant.
+  void constant() {
+    next();
+    const size_t start = pos_;
+    IdlConstant c;
+    try {
+      c.type = type_spec();
+      c.name = ident();
+      expect("=");
+    } catch (const ParseError&) {
+      pos_ = start;
+      c.name.clear();
+    }
+    // The value as written (a literal, or an expression of literals).
+    while (!is(";")) {
+      if (peek().kind == Token::kEnd) fail("constant not closed");
+      c.value += next().text;
+    }
+    next();
+    if (c.name.empty()) return;
+    std::string module;
+    for (const std::string& m : scope_) module += (module.empty() ? "" : "::") + m;
+    schema_.constants_[module].push_back(std::move(c));
   }
 
   size_t bound() {

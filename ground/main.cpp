@@ -60,7 +60,7 @@ const char* kExitCodes =
     "  1  failed: DDS could not start, a file could not be read or written, echo's --count was not reached,\n"
     "     a replayed file was cut short or has messages on undefined channels (all said on stderr)\n"
     "  2  usage: the command line is wrong, or ROS_DOMAIN_ID is not a domain id\n"
-    "--domain and --dds-profile may come before or after the command.\n";
+    "\n--domain and --dds-profile may come before or after the command.\n";
 
 /// The domain from ROS_DOMAIN_ID when --domain is not given: unset or empty, as ROS 2
 /// reads it, leaves the default. False, with the reason, unless it is a domain id in

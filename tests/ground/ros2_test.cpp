@@ -126,3 +126,10 @@ TEST(Ros2Qos, TelemetryAndEventsAsRosbag2WritesThem) {
   EXPECT_NE(q.find("  reliability: 1\n  durability: 1\n  deadline:\n    sec: 3\n    nsec: 500000000\n"), std::string::npos) << q;
   EXPECT_NE(q.find("  liveliness: 3\n"), std::string::npos) << q;
 }
+
+TEST(Ros2Msg, ConstantsOfEveryKindAndOnesOfUnknownTypesPassedOver) {
+  EXPECT_EQ(msg_of("module p { module msg { module T_Constants { const string NAME = \"abc\"; const boolean F = TRUE; "
+                   "const Unknown X = 1; const int32 Y = -2; }; struct T { int32 a; }; }; };",
+                   "p::msg::T"),
+            "string NAME=\"abc\"\nbool F=true\nint32 Y=-2\nint32 a\n");
+}
