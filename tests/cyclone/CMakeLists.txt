@@ -1,7 +1,8 @@
 # A second DDS implementation (label dds): a subscriber built with Debian's Cyclone DDS
 # (cyclonedds-dev, and cyclonedds-tools for idlc), its C types generated at build time by
 # Cyclone's idlc from the same IDL files alight publishes with, takes the landing taps and
-# rt/alight/timing of a running graph on loopback. Built when Cyclone is found (scripts/test
+# rt/alight/timing of a running graph on loopback; a publisher built with it is recorded
+# by alight-ground and decoded by its IDL reader. Built when Cyclone is found (scripts/test
 # installs it, so CI always builds it).
 find_package(CycloneDDS CONFIG QUIET)
 find_program(CYCLONEDDS_IDLC idlc)
@@ -44,10 +45,16 @@ target_link_libraries(cyclone_landing_types PUBLIC CycloneDDS::ddsc)
 add_executable(cyclone_subscriber cyclone_subscriber.cpp)
 target_link_libraries(cyclone_subscriber PRIVATE cyclone_landing_types nlohmann_json::nlohmann_json)
 
+add_executable(cyclone_publisher cyclone_publisher.cpp)
+target_link_libraries(cyclone_publisher PRIVATE cyclone_landing_types)
+
 add_executable(cyclone_tests cyclone_test.cpp ../framework/test_util.cpp)
 target_compile_definitions(cyclone_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS}
                            CYCLONE_SUBSCRIBER="$<TARGET_FILE:cyclone_subscriber>"
+                           CYCLONE_PUBLISHER="$<TARGET_FILE:cyclone_publisher>"
+                           ALIGHT_GROUND_BIN="$<TARGET_FILE:alight-ground>"
                            CYCLONE_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/loopback.xml")
-target_link_libraries(cyclone_tests PRIVATE alight_framework_internal nlohmann_json::nlohmann_json GTest::gtest_main)
-add_dependencies(cyclone_tests alight cyclone_subscriber alight_plugin_landing_taps)
+target_link_libraries(cyclone_tests PRIVATE alight_framework_internal alight_ground_lib landing_tap_codecs
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(cyclone_tests alight alight-ground cyclone_subscriber cyclone_publisher alight_plugin_landing_taps)
 gtest_discover_tests(cyclone_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 180 RESOURCE_LOCK dds)

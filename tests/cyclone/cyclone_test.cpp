@@ -1,14 +1,20 @@
 // The wire interoperability ROS 2 users rely on, tried against a second DDS implementation:
 // Cyclone DDS's subscriber (cyclone_subscriber.cpp: Cyclone's own types from the same IDL,
 // ROS 2's type names) takes the landing taps and rt/alight/timing of `alight run` in
-// another process. Loopback only, no multicast: Fast DDS by alight's loopback profile,
+// another process; and the other way, a Cyclone writer recorded by alight-ground and read
+// by its IDL reader. Loopback only, no multicast: Fast DDS by alight's loopback profile,
 // Cyclone by loopback.xml beside this file.
 
 #include "../framework/test_util.hpp"
 
+#include "idl.hpp"
+#include "landing_codecs.hpp"
+#include "mcap.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <string>
 
 using nlohmann::json;
@@ -83,4 +89,50 @@ TEST(CycloneDds, TakesTheLandingTapsAndTheTimingUnderRos2TypeNames) {
   if (got["rt/landing/vision_pose"]["samples"].get<int>() > 0) {
     EXPECT_EQ(got["rt/landing/vision_pose"]["first"]["header"]["frame_id"], "pad_ned");
   }
+}
+
+TEST(CycloneDds, ItsImuWriterIsRecordedByTheGroundAndDecodesWithThePublishedIdl) {
+  namespace ground = alight::ground;
+  const std::string dir = testutil::temp_dir();
+  const std::string d = std::to_string(kDomain + 2);
+  constexpr int kCount = 100;
+  // Cyclone's writer sends no schema: the ground records it without one after 5 s.
+  const auto r = testutil::run_command(
+      "(timeout 60 " ALIGHT_GROUND_BIN " record " + dir + "/cyclone.mcap --duration 9 --domain " + d +
+      " & sleep 1; CYCLONEDDS_URI=file://" CYCLONE_CONFIG " timeout 60 " CYCLONE_PUBLISHER " --domain " + d +
+      " --count " + std::to_string(kCount) + " --rate-hz 50; p=$?; wait $!; g=$?; "
+      "echo \"cyclone_publisher: $p, alight-ground: $g\" >&2; [ $p -eq 0 ] && [ $g -eq 0 ])");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ground::mcap::Contents c;
+  ASSERT_FALSE(ground::mcap::read(dir + "/cyclone.mcap", c));
+  uint16_t channel = 0;
+  for (const auto& [id, ch] : c.channels)
+    if (ch.topic == "rt/cyclone/imu") {
+      channel = id;
+      EXPECT_EQ(ch.metadata.at("dds_type"), "sensor_msgs::msg::dds_::Imu_");
+      EXPECT_EQ(ch.metadata.at("qos"), "telemetry");
+    }
+  ASSERT_NE(channel, 0) << "the ground discovered Cyclone's writer";
+  // Cyclone's bytes, read by the ground's own IDL reader with the IDL alight publishes.
+  ground::IdlSchema idl;
+  ASSERT_FALSE(idl.parse(landing_schema("sensor_msgs::msg::Imu")));
+  int decoded = 0;
+  for (const ground::mcap::Message& m : c.messages) {
+    if (m.channel_id != channel) continue;
+    ASSERT_GE(m.data.size(), 4u);
+    EXPECT_EQ(m.data.substr(0, 2), std::string("\x00\x01", 2)) << "XCDR1, little-endian (CDR_LE)";
+    const auto* bytes = reinterpret_cast<const unsigned char*>(m.data.data());
+    const json s = idl.decode("sensor_msgs::msg::Imu", bytes, m.data.size());
+    const int i = s["header"]["stamp"]["sec"].get<int>() - 1000;
+    EXPECT_TRUE(i >= 0 && i < kCount) << s.dump();
+    EXPECT_EQ(s["header"]["frame_id"], "cyclone");
+    EXPECT_EQ(s["orientation_covariance"][0], -1.0);
+    EXPECT_EQ(s["angular_velocity"]["x"], static_cast<double>(i));
+    EXPECT_EQ(s["angular_velocity"]["y"], -static_cast<double>(i));
+    EXPECT_EQ(s["angular_velocity"]["z"], 0.5 * i);
+    EXPECT_EQ(s["linear_acceleration_covariance"][8], 0.0);
+    ++decoded;
+  }
+  EXPECT_GE(decoded, kTaken * kCount) << "best effort on loopback";
+  std::filesystem::remove_all(dir);
 }
