@@ -351,7 +351,7 @@ int cmd_record(const Common& c, const std::string& file, std::vector<std::string
     const TopicInfo& t = info_of[s.topic];
     std::map<std::string, std::string> metadata{{"dds_type", s.dds_type}, {"qos", t.qos}};
     if (ros2) metadata["offered_qos_profiles"] = offered_qos_profiles(t.writer_qos);
-    uint16_t id = w.add_channel(sid, s.topic, "cdr", metadata);
+    uint16_t id = w.add_channel(sid, ros2 ? ros2_topic_name(s.topic) : s.topic, "cdr", metadata);
     channel_ids[s.topic] = id;
     return id;
   };
@@ -454,7 +454,7 @@ int cmd_replay(const Common& c, const std::string& file, double rate, double sta
     alight::dds::WriterOptions o;
     o.qos = ch.metadata.count("qos") && ch.metadata.at("qos") == "events" ? alight::dds::QosClass::kEvents
                                                                           : alight::dds::QosClass::kTelemetry;
-    writers[id] = writer(ch.topic, type, o);
+    writers[id] = writer(dds_topic_name(ch.topic), type, o);  // a ROS 2 name ("/x") goes as rt/x
   }
   std::vector<unsigned char> buf;
   std::set<std::string> not_idl;  // schemas the ground's decoder cannot take (ros2msg)

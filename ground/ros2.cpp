@@ -134,6 +134,14 @@ std::optional<std::string> ros2msg_definition(const IdlSchema& schema, const std
   return text;
 }
 
+std::string ros2_topic_name(const std::string& dds_topic) {
+  return dds_topic.rfind("rt/", 0) == 0 ? dds_topic.substr(2) : dds_topic;
+}
+
+std::string dds_topic_name(const std::string& channel_topic) {
+  return channel_topic.rfind('/', 0) == 0 ? "rt" + channel_topic : channel_topic;
+}
+
 Ros2Schema ros2_schema(const SchemaInfo& schema) {
   Ros2Schema out;
   const auto resource = ros2_resource_name(schema.schema_name);

@@ -30,6 +30,13 @@ std::optional<std::string> ros2_resource_name(std::string_view idl_name);
 /// a struct name not of the form pkg::msg::Type.
 std::optional<std::string> ros2msg_definition(const IdlSchema& schema, const std::string& root, std::string& problem);
 
+/// A DDS topic as ROS 2 names it, the name a ros2 recording's channel has:
+/// "rt/landing/imu" is "/landing/imu". A topic outside ROS 2's "rt/" keeps its name.
+std::string ros2_topic_name(const std::string& dds_topic);
+/// The DDS topic of a channel's name: "/landing/imu" (a ROS 2 name) is
+/// "rt/landing/imu"; any other name is the DDS topic itself.
+std::string dds_topic_name(const std::string& channel_topic);
+
 /// A schema record of the ros2 profile.
 struct Ros2Schema {
   std::string name;      // "sensor_msgs/msg/Imu"

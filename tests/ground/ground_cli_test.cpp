@@ -116,12 +116,12 @@ TEST(GroundRecord, Ros2ProfileFollowsTheRegistryAndRos2ReadersDecodeEveryMessage
   EXPECT_EQ(ros2["library"], std::string("alight-ground ") + ALIGHT_VERSION);
   const json& t = ros2["topics"];
   const std::map<std::string, std::string> standard{
-      {"rt/landing/imu", "sensor_msgs/msg/Imu"},
-      {"rt/landing/image", "sensor_msgs/msg/Image"},
-      {"rt/alight/timing", "diagnostic_msgs/msg/DiagnosticArray"},
-      {"rt/landing/nav_state", "landing_msgs/msg/NavState"},
-      {"rt/landing/status", "landing_msgs/msg/LandingStatus"},
-      {"rt/landing/truth", "landing_msgs/msg/VehicleTruth"},
+      {"/landing/imu", "sensor_msgs/msg/Imu"},
+      {"/landing/image", "sensor_msgs/msg/Image"},
+      {"/alight/timing", "diagnostic_msgs/msg/DiagnosticArray"},
+      {"/landing/nav_state", "landing_msgs/msg/NavState"},
+      {"/landing/status", "landing_msgs/msg/LandingStatus"},
+      {"/landing/truth", "landing_msgs/msg/VehicleTruth"},
   };
   for (const auto& [topic, schema] : standard) {
     ASSERT_TRUE(t.contains(topic)) << topic << ": " << ros2.dump();
@@ -129,24 +129,24 @@ TEST(GroundRecord, Ros2ProfileFollowsTheRegistryAndRos2ReadersDecodeEveryMessage
     EXPECT_EQ(t[topic]["schema_encoding"], "ros2msg") << topic;
     EXPECT_GT(t[topic]["count"].get<int>(), 0) << topic;
   }
-  if (t.contains("rt/landing/vision_pose")) {
-    EXPECT_EQ(t["rt/landing/vision_pose"]["schema"], "geometry_msgs/msg/PoseWithCovarianceStamped");
+  if (t.contains("/landing/vision_pose")) {
+    EXPECT_EQ(t["/landing/vision_pose"]["schema"], "geometry_msgs/msg/PoseWithCovarianceStamped");
   }
   // Decoded by ROS 2's readers from the .msg alone.
-  EXPECT_EQ(t["rt/landing/imu"]["first"]["header"]["frame_id"], "body_frd");
-  EXPECT_EQ(t["rt/landing/imu"]["first"]["orientation_covariance"][0], -1) << "no orientation";
-  EXPECT_EQ(t["rt/landing/image"]["first"]["encoding"], "mono8");
-  EXPECT_GT(t["rt/landing/image"]["first"]["width"].get<int>(), 0);
-  const json& status = t["rt/alight/timing"]["first"]["status"];
-  ASSERT_TRUE(status.is_array() && !status.empty()) << t["rt/alight/timing"].dump();
+  EXPECT_EQ(t["/landing/imu"]["first"]["header"]["frame_id"], "body_frd");
+  EXPECT_EQ(t["/landing/imu"]["first"]["orientation_covariance"][0], -1) << "no orientation";
+  EXPECT_EQ(t["/landing/image"]["first"]["encoding"], "mono8");
+  EXPECT_GT(t["/landing/image"]["first"]["width"].get<int>(), 0);
+  const json& status = t["/alight/timing"]["first"]["status"];
+  ASSERT_TRUE(status.is_array() && !status.empty()) << t["/alight/timing"].dump();
   EXPECT_EQ(status[0]["hardware_id"], "ground_interop");
   EXPECT_EQ(status[0]["name"].get<std::string>().rfind("alight/ground_interop/", 0), 0u) << status[0].dump();
   // Each channel's offered QoS as its writer offered it.
-  EXPECT_NE(t["rt/landing/imu"]["qos"].get<std::string>().find("reliability: 2\n  durability: 2\n"), std::string::npos);
-  EXPECT_NE(t["rt/landing/status"]["qos"].get<std::string>().find("reliability: 1\n  durability: 1\n"), std::string::npos);
-  EXPECT_NE(t["rt/alight/timing"]["qos"].get<std::string>().find("deadline:\n    sec: 3\n    nsec: 0\n"),
+  EXPECT_NE(t["/landing/imu"]["qos"].get<std::string>().find("reliability: 2\n  durability: 2\n"), std::string::npos);
+  EXPECT_NE(t["/landing/status"]["qos"].get<std::string>().find("reliability: 1\n  durability: 1\n"), std::string::npos);
+  EXPECT_NE(t["/alight/timing"]["qos"].get<std::string>().find("deadline:\n    sec: 3\n    nsec: 0\n"),
             std::string::npos)
-      << t["rt/alight/timing"]["qos"];
+      << t["/alight/timing"]["qos"];
 
   // The default stays MCAP's empty profile with the IDL as published (what Foxglove reads best).
   const json plain = check_ros2_mcap(dir + "/default.mcap", "--any-profile");
@@ -167,7 +167,7 @@ TEST(GroundReplay, ABagWithRos2NamesAndNoDdsTypesReplaysUnderRos2TypeNames) {
   mcap::Writer w;
   ASSERT_FALSE(w.open(dir + "/bag.mcap", "zstd", "ros2"));
   const uint16_t schema = w.add_schema("std_msgs/msg/Header", "ros2msg", "builtin_interfaces/Time stamp\nstring frame_id\n");
-  const uint16_t channel = w.add_channel(schema, "rt/bag/header", "cdr", {{"offered_qos_profiles", ""}});
+  const uint16_t channel = w.add_channel(schema, "/bag/header", "cdr", {{"offered_qos_profiles", ""}});
   // A Header: stamp {1, 2}, frame_id "bag", little-endian CDR.
   const std::string header("\x00\x01\x00\x00\x01\x00\x00\x00\x02\x00\x00\x00\x04\x00\x00\x00" "bag\x00", 20);
   for (uint32_t i = 0; i < 40; ++i) {

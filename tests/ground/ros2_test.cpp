@@ -38,6 +38,14 @@ TEST(Ros2Msg, ResourceNamesArePackageMsgType) {
   EXPECT_FALSE(ros2_resource_name("a::msg::"));
 }
 
+TEST(Ros2Msg, TopicsAreRos2NamesInTheBagAndDdsTopicsOnTheWire) {
+  EXPECT_EQ(ros2_topic_name("rt/landing/imu"), "/landing/imu");
+  EXPECT_EQ(ros2_topic_name("custom/topic"), "custom/topic") << "not a ROS 2 topic: its DDS name";
+  EXPECT_EQ(dds_topic_name("/landing/imu"), "rt/landing/imu");
+  EXPECT_EQ(dds_topic_name("rt/landing/imu"), "rt/landing/imu") << "an alight recording's channel";
+  EXPECT_EQ(dds_topic_name(ros2_topic_name("rt/alight/timing")), "rt/alight/timing");
+}
+
 TEST(Ros2Msg, ImuComesBackAsRos2sOwnFieldsWithEveryDependencyOnce) {
   const std::string expected =
       "std_msgs/Header header\n"

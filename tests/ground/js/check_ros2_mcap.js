@@ -1,6 +1,7 @@
 // Reads an MCAP file with @mcap/core and holds it to the MCAP registry's ros2 profile
 // (https://mcap.dev/spec/registry): the header's profile is "ros2", every channel's
-// message encoding is "cdr" with its offered_qos_profiles, every schema is "ros2msg"
+// message encoding is "cdr" with its offered_qos_profiles and its topic a ROS 2 name
+// ("/landing/imu", as ROS 2's recorder names it), every schema is "ros2msg"
 // (named pkg/msg/Type) or "ros2idl". Every message is decoded with its ros2msg schema
 // by Foxglove's ROS 2 readers (@foxglove/rosmsg, @foxglove/rosmsg2-serialization), and
 // must use its bytes exactly, but for the zeros that pad an RTPS serialized payload to a
@@ -52,6 +53,7 @@ async function main() {
       qos: channel.metadata.get("offered_qos_profiles") ?? null,
     });
     if (anyProfile) continue;
+    if (!channel.topic.startsWith("/")) problems.push(`${channel.topic}: not a ROS 2 topic name (absolute, /...)`);
     if (channel.messageEncoding !== "cdr") problems.push(`${channel.topic}: message encoding '${channel.messageEncoding}'`);
     if (!topic.qos) problems.push(`${channel.topic}: no offered_qos_profiles`);
     if (!schema) {
