@@ -1,4 +1,4 @@
-# alight-ground's command line and its ros2-profile recordings (labels unit and dds):
+# alight-ground's command line and its ros2-profile recordings (labels ground and dds):
 # the .msg made from the IDL, the options, and a recording of the landing read back with
 # @mcap/core and Foxglove's ROS 2 readers from js/ (pinned in its package-lock.json;
 # scripts/test runs `npm ci` there, as for tests/dds/js).
@@ -11,9 +11,10 @@ target_link_libraries(ground_tests PRIVATE alight_ground_lib landing_tap_codecs 
                       GTest::gtest_main)
 add_dependencies(ground_tests alight alight-ground alight_plugin_testkit alight_plugin_testkit_codecs
                  alight_plugin_landing_taps)
-# Ros2Msg and Ros2Qos are pure functions; the others start DDS participants on
-# loopback, one test at a time with the other DDS suites.
+# Ros2Msg and Ros2Qos are pure functions (label ground: scripts/test runs them under
+# the sanitizers); the others start DDS participants on loopback, one test at a time
+# with the other DDS suites.
 gtest_discover_tests(ground_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "Ros2Msg.*:Ros2Qos.*"
-                     PROPERTIES LABELS unit TIMEOUT 60)
+                     PROPERTIES LABELS ground TIMEOUT 60)
 gtest_discover_tests(ground_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-Ros2Msg.*:Ros2Qos.*"
                      PROPERTIES LABELS dds TIMEOUT 180 RESOURCE_LOCK dds)
