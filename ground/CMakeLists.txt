@@ -9,7 +9,7 @@ add_library(alight_ground_formats STATIC idl.cpp mcap.cpp)
 target_include_directories(alight_ground_formats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/framework/include)
 target_link_libraries(alight_ground_formats PUBLIC alight_framework nlohmann_json::nlohmann_json PkgConfig::ZSTD)
 
-add_library(alight_ground_lib STATIC ground.cpp foxglove.cpp)
+add_library(alight_ground_lib STATIC ground.cpp foxglove.cpp ros2.cpp)
 # websocketpp 0.8 does not compile as C++20 (template-ids as constructor names).
 set_source_files_properties(foxglove.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 target_include_directories(alight_ground_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/framework/include)

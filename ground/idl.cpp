@@ -223,14 +223,41 @@ class IdlParser {
       expect(";");
       schema_.typedefs_[name] = std::move(type);
     } else if (is("const")) {
-      while (!is(";")) {
-        if (peek().kind == Token::kEnd) fail("constant not closed");
-        next();
-      }
-      next();
+      constant();
     } else {
       fail("expected module, struct, enum, typedef or const");
     }
+  }
+
+  /// `const TYPE NAME = VALUE;`, kept for the module it is in. A constant of a type
+  /// this reader does not know is passed over, as the decoder needs no constant.
+  void constant() {
+    next();
+    const size_t start = pos_;
+    IdlConstant c;
+    try {
+      c.type = type_spec();
+      c.name = ident();
+      expect("=");
+    } catch (const ParseError&) {
+      pos_ = start;
+      c.name.clear();
+    }
+    // The value as written (a literal, or an expression of literals).
+    while (!is(";")) {
+      if (peek().kind == Token::kEnd) fail("constant not closed");
+      c.value += next().text;
+    }
+    next();
+    if (c.name.empty()) return;
+    std::string module;
+    for (const std::string& m : scope_) module += (module.empty() ? "" : "::") + m;
+    schema_.constants_[module].push_back(std::move(c));
+  }
+
+  size_t bound() {
+    if (peek().kind != Token::kNumber) fail("expected a bound");
+    return std::stoul(next().text);
   }
 
   void array_dims(IdlType& type) {
@@ -256,7 +283,7 @@ class IdlParser {
       t.element = std::make_shared<IdlType>(type_spec(depth + 1));
       if (is(",")) {
         next();
-        next();  // the bound
+        t.bound = bound();
       }
       expect(">");
       return t;
@@ -266,7 +293,7 @@ class IdlParser {
       t.kind = Prim::kString;
       if (is("<")) {
         next();
-        next();
+        t.bound = bound();
         expect(">");
       }
       return t;
@@ -338,6 +365,12 @@ std::optional<std::string> IdlSchema::parse(const std::string& text) {
     return std::string(e.what());
   }
   return std::nullopt;
+}
+
+const std::vector<IdlConstant>& IdlSchema::constants(const std::string& module) const {
+  static const std::vector<IdlConstant> kNone;
+  auto it = constants_.find(module);
+  return it == constants_.end() ? kNone : it->second;
 }
 
 const IdlStruct* IdlSchema::find(const std::string& name) const {

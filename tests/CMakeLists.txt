@@ -17,6 +17,16 @@ foreach(bad bad_abi no_descriptor duplicate missing_symbol)
   alight_add_plugin(${bad} SOURCES plugins/${bad}.cpp OUTPUT_DIR ${ALIGHT_BAD_PLUGIN_DIR})
 endforeach()
 
+# Under AddressSanitizer: Fast DDS 2.9 deletes its statistics writers through a
+# base of another size (StatisticsWriterImpl, allocated 88 bytes, freed as a
+# 56-byte RTPSWriter: new-delete-type-mismatch inside libfastrtps, at every
+# participant's deletion). That one check is off for the tests that start DDS
+# participants (tests/dds, tests/ground), and for them only.
+set(ALIGHT_DDS_TEST_ENVIRONMENT "")
+if(ALIGHT_SANITIZE MATCHES "address")
+  set(ALIGHT_DDS_TEST_ENVIRONMENT ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:new_delete_type_mismatch=0")
+endif()
+
 set(ALIGHT_TEST_DEFINITIONS
   ALIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ALIGHT_BIN="$<TARGET_FILE:alight>"
@@ -54,7 +64,8 @@ endif()
 
 # The landing system's suites, one folder an area (added as they exist).
 if(ALIGHT_BUILD_TESTS)
-  foreach(area common sim sim_camera vision vision_render vision_set nav control dds landing mavlink gimbal replay)
+  foreach(area common sim sim_camera vision vision_render vision_set nav control dds landing mavlink gimbal replay
+               version ground cyclone)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
       add_subdirectory(${area})
     endif()
