@@ -62,6 +62,7 @@ function(alight_add_plugin name)
 endfunction()
 
 add_subdirectory(framework)
+add_subdirectory(landing)
 add_subdirectory(plugins)
 add_subdirectory(drivers)
 add_subdirectory(ground)

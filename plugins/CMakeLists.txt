@@ -1,5 +1,4 @@
 add_subdirectory(tutorial)
-add_subdirectory(common)
 # Landing plugins, each in its own folder (added as they exist).
 foreach(plugin vision exposure ptu nav control landing_taps envelope)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${plugin}/CMakeLists.txt)

@@ -7,4 +7,4 @@ set_target_properties(gimbal_protocols PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(gimbal_protocols PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gimbal_protocols PUBLIC mavlink_link)
 
-alight_add_plugin(gimbal SOURCES stages/gimbal_plugin.cpp LIBS gimbal_protocols landing_common)
+alight_add_plugin(gimbal SOURCES stages/gimbal_plugin.cpp LIBS gimbal_protocols landing_core)

@@ -17,7 +17,7 @@ add_library(sim_camera_render STATIC
 set_target_properties(sim_camera_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(sim_camera_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(JPEG REQUIRED)
-target_link_libraries(sim_camera_render PUBLIC landing_common PRIVATE JPEG::JPEG)
+target_link_libraries(sim_camera_render PUBLIC landing_core PRIVATE JPEG::JPEG)
 
 
 alight_add_plugin(sim_camera SOURCES src/camera_stage.cpp src/commands.cpp

@@ -8,5 +8,5 @@ target_include_directories(control_algorithms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(control_algorithms PUBLIC Eigen3::Eigen)
 
 alight_add_plugin(control SOURCES control_stages.cpp campaign_command.cpp
-                  LIBS control_algorithms landing_common nlohmann_json::nlohmann_json CLI11::CLI11)
+                  LIBS control_algorithms landing_core nlohmann_json::nlohmann_json CLI11::CLI11)
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_campaign.py DESTINATION ${CMAKE_INSTALL_DATADIR}/alight/scripts)

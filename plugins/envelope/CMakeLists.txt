@@ -7,5 +7,5 @@ target_include_directories(landing_envelope PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(landing_envelope PUBLIC landing_vision sim_camera_render)
 
 alight_add_plugin(envelope SOURCES envelope_command.cpp
-                  LIBS landing_envelope landing_common nlohmann_json::nlohmann_json CLI11::CLI11)
+                  LIBS landing_envelope landing_core nlohmann_json::nlohmann_json CLI11::CLI11)
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_envelope.py DESTINATION ${CMAKE_INSTALL_DATADIR}/alight/scripts)

@@ -1,5 +1,5 @@
 #pragma once
-// Conversions of the landing messages to their DDS types (plugins/common/msg/), for
+// Conversions of the landing messages to their DDS types (landing/msg/), for
 // the tap codecs of landing_taps.cpp and their tests. Frames as in messages.hpp:
 // positions and velocities stay NED from the pad centre (frame_id "pad_ned"), body
 // quantities FRD ("body_frd"), camera quantities in the OpenCV camera frame ("camera").
@@ -22,7 +22,7 @@
 
 #include <string_view>
 
-/// The self-contained IDL of "pkg::msg::T" (generated from plugins/common/msg/).
+/// The self-contained IDL of "pkg::msg::T" (generated from landing/msg/).
 const char* landing_schema(std::string_view name);
 
 namespace landing::taps {

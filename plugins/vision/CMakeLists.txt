@@ -17,7 +17,7 @@ add_library(landing_vision STATIC
   src/vehicle_pose.cpp)
 set_target_properties(landing_vision PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(landing_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(landing_vision PUBLIC landing_common Eigen3::Eigen)
+target_link_libraries(landing_vision PUBLIC landing_core Eigen3::Eigen)
 # Of Ceres only its jets (automatic derivatives, header-only): the pose's
 # Levenberg–Marquardt is ours, without the solver library's per-problem set-up
 # and its dozen shared libraries to load (docs/vision.md, "Refinement").

@@ -1,3 +1,3 @@
 add_executable(nav_tests ins_test.cpp eskf_test.cpp)
-target_link_libraries(nav_tests PRIVATE nav_algorithms landing_common GTest::gtest_main)
+target_link_libraries(nav_tests PRIVATE nav_algorithms landing_core GTest::gtest_main)
 gtest_discover_tests(nav_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -5,7 +5,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d imgcodecs)
 # Test-only stages (truth, PTU and exposure sources, an image sink), outside
 # the built-in plugin folder.
 set(SIM_CAMERA_TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/sim_camera_plugins)
-alight_add_plugin(camtest SOURCES camtest_stages.cpp LIBS landing_common OUTPUT_DIR ${SIM_CAMERA_TEST_PLUGIN_DIR})
+alight_add_plugin(camtest SOURCES camtest_stages.cpp LIBS landing_core OUTPUT_DIR ${SIM_CAMERA_TEST_PLUGIN_DIR})
 
 add_executable(sim_camera_tests
   antialiasing_test.cpp
