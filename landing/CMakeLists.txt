@@ -6,7 +6,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core)
 find_package(ZLIB REQUIRED)
 
-add_library(landing_core STATIC src/pad.cpp src/camera_model.cpp src/data_paths.cpp src/image_header.cpp src/png.cpp)
+add_library(landing_core STATIC src/mode.cpp src/pad.cpp src/camera_model.cpp src/data_paths.cpp src/image_header.cpp src/png.cpp)
 set_target_properties(landing_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(landing_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(landing_core PUBLIC alight::framework Eigen3::Eigen opencv_core PRIVATE tinyxml2::tinyxml2 ZLIB::ZLIB)

@@ -84,7 +84,7 @@ class LandingStage final : public alight::Stage {
     const Command c = controller_->step(in);
     if (controller_->mode() != before) {
       char line[96];
-      std::snprintf(line, sizeof line, "mode %s", mode_name(controller_->mode()));
+      std::snprintf(line, sizeof line, "mode %s", landing::to_string(controller_->mode()));
       ctx.info(line);
     }
     landing::ControlCommand cmd;
@@ -96,7 +96,7 @@ class LandingStage final : public alight::Stage {
     cmd.engine_on = c.engine_on;
     command_out_.send(std::move(cmd));
     landing::LandingStatus st;
-    st.mode = static_cast<int>(controller_->mode());
+    st.mode = controller_->mode();
     st.target_n = controller_->target();
     st.target_heading_rad = controller_->target_heading();
     st.touched_down = !c.engine_on;
@@ -107,7 +107,7 @@ class LandingStage final : public alight::Stage {
   void report(alight::Report& r) const override {
     if (!controller_) return;
     nlohmann::json modes = nlohmann::json::array();
-    for (auto [m, t] : controller_->timeline()) modes.push_back({{"mode", mode_name(m)}, {"t_s", t}});
+    for (auto [m, t] : controller_->timeline()) modes.push_back({{"mode", landing::to_string(m)}, {"t_s", t}});
     r.add_json(name_, nlohmann::json{{"modes", modes},
                                      {"retries", controller_->retries()},
                                      {"touchdown_heading_deg", controller_->touchdown_heading() / kDeg}}
@@ -166,9 +166,8 @@ class LandingReportStage final : public alight::Stage {
   }
 
   void report(alight::Report& r) const override {
-    static const char* names[] = {"READY", "AIM", "APPROACH", "ALIGN", "DESCEND", "TOUCH_DOWN", "SHUT_OFF", "ABORT", "FAILED"};
     nlohmann::json modes = nlohmann::json::array();
-    for (auto [m, t] : modes_) modes.push_back({{"mode", m >= 0 && m < 9 ? names[m] : "?"}, {"t_s", t}});
+    for (auto [m, t] : modes_) modes.push_back({{"mode", landing::to_string(m)}, {"t_s", t}});
     nlohmann::json j;
     j["modes"] = modes;
     j["wind_kmh"] = wind_n_ ? wind_sum_ / wind_n_ * 3.6 : 0.0;
@@ -210,7 +209,7 @@ class LandingReportStage final : public alight::Stage {
     std::string timeline = "\n  modes:";
     for (auto [m, t] : modes_) {
       char item[48];
-      std::snprintf(item, sizeof item, " %s@%.1fs", m >= 0 && m < 9 ? names[m] : "?", t);
+      std::snprintf(item, sizeof item, " %s@%.1fs", landing::to_string(m), t);
       timeline += item;
     }
     r.add_json("landing", j.dump());
@@ -223,7 +222,7 @@ class LandingReportStage final : public alight::Stage {
   alight::Param<std::vector<double>> touchdown_;
   alight::Param<double> settle_, max_error_;
   alight::Param<bool> finish_;
-  std::vector<std::pair<int, double>> modes_;
+  std::vector<std::pair<Mode, double>> modes_;
   std::optional<landing::VehicleTruth> touchdown_truth_, last_;
   bool airborne_ = false, shut_off_ = false;
   double target_heading_ = 0, rest_since_ = -1, wind_sum_ = 0, max_contact_n_ = 0;
@@ -274,7 +273,7 @@ class FlightRecorderStage final : public alight::Stage {
                  ctx.release_time().seconds(), tt.p_n.x(), tt.p_n.y(), tt.p_n.z(), tt.v_n.x(), tt.v_n.y(), tt.v_n.z(),
                  te.roll / kDeg, te.pitch / kDeg, te.yaw / kDeg, tt.on_ground ? 1 : 0, nn.valid ? 1 : 0, nn.p_n.x(),
                  nn.p_n.y(), nn.p_n.z(), nn.v_n.x(), nn.v_n.y(), nn.v_n.z(), ne.yaw / kDeg, std::sqrt(nn.cov_p(2, 2)),
-                 nn.blackout_s, s ? s->mode : -1, cc.pitch_rad / kDeg, cc.roll_rad / kDeg, cc.yaw_rate_rad_s / kDeg,
+                 nn.blackout_s, s ? static_cast<int>(s->mode) : -1, cc.pitch_rad / kDeg, cc.roll_rad / kDeg, cc.yaw_rate_rad_s / kDeg,
                  cc.vz_mps, cc.throttle, vision ? 1 : 0, vp.x(), vp.y(), vp.z());
     if (++lines_ % 20 == 0) std::fflush(out_);
     return alight::Status::ok();
@@ -316,9 +315,8 @@ class VisionGateStage final : public alight::Stage {
     for_ = spec.param<double>("blackout_s", 0.0).at_least(0).unit("s").doc("length of the black-out");
   }
   alight::Status process(alight::Context&) override {
-    static const char* names[] = {"READY", "AIM", "APPROACH", "ALIGN", "DESCEND", "TOUCH_DOWN"};
     if (const landing::LandingStatus* st = status_in_.latest(); st && !mode_->empty() && start_ < 0)
-      if (st->mode >= 0 && st->mode < 6 && *mode_ == names[st->mode]) start_ = st->header.stamp.seconds() + *after_;
+      if (*mode_ == landing::to_string(st->mode)) start_ = st->header.stamp.seconds() + *after_;
     const double from = mode_->empty() ? *from_ : start_;
     while (alight::Ref<landing::VisionPose> v = in_.pop()) {
       const double t = v->header.stamp.seconds();

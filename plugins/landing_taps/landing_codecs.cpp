@@ -28,11 +28,6 @@ void row_major(std::array<double, N>& out, const M& m) {
 
 }  // namespace
 
-const char* mode_name(int mode) {
-  static const char* kNames[] = {"READY", "AIM", "APPROACH", "ALIGN", "DESCEND", "TOUCH_DOWN", "SHUT_OFF", "ABORT"};
-  return mode >= 0 && mode < 8 ? kNames[mode] : "UNKNOWN";
-}
-
 bool to_dds(const VisionPose& m, const alight_tap_context& c, geometry_msgs::msg::PoseWithCovarianceStamped& out) {
   if (!m.valid) return false;
   alight::fill_header(out.header(), c, m.header, "pad_ned");
@@ -117,8 +112,8 @@ bool to_dds(const ControlCommand& m, const alight_tap_context& c, landing_msgs::
 
 bool to_dds(const LandingStatus& m, const alight_tap_context& c, landing_msgs::msg::LandingStatus& out) {
   alight::fill_header(out.header(), c, m.header, "pad_ned");
-  out.mode(m.mode);
-  out.mode_name(mode_name(m.mode));
+  out.mode(static_cast<int32_t>(m.mode));
+  out.mode_name(to_string(m.mode));
   point(out.target(), m.target_n);
   out.target_heading_rad(m.target_heading_rad);
   out.touched_down(m.touched_down);

@@ -40,7 +40,4 @@ bool to_dds(const LandingStatus& m, const alight_tap_context& c, landing_msgs::m
 bool to_dds(const PadDetection& m, const alight_tap_context& c, landing_msgs::msg::PadDetection& out);
 bool to_dds(const VehicleTruth& m, const alight_tap_context& c, landing_msgs::msg::VehicleTruth& out);
 
-/// "DESCEND" for mode 4; "UNKNOWN" outside 0..7.
-const char* mode_name(int mode);
-
 }  // namespace landing::taps

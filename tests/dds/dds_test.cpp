@@ -615,7 +615,7 @@ TEST(LandingCodecs, MessagesDecodeWithTheirPublishedIdl) {
   EXPECT_EQ(j["data"][11], 11);
 
   landing::LandingStatus st;
-  st.mode = 4;
+  st.mode = landing::Mode::kDescend;
   st.target_n = {0, 0, -1};
   j = decode("landing_msgs::msg::LandingStatus", serialize<landing::LandingStatus, landing_msgs::msg::LandingStatus>(st, ctx));
   EXPECT_EQ(j["mode"], 4);
@@ -630,6 +630,26 @@ TEST(LandingCodecs, MessagesDecodeWithTheirPublishedIdl) {
   EXPECT_EQ(j["triplet"], 2);
   EXPECT_EQ(j["center_v_px"], 140.25);
   EXPECT_EQ(j["covariance"][35], 0.5);
+}
+
+TEST(LandingCodecs, EveryModeReachesTheTapByItsName) {
+  // Through the codec that the tap thread calls: every mode, FAILED too, goes
+  // to the ground with its number and its name, and the published IDL's
+  // constants give it the same number.
+  alight_tap_context ctx{0, "g", "t"};
+  const std::string idl = landing_schema("landing_msgs::msg::LandingStatus");
+  for (landing::Mode m : landing::kModes) {
+    landing::LandingStatus st;
+    st.mode = m;
+    json j = decode("landing_msgs::msg::LandingStatus",
+                    serialize<landing::LandingStatus, landing_msgs::msg::LandingStatus>(st, ctx));
+    EXPECT_EQ(j["mode"], static_cast<int>(m));
+    EXPECT_EQ(j["mode_name"], landing::to_string(m));
+    EXPECT_NE(j["mode_name"], "UNKNOWN");
+    const std::string constant =
+        std::string("const int32 ") + landing::to_string(m) + " = " + std::to_string(static_cast<int>(m)) + ";";
+    EXPECT_NE(idl.find(constant), std::string::npos) << constant << " in\n" << idl;
+  }
 }
 
 TEST(LandingCodecs, EveryLandingTypeDecodesInNodeFromAnMcapFile) {

@@ -8,6 +8,8 @@
 
 #include <alight/message.hpp>
 
+#include <landing/mode.hpp>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -145,7 +147,7 @@ struct NavState {
 struct LandingStatus {
   static constexpr std::string_view kType = "landing.LandingStatus";
   alight::Header header;
-  int mode = 0;  ///< 0 READY, 1 AIM, 2 APPROACH, 3 ALIGN, 4 DESCEND, 5 TOUCH_DOWN, 6 SHUT_OFF, 7 ABORT
+  Mode mode = Mode::kReady;
   Eigen::Vector3d target_n = Eigen::Vector3d::Zero();  ///< the point being flown to, NED [m]
   double target_heading_rad = 0;
   bool touched_down = false;

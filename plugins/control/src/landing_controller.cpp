@@ -33,21 +33,6 @@ std::pair<double, double> trapezoid(double d, double v, double a, double t) {
 
 }  // namespace
 
-const char* mode_name(Mode m) {
-  switch (m) {
-    case Mode::kReady: return "READY";
-    case Mode::kAim: return "AIM";
-    case Mode::kApproach: return "APPROACH";
-    case Mode::kAlign: return "ALIGN";
-    case Mode::kDescend: return "DESCEND";
-    case Mode::kTouchDown: return "TOUCH_DOWN";
-    case Mode::kShutOff: return "SHUT_OFF";
-    case Mode::kAbort: return "ABORT";
-    case Mode::kFailed: return "FAILED";
-  }
-  return "?";
-}
-
 double touchdown_heading(double wind_from, double wind_kmh, double sun_azimuth, double sun_elevation) {
   const double w = wind_kmh / 10.0;
   // The higher the sun, the closer under the vehicle its shadow falls: from

@@ -36,6 +36,8 @@
 /// for a while it restarts from AIM (at most `max_retries` times); a pad never
 /// found within `find_timeout_s` ends the attempt without landing.
 
+#include <landing/mode.hpp>
+
 #include <Eigen/Core>
 
 #include <string>
@@ -44,8 +46,7 @@
 
 namespace control {
 
-enum class Mode { kReady = 0, kAim, kApproach, kAlign, kDescend, kTouchDown, kShutOff, kAbort, kFailed };
-const char* mode_name(Mode m);
+using landing::Mode;
 
 struct ControllerOptions {
   // Where and how to land.
