@@ -7,6 +7,7 @@
 #include <tinyxml2.h>
 
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 namespace landing {
@@ -132,9 +133,9 @@ std::optional<Pad> Pad::parse(const std::string& xml, const std::string& path, s
       t.codes[j] = static_cast<int>(c);
     }
     t.circumradius = t.side / std::sqrt(3.0);
-    t.rotation = rotation_deg * M_PI / 180.0;
+    t.rotation = rotation_deg * std::numbers::pi / 180.0;
     for (int j = 0; j < 3; ++j) {
-      double phi = M_PI / 2 + j * 2 * M_PI / 3 + t.rotation;
+      double phi = std::numbers::pi / 2 + j * 2 * std::numbers::pi / 3 + t.rotation;
       PadDisc& d = t.discs[j];
       d.triplet = t.id;
       d.index = j;

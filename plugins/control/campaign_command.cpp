@@ -7,6 +7,8 @@
 #include <alight/plugin.hpp>
 #include <alight/runtime.hpp>
 
+#include <landing/angles.hpp>
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -38,7 +40,7 @@ namespace control {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = M_PI / 180;
+using landing::kDeg;
 
 /// One landing's conditions, drawn from the run's seed.
 struct Scenario {

@@ -2,6 +2,7 @@
 
 #include <control/landing_controller.hpp>
 
+#include <landing/angles.hpp>
 #include <landing/frames.hpp>
 #include <landing/messages.hpp>
 
@@ -15,7 +16,7 @@
 
 namespace control {
 
-constexpr double kDeg = M_PI / 180;
+using landing::kDeg;
 
 /// The mode sequence of figure 5 with the outer loop of equation 6.
 /// Inputs: nav (NavState). Outputs: command (ControlCommand), status (LandingStatus).
@@ -179,7 +180,7 @@ class LandingReportStage final : public alight::Stage {
       const landing::VehicleTruth& t = *touchdown_truth_;
       const double error = (t.p_n.head<2>() - target).norm();
       const double heading = landing::euler_from_q(t.q_n_b).yaw;
-      double heading_error = std::remainder(heading - target_heading_, 2 * M_PI) / kDeg;
+      double heading_error = landing::wrap_angle(heading - target_heading_) / kDeg;
       const double vhor = t.v_n.head<2>().norm();
       success = shut_off_ && error <= *max_error_ && std::abs(t.v_n.z()) < 1.0;
       j["touchdown_t_s"] = t.header.stamp.seconds();

@@ -7,6 +7,7 @@
 
 #include <alight/cli_checks.hpp>
 #include <alight/plugin.hpp>
+#include <landing/angles.hpp>
 #include <landing/data_paths.hpp>
 
 #include <CLI/CLI.hpp>
@@ -27,7 +28,6 @@ namespace landing::envelope {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = M_PI / 180;
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;

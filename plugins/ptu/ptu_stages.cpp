@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <deque>
+#include <numbers>
 #include <vector>
 
 namespace ptu {
@@ -35,23 +36,23 @@ class PtuControl final : public alight::Stage {
                 .range(0.01, 1)
                 .doc("fraction of the pointing error corrected per image");
     min_pan_ =
-        spec.param<double>("min_pan", d.min_pan).range(-M_PI, M_PI).unit("rad").doc("pan limit");
+        spec.param<double>("min_pan", d.min_pan).range(-std::numbers::pi, std::numbers::pi).unit("rad").doc("pan limit");
     max_pan_ =
-        spec.param<double>("max_pan", d.max_pan).range(-M_PI, M_PI).unit("rad").doc("pan limit");
+        spec.param<double>("max_pan", d.max_pan).range(-std::numbers::pi, std::numbers::pi).unit("rad").doc("pan limit");
     min_tilt_ =
-        spec.param<double>("min_tilt", d.min_tilt).range(-M_PI, M_PI).unit("rad").doc("tilt limit");
+        spec.param<double>("min_tilt", d.min_tilt).range(-std::numbers::pi, std::numbers::pi).unit("rad").doc("tilt limit");
     max_tilt_ =
-        spec.param<double>("max_tilt", d.max_tilt).range(-M_PI, M_PI).unit("rad").doc("tilt limit");
+        spec.param<double>("max_tilt", d.max_tilt).range(-std::numbers::pi, std::numbers::pi).unit("rad").doc("tilt limit");
     hold_ = spec.param<double>("hold_s", d.hold_s)
                 .range(0, 1e6)
                 .unit("s")
                 .doc("hold after losing the pad, then search");
     search_tilt_ = spec.param<double>("search_tilt", d.search_tilt)
-                       .range(-M_PI, M_PI)
+                       .range(-std::numbers::pi, std::numbers::pi)
                        .unit("rad")
                        .doc("tilt while searching");
     search_amplitude_ = spec.param<double>("search_amplitude", d.search_amplitude)
-                            .range(0, M_PI)
+                            .range(0, std::numbers::pi)
                             .unit("rad")
                             .doc("pan sweep about the last pan");
     search_rate_ = spec.param<double>("search_rate", d.search_rate)

@@ -2,6 +2,7 @@
 // A first-order low-pass filter: plain C++, no framework types.
 
 #include <cmath>
+#include <numbers>
 
 namespace tutorial {
 
@@ -11,7 +12,7 @@ namespace tutorial {
 class LowpassFilter {
  public:
   /// Precondition: cutoff_hz > 0.
-  explicit LowpassFilter(double cutoff_hz) : tau_(1.0 / (2.0 * M_PI * cutoff_hz)) {}
+  explicit LowpassFilter(double cutoff_hz) : tau_(1.0 / (2.0 * std::numbers::pi * cutoff_hz)) {}
 
   /// Filters sample `x` taken `dt` seconds after the previous one. The first
   /// sample initialises the output.

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <deque>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <random>
 
@@ -29,7 +30,7 @@ class NoisySource final : public alight::Stage {
 
   alight::Status process(alight::Context& ctx) override {
     const alight::Time t = ctx.release_time();
-    const double clean = *amplitude_ * std::sin(2.0 * M_PI * *frequency_ * t.seconds());
+    const double clean = *amplitude_ * std::sin(2.0 * std::numbers::pi * *frequency_ * t.seconds());
     Sample truth;
     truth.header.stamp = t;
     truth.value = clean;

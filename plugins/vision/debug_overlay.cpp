@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <vector>
 
 namespace landing::vision {
@@ -49,7 +50,7 @@ class Canvas {
     std::vector<Eigen::Vector2d> points;
     const Eigen::Matrix2d S = e.shape();
     for (int i = 0; i < 48; ++i) {
-      const double t = 2 * M_PI * i / 48;
+      const double t = 2 * std::numbers::pi * i / 48;
       points.push_back(distorted(e.center + S * Eigen::Vector2d(std::cos(t), std::sin(t))));
     }
     polyline(points, true, colour, thickness);
@@ -116,7 +117,7 @@ cv::Mat debug_overlay(const cv::Mat& image, const CameraModel& camera, const Pad
         if (r <= 0) continue;
         std::vector<Eigen::Vector2d> points;
         for (int i = 0; i < 48; ++i) {
-          const double t = 2 * M_PI * i / 48;
+          const double t = 2 * std::numbers::pi * i / 48;
           const Eigen::Vector3d p =
               R * Eigen::Vector3d(d.center.x() + r * std::cos(t), d.center.y() + r * std::sin(t), 0) +
               result.pose.pose.t;

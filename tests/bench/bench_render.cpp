@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 
 namespace {
@@ -25,7 +26,7 @@ using namespace sim_camera;
 /// A camera of the default one's kind (45° horizontal field of view, the default
 /// lens distortion) at another resolution.
 landing::CameraModel camera_of_size(int width, int height) {
-  const double f = (width / 2.0) / std::tan(22.5 * M_PI / 180);
+  const double f = (width / 2.0) / std::tan(22.5 * std::numbers::pi / 180);
   return landing::CameraModel::pinhole(width, height, f, f, (width - 1) / 2.0, (height - 1) / 2.0,
                                        {-0.08, 0.015, 0.0005, -0.0003, 0});
 }

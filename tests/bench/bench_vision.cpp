@@ -51,13 +51,14 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
 namespace {
 
 using sim_camera::CameraPose;
-constexpr double kDeg = M_PI / 180;
+constexpr double kDeg = std::numbers::pi / 180;
 /// A wrong pose is one off by more than this fraction of the range (as the
 /// project counts a wrong identification, tests/vision/pose_grid.hpp).
 constexpr double kMaxPositionError = 0.1;

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -53,7 +54,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const auto camera = synth::scaled_camera(width, height);
-  const double deg = M_PI / 180;
+  const double deg = std::numbers::pi / 180;
   std::vector<double> azimuths;
   for (int a = 0; a < 360; a += 30) azimuths.push_back((a + 7) * deg);
   const std::vector<double> distances{1, 1.5, 2, 3, 4, 5, 7, 10, 14, 20};
@@ -71,7 +72,7 @@ int main(int argc, char** argv) {
     landing::vision::PadDetector detector(camera, *pad, options);
     for (int i = 0; i < random; ++i) {
       const double d = std::exp(std::log(1.0) + u(rng) * (std::log(20.0) - std::log(1.0)));
-      const double el = (25 + 65 * u(rng)) * deg, az = 2 * M_PI * u(rng), roll = 2 * M_PI * u(rng);
+      const double el = (25 + 65 * u(rng)) * deg, az = 2 * std::numbers::pi * u(rng), roll = 2 * std::numbers::pi * u(rng);
       // Aim somewhere within ±35 % of the field of view of the pad centre.
       const double half = 0.5 * camera.width() / camera.fx();
       const Eigen::Vector3d target((2 * u(rng) - 1) * 0.35 * half * d,

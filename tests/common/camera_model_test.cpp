@@ -5,6 +5,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include <fstream>
+#include <numbers>
 #include <random>
 
 namespace {
@@ -22,7 +23,7 @@ TEST(CameraModel, LoadsTheDefaultCalibration) {
   CameraModel cam = default_camera();
   EXPECT_EQ(cam.width(), 384);
   EXPECT_EQ(cam.height(), 288);
-  EXPECT_NEAR(cam.horizontal_fov() * 180 / M_PI, 45.0, 0.05);
+  EXPECT_NEAR(cam.horizontal_fov() * 180 / std::numbers::pi, 45.0, 0.05);
   EXPECT_TRUE(cam.has_distortion());
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 namespace {
 
 using namespace landing;
@@ -14,8 +16,8 @@ TEST(Frames, CameraPointsForwardThenDownWithTilt) {
   const Eigen::Vector3d optical_axis_c(0, 0, 1), right_c(1, 0, 0);
   expect_near(R_b_c(0, 0) * optical_axis_c, Eigen::Vector3d::UnitX());
   expect_near(R_b_c(0, 0) * right_c, Eigen::Vector3d::UnitY());
-  expect_near(R_b_c(0, M_PI / 2) * optical_axis_c, Eigen::Vector3d::UnitZ());
-  expect_near(R_b_c(M_PI / 2, 0) * optical_axis_c, Eigen::Vector3d::UnitY()) ;  // pan right
+  expect_near(R_b_c(0, std::numbers::pi / 2) * optical_axis_c, Eigen::Vector3d::UnitZ());
+  expect_near(R_b_c(std::numbers::pi / 2, 0) * optical_axis_c, Eigen::Vector3d::UnitY()) ;  // pan right
   EXPECT_NEAR(R_b_c(0.3, 0.7).determinant(), 1.0, 1e-12);
 }
 

@@ -9,13 +9,14 @@
 
 #include <Eigen/Geometry>
 
+#include <numbers>
 #include <random>
 
 namespace {
 
 using namespace control;
 
-constexpr double kDeg = M_PI / 180;
+constexpr double kDeg = std::numbers::pi / 180;
 
 /// The point model below has its body origin on the ground at touch-down.
 ControllerOptions point_model_options() {
@@ -40,7 +41,7 @@ struct PointHeli {
     pitch += (c.pitch - pitch) / tau_att * dt;
     roll += (c.roll - roll) / tau_att * dt;
     yaw_rate += (c.yaw_rate - yaw_rate) / tau_yaw * dt;
-    yaw = std::remainder(yaw + yaw_rate * dt, 2 * M_PI);
+    yaw = std::remainder(yaw + yaw_rate * dt, 2 * std::numbers::pi);
     std::normal_distribution<double> n(0, gust);
     const Eigen::Vector2d air = v.head<2>() - wind_ne - Eigen::Vector2d(n(rng), n(rng));
     const double fwd = -9.81 * std::tan(pitch), right = 9.81 * std::tan(roll);
@@ -113,7 +114,7 @@ TEST(LandingController, LandsThroughEveryModeInOrder) {
   EXPECT_LT(f.heli.touchdown_ne.norm(), 0.1);
   EXPECT_GT(f.heli.touchdown_vz, 0.15);
   EXPECT_LT(f.heli.touchdown_vz, 0.35);
-  EXPECT_NEAR(std::remainder(f.heli.touchdown_yaw - f.controller.touchdown_heading(), 2 * M_PI), 0, 3 * kDeg);
+  EXPECT_NEAR(std::remainder(f.heli.touchdown_yaw - f.controller.touchdown_heading(), 2 * std::numbers::pi), 0, 3 * kDeg);
 }
 
 TEST(LandingController, LandsInWindFromAnywhere) {
@@ -124,7 +125,7 @@ TEST(LandingController, LandsInWindFromAnywhere) {
     o.wind_from_deg = 360 * u(rng);
     o.wind_kmh = 30 * u(rng);
     Flight f(o);
-    const double az = 2 * M_PI * u(rng), range = 3 + 17 * u(rng), elevation = (20 + 60 * u(rng)) * kDeg;
+    const double az = 2 * std::numbers::pi * u(rng), range = 3 + 17 * u(rng), elevation = (20 + 60 * u(rng)) * kDeg;
     f.heli.p = {range * std::cos(elevation) * std::cos(az), range * std::cos(elevation) * std::sin(az),
                 -std::max(2.0, range * std::sin(elevation))};
     f.heli.wind_ne = Eigen::Vector2d(-std::cos(o.wind_from_deg * kDeg), -std::sin(o.wind_from_deg * kDeg)) * o.wind_kmh / 3.6;
@@ -156,14 +157,14 @@ TEST(LandingController, TransitionsHappenOnlyWhenTheirConditionsHold) {
       ++transitions;
       const double vhor = heli.v.head<2>().norm();
       switch (c.mode()) {
-        case Mode::kApproach: EXPECT_LT(std::abs(std::remainder(heli.yaw - std::atan2(6.0, -8.0), 2 * M_PI)), 5 * kDeg); break;
+        case Mode::kApproach: EXPECT_LT(std::abs(std::remainder(heli.yaw - std::atan2(6.0, -8.0), 2 * std::numbers::pi)), 5 * kDeg); break;
         case Mode::kAlign:
           EXPECT_LT(heli.p.head<2>().norm(), o.approach_pos_tol);
           EXPECT_LT(std::abs(h - o.h_d1), o.approach_h_tol);
           EXPECT_LT(std::abs(heli.v.z()), o.approach_vz_tol);
           EXPECT_LT(vhor, o.approach_vhor_tol);
           break;
-        case Mode::kDescend: EXPECT_LT(std::abs(std::remainder(heli.yaw - c.touchdown_heading(), 2 * M_PI)), 3 * kDeg); break;
+        case Mode::kDescend: EXPECT_LT(std::abs(std::remainder(heli.yaw - c.touchdown_heading(), 2 * std::numbers::pi)), 3 * kDeg); break;
         case Mode::kTouchDown:
           EXPECT_LT(heli.p.head<2>().norm(), 0.25);
           EXPECT_LT(std::abs(h - o.h_d2), 0.1);
@@ -226,12 +227,12 @@ TEST(TouchdownHeading, HeadsIntoTheWindWithTheSunFromTheSide) {
   // Light wind from the north, sun in the south-west: head wind wins over a perfect side sun,
   // and never a tail wind.
   const double h = touchdown_heading(0, 5, 225 * kDeg, 30 * kDeg);
-  EXPECT_LT(std::abs(std::remainder(h, 2 * M_PI)), 60 * kDeg);
+  EXPECT_LT(std::abs(std::remainder(h, 2 * std::numbers::pi)), 60 * kDeg);
   // A high sun behind a moderate head wind (19 km/h from 206°, sun at 30°, 67°
   // up): straight into the wind would lay the fuselage's shadow on the pad; the
   // sun comes from well off the nose, the wind still from ahead.
   const double high = touchdown_heading(206 * kDeg, 19, 30 * kDeg, 67 * kDeg);
-  const double off_wind = std::abs(std::remainder(high - 206 * kDeg, 2 * M_PI));
+  const double off_wind = std::abs(std::remainder(high - 206 * kDeg, 2 * std::numbers::pi));
   EXPECT_GT(off_wind, 45 * kDeg);
   EXPECT_LT(off_wind, 80 * kDeg);
 }

@@ -7,12 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 namespace gimbal {
 namespace {
 
-constexpr double kDeg = M_PI / 180;
+constexpr double kDeg = std::numbers::pi / 180;
 
 std::span<const uint8_t> bytes(const std::string& s) {
   return {reinterpret_cast<const uint8_t*>(s.data()), s.size()};
@@ -108,7 +109,7 @@ TEST(GimbalAttitude, PanAndTiltThroughTheGimbalsQuaternion) {
   }
   // Rates: yaw about z; pitch about the turned y (pitch up: tilt up, negative).
   mavlink::GimbalDeviceAttitudeStatus s;
-  const Eigen::Quaterniond q = gimbal_attitude(M_PI / 2, 0);
+  const Eigen::Quaterniond q = gimbal_attitude(std::numbers::pi / 2, 0);
   s.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
   s.angular_velocity_x = -0.5f;  // the turned y axis points to -x: pitching up at 0.5 rad/s
   s.angular_velocity_y = 0;
@@ -119,7 +120,7 @@ TEST(GimbalAttitude, PanAndTiltThroughTheGimbalsQuaternion) {
   EXPECT_NEAR(r->tilt_rate, -0.5, 1e-6);
   // From north, with the vehicle's heading 90° east of it: taken back.
   s.flags = mavlink::kGimbalYawInEarthFrame;
-  s.delta_yaw = static_cast<float>(M_PI / 2);
+  s.delta_yaw = static_cast<float>(std::numbers::pi / 2);
   r = pan_tilt_of(s);
   ASSERT_TRUE(r);
   EXPECT_NEAR(r->pan, 0, 1e-6);

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -24,8 +25,8 @@ class PtuCommandSource final : public alight::Stage {
   alight::Status process(alight::Context& ctx) override {
     landing::PtuCommand c;
     c.header.stamp = ctx.release_time();
-    c.pan_rad = *pan_ * M_PI / 180;
-    c.tilt_rad = *tilt_ * M_PI / 180;
+    c.pan_rad = *pan_ * std::numbers::pi / 180;
+    c.tilt_rad = *tilt_ * std::numbers::pi / 180;
     if (*nan_at_ >= 0 && ctx.run_index() == static_cast<uint64_t>(*nan_at_)) c.pan_rad = NAN;
     out_.send(std::move(c));
     return alight::Status::ok();
@@ -55,7 +56,7 @@ class PtuStateSink final : public alight::Stage {
     return alight::Status::ok();
   }
   void report(alight::Report& r) const override {
-    constexpr double kDeg = 180 / M_PI;
+    constexpr double kDeg = 180 / std::numbers::pi;
     char json[256];
     std::snprintf(json, sizeof json,
                   R"({"count":%d,"not_rising":%d,"pan_deg":%.9g,"tilt_deg":%.9g,"pan_rate_deg_s":%.9g,"tilt_rate_deg_s":%.9g})",

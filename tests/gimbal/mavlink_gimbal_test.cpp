@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 #include <string>
 #include <thread>
 
@@ -69,8 +70,8 @@ TEST(MavlinkGimbal, DrivesNodeMavlinksStandInGimbal) {
   EXPECT_EQ(gimbal["splitter"]["invalid"], 0);
   EXPECT_GE(gimbal["received"].value("GIMBAL_DEVICE_SET_ATTITUDE", 0), 20);
   EXPECT_GE(gimbal["received"].value("HEARTBEAT", 0), 1);
-  EXPECT_NEAR(gimbal["target"]["yaw"].get<double>() * 180 / M_PI, 30, 1e-4);
-  EXPECT_NEAR(gimbal["target"]["pitch"].get<double>() * 180 / M_PI, -60, 1e-4);
+  EXPECT_NEAR(gimbal["target"]["yaw"].get<double>() * 180 / std::numbers::pi, 30, 1e-4);
+  EXPECT_NEAR(gimbal["target"]["pitch"].get<double>() * 180 / std::numbers::pi, -60, 1e-4);
   // What the driver made of its statuses: there, and still.
   const nlohmann::json& sink = report["sink"];
   EXPECT_NEAR(sink["pan_deg"].get<double>(), 30, 1e-3);

@@ -29,6 +29,7 @@
 #include <cerrno>
 #include <cstring>
 #include <cmath>
+#include <numbers>
 #include <thread>
 
 namespace mavlink {
@@ -172,7 +173,7 @@ struct StandInAutopilot {
       const auto boot_ms = static_cast<uint32_t>(static_cast<uint64_t>(own_ns / 1'000'000));
       Attitude a;
       a.time_boot_ms = boot_ms;
-      a.yaw = static_cast<float>(M_PI / 2);
+      a.yaw = static_cast<float>(std::numbers::pi / 2);
       append(a, sent, 3);
       LocalPositionNed l;
       l.time_boot_ms = boot_ms;
@@ -374,13 +375,13 @@ TEST(MavlinkLink, ControllerCommandsAsAttitudeTargets) {
     // The heading: from the autopilot's at the first command, at 0.5 rad/s,
     // never more than 20° ahead of it.
     if (first_ms < 0) first_ms = m.time_boot_ms;
-    const double lead = std::min(0.5 * 1e-3 * (m.time_boot_ms - first_ms), 20 * M_PI / 180);
+    const double lead = std::min(0.5 * 1e-3 * (m.time_boot_ms - first_ms), 20 * std::numbers::pi / 180);
     const Eigen::Quaterniond q(m.q[0], m.q[1], m.q[2], m.q[3]);
-    EXPECT_NEAR(q.angularDistance(landing::q_from_euler({0.1, -0.05, M_PI / 2 + lead})), 0, 1e-4)
+    EXPECT_NEAR(q.angularDistance(landing::q_from_euler({0.1, -0.05, std::numbers::pi / 2 + lead})), 0, 1e-4)
         << "at " << m.time_boot_ms - first_ms << " ms";
     last_lead = lead;
   }
-  EXPECT_NEAR(last_lead, 20 * M_PI / 180, 1e-4);  // held at the limit by the end
+  EXPECT_NEAR(last_lead, 20 * std::numbers::pi / 180, 1e-4);  // held at the limit by the end
 }
 
 TEST(MavlinkLink, ImuInLandingTargetOverASerialLine) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace mavlink {
 namespace {
@@ -20,16 +21,16 @@ TEST(VehicleTrack, InterpolatesBetweenSamples) {
   EXPECT_FALSE(track.at(100 * kMs));  // positions without attitudes
   track.add_attitude(100 * kMs, yaw(0));
   track.add_position(200 * kMs, {1, 2, -7});
-  track.add_attitude(200 * kMs, yaw(M_PI / 2));
+  track.add_attitude(200 * kMs, yaw(std::numbers::pi / 2));
 
   const auto mid = track.at(150 * kMs);
   ASSERT_TRUE(mid);
   EXPECT_TRUE(mid->p.isApprox(Eigen::Vector3d(0.5, 1, -6), 1e-12));
-  EXPECT_NEAR(mid->q.angularDistance(yaw(M_PI / 4)), 0, 1e-12);  // half way round, not a chord
+  EXPECT_NEAR(mid->q.angularDistance(yaw(std::numbers::pi / 4)), 0, 1e-12);  // half way round, not a chord
   const auto quarter = track.at(125 * kMs);
   ASSERT_TRUE(quarter);
   EXPECT_TRUE(quarter->p.isApprox(Eigen::Vector3d(0.25, 0.5, -5.5), 1e-12));
-  EXPECT_NEAR(quarter->q.angularDistance(yaw(M_PI / 8)), 0, 1e-12);
+  EXPECT_NEAR(quarter->q.angularDistance(yaw(std::numbers::pi / 8)), 0, 1e-12);
   EXPECT_TRUE(track.at(100 * kMs)->p.isApprox(Eigen::Vector3d(0, 0, -5)));
 }
 

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <numbers>
 #include <numeric>
 
 namespace {
@@ -123,7 +124,7 @@ TEST(Eskf, ConvergesOnAKnownTrajectory) {
   Outcome o = fly(Scenario{});
   EXPECT_LT(o.rms([](const Sample& s) { return s.position_error.norm(); }), 0.03);
   EXPECT_LT(o.rms([](const Sample& s) { return s.velocity_error.norm(); }), 0.06);
-  EXPECT_LT(o.rms([](const Sample& s) { return s.attitude_error; }), 0.3 * M_PI / 180);
+  EXPECT_LT(o.rms([](const Sample& s) { return s.attitude_error; }), 0.3 * std::numbers::pi / 180);
   EXPECT_LE(o.filter.rejected(), o.fixes.size() / 100) << "a 99.9 % gate refuses almost no good fix";
 }
 

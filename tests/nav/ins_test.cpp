@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 namespace {
 
 using namespace nav;
@@ -60,7 +62,7 @@ TEST(Butterworth2, UnitDcGainAndMinus3dBAtCutoff) {
     Butterworth2 lp(fc, fs);
     double peak = 0;
     for (int i = 0; i < 20000; ++i) {
-      double x = std::sin(2 * M_PI * f * i / fs);
+      double x = std::sin(2 * std::numbers::pi * f * i / fs);
       double y = lp.step(Eigen::Vector3d::Constant(x)).x();
       if (i > 10000) peak = std::max(peak, std::abs(y));
     }

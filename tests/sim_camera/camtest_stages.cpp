@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -44,8 +45,8 @@ class TruthSource final : public alight::Stage {
     t.v_n = vec3(*velocity_);
     t.p_n = vec3(*position_) + t.v_n * s;
     const auto& e = *euler_;
-    t.q_n_b = landing::q_from_euler({e[0] * M_PI / 180, e[1] * M_PI / 180, e[2] * M_PI / 180});
-    t.omega_b = vec3(*omega_) * M_PI / 180;
+    t.q_n_b = landing::q_from_euler({e[0] * std::numbers::pi / 180, e[1] * std::numbers::pi / 180, e[2] * std::numbers::pi / 180});
+    t.omega_b = vec3(*omega_) * std::numbers::pi / 180;
     if (static_cast<int64_t>(ctx.run_index()) == *nan_at_) t.p_n.x() = NAN;
     out_.send(std::move(t));
     return alight::Status::ok();
@@ -67,8 +68,8 @@ class PtuSource final : public alight::Stage {
   alight::Status process(alight::Context& ctx) override {
     landing::PtuState p;
     p.header.stamp = ctx.release_time();
-    p.pan_rad = *pan_ * M_PI / 180;
-    p.tilt_rad = *tilt_ * M_PI / 180;
+    p.pan_rad = *pan_ * std::numbers::pi / 180;
+    p.tilt_rad = *tilt_ * std::numbers::pi / 180;
     out_.send(std::move(p));
     return alight::Status::ok();
   }

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <numeric>
 
 namespace {
@@ -37,7 +38,7 @@ TEST(Exposure, RadiometricConstantGivesTheDocumentedGreyLevels) {
   const SensorModel sensor;
   const Scene scene;
   const double E = scene.lighting.ground_irradiance();
-  EXPECT_NEAR(E, 1000 * std::sin(M_PI / 4) + 100, 1e-9);
+  EXPECT_NEAR(E, 1000 * std::sin(std::numbers::pi / 4) + 100, 1e-9);
   // docs/camera.md and exposure_model.hpp: the default white at 45° sun, 4 ms, gain 1 → 129 DN.
   EXPECT_NEAR(sensor.mean_dn(0.8 * E, {0.004, 1}), 129.1, 0.1);
   const double t = sensor.shutter_for(190, 0.8 * E);
@@ -53,8 +54,8 @@ TEST(Exposure, RenderedWhiteAndBlackFollowShutterAndGain) {
   SensorModel sensor;
   sensor.noise = false;
   // Camera 0.5 m above the white at (0.9, 0.1); disc 4.1 (solid) seen in a second frame.
-  const CameraPose on_white = CameraPose::from_rvec_tvec({M_PI, 0, 0}, {-0.9, 0.1, 0.5});
-  const CameraPose on_black = CameraPose::from_rvec_tvec({M_PI, 0, 0}, {0.64, -0.37, 0.5});
+  const CameraPose on_white = CameraPose::from_rvec_tvec({std::numbers::pi, 0, 0}, {-0.9, 0.1, 0.5});
+  const CameraPose on_black = CameraPose::from_rvec_tvec({std::numbers::pi, 0, 0}, {0.64, -0.37, 0.5});
   const std::vector<float> white = renderer.render(on_white), black = renderer.render(on_black);
   for (double shutter : {0.001, 0.002, 0.004}) {
     for (double gain : {0.5, 1.0, 2.0}) {
@@ -77,10 +78,10 @@ TEST(Exposure, RenderedWhiteAndBlackFollowShutterAndGain) {
 
 TEST(Exposure, SunElevationScalesTheLight) {
   const landing::CameraModel camera = camtest::pinhole_camera();
-  const CameraPose on_white = CameraPose::from_rvec_tvec({M_PI, 0, 0}, {-0.9, 0.1, 0.5});
+  const CameraPose on_white = CameraPose::from_rvec_tvec({std::numbers::pi, 0, 0}, {-0.9, 0.1, 0.5});
   for (double elevation_deg : {10.0, 30.0, 60.0, 90.0}) {
     Scene scene;
-    scene.lighting.sun_elevation = elevation_deg * M_PI / 180;
+    scene.lighting.sun_elevation = elevation_deg * std::numbers::pi / 180;
     const PadRenderer renderer(camera, camtest::default_pad(), scene);
     const std::vector<float> L = renderer.render(on_white);
     EXPECT_NEAR(L[144 * 384 + 192], 0.8 * (1000 * std::sin(scene.lighting.sun_elevation) + 100),

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <stdexcept>
 
 namespace {
@@ -45,7 +46,7 @@ CentroidStats check_centroids(const landing::CameraModel& camera, const CameraPo
   CentroidStats stats;
   for (const landing::PadDisc& d : discs) {
     const auto outer = camtest::projected_disc(camera, pose, d.center, d.radius);
-    if (!outer || std::sqrt(outer->area / M_PI) <= kMinRadiusPx) continue;
+    if (!outer || std::sqrt(outer->area / std::numbers::pi) <= kMinRadiusPx) continue;
     if ((outer->lo.array() < 3).any() || outer->hi.x() > camera.width() - 4 ||
         outer->hi.y() > camera.height() - 4)
       continue;  // not wholly in the frame
@@ -108,7 +109,7 @@ CentroidStats check_centroids(const landing::CameraModel& camera, const CameraPo
     const double error = (measured - exact).norm(), shift = (projected - exact).norm();
     EXPECT_LT(error, kCentroidTolerancePx)
         << what << ": disc " << d.triplet << "." << d.index << " radius "
-        << std::sqrt(outer->area / M_PI) << " px, measured " << measured.transpose() << ", exact "
+        << std::sqrt(outer->area / std::numbers::pi) << " px, measured " << measured.transpose() << ", exact "
         << exact.transpose();
     // The dark area matches too (area sampling conserves it).
     EXPECT_NEAR(sum, area, 0.01 * area + 0.5) << what << ": disc " << d.triplet << "." << d.index;
@@ -163,7 +164,7 @@ TEST(RenderGeometry, DiscCentroidsMatchTheExactProjectedAreaWithoutDistortion) {
 TEST(RenderGeometry, DistortionMovesDiscsAsTheLensModelSays) {
   // The same pose through two lenses: the discs follow each lens. Over (0.4,
   // 0.3) at 2.5 m, the big discs lie towards the corners of the frame.
-  const CameraPose pose = CameraPose::from_rvec_tvec({M_PI, 0, 0}, {-0.4, 0.3, 2.5});
+  const CameraPose pose = CameraPose::from_rvec_tvec({std::numbers::pi, 0, 0}, {-0.4, 0.3, 2.5});
   const landing::CameraModel distorted = camtest::default_camera(),
                              pinhole = camtest::pinhole_camera();
   const landing::Pad pad = camtest::default_pad();
@@ -194,7 +195,7 @@ TEST(RenderGeometry, CameraBelowTheGroundSeesBlackAndTheSkyIsBright) {
 TEST(RenderGeometry, PoseConventionIsPadInCamera) {
   // x_cam = R x_pad + t: rvec (π, 0, 0) looks straight down from tvec z metres
   // above; the pad's +y (disc 0 of triplet 4) appears at the top of the frame.
-  const CameraPose pose = CameraPose::from_rvec_tvec({M_PI, 0, 0}, {0, 0, 4});
+  const CameraPose pose = CameraPose::from_rvec_tvec({std::numbers::pi, 0, 0}, {0, 0, 4});
   EXPECT_NEAR((pose.center_p() - Eigen::Vector3d(0, 0, 4)).norm(), 0, 1e-12);
   const landing::CameraModel camera = camtest::pinhole_camera();
   const PadRenderer renderer(camera, camtest::default_pad(), Scene{});

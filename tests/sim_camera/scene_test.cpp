@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace {
 
@@ -127,11 +128,11 @@ TEST(GroundTexture, RendersDifferOnlyWhereTheGroundIs) {
 
 TEST(Shadow, FallsAlongTheSunAndDimsToSkylight) {
   Scene scene;
-  scene.lighting.sun_azimuth = M_PI;        // the sun in the south …
-  scene.lighting.sun_elevation = M_PI / 3;  // … 60° up: the shadow falls to the north
+  scene.lighting.sun_azimuth = std::numbers::pi;        // the sun in the south …
+  scene.lighting.sun_elevation = std::numbers::pi / 3;  // … 60° up: the shadow falls to the north
   const Eigen::Vector3d to_sun = scene.lighting.to_sun_p();
   EXPECT_NEAR(to_sun.y(), -0.5, 1e-12);  // pad y is north
-  EXPECT_NEAR(to_sun.z(), std::sin(M_PI / 3), 1e-12);
+  EXPECT_NEAR(to_sun.z(), std::sin(std::numbers::pi / 3), 1e-12);
   // Hovering 3 m up, nose north (body x = north = pad y, body y = east = pad x, body z down).
   Eigen::Matrix3d R_p_b;
   R_p_b << 0, 1, 0, 1, 0, 0, 0, 0, -1;
@@ -167,7 +168,7 @@ TEST(Shadow, FallsAlongTheSunAndDimsToSkylight) {
   EXPECT_NEAR(shaded[i], 0.8 * scene.lighting.shadow_irradiance(), 1e-2);
   // The sun in the west instead: the shadow moves east, off that point.
   Scene west = scene;
-  west.lighting.sun_azimuth = 1.5 * M_PI;
+  west.lighting.sun_azimuth = 1.5 * std::numbers::pi;
   const ShadowCaster moved(Silhouette::helicopter(), R_p_b, body, west.lighting.to_sun_p());
   EXPECT_LT(moved.fraction(g.x(), g.y(), 0.01f), 1.0f);
 }
@@ -268,7 +269,7 @@ TEST(MotionBlur, SubExposuresFollowTheImageMotion) {
   const landing::CameraModel camera = camtest::pinhole_camera();
   // 5 m above the pad, moving 0.1 m east during the exposure: 463.5 × 0.1 / 5 = 9.3 px.
   auto pose_at = [](double f) {
-    return CameraPose::from_rvec_tvec({M_PI, 0, 0}, {-(-0.05 + 0.1 * f), 0, 5});
+    return CameraPose::from_rvec_tvec({std::numbers::pi, 0, 0}, {-(-0.05 + 0.1 * f), 0, 5});
   };
   EXPECT_NEAR(image_motion_px(camera, pose_at(0), pose_at(1)), camera.fx() * 0.1 / 5, 1e-6);
   // Sub-exposures (streaks off).
@@ -284,9 +285,9 @@ TEST(MotionBlur, SubExposuresFollowTheImageMotion) {
   EXPECT_EQ(poses_of(16, 20.0).size(), 1u);  // below the threshold: one frame
   // A turn is motion too: 1° about the optical axis is 4 px at the corners.
   auto turning = [](double f) {
-    CameraPose p = CameraPose::from_rvec_tvec({M_PI, 0, 0}, {0, 0, 5});
+    CameraPose p = CameraPose::from_rvec_tvec({std::numbers::pi, 0, 0}, {0, 0, 5});
     p.R_c_p =
-        Eigen::AngleAxisd(f * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix() * p.R_c_p;
+        Eigen::AngleAxisd(f * std::numbers::pi / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix() * p.R_c_p;
     p.t_c_p = -p.R_c_p * Eigen::Vector3d(0, 0, 5);
     return p;
   };
@@ -378,13 +379,13 @@ TEST(CameraPose, FromVehicleAndPanTilt) {
   // Hover 5.5 m above the pad, nose north, camera straight down: the camera 5 m
   // up, 0.3 m north; image right = east, image down = south.
   CameraPose p =
-      camera_pose_from_vehicle({0, 0, -5.5}, Eigen::Quaterniond::Identity(), 0, M_PI / 2, mount);
+      camera_pose_from_vehicle({0, 0, -5.5}, Eigen::Quaterniond::Identity(), 0, std::numbers::pi / 2, mount);
   EXPECT_NEAR((p.center_p() - Eigen::Vector3d(0, 0.3, 5.0)).norm(), 0, 1e-12);
   Eigen::Matrix3d expected;
   expected << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // rows: camera x, y, z in pad coordinates
   EXPECT_NEAR((p.R_c_p - expected).norm(), 0, 1e-12);
   // Yawed to the east: image right = south.
-  p = camera_pose_from_vehicle({0, 0, -5.5}, landing::q_from_euler({0, 0, M_PI / 2}), 0, M_PI / 2,
+  p = camera_pose_from_vehicle({0, 0, -5.5}, landing::q_from_euler({0, 0, std::numbers::pi / 2}), 0, std::numbers::pi / 2,
                                mount);
   EXPECT_NEAR((p.center_p() - Eigen::Vector3d(0.3, 0, 5.0)).norm(), 0, 1e-12);
   EXPECT_NEAR((p.R_c_p.row(0).transpose() - Eigen::Vector3d(0, -1, 0)).norm(), 0, 1e-12);
@@ -397,7 +398,7 @@ TEST(CameraPose, FromVehicleAndPanTilt) {
   EXPECT_NEAR(x_c.y(), 0, 1e-12);
   EXPECT_NEAR(x_c.z(), std::hypot(3.5, 7.7), 1e-12);
   // Panning right by 10° moves the pad to the left of the frame.
-  p = camera_pose_from_vehicle(p_n, Eigen::Quaterniond::Identity(), 10 * M_PI / 180, tilt, mount);
+  p = camera_pose_from_vehicle(p_n, Eigen::Quaterniond::Identity(), 10 * std::numbers::pi / 180, tilt, mount);
   EXPECT_LT(p.t_c_p.x(), -0.5);
   // rvec/tvec round trip.
   const CameraPose q = CameraPose::from_rvec_tvec(p.rvec(), p.t_c_p);

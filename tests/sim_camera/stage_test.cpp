@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <regex>
 #include <sstream>
 
@@ -128,7 +129,7 @@ TEST(CameraStage, UsesThePtuAnglesAndTheExposureCommand) {
   const std::string stages = R"(
   <stage name="truth" type="camtest.truth" rate_hz="100"><param name="position_n_m" value="-8, 0, -4"/></stage>
   <stage name="ptu" type="camtest.ptu" rate_hz="100"><param name="tilt_deg" value=")" +
-                             std::to_string(tilt * 180 / M_PI) +
+                             std::to_string(tilt * 180 / std::numbers::pi) +
                              R"("/><param name="pan_deg" value="3"/></stage>
   <stage name="exposure" type="camtest.exposure" rate_hz="5"/>
   <stage name="camera" type="sim.camera" rate_hz="20" offset_ms="5">
@@ -154,8 +155,8 @@ TEST(CameraStage, UsesThePtuAnglesAndTheExposureCommand) {
   const cv::Mat image = cv::imread(dir + "/last.pgm", cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(image.empty());
   const sim_camera::CameraPose pose = sim_camera::camera_pose_from_vehicle(
-      {-8, 0, -4}, Eigen::Quaterniond::Identity(), 3 * M_PI / 180,
-      std::stod(std::to_string(tilt * 180 / M_PI)) * M_PI / 180, {0.3, 0, 0.5});
+      {-8, 0, -4}, Eigen::Quaterniond::Identity(), 3 * std::numbers::pi / 180,
+      std::stod(std::to_string(tilt * 180 / std::numbers::pi)) * std::numbers::pi / 180, {0.3, 0, 0.5});
   EXPECT_EQ(cv::norm(image, expected_frame(pose, 0.002, 1.5, 9), cv::NORM_INF), 0);
   // And the pad is in view near the centre: a dark pattern about the principal point.
   const cv::Mat centre = image(cv::Rect(142, 94, 100, 100));

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace camtest {
@@ -38,7 +39,7 @@ std::optional<ProjectedArea> projected_disc(const landing::CameraModel& camera,
   out.lo.setConstant(INFINITY);
   out.hi.setConstant(-INFINITY);
   for (int i = 0; i < kPoints; ++i) {
-    const double a = 2 * M_PI * i / kPoints;
+    const double a = 2 * std::numbers::pi * i / kPoints;
     const Eigen::Vector3d p(center.x() + radius * std::cos(a), center.y() + radius * std::sin(a),
                             0);
     const auto px = camera.project(pose.R_c_p * p + pose.t_c_p);

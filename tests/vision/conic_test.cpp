@@ -8,6 +8,8 @@
 
 #include <Eigen/Dense>
 
+#include <numbers>
+
 namespace {
 
 using namespace landing::vision;
@@ -22,7 +24,7 @@ TEST(Conic, EllipseAndConicRoundTrip) {
     EXPECT_NEAR((back->center - e.center).norm(), 0, kTight);
     EXPECT_NEAR(back->a, e.a, kTight);
     EXPECT_NEAR(back->b, e.b, kTight);
-    EXPECT_NEAR(std::remainder(back->angle - e.angle, M_PI), 0, 1e-9);
+    EXPECT_NEAR(std::remainder(back->angle - e.angle, std::numbers::pi), 0, 1e-9);
     // S maps the unit circle onto the ellipse: its eigenvalues are the semi-axes.
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(e.shape());
     EXPECT_NEAR(es.eigenvalues()[0], e.b, kTight);
@@ -36,7 +38,7 @@ TEST(Conic, EllipseAndConicRoundTrip) {
 
 TEST(Conic, ProjectedConicHoldsEveryProjectedPointOfTheCircle) {
   const Eigen::Matrix3d K = synth::scaled_camera(640, 480, false).K();
-  for (double elevation : {0.45, 0.8, 1.2, M_PI / 2}) {
+  for (double elevation : {0.45, 0.8, 1.2, std::numbers::pi / 2}) {
     const PadPose pose = synth::look_at(2.5, elevation, 0.7, 0.3, Eigen::Vector3d(0.2, -0.1, 0));
     const Eigen::Matrix3d H = plane_homography(K, pose);
     const Eigen::Vector2d c(0.4, 0.25);
@@ -44,7 +46,7 @@ TEST(Conic, ProjectedConicHoldsEveryProjectedPointOfTheCircle) {
     const Eigen::Matrix3d C = map_conic(circle_conic(c, r), H);
     std::vector<Eigen::Vector2d> pts;
     for (int i = 0; i < 36; ++i) {
-      const double a = i * M_PI / 18;
+      const double a = i * std::numbers::pi / 18;
       const Eigen::Vector3d u =
           H * Eigen::Vector3d(c.x() + r * std::cos(a), c.y() + r * std::sin(a), 1);
       pts.push_back(u.hnormalized());
@@ -77,10 +79,10 @@ TEST(Conic, ProjectedConicHoldsEveryProjectedPointOfTheCircle) {
 TEST(Conic, EllipseCentreIsNotTheProjectedCircleCentre) {
   // NOTES.md: f ≈ 412 px, the 32 cm disc, 2 m, 60° elevation, 20° off axis: 6.7 px.
   const Eigen::Matrix3d K = landing::CameraModel::pinhole(384, 288, 412, 412, 191.5, 143.5).K();
-  const double off = 20 * M_PI / 180;
+  const double off = 20 * std::numbers::pi / 180;
   // Look 20° beside the disc: the target is displaced along the ground.
   const PadPose pose =
-      synth::look_at(2.0, 60 * M_PI / 180, 0, 0, Eigen::Vector3d(0, 2.0 * std::tan(off), 0));
+      synth::look_at(2.0, 60 * std::numbers::pi / 180, 0, 0, Eigen::Vector3d(0, 2.0 * std::tan(off), 0));
   const Eigen::Matrix3d H = plane_homography(K, pose);
   const auto e = ellipse_from_conic(map_conic(circle_conic({0, 0}, 0.32), H));
   ASSERT_TRUE(e);
@@ -89,14 +91,14 @@ TEST(Conic, EllipseCentreIsNotTheProjectedCircleCentre) {
   EXPECT_GT(bias, 4.0);
   EXPECT_LT(bias, 10.0);
   // Far away the bias vanishes: 0.05 px at 20 m.
-  const PadPose far = synth::look_at(20.0, 60 * M_PI / 180, 0);
+  const PadPose far = synth::look_at(20.0, 60 * std::numbers::pi / 180, 0);
   const Eigen::Matrix3d Hf = plane_homography(K, far);
   const auto ef = ellipse_from_conic(map_conic(circle_conic({0, 0}, 0.32), Hf));
   EXPECT_LT((ef->center - (Hf * Eigen::Vector3d(0, 0, 1)).hnormalized()).norm(), 0.1);
   // A fit to the projected boundary finds the conic's centre, not the projected one.
   std::vector<Eigen::Vector2d> pts;
   for (int i = 0; i < 200; ++i) {
-    const double a = i * M_PI / 100;
+    const double a = i * std::numbers::pi / 100;
     pts.push_back((H * Eigen::Vector3d(0.32 * std::cos(a), 0.32 * std::sin(a), 1)).hnormalized());
   }
   const auto fit = fit_ellipse(pts, EllipseFitOptions{});

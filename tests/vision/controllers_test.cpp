@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace {
 
@@ -117,7 +118,7 @@ TEST(PtuController, HoldsThenSearchesWhenThePadIsLost) {
     if (s.tilt == cmd.tilt) ++at_last;
     else if (s.tilt == o.search_tilt) ++at_search;
     else ADD_FAILURE() << "tilt " << s.tilt;
-    if (t < 11.1 + 0.5 * M_PI * o.search_amplitude / o.search_rate) {
+    if (t < 11.1 + 0.5 * std::numbers::pi * o.search_amplitude / o.search_rate) {
       EXPECT_EQ(s.tilt, cmd.tilt);
     }
     min_pan = std::min(min_pan, s.pan);
@@ -139,16 +140,16 @@ TEST(PtuController, NearTheNadirThePanHoldsAndTheTiltFollows) {
   ptu::PtuController c(cam, o);
   // Looking straight down, the pad a little "behind": without the nadir zone,
   // centring it would swing the pan by 180°.
-  const ptu::PanTilt at{0.5, M_PI / 2};
+  const ptu::PanTilt at{0.5, std::numbers::pi / 2};
   const ptu::PanTilt want = c.centring({191.5, 190.0}, at);
-  EXPECT_GT(std::abs(std::remainder(want.pan - at.pan, 2 * M_PI)), 1.0);
+  EXPECT_GT(std::abs(std::remainder(want.pan - at.pan, 2 * std::numbers::pi)), 1.0);
   const ptu::PanTilt cmd = c.found(1.0, {191.5, 190.0}, at);
   EXPECT_NEAR(cmd.pan, at.pan, 1e-9);
   EXPECT_LE(cmd.tilt, o.max_tilt);
   // The pad ahead, near the nadir: the tilt alone brings it to the centre.
-  const ptu::PanTilt ahead = c.found(2.0, {191.5, 100.0}, {0.5, 80 * M_PI / 180});
+  const ptu::PanTilt ahead = c.found(2.0, {191.5, 100.0}, {0.5, 80 * std::numbers::pi / 180});
   EXPECT_NEAR(ahead.pan, 0.5, 1e-9);
-  EXPECT_NEAR(ahead.tilt, c.centring({191.5, 100.0}, {0.5, 80 * M_PI / 180}).tilt, 1e-6);
+  EXPECT_NEAR(ahead.tilt, c.centring({191.5, 100.0}, {0.5, 80 * std::numbers::pi / 180}).tilt, 1e-6);
   // Far from the nadir, pan and tilt as before.
   const ptu::PanTilt far = c.found(3.0, {300, 100}, {0.5, 0.5});
   const ptu::PanTilt far_want = c.centring({300, 100}, {0.5, 0.5});

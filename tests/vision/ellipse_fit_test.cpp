@@ -4,6 +4,7 @@
 
 #include <Eigen/LU>
 
+#include <numbers>
 #include <random>
 
 namespace {
@@ -11,7 +12,7 @@ namespace {
 using namespace landing::vision;
 
 std::vector<Eigen::Vector2d> ellipse_points(const Ellipse& e, int n, double noise,
-                                            std::mt19937& rng, double arc = 2 * M_PI) {
+                                            std::mt19937& rng, double arc = 2 * std::numbers::pi) {
   std::normal_distribution<double> g(0, noise);
   std::vector<Eigen::Vector2d> pts;
   const double c = std::cos(e.angle), s = std::sin(e.angle);
@@ -104,8 +105,8 @@ TEST(EllipseFit, RejectsWhatIsNotAnEllipse) {
   eight.insert(eight.begin() + 30, second.begin(), second.end());
   EXPECT_FALSE(fit_ellipse(eight, o, true, &why));
   // A C shape: three quarters of a ring.
-  auto arc = ellipse_points({{40, 40}, 20, 20, 0}, 90, 0.0, rng, 1.5 * M_PI);
-  auto inner = ellipse_points({{40, 40}, 14, 14, 0}, 60, 0.0, rng, 1.5 * M_PI);
+  auto arc = ellipse_points({{40, 40}, 20, 20, 0}, 90, 0.0, rng, 1.5 * std::numbers::pi);
+  auto inner = ellipse_points({{40, 40}, 14, 14, 0}, 60, 0.0, rng, 1.5 * std::numbers::pi);
   arc.insert(arc.end(), inner.rbegin(), inner.rend());
   EXPECT_FALSE(fit_ellipse(arc, o, true, &why));
 }

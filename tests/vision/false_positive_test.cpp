@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <random>
 
 namespace {
@@ -15,7 +16,7 @@ namespace {
 using namespace landing::vision;
 using synth::default_pad;
 
-constexpr double kDeg = M_PI / 180;
+constexpr double kDeg = std::numbers::pi / 180;
 
 struct Tally {
   int frames = 0, found = 0, wrong = 0;
@@ -140,8 +141,8 @@ TEST(FalsePositives, TheHelicoptersShadowOverThePadGivesNoWrongPose) {
              0.4});
         std::vector<Eigen::Vector2d> rotor;
         for (int i = 0; i < 24; ++i)
-          rotor.emplace_back(shift + 0.7 * std::cos(i * M_PI / 12),
-                             0.1 + 0.7 * std::sin(i * M_PI / 12));
+          rotor.emplace_back(shift + 0.7 * std::cos(i * std::numbers::pi / 12),
+                             0.1 + 0.7 * std::sin(i * std::numbers::pi / 12));
         scene.shadows.push_back({rotor, 0.75});
         run(t, cam, synth::look_at(d, 70 * kDeg, az * kDeg), scene);
       }

@@ -6,12 +6,14 @@
 
 #include <Eigen/Dense>
 
+#include <numbers>
+
 namespace {
 
 using namespace landing::vision;
 using synth::default_pad;
 
-constexpr double kDeg = M_PI / 180;
+constexpr double kDeg = std::numbers::pi / 180;
 
 std::vector<synth::Viewpoint> envelope() {
   // 1–20 m, 25–90° elevation, azimuths all round (a subset of the bench tool's grid).

@@ -9,12 +9,14 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 namespace {
 
 using namespace landing::vision;
 using synth::default_pad;
 
-constexpr double kDeg = M_PI / 180;
+constexpr double kDeg = std::numbers::pi / 180;
 constexpr double kMaxPositionError = 0.05;  // of the range: beyond, the identification was wrong
 constexpr double kMaxAttitudeError = 3 * kDeg;
 

@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include <numbers>
 #include <random>
 
 namespace {
@@ -53,13 +54,13 @@ TEST(PoseEstimator, CoarsePoseAloneIsCloseOverTheEnvelope) {
   for (double d : {1.0, 3.0, 8.0, 20.0})
     for (double el : {25.0, 45.0, 70.0, 90.0})
       for (double az : {0.0, 130.0, 250.0}) {
-        const PadPose truth = synth::look_at(d, el * M_PI / 180, az * M_PI / 180, 0.2);
+        const PadPose truth = synth::look_at(d, el * std::numbers::pi / 180, az * std::numbers::pi / 180, 0.2);
         const auto obs = exact(K, truth, largest_fitting_triplet(d));
         const auto coarse = coarse_pose(K, obs);
         ASSERT_TRUE(coarse);
         EXPECT_LT((coarse->camera_position() - truth.camera_position()).norm() / d, 0.15)
             << d << " " << el;
-        EXPECT_LT(synth::rotation_error(coarse->R(), truth.R()), 12 * M_PI / 180)
+        EXPECT_LT(synth::rotation_error(coarse->R(), truth.R()), 12 * std::numbers::pi / 180)
             << d << " " << el << " " << az;
       }
 }
@@ -69,7 +70,7 @@ TEST(PoseEstimator, RefinesExactEllipsesToTheTruthInBothModes) {
   for (PoseResiduals mode : {PoseResiduals::kPaper, PoseResiduals::kShape})
     for (double d : {1.0, 3.0, 8.0, 20.0})
       for (double el : {25.0, 50.0, 90.0}) {
-        const PadPose truth = synth::look_at(d, el * M_PI / 180, 1.0, -0.4);
+        const PadPose truth = synth::look_at(d, el * std::numbers::pi / 180, 1.0, -0.4);
         const auto obs = exact(K, truth, largest_fitting_triplet(d), mode == PoseResiduals::kShape);
         const auto coarse = coarse_pose(K, obs);
         ASSERT_TRUE(coarse);

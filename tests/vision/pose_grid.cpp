@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace synth {
 
@@ -56,7 +57,7 @@ Summary evaluate(const landing::CameraModel& camera, const landing::Pad& pad,
       o.position_error =
           (r.pose.pose.camera_position() - truth.camera_position()).norm() / v.distance;
       o.attitude_error = rotation_error(r.pose.pose.R(), truth.R());
-      o.wrong = o.position_error > 0.1 || o.attitude_error > 5 * M_PI / 180;
+      o.wrong = o.position_error > 0.1 || o.attitude_error > 5 * std::numbers::pi / 180;
       if (o.wrong) ++s.wrong;
       pos.push_back(o.position_error);
       att.push_back(o.attitude_error);

@@ -11,13 +11,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numbers>
 #include <string>
 
 namespace {
 
 using namespace landing::envelope;
 
-constexpr double kDeg = M_PI / 180;
+constexpr double kDeg = std::numbers::pi / 180;
 constexpr double kMedianPosition = 0.005, kP95Position = 0.02;  // of the range
 constexpr double kMedianAttitude = 0.5 * kDeg;
 constexpr double kDetection = 0.95;

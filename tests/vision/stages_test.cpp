@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <numbers>
 #include <string>
 
 #include <unistd.h>
@@ -90,7 +91,7 @@ TEST(VisionStages, DetectorAndToBodyGiveTheVehiclePoseAtEachExposure) {
   EXPECT_EQ(check["unmatched"], 0);
   // 8 m away: well under 0.5 % of the range, and attitude to a fraction of a degree.
   EXPECT_LT(check["max_position_error_m"].get<double>(), 0.04);
-  EXPECT_LT(check["max_attitude_error_rad"].get<double>(), 0.5 * M_PI / 180);
+  EXPECT_LT(check["max_attitude_error_rad"].get<double>(), 0.5 * std::numbers::pi / 180);
   // Covariances that fit the errors (3 degrees of freedom).
   EXPECT_GT(check["mean_nees"].get<double>(), 0.3);
   EXPECT_LT(check["mean_nees"].get<double>(), 9.0);

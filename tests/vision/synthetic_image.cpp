@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 
@@ -39,7 +40,7 @@ Eigen::Vector2d project(const landing::CameraModel& cam, const Eigen::Vector3d& 
 }
 
 int vertices_for(double radius_px) {
-  return std::clamp(static_cast<int>(std::ceil(M_PI * std::sqrt(std::max(radius_px, 1.0) / 0.002))),
+  return std::clamp(static_cast<int>(std::ceil(std::numbers::pi * std::sqrt(std::max(radius_px, 1.0) / 0.002))),
                     48, 8192);
 }
 
@@ -63,7 +64,7 @@ Poly circle(const landing::CameraModel& cam, const Eigen::Matrix3d& R, const Eig
   Poly poly;
   poly.reserve(n);
   for (int i = 0; i < n; ++i) {
-    const double a = 2 * M_PI * i / n;
+    const double a = 2 * std::numbers::pi * i / n;
     poly.push_back(
         project(cam, R * Eigen::Vector3d(c.x() + r * std::cos(a), c.y() + r * std::sin(a), 0) + t));
   }
@@ -325,7 +326,7 @@ PadPose look_at(double distance, double elevation, double azimuth, double roll,
 }
 
 landing::CameraModel scaled_camera(int width, int height, bool distortion) {
-  const double f = (width / 2.0) / std::tan(22.5 * M_PI / 180);
+  const double f = (width / 2.0) / std::tan(22.5 * std::numbers::pi / 180);
   std::array<double, 5> d{};
   if (distortion) d = {-0.08, 0.015, 0.0005, -0.0003, 0};
   return landing::CameraModel::pinhole(width, height, f, f, (width - 1) / 2.0, (height - 1) / 2.0,
@@ -337,7 +338,7 @@ bool triplet_in_view(const landing::CameraModel& cam, const landing::Pad& pad, c
   const Eigen::Matrix3d R = pose.R();
   for (const landing::PadDisc& d : pad.triplets()[k].discs)
     for (int i = 0; i < 16; ++i) {
-      const double a = i * M_PI / 8;
+      const double a = i * std::numbers::pi / 8;
       const Eigen::Vector3d p = R * Eigen::Vector3d(d.center.x() + d.radius * std::cos(a),
                                                     d.center.y() + d.radius * std::sin(a), 0) +
                                 pose.t;

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <numbers>
 #include <optional>
 
 namespace vision_testkit {
@@ -37,7 +38,7 @@ class Scene final : public alight::Stage {
     truth_ = spec.output<VehicleTruth>("truth");
     camera_file_ = spec.param<std::string>("camera_file", "");
     distance_ = spec.param<double>("distance_m", 8.0).range(0.5, 100);
-    elevation_ = spec.param<double>("elevation", 1.0).range(0.1, M_PI / 2);
+    elevation_ = spec.param<double>("elevation", 1.0).range(0.1, std::numbers::pi / 2);
     orbit_rate_ = spec.param<double>("orbit_rate", 0.2).range(-10, 10).unit("rad/s");
     nod_ = spec.param<double>("nod", 0.02).range(0, 1).unit("rad");
     frame_every_ = spec.param<int>("frame_every", 4).range(1, 1000);
@@ -89,7 +90,7 @@ class Scene final : public alight::Stage {
     if (command_.connected()) {
       if (const PtuCommand* c = command_.latest()) {
         const double max = *ptu_rate_ * dt;
-        const double dp = std::clamp(std::remainder(c->pan_rad - *pan_, 2 * M_PI), -max, max);
+        const double dp = std::clamp(std::remainder(c->pan_rad - *pan_, 2 * std::numbers::pi), -max, max);
         const double dtl = std::clamp(c->tilt_rad - tilt_, -max, max);
         pan_ = *pan_ + dp;
         tilt_ += dtl;

@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -26,7 +27,7 @@
 namespace {
 
 using namespace sim_camera;
-constexpr double kDeg = M_PI / 180;
+constexpr double kDeg = std::numbers::pi / 180;
 
 struct Fixture {
   landing::CameraModel camera;

@@ -18,13 +18,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <vector>
 
 namespace {
 
 using namespace sim_camera;
-constexpr double kDeg = M_PI / 180;
+constexpr double kDeg = std::numbers::pi / 180;
 
 struct Shot {
   CameraPose camera;

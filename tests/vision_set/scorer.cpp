@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numbers>
 #include <set>
 
 namespace vision_set {
@@ -108,7 +109,7 @@ std::vector<Outcome> score(const std::string& folder, const std::vector<Entry>& 
       const Eigen::Vector3d c = r.pose.pose.camera_position(), c0 = e.truth.camera_position();
       o.position_error = (c - c0).norm() / e.range_m;
       const Eigen::AngleAxisd d(r.pose.pose.R() * e.truth.R().transpose());
-      o.attitude_error = std::abs(d.angle()) * 180 / M_PI;
+      o.attitude_error = std::abs(d.angle()) * 180 / std::numbers::pi;
       o.gross = o.position_error > kGrossPosition || o.attitude_error > kGrossAttitudeDeg;
     }
     outcomes.push_back(std::move(o));

@@ -2,6 +2,7 @@
 // What gimbal.mavlink and gimbal.flir_ptu share: sim.ptu's ports, the
 // commanded range, and each command checked and held to it.
 
+#include <landing/angles.hpp>
 #include <landing/messages.hpp>
 
 #include <alight/alight.hpp>
@@ -55,9 +56,8 @@ struct PanTiltPorts {
                                      "); not sent");
       return std::nullopt;
     }
-    constexpr double kRad = M_PI / 180;
-    PanTilt held{std::clamp(c.pan_rad, *pan_min * kRad, *pan_max * kRad),
-                 std::clamp(c.tilt_rad, *tilt_min * kRad, *tilt_max * kRad), false};
+    PanTilt held{std::clamp(c.pan_rad, *pan_min * landing::kDeg, *pan_max * landing::kDeg),
+                 std::clamp(c.tilt_rad, *tilt_min * landing::kDeg, *tilt_max * landing::kDeg), false};
     held.clamped = held.pan != c.pan_rad || held.tilt != c.tilt_rad;
     return held;
   }

@@ -9,6 +9,7 @@
 #include <mavlink/transport.hpp>
 #include <mavlink/vehicle_track.hpp>
 
+#include <landing/angles.hpp>
 #include <landing/frames.hpp>
 #include <landing/messages.hpp>
 
@@ -20,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 
@@ -382,8 +384,8 @@ class LinkStage final : public alight::Stage {
       heading_ = *autopilot_yaw_;
     } else {
       *heading_ += c.yaw_rate_rad_s * std::clamp(t - last_command_s_, 0.0, 1.0);
-      const double lead = std::remainder(*heading_ - *autopilot_yaw_, 2 * M_PI);
-      const double most = *yaw_lead_ * M_PI / 180;
+      const double lead = landing::wrap_angle(*heading_ - *autopilot_yaw_);
+      const double most = *yaw_lead_ * std::numbers::pi / 180;
       *heading_ = *autopilot_yaw_ + std::clamp(lead, -most, most);
     }
     last_command_s_ = t;

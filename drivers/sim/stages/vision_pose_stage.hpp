@@ -6,6 +6,7 @@
 #include <alight/alight.hpp>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 namespace sim {
@@ -37,7 +38,7 @@ class VisionPoseStage final : public alight::Stage {
     const double range = t->p_n.norm(), height = -t->p_n.z();
     if (range > *max_range_ || height < *min_height_) return alight::Status::ok();
     const double sigma = *sigma0_ + *sigma_per_m_ * range;
-    const double sigma_att = *sigma_att_ * M_PI / 180;
+    const double sigma_att = *sigma_att_ * std::numbers::pi / 180;
     landing::VisionPose p;
     p.header.stamp = t->header.stamp;
     p.valid = true;

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 #include <optional>
 
 namespace sim_camera {
@@ -165,8 +166,8 @@ class CameraStage final : public alight::Stage {
                                           : hash64(ctx.seed(), 0x67726f756e64ull);
     scene.white_reflectance = *white_;
     scene.black_reflectance = *black_;
-    scene.lighting.sun_azimuth = *sun_azimuth_ * M_PI / 180;
-    scene.lighting.sun_elevation = *sun_elevation_ * M_PI / 180;
+    scene.lighting.sun_azimuth = *sun_azimuth_ * std::numbers::pi / 180;
+    scene.lighting.sun_elevation = *sun_elevation_ * std::numbers::pi / 180;
     scene.lighting.sun_irradiance = *sun_irradiance_;
     scene.lighting.sky_irradiance = *sky_irradiance_;
     renderer_ = std::make_unique<PadRenderer>(*camera, *pad, scene);
@@ -217,7 +218,7 @@ class CameraStage final : public alight::Stage {
       Eigen::Vector3d p_n;
       Eigen::Quaterniond q_n_b;
       vehicle_at(t, p_n, q_n_b);
-      double pan = 0, tilt = M_PI / 2;
+      double pan = 0, tilt = std::numbers::pi / 2;
       if (ptu) {
         const double dt = t - ptu->header.stamp.seconds();
         pan = ptu->pan_rad + ptu->pan_rate_rad_s * dt;

@@ -22,6 +22,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <optional>
 #include <sstream>
 
@@ -136,8 +137,8 @@ int render_main(int argc, char** argv) try {
   Scene scene;
   scene.ground = *parse_ground(ground);
   scene.ground_seed = seed;
-  scene.lighting.sun_azimuth = sun_azimuth * M_PI / 180;
-  scene.lighting.sun_elevation = sun_elevation * M_PI / 180;
+  scene.lighting.sun_azimuth = sun_azimuth * std::numbers::pi / 180;
+  scene.lighting.sun_elevation = sun_elevation * std::numbers::pi / 180;
   const PadRenderer renderer(*camera, *pad, scene);
   std::vector<float> radiance = renderer.render(CameraPose::from_rvec_tvec(*rvec, *tvec));
   std::vector<float> scratch;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace sim_camera {
@@ -109,8 +110,8 @@ inline float atan2_flat(float y, float x) {
   r = r * s - 0.1999355085f;
   r = r * s + 0.3333314528f;
   r = t - t * s * r;
-  r = ay > ax ? static_cast<float>(M_PI_2) - r : r;
-  r = x < 0 ? static_cast<float>(M_PI) - r : r;
+  r = ay > ax ? std::numbers::pi_v<float> / 2 - r : r;
+  r = x < 0 ? std::numbers::pi_v<float> - r : r;
   return y < 0 ? -r : r;
 }
 
@@ -165,7 +166,7 @@ inline float disc_coverage(float ex, float ey, float R, float j0, float j1, floa
     const float angle = atan2_flat((t2 - t1) * std::abs(side), q1x * q2x + q1y * q2y);
     twice += (t2 - t1) * side - (left ? sense : -sense) * angle;
   }
-  const float area = 0.5f * twice + (inside ? sense * static_cast<float>(M_PI) : 0.0f);
+  const float area = 0.5f * twice + (inside ? sense * std::numbers::pi_v<float> : 0.0f);
   const float c = area / (det * k * k);  // over the pixel's area [R²], signed as det
   return c > 0 ? std::min(c, 1.0f) : 0.0f;
 }

@@ -1,18 +1,21 @@
 #include <control/landing_controller.hpp>
 
+#include <landing/angles.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace control {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180;
+using landing::kDeg;
 
 double wrap(double a) {
-  a = std::fmod(a + M_PI, 2 * M_PI);
-  if (a < 0) a += 2 * M_PI;
-  return a - M_PI;
+  a = std::fmod(a + std::numbers::pi, 2 * std::numbers::pi);
+  if (a < 0) a += 2 * std::numbers::pi;
+  return a - std::numbers::pi;
 }
 
 /// Distance and speed along a straight line of length `d` at time `t` of a

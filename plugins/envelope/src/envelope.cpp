@@ -1,17 +1,19 @@
 #include <envelope/envelope.hpp>
 
+#include <landing/angles.hpp>
+
 #include <vision/pose_estimator.hpp>
 
 #include <Eigen/Geometry>
 
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <optional>
 
 namespace landing::envelope {
 namespace {
 
-constexpr double kDeg = M_PI / 180;
 
 vision::PadPose pad_pose(const sim_camera::CameraPose& p) {
   return vision::PadPose::from(p.R_c_p, p.t_c_p);
@@ -70,7 +72,7 @@ bool triplet_in_view(const CameraModel& camera, const Pad& pad, const sim_camera
                      int k, double margin) {
   for (const PadDisc& d : pad.triplets()[k].discs)
     for (int i = 0; i < 16; ++i) {
-      const double a = i * M_PI / 8;
+      const double a = i * std::numbers::pi / 8;
       const Eigen::Vector3d x_p(d.center.x() + d.radius * std::cos(a),
                                 d.center.y() + d.radius * std::sin(a), 0);
       const auto px = camera.project(pose.R_c_p * x_p + pose.t_c_p);
@@ -130,7 +132,7 @@ PositionResult paper_method(const CameraModel& camera, const Pad& pad, const Gri
       e.b += o.sigma_axis * z(rng);
       if (e.b > e.a) {
         std::swap(e.a, e.b);
-        e.angle += e.angle > 0 ? -M_PI / 2 : M_PI / 2;
+        e.angle += e.angle > 0 ? -std::numbers::pi / 2 : std::numbers::pi / 2;
       }
     }
     // As the identifier solves a triplet: from the coarse pose, and from its

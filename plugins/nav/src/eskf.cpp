@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <numbers>
 
 namespace nav {
 
@@ -19,7 +20,7 @@ namespace {
 Eigen::Vector3d small_rotation(const Eigen::Quaterniond& q) {
   Eigen::AngleAxisd aa(q.normalized());
   double angle = aa.angle();
-  if (angle > M_PI) angle -= 2 * M_PI;
+  if (angle > std::numbers::pi) angle -= 2 * std::numbers::pi;
   return aa.axis() * angle;
 }
 

@@ -1,16 +1,16 @@
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <ptu/ptu_controller.hpp>
 
+#include <landing/angles.hpp>
 #include <landing/frames.hpp>
 
 namespace ptu {
 namespace {
 
-double wrap(double a) {
-  return std::remainder(a, 2 * M_PI);
-}
+using landing::wrap_angle;
 
 }  // namespace
 
@@ -19,14 +19,14 @@ std::optional<const char*> PtuOptions::validate() const {
   if (!(min_pan < max_pan) || !(min_tilt < max_tilt)) return "need min < max for pan and tilt";
   if (!(hold_s >= 0) || !(search_rate >= 0) || !(search_amplitude >= 0))
     return "hold_s, search_rate, search_amplitude must be >= 0";
-  if (!(nadir_zone >= 0 && nadir_zone < M_PI / 2)) return "nadir_zone must be in [0, 90) deg";
+  if (!(nadir_zone >= 0 && nadir_zone < std::numbers::pi / 2)) return "nadir_zone must be in [0, 90) deg";
   if (search_tilt < min_tilt || search_tilt > max_tilt)
     return "search_tilt must lie within the tilt limits";
   return std::nullopt;
 }
 
 PanTilt PtuController::limit(PanTilt p) const {
-  p.pan = std::clamp(wrap(p.pan), options_.min_pan, options_.max_pan);
+  p.pan = std::clamp(wrap_angle(p.pan), options_.min_pan, options_.max_pan);
   p.tilt = std::clamp(p.tilt, options_.min_tilt, options_.max_tilt);
   return p;
 }
@@ -47,16 +47,16 @@ PanTilt PtuController::found(double t, const Eigen::Vector2d& pixel, const PanTi
   // correction fades out, and the tilt takes the pad's direction within the
   // plane of the pan kept (the limits clamp it at the nadir).
   PanTilt aim = want;
-  const PanTilt beyond{wrap(want.pan + M_PI), M_PI - want.tilt};
-  if (std::abs(M_PI / 2 - beyond.tilt) <= options_.nadir_zone &&
-      std::abs(wrap(beyond.pan - at.pan)) < std::abs(wrap(want.pan - at.pan)))
+  const PanTilt beyond{wrap_angle(want.pan + std::numbers::pi), std::numbers::pi - want.tilt};
+  if (std::abs(std::numbers::pi / 2 - beyond.tilt) <= options_.nadir_zone &&
+      std::abs(wrap_angle(beyond.pan - at.pan)) < std::abs(wrap_angle(want.pan - at.pan)))
     aim = beyond;
   const double fade =
       options_.nadir_zone > 0
-          ? std::clamp(std::abs(M_PI / 2 - aim.tilt) / options_.nadir_zone, 0.0, 1.0)
+          ? std::clamp(std::abs(std::numbers::pi / 2 - aim.tilt) / options_.nadir_zone, 0.0, 1.0)
           : 1.0;
   PanTilt c;
-  c.pan = at.pan + options_.gain * fade * wrap(aim.pan - at.pan);
+  c.pan = at.pan + options_.gain * fade * wrap_angle(aim.pan - at.pan);
   const double along = std::cos(aim.tilt) * std::cos(aim.pan - c.pan);  // along the pan plane
   const double tilt = std::atan2(std::sin(aim.tilt), along);
   c.tilt = at.tilt + options_.gain * (tilt - at.tilt);
@@ -85,7 +85,7 @@ PanTilt PtuController::lost(double t, const PanTilt& current) {
   // Sweeps of half a period each, first at the tilt the pad was last seen at
   // (it is likely still near there: under a vehicle that climbs after an
   // abort, say), then at the search tilt, alternating.
-  const bool at_last = static_cast<long long>(std::floor(phase / M_PI)) % 2 == 0;
+  const bool at_last = static_cast<long long>(std::floor(phase / std::numbers::pi)) % 2 == 0;
   PanTilt c{search_centre_ + options_.search_amplitude * std::sin(phase),
             at_last ? search_last_tilt_ : options_.search_tilt};
   return limit(c);

@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 
+#include <numbers>
+
 namespace landing::vision {
 
 Eigen::Matrix2d Ellipse::shape() const {
@@ -29,8 +31,8 @@ std::optional<Ellipse> ellipse_from_conic(const Eigen::Matrix3d& C_in) {
   // Major axis: eigenvector of Σ ∝ M⁻¹ with the larger eigenvalue, i.e. of M with the smaller.
   const double A = C(0, 0), B = C(0, 1), Cc = C(1, 1);
   e.angle = 0.5 * std::atan2(-2 * B, Cc - A);
-  if (e.angle <= -M_PI / 2) e.angle += M_PI;
-  if (e.angle > M_PI / 2) e.angle -= M_PI;
+  if (e.angle <= -std::numbers::pi / 2) e.angle += std::numbers::pi;
+  if (e.angle > std::numbers::pi / 2) e.angle -= std::numbers::pi;
   return e;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <numbers>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -303,7 +304,7 @@ EdgeProfile edge_profile(const GreyView& image, const ContourSet& set, const Con
         slope = std::max(slope, std::abs(v - static_cast<int>(line[(k + 1) * step_k])));
     }
     if (slope == 0 || light <= dark) continue;
-    blurs[n] = (light - dark) / (slope * std::sqrt(2 * M_PI));
+    blurs[n] = (light - dark) / (slope * std::sqrt(2 * std::numbers::pi));
     darks[n] = dark;
     lights[n] = light;
     ++n;

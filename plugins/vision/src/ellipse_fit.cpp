@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace landing::vision {
@@ -38,7 +39,7 @@ std::optional<Eigen::Vector3d> elliptic_eigenvector(const Eigen::Matrix3d& M) {
     std::array<Eigen::Vector3d, 3> vectors;
     bool ok = true;
     for (int k = 0; k < 3 && ok; ++k) {
-      const double lambda = a / 3 + 2 * r * std::cos(phi - 2 * M_PI * k / 3);
+      const double lambda = a / 3 + 2 * r * std::cos(phi - 2 * std::numbers::pi * k / 3);
       const Eigen::Matrix3d A = M - lambda * Eigen::Matrix3d::Identity();
       const Eigen::Vector3d c0 = A.row(0).cross(A.row(1)), c1 = A.row(0).cross(A.row(2)),
                             c2 = A.row(1).cross(A.row(2));
@@ -233,9 +234,9 @@ std::optional<FittedEllipse> fit_ellipse_robust(std::span<const Eigen::Vector2d>
     angles.push_back(std::atan2((-s * d.x() + c * d.y()) / e.b, (c * d.x() + s * d.y()) / e.a));
   }
   std::sort(angles.begin(), angles.end());
-  double gap = angles.front() + 2 * M_PI - angles.back();
+  double gap = angles.front() + 2 * std::numbers::pi - angles.back();
   for (size_t i = 1; i < angles.size(); ++i) gap = std::max(gap, angles[i] - angles[i - 1]);
-  if (2 * M_PI - gap < robust.least_turn) return std::nullopt;
+  if (2 * std::numbers::pi - gap < robust.least_turn) return std::nullopt;
   return fit;
 }
 

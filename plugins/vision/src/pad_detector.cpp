@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string_view>
 #include <tuple>
 
@@ -239,7 +240,7 @@ std::optional<PadDetector::Window> PadDetector::pad_box(const PadPose& pose, dou
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
   constexpr int kPoints = 16;
   for (int i = 0; i < kPoints; ++i) {
-    const double a = 2 * M_PI * i / kPoints;
+    const double a = 2 * std::numbers::pi * i / kPoints;
     const Eigen::Vector3d pc = R * Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0) + pose.t;
     if (!(pc.z() > 0)) return std::nullopt;
     const auto px = camera_.project(pc);
@@ -397,7 +398,7 @@ bool PadDetector::continues_last_pose(const PadPose& pose) const {
   if (!last_pose_ || frames_lost_ > 0) return false;
   const Eigen::AngleAxisd turn(pose.R() * last_pose_->R().transpose());
   const Eigen::Vector3d c = pose.camera_position(), c0 = last_pose_->camera_position();
-  return std::abs(turn.angle()) <= options_.continue_deg * M_PI / 180 &&
+  return std::abs(turn.angle()) <= options_.continue_deg * std::numbers::pi / 180 &&
          (c - c0).norm() <= options_.continue_range * c0.norm();
 }
 
@@ -422,7 +423,7 @@ const char* PadDetector::disagreeing_triplets(const Found& f) const {
     const Eigen::Vector3d& t_k = alone->pose.t;
     const double angle = std::acos(std::clamp(t_k.normalized().dot(f.pose.pose.t.normalized()), -1.0, 1.0));
     if (!(std::abs(t_k.norm() / range - 1) <= options_.agree_scale) ||
-        !(angle <= options_.agree_direction_deg * M_PI / 180))
+        !(angle <= options_.agree_direction_deg * std::numbers::pi / 180))
       return "triplets disagree";
   }
   return nullptr;
@@ -440,7 +441,7 @@ const char* PadDetector::resolve_tilt(Found& f) const {
   if (!other || !(other->pose.t.z() > 0) || other->pose.R().col(2).dot(other->pose.t) >= 0)
     return nullptr;  // no other pose with the printed face towards the camera
   const Eigen::AngleAxisd turn(other->pose.R() * f.pose.pose.R().transpose());
-  if (std::abs(turn.angle()) < options_.tilt_same_deg * M_PI / 180) return nullptr;
+  if (std::abs(turn.angle()) < options_.tilt_same_deg * std::numbers::pi / 180) return nullptr;
   // How differently the two poses draw the circles matched.
   double separation = 0;
   const Eigen::Matrix3d K = camera_.K();

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace landing::vision {
 namespace {
@@ -52,7 +53,7 @@ void read_codes(Disc& d, const Pad& pad, const IdentifierOptions& o) {
 bool in_image(const CameraModel& cam, const PadPose& pose, const Eigen::Matrix3d& R,
               const Eigen::Vector2d& c, double r, int margin) {
   for (int i = 0; i < 12; ++i) {
-    const double a = i * M_PI / 6;
+    const double a = i * std::numbers::pi / 6;
     const Eigen::Vector3d p =
         R * Eigen::Vector3d(c.x() + r * std::cos(a), c.y() + r * std::sin(a), 0) + pose.t;
     const auto px = cam.project(p);
@@ -191,7 +192,7 @@ std::optional<Identification> identify_pad(std::span<const MeasuredEllipse> elli
           const Eigen::Vector2d& a = p[m];
           const Eigen::Vector2d& b = p[(m + 1) % 3];
           const double ang = std::acos(std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0));
-          ok = std::abs(ang - 2 * M_PI / 3) <= o.angle_tolerance;
+          ok = std::abs(ang - 2 * std::numbers::pi / 3) <= o.angle_tolerance;
         }
         if (!ok) continue;
         Triple t;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace landing::vision {
 namespace {
@@ -60,11 +61,11 @@ PadPattern::PadPattern(const Pad& pad) {
     const int around = coded ? 8 : 6;
     const double black_radius = coded ? 0.5 * (d.radius + d.inner_radius) : 0.45 * d.radius;
     for (int i = 0; i < around; ++i) {
-      const double a = 2 * M_PI * i / around;
+      const double a = 2 * std::numbers::pi * i / around;
       candidates.push_back({d.center + black_radius * Eigen::Vector2d(std::cos(a), std::sin(a)), false});
     }
     for (int i = 0; i < 8; ++i) {
-      const double a = (i + 0.5) * M_PI / 4;
+      const double a = (i + 0.5) * std::numbers::pi / 4;
       candidates.push_back({d.center + 1.45 * d.radius * Eigen::Vector2d(std::cos(a), std::sin(a)), false});
     }
     Disc disc{samples_.size(), 0, d.center, d.radius, false};
@@ -90,7 +91,7 @@ void PadPattern::look(const GreyView& image, const CameraModel& camera, const Pa
     // Wholly in view: its whole outline within the image.
     d.whole = true;
     for (int i = 0; i < 8 && d.whole; ++i) {
-      const double a = i * M_PI / 4;
+      const double a = i * std::numbers::pi / 4;
       d.whole = seen(camera, R, pose.t, d.center + d.radius * Eigen::Vector2d(std::cos(a), std::sin(a)),
                      1.0, image.width, image.height)
                     .has_value();

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 namespace landing::vision {
@@ -279,8 +280,8 @@ std::optional<PoseResult> solve(const Eigen::Matrix3d& K, std::span<const Circle
   // below is evaluated at the reported parameters (again where they changed).
   Eigen::Vector3d rv = x.head<3>();
   const double angle = rv.norm();
-  if (angle > M_PI) {
-    rv *= (angle - 2 * M_PI) / angle;
+  if (angle > std::numbers::pi) {
+    rv *= (angle - 2 * std::numbers::pi) / angle;
     x.head<3>() = rv;
     Eigen::VectorXd r;
     Jacobian J;

@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <numbers>
 #include <optional>
 
 namespace gimbal {
@@ -43,7 +44,7 @@ inline std::optional<PanTilt> pan_tilt_of(const mavlink::GimbalDeviceAttitudeSta
   const bool earth = (s.flags & mavlink::kGimbalYawInEarthFrame) != 0;
   if (earth) {
     if (!std::isfinite(s.delta_yaw)) return std::nullopt;
-    yaw = std::remainder(yaw - s.delta_yaw, 2 * M_PI);
+    yaw = std::remainder(yaw - s.delta_yaw, 2 * std::numbers::pi);
   }
   out.pan = yaw;
   out.tilt = -pitch;

@@ -3,7 +3,8 @@
 /// units and radians; parameters in a graph file carry their unit in their name
 /// (km/h, deg, deg/√h, mg, ...) and are converted here, once, when a stage starts.
 
-#include <cmath>
+#include <landing/angles.hpp>
+
 #include <numbers>
 
 namespace sim {
@@ -17,7 +18,7 @@ inline constexpr double kAirDensity = 1.225;
 inline constexpr double kEarthRate = 7.2921151467e-5;
 
 inline constexpr double deg_to_rad(double deg) {
-  return deg * (kPi / 180.0);
+  return deg * landing::kDeg;
 }
 inline constexpr double rad_to_deg(double rad) {
   return rad * (180.0 / kPi);
@@ -61,10 +62,6 @@ inline constexpr double milli_g_per_root_hour_to_si(double v) {
   return milli_g_to_si(v) / 60.0;
 }
 
-/// The angle `a` wrapped into (−π, π].
-inline double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * kPi);
-  return a <= -kPi ? a + 2.0 * kPi : a;
-}
+using landing::wrap_angle;
 
 }  // namespace sim

@@ -29,6 +29,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <numbers>
 #include <span>
 #include <vector>
 
@@ -36,8 +37,8 @@ namespace sim_camera {
 
 /// Sun and sky.
 struct Lighting {
-  double sun_azimuth = 135 * M_PI / 180;  ///< direction towards the sun, clockwise from north [rad]
-  double sun_elevation = 45 * M_PI / 180;  ///< above the horizon [rad]
+  double sun_azimuth = 135 * std::numbers::pi / 180;  ///< direction towards the sun, clockwise from north [rad]
+  double sun_elevation = 45 * std::numbers::pi / 180;  ///< above the horizon [rad]
   double sun_irradiance = 1000;            ///< direct sunlight on a surface facing the sun [W/m²]
   double sky_irradiance = 100;             ///< diffuse skylight on a horizontal surface [W/m²]
 

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include <numbers>
 #include <optional>
 
 namespace ptu {
@@ -28,14 +29,14 @@ struct PanTilt {
 
 struct PtuOptions {
   double gain = 0.8;                       ///< fraction of the pointing error corrected per image
-  double min_pan = -M_PI, max_pan = M_PI;  ///< [rad]
-  double min_tilt = -21 * M_PI / 180, max_tilt = 90 * M_PI / 180;  ///< 111° of tilt travel [rad]
+  double min_pan = -std::numbers::pi, max_pan = std::numbers::pi;  ///< [rad]
+  double min_tilt = -21 * std::numbers::pi / 180, max_tilt = 90 * std::numbers::pi / 180;  ///< 111° of tilt travel [rad]
   double hold_s = 1.0;  ///< hold the last command this long after losing the pad [s]
-  double search_tilt = 60 * M_PI / 180;       ///< tilt while searching [rad]
-  double search_amplitude = 60 * M_PI / 180;  ///< pan sweep about the last pan [rad]
+  double search_tilt = 60 * std::numbers::pi / 180;       ///< tilt while searching [rad]
+  double search_amplitude = 60 * std::numbers::pi / 180;  ///< pan sweep about the last pan [rad]
   double search_rate = 0.5;                   ///< of the sweep [rad/s]
   /// Within this of the nadir the pan holds and the tilt alone follows [rad].
-  double nadir_zone = 10 * M_PI / 180;
+  double nadir_zone = 10 * std::numbers::pi / 180;
 
   std::optional<const char*> validate() const;
 };

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <numbers>
 #include <optional>
 
 namespace landing::vision {
@@ -24,7 +25,7 @@ struct Ellipse {
   /// S = R(θ) diag(a, b) R(θ)ᵀ: the symmetric square root of the ellipse's
   /// second-moment shape; x = c + S q maps the unit circle onto the ellipse.
   Eigen::Matrix2d shape() const;
-  double area() const { return M_PI * a * b; }
+  double area() const { return std::numbers::pi * a * b; }
 };
 
 /// The ellipse of a conic, or nothing when C is not a real, non-degenerate ellipse.
