@@ -1,3 +1,4 @@
+#include <landing/angles.hpp>
 #include <landing/pad.hpp>
 
 #include <landing/data_paths.hpp>
@@ -133,7 +134,7 @@ std::optional<Pad> Pad::parse(const std::string& xml, const std::string& path, s
       t.codes[j] = static_cast<int>(c);
     }
     t.circumradius = t.side / std::sqrt(3.0);
-    t.rotation = rotation_deg * std::numbers::pi / 180.0;
+    t.rotation = rotation_deg * landing::kDeg;
     for (int j = 0; j < 3; ++j) {
       double phi = std::numbers::pi / 2 + j * 2 * std::numbers::pi / 3 + t.rotation;
       PadDisc& d = t.discs[j];

@@ -8,6 +8,7 @@
 #include <mavlink/stage_support.hpp>
 #include <mavlink/transport.hpp>
 
+#include <landing/angles.hpp>
 #include <landing/messages.hpp>
 
 #include <alight/alight.hpp>
@@ -19,7 +20,6 @@
 #include <array>
 #include <cmath>
 #include <deque>
-#include <numbers>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -93,9 +93,9 @@ class FlirPtuStage final : public alight::Stage {
       axis->min_position = std::lround(*lo);
       axis->max_position = std::lround(*hi);
     }
-    tilt_.offset_rad = *tilt_offset_ * std::numbers::pi / 180;
+    tilt_.offset_rad = *tilt_offset_ * landing::kDeg;
     for (auto [speed, axis, letters] : {std::tuple{*pan_speed_, &pan_, "PS"}, std::tuple{*tilt_speed_, &tilt_, "TS"}})
-      if (speed > 0 && !request(ptu_command(letters, std::lround(speed * std::numbers::pi / 180 / axis->rad_per_position)), error))
+      if (speed > 0 && !request(ptu_command(letters, std::lround(speed * landing::kDeg / axis->rad_per_position)), error))
         return alight::Status::error(error);
     return alight::Status::ok();
   }

@@ -21,7 +21,6 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <numbers>
 #include <optional>
 #include <string>
 
@@ -385,7 +384,7 @@ class LinkStage final : public alight::Stage {
     } else {
       *heading_ += c.yaw_rate_rad_s * std::clamp(t - last_command_s_, 0.0, 1.0);
       const double lead = landing::wrap_angle(*heading_ - *autopilot_yaw_);
-      const double most = *yaw_lead_ * std::numbers::pi / 180;
+      const double most = *yaw_lead_ * landing::kDeg;
       *heading_ = *autopilot_yaw_ + std::clamp(lead, -most, most);
     }
     last_command_s_ = t;

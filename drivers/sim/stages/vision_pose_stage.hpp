@@ -1,12 +1,12 @@
 #pragma once
 // sim.vision_pose: a stand-in for the whole vision system, from the truth.
 
+#include <landing/angles.hpp>
 #include <landing/messages.hpp>
 
 #include <alight/alight.hpp>
 
 #include <cmath>
-#include <numbers>
 #include <random>
 
 namespace sim {
@@ -38,7 +38,7 @@ class VisionPoseStage final : public alight::Stage {
     const double range = t->p_n.norm(), height = -t->p_n.z();
     if (range > *max_range_ || height < *min_height_) return alight::Status::ok();
     const double sigma = *sigma0_ + *sigma_per_m_ * range;
-    const double sigma_att = *sigma_att_ * std::numbers::pi / 180;
+    const double sigma_att = *sigma_att_ * landing::kDeg;
     landing::VisionPose p;
     p.header.stamp = t->header.stamp;
     p.valid = true;

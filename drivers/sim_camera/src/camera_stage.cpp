@@ -9,6 +9,7 @@
 #include <sim_camera/motion_blur.hpp>
 #include <sim_camera/pad_renderer.hpp>
 
+#include <landing/angles.hpp>
 #include <landing/camera_model.hpp>
 #include <landing/frames.hpp>
 #include <landing/messages.hpp>
@@ -166,8 +167,8 @@ class CameraStage final : public alight::Stage {
                                           : hash64(ctx.seed(), 0x67726f756e64ull);
     scene.white_reflectance = *white_;
     scene.black_reflectance = *black_;
-    scene.lighting.sun_azimuth = *sun_azimuth_ * std::numbers::pi / 180;
-    scene.lighting.sun_elevation = *sun_elevation_ * std::numbers::pi / 180;
+    scene.lighting.sun_azimuth = *sun_azimuth_ * landing::kDeg;
+    scene.lighting.sun_elevation = *sun_elevation_ * landing::kDeg;
     scene.lighting.sun_irradiance = *sun_irradiance_;
     scene.lighting.sky_irradiance = *sky_irradiance_;
     renderer_ = std::make_unique<PadRenderer>(*camera, *pad, scene);

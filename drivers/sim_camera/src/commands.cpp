@@ -7,6 +7,7 @@
 #include <sim_camera/pad_renderer.hpp>
 #include <sim_camera/pad_svg.hpp>
 
+#include <landing/angles.hpp>
 #include <landing/camera_model.hpp>
 #include <landing/pad.hpp>
 #include <landing/png.hpp>
@@ -22,7 +23,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
 #include <optional>
 #include <sstream>
 
@@ -137,8 +137,8 @@ int render_main(int argc, char** argv) try {
   Scene scene;
   scene.ground = *parse_ground(ground);
   scene.ground_seed = seed;
-  scene.lighting.sun_azimuth = sun_azimuth * std::numbers::pi / 180;
-  scene.lighting.sun_elevation = sun_elevation * std::numbers::pi / 180;
+  scene.lighting.sun_azimuth = sun_azimuth * landing::kDeg;
+  scene.lighting.sun_elevation = sun_elevation * landing::kDeg;
   const PadRenderer renderer(*camera, *pad, scene);
   std::vector<float> radiance = renderer.render(CameraPose::from_rvec_tvec(*rvec, *tvec));
   std::vector<float> scratch;

@@ -4,19 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 namespace control {
 
 namespace {
 
 using landing::kDeg;
-
-double wrap(double a) {
-  a = std::fmod(a + std::numbers::pi, 2 * std::numbers::pi);
-  if (a < 0) a += 2 * std::numbers::pi;
-  return a - std::numbers::pi;
-}
+using landing::wrap_angle;
 
 /// Distance and speed along a straight line of length `d` at time `t` of a
 /// trapezoidal speed profile (acceleration `a`, top speed `v`), so that the
@@ -50,7 +44,7 @@ double touchdown_heading(double wind_from, double wind_kmh, double sun_azimuth, 
     const double cost = w * (1 - std::cos(psi - wind_from)) + s * c * c;
     if (cost < best_cost - 1e-12) best_cost = cost, best = psi;
   }
-  return wrap(best);
+  return wrap_angle(best);
 }
 
 LandingController::LandingController(const ControllerOptions& options) : options_(options) {
@@ -91,7 +85,7 @@ Command LandingController::outer_loop(const NavInput& nav, const Eigen::Vector3d
   integral_.z() = std::clamp(integral_.z() + dvz * dt, -o.integral_limit / o.k_ivz, o.integral_limit / o.k_ivz);
   cmd.vz = vz_target + o.k_pvz * dvz + o.k_ivz * integral_.z();
   const double max_rate = o.max_yaw_rate_deg * kDeg;
-  cmd.yaw_rate = std::clamp(o.k_pw * wrap(heading_target_ - nav.yaw), -max_rate, max_rate);
+  cmd.yaw_rate = std::clamp(o.k_pw * wrap_angle(heading_target_ - nav.yaw), -max_rate, max_rate);
   return cmd;
 }
 
@@ -132,7 +126,7 @@ Command LandingController::step(const NavInput& nav) {
     case Mode::kAim:
       heading_target_ = heading_aim_;
       cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), -o.approach_vz, o.approach_vz, 1.0, dt);
-      if (std::abs(wrap(nav.yaw - heading_aim_)) < o.aim_yaw_tol_deg * kDeg) {
+      if (std::abs(wrap_angle(nav.yaw - heading_aim_)) < o.aim_yaw_tol_deg * kDeg) {
         approach_start_ne_ = target_.head<2>();
         approach_distance_ = (above_td(o.h_d1).head<2>() - approach_start_ne_).norm();
         enter(Mode::kApproach, nav.t);
@@ -154,7 +148,7 @@ Command LandingController::step(const NavInput& nav) {
                        -o.approach_vz, o.approach_vz, 1.0, dt);
       if (!moving && (nav.p.head<2>() - end).norm() < o.approach_pos_tol && std::abs(h - o.h_d1) < o.approach_h_tol &&
           std::abs(nav.v.z()) < o.approach_vz_tol && vhor < o.approach_vhor_tol &&
-          std::abs(wrap(nav.yaw - heading_aim_)) < o.approach_yaw_tol_deg * kDeg) {
+          std::abs(wrap_angle(nav.yaw - heading_aim_)) < o.approach_yaw_tol_deg * kDeg) {
         target_ = above_td(o.h_d1);
         enter(Mode::kAlign, nav.t);
       }
@@ -165,7 +159,7 @@ Command LandingController::step(const NavInput& nav) {
       heading_target_ = heading_td_;
       target_ = above_td(o.h_d1);
       cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), -o.approach_vz, o.approach_vz, 1.0, dt);
-      if (std::abs(wrap(nav.yaw - heading_td_)) < o.align_yaw_tol_deg * kDeg) enter(Mode::kDescend, nav.t);
+      if (std::abs(wrap_angle(nav.yaw - heading_td_)) < o.align_yaw_tol_deg * kDeg) enter(Mode::kDescend, nav.t);
       break;
 
     case Mode::kDescend:

@@ -1,7 +1,8 @@
 #include <nav/ins.hpp>
 
+#include <landing/angles.hpp>
+
 #include <cmath>
-#include <numbers>
 
 namespace nav {
 
@@ -11,7 +12,7 @@ constexpr double kEarthRadius = 6378137.0;   // [m]
 }  // namespace
 
 double normal_gravity(double latitude_deg) {
-  const double s2 = std::pow(std::sin(latitude_deg * std::numbers::pi / 180), 2);
+  const double s2 = std::pow(std::sin(latitude_deg * landing::kDeg), 2);
   return 9.7803253359 * (1 + 0.00193185265241 * s2) / std::sqrt(1 - 0.00669437999013 * s2);
 }
 
@@ -24,7 +25,7 @@ Eigen::Quaterniond rotation_vector_to_quaternion(const Eigen::Vector3d& theta) {
 Ins::Ins(const InsOptions& options) : options_(options) {
   const double g = options.gravity_mps2 > 0 ? options.gravity_mps2 : normal_gravity(options.latitude_deg);
   g_n_ = Eigen::Vector3d(0, 0, g);
-  const double lat = options.latitude_deg * std::numbers::pi / 180;
+  const double lat = options.latitude_deg * landing::kDeg;
   w_ie_n_ = options.earth_rate ? Eigen::Vector3d(kEarthRate * std::cos(lat), 0, -kEarthRate * std::sin(lat))
                                : Eigen::Vector3d::Zero();
 }
@@ -37,7 +38,7 @@ void Ins::propagate(InsState& x, const Eigen::Vector3d& gyro_b, const Eigen::Vec
   if (dt <= 0) return;
   Eigen::Vector3d w_in_n = w_ie_n_;
   if (options_.earth_rate) {
-    const double lat = options_.latitude_deg * std::numbers::pi / 180, R = kEarthRadius - x.r.z();
+    const double lat = options_.latitude_deg * landing::kDeg, R = kEarthRadius - x.r.z();
     w_in_n += Eigen::Vector3d(x.v.y() / R, -x.v.x() / R, -x.v.y() * std::tan(lat) / R);  // + transport rate
   }
   const Eigen::Quaterniond q0 = x.q;

@@ -2,6 +2,8 @@
 
 #include <vision/denoise.hpp>
 
+#include <landing/angles.hpp>
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -398,7 +400,7 @@ bool PadDetector::continues_last_pose(const PadPose& pose) const {
   if (!last_pose_ || frames_lost_ > 0) return false;
   const Eigen::AngleAxisd turn(pose.R() * last_pose_->R().transpose());
   const Eigen::Vector3d c = pose.camera_position(), c0 = last_pose_->camera_position();
-  return std::abs(turn.angle()) <= options_.continue_deg * std::numbers::pi / 180 &&
+  return std::abs(turn.angle()) <= options_.continue_deg * landing::kDeg &&
          (c - c0).norm() <= options_.continue_range * c0.norm();
 }
 
@@ -423,7 +425,7 @@ const char* PadDetector::disagreeing_triplets(const Found& f) const {
     const Eigen::Vector3d& t_k = alone->pose.t;
     const double angle = std::acos(std::clamp(t_k.normalized().dot(f.pose.pose.t.normalized()), -1.0, 1.0));
     if (!(std::abs(t_k.norm() / range - 1) <= options_.agree_scale) ||
-        !(angle <= options_.agree_direction_deg * std::numbers::pi / 180))
+        !(angle <= options_.agree_direction_deg * landing::kDeg))
       return "triplets disagree";
   }
   return nullptr;
@@ -441,7 +443,7 @@ const char* PadDetector::resolve_tilt(Found& f) const {
   if (!other || !(other->pose.t.z() > 0) || other->pose.R().col(2).dot(other->pose.t) >= 0)
     return nullptr;  // no other pose with the printed face towards the camera
   const Eigen::AngleAxisd turn(other->pose.R() * f.pose.pose.R().transpose());
-  if (std::abs(turn.angle()) < options_.tilt_same_deg * std::numbers::pi / 180) return nullptr;
+  if (std::abs(turn.angle()) < options_.tilt_same_deg * landing::kDeg) return nullptr;
   // How differently the two poses draw the circles matched.
   double separation = 0;
   const Eigen::Matrix3d K = camera_.K();

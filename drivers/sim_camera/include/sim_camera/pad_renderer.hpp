@@ -20,6 +20,7 @@
 #include <sim_camera/helicopter_shadow.hpp>
 #include <sim_camera/ray_table.hpp>
 
+#include <landing/angles.hpp>
 #include <landing/camera_model.hpp>
 #include <landing/pad.hpp>
 
@@ -29,7 +30,6 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
-#include <numbers>
 #include <span>
 #include <vector>
 
@@ -37,8 +37,8 @@ namespace sim_camera {
 
 /// Sun and sky.
 struct Lighting {
-  double sun_azimuth = 135 * std::numbers::pi / 180;  ///< direction towards the sun, clockwise from north [rad]
-  double sun_elevation = 45 * std::numbers::pi / 180;  ///< above the horizon [rad]
+  double sun_azimuth = 135 * landing::kDeg;  ///< direction towards the sun, clockwise from north [rad]
+  double sun_elevation = 45 * landing::kDeg;  ///< above the horizon [rad]
   double sun_irradiance = 1000;            ///< direct sunlight on a surface facing the sun [W/m²]
   double sky_irradiance = 100;             ///< diffuse skylight on a horizontal surface [W/m²]
 

@@ -14,6 +14,7 @@
 /// tilt and half at the search tilt, alternating; before
 /// it is first seen, the unit holds where it points for `hold_s` too.
 
+#include <landing/angles.hpp>
 #include <landing/camera_model.hpp>
 
 #include <Eigen/Core>
@@ -30,13 +31,13 @@ struct PanTilt {
 struct PtuOptions {
   double gain = 0.8;                       ///< fraction of the pointing error corrected per image
   double min_pan = -std::numbers::pi, max_pan = std::numbers::pi;  ///< [rad]
-  double min_tilt = -21 * std::numbers::pi / 180, max_tilt = 90 * std::numbers::pi / 180;  ///< 111° of tilt travel [rad]
+  double min_tilt = -21 * landing::kDeg, max_tilt = 90 * landing::kDeg;  ///< 111° of tilt travel [rad]
   double hold_s = 1.0;  ///< hold the last command this long after losing the pad [s]
-  double search_tilt = 60 * std::numbers::pi / 180;       ///< tilt while searching [rad]
-  double search_amplitude = 60 * std::numbers::pi / 180;  ///< pan sweep about the last pan [rad]
+  double search_tilt = 60 * landing::kDeg;       ///< tilt while searching [rad]
+  double search_amplitude = 60 * landing::kDeg;  ///< pan sweep about the last pan [rad]
   double search_rate = 0.5;                   ///< of the sweep [rad/s]
   /// Within this of the nadir the pan holds and the tilt alone follows [rad].
-  double nadir_zone = 10 * std::numbers::pi / 180;
+  double nadir_zone = 10 * landing::kDeg;
 
   std::optional<const char*> validate() const;
 };
