@@ -45,26 +45,38 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(AlightIdl)
 
 # alight_add_plugin(NAME SOURCES... [LIBS...]): a plugin library NAME.so in the
-# plugin folder, exporting only its descriptor.
+# plugin folder, exporting only its descriptor; target alight_plugin_NAME unless
+# TARGET says otherwise.
 function(alight_add_plugin name)
-  cmake_parse_arguments(P "" "OUTPUT_DIR" "SOURCES;LIBS" ${ARGN})
-  add_library(alight_plugin_${name} MODULE ${P_SOURCES})
+  cmake_parse_arguments(P "" "OUTPUT_DIR;TARGET" "SOURCES;LIBS" ${ARGN})
+  if(NOT P_TARGET)
+    set(P_TARGET alight_plugin_${name})
+  endif()
+  add_library(${P_TARGET} MODULE ${P_SOURCES})
   if(NOT P_OUTPUT_DIR)
     set(P_OUTPUT_DIR ${ALIGHT_PLUGIN_OUTPUT_DIR})
-    install(TARGETS alight_plugin_${name} LIBRARY DESTINATION ${ALIGHT_PLUGIN_INSTALL_DIR})
+    install(TARGETS ${P_TARGET} LIBRARY DESTINATION ${ALIGHT_PLUGIN_INSTALL_DIR})
   endif()
-  set_target_properties(alight_plugin_${name} PROPERTIES
+  set_target_properties(${P_TARGET} PROPERTIES
     OUTPUT_NAME ${name} PREFIX ""
     LIBRARY_OUTPUT_DIRECTORY ${P_OUTPUT_DIR}
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
     INSTALL_RPATH "$ORIGIN/../..")
-  target_link_libraries(alight_plugin_${name} PRIVATE alight::framework ${P_LIBS})
+  target_link_libraries(${P_TARGET} PRIVATE alight::framework ${P_LIBS})
+endfunction()
+
+# alight_add_tool(NAME SOURCES... [LIBS...]): a command module NAME.so of tools/
+# (commands of `alight`, no stages) in the plugin folder, where `alight` finds
+# its commands; target alight_tool_NAME.
+function(alight_add_tool name)
+  alight_add_plugin(${name} TARGET alight_tool_${name} ${ARGN})
 endfunction()
 
 add_subdirectory(framework)
 add_subdirectory(landing)
 add_subdirectory(plugins)
 add_subdirectory(drivers)
+add_subdirectory(tools)
 add_subdirectory(ground)
 
 if(ALIGHT_BUILD_TESTS OR ALIGHT_BUILD_BENCHMARKS)

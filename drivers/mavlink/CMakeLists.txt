@@ -35,5 +35,4 @@ target_include_directories(mavlink_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
                            PRIVATE ${MAVLINK_GENERATED_DIR})
 target_link_libraries(mavlink_link PUBLIC Eigen3::Eigen PRIVATE OpenSSL::Crypto)
 
-alight_add_plugin(mavlink SOURCES src/link_stage.cpp src/inspect_command.cpp
-                  LIBS mavlink_link landing_core CLI11::CLI11)
+alight_add_plugin(mavlink SOURCES src/link_stage.cpp LIBS mavlink_link landing_core)

@@ -1,7 +1,7 @@
 # The simulated pan/tilt camera (docs/camera.md): a renderer of the landing pad
 # as a plain library (sim_camera_render: no framework types; tested and
-# benchmarked directly), the stage sim.camera over it, and the commands
-# `alight render` and `alight pad`.
+# benchmarked directly) and the stage sim.camera over it. The commands
+# `alight render` and `alight pad` are tools (tools/render, tools/pad).
 
 add_library(sim_camera_render STATIC
   src/camera_pose.cpp
@@ -20,8 +20,7 @@ find_package(JPEG REQUIRED)
 target_link_libraries(sim_camera_render PUBLIC landing_core PRIVATE JPEG::JPEG)
 
 
-alight_add_plugin(sim_camera SOURCES src/camera_stage.cpp src/commands.cpp
-                  LIBS sim_camera_render CLI11::CLI11)
+alight_add_plugin(sim_camera SOURCES src/camera_stage.cpp LIBS sim_camera_render)
 # The hot loops call sqrt on values known to be non-negative; without errno
 # handling the compiler may inline and vectorise them. They are also compiled
 # for AVX2 and AVX-512 and chosen at load time (target_clones); without

@@ -1,5 +1,5 @@
 // The `alight` command line: run, validate, plugins, and the subcommands that
-// plugins provide (render, detect, ...).
+// loaded modules provide (the tools/ folder: campaign, render, detect, ...).
 
 #include <alight/cli_checks.hpp>
 #include <alight/runtime.hpp>

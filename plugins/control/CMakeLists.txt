@@ -7,6 +7,5 @@ set_target_properties(control_algorithms PROPERTIES POSITION_INDEPENDENT_CODE ON
 target_include_directories(control_algorithms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(control_algorithms PUBLIC landing_core Eigen3::Eigen)
 
-alight_add_plugin(control SOURCES control_stages.cpp campaign_command.cpp
-                  LIBS control_algorithms landing_core nlohmann_json::nlohmann_json CLI11::CLI11)
-install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_campaign.py DESTINATION ${CMAKE_INSTALL_DATADIR}/alight/scripts)
+alight_add_plugin(control SOURCES control_stages.cpp
+                  LIBS control_algorithms landing_core nlohmann_json::nlohmann_json)

@@ -26,8 +26,3 @@ target_include_directories(landing_vision PRIVATE
 
 alight_add_plugin(vision SOURCES vision_stages.cpp frame_writer.cpp
                   LIBS landing_vision opencv_core)
-# `alight detect` reads image files through OpenCV's codecs: a plugin apart,
-# so that graphs with the vision stages do not load them.
-alight_add_plugin(vision_tools SOURCES detect_command.cpp debug_overlay.cpp
-                  LIBS landing_vision opencv_imgcodecs opencv_imgproc opencv_core
-                       nlohmann_json::nlohmann_json)

@@ -12,5 +12,5 @@ target_compile_definitions(mavlink_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS}
                            MAVLINK_JS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/js" MAVLINK_NODE="${NODE_PROGRAM}")
 target_link_libraries(mavlink_tests PRIVATE mavlink_link landing_core alight_framework
                       nlohmann_json::nlohmann_json GTest::gtest_main)
-add_dependencies(mavlink_tests alight alight_plugin_mavlink alight_plugin_mavtest mavlink_js)
+add_dependencies(mavlink_tests alight alight_plugin_mavlink alight_plugin_mavtest alight_tool_mavlink_inspect mavlink_js)
 gtest_discover_tests(mavlink_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mavlink TIMEOUT 120)

@@ -20,5 +20,5 @@ target_compile_definitions(sim_camera_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS}
                            SIM_CAMERA_TEST_PLUGIN_DIR="${SIM_CAMERA_TEST_PLUGIN_DIR}")
 target_link_libraries(sim_camera_tests PRIVATE sim_camera_render opencv_calib3d opencv_imgcodecs tinyxml2::tinyxml2
                       nlohmann_json::nlohmann_json GTest::gtest_main)
-add_dependencies(sim_camera_tests alight alight_plugin_sim_camera alight_plugin_camtest)
+add_dependencies(sim_camera_tests alight alight_plugin_sim_camera alight_plugin_camtest alight_tool_render alight_tool_pad)
 gtest_discover_tests(sim_camera_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim TIMEOUT 120)

@@ -31,5 +31,5 @@ target_compile_definitions(vision_stage_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS}
 target_link_libraries(vision_stage_tests PRIVATE vision_synthetic alight::framework opencv_imgcodecs
                       nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(vision_stage_tests alight alight_plugin_vision alight_plugin_exposure alight_plugin_ptu
-                 alight_plugin_vision_testkit alight_plugin_envelope)
+                 alight_plugin_vision_testkit alight_tool_envelope alight_tool_detect)
 gtest_discover_tests(vision_stage_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stage TIMEOUT 300)

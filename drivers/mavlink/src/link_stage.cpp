@@ -458,15 +458,6 @@ class LinkStage final : public alight::Stage {
 
 }  // namespace mavlink
 
-namespace mavlink {
-int inspect_main(int argc, char** argv);
-}
-
 ALIGHT_PLUGIN("mavlink", "1.0",
               ALIGHT_STAGE(mavlink::LinkStage, "mavlink.link",
                            "MAVLink to an autopilot (UDP, serial): LANDING_TARGET and attitude targets out, IMU in"))
-
-ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("mavlink",
-                                      "listen on a MAVLink link and tell what arrives (the "
-                                      "autopilot's wiring, before flying on it)",
-                                      &mavlink::inspect_main))

@@ -25,9 +25,6 @@
 
 namespace sim_camera {
 
-int render_main(int argc, char** argv);
-int pad_main(int argc, char** argv);
-
 namespace {
 
 bool finite(const landing::VehicleTruth& t) {
@@ -310,9 +307,3 @@ ALIGHT_PLUGIN(
     "sim_camera", "1.0",
     ALIGHT_STAGE(sim_camera::CameraStage, "sim.camera",
                  "Simulated pan/tilt camera: renders the landing pad from the vehicle's pose"))
-
-ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("render",
-                                      "render one camera frame of the pad from a pose (PNG)",
-                                      &sim_camera::render_main),
-                       ALIGHT_COMMAND("pad", "write the pad as a printable 1:1 SVG drawing",
-                                      &sim_camera::pad_main))

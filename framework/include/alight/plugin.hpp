@@ -7,7 +7,8 @@
 ///                   ALIGHT_STAGE(NoisySource, "tutorial.noisy_source", "sine plus noise"),
 ///                   ALIGHT_STAGE(Lowpass, "tutorial.lowpass", "first-order low-pass"))
 ///
-/// and, optionally, subcommands of `alight`:
+/// and, optionally, subcommands of `alight` (the modules of tools/ have commands
+/// and no stages: `ALIGHT_PLUGIN("detect", "1.0")`):
 ///
 ///     ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("detect", "find the pad in images", &detect_main))
 
@@ -44,8 +45,9 @@ struct alight_plugin_descriptor {
   const alight_stage_type* stages;
 };
 
-/// A subcommand of `alight` that a plugin provides (`alight detect ...`), so that
-/// tools live beside the stages they share code with.
+/// A subcommand of `alight` that a loaded module provides (`alight detect ...`):
+/// the programs of tools/, so that the framework's command line knows nothing
+/// of the landing system.
 struct alight_command {
   const char* name;  ///< the subcommand, e.g. "detect"
   const char* doc;   ///< one line, for `alight --help`

@@ -1,11 +1,10 @@
-// `alight render` and `alight pad`: one rendered frame from a pose, and the pad
-// as a printable drawing.
+// `alight render`: one frame of the pad rendered from a pose, as the simulated
+// camera sees it.
 
 #include <sim_camera/camera_pose.hpp>
 #include <sim_camera/exposure_model.hpp>
 #include <sim_camera/image_effects.hpp>
 #include <sim_camera/pad_renderer.hpp>
-#include <sim_camera/pad_svg.hpp>
 
 #include <landing/angles.hpp>
 #include <landing/camera_model.hpp>
@@ -13,23 +12,23 @@
 #include <landing/png.hpp>
 
 #include <alight/cli_checks.hpp>
+#include <alight/plugin.hpp>
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <sstream>
 
 namespace sim_camera {
 namespace {
 
-constexpr int kExitOk = 0, kExitBadInput = 1, kExitUsage = 2;
+using alight::kExitOk;
+using alight::kExitUsage;
+constexpr int kExitBadInput = 1;
 
 /// "a,b,c" → three finite numbers.
 std::optional<Eigen::Vector3d> three_numbers(const std::string& text) {
@@ -47,16 +46,6 @@ std::optional<Eigen::Vector3d> three_numbers(const std::string& text) {
   }
   if (n != 3 || text.empty() || text.back() == ',') return std::nullopt;
   return v;
-}
-
-int parse(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitUsage;
-  }
-  return -1;
 }
 
 }  // namespace
@@ -102,7 +91,7 @@ int render_main(int argc, char** argv) try {
   app.add_option("--out", out_file, "PNG file to write, e.g. frame.png")->required();
   app.footer(
       "Exit codes: 0 written, 1 bad input (unreadable or invalid file, cannot write), 2 usage.");
-  if (int code = parse(app, argc, argv); code >= 0) return code;
+  if (auto code = alight::parse_arguments(app, argc, argv)) return *code;
 
   if (std::filesystem::path(out_file).extension() != ".png") {
     std::fprintf(stderr, "alight render: --out %s: the frame is written as PNG: name it *.png\n",
@@ -162,33 +151,8 @@ int render_main(int argc, char** argv) try {
   return kExitBadInput;
 }
 
-int pad_main(int argc, char** argv) try {
-  CLI::App app{"Write the landing pad as a printable SVG drawing at 1:1, in millimetres.",
-               "alight pad"};
-  std::string pad_file = landing::Pad::default_path(), out_file;
-  app.add_option("--pad", pad_file, "Pad file (default: the project's default pad)");
-  app.add_option("--out", out_file, "SVG file to write, e.g. pad.svg")->required();
-  app.footer(
-      "Exit codes: 0 written, 1 bad input (unreadable or invalid pad file, cannot write), 2 "
-      "usage.");
-  if (int code = parse(app, argc, argv); code >= 0) return code;
-  std::string error;
-  const auto pad = landing::Pad::load(pad_file, error);
-  if (!pad) {
-    std::fprintf(stderr, "alight pad: %s\n", error.c_str());
-    return kExitBadInput;
-  }
-  std::ofstream out(out_file, std::ios::binary);
-  out << pad_svg(*pad);
-  out.close();
-  if (!out) {
-    std::fprintf(stderr, "alight pad: %s: cannot write the drawing: %s\n", out_file.c_str(), std::strerror(errno));
-    return kExitBadInput;
-  }
-  return kExitOk;
-} catch (const std::exception& e) {
-  std::fprintf(stderr, "alight pad: %s\n", e.what());
-  return kExitBadInput;
-}
-
 }  // namespace sim_camera
+
+ALIGHT_PLUGIN("render", "1.0")
+ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("render", "render one camera frame of the pad from a pose (PNG)",
+                                      &sim_camera::render_main))

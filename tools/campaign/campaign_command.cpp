@@ -283,11 +283,7 @@ int campaign_main(int argc, char** argv) {
       ->check(CLI::IsMember({"clean", "degraded"}));
   app.add_flag("!--no-plots", plots, "Do not draw the plots");
   app.add_flag("!--no-extra", extra, "Skip the two extra flights recorded for the figures");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (auto code = alight::parse_arguments(app, argc, argv)) return *code;
   if (env.min_range > env.max_range) {
     std::fprintf(stderr, "alight campaign: --min-range %s is more than --max-range %s\n",
                  alight::short_number(env.min_range).c_str(), alight::short_number(env.max_range).c_str());
@@ -512,5 +508,6 @@ int campaign_main(int argc, char** argv) {
 }  // namespace
 }  // namespace control
 
+ALIGHT_PLUGIN("campaign", "1.0")
 ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("campaign", "Monte Carlo landings across the 20 m hemisphere in wind",
                                       &control::campaign_main))

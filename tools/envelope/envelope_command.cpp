@@ -141,11 +141,7 @@ int run(int argc, char** argv) {
       ->check(alight::within(alight::Bounds::above(0, 100)));
   app.add_flag("--no-plots", no_plots, "Only the CSV and the summary");
   app.footer("Exit codes: 0 done, 1 bad input, cannot write or cannot plot, 2 usage.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (auto code = alight::parse_arguments(app, argc, argv)) return *code;
   if (quick && !samples_opt->count()) samples = 50;
   if (quick && !frames_opt->count()) frames = 3;
   paper.samples = samples;

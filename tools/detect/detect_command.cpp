@@ -204,6 +204,6 @@ int detect_main(int argc, char** argv) {
 
 // A plugin of its own: reading image files takes OpenCV's image codecs (and
 // their hundred-odd libraries), which the stages do not need to load.
-ALIGHT_PLUGIN("vision_tools", "1.0")
+ALIGHT_PLUGIN("detect", "1.0")
 ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("detect", "find the pad in image files, one JSON line each",
                                       &detect_main))

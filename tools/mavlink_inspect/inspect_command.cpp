@@ -7,6 +7,7 @@
 #include <mavlink/transport.hpp>
 
 #include <alight/cli_checks.hpp>
+#include <alight/plugin.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -67,11 +68,7 @@ int inspect_main(int argc, char** argv) {
                "MAVProxy, QGroundControl and Mission Planner make of the passphrase on the first "
                "line of standard input: its SHA-256");
   app.footer("Exit codes: 0 listened, 1 the link could not be opened, 2 usage.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitUsage;
-  }
+  if (auto code = alight::parse_arguments(app, argc, argv)) return *code;
   if (passphrase) return key_from_passphrase_main();
 
   std::string error;
@@ -159,3 +156,9 @@ int inspect_main(int argc, char** argv) {
 }
 
 }  // namespace mavlink
+
+ALIGHT_PLUGIN("mavlink_inspect", "1.0")
+ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("mavlink",
+                                      "listen on a MAVLink link and tell what arrives (the "
+                                      "autopilot's wiring, before flying on it)",
+                                      &mavlink::inspect_main))
