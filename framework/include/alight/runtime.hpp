@@ -92,9 +92,6 @@ class Graph {
   /// build --set overrides for several graphs ask first).
   bool has_param(std::string_view stage, std::string_view param) const;
 
-  /// For tools: the engine behind the graph.
-  detail::Engine& engine() { return *engine_; }
-
  private:
   explicit Graph(std::unique_ptr<detail::Engine> engine);
   std::unique_ptr<detail::Engine> engine_;
