@@ -13,4 +13,4 @@ set_target_properties(alight_sim_models PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(alight_sim_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(alight_sim_models PUBLIC landing_core Eigen3::Eigen)
 
-alight_add_plugin(sim SOURCES stages/sim_plugin.cpp LIBS alight_sim_models landing_core)
+alight_add_plugin(sim SOURCES stages/sim_plugin.cpp LIBS alight_sim_models landing_core nlohmann_json::nlohmann_json)

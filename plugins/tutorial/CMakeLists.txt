@@ -3,4 +3,4 @@
 add_library(alight_tutorial_algorithms INTERFACE)
 target_include_directories(alight_tutorial_algorithms INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
-alight_add_plugin(tutorial SOURCES tutorial_stages.cpp LIBS alight_tutorial_algorithms)
+alight_add_plugin(tutorial SOURCES tutorial_stages.cpp LIBS alight_tutorial_algorithms nlohmann_json::nlohmann_json)

@@ -5,6 +5,8 @@
 
 #include <alight/alight.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <deque>
@@ -140,11 +142,12 @@ class Checker final : public alight::Stage {
   void report(alight::Report& r) const override {
     const double rms = samples_ ? std::sqrt(sum_sq_ / static_cast<double>(samples_)) : 0.0;
     const bool pass = samples_ > 0 && (*max_rms_ == 0 || rms <= *max_rms_);
-    char json[256];
-    std::snprintf(json, sizeof json, R"({"samples":%llu,"unmatched":%llu,"rms_error":%.6g,"max_rms":%.6g,"pass":%s})",
-                  static_cast<unsigned long long>(samples_), static_cast<unsigned long long>(unmatched_), rms,
-                  *max_rms_, pass ? "true" : "false");
-    r.add_json(name_, json);  // the report gains "<stage name>": {...}
+    const nlohmann::ordered_json json{{"samples", samples_},
+                                      {"unmatched", unmatched_},
+                                      {"rms_error", rms},
+                                      {"max_rms", *max_rms_},
+                                      {"pass", pass}};
+    r.add_json(name_, json.dump());  // the report gains "<stage name>": {...}
     char text[160];
     std::snprintf(text, sizeof text, "%s: %llu samples, RMS error %.4f V%s", name_.c_str(),
                   static_cast<unsigned long long>(samples_), rms, *max_rms_ > 0 ? (pass ? " (pass)" : " (FAIL: above max_rms)") : "");

@@ -25,4 +25,4 @@ target_include_directories(landing_vision PRIVATE
                            $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
 
 alight_add_plugin(vision SOURCES vision_stages.cpp frame_writer.cpp
-                  LIBS landing_vision opencv_core)
+                  LIBS landing_vision opencv_core nlohmann_json::nlohmann_json)

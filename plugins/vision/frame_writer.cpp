@@ -5,6 +5,8 @@
 
 #include <landing/png.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <filesystem>
 #include <system_error>
@@ -52,7 +54,7 @@ alight::Status FrameWriter::process(alight::Context&) {
 }
 
 void FrameWriter::report(alight::Report& r) const {
-  r.add_json(name_, "{\"written\":" + std::to_string(written_) + "}");
+  r.add_json(name_, nlohmann::ordered_json{{"written", written_}}.dump());
 }
 
 }  // namespace landing::vision

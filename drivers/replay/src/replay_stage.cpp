@@ -4,6 +4,7 @@
 
 #include <alight/alight.hpp>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
@@ -117,8 +118,7 @@ class ImagesStage final : public alight::Stage {
   }
 
   void report(alight::Report& r) const override {
-    r.add_json(name_, "{\"files\":" + std::to_string(files_.size()) +
-                          ",\"sent\":" + std::to_string(sent_) + "}");
+    r.add_json(name_, nlohmann::ordered_json{{"files", files_.size()}, {"sent", sent_}}.dump());
   }
 
  private:

@@ -6,6 +6,8 @@
 
 #include <alight/alight.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -140,12 +142,12 @@ class HoverStage final : public alight::Stage {
   void report(alight::Report& r) const override {
     const double n = samples_ ? static_cast<double>(samples_) : 1.0;
     const double rms_h = std::sqrt(sum_h_ / n), rms_v = std::sqrt(sum_v_ / n);
-    char json[256];
-    std::snprintf(
-        json, sizeof json,
-        R"({"samples":%llu,"rms_horizontal_m":%.6f,"max_horizontal_m":%.6f,"rms_vertical_m":%.6f,"max_vertical_m":%.6f})",
-        static_cast<unsigned long long>(samples_), rms_h, max_h_, rms_v, max_v_);
-    r.add_json(name_, json);
+    const nlohmann::ordered_json json{{"samples", samples_},
+                                      {"rms_horizontal_m", rms_h},
+                                      {"max_horizontal_m", max_h_},
+                                      {"rms_vertical_m", rms_v},
+                                      {"max_vertical_m", max_v_}};
+    r.add_json(name_, json.dump());
     char text[256];
     std::snprintf(text, sizeof text,
                   "%s (uses truth): hold error after %.0f s: horizontal RMS %.3f m (max %.3f), "
