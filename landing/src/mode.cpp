@@ -4,15 +4,24 @@ namespace landing {
 
 const char* to_string(Mode m) {
   switch (m) {
-    case Mode::kReady: return "READY";
-    case Mode::kAim: return "AIM";
-    case Mode::kApproach: return "APPROACH";
-    case Mode::kAlign: return "ALIGN";
-    case Mode::kDescend: return "DESCEND";
-    case Mode::kTouchDown: return "TOUCH_DOWN";
-    case Mode::kShutOff: return "SHUT_OFF";
-    case Mode::kAbort: return "ABORT";
-    case Mode::kFailed: return "FAILED";
+    case Mode::kReady:
+      return "READY";
+    case Mode::kAim:
+      return "AIM";
+    case Mode::kApproach:
+      return "APPROACH";
+    case Mode::kAlign:
+      return "ALIGN";
+    case Mode::kDescend:
+      return "DESCEND";
+    case Mode::kTouchDown:
+      return "TOUCH_DOWN";
+    case Mode::kShutOff:
+      return "SHUT_OFF";
+    case Mode::kAbort:
+      return "ABORT";
+    case Mode::kFailed:
+      return "FAILED";
   }
   return "UNKNOWN";
 }

@@ -108,7 +108,8 @@ class LandingStage final : public alight::Stage {
   void report(alight::Report& r) const override {
     if (!controller_) return;
     nlohmann::json modes = nlohmann::json::array();
-    for (auto [m, t] : controller_->timeline()) modes.push_back({{"mode", landing::to_string(m)}, {"t_s", t}});
+    for (auto [m, t] : controller_->timeline())
+      modes.push_back({{"mode", landing::to_string(m)}, {"t_s", t}});
     r.add_json(name_, nlohmann::json{{"modes", modes},
                                      {"retries", controller_->retries()},
                                      {"touchdown_heading_deg", controller_->touchdown_heading() / kDeg}}
@@ -269,13 +270,17 @@ class FlightRecorderStage final : public alight::Stage {
     const landing::NavState nn = n ? *n : landing::NavState{};
     const landing::ControlCommand cc = c ? *c : landing::ControlCommand{};
     const landing::Euler te = landing::euler_from_q(tt.q_n_b), ne = landing::euler_from_q(nn.q_n_b);
-    std::fprintf(out_, "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.4f,%.3f,%d,"
+    std::fprintf(out_,
+                 "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,"
+                 "%.4f,%.3f,%.4f,%.3f,%d,"
                  "%.3f,%.3f,%.3f,%.4f,%.3f,%d,%.4f,%.4f,%.4f\n",
-                 ctx.release_time().seconds(), tt.p_n.x(), tt.p_n.y(), tt.p_n.z(), tt.v_n.x(), tt.v_n.y(), tt.v_n.z(),
-                 te.roll / kDeg, te.pitch / kDeg, te.yaw / kDeg, tt.on_ground ? 1 : 0, nn.valid ? 1 : 0, nn.p_n.x(),
-                 nn.p_n.y(), nn.p_n.z(), nn.v_n.x(), nn.v_n.y(), nn.v_n.z(), ne.yaw / kDeg, std::sqrt(nn.cov_p(2, 2)),
-                 nn.blackout_s, s ? static_cast<int>(s->mode) : -1, cc.pitch_rad / kDeg, cc.roll_rad / kDeg, cc.yaw_rate_rad_s / kDeg,
-                 cc.vz_mps, cc.throttle, vision ? 1 : 0, vp.x(), vp.y(), vp.z());
+                 ctx.release_time().seconds(), tt.p_n.x(), tt.p_n.y(), tt.p_n.z(), tt.v_n.x(),
+                 tt.v_n.y(), tt.v_n.z(), te.roll / kDeg, te.pitch / kDeg, te.yaw / kDeg,
+                 tt.on_ground ? 1 : 0, nn.valid ? 1 : 0, nn.p_n.x(), nn.p_n.y(), nn.p_n.z(),
+                 nn.v_n.x(), nn.v_n.y(), nn.v_n.z(), ne.yaw / kDeg, std::sqrt(nn.cov_p(2, 2)),
+                 nn.blackout_s, s ? static_cast<int>(s->mode) : -1, cc.pitch_rad / kDeg,
+                 cc.roll_rad / kDeg, cc.yaw_rate_rad_s / kDeg, cc.vz_mps, cc.throttle,
+                 vision ? 1 : 0, vp.x(), vp.y(), vp.z());
     if (++lines_ % 20 == 0) std::fflush(out_);
     return alight::Status::ok();
   }

@@ -35,14 +35,22 @@ class PtuControl final : public alight::Stage {
     gain_ = spec.param<double>("gain", d.gain)
                 .range(0.01, 1)
                 .doc("fraction of the pointing error corrected per image");
-    min_pan_ =
-        spec.param<double>("min_pan", d.min_pan).range(-std::numbers::pi, std::numbers::pi).unit("rad").doc("pan limit");
-    max_pan_ =
-        spec.param<double>("max_pan", d.max_pan).range(-std::numbers::pi, std::numbers::pi).unit("rad").doc("pan limit");
-    min_tilt_ =
-        spec.param<double>("min_tilt", d.min_tilt).range(-std::numbers::pi, std::numbers::pi).unit("rad").doc("tilt limit");
-    max_tilt_ =
-        spec.param<double>("max_tilt", d.max_tilt).range(-std::numbers::pi, std::numbers::pi).unit("rad").doc("tilt limit");
+    min_pan_ = spec.param<double>("min_pan", d.min_pan)
+                   .range(-std::numbers::pi, std::numbers::pi)
+                   .unit("rad")
+                   .doc("pan limit");
+    max_pan_ = spec.param<double>("max_pan", d.max_pan)
+                   .range(-std::numbers::pi, std::numbers::pi)
+                   .unit("rad")
+                   .doc("pan limit");
+    min_tilt_ = spec.param<double>("min_tilt", d.min_tilt)
+                    .range(-std::numbers::pi, std::numbers::pi)
+                    .unit("rad")
+                    .doc("tilt limit");
+    max_tilt_ = spec.param<double>("max_tilt", d.max_tilt)
+                    .range(-std::numbers::pi, std::numbers::pi)
+                    .unit("rad")
+                    .doc("tilt limit");
     hold_ = spec.param<double>("hold_s", d.hold_s)
                 .range(0, 1e6)
                 .unit("s")

@@ -72,7 +72,8 @@ int main(int argc, char** argv) {
     landing::vision::PadDetector detector(camera, *pad, options);
     for (int i = 0; i < random; ++i) {
       const double d = std::exp(std::log(1.0) + u(rng) * (std::log(20.0) - std::log(1.0)));
-      const double el = (25 + 65 * u(rng)) * deg, az = 2 * std::numbers::pi * u(rng), roll = 2 * std::numbers::pi * u(rng);
+      const double el = (25 + 65 * u(rng)) * deg, az = 2 * std::numbers::pi * u(rng),
+                   roll = 2 * std::numbers::pi * u(rng);
       // Aim somewhere within ±35 % of the field of view of the pad centre.
       const double half = 0.5 * camera.width() / camera.fx();
       const Eigen::Vector3d target((2 * u(rng) - 1) * 0.35 * half * d,

@@ -17,7 +17,8 @@ TEST(Frames, CameraPointsForwardThenDownWithTilt) {
   expect_near(R_b_c(0, 0) * optical_axis_c, Eigen::Vector3d::UnitX());
   expect_near(R_b_c(0, 0) * right_c, Eigen::Vector3d::UnitY());
   expect_near(R_b_c(0, std::numbers::pi / 2) * optical_axis_c, Eigen::Vector3d::UnitZ());
-  expect_near(R_b_c(std::numbers::pi / 2, 0) * optical_axis_c, Eigen::Vector3d::UnitY()) ;  // pan right
+  expect_near(R_b_c(std::numbers::pi / 2, 0) * optical_axis_c,
+              Eigen::Vector3d::UnitY());  // pan right
   EXPECT_NEAR(R_b_c(0.3, 0.7).determinant(), 1.0, 1e-12);
 }
 

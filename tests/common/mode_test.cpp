@@ -25,7 +25,8 @@ TEST(Mode, EveryModeHasItsOwnNameAndParsesBackToIt) {
 TEST(Mode, AValueOutsideTheEnumAndAnUnknownNameAreSaid) {
   EXPECT_STREQ(landing::to_string(static_cast<Mode>(42)), "UNKNOWN");
   EXPECT_EQ(landing::parse_mode("LANDED"), std::nullopt);
-  EXPECT_EQ(landing::parse_mode("descend"), std::nullopt) << "names are upper case, as the ground sees them";
+  EXPECT_EQ(landing::parse_mode("descend"), std::nullopt)
+      << "names are upper case, as the ground sees them";
 }
 
 }  // namespace

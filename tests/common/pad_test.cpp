@@ -27,7 +27,8 @@ TEST(Pad, DefaultPadMatchesPadMd) {
     EXPECT_DOUBLE_EQ(t.side, 4 * radii[k]);
     EXPECT_NEAR(t.circumradius, 4 * radii[k] / std::sqrt(3.0), 1e-12);
     for (int j = 0; j < 3; ++j) {
-      double phi = std::numbers::pi / 2 + j * 2 * std::numbers::pi / 3 + (k % 2 ? std::numbers::pi / 3 : 0);
+      double phi =
+          std::numbers::pi / 2 + j * 2 * std::numbers::pi / 3 + (k % 2 ? std::numbers::pi / 3 : 0);
       EXPECT_NEAR(t.discs[j].center.x(), t.circumradius * std::cos(phi), 1e-12);
       EXPECT_NEAR(t.discs[j].center.y(), t.circumradius * std::sin(phi), 1e-12);
     }

@@ -114,7 +114,9 @@ TEST(LandingController, LandsThroughEveryModeInOrder) {
   EXPECT_LT(f.heli.touchdown_ne.norm(), 0.1);
   EXPECT_GT(f.heli.touchdown_vz, 0.15);
   EXPECT_LT(f.heli.touchdown_vz, 0.35);
-  EXPECT_NEAR(std::remainder(f.heli.touchdown_yaw - f.controller.touchdown_heading(), 2 * std::numbers::pi), 0, 3 * kDeg);
+  EXPECT_NEAR(
+      std::remainder(f.heli.touchdown_yaw - f.controller.touchdown_heading(), 2 * std::numbers::pi),
+      0, 3 * kDeg);
 }
 
 TEST(LandingController, LandsInWindFromAnywhere) {
@@ -125,7 +127,8 @@ TEST(LandingController, LandsInWindFromAnywhere) {
     o.wind_from_deg = 360 * u(rng);
     o.wind_kmh = 30 * u(rng);
     Flight f(o);
-    const double az = 2 * std::numbers::pi * u(rng), range = 3 + 17 * u(rng), elevation = (20 + 60 * u(rng)) * kDeg;
+    const double az = 2 * std::numbers::pi * u(rng), range = 3 + 17 * u(rng),
+                 elevation = (20 + 60 * u(rng)) * kDeg;
     f.heli.p = {range * std::cos(elevation) * std::cos(az), range * std::cos(elevation) * std::sin(az),
                 -std::max(2.0, range * std::sin(elevation))};
     f.heli.wind_ne = Eigen::Vector2d(-std::cos(o.wind_from_deg * kDeg), -std::sin(o.wind_from_deg * kDeg)) * o.wind_kmh / 3.6;
@@ -157,14 +160,22 @@ TEST(LandingController, TransitionsHappenOnlyWhenTheirConditionsHold) {
       ++transitions;
       const double vhor = heli.v.head<2>().norm();
       switch (c.mode()) {
-        case Mode::kApproach: EXPECT_LT(std::abs(std::remainder(heli.yaw - std::atan2(6.0, -8.0), 2 * std::numbers::pi)), 5 * kDeg); break;
+        case Mode::kApproach:
+          EXPECT_LT(
+              std::abs(std::remainder(heli.yaw - std::atan2(6.0, -8.0), 2 * std::numbers::pi)),
+              5 * kDeg);
+          break;
         case Mode::kAlign:
           EXPECT_LT(heli.p.head<2>().norm(), o.approach_pos_tol);
           EXPECT_LT(std::abs(h - o.h_d1), o.approach_h_tol);
           EXPECT_LT(std::abs(heli.v.z()), o.approach_vz_tol);
           EXPECT_LT(vhor, o.approach_vhor_tol);
           break;
-        case Mode::kDescend: EXPECT_LT(std::abs(std::remainder(heli.yaw - c.touchdown_heading(), 2 * std::numbers::pi)), 3 * kDeg); break;
+        case Mode::kDescend:
+          EXPECT_LT(
+              std::abs(std::remainder(heli.yaw - c.touchdown_heading(), 2 * std::numbers::pi)),
+              3 * kDeg);
+          break;
         case Mode::kTouchDown:
           EXPECT_LT(heli.p.head<2>().norm(), 0.25);
           EXPECT_LT(std::abs(h - o.h_d2), 0.1);

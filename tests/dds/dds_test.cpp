@@ -646,8 +646,8 @@ TEST(LandingCodecs, EveryModeReachesTheTapByItsName) {
     EXPECT_EQ(j["mode"], static_cast<int>(m));
     EXPECT_EQ(j["mode_name"], landing::to_string(m));
     EXPECT_NE(j["mode_name"], "UNKNOWN");
-    const std::string constant =
-        std::string("const int32 ") + landing::to_string(m) + " = " + std::to_string(static_cast<int>(m)) + ";";
+    const std::string constant = std::string("const int32 ") + landing::to_string(m) + " = " +
+                                 std::to_string(static_cast<int>(m)) + ";";
     EXPECT_NE(idl.find(constant), std::string::npos) << constant << " in\n" << idl;
   }
 }

@@ -23,12 +23,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
-#include <cerrno>
-#include <cstring>
-#include <cmath>
 #include <numbers>
 #include <thread>
 
@@ -375,9 +375,11 @@ TEST(MavlinkLink, ControllerCommandsAsAttitudeTargets) {
     // The heading: from the autopilot's at the first command, at 0.5 rad/s,
     // never more than 20° ahead of it.
     if (first_ms < 0) first_ms = m.time_boot_ms;
-    const double lead = std::min(0.5 * 1e-3 * (m.time_boot_ms - first_ms), 20 * std::numbers::pi / 180);
+    const double lead =
+        std::min(0.5 * 1e-3 * (m.time_boot_ms - first_ms), 20 * std::numbers::pi / 180);
     const Eigen::Quaterniond q(m.q[0], m.q[1], m.q[2], m.q[3]);
-    EXPECT_NEAR(q.angularDistance(landing::q_from_euler({0.1, -0.05, std::numbers::pi / 2 + lead})), 0, 1e-4)
+    EXPECT_NEAR(q.angularDistance(landing::q_from_euler({0.1, -0.05, std::numbers::pi / 2 + lead})),
+                0, 1e-4)
         << "at " << m.time_boot_ms - first_ms << " ms";
     last_lead = lead;
   }

@@ -36,7 +36,8 @@ class PoseSource final : public alight::Stage {
     p.valid = true;
     p.p_n = Eigen::Vector3d((*position_)[0], (*position_)[1], (*position_)[2]);
     const auto& e = *euler_;
-    p.q_n_b = landing::q_from_euler({e[0] * std::numbers::pi / 180, e[1] * std::numbers::pi / 180, e[2] * std::numbers::pi / 180});
+    p.q_n_b = landing::q_from_euler({e[0] * std::numbers::pi / 180, e[1] * std::numbers::pi / 180,
+                                     e[2] * std::numbers::pi / 180});
     if (*nan_every_ > 0 && ctx.run_index() % static_cast<uint64_t>(*nan_every_) == 0)
       p.p_n.x() = NAN;
     out_.send(std::move(p));

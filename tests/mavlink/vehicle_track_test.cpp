@@ -26,7 +26,8 @@ TEST(VehicleTrack, InterpolatesBetweenSamples) {
   const auto mid = track.at(150 * kMs);
   ASSERT_TRUE(mid);
   EXPECT_TRUE(mid->p.isApprox(Eigen::Vector3d(0.5, 1, -6), 1e-12));
-  EXPECT_NEAR(mid->q.angularDistance(yaw(std::numbers::pi / 4)), 0, 1e-12);  // half way round, not a chord
+  EXPECT_NEAR(mid->q.angularDistance(yaw(std::numbers::pi / 4)), 0,
+              1e-12);  // half way round, not a chord
   const auto quarter = track.at(125 * kMs);
   ASSERT_TRUE(quarter);
   EXPECT_TRUE(quarter->p.isApprox(Eigen::Vector3d(0.25, 0.5, -5.5), 1e-12));

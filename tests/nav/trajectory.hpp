@@ -54,9 +54,10 @@ struct Trajectory {
 
 /// Tactical-grade MEMS errors (white noise densities, constant biases).
 struct ImuErrors {
-  double gyro_noise = 0.005 * std::numbers::pi / 180;   // [rad/s/√Hz] (0.3 deg/√h)
+  double gyro_noise = 0.005 * std::numbers::pi / 180;  // [rad/s/√Hz] (0.3 deg/√h)
   double accel_noise = 0.002;                // [m/s²/√Hz]
-  Eigen::Vector3d gyro_bias = Eigen::Vector3d(3, -2, 4) * (std::numbers::pi / 180 / 3600) * 3;  // ~10 deg/h
+  Eigen::Vector3d gyro_bias =
+      Eigen::Vector3d(3, -2, 4) * (std::numbers::pi / 180 / 3600) * 3;                // ~10 deg/h
   Eigen::Vector3d accel_bias = Eigen::Vector3d(0.04, -0.03, 0.06);                    // [m/s²]
 };
 

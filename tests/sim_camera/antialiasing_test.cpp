@@ -134,7 +134,8 @@ TEST(Antialiasing, WholePatternKeepsItsAreaAndCentroidAtTwentyMetres) {
   // Exact dark area of the whole pattern [px²] (nadir view: a uniform scale).
   double exact = 0;
   for (const landing::PadDisc& d : pad->discs())
-    exact += std::numbers::pi * (d.radius * d.radius - d.inner_radius * d.inner_radius) / (px_m * px_m);
+    exact +=
+        std::numbers::pi * (d.radius * d.radius - d.inner_radius * d.inner_radius) / (px_m * px_m);
   double first_x = 0;
   for (int i = 0; i <= 10; ++i) {
     const double shift = 0.1 * i;
@@ -173,7 +174,8 @@ TEST(Antialiasing, DiscsSmallerThanAPixelGiveEachPixelItsExactShare) {
   const double height = 20, px_m = height / camera.fx();
   double exact = 0;
   for (const landing::PadDisc& d : pad->discs())
-    exact += std::numbers::pi * (d.radius * d.radius - d.inner_radius * d.inner_radius) / (px_m * px_m);
+    exact +=
+        std::numbers::pi * (d.radius * d.radius - d.inner_radius * d.inner_radius) / (px_m * px_m);
   ASSERT_LT(0.02 / px_m, 0.5);
   for (int i = 0; i <= 6; ++i) {
     const Eigen::Vector2d at(0.17 * i * px_m, 0.11 * i * px_m);
@@ -206,7 +208,8 @@ TEST(Antialiasing, DiscsFarBelowAPixelKeepTheirArea) {
   ASSERT_LT(0.02 / px_m, 0.25);
   double exact = 0;
   for (const landing::PadDisc& d : pad->discs())
-    exact += std::numbers::pi * (d.radius * d.radius - d.inner_radius * d.inner_radius) / (px_m * px_m);
+    exact +=
+        std::numbers::pi * (d.radius * d.radius - d.inner_radius * d.inner_radius) / (px_m * px_m);
   for (int i = 0; i <= 6; ++i) {
     const Eigen::Vector2d at(0.13 * i * px_m, 0.07 * i * px_m);
     const std::vector<float> L = renderer.render(down_at(at.x(), at.y(), height));

@@ -45,7 +45,8 @@ class TruthSource final : public alight::Stage {
     t.v_n = vec3(*velocity_);
     t.p_n = vec3(*position_) + t.v_n * s;
     const auto& e = *euler_;
-    t.q_n_b = landing::q_from_euler({e[0] * std::numbers::pi / 180, e[1] * std::numbers::pi / 180, e[2] * std::numbers::pi / 180});
+    t.q_n_b = landing::q_from_euler({e[0] * std::numbers::pi / 180, e[1] * std::numbers::pi / 180,
+                                     e[2] * std::numbers::pi / 180});
     t.omega_b = vec3(*omega_) * std::numbers::pi / 180;
     if (static_cast<int64_t>(ctx.run_index()) == *nan_at_) t.p_n.x() = NAN;
     out_.send(std::move(t));

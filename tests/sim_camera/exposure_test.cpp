@@ -54,8 +54,10 @@ TEST(Exposure, RenderedWhiteAndBlackFollowShutterAndGain) {
   SensorModel sensor;
   sensor.noise = false;
   // Camera 0.5 m above the white at (0.9, 0.1); disc 4.1 (solid) seen in a second frame.
-  const CameraPose on_white = CameraPose::from_rvec_tvec({std::numbers::pi, 0, 0}, {-0.9, 0.1, 0.5});
-  const CameraPose on_black = CameraPose::from_rvec_tvec({std::numbers::pi, 0, 0}, {0.64, -0.37, 0.5});
+  const CameraPose on_white =
+      CameraPose::from_rvec_tvec({std::numbers::pi, 0, 0}, {-0.9, 0.1, 0.5});
+  const CameraPose on_black =
+      CameraPose::from_rvec_tvec({std::numbers::pi, 0, 0}, {0.64, -0.37, 0.5});
   const std::vector<float> white = renderer.render(on_white), black = renderer.render(on_black);
   for (double shutter : {0.001, 0.002, 0.004}) {
     for (double gain : {0.5, 1.0, 2.0}) {
@@ -78,7 +80,8 @@ TEST(Exposure, RenderedWhiteAndBlackFollowShutterAndGain) {
 
 TEST(Exposure, SunElevationScalesTheLight) {
   const landing::CameraModel camera = camtest::pinhole_camera();
-  const CameraPose on_white = CameraPose::from_rvec_tvec({std::numbers::pi, 0, 0}, {-0.9, 0.1, 0.5});
+  const CameraPose on_white =
+      CameraPose::from_rvec_tvec({std::numbers::pi, 0, 0}, {-0.9, 0.1, 0.5});
   for (double elevation_deg : {10.0, 30.0, 60.0, 90.0}) {
     Scene scene;
     scene.lighting.sun_elevation = elevation_deg * std::numbers::pi / 180;

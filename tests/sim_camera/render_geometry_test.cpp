@@ -109,8 +109,8 @@ CentroidStats check_centroids(const landing::CameraModel& camera, const CameraPo
     const double error = (measured - exact).norm(), shift = (projected - exact).norm();
     EXPECT_LT(error, kCentroidTolerancePx)
         << what << ": disc " << d.triplet << "." << d.index << " radius "
-        << std::sqrt(outer->area / std::numbers::pi) << " px, measured " << measured.transpose() << ", exact "
-        << exact.transpose();
+        << std::sqrt(outer->area / std::numbers::pi) << " px, measured " << measured.transpose()
+        << ", exact " << exact.transpose();
     // The dark area matches too (area sampling conserves it).
     EXPECT_NEAR(sum, area, 0.01 * area + 0.5) << what << ": disc " << d.triplet << "." << d.index;
     ++stats.discs;

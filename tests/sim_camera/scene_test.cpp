@@ -287,7 +287,8 @@ TEST(MotionBlur, SubExposuresFollowTheImageMotion) {
   auto turning = [](double f) {
     CameraPose p = CameraPose::from_rvec_tvec({std::numbers::pi, 0, 0}, {0, 0, 5});
     p.R_c_p =
-        Eigen::AngleAxisd(f * std::numbers::pi / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix() * p.R_c_p;
+        Eigen::AngleAxisd(f * std::numbers::pi / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+        p.R_c_p;
     p.t_c_p = -p.R_c_p * Eigen::Vector3d(0, 0, 5);
     return p;
   };
@@ -378,15 +379,15 @@ TEST(CameraPose, FromVehicleAndPanTilt) {
   const Eigen::Vector3d mount(0.3, 0, 0.5);
   // Hover 5.5 m above the pad, nose north, camera straight down: the camera 5 m
   // up, 0.3 m north; image right = east, image down = south.
-  CameraPose p =
-      camera_pose_from_vehicle({0, 0, -5.5}, Eigen::Quaterniond::Identity(), 0, std::numbers::pi / 2, mount);
+  CameraPose p = camera_pose_from_vehicle({0, 0, -5.5}, Eigen::Quaterniond::Identity(), 0,
+                                          std::numbers::pi / 2, mount);
   EXPECT_NEAR((p.center_p() - Eigen::Vector3d(0, 0.3, 5.0)).norm(), 0, 1e-12);
   Eigen::Matrix3d expected;
   expected << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // rows: camera x, y, z in pad coordinates
   EXPECT_NEAR((p.R_c_p - expected).norm(), 0, 1e-12);
   // Yawed to the east: image right = south.
-  p = camera_pose_from_vehicle({0, 0, -5.5}, landing::q_from_euler({0, 0, std::numbers::pi / 2}), 0, std::numbers::pi / 2,
-                               mount);
+  p = camera_pose_from_vehicle({0, 0, -5.5}, landing::q_from_euler({0, 0, std::numbers::pi / 2}), 0,
+                               std::numbers::pi / 2, mount);
   EXPECT_NEAR((p.center_p() - Eigen::Vector3d(0.3, 0, 5.0)).norm(), 0, 1e-12);
   EXPECT_NEAR((p.R_c_p.row(0).transpose() - Eigen::Vector3d(0, -1, 0)).norm(), 0, 1e-12);
   // 8 m south, 4 m up, pointing the PTU at the pad centre: it projects to the principal point.
@@ -398,7 +399,8 @@ TEST(CameraPose, FromVehicleAndPanTilt) {
   EXPECT_NEAR(x_c.y(), 0, 1e-12);
   EXPECT_NEAR(x_c.z(), std::hypot(3.5, 7.7), 1e-12);
   // Panning right by 10° moves the pad to the left of the frame.
-  p = camera_pose_from_vehicle(p_n, Eigen::Quaterniond::Identity(), 10 * std::numbers::pi / 180, tilt, mount);
+  p = camera_pose_from_vehicle(p_n, Eigen::Quaterniond::Identity(), 10 * std::numbers::pi / 180,
+                               tilt, mount);
   EXPECT_LT(p.t_c_p.x(), -0.5);
   // rvec/tvec round trip.
   const CameraPose q = CameraPose::from_rvec_tvec(p.rvec(), p.t_c_p);

@@ -156,7 +156,8 @@ TEST(CameraStage, UsesThePtuAnglesAndTheExposureCommand) {
   ASSERT_FALSE(image.empty());
   const sim_camera::CameraPose pose = sim_camera::camera_pose_from_vehicle(
       {-8, 0, -4}, Eigen::Quaterniond::Identity(), 3 * std::numbers::pi / 180,
-      std::stod(std::to_string(tilt * 180 / std::numbers::pi)) * std::numbers::pi / 180, {0.3, 0, 0.5});
+      std::stod(std::to_string(tilt * 180 / std::numbers::pi)) * std::numbers::pi / 180,
+      {0.3, 0, 0.5});
   EXPECT_EQ(cv::norm(image, expected_frame(pose, 0.002, 1.5, 9), cv::NORM_INF), 0);
   // And the pad is in view near the centre: a dark pattern about the principal point.
   const cv::Mat centre = image(cv::Rect(142, 94, 100, 100));

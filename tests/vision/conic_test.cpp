@@ -81,8 +81,8 @@ TEST(Conic, EllipseCentreIsNotTheProjectedCircleCentre) {
   const Eigen::Matrix3d K = landing::CameraModel::pinhole(384, 288, 412, 412, 191.5, 143.5).K();
   const double off = 20 * std::numbers::pi / 180;
   // Look 20° beside the disc: the target is displaced along the ground.
-  const PadPose pose =
-      synth::look_at(2.0, 60 * std::numbers::pi / 180, 0, 0, Eigen::Vector3d(0, 2.0 * std::tan(off), 0));
+  const PadPose pose = synth::look_at(2.0, 60 * std::numbers::pi / 180, 0, 0,
+                                      Eigen::Vector3d(0, 2.0 * std::tan(off), 0));
   const Eigen::Matrix3d H = plane_homography(K, pose);
   const auto e = ellipse_from_conic(map_conic(circle_conic({0, 0}, 0.32), H));
   ASSERT_TRUE(e);

@@ -149,7 +149,8 @@ TEST(PtuController, NearTheNadirThePanHoldsAndTheTiltFollows) {
   // The pad ahead, near the nadir: the tilt alone brings it to the centre.
   const ptu::PanTilt ahead = c.found(2.0, {191.5, 100.0}, {0.5, 80 * std::numbers::pi / 180});
   EXPECT_NEAR(ahead.pan, 0.5, 1e-9);
-  EXPECT_NEAR(ahead.tilt, c.centring({191.5, 100.0}, {0.5, 80 * std::numbers::pi / 180}).tilt, 1e-6);
+  EXPECT_NEAR(ahead.tilt, c.centring({191.5, 100.0}, {0.5, 80 * std::numbers::pi / 180}).tilt,
+              1e-6);
   // Far from the nadir, pan and tilt as before.
   const ptu::PanTilt far = c.found(3.0, {300, 100}, {0.5, 0.5});
   const ptu::PanTilt far_want = c.centring({300, 100}, {0.5, 0.5});

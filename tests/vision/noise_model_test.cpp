@@ -23,7 +23,8 @@ TEST(NoiseModel, PredictsTheExtractorsCentreAndAxisErrors) {
   for (double d : {1.5, 4.0, 9.0})
     for (double el : {30.0, 60.0, 90.0})
       for (double az : {10.0, 200.0}) {
-        const PadPose truth = synth::look_at(d, el * std::numbers::pi / 180, az * std::numbers::pi / 180);
+        const PadPose truth =
+            synth::look_at(d, el * std::numbers::pi / 180, az * std::numbers::pi / 180);
         synth::Scene scene;
         scene.seed = seed++;
         const cv::Mat img = synth::render(cam, default_pad(), truth, scene);

@@ -54,7 +54,8 @@ TEST(PoseEstimator, CoarsePoseAloneIsCloseOverTheEnvelope) {
   for (double d : {1.0, 3.0, 8.0, 20.0})
     for (double el : {25.0, 45.0, 70.0, 90.0})
       for (double az : {0.0, 130.0, 250.0}) {
-        const PadPose truth = synth::look_at(d, el * std::numbers::pi / 180, az * std::numbers::pi / 180, 0.2);
+        const PadPose truth =
+            synth::look_at(d, el * std::numbers::pi / 180, az * std::numbers::pi / 180, 0.2);
         const auto obs = exact(K, truth, largest_fitting_triplet(d));
         const auto coarse = coarse_pose(K, obs);
         ASSERT_TRUE(coarse);

@@ -40,8 +40,9 @@ Eigen::Vector2d project(const landing::CameraModel& cam, const Eigen::Vector3d& 
 }
 
 int vertices_for(double radius_px) {
-  return std::clamp(static_cast<int>(std::ceil(std::numbers::pi * std::sqrt(std::max(radius_px, 1.0) / 0.002))),
-                    48, 8192);
+  return std::clamp(
+      static_cast<int>(std::ceil(std::numbers::pi * std::sqrt(std::max(radius_px, 1.0) / 0.002))),
+      48, 8192);
 }
 
 Shape make_shape(Poly pts, double value, Paint paint) {

@@ -90,7 +90,8 @@ class Scene final : public alight::Stage {
     if (command_.connected()) {
       if (const PtuCommand* c = command_.latest()) {
         const double max = *ptu_rate_ * dt;
-        const double dp = std::clamp(std::remainder(c->pan_rad - *pan_, 2 * std::numbers::pi), -max, max);
+        const double dp =
+            std::clamp(std::remainder(c->pan_rad - *pan_, 2 * std::numbers::pi), -max, max);
         const double dtl = std::clamp(c->tilt_rad - tilt_, -max, max);
         pan_ = *pan_ + dp;
         tilt_ += dtl;

@@ -42,7 +42,8 @@ int pad_main(int argc, char** argv) try {
   out << pad_svg(*pad);
   out.close();
   if (!out) {
-    std::fprintf(stderr, "alight pad: %s: cannot write the drawing: %s\n", out_file.c_str(), std::strerror(errno));
+    std::fprintf(stderr, "alight pad: %s: cannot write the drawing: %s\n", out_file.c_str(),
+                 std::strerror(errno));
     return kExitBadInput;
   }
   return kExitOk;
@@ -55,4 +56,5 @@ int pad_main(int argc, char** argv) try {
 }  // namespace sim_camera
 
 ALIGHT_PLUGIN("pad", "1.0")
-ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("pad", "write the pad as a printable 1:1 SVG drawing", &sim_camera::pad_main))
+ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("pad", "write the pad as a printable 1:1 SVG drawing",
+                                      &sim_camera::pad_main))

@@ -154,5 +154,6 @@ int render_main(int argc, char** argv) try {
 }  // namespace sim_camera
 
 ALIGHT_PLUGIN("render", "1.0")
-ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("render", "render one camera frame of the pad from a pose (PNG)",
+ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("render",
+                                      "render one camera frame of the pad from a pose (PNG)",
                                       &sim_camera::render_main))

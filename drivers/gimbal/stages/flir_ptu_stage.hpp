@@ -95,7 +95,9 @@ class FlirPtuStage final : public alight::Stage {
     }
     tilt_.offset_rad = *tilt_offset_ * landing::kDeg;
     for (auto [speed, axis, letters] : {std::tuple{*pan_speed_, &pan_, "PS"}, std::tuple{*tilt_speed_, &tilt_, "TS"}})
-      if (speed > 0 && !request(ptu_command(letters, std::lround(speed * landing::kDeg / axis->rad_per_position)), error))
+      if (speed > 0 && !request(ptu_command(letters, std::lround(speed * landing::kDeg /
+                                                                 axis->rad_per_position)),
+                                error))
         return alight::Status::error(error);
     return alight::Status::ok();
   }

@@ -57,7 +57,8 @@ struct PanTiltPorts {
       return std::nullopt;
     }
     PanTilt held{std::clamp(c.pan_rad, *pan_min * landing::kDeg, *pan_max * landing::kDeg),
-                 std::clamp(c.tilt_rad, *tilt_min * landing::kDeg, *tilt_max * landing::kDeg), false};
+                 std::clamp(c.tilt_rad, *tilt_min * landing::kDeg, *tilt_max * landing::kDeg),
+                 false};
     held.clamped = held.pan != c.pan_rad || held.tilt != c.tilt_rad;
     return held;
   }

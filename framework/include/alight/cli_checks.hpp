@@ -2,7 +2,8 @@
 /// Number checks for command-line options read with CLI11 (the `alight`
 /// command and the subcommands of tools/), and their parse:
 ///
-///     app.add_option("--duration", duration, "Seconds to run")->check(alight::within(alight::Bounds::above(0, 1e9)));
+///     app.add_option("--duration", duration, "Seconds to run")
+///         ->check(alight::within(alight::Bounds::above(0, 1e9)));
 ///
 /// A value that is not finite or outside the bounds is refused before any work
 /// starts, the option named: "--duration: 1e+10 is out of range (0, 1e+09]".

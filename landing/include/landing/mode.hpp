@@ -14,12 +14,22 @@ namespace landing {
 /// In the order of figure 5; every transition goes forward, except ABORT's
 /// return to AIM. The values are those of landing_msgs/msg/LandingStatus's
 /// constants on a DDS tap.
-enum class Mode : int32_t { kReady = 0, kAim, kApproach, kAlign, kDescend, kTouchDown, kShutOff, kAbort, kFailed };
+enum class Mode : int32_t {
+  kReady = 0,
+  kAim,
+  kApproach,
+  kAlign,
+  kDescend,
+  kTouchDown,
+  kShutOff,
+  kAbort,
+  kFailed
+};
 
 /// Every mode, in order.
-inline constexpr std::array<Mode, 9> kModes = {Mode::kReady,     Mode::kAim,     Mode::kApproach,
-                                               Mode::kAlign,     Mode::kDescend, Mode::kTouchDown,
-                                               Mode::kShutOff,   Mode::kAbort,   Mode::kFailed};
+inline constexpr std::array<Mode, 9> kModes = {Mode::kReady,   Mode::kAim,     Mode::kApproach,
+                                               Mode::kAlign,   Mode::kDescend, Mode::kTouchDown,
+                                               Mode::kShutOff, Mode::kAbort,   Mode::kFailed};
 
 /// "READY", "AIM", "APPROACH", "ALIGN", "DESCEND", "TOUCH_DOWN", "SHUT_OFF",
 /// "ABORT", "FAILED" (string literals); "UNKNOWN" for a value outside the enum.

@@ -146,8 +146,9 @@ Command LandingController::step(const NavInput& nav) {
       heading_target_ = heading_aim_;
       cmd = outer_loop(nav, target_, Eigen::Vector2d(dir * speed),
                        -o.approach_vz, o.approach_vz, 1.0, dt);
-      if (!moving && (nav.p.head<2>() - end).norm() < o.approach_pos_tol && std::abs(h - o.h_d1) < o.approach_h_tol &&
-          std::abs(nav.v.z()) < o.approach_vz_tol && vhor < o.approach_vhor_tol &&
+      if (!moving && (nav.p.head<2>() - end).norm() < o.approach_pos_tol &&
+          std::abs(h - o.h_d1) < o.approach_h_tol && std::abs(nav.v.z()) < o.approach_vz_tol &&
+          vhor < o.approach_vhor_tol &&
           std::abs(wrap_angle(nav.yaw - heading_aim_)) < o.approach_yaw_tol_deg * kDeg) {
         target_ = above_td(o.h_d1);
         enter(Mode::kAlign, nav.t);
@@ -159,7 +160,8 @@ Command LandingController::step(const NavInput& nav) {
       heading_target_ = heading_td_;
       target_ = above_td(o.h_d1);
       cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), -o.approach_vz, o.approach_vz, 1.0, dt);
-      if (std::abs(wrap_angle(nav.yaw - heading_td_)) < o.align_yaw_tol_deg * kDeg) enter(Mode::kDescend, nav.t);
+      if (std::abs(wrap_angle(nav.yaw - heading_td_)) < o.align_yaw_tol_deg * kDeg)
+        enter(Mode::kDescend, nav.t);
       break;
 
     case Mode::kDescend:

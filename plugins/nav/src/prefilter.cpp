@@ -6,7 +6,8 @@
 namespace nav {
 
 Butterworth2::Butterworth2(double cutoff_hz, double sample_hz) {
-  const double k = std::tan(std::numbers::pi * cutoff_hz / sample_hz);  // pre-warped analogue cutoff, normalised
+  const double k =
+      std::tan(std::numbers::pi * cutoff_hz / sample_hz);  // pre-warped analogue cutoff, normalised
   const double norm = 1.0 / (1.0 + std::sqrt(2.0) * k + k * k);
   b0_ = k * k * norm;
   b1_ = 2 * b0_;

@@ -19,7 +19,8 @@ std::optional<const char*> PtuOptions::validate() const {
   if (!(min_pan < max_pan) || !(min_tilt < max_tilt)) return "need min < max for pan and tilt";
   if (!(hold_s >= 0) || !(search_rate >= 0) || !(search_amplitude >= 0))
     return "hold_s, search_rate, search_amplitude must be >= 0";
-  if (!(nadir_zone >= 0 && nadir_zone < std::numbers::pi / 2)) return "nadir_zone must be in [0, 90) deg";
+  if (!(nadir_zone >= 0 && nadir_zone < std::numbers::pi / 2))
+    return "nadir_zone must be in [0, 90) deg";
   if (search_tilt < min_tilt || search_tilt > max_tilt)
     return "search_tilt must lie within the tilt limits";
   return std::nullopt;

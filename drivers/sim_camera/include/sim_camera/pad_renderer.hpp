@@ -37,7 +37,8 @@ namespace sim_camera {
 
 /// Sun and sky.
 struct Lighting {
-  double sun_azimuth = 135 * landing::kDeg;  ///< direction towards the sun, clockwise from north [rad]
+  double sun_azimuth =
+      135 * landing::kDeg;  ///< direction towards the sun, clockwise from north [rad]
   double sun_elevation = 45 * landing::kDeg;  ///< above the horizon [rad]
   double sun_irradiance = 1000;            ///< direct sunlight on a surface facing the sun [W/m²]
   double sky_irradiance = 100;             ///< diffuse skylight on a horizontal surface [W/m²]

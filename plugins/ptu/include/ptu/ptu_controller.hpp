@@ -31,7 +31,8 @@ struct PanTilt {
 struct PtuOptions {
   double gain = 0.8;                       ///< fraction of the pointing error corrected per image
   double min_pan = -std::numbers::pi, max_pan = std::numbers::pi;  ///< [rad]
-  double min_tilt = -21 * landing::kDeg, max_tilt = 90 * landing::kDeg;  ///< 111° of tilt travel [rad]
+  double min_tilt = -21 * landing::kDeg,
+         max_tilt = 90 * landing::kDeg;  ///< 111° of tilt travel [rad]
   double hold_s = 1.0;  ///< hold the last command this long after losing the pad [s]
   double search_tilt = 60 * landing::kDeg;       ///< tilt while searching [rad]
   double search_amplitude = 60 * landing::kDeg;  ///< pan sweep about the last pan [rad]
