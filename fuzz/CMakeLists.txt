@@ -11,7 +11,7 @@ alight_add_plugin(testkit SOURCES ${PROJECT_SOURCE_DIR}/tests/plugins/testkit.cp
 # Real message schemas for the CDR decoder: the framework's, and the landing
 # messages' (ROS 2 layouts).
 alight_idl_schemas(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fuzz_schemas.cpp FUNCTION fuzz_schema
-                   ROOTS ${PROJECT_SOURCE_DIR}/plugins/common/msg ${ALIGHT_FRAMEWORK_MSG_DIR}
+                   ROOTS ${PROJECT_SOURCE_DIR}/landing/msg ${ALIGHT_FRAMEWORK_MSG_DIR}
                    TYPES diagnostic_msgs/msg/DiagnosticArray alight_msgs/msg/TimingEvent alight_msgs/msg/TypeSchema
                          sensor_msgs/msg/Imu sensor_msgs/msg/Image geometry_msgs/msg/PoseWithCovarianceStamped
                          landing_msgs/msg/PadDetection landing_msgs/msg/NavState)
@@ -31,9 +31,9 @@ endfunction()
 alight_add_fuzzer(graph LIBS alight_framework_internal)
 add_dependencies(graph_fuzz alight_plugin_testkit alight_plugin_tutorial)
 alight_add_fuzzer(param LIBS alight_framework)
-alight_add_fuzzer(pad LIBS landing_common)
-alight_add_fuzzer(camera LIBS landing_common)
-alight_add_fuzzer(image_header LIBS landing_common)
+alight_add_fuzzer(pad LIBS landing_core)
+alight_add_fuzzer(camera LIBS landing_core)
+alight_add_fuzzer(image_header LIBS landing_core)
 alight_add_fuzzer(detector LIBS landing_vision)
 # The pose's Levenberg–Marquardt on jets is most of a frame's time, and tracing
 # its comparisons for the fuzzer took 40 % of it: its branches are still covered.

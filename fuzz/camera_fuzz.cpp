@@ -1,4 +1,4 @@
-// Camera calibration files (plugins/common/src/camera_model.cpp): OpenCV
+// Camera calibration files (landing/src/camera_model.cpp): OpenCV
 // FileStorage YAML or XML, its sizes, matrix and distortion checked. Input:
 // the file's text. A camera accepted is then used: pixels through the lens
 // model and back.

@@ -1,4 +1,4 @@
-// Image file headers (plugins/common/src/image_header.cpp): the size of a PNG,
+// Image file headers (landing/src/image_header.cpp): the size of a PNG,
 // JPEG, BMP or PGM/PPM read before anything is decoded. Input: the file's bytes.
 // Checked beyond "no crash": a size given is positive.
 

@@ -1,8 +1,7 @@
 add_subdirectory(tutorial)
-add_subdirectory(common)
 # Landing plugins, each in its own folder (added as they exist); of them the
 # fuzz targets (fuzz/) link the vision library only.
-set(landing_plugins vision exposure ptu nav control landing_taps envelope)
+set(landing_plugins vision exposure ptu nav control landing_taps)
 if(ALIGHT_BUILD_FUZZERS)
   set(landing_plugins vision)
 endif()

@@ -3,6 +3,7 @@
 #include <nav/eskf.hpp>
 #include <nav/prefilter.hpp>
 
+#include <landing/angles.hpp>
 #include <landing/messages.hpp>
 
 #include <alight/alight.hpp>
@@ -76,7 +77,7 @@ class FilterStage final : public alight::Stage {
       gyro_filter_.emplace(*prefilter_, *gyro_rate_);
       accel_filter_.emplace(*prefilter_, *accel_rate_);
     }
-    if (*gyro_spike_ > 0) gyro_spikes_.emplace(*gyro_spike_ * M_PI / 180);
+    if (*gyro_spike_ > 0) gyro_spikes_.emplace(*gyro_spike_ * landing::kDeg);
     if (*accel_spike_ > 0) accel_spikes_.emplace(*accel_spike_);
     name_ = ctx.stage_name();
     return alight::Status::ok();

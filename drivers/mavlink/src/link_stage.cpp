@@ -9,6 +9,7 @@
 #include <mavlink/transport.hpp>
 #include <mavlink/vehicle_track.hpp>
 
+#include <landing/angles.hpp>
 #include <landing/frames.hpp>
 #include <landing/messages.hpp>
 
@@ -382,8 +383,8 @@ class LinkStage final : public alight::Stage {
       heading_ = *autopilot_yaw_;
     } else {
       *heading_ += c.yaw_rate_rad_s * std::clamp(t - last_command_s_, 0.0, 1.0);
-      const double lead = std::remainder(*heading_ - *autopilot_yaw_, 2 * M_PI);
-      const double most = *yaw_lead_ * M_PI / 180;
+      const double lead = landing::wrap_angle(*heading_ - *autopilot_yaw_);
+      const double most = *yaw_lead_ * landing::kDeg;
       *heading_ = *autopilot_yaw_ + std::clamp(lead, -most, most);
     }
     last_command_s_ = t;
@@ -457,15 +458,6 @@ class LinkStage final : public alight::Stage {
 
 }  // namespace mavlink
 
-namespace mavlink {
-int inspect_main(int argc, char** argv);
-}
-
 ALIGHT_PLUGIN("mavlink", "1.0",
               ALIGHT_STAGE(mavlink::LinkStage, "mavlink.link",
                            "MAVLink to an autopilot (UDP, serial): LANDING_TARGET and attitude targets out, IMU in"))
-
-ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("mavlink",
-                                      "listen on a MAVLink link and tell what arrives (the "
-                                      "autopilot's wiring, before flying on it)",
-                                      &mavlink::inspect_main))

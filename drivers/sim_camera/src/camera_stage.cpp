@@ -9,6 +9,7 @@
 #include <sim_camera/motion_blur.hpp>
 #include <sim_camera/pad_renderer.hpp>
 
+#include <landing/angles.hpp>
 #include <landing/camera_model.hpp>
 #include <landing/frames.hpp>
 #include <landing/messages.hpp>
@@ -19,12 +20,10 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 #include <optional>
 
 namespace sim_camera {
-
-int render_main(int argc, char** argv);
-int pad_main(int argc, char** argv);
 
 namespace {
 
@@ -172,8 +171,8 @@ class CameraStage final : public alight::Stage {
                                           : hash64(ctx.seed(), 0x67726f756e64ull);
     scene.white_reflectance = *white_;
     scene.black_reflectance = *black_;
-    scene.lighting.sun_azimuth = *sun_azimuth_ * M_PI / 180;
-    scene.lighting.sun_elevation = *sun_elevation_ * M_PI / 180;
+    scene.lighting.sun_azimuth = *sun_azimuth_ * landing::kDeg;
+    scene.lighting.sun_elevation = *sun_elevation_ * landing::kDeg;
     scene.lighting.sun_irradiance = *sun_irradiance_;
     scene.lighting.sky_irradiance = *sky_irradiance_;
     renderer_ = std::make_unique<PadRenderer>(*camera, *pad, scene);
@@ -225,7 +224,7 @@ class CameraStage final : public alight::Stage {
       Eigen::Vector3d p_n;
       Eigen::Quaterniond q_n_b;
       vehicle_at(t, p_n, q_n_b);
-      double pan = 0, tilt = M_PI / 2;
+      double pan = 0, tilt = std::numbers::pi / 2;
       if (ptu) {
         const double dt = t - ptu->header.stamp.seconds();
         pan = ptu->pan_rad + ptu->pan_rate_rad_s * dt;
@@ -343,9 +342,3 @@ ALIGHT_PLUGIN(
     "sim_camera", "1.0",
     ALIGHT_STAGE(sim_camera::CameraStage, "sim.camera",
                  "Simulated pan/tilt camera: renders the landing pad from the vehicle's pose"))
-
-ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("render",
-                                      "render one camera frame of the pad from a pose (PNG)",
-                                      &sim_camera::render_main),
-                       ALIGHT_COMMAND("pad", "write the pad as a printable 1:1 SVG drawing",
-                                      &sim_camera::pad_main))

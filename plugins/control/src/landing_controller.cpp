@@ -1,5 +1,7 @@
 #include <control/landing_controller.hpp>
 
+#include <landing/angles.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -7,13 +9,8 @@ namespace control {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180;
-
-double wrap(double a) {
-  a = std::fmod(a + M_PI, 2 * M_PI);
-  if (a < 0) a += 2 * M_PI;
-  return a - M_PI;
-}
+using landing::kDeg;
+using landing::wrap_angle;
 
 /// Distance and speed along a straight line of length `d` at time `t` of a
 /// trapezoidal speed profile (acceleration `a`, top speed `v`), so that the
@@ -33,21 +30,6 @@ std::pair<double, double> trapezoid(double d, double v, double a, double t) {
 
 }  // namespace
 
-const char* mode_name(Mode m) {
-  switch (m) {
-    case Mode::kReady: return "READY";
-    case Mode::kAim: return "AIM";
-    case Mode::kApproach: return "APPROACH";
-    case Mode::kAlign: return "ALIGN";
-    case Mode::kDescend: return "DESCEND";
-    case Mode::kTouchDown: return "TOUCH_DOWN";
-    case Mode::kShutOff: return "SHUT_OFF";
-    case Mode::kAbort: return "ABORT";
-    case Mode::kFailed: return "FAILED";
-  }
-  return "?";
-}
-
 double touchdown_heading(double wind_from, double wind_kmh, double sun_azimuth, double sun_elevation) {
   const double w = wind_kmh / 10.0;
   // The higher the sun, the closer under the vehicle its shadow falls: from
@@ -62,7 +44,7 @@ double touchdown_heading(double wind_from, double wind_kmh, double sun_azimuth, 
     const double cost = w * (1 - std::cos(psi - wind_from)) + s * c * c;
     if (cost < best_cost - 1e-12) best_cost = cost, best = psi;
   }
-  return wrap(best);
+  return wrap_angle(best);
 }
 
 LandingController::LandingController(const ControllerOptions& options) : options_(options) {
@@ -103,7 +85,7 @@ Command LandingController::outer_loop(const NavInput& nav, const Eigen::Vector3d
   integral_.z() = std::clamp(integral_.z() + dvz * dt, -o.integral_limit / o.k_ivz, o.integral_limit / o.k_ivz);
   cmd.vz = vz_target + o.k_pvz * dvz + o.k_ivz * integral_.z();
   const double max_rate = o.max_yaw_rate_deg * kDeg;
-  cmd.yaw_rate = std::clamp(o.k_pw * wrap(heading_target_ - nav.yaw), -max_rate, max_rate);
+  cmd.yaw_rate = std::clamp(o.k_pw * wrap_angle(heading_target_ - nav.yaw), -max_rate, max_rate);
   return cmd;
 }
 
@@ -144,7 +126,7 @@ Command LandingController::step(const NavInput& nav) {
     case Mode::kAim:
       heading_target_ = heading_aim_;
       cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), -o.approach_vz, o.approach_vz, 1.0, dt);
-      if (std::abs(wrap(nav.yaw - heading_aim_)) < o.aim_yaw_tol_deg * kDeg) {
+      if (std::abs(wrap_angle(nav.yaw - heading_aim_)) < o.aim_yaw_tol_deg * kDeg) {
         approach_start_ne_ = target_.head<2>();
         approach_distance_ = (above_td(o.h_d1).head<2>() - approach_start_ne_).norm();
         enter(Mode::kApproach, nav.t);
@@ -164,9 +146,10 @@ Command LandingController::step(const NavInput& nav) {
       heading_target_ = heading_aim_;
       cmd = outer_loop(nav, target_, Eigen::Vector2d(dir * speed),
                        -o.approach_vz, o.approach_vz, 1.0, dt);
-      if (!moving && (nav.p.head<2>() - end).norm() < o.approach_pos_tol && std::abs(h - o.h_d1) < o.approach_h_tol &&
-          std::abs(nav.v.z()) < o.approach_vz_tol && vhor < o.approach_vhor_tol &&
-          std::abs(wrap(nav.yaw - heading_aim_)) < o.approach_yaw_tol_deg * kDeg) {
+      if (!moving && (nav.p.head<2>() - end).norm() < o.approach_pos_tol &&
+          std::abs(h - o.h_d1) < o.approach_h_tol && std::abs(nav.v.z()) < o.approach_vz_tol &&
+          vhor < o.approach_vhor_tol &&
+          std::abs(wrap_angle(nav.yaw - heading_aim_)) < o.approach_yaw_tol_deg * kDeg) {
         target_ = above_td(o.h_d1);
         enter(Mode::kAlign, nav.t);
       }
@@ -177,7 +160,8 @@ Command LandingController::step(const NavInput& nav) {
       heading_target_ = heading_td_;
       target_ = above_td(o.h_d1);
       cmd = outer_loop(nav, target_, Eigen::Vector2d::Zero(), -o.approach_vz, o.approach_vz, 1.0, dt);
-      if (std::abs(wrap(nav.yaw - heading_td_)) < o.align_yaw_tol_deg * kDeg) enter(Mode::kDescend, nav.t);
+      if (std::abs(wrap_angle(nav.yaw - heading_td_)) < o.align_yaw_tol_deg * kDeg)
+        enter(Mode::kDescend, nav.t);
       break;
 
     case Mode::kDescend:

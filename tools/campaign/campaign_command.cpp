@@ -7,6 +7,8 @@
 #include <alight/plugin.hpp>
 #include <alight/runtime.hpp>
 
+#include <landing/angles.hpp>
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -38,7 +40,7 @@ namespace control {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = M_PI / 180;
+using landing::kDeg;
 
 /// One landing's conditions, drawn from the run's seed.
 struct Scenario {
@@ -359,11 +361,7 @@ int campaign_main(int argc, char** argv) {
       }()));
   app.add_flag("!--no-plots", plots, "Do not draw the plots");
   app.add_flag("!--no-extra", extra, "Skip the two extra flights recorded for the figures");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (auto code = alight::parse_arguments(app, argc, argv)) return *code;
   if (std::find(fault_kinds.begin(), fault_kinds.end(), "all") != fault_kinds.end()) fault_kinds = kFaultKinds;
   if (env.min_range > env.max_range) {
     std::fprintf(stderr, "alight campaign: --min-range %s is more than --max-range %s\n",
@@ -619,5 +617,6 @@ int campaign_main(int argc, char** argv) {
 }  // namespace
 }  // namespace control
 
+ALIGHT_PLUGIN("campaign", "1.0")
 ALIGHT_PLUGIN_COMMANDS(ALIGHT_COMMAND("campaign", "Monte Carlo landings across the 20 m hemisphere in wind",
                                       &control::campaign_main))
