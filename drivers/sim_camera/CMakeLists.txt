@@ -20,7 +20,7 @@ find_package(JPEG REQUIRED)
 target_link_libraries(sim_camera_render PUBLIC landing_core PRIVATE JPEG::JPEG)
 
 
-alight_add_plugin(sim_camera SOURCES src/camera_stage.cpp LIBS sim_camera_render)
+alight_add_plugin(sim_camera SOURCES src/camera_stage.cpp LIBS sim_camera_render nlohmann_json::nlohmann_json)
 # The hot loops call sqrt on values known to be non-negative; without errno
 # handling the compiler may inline and vectorise them. They are also compiled
 # for AVX2 and AVX-512 and chosen at load time (target_clones); without

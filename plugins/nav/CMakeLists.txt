@@ -6,4 +6,4 @@ set_target_properties(nav_algorithms PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(nav_algorithms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nav_algorithms PUBLIC landing_core Eigen3::Eigen)
 
-alight_add_plugin(nav SOURCES nav_stages.cpp LIBS nav_algorithms landing_core)
+alight_add_plugin(nav SOURCES nav_stages.cpp LIBS nav_algorithms landing_core nlohmann_json::nlohmann_json)

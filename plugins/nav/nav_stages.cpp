@@ -8,6 +8,8 @@
 
 #include <alight/alight.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <optional>
 
@@ -148,14 +150,15 @@ class FilterStage final : public alight::Stage {
 
   void report(alight::Report& r) const override {
     if (!filter_) return;
-    char json[320];
-    std::snprintf(json, sizeof json,
-                  R"({"accepted":%u,"rejected":%u,"too_old":%u,"initialisations":%u,"resets_after_t_lim2":%u,"bad_inputs":%u,)"
-                  R"("imu_spikes":%llu})",
-                  filter_->accepted(), filter_->rejected(), too_old_, initialisations_, filter_->resets(), bad_samples_,
-                  static_cast<unsigned long long>((gyro_spikes_ ? gyro_spikes_->rejected() : 0) +
-                                                  (accel_spikes_ ? accel_spikes_->rejected() : 0)));
-    r.add_json(name_, json);
+    const uint64_t spikes = (gyro_spikes_ ? gyro_spikes_->rejected() : 0) + (accel_spikes_ ? accel_spikes_->rejected() : 0);
+    r.add_json(name_, nlohmann::ordered_json{{"accepted", filter_->accepted()},
+                                             {"rejected", filter_->rejected()},
+                                             {"too_old", too_old_},
+                                             {"initialisations", initialisations_},
+                                             {"resets_after_t_lim2", filter_->resets()},
+                                             {"bad_inputs", bad_samples_},
+                                             {"imu_spikes", spikes}}
+                          .dump());
   }
 
  private:

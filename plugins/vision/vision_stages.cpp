@@ -10,6 +10,8 @@
 
 #include <alight/alight.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -157,12 +159,9 @@ class Detector final : public alight::Stage {
   }
 
   void report(alight::Report& r) const override {
-    char json[128];
-    std::snprintf(json, sizeof json, R"({"frames":%llu,"frozen":%llu,"found":%llu,"windowed":%llu})",
-                  static_cast<unsigned long long>(frames_), static_cast<unsigned long long>(frozen_),
-                  static_cast<unsigned long long>(found_),
-                  static_cast<unsigned long long>(windowed_));
-    r.add_json(name_, json);
+    r.add_json(name_, nlohmann::ordered_json{
+                          {"frames", frames_}, {"frozen", frozen_}, {"found", found_}, {"windowed", windowed_}}
+                          .dump());
   }
 
  private:

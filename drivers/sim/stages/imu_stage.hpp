@@ -8,6 +8,8 @@
 
 #include <alight/alight.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -195,7 +197,7 @@ class ImuStage final : public alight::Stage {
 
   void report(alight::Report& r) const override {
     if (spikes_ + nans_ == 0) return;
-    r.add_json(name_, "{\"spikes\":" + std::to_string(spikes_) + ",\"nans\":" + std::to_string(nans_) + "}");
+    r.add_json(name_, nlohmann::ordered_json{{"spikes", spikes_}, {"nans", nans_}}.dump());
   }
 
  private:

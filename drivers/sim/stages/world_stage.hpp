@@ -8,6 +8,8 @@
 
 #include <alight/alight.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -234,17 +236,17 @@ class WorldStage final : public alight::Stage {
     if (!vehicle_) return;
     const VehicleState& s = vehicle_->state();
     const VehicleCounters& c = vehicle_->counters();
-    char json[512];
-    std::snprintf(
-        json, sizeof json,
-        R"({"steps":%llu,"substeps":%llu,"contact_substeps":%llu,"final_p_n":[%.6f,%.6f,%.6f],)"
-        R"("final_v_n":[%.6f,%.6f,%.6f],"touchdowns":%llu,"max_contact_force_n":%.3f,"max_penetration_m":%.6f,)"
-        R"("failsafes":%llu,"failsafe_s":%.3f})",
-        static_cast<unsigned long long>(c.steps), static_cast<unsigned long long>(c.substeps),
-        static_cast<unsigned long long>(c.contact_substeps), s.p_n.x(), s.p_n.y(), s.p_n.z(),
-        s.v_n.x(), s.v_n.y(), s.v_n.z(), static_cast<unsigned long long>(touchdowns_),
-        max_contact_force_, max_penetration_, static_cast<unsigned long long>(failsafes_), failsafe_s_);
-    r.add_json(name_, json);
+    r.add_json(name_, nlohmann::ordered_json{{"steps", c.steps},
+                                             {"substeps", c.substeps},
+                                             {"contact_substeps", c.contact_substeps},
+                                             {"final_p_n", {s.p_n.x(), s.p_n.y(), s.p_n.z()}},
+                                             {"final_v_n", {s.v_n.x(), s.v_n.y(), s.v_n.z()}},
+                                             {"touchdowns", touchdowns_},
+                                             {"max_contact_force_n", max_contact_force_},
+                                             {"max_penetration_m", max_penetration_},
+                                             {"failsafes", failsafes_},
+                                             {"failsafe_s", failsafe_s_}}
+                          .dump());
     char text[256];
     std::snprintf(text, sizeof text,
                   "%s: final position N %.2f E %.2f D %.2f m, speed %.2f m/s, %llu touch-downs, "

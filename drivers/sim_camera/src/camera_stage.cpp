@@ -17,6 +17,8 @@
 
 #include <alight/alight.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -279,14 +281,13 @@ class CameraStage final : public alight::Stage {
   }
 
   void report(alight::Report& r) const override {
-    char json[320];
-    std::snprintf(
-        json, sizeof json,
-        R"({"frames":%llu,"skipped_no_truth":%llu,"blurred":%llu,"streaked":%llu,"sub_exposures":%llu,"frozen":%llu})",
-        static_cast<unsigned long long>(frame_), static_cast<unsigned long long>(skipped_),
-        static_cast<unsigned long long>(blurred_), static_cast<unsigned long long>(streaked_),
-        static_cast<unsigned long long>(sub_exposures_), static_cast<unsigned long long>(frozen_));
-    r.add_json(name_, json);
+    r.add_json(name_, nlohmann::ordered_json{{"frames", frame_},
+                                             {"skipped_no_truth", skipped_},
+                                             {"blurred", blurred_},
+                                             {"streaked", streaked_},
+                                             {"sub_exposures", sub_exposures_},
+                                             {"frozen", frozen_}}
+                          .dump());
   }
 
  private:
