@@ -8,6 +8,7 @@ pkg_check_modules(LIBV4L2 REQUIRED IMPORTED_TARGET libv4l2)
 
 add_library(camera_capture STATIC
   src/clock_offset.cpp
+  src/exposure_writer.cpp
   src/frame_queue.cpp
   src/gst_capture.cpp
   src/v4l2_controls.cpp

@@ -3,6 +3,7 @@
 // pipelines (frames, sizes, numbers, times) and on pipelines that cannot start.
 
 #include <camera/clock_offset.hpp>
+#include <camera/exposure_writer.hpp>
 #include <camera/frame_queue.hpp>
 #include <camera/gst_capture.hpp>
 #include <camera/v4l2_controls.hpp>
@@ -11,7 +12,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <thread>
+#include <vector>
 
 namespace {
 
@@ -102,6 +105,51 @@ TEST(ControlValue, RoundsToTheStepAndClampsToTheRange) {
   EXPECT_EQ(camera::control_value(1.6, 32, gain), 48);  // 51.2 → the grid 16 + 8k
   EXPECT_EQ(camera::control_value(1.7, 32, gain), 56);  // 54.4
   EXPECT_EQ(camera::control_value(100, 32, gain), 248);
+}
+
+TEST(ExposureWriter, ASlowDeviceNeverHoldsUpTheCallerAndTheNewestCommandWins) {
+  std::mutex mutex;
+  std::vector<double> written;
+  const auto slow = [&](double value, std::string&) -> std::optional<double> {
+    std::this_thread::sleep_for(150ms);  // a control transfer that takes its time
+    std::lock_guard lock(mutex);
+    written.push_back(value);
+    return value;
+  };
+  camera::ExposureWriter writer(slow,
+                                [](double gain, std::string&) { return std::optional(gain); });
+  const auto t0 = std::chrono::steady_clock::now();
+  writer.post(0.001, 1.0);
+  std::this_thread::sleep_for(20ms);  // the first write is under way
+  for (int i = 2; i <= 5; ++i) writer.post(0.001 * i, i);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 100ms);
+  writer.flush();
+  EXPECT_EQ(written,
+            (std::vector<double>{0.001, 0.005}));  // 2, 3 and 4 were replaced before their turn
+  const camera::ExposureWriter::Applied applied = writer.applied();
+  EXPECT_EQ(applied.shutter_s, 0.005);
+  EXPECT_EQ(applied.gain, 5.0);
+  EXPECT_EQ(applied.commands, 2u);
+  EXPECT_TRUE(writer.take_warnings().empty());
+}
+
+TEST(ExposureWriter, AControlTheDeviceLacksIsToldOnceAndTheOtherStillSet) {
+  camera::ExposureWriter writer([](double value, std::string&) { return std::optional(value); },
+                                [](double, std::string& error) -> std::optional<double> {
+                                  error = "/dev/video0 has no control gain (V4L2_CID_GAIN)";
+                                  return std::nullopt;
+                                });
+  for (int i = 1; i <= 3; ++i) {
+    writer.post(0.002 * i, 2.0);
+    writer.flush();
+  }
+  EXPECT_EQ(writer.take_warnings(),
+            (std::vector<std::string>{
+                "gain commands ignored: /dev/video0 has no control gain (V4L2_CID_GAIN)"}));
+  EXPECT_TRUE(writer.take_warnings().empty());
+  EXPECT_EQ(writer.applied().shutter_s, 0.006);
+  EXPECT_FALSE(writer.applied().gain);
+  EXPECT_EQ(writer.applied().commands, 3u);
 }
 
 TEST(V4l2Controls, ADeviceThatIsNotV4l2OrAbsentIsNamed) {

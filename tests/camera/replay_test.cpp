@@ -137,6 +137,20 @@ TEST(VideoReplay, TheDetectorFindsThePadInALosslessVideoOfRenderedFrames) {
                 "video/x-raw,format=GRAY8 ! matroskamux ! filesink location=" +
                 video),
             "");
+  // The graph of this folder: replay.video into vision.detector.
+  std::vector<alight::Problem> problems;
+  auto graph_file = alight::Graph::load(ALIGHT_SOURCE_DIR "/tests/camera/video_detector.xml",
+                                        testutil::load_options({"camera.file=" + video}), problems);
+  ASSERT_TRUE(graph_file) << (problems.empty() ? "" : problems.front().str());
+  const alight::RunResult run = graph_file->run({.print_summary = false, .handle_signals = false});
+  ASSERT_EQ(run.exit_code, 0) << run.stop_reason;
+  EXPECT_EQ(run.stop_reason,
+            "stage 'camera' finished: replayed " + std::to_string(kFrames) + " frames");
+  const nlohmann::json found = nlohmann::json::parse(run.report_json).at("detector");
+  EXPECT_EQ(found.at("frames"), kFrames);
+  EXPECT_GE(found.at("found"), kFrames - 1) << found.dump();
+
+  // The same pixels and detections as the PNG files themselves give through replay.images.
   const std::string detector =
       "<stage name=\"detector\" type=\"vision.detector\" trigger=\"image\"/>\n"
       "<connect from=\"camera.image\" to=\"detector.image\" queue=\"4\"/>\n";
@@ -145,11 +159,6 @@ TEST(VideoReplay, TheDetectorFindsThePadInALosslessVideoOfRenderedFrames) {
       ClockKind::kSim);
   ASSERT_EQ(from_video.result.exit_code, 0) << from_video.problems << from_video.err;
   EXPECT_EQ(from_video.report.at("sink").at("count"), kFrames);
-  EXPECT_EQ(from_video.report.at("detector").at("frames"), kFrames);
-  EXPECT_GE(from_video.report.at("detector").at("found"), kFrames - 1)
-      << from_video.report.at("detector").dump();
-
-  // The same as the PNG files themselves give through replay.images.
   const auto from_files = run_graph(
       "<graph name=\"files\" duration_s=\"60\">\n<plugin_dir path=\"" SIM_CAMERA_TEST_PLUGIN_DIR
       "\"/>\n"

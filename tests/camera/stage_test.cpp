@@ -192,6 +192,28 @@ TEST(GstreamerStage, APipelineThatStopsGivesStageErrorsAfterTheTimeoutNotAHang) 
   std::filesystem::remove_all(dir);
 }
 
+TEST(GstreamerStage, AnErrorWhileStreamingIsAStageErrorNamedInTheTimeoutsAfterIt) {
+  // identity error-after=5: the pipeline fails after its fifth frame, as an unplugged camera would.
+  const std::string dir = testutil::temp_dir();
+  const auto r = run_graph(
+      camera_graph("videotestsrc is-live=true ! video/x-raw,width=384,height=288,framerate=30/1 "
+                   "! identity error-after=5 name=failing",
+                   1.0, param("timeout_s", "0.3"), "rate_hz=\"50\""),
+      ClockKind::kRealtime, {}, dir);
+  ASSERT_EQ(r.result.exit_code, 0) << r.problems << r.err;
+  EXPECT_EQ(r.report.at("sink").at("count"), 4);  // the fifth is the one refused
+  EXPECT_GE(r.report.at("camera").at("pipeline_errors"),
+            1);  // and videotestsrc's own, as its stream ends
+  std::vector<std::string> messages;
+  for (const auto& e : testutil::read_jsonl(dir + "/deadline.jsonl"))
+    if (e.at("event") == "error") messages.push_back(e.at("message"));
+  ASSERT_GE(messages.size(), 2u);
+  EXPECT_EQ(messages.front().rfind("pipeline error: failing: ", 0), 0u) << messages.front();
+  EXPECT_NE(messages.back().find("; last pipeline error: "), std::string::npos) << messages.back();
+  EXPECT_EQ(stage_report(r.report, "camera").at("errors"), messages.size());
+  std::filesystem::remove_all(dir);
+}
+
 TEST(GstreamerStage, ExposureCommandsWithoutAV4l2DeviceAreWarnedOnceAndIgnored) {
   const std::string stages =
       source_to_sink("camera.gstreamer", param("pipeline", test_source("is-live=true", 30)) +

@@ -1,6 +1,7 @@
 // The plugin `camera`: camera.gstreamer (frames from any GStreamer pipeline)
 // and replay.video (a video file played as a camera), both over GstCapture.
 
+#include <camera/exposure_writer.hpp>
 #include <camera/gst_capture.hpp>
 #include <camera/v4l2_controls.hpp>
 
@@ -361,22 +362,23 @@ class GstreamerStage final : public FrameSourceStage {
     gain_factor_ = gain_param();
     alight::Status status = start_source(ctx, {.pipeline = *pipeline_});
     if (!status.is_ok()) return status;
-    if (exposure_.connected() && !capture()->v4l2_device().empty()) {
-      std::string error;
-      controls_ = V4l2Controls::open(capture()->v4l2_device(), error);
-      if (!controls_) no_controls_ = error;
-    } else {
-      no_controls_ = "no V4L2 device in the pipeline (no v4l2src)";
-    }
+    if (exposure_.connected()) open_controls();
     return alight::Status::ok();
   }
 
   alight::Status process(alight::Context& ctx) override {
     if (exposure_.connected() && exposure_.fresh()) apply(ctx, *exposure_.latest());
+    if (writer_) take_applied(ctx);
     return process_source(ctx);
   }
 
-  void stop(alight::Context& ctx) override { stop_source(ctx); }
+  void stop(alight::Context& ctx) override {
+    if (writer_) {
+      applied_ = writer_->applied().commands;
+      writer_.reset();
+    }
+    stop_source(ctx);
+  }
 
   void report(alight::Report& r) const override {
     nlohmann::json j = source_report();
@@ -390,9 +392,8 @@ class GstreamerStage final : public FrameSourceStage {
     return alight::Status::error("the pipeline reached the end of its stream; pipeline '" +
                                  capture()->description() + "'");
   }
-  bool at_end_finishes() const override {
-    return false;
-  }  // a camera that ends has stopped delivering
+  /// A camera whose stream ends has stopped delivering: errors after timeout_s.
+  bool at_end_finishes() const override { return false; }
   uint64_t frame_number(const CapturedFrame& frame) const override {
     return frame.offset != CapturedFrame::kNoOffset ? frame.offset : frame.index;
   }
@@ -404,27 +405,39 @@ class GstreamerStage final : public FrameSourceStage {
     image.gain = gain_factor_;
   }
 
-  /// Sets the command's shutter and gain on the device where it has the
-  /// controls; says once what it cannot set, and goes on.
+  /// The device's controls, written by a thread of their own; where there
+  /// is no device, why not.
+  void open_controls() {
+    if (capture()->v4l2_device().empty()) {
+      no_controls_ = "no V4L2 device in the pipeline (no v4l2src)";
+      return;
+    }
+    controls_ = V4l2Controls::open(capture()->v4l2_device(), no_controls_);
+    if (!controls_) return;
+    writer_ = std::make_unique<ExposureWriter>(
+        [this](double shutter_s, std::string& error) {
+          return controls_->set_shutter(shutter_s, error);
+        },
+        [this](double gain, std::string& error) {
+          return controls_->set_gain(gain, *unity_gain_, error);
+        });
+  }
+
+  /// Hands the command to the device's writer; says once what cannot be set,
+  /// and goes on. The frames carry what the device took.
   void apply(alight::Context& ctx, const landing::ExposureCommand& command) {
     ++commands_;
-    if (!controls_)
+    if (!writer_)
       return warn_once(ctx, warned_device_, "exposure commands ignored: " + no_controls_);
-    std::string error;
-    bool any = false;
-    if (std::optional<double> set = controls_->set_shutter(command.shutter_s, error)) {
-      shutter_s_ = *set;
-      any = true;
-    } else {
-      warn_once(ctx, warned_shutter_, "shutter commands ignored: " + error);
-    }
-    if (std::optional<double> set = controls_->set_gain(command.gain, *unity_gain_, error)) {
-      gain_factor_ = *set;
-      any = true;
-    } else {
-      warn_once(ctx, warned_gain_, "gain commands ignored: " + error);
-    }
-    if (any) ++applied_;
+    writer_->post(command.shutter_s, command.gain);
+  }
+
+  /// What the writer met and set since the last run.
+  void take_applied(alight::Context& ctx) {
+    for (const std::string& warning : writer_->take_warnings()) ctx.warn(warning);
+    const ExposureWriter::Applied applied = writer_->applied();
+    if (applied.shutter_s) shutter_s_ = *applied.shutter_s;
+    if (applied.gain) gain_factor_ = *applied.gain;
   }
 
   static void warn_once(alight::Context& ctx, bool& warned, const std::string& message) {
@@ -438,10 +451,11 @@ class GstreamerStage final : public FrameSourceStage {
   alight::Param<double> stamp_offset_ms_, unity_gain_;
 
   std::unique_ptr<V4l2Controls> controls_;
+  std::unique_ptr<ExposureWriter> writer_;  // after controls_: gone before them
   std::string no_controls_;
   double shutter_s_ = 0, gain_factor_ = 1;
   uint64_t commands_ = 0, applied_ = 0;
-  bool warned_device_ = false, warned_shutter_ = false, warned_gain_ = false;
+  bool warned_device_ = false;
 };
 
 /// A recorded video file played as a camera, through the same capture as

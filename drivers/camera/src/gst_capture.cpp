@@ -6,10 +6,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstring>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace camera {
@@ -133,8 +135,8 @@ struct GstCapture::Impl {
   std::atomic<uint32_t> passes{0};
   std::mutex mutex;  // guards what follows, and wakes the thread at its end
   std::condition_variable wake;
-  std::string last_error;
-  uint64_t errors = 0, errors_taken = 0;
+  std::string last_error, new_errors;  // new_errors: those not yet taken, "; " between
+  uint64_t errors = 0;
 
   ~Impl() {
     if (pipeline) {
@@ -146,6 +148,7 @@ struct GstCapture::Impl {
 
   void note_error(std::string text) {
     std::lock_guard lock(mutex);
+    new_errors += (new_errors.empty() ? "" : "; ") + text;
     last_error = std::move(text);
     ++errors;
   }
@@ -363,9 +366,17 @@ void GstCapture::run() {
         ++d.passes;
         continue;
       }
+      // An error that ended the stream is posted just before its end: the
+      // bus is still read until the capture stops.
       d.ended = true;
+      d.poll_bus();
       std::unique_lock lock(d.mutex);
-      d.wake.wait(lock, [&] { return d.stopping.load(); });
+      while (!d.wake.wait_for(lock, std::chrono::nanoseconds(kPullWait),
+                              [&] { return d.stopping.load(); })) {
+        lock.unlock();
+        d.poll_bus();
+        lock.lock();
+      }
       break;
     }
     CapturedFrame frame = d.convert(sample, index++);
@@ -416,9 +427,8 @@ uint64_t GstCapture::error_count() const {
 
 std::optional<std::string> GstCapture::take_new_error() {
   std::lock_guard lock(impl_->mutex);
-  if (impl_->errors_taken == impl_->errors) return std::nullopt;
-  impl_->errors_taken = impl_->errors;
-  return impl_->last_error;
+  if (impl_->new_errors.empty()) return std::nullopt;
+  return std::exchange(impl_->new_errors, std::string());
 }
 
 }  // namespace camera

@@ -80,7 +80,8 @@ class GstCapture {
   /// Times the stream was played from its start again (looping).
   uint32_t passes() const;
   /// The newest error GStreamer posted on the pipeline's bus ("" none), and
-  /// how many there were; take_new_error() returns each once.
+  /// how many there were; take_new_error() returns those posted since it was
+  /// last called ("; " between them), or nullopt.
   std::string last_error() const;
   uint64_t error_count() const;
   std::optional<std::string> take_new_error();
