@@ -11,6 +11,6 @@ target_compile_definitions(camera_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS}
                            SIM_CAMERA_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/sim_camera_plugins")
 target_link_libraries(camera_tests PRIVATE camera_capture alight_framework PkgConfig::GSTREAMER
                       nlohmann_json::nlohmann_json GTest::gtest_main)
-add_dependencies(camera_tests alight alight_plugin_camera alight_plugin_vision alight_plugin_sim_camera
+add_dependencies(camera_tests alight alight_plugin_camera alight_plugin_replay alight_plugin_vision alight_plugin_sim_camera
                  alight_plugin_camtest)
 gtest_discover_tests(camera_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS camera TIMEOUT 180)

@@ -148,7 +148,7 @@ TEST(VideoReplay, TheDetectorFindsThePadInALosslessVideoOfRenderedFrames) {
             "stage 'camera' finished: replayed " + std::to_string(kFrames) + " frames");
   const nlohmann::json found = nlohmann::json::parse(run.report_json).at("detector");
   EXPECT_EQ(found.at("frames"), kFrames);
-  EXPECT_GE(found.at("found"), kFrames - 1) << found.dump();
+  EXPECT_EQ(found.at("found"), kFrames) << found.dump();
 
   // The same pixels and detections as the PNG files themselves give through replay.images.
   const std::string detector =
