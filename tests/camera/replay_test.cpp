@@ -96,9 +96,9 @@ TEST(VideoReplay, AMissingOrBrokenFileIsAClearErrorAtStart) {
   const std::string dir = testutil::temp_dir();
   auto r = run_graph(replay_graph(dir + "/missing.avi", 1), ClockKind::kSim);
   EXPECT_EQ(r.result.exit_code, alight::kExitInvalid);
-  EXPECT_NE(
-      r.err.find("stage 'camera': start failed: file '" + dir + "/missing.avi': cannot be read"),
-      std::string::npos)
+  EXPECT_NE(r.err.find("stage 'camera': start failed: file '" + dir +
+                       "/missing.avi': No such file or directory"),
+            std::string::npos)
       << r.err;
   testutil::write_file(dir + "/notes.avi", "not a video\n");
   r = run_graph(replay_graph(dir + "/notes.avi", 1), ClockKind::kSim);
@@ -108,6 +108,9 @@ TEST(VideoReplay, AMissingOrBrokenFileIsAClearErrorAtStart) {
       std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("does not start: "), std::string::npos) << r.err;
+  r = run_graph(replay_graph(dir, 1), ClockKind::kSim);
+  EXPECT_NE(r.err.find("start failed: file '" + dir + "': a folder, not a file"), std::string::npos)
+      << r.err;
   r = run_graph(replay_graph("", 1), ClockKind::kSim);
   EXPECT_NE(r.err.find("start failed: file: no video file given"), std::string::npos) << r.err;
   fs::remove_all(dir);

@@ -9,6 +9,7 @@
 #include <landing/messages.hpp>
 
 #include <alight/alight.hpp>
+#include <alight/checks.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -32,11 +33,10 @@ std::string size_text(int width, int height) {
 
 /// What a frame source did, for the report.
 struct SourceCounts {
-  uint64_t received = 0;  ///< frames pulled from the pipeline
-  uint64_t sent = 0;      ///< frames sent as images
-  uint64_t dropped_gaps =
-      0;              ///< frames missing from the buffers' numbers (lost before the appsink)
-  uint64_t late = 0;  ///< sent older than late_ms (realtime)
+  uint64_t received = 0;        ///< frames pulled from the pipeline
+  uint64_t sent = 0;            ///< frames sent as images
+  uint64_t dropped_gaps = 0;    ///< missing from the buffers' numbers: lost before the appsink
+  uint64_t late = 0;            ///< sent more than late_ms after their stamp (realtime)
   uint64_t refused_size = 0;    ///< frames of another size than the camera file's
   uint64_t refused_format = 0;  ///< frames that are not GRAY8
   uint64_t unstamped = 0;       ///< frames without a timestamp, stamped on arrival
@@ -107,7 +107,7 @@ class FrameSourceStage : public alight::Stage {
     if (!capture_) return alight::Status::error(error);
     if (auto size = capture_->negotiated_size();
         size && (size->first != width_ || size->second != height_)) {
-      return alight::Status::error(capture_->description() + ": frames of " +
+      return alight::Status::error("pipeline '" + capture_->description() + "': frames of " +
                                    size_text(size->first, size->second) + ", but camera file '" +
                                    camera_path_ + "' is " + size_text(width_, height_));
     }
@@ -339,11 +339,11 @@ class GstreamerStage final : public FrameSourceStage {
     exposure_ = spec.input<landing::ExposureCommand>("exposure")
                     .optional()
                     .doc("shutter and gain for the camera (a V4L2 device's controls)");
-    pipeline_ = spec.param<std::string>("pipeline", "")
-                    .doc(
-                        "GStreamer pipeline (gst-launch-1.0 syntax) ending in an appsink; without "
-                        "one, ' ! videoconvert ! "
-                        "video/x-raw,format=GRAY8 ! appsink' is appended");
+    pipeline_ =
+        spec.param<std::string>("pipeline", "")
+            .doc(
+                "GStreamer pipeline (gst-launch-1.0 syntax) ending in an appsink; without one, "
+                "' ! videoconvert ! video/x-raw,format=GRAY8 ! appsink name=sink' is appended");
     stamp_offset_ms_ =
         spec.param<double>("stamp_offset_ms", 0.0)
             .range(-1000, 1000)
@@ -477,7 +477,7 @@ class VideoReplayStage final : public FrameSourceStage {
     declare_source(spec, 4.0, "");
     file_ = spec.param<std::string>("file", "")
                 .doc(
-                    "video file (any container and codec GStreamer decodes); relative to the graph "
+                    "video file, any container and codec GStreamer decodes; relative to the graph "
                     "file");
     loop_ = spec.param<bool>("loop", false).doc("play the file again after its end");
   }
@@ -485,11 +485,8 @@ class VideoReplayStage final : public FrameSourceStage {
   alight::Status start(alight::Context& ctx) override {
     if (file_->empty()) return alight::Status::error("file: no video file given");
     const std::string path = ctx.resolve_path(*file_);
-    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
-      std::fclose(f);
-    } else {
-      return alight::Status::error("file '" + path + "': cannot be read");
-    }
+    if (std::optional<std::string> problem = alight::regular_file_problem(path))
+      return alight::Status::error("file '" + path + "': " + *problem);
     return start_source(ctx, {.pipeline = file_pipeline(path), .loop = *loop_});
   }
 
@@ -506,6 +503,7 @@ class VideoReplayStage final : public FrameSourceStage {
   bool at_end_finishes() const override { return true; }
   uint64_t frame_number(const CapturedFrame& frame) const override { return frame.index; }
   int64_t stamp_correction_ns() const override { return 0; }
+
   alight::Param<std::string> file_;
   alight::Param<bool> loop_;
 };
