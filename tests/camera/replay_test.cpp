@@ -89,6 +89,16 @@ TEST(VideoReplay, UnderTheRealtimeClockPlaysAtTheRecordedRate) {
   EXPECT_GT(stamps.front(), r.begin_ns);
   EXPECT_LT(stamps.back(), r.end_ns);
   EXPECT_GT(r.end_ns - r.begin_ns, 1'500'000'000);  // 1.56 s of video, not as fast as it decodes
+
+  // Looped: the file again from its start, the stamps going on at the clock's pace.
+  const auto looped =
+      run_graph(replay_graph(file, 2.2, param("loop", "true")), ClockKind::kRealtime);
+  ASSERT_EQ(looped.result.exit_code, 0) << looped.problems << looped.err;
+  EXPECT_EQ(looped.result.stop_reason, "duration reached");
+  EXPECT_EQ(looped.report.at("camera").at("passes"), 2);
+  const std::vector<int64_t> again = cameratest::stamps(looped.report.at("sink"));
+  ASSERT_GE(again.size(), 50u);  // 55 in 2.2 s
+  for (size_t i = 1; i < again.size(); ++i) EXPECT_GT(again[i], again[i - 1]) << i;
   fs::remove_all(dir);
 }
 
