@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -110,7 +111,9 @@ TEST(ControlValue, RoundsToTheStepAndClampsToTheRange) {
 TEST(ExposureWriter, ASlowDeviceNeverHoldsUpTheCallerAndTheNewestCommandWins) {
   std::mutex mutex;
   std::vector<double> written;
+  std::atomic<int> started{0};
   const auto slow = [&](double value, std::string&) -> std::optional<double> {
+    ++started;
     std::this_thread::sleep_for(150ms);  // a control transfer that takes its time
     std::lock_guard lock(mutex);
     written.push_back(value);
@@ -118,11 +121,11 @@ TEST(ExposureWriter, ASlowDeviceNeverHoldsUpTheCallerAndTheNewestCommandWins) {
   };
   camera::ExposureWriter writer(slow,
                                 [](double gain, std::string&) { return std::optional(gain); });
-  const auto t0 = std::chrono::steady_clock::now();
   writer.post(0.001, 1.0);
-  std::this_thread::sleep_for(20ms);  // the first write is under way
+  while (started == 0) std::this_thread::sleep_for(1ms);  // the first write is under way
+  const auto t0 = std::chrono::steady_clock::now();
   for (int i = 2; i <= 5; ++i) writer.post(0.001 * i, i);
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 100ms);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 50ms);  // not the 150 ms the device takes
   writer.flush();
   EXPECT_EQ(written,
             (std::vector<double>{0.001, 0.005}));  // 2, 3 and 4 were replaced before their turn
