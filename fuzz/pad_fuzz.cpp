@@ -1,4 +1,4 @@
-// Pad files (plugins/common/src/pad.cpp): the XML, its numbers and the checks
+// Pad files (landing/src/pad.cpp): the XML, its numbers and the checks
 // of the discs' layout and codes. Input: the file's text.
 // Checked beyond "no crash": a pad accepted keeps the limits Pad documents.
 

@@ -19,4 +19,4 @@ target_compile_features(camera_capture PUBLIC cxx_std_20)
 target_link_libraries(camera_capture PRIVATE PkgConfig::GSTREAMER PkgConfig::LIBV4L2)
 
 alight_add_plugin(camera SOURCES src/camera_stages.cpp
-                  LIBS camera_capture landing_common nlohmann_json::nlohmann_json)
+                  LIBS camera_capture landing_core nlohmann_json::nlohmann_json)

@@ -3,9 +3,12 @@
 #include <nav/eskf.hpp>
 #include <nav/prefilter.hpp>
 
+#include <landing/angles.hpp>
 #include <landing/messages.hpp>
 
 #include <alight/alight.hpp>
+
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <optional>
@@ -76,7 +79,7 @@ class FilterStage final : public alight::Stage {
       gyro_filter_.emplace(*prefilter_, *gyro_rate_);
       accel_filter_.emplace(*prefilter_, *accel_rate_);
     }
-    if (*gyro_spike_ > 0) gyro_spikes_.emplace(*gyro_spike_ * M_PI / 180);
+    if (*gyro_spike_ > 0) gyro_spikes_.emplace(*gyro_spike_ * landing::kDeg);
     if (*accel_spike_ > 0) accel_spikes_.emplace(*accel_spike_);
     name_ = ctx.stage_name();
     return alight::Status::ok();
@@ -147,14 +150,15 @@ class FilterStage final : public alight::Stage {
 
   void report(alight::Report& r) const override {
     if (!filter_) return;
-    char json[320];
-    std::snprintf(json, sizeof json,
-                  R"({"accepted":%u,"rejected":%u,"too_old":%u,"initialisations":%u,"resets_after_t_lim2":%u,"bad_inputs":%u,)"
-                  R"("imu_spikes":%llu})",
-                  filter_->accepted(), filter_->rejected(), too_old_, initialisations_, filter_->resets(), bad_samples_,
-                  static_cast<unsigned long long>((gyro_spikes_ ? gyro_spikes_->rejected() : 0) +
-                                                  (accel_spikes_ ? accel_spikes_->rejected() : 0)));
-    r.add_json(name_, json);
+    const uint64_t spikes = (gyro_spikes_ ? gyro_spikes_->rejected() : 0) + (accel_spikes_ ? accel_spikes_->rejected() : 0);
+    r.add_json(name_, nlohmann::ordered_json{{"accepted", filter_->accepted()},
+                                             {"rejected", filter_->rejected()},
+                                             {"too_old", too_old_},
+                                             {"initialisations", initialisations_},
+                                             {"resets_after_t_lim2", filter_->resets()},
+                                             {"bad_inputs", bad_samples_},
+                                             {"imu_spikes", spikes}}
+                          .dump());
   }
 
  private:

@@ -13,6 +13,6 @@ add_dependencies(dds_tests alight alight-ground alight_plugin_testkit alight_plu
 # machine's noise alone moved a deadline-miss count by four (2026-12-16).
 set(dds_timed "DdsTaps.AStalledSubscriberChangesNoOnboardTiming:DdsTaps.RecordThenReplay*")
 gtest_discover_tests(dds_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${dds_timed}"
-                     PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK dds)
+                     PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK dds ${ALIGHT_DDS_TEST_ENVIRONMENT})
 gtest_discover_tests(dds_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${dds_timed}"
-                     PROPERTIES LABELS dds TIMEOUT 120 RUN_SERIAL TRUE)
+                     PROPERTIES LABELS dds TIMEOUT 120 RUN_SERIAL TRUE ${ALIGHT_DDS_TEST_ENVIRONMENT})

@@ -9,6 +9,7 @@
 #include "plugin_registry.hpp"
 
 #include <alight/tap_cdr.hpp>
+#include <alight/version.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -522,8 +523,10 @@ TEST(Mcap, EndlessFilesAndAbsurdChunkSizesAreRefusedBeforeAllocating) {
     ASSERT_FALSE(w.close());
   }
   const std::string good = testutil::read_file(dir + "/good.mcap");
-  const size_t chunk = good.find('\x06', 8 + 30);  // after magic and header: the chunk's opcode
-  ASSERT_EQ(chunk, 38u);
+  // Magic, then the header (opcode, length, profile "", library): the chunk's opcode after it.
+  const size_t header_end = 8 + 1 + 8 + 4 + 4 + std::string("alight-ground " ALIGHT_VERSION).size();
+  const size_t chunk = good.find('\x06', header_end);
+  ASSERT_EQ(chunk, header_end);
   for (uint64_t declared : {uint64_t{1} << 30, uint64_t{1} << 40}) {
     std::string bad = good;
     bad.replace(chunk + 1 + 8 + 16, 8, le<uint64_t>(declared));
@@ -679,7 +682,7 @@ TEST(LandingCodecs, MessagesDecodeWithTheirPublishedIdl) {
   EXPECT_EQ(j["data"][11], 11);
 
   landing::LandingStatus st;
-  st.mode = 4;
+  st.mode = landing::Mode::kDescend;
   st.target_n = {0, 0, -1};
   j = decode("landing_msgs::msg::LandingStatus", serialize<landing::LandingStatus, landing_msgs::msg::LandingStatus>(st, ctx));
   EXPECT_EQ(j["mode"], 4);
@@ -694,6 +697,26 @@ TEST(LandingCodecs, MessagesDecodeWithTheirPublishedIdl) {
   EXPECT_EQ(j["triplet"], 2);
   EXPECT_EQ(j["center_v_px"], 140.25);
   EXPECT_EQ(j["covariance"][35], 0.5);
+}
+
+TEST(LandingCodecs, EveryModeReachesTheTapByItsName) {
+  // Through the codec that the tap thread calls: every mode, FAILED too, goes
+  // to the ground with its number and its name, and the published IDL's
+  // constants give it the same number.
+  alight_tap_context ctx{0, "g", "t"};
+  const std::string idl = landing_schema("landing_msgs::msg::LandingStatus");
+  for (landing::Mode m : landing::kModes) {
+    landing::LandingStatus st;
+    st.mode = m;
+    json j = decode("landing_msgs::msg::LandingStatus",
+                    serialize<landing::LandingStatus, landing_msgs::msg::LandingStatus>(st, ctx));
+    EXPECT_EQ(j["mode"], static_cast<int>(m));
+    EXPECT_EQ(j["mode_name"], landing::to_string(m));
+    EXPECT_NE(j["mode_name"], "UNKNOWN");
+    const std::string constant = std::string("const int32 ") + landing::to_string(m) + " = " +
+                                 std::to_string(static_cast<int>(m)) + ";";
+    EXPECT_NE(idl.find(constant), std::string::npos) << constant << " in\n" << idl;
+  }
 }
 
 TEST(LandingCodecs, EveryLandingTypeDecodesInNodeFromAnMcapFile) {

@@ -94,9 +94,6 @@ class Graph {
   bool has_param(std::string_view stage, std::string_view param) const;
   bool has_stage(std::string_view stage) const;
 
-  /// For tools: the engine behind the graph.
-  detail::Engine& engine() { return *engine_; }
-
  private:
   explicit Graph(std::unique_ptr<detail::Engine> engine);
   std::unique_ptr<detail::Engine> engine_;
