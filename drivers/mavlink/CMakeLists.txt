@@ -30,6 +30,10 @@ add_custom_command(OUTPUT ${MAVLINK_DIALECT_TABLE}
 
 add_library(mavlink_link STATIC src/clock_map.cpp src/codec.cpp src/dialect.cpp src/signing.cpp
             src/transport.cpp src/vehicle_track.cpp ${MAVLINK_DIALECT_TABLE})
+# dialect.cpp checks every message's CRC_EXTRA at compile time, in more constexpr
+# steps than clang's default limit (2^20) allows; GCC's limit is far higher.
+set_source_files_properties(src/dialect.cpp PROPERTIES COMPILE_OPTIONS
+                            "$<$<CXX_COMPILER_ID:Clang>:-fconstexpr-steps=100000000>")
 set_target_properties(mavlink_link PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(mavlink_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${MAVLINK_GENERATED_DIR})

@@ -51,7 +51,7 @@ std::string describe_miss(const DetectionTrace& trace) {
       add(" (%d of %d discs in view dark against their white, %d centres of the wrong colour)",
           p.pattern.contrasted, p.pattern.expected, p.pattern.contradicted);
   } else if (p.contours == 0)
-    add("no contour with enough contrast");
+    add("%s", "no contour with enough contrast");
   else if (p.ellipses == 0)
     add("%d contours, none an ellipse", p.contours);
   else if (s.triples == 0)
@@ -63,7 +63,7 @@ std::string describe_miss(const DetectionTrace& trace) {
     if (s.contradicted) add(" %d contradicted by the pad,", s.contradicted);
     if (s.missed) add(" %d missed too much of it,", s.missed);
     if (s.ambiguous) add(" %d triples ambiguous,", s.ambiguous);
-    if (s.conflicts) add(" refused beside a larger look-alike,");
+    if (s.conflicts) add("%s", " refused beside a larger look-alike,");
     if (n > 0 && n < static_cast<int>(sizeof line) && line[n - 1] == ',') line[--n] = '\0';
   }
   return line;
