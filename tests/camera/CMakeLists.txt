@@ -12,5 +12,5 @@ target_compile_definitions(camera_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS}
 target_link_libraries(camera_tests PRIVATE camera_capture alight_framework PkgConfig::GSTREAMER
                       nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(camera_tests alight alight_plugin_camera alight_plugin_replay alight_plugin_vision alight_plugin_sim_camera
-                 alight_plugin_camtest)
+                 alight_plugin_camtest alight_tool_render)
 gtest_discover_tests(camera_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS camera TIMEOUT 180)
