@@ -224,6 +224,7 @@ TEST(LandingController, HandsOverToTheAutopilotWithNoPositionToHold) {
   // without a position, no command (the autopilot holds); the estimate back, it steers again.
   LandingController c(point_model_options());
   NavInput nav;
+  EXPECT_TRUE(c.step(nav).hand_over) << "READY, the pad not found yet: the autopilot holds";
   nav.valid = true;
   nav.p = {-10, 0, -6};
   for (nav.t = 0; nav.t < 2; nav.t += 0.02) EXPECT_FALSE(c.step(nav).hand_over);

@@ -23,7 +23,8 @@ namespace sim {
 /// The helicopter (VehicleModel) flying in the wind (WindModel), stepped once a
 /// run by the time since the previous run.
 /// Inputs:  command (landing::ControlCommand, optional; until one arrives the
-///          vehicle holds hover trim, or ground idle when it starts on the ground).
+///          vehicle holds hover trim, or ground idle when it starts on the ground;
+///          command_timeout_s without one, airborne, its autopilot holds its position).
 /// Outputs: truth (landing::VehicleTruth, stamped with the run's release time).
 /// Graph:   <stage name="world" type="sim.world" rate_hz="200"/>
 ///          <connect from="hover.command" to="world.command" delay="true"/>
@@ -211,6 +212,7 @@ class WorldStage final : public alight::Stage {
   alight::Status process(alight::Context& ctx) override {
     const alight::Time now = ctx.release_time();
     alight::Status status = alight::Status::ok();
+    if (!first_run_) first_run_ = now;
     if (command_.connected() && command_.fresh()) {
       status = take_command(*command_.latest());
       last_command_ = now;
@@ -275,8 +277,9 @@ class WorldStage final : public alight::Stage {
 
   /// The autopilot's answer to a silent companion computer: hold where it is.
   void failsafe(alight::Time now, double dt) {
-    const bool silent = *command_timeout_ > 0 && last_command_ &&
-                        alight::seconds(now - *last_command_) > *command_timeout_;
+    // Silent since the last command, or since the start when none came yet.
+    const bool silent = *command_timeout_ > 0 && command_.connected() && first_run_ &&
+                        alight::seconds(now - last_command_.value_or(*first_run_)) > *command_timeout_;
     if (!silent || !command_value_.engine_on || vehicle_->outputs().on_ground) return;
     const VehicleState& s = vehicle_->state();
     if (!hold_) {
@@ -347,7 +350,7 @@ class WorldStage final : public alight::Stage {
   VehicleCommand command_value_;
   std::optional<alight::Time> last_;
   alight::Param<double> command_timeout_;
-  std::optional<alight::Time> last_command_;
+  std::optional<alight::Time> last_command_, first_run_;
   std::optional<HoverController> hold_;  // while the failsafe holds
   uint64_t failsafes_ = 0;
   double failsafe_s_ = 0;

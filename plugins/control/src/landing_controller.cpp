@@ -121,7 +121,9 @@ Command LandingController::step(const NavInput& nav) {
       } else if (nav.t - mode_t0_ > o.find_timeout_s) {
         enter(Mode::kFailed, nav.t);
       }
-      return cmd;  // level, zero vertical speed: the inner loop hovers
+      // Until the pad is found there is no position to steer by: the autopilot holds.
+      cmd.hand_over = !nav.valid;
+      return cmd;
 
     case Mode::kAim:
       heading_target_ = heading_aim_;
