@@ -10,8 +10,7 @@
 namespace alight::detail {
 namespace {
 
-constexpr double kMaxSeconds = 1e9;      // a window's start and length
-constexpr double kMaxFaultMs = 600'000;  // a delay or a freeze: ten minutes
+constexpr double kMaxFaultMs = 600'000;  // a delay or a freeze: ten minutes (a window's start and length: kMaxSeconds)
 
 struct KindName {
   FaultKind kind;
@@ -139,7 +138,7 @@ std::optional<std::string> arm_faults(Engine& engine, const std::vector<std::str
     OutputPortImpl* port = nullptr;
   };
   std::vector<Target> armed;
-  bool step = engine.freeze != nullptr;
+  bool freeze_armed = engine.freeze != nullptr;
   for (size_t i = 0; i < specs.size(); ++i) {
     std::string error;
     auto spec = parse_fault(specs[i], error);
@@ -155,8 +154,8 @@ std::optional<std::string> arm_faults(Engine& engine, const std::vector<std::str
     else a.end_ns = std::numeric_limits<int64_t>::max();  // to the end (a throw: its first strike ends it)
     a.rng.seed(mix64(engine.seed ^ hash_name(spec->text) ^ (0x6661756c74ull + i)));
     if (spec->kind == FaultKind::kFreeze) {
-      if (step) return problem("one freeze a run");
-      step = true;
+      if (freeze_armed) return problem("one freeze a run");
+      freeze_armed = true;
       a.frozen_threads.assign(engine.threads.size(), spec->threads.empty());
       for (const std::string& name : spec->threads) {
         size_t t = 0;
