@@ -1,5 +1,5 @@
 # Closed-loop landings in the simulated world, and the campaign tool.
-add_executable(landing_tests landing_test.cpp faults_test.cpp ../framework/test_util.cpp)
+add_executable(landing_tests landing_test.cpp faults_test.cpp campaign_shard_test.cpp ../framework/test_util.cpp)
 target_include_directories(landing_tests PRIVATE ../framework)
 target_compile_definitions(landing_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS})
 target_link_libraries(landing_tests PRIVATE alight_framework nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -101,7 +101,7 @@ TEST(Campaign, RunsLandingsInParallelAndWritesItsResults) {
   EXPECT_EQ(summary["runs"], 4);
   EXPECT_EQ(summary["success_rate"], 1.0);
   for (const char* k : {"touchdown_error_m", "vz_mps", "vhor_mps"}) EXPECT_TRUE(summary.contains(k)) << k;
-  EXPECT_GT(summary["realtime_factor"].get<double>(), 50.0);
+  EXPECT_GT(nlohmann::json::parse(testutil::read_file(dir + "/timing.json"))["realtime_factor"].get<double>(), 50.0);
   std::ifstream csv(dir + "/runs.csv");
   int lines = 0;
   for (std::string l; std::getline(csv, l);) ++lines;
@@ -112,14 +112,8 @@ TEST(Campaign, RunsLandingsInParallelAndWritesItsResults) {
   std::string again = testutil::temp_dir();
   testutil::run_command(std::string(ALIGHT_BIN) + " campaign --graph " + kTruthVision +
                         " --runs 4 --jobs 2 --seed 3 --max-range 8 --no-plots --no-extra --out " + again);
-  auto first = testutil::read_file(dir + "/runs.csv"), second = testutil::read_file(again + "/runs.csv");
-  auto strip_cpu = [](std::string s) {  // the cpu_s column differs run to run
-    std::string out;
-    std::stringstream ss(s);
-    for (std::string l; std::getline(ss, l);) out += l.substr(0, l.rfind(',', l.rfind(',') - 1)) + "\n";
-    return out;
-  };
-  EXPECT_EQ(strip_cpu(first), strip_cpu(second));
+  // runs.csv holds no CPU time (timing.csv does): the same, byte for byte.
+  EXPECT_EQ(testutil::read_file(dir + "/runs.csv"), testutil::read_file(again + "/runs.csv"));
   // A run (forked from the campaign's process) flies again the same by hand,
   // as its .cmd file says.
   std::string cmd = testutil::read_file(dir + "/runs/run_0001.cmd");

@@ -7,7 +7,7 @@
 #include <alight/plugin.hpp>
 #include <alight/runtime.hpp>
 
-#include <landing/angles.hpp>
+#include "campaign.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -42,87 +42,10 @@ namespace {
 namespace fs = std::filesystem;
 using landing::kDeg;
 
-/// One landing's conditions, drawn from the run's seed.
-struct Scenario {
-  int index = 0;
-  uint64_t seed = 0;
-  double range_m = 0, elevation_deg = 0, azimuth_deg = 0, heading_deg = 0;
-  double wind_kmh = 0, wind_from_deg = 0, gust_kmh = 0, turbulence_kmh = 0;
-  double sun_azimuth_deg = 0, sun_elevation_deg = 0;
-  /// The camera's imaging (--imaging degraded): ordinary cameras' faults.
-  struct Imaging {
-    bool noise = true;
-    double gamma = 1, vignetting = 0, defocus_px = 0;
-    int jpeg_quality = 0;
-  };
-  std::optional<Imaging> imaging;
-  double n() const { return range_m * std::cos(elevation_deg * kDeg) * std::cos(azimuth_deg * kDeg); }
-  double e() const { return range_m * std::cos(elevation_deg * kDeg) * std::sin(azimuth_deg * kDeg); }
-  double h() const { return std::max(2.0, range_m * std::sin(elevation_deg * kDeg)); }
-};
-
-uint64_t mix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
 // What the options may ask for [runs, m, km/h].
 constexpr int kMaxRuns = 1'000'000;
 constexpr int kJobsPerCore = 4;
 constexpr double kMaxRange = 1000, kMaxWind = 200;
-
-struct Envelope {
-  double min_range = 5, max_range = 20;       // [m]
-  double min_elevation = 25, max_elevation = 80;  // [deg]
-  double max_wind = 30, max_gust = 45;        // [km/h]
-};
-
-Scenario draw(uint64_t campaign_seed, int index, const Envelope& env) {
-  std::mt19937_64 rng(mix(campaign_seed * 1000003 + static_cast<uint64_t>(index)));
-  std::uniform_real_distribution<double> u(0, 1);
-  Scenario s;
-  s.index = index;
-  s.seed = mix(campaign_seed ^ (0x5851f42d4c957f2dull * (index + 1))) >> 16;
-  // Uniform over the hemisphere's volume between the two ranges and elevations.
-  const double r3 = std::pow(env.min_range, 3) + u(rng) * (std::pow(env.max_range, 3) - std::pow(env.min_range, 3));
-  s.range_m = std::cbrt(r3);
-  s.elevation_deg = env.min_elevation + u(rng) * (env.max_elevation - env.min_elevation);
-  s.azimuth_deg = 360 * u(rng);
-  s.heading_deg = 360 * u(rng);
-  s.wind_kmh = env.max_wind * u(rng);
-  s.wind_from_deg = 360 * u(rng);
-  // Gusts above the mean grow with it, to max_gust at max_wind (none without wind).
-  const double gust_share = u(rng) * (env.max_wind > 0 ? s.wind_kmh / env.max_wind : 0.0);
-  s.gust_kmh = s.wind_kmh + (env.max_gust - env.max_wind) * gust_share;
-  s.turbulence_kmh = 0.15 * s.wind_kmh;
-  s.sun_azimuth_deg = 360 * u(rng);
-  s.sun_elevation_deg = 20 + 50 * u(rng);
-  return s;
-}
-
-/// A camera as ordinary ones are, drawn for run `index` from a generator of
-/// its own (the scenarios' draws are those of a clean campaign): noise or none
-/// (an ISP's denoiser), a video gamma or linear, JPEG at quality 50–90 or
-/// none, vignetting to 50 % at the corners, defocus to σ = 1.5 px.
-Scenario::Imaging draw_imaging(uint64_t campaign_seed, int index) {
-  std::mt19937_64 rng(mix(campaign_seed * 1000003 + static_cast<uint64_t>(index)) ^ 0x696d6167696e67ull);
-  std::uniform_real_distribution<double> u(0, 1);
-  Scenario::Imaging i;
-  i.noise = u(rng) < 0.5;
-  i.gamma = u(rng) < 0.5 ? 2.2 : 1.0;
-  i.jpeg_quality = u(rng) < 0.5 ? static_cast<int>(50 + 40 * u(rng)) : 0;
-  i.vignetting = 0.5 * u(rng);
-  i.defocus_px = 1.5 * u(rng);
-  return i;
-}
-
-std::string num(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", x);
-  return b;
-}
 
 /// The --set overrides that put a scenario into graphs/sim_landing.xml: the
 /// world's start and wind, the camera's sun, and what the ground station tells
@@ -212,20 +135,6 @@ DrawnFault draw_fault(uint64_t campaign_seed, int index, const std::vector<std::
   return f;
 }
 
-/// How a run ended: landed on the pad; not landed but hovering safely at the
-/// end (aborted, or held by the autopilot's failsafe); or failed (touched down
-/// off the pad or too hard, crashed, stopped, still moving at the end).
-std::string outcome(const nlohmann::json& report, int exit_code) {
-  if (!report.is_object() || exit_code != 0) return "failed";
-  const nlohmann::json& l = report.contains("landing") ? report["landing"] : nlohmann::json();
-  if (l.is_object() && l.value("success", false)) return "landed";
-  const nlohmann::json& w = report.contains("world") ? report["world"] : nlohmann::json();
-  if (!w.is_object() || w.value("touchdowns", 1) != 0 || !w.contains("final_v_n")) return "failed";
-  const auto& v = w["final_v_n"];
-  const double speed = std::hypot(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
-  return speed < 1.0 ? "hovering" : "failed";
-}
-
 struct Job {
   std::string name;
   Scenario scenario;
@@ -293,13 +202,9 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
   return err == 0 ? pid : -1;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(v.size() - 1, lo + 1);
-  return v[lo] + (v[hi] - v[lo]) * (pos - lo);
+std::string host_name() {
+  char name[256] = {};
+  return gethostname(name, sizeof name - 1) == 0 ? name : "";
 }
 
 std::string mmss(double s) {
@@ -308,48 +213,41 @@ std::string mmss(double s) {
   return b;
 }
 
-std::string find_plot_script() {
-  std::error_code ec;
-  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  for (fs::path base = exe.parent_path(); !base.empty() && base != base.root_path(); base = base.parent_path())
-    for (auto candidate : {base / "share" / "alight" / "scripts" / "plot_campaign.py", base / "scripts" / "plot_campaign.py"})
-      if (fs::exists(candidate, ec)) return candidate.string();
-  return {};
-}
-
 int campaign_main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "merge") return merge_main(argc - 1, argv + 1);
   CLI::App app{"Monte Carlo landings across the 20 m hemisphere, in wind, with random sun and sensor noise.\n"
-               "Each run is `alight run GRAPH` with the scenario's --set overrides, in its own process."};
-  std::string graph, out;
-  int runs = 100, jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  uint64_t seed = 1;
-  double timeout_s = 600;
-  bool plots = true, extra = true;
-  std::string imaging = "clean";
-  std::vector<std::string> sets, fault_kinds;
-  Envelope env;
+               "Each run is `alight run GRAPH` with the scenario's --set overrides, in its own process.\n"
+               "`alight campaign merge DIR... --out DIR` joins the outputs of its --shard I/N slices."};
+  Campaign c;
+  std::string out, shard_text = "1/1";
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  bool plots = true;
   using alight::Bounds;
   using alight::within;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  app.add_option("--graph", graph, "Landing graph (graphs/sim_landing.xml)")->required();
-  app.add_option("--runs", runs, "Number of landings")->check(within(Bounds::closed(1, kMaxRuns)));
-  app.add_option("--seed", seed, "Campaign seed: the same seed draws the same scenarios");
+  app.add_option("--graph", c.graph, "Landing graph (graphs/sim_landing.xml)")->required();
+  app.add_option("--runs", c.runs, "Number of landings")->check(within(Bounds::closed(1, kMaxRuns)));
+  app.add_option("--seed", c.seed, "Campaign seed: the same seed draws the same scenarios");
+  app.add_option("--shard", shard_text,
+                 "Fly only the I-th of N blocks of consecutive runs (1-based; `alight campaign merge` joins them)");
   app.add_option("--jobs", jobs, "Runs in parallel (default: the number of cores; at most 4 a core)")
       ->check(within(Bounds::closed(1, kJobsPerCore * cores)));
-  app.add_option("--out", out, "Output folder (runs.csv, summary.json, plots, runs/)")->required();
-  app.add_option("--set", sets, "Extra override for every run: stage.param=value (repeatable)");
-  app.add_option("--timeout-s", timeout_s, "Wall-clock limit of one run [s]")
+  app.add_option("--out", out, "Output folder (runs.csv, summary.json, timing.json, campaign.json, plots, runs/)")
+      ->required();
+  app.add_option("--set", c.sets, "Extra override for every run: stage.param=value (repeatable)");
+  app.add_option("--timeout-s", c.timeout_s, "Wall-clock limit of one run [s]")
       ->check(within(Bounds::above(0, alight::kMaxSeconds)));
+  Envelope& env = c.env;
   app.add_option("--max-range", env.max_range, "Largest start distance from the pad [m]")
       ->check(within(Bounds::above(0, kMaxRange)));
   app.add_option("--min-range", env.min_range, "Smallest start distance [m]")->check(within(Bounds::closed(0, kMaxRange)));
   app.add_option("--max-wind", env.max_wind, "Largest mean wind [km/h]")->check(within(Bounds::closed(0, kMaxWind)));
   app.add_option("--max-gust", env.max_gust, "Largest gust [km/h]")->check(within(Bounds::closed(0, kMaxWind)));
-  app.add_option("--imaging", imaging,
+  app.add_option("--imaging", c.imaging,
                  "clean: the simulated camera as it is; degraded: each run's camera drawn as ordinary "
                  "ones are (noise or none, gamma 2.2, JPEG 50-90, vignetting, defocus to 1.5 px)")
       ->check(CLI::IsMember({"clean", "degraded"}));
-  app.add_option("--faults", fault_kinds,
+  app.add_option("--faults", c.fault_kinds,
                  "Give each run one fault, the kinds in turn, each drawn from the run's seed: all, or some of "
                  "camera_drop camera_freeze detector_latency imu_spike imu_nan imu_dropout ptu_stall stage_throw "
                  "clock_step (docs/faults.md)")
@@ -360,15 +258,22 @@ int campaign_main(int argc, char** argv) {
         return v;
       }()));
   app.add_flag("!--no-plots", plots, "Do not draw the plots");
-  app.add_flag("!--no-extra", extra, "Skip the two extra flights recorded for the figures");
+  app.add_flag("!--no-extra", c.extra, "Skip the two extra flights recorded for the figures");
   if (auto code = alight::parse_arguments(app, argc, argv)) return *code;
+  std::vector<std::string>& fault_kinds = c.fault_kinds;
   if (std::find(fault_kinds.begin(), fault_kinds.end(), "all") != fault_kinds.end()) fault_kinds = kFaultKinds;
+  Shard shard;
+  if (auto problem = parse_shard(shard_text, c.runs, shard)) {
+    std::fprintf(stderr, "alight campaign: --shard: %s\n", problem->c_str());
+    return 2;
+  }
   if (env.min_range > env.max_range) {
     std::fprintf(stderr, "alight campaign: --min-range %s is more than --max-range %s\n",
                  alight::short_number(env.min_range).c_str(), alight::short_number(env.max_range).c_str());
     return 2;
   }
   std::error_code ec;
+  const std::string& graph = c.graph;
   if (auto problem = alight::regular_file_problem(graph)) {
     std::fprintf(stderr, "alight campaign: cannot read graph '%s': %s\n", graph.c_str(), problem->c_str());
     return 1;
@@ -382,7 +287,7 @@ int campaign_main(int argc, char** argv) {
   // stages and parameters it has (a graph without a camera takes no sun for it).
   std::vector<alight::Problem> problems;
   alight::LoadOptions load;
-  load.sets = sets;
+  load.sets = c.sets;
   auto probe = alight::Graph::load(graph, load, problems);
   if (!probe) {
     alight::print_problems(problems);
@@ -419,7 +324,7 @@ int campaign_main(int argc, char** argv) {
       for (const std::string& x : applicable(imaging_sets(*s.imaging))) j.sets.push_back(x);
     for (const std::string& x : applicable(more)) j.sets.push_back(x);
     if (!fault_kinds.empty() && s.index >= 0) {
-      j.fault = draw_fault(seed, s.index, fault_kinds);
+      j.fault = draw_fault(c.seed, s.index, fault_kinds);
       j.fault->sets = applicable(j.fault->sets);
       // A fault on a stage the graph does not have is not given (a step has no stage).
       std::erase_if(j.fault->faults, [&](const std::string& f) {
@@ -430,7 +335,7 @@ int campaign_main(int argc, char** argv) {
       });
       for (const std::string& x : j.fault->sets) j.sets.push_back(x);
     }
-    j.sets.insert(j.sets.end(), sets.begin(), sets.end());
+    j.sets.insert(j.sets.end(), c.sets.begin(), c.sets.end());
     j.args = {"run", abs_graph, "--seed", std::to_string(s.seed), "--report", j.report, "--quiet"};
     for (const std::string& x : j.sets) j.args.insert(j.args.end(), {"--set", x});
     if (j.fault)
@@ -438,19 +343,18 @@ int campaign_main(int argc, char** argv) {
     return j;
   };
   std::vector<Job> all;
-  for (int i = 0; i < runs; ++i) {
+  for (int i = shard.first(c.runs); i < shard.end(c.runs); ++i) {
     char name[32];
     std::snprintf(name, sizeof name, "run_%04d", i);
-    Scenario s = draw(seed, i, env);
-    if (imaging == "degraded") s.imaging = draw_imaging(seed, i);
+    const Scenario s = c.scenario(i);
     all.push_back(make_job(name, s, i == 0 ? std::vector<std::string>{"recorder.file=" + abs_out + "/history.csv"}
                                            : std::vector<std::string>{}));
   }
-  if (extra) {
+  if (c.extra && shard.flies_extra()) {
     // Figure 8: a calm landing from the default start with 5 s without vision during the descent.
     Scenario b;
     b.index = -1;
-    b.seed = seed;
+    b.seed = c.seed;
     b.range_m = 17;
     b.elevation_deg = 28;
     b.azimuth_deg = 180;
@@ -514,7 +418,7 @@ int campaign_main(int argc, char** argv) {
     }
     const auto now = std::chrono::steady_clock::now();
     for (auto& [p, j] : by_pid)
-      if (!j->timed_out && std::chrono::duration<double>(now - j->started).count() > timeout_s) {
+      if (!j->timed_out && std::chrono::duration<double>(now - j->started).count() > c.timeout_s) {
         kill(p, SIGKILL);
         j->timed_out = true;
       }
@@ -522,95 +426,29 @@ int campaign_main(int argc, char** argv) {
   }
   progress(true);
 
-  // runs.csv: one row per run, the columns of the paper's figure 10 and more.
-  std::ofstream csv(abs_out + "/runs.csv");
-  csv << "run,seed,start_n_m,start_e_m,start_h_m,range_m,elevation_deg,azimuth_deg,wind_kmh,wind_from_deg,gust_kmh,"
-         "sun_azimuth_deg,sun_elevation_deg,success,vz_cms,v_north_cms,v_east_cms,vhor_cms,td_n_cm,td_e_cm,target_n_cm,"
-         "target_e_cm,error_cm,heading_deg,target_heading_deg,sim_s,cpu_s,exit_code"
-      << (imaging == "degraded" ? ",noise,gamma,jpeg_quality,vignetting,defocus_px" : "")
-      << (fault_kinds.empty() ? "" : ",fault_kind,fault,outcome") << "\n";
-  nlohmann::ordered_json by_fault = nlohmann::ordered_json::object();
-  std::vector<double> errors, vz, vhor;
-  double sim_total = 0, cpu_total = 0;
-  int counted = 0, successes = 0;
-  for (const Job& j : all) {
-    if (j.scenario.index < 0) continue;  // the extra flights are not statistics
-    const Scenario& s = j.scenario;
-    const nlohmann::json& l = j.result.is_object() && j.result.contains("landing") ? j.result["landing"] : nlohmann::json();
-    const bool ok = l.is_object() && l.value("success", false);
-    const bool touched = l.is_object() && l.contains("touchdown_error_m");
-    auto get = [&](const char* k, double scale) { return touched && l.contains(k) ? num(l[k].get<double>() * scale) : std::string(); };
-    auto pair = [&](const char* k, int i, double scale) {
-      return touched && l.contains(k) ? num(l[k][i].get<double>() * scale) : std::string();
-    };
-    csv << s.index << "," << s.seed << "," << num(s.n()) << "," << num(s.e()) << "," << num(s.h()) << "," << num(s.range_m)
-        << "," << num(s.elevation_deg) << "," << num(s.azimuth_deg) << "," << num(s.wind_kmh) << "," << num(s.wind_from_deg)
-        << "," << num(s.gust_kmh) << "," << num(s.sun_azimuth_deg) << "," << num(s.sun_elevation_deg) << "," << (ok ? 1 : 0)
-        << "," << get("vz_mps", 100) << "," << get("v_north_mps", 100) << "," << get("v_east_mps", 100) << ","
-        << get("vhor_mps", 100) << "," << pair("touchdown_ne_m", 0, 100) << "," << pair("touchdown_ne_m", 1, 100) << ","
-        << (l.is_object() && l.contains("target_ne_m") ? num(l["target_ne_m"][0].get<double>() * 100) : "") << ","
-        << (l.is_object() && l.contains("target_ne_m") ? num(l["target_ne_m"][1].get<double>() * 100) : "") << ","
-        << get("touchdown_error_m", 100) << "," << get("heading_deg", 1) << "," << get("target_heading_deg", 1) << ","
-        << (j.result.is_object() ? num(j.result.value("duration_s", 0.0)) : "") << "," << num(j.cpu_s) << ","
-        << j.exit_code;
-    if (s.imaging)
-      csv << "," << s.imaging->noise << "," << num(s.imaging->gamma) << "," << s.imaging->jpeg_quality << ","
-          << num(s.imaging->vignetting) << "," << num(s.imaging->defocus_px);
-    if (j.fault) {
-      // What was injected, and whether it struck before the run ended (its hits, from the report).
-      std::string struck;
-      if (j.result.is_object() && j.result.contains("faults"))
-        for (const auto& f : j.result["faults"]) struck += " hits=" + std::to_string(f.value("hits", 0));
-      const std::string how = outcome(j.result, j.exit_code);
-      csv << "," << j.fault->kind << ",\"" << j.fault->text() << struck << "\"," << how;
-      nlohmann::ordered_json& k = by_fault[j.fault->kind];
-      if (k.is_null()) k = {{"runs", 0}, {"landed", 0}, {"hovering", 0}, {"failed", 0}};
-      k["runs"] = k["runs"].get<int>() + 1;
-      k[how] = k[how].get<int>() + 1;
-    }
-    csv << "\n";
-    ++counted;
-    successes += ok;
-    if (touched) {
-      errors.push_back(l["touchdown_error_m"].get<double>());
-      vz.push_back(l["vz_mps"].get<double>());
-      vhor.push_back(l["vhor_mps"].get<double>());
-    }
-    if (j.result.is_object()) sim_total += j.result.value("duration_s", 0.0), cpu_total += j.cpu_s;
-  }
-  csv.close();
-  auto mean = [](const std::vector<double>& v) { return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size(); };
-  auto maxv = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); };
-  auto minv = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); };
-  nlohmann::ordered_json summary;
-  summary["runs"] = counted;
-  summary["imaging"] = imaging;
-  if (!fault_kinds.empty()) summary["faults"] = by_fault;
-  summary["success_rate"] = counted ? static_cast<double>(successes) / counted : 0.0;
-  summary["touchdown_error_m"] = {{"mean", mean(errors)}, {"p95", percentile(errors, 0.95)}, {"max", maxv(errors)}};
-  summary["vz_mps"] = {{"min", minv(vz)}, {"max", maxv(vz)}};
-  summary["vhor_mps"] = {{"mean", mean(vhor)}, {"max", maxv(vhor)}};
-  // This process's own CPU time counts too: it loaded the plugins that forked runs use.
+  std::vector<RunRecord> records;
+  for (const Job& j : all)
+    if (j.scenario.index >= 0)  // the extra flights are not statistics
+      records.push_back({.scenario = j.scenario,
+                         .fault_kind = j.fault ? j.fault->kind : "",
+                         .fault_text = j.fault ? j.fault->text() : "",
+                         .exit_code = j.exit_code,
+                         .cpu_s = j.cpu_s,
+                         .wall_s = j.wall_s,
+                         .result = j.result});
+  c.graph_sha256 = file_sha256(graph);
+  c.build = build_identity();
+  write_results(abs_out, c, records);
   rusage self{};
   getrusage(RUSAGE_SELF, &self);
-  const double own_cpu = cpu_seconds(self);
-  summary["realtime_factor"] = cpu_total > 0 ? sim_total / (cpu_total + own_cpu) : 0.0;  // simulated seconds per CPU second
-  summary["cpu_s"] = {{"runs", cpu_total}, {"campaign", own_cpu}};
-  summary["seed"] = seed;
-  summary["graph"] = graph;
-  summary["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::ofstream(abs_out + "/summary.json") << summary.dump(2) << "\n";
-  std::printf("%s\n", summary.dump(2).c_str());
-
-  if (plots) {
-    const std::string script = find_plot_script();
-    if (script.empty()) {
-      std::fprintf(stderr, "alight campaign: plot_campaign.py not found; no plots\n");
-    } else {
-      const std::string cmd = "/usr/bin/python3 '" + script + "' '" + abs_out + "'";
-      if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "alight campaign: plotting failed (%s)\n", cmd.c_str());
-    }
-  }
+  Timing timing;
+  timing.campaign_cpu_s = cpu_seconds(self);
+  timing.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  timing.shards.push_back({{"shard", shard_text}, {"host", host_name()}, {"wall_s", timing.wall_s},
+                           {"cpu_s", timing.campaign_cpu_s}});
+  write_timing(abs_out, records, timing);
+  write_manifest(abs_out, c, shard, records, timing);
+  if (plots) draw_plots(abs_out);
   return failures == 0 ? 0 : 3;
 }
 
