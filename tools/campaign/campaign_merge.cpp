@@ -138,10 +138,10 @@ std::optional<Refusal> read_records(const ShardOutput& s, const Campaign& c,
       char name[32];
       std::snprintf(name, sizeof name, "run_%04d.json", record.scenario.index);
       const std::string path = (fs::path(s.dir) / "runs" / name).string();
+      if (!fs::exists(path)) return Refusal{path, "missing, but the run wrote it"};
       std::ifstream in(path);
       record.result = nlohmann::json::parse(in, nullptr, false);
-      if (!record.result.is_object())
-        return Refusal{path, in ? "not a report" : "missing, but the run wrote it"};
+      if (!record.result.is_object()) return Refusal{path, "not a report"};
     }
     records.push_back(std::move(record));
   }
@@ -154,10 +154,10 @@ std::optional<Refusal> copy_run_files(const std::string& from, const std::string
   std::error_code ec;
   const auto overwrite = fs::copy_options::overwrite_existing;
   for (const char* flight : {"history.csv", "blackout.csv"})
-    if (fs::exists(fs::path(from) / flight, ec))
+    if (!ec && fs::exists(fs::path(from) / flight, ec))
       fs::copy_file(fs::path(from) / flight, fs::path(to) / flight, overwrite, ec);
   if (!ec && fs::is_directory(fs::path(from) / "runs", ec))
-    fs::copy(fs::path(from) / "runs", fs::path(to) / "runs", overwrite, ec);
+    fs::copy(fs::path(from) / "runs", fs::path(to) / "runs", overwrite | fs::copy_options::recursive, ec);
   if (ec) return Refusal{from, "cannot copy its runs to " + to + ": " + ec.message()};
   return std::nullopt;
 }
