@@ -195,6 +195,14 @@ void write_csv_row(std::ostream& csv, const RunRecord& r) {
 
 }  // namespace
 
+nlohmann::json report_outcome(const nlohmann::json& report) {
+  if (!report.is_object()) return {};
+  nlohmann::json kept = nlohmann::json::object();
+  for (const char* key : {"landing", "duration_s", "faults", "world"})
+    if (report.contains(key)) kept[key] = report[key];
+  return kept;
+}
+
 int write_results(const std::string& dir, const Campaign& c, const std::vector<RunRecord>& runs) {
   std::ofstream csv(dir + "/runs.csv");
   write_csv_header(csv, c);

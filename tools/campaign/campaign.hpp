@@ -102,6 +102,11 @@ struct RunRecord {
   nlohmann::json result;         // the run's report (null if it wrote none)
 };
 
+/// What runs.csv and summary.json read of a run's report (the landing, the
+/// simulated duration, the faults' hits, the world's end): kept for every run
+/// of a campaign, while the whole report (stages, histograms) is not.
+nlohmann::json report_outcome(const nlohmann::json& report);
+
 /// Writes DIR/runs.csv and DIR/summary.json from `runs` (in run order): both
 /// functions of the campaign and its runs' reports alone, byte for byte.
 /// Returns how many runs did not land.

@@ -409,7 +409,7 @@ int campaign_main(int argc, char** argv) {
       j.cpu_s = cpu_seconds(ru);
       j.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - j.started).count();
       std::ifstream in(j.report);
-      if (in) j.result = nlohmann::json::parse(in, nullptr, false);
+      if (in) j.result = report_outcome(nlohmann::json::parse(in, nullptr, false));
       const bool ok = j.result.is_object() && j.result.contains("landing") && j.result["landing"].value("success", false);
       ++finished;
       if (!ok && j.scenario.index >= 0) ++failures;

@@ -140,7 +140,7 @@ std::optional<Refusal> read_records(const ShardOutput& s, const Campaign& c,
       const std::string path = (fs::path(s.dir) / "runs" / name).string();
       if (!fs::exists(path)) return Refusal{path, "missing, but the run wrote it"};
       std::ifstream in(path);
-      record.result = nlohmann::json::parse(in, nullptr, false);
+      record.result = report_outcome(nlohmann::json::parse(in, nullptr, false));
       if (!record.result.is_object()) return Refusal{path, "not a report"};
     }
     records.push_back(std::move(record));
