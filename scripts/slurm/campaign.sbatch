@@ -61,7 +61,9 @@ fi
 out="$1"
 shift
 if [[ -n "${SLURM_ARRAY_TASK_ID:-}" ]]; then
-  # The array's tasks are shards 1..N, whatever the array's first index is.
+  # The array's tasks are shards 1..N, whatever the array's first index is
+  # (Slurm sets SLURM_ARRAY_TASK_MIN and _COUNT with SLURM_ARRAY_TASK_ID).
+  # shellcheck disable=SC2153
   shard=$((SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN + 1))
   mkdir -p "$out"
   results_are_success "$alight" campaign "$@" --shard "$shard/$SLURM_ARRAY_TASK_COUNT" \

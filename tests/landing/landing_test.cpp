@@ -101,7 +101,9 @@ TEST(Campaign, RunsLandingsInParallelAndWritesItsResults) {
   EXPECT_EQ(summary["runs"], 4);
   EXPECT_EQ(summary["success_rate"], 1.0);
   for (const char* k : {"touchdown_error_m", "vz_mps", "vhor_mps"}) EXPECT_TRUE(summary.contains(k)) << k;
-  EXPECT_GT(nlohmann::json::parse(testutil::read_file(dir + "/timing.json"))["realtime_factor"].get<double>(), 50.0);
+  EXPECT_GT(nlohmann::json::parse(testutil::read_file(dir + "/timing.json"))["realtime_factor"]
+                .get<double>(),
+            50.0);
   std::ifstream csv(dir + "/runs.csv");
   int lines = 0;
   for (std::string l; std::getline(csv, l);) ++lines;

@@ -1,7 +1,9 @@
 // `alight campaign`: Monte Carlo landings over the 20 m hemisphere, in winds to
 // 30 km/h with gusts to 45 km/h, with random sun and sensor seeds, run as
 // parallel processes that do what `alight run` does, forked from this one.
-// Writes runs.csv, summary.json and plots.
+// Writes runs.csv, summary.json, timing.csv/json, campaign.json and plots;
+// `--shard I/N` flies a block of the runs, which `alight campaign merge`
+// (campaign_merge.cpp) joins with the others (docs/campaigns.md).
 
 #include <alight/cli_checks.hpp>
 #include <alight/plugin.hpp>
@@ -26,10 +28,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <numeric>
 #include <optional>
 #include <random>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -215,9 +215,11 @@ std::string mmss(double s) {
 
 int campaign_main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "merge") return merge_main(argc - 1, argv + 1);
-  CLI::App app{"Monte Carlo landings across the 20 m hemisphere, in wind, with random sun and sensor noise.\n"
-               "Each run is `alight run GRAPH` with the scenario's --set overrides, in its own process.\n"
-               "`alight campaign merge DIR... --out DIR` joins the outputs of its --shard I/N slices."};
+  CLI::App app{
+      "Monte Carlo landings across the 20 m hemisphere, in wind, with random sun and sensor "
+      "noise.\n"
+      "Each run is `alight run GRAPH` with the scenario's --set overrides, in its own process.\n"
+      "`alight campaign merge DIR... --out DIR` joins the outputs of its --shard I/N slices."};
   Campaign c;
   std::string out, shard_text = "1/1";
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -226,13 +228,16 @@ int campaign_main(int argc, char** argv) {
   using alight::within;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   app.add_option("--graph", c.graph, "Landing graph (graphs/sim_landing.xml)")->required();
-  app.add_option("--runs", c.runs, "Number of landings")->check(within(Bounds::closed(1, kMaxRuns)));
+  app.add_option("--runs", c.runs, "Number of landings")
+      ->check(within(Bounds::closed(1, kMaxRuns)));
   app.add_option("--seed", c.seed, "Campaign seed: the same seed draws the same scenarios");
   app.add_option("--shard", shard_text,
-                 "Fly only the I-th of N blocks of consecutive runs (1-based; `alight campaign merge` joins them)");
+                 "Fly only the I-th of N blocks of consecutive runs (1-based; `alight campaign "
+                 "merge` joins them)");
   app.add_option("--jobs", jobs, "Runs in parallel (default: the number of cores; at most 4 a core)")
       ->check(within(Bounds::closed(1, kJobsPerCore * cores)));
-  app.add_option("--out", out, "Output folder (runs.csv, summary.json, timing.json, campaign.json, plots, runs/)")
+  app.add_option("--out", out,
+                 "Output folder (runs.csv, summary.json, timing.json, campaign.json, plots, runs/)")
       ->required();
   app.add_option("--set", c.sets, "Extra override for every run: stage.param=value (repeatable)");
   app.add_option("--timeout-s", c.timeout_s, "Wall-clock limit of one run [s]")
@@ -243,13 +248,16 @@ int campaign_main(int argc, char** argv) {
   app.add_option("--min-range", env.min_range, "Smallest start distance [m]")->check(within(Bounds::closed(0, kMaxRange)));
   app.add_option("--max-wind", env.max_wind, "Largest mean wind [km/h]")->check(within(Bounds::closed(0, kMaxWind)));
   app.add_option("--max-gust", env.max_gust, "Largest gust [km/h]")->check(within(Bounds::closed(0, kMaxWind)));
-  app.add_option("--imaging", c.imaging,
-                 "clean: the simulated camera as it is; degraded: each run's camera drawn as ordinary "
-                 "ones are (noise or none, gamma 2.2, JPEG 50-90, vignetting, defocus to 1.5 px)")
+  app.add_option(
+         "--imaging", c.imaging,
+         "clean: the simulated camera as it is; degraded: each run's camera drawn as ordinary "
+         "ones are (noise or none, gamma 2.2, JPEG 50-90, vignetting, defocus to 1.5 px)")
       ->check(CLI::IsMember({"clean", "degraded"}));
   app.add_option("--faults", c.fault_kinds,
-                 "Give each run one fault, the kinds in turn, each drawn from the run's seed: all, or some of "
-                 "camera_drop camera_freeze detector_latency imu_spike imu_nan imu_dropout ptu_stall stage_throw "
+                 "Give each run one fault, the kinds in turn, each drawn from the run's seed: all, "
+                 "or some of "
+                 "camera_drop camera_freeze detector_latency imu_spike imu_nan imu_dropout "
+                 "ptu_stall stage_throw "
                  "clock_step (docs/faults.md)")
       ->delimiter(',')
       ->check(CLI::IsMember([] {
@@ -444,7 +452,9 @@ int campaign_main(int argc, char** argv) {
   Timing timing;
   timing.campaign_cpu_s = cpu_seconds(self);
   timing.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  timing.shards.push_back({{"shard", shard_text}, {"host", host_name()}, {"wall_s", timing.wall_s},
+  timing.shards.push_back({{"shard", shard_text},
+                           {"host", host_name()},
+                           {"wall_s", timing.wall_s},
                            {"cpu_s", timing.campaign_cpu_s}});
   write_timing(abs_out, records, timing);
   write_manifest(abs_out, c, shard, records, timing);

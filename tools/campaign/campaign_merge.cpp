@@ -157,7 +157,8 @@ std::optional<Refusal> copy_run_files(const std::string& from, const std::string
     if (!ec && fs::exists(fs::path(from) / flight, ec))
       fs::copy_file(fs::path(from) / flight, fs::path(to) / flight, overwrite, ec);
   if (!ec && fs::is_directory(fs::path(from) / "runs", ec))
-    fs::copy(fs::path(from) / "runs", fs::path(to) / "runs", overwrite | fs::copy_options::recursive, ec);
+    fs::copy(fs::path(from) / "runs", fs::path(to) / "runs",
+             overwrite | fs::copy_options::recursive, ec);
   if (ec) return Refusal{from, "cannot copy its runs to " + to + ": " + ec.message()};
   return std::nullopt;
 }
