@@ -27,10 +27,10 @@ testutil::CommandResult campaign(const std::string& options) {
                                options);  // options: --runs and --seed too
 }
 
-/// One machine's campaign into DIR/whole.
-std::string one_machine(const std::string& dir) {
-  auto r = campaign(kRuns + " --jobs 2 --no-plots --out " + dir + "/whole");
-  EXPECT_EQ(r.exit_code, 0) << r.err;
+/// One machine's campaign into DIR/whole (exit status 3: some run did not land).
+std::string one_machine(const std::string& dir, const std::string& options = "") {
+  auto r = campaign(kRuns + options + " --jobs 2 --no-plots --out " + dir + "/whole");
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.exit_code << r.err;
   return dir + "/whole";
 }
 
@@ -122,14 +122,19 @@ TEST(CampaignShards, MergeRefusesShardsOfAnotherCampaignMissingOrTwice) {
 TEST(CampaignShards, GnuParallelFliesTheShardsAsTheDocsSay) {
   if (testutil::run_command("command -v parallel").exit_code != 0)
     GTEST_SKIP() << "GNU parallel (Debian: parallel) not installed";
-  const std::string dir = testutil::temp_dir(), whole = one_machine(dir);
-  // docs/campaigns.md's command line, with this campaign's options.
-  auto r = testutil::run_command("parallel --halt now,fail=1 --jobs 2 " + kAlight + kCampaign +
-                                 kRuns + " --jobs 1 --no-plots --shard {}/3 --out " + dir +
-                                 "/shard_{} ::: 1 2 3 && " + kAlight + " campaign merge " + dir +
+  // With each run's camera and fault drawn too: their columns come from the shards' records.
+  const std::string drawn = " --imaging degraded --faults imu_spike,imu_dropout";
+  const std::string dir = testutil::temp_dir(), whole = one_machine(dir, drawn);
+  // docs/campaigns.md's command line, with this campaign's options (without
+  // --halt: a run that does not land makes its shard exit 3).
+  auto r = testutil::run_command("parallel --jobs 2 " + kAlight + kCampaign + kRuns + drawn +
+                                 " --jobs 1 --no-plots --shard {}/3 --out " + dir +
+                                 "/shard_{} ::: 1 2 3; " + kAlight + " campaign merge " + dir +
                                  "/shard_* --no-plots --out " + dir + "/merged");
-  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err << r.out;
   expect_identical(whole, dir + "/merged");
+  EXPECT_NE(testutil::read_file(dir + "/merged/runs.csv").find(",imu_dropout,\"drop:"),
+            std::string::npos);
   fs::remove_all(dir);
 }
 
