@@ -309,6 +309,10 @@ int campaign_main(int argc, char** argv) {
       return 1;
     }
   }
+  // What the runs will fly, before they do: the graph's bytes, and the binaries
+  // with the graph's plugins loaded.
+  c.graph_sha256 = file_sha256(graph);
+  c.build = build_identity();
   auto applicable = [&](const std::vector<std::string>& overrides) {
     std::vector<std::string> out;
     for (const std::string& o : overrides) {
@@ -444,8 +448,6 @@ int campaign_main(int argc, char** argv) {
                          .cpu_s = j.cpu_s,
                          .wall_s = j.wall_s,
                          .result = j.result});
-  c.graph_sha256 = file_sha256(graph);
-  c.build = build_identity();
   write_results(abs_out, c, records);
   rusage self{};
   getrusage(RUSAGE_SELF, &self);
