@@ -1,5 +1,5 @@
 # Of the drivers, the fuzz targets (fuzz/) link the MAVLink library only.
-set(drivers sim sim_camera mavlink gimbal replay camera)
+set(drivers sim sim_camera mavlink gimbal replay camera hil)
 if(ALIGHT_BUILD_FUZZERS)
   set(drivers mavlink)
 endif()

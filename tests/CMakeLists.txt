@@ -65,7 +65,7 @@ endif()
 # The landing system's suites, one folder an area (added as they exist).
 if(ALIGHT_BUILD_TESTS)
   foreach(area common sim sim_camera vision vision_render vision_set nav control dds landing mavlink gimbal replay
-               version ground cyclone camera)
+               version ground cyclone camera hil)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
       add_subdirectory(${area})
     endif()

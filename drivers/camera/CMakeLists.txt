@@ -11,6 +11,8 @@ add_library(camera_capture STATIC
   src/exposure_writer.cpp
   src/frame_queue.cpp
   src/gst_capture.cpp
+  src/gst_common.cpp
+  src/gst_publisher.cpp
   src/v4l2_controls.cpp
 )
 set_target_properties(camera_capture PROPERTIES POSITION_INDEPENDENT_CODE ON)

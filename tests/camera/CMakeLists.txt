@@ -4,7 +4,7 @@
 # the pad found by the detector through a video file made at test time.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSTREAMER REQUIRED IMPORTED_TARGET gstreamer-1.0)
-add_executable(camera_tests capture_test.cpp stage_test.cpp replay_test.cpp gst_test_util.cpp
+add_executable(camera_tests capture_test.cpp stage_test.cpp replay_test.cpp stream_test.cpp gst_test_util.cpp
                ../framework/test_util.cpp)
 target_include_directories(camera_tests PRIVATE ../framework)
 target_compile_definitions(camera_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS}

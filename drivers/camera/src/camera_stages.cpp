@@ -1,8 +1,10 @@
 // The plugin `camera`: camera.gstreamer (frames from any GStreamer pipeline)
-// and replay.video (a video file played as a camera), both over GstCapture.
+// and replay.video (a video file played as a camera), both over GstCapture;
+// camera.stream (frames out to a pipeline) over GstPublisher.
 
 #include <camera/exposure_writer.hpp>
 #include <camera/gst_capture.hpp>
+#include <camera/gst_publisher.hpp>
 #include <camera/v4l2_controls.hpp>
 
 #include <landing/camera_model.hpp>
@@ -508,6 +510,79 @@ class VideoReplayStage final : public FrameSourceStage {
   alight::Param<bool> loop_;
 };
 
+/// A graph's frames out through a GStreamer pipeline that begins with an
+/// appsrc (docs/vehicle.md): the simulated camera's frames as an RTP stream
+/// over UDP to a vehicle graph's camera.gstreamer, for the hardware-in-the-loop
+/// rehearsal; or to a file, a window. The pipeline starts at the first frame
+/// (its size sets the caps); a frame of another size, or a pipeline that
+/// failed, is a stage error. Pushing never waits: a pipeline that falls behind
+/// drops its oldest frames.
+/// Inputs:  image (Image, each).
+/// Graph:   <stage name="video" type="camera.stream" trigger="image">
+///            <param name="pipeline" value="videoconvert ! rtpvrawpay ! udpsink host=127.0.0.1
+///            port=5600"/>
+///          </stage>
+class StreamStage final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override {
+    image_ = spec.input<landing::Image>("image").doc("the frames to send out");
+    pipeline_ = spec.param<std::string>("pipeline", "")
+                    .doc(
+                        "GStreamer pipeline (gst-launch-1.0 syntax) beginning with 'appsrc "
+                        "name=src', which is put in front "
+                        "where there is none; it gets 8-bit grey frames");
+    rate_ = spec.param<double>("rate_hz", 20.0)
+                .range(0.1, 1000)
+                .unit("Hz")
+                .doc("the frames' nominal rate");
+  }
+
+  alight::Status start(alight::Context& ctx) override {
+    name_ = ctx.stage_name();
+    if (pipeline_->empty()) return alight::Status::error("pipeline: no pipeline given");
+    return alight::Status::ok();
+  }
+
+  alight::Status process(alight::Context&) override {
+    while (alight::Ref<landing::Image> image = image_.pop()) {
+      std::string error;
+      if (!publisher_) {
+        publisher_ = GstPublisher::open({.pipeline = *pipeline_,
+                                         .width = image->width,
+                                         .height = image->height,
+                                         .rate_hz = *rate_},
+                                        error);
+        if (!publisher_) return alight::Status::error(error);
+      }
+      if (!publisher_->push(image->pixels, error)) {
+        ++refused_;
+        return alight::Status::error(error);
+      }
+    }
+    return alight::Status::ok();
+  }
+
+  void stop(alight::Context&) override {
+    if (publisher_) pushed_at_stop_ = publisher_->pushed();
+    publisher_.reset();  // its end of stream sent, the pipeline stopped
+  }
+
+  void report(alight::Report& r) const override {
+    r.add_json(name_,
+               nlohmann::json{{"pushed", publisher_ ? publisher_->pushed() : pushed_at_stop_},
+                              {"refused", refused_}}
+                   .dump());
+  }
+
+ private:
+  alight::Input<landing::Image> image_;
+  alight::Param<std::string> pipeline_;
+  alight::Param<double> rate_;
+  std::string name_;
+  std::unique_ptr<GstPublisher> publisher_;
+  uint64_t refused_ = 0, pushed_at_stop_ = 0;
+};
+
 }  // namespace
 }  // namespace camera
 
@@ -516,4 +591,7 @@ ALIGHT_PLUGIN(
     ALIGHT_STAGE(camera::GstreamerStage, "camera.gstreamer",
                  "frames from a GStreamer pipeline: a V4L2 or CSI camera, RTSP, a file"),
     ALIGHT_STAGE(camera::VideoReplayStage, "replay.video",
-                 "a video file played as a camera, at its rate or in lockstep with the sim clock"))
+                 "a video file played as a camera, at its rate or in lockstep with the sim clock"),
+    ALIGHT_STAGE(
+        camera::StreamStage, "camera.stream",
+        "frames out through a GStreamer pipeline beginning with an appsrc (RTP over UDP, a file)"))

@@ -1,5 +1,7 @@
 #include <camera/gst_capture.hpp>
 
+#include "gst_common.hpp"
+
 #include <gst/app/gstappsink.h>
 #include <gst/gst.h>
 #include <gst/video/video.h>
@@ -20,47 +22,6 @@ namespace {
 /// How long one pull from the appsink waits, so that the capture thread sees
 /// a stop request soon [ns].
 constexpr GstClockTime kPullWait = 50 * GST_MSECOND;
-
-/// gst_init once per process; the error of the first attempt, if any.
-const std::string& init_gstreamer() {
-  static std::once_flag once;
-  static std::string error;
-  std::call_once(once, [] {
-    GError* err = nullptr;
-    if (!gst_init_check(nullptr, nullptr, &err)) {
-      error =
-          std::string("GStreamer does not initialise: ") + (err ? err->message : "no reason given");
-      if (err) g_error_free(err);
-    }
-  });
-  return error;
-}
-
-std::string quoted(const std::string& description) {
-  return "pipeline '" + description + "'";
-}
-
-/// An ERROR or WARNING message as one line: "element: message (last line of the debug text)".
-std::string message_text(GstMessage* message) {
-  GError* err = nullptr;
-  gchar* debug = nullptr;
-  if (GST_MESSAGE_TYPE(message) == GST_MESSAGE_ERROR)
-    gst_message_parse_error(message, &err, &debug);
-  else
-    gst_message_parse_warning(message, &err, &debug);
-  std::string text = GST_MESSAGE_SRC_NAME(message) ? GST_MESSAGE_SRC_NAME(message) : "pipeline";
-  text += ": ";
-  text += err ? err->message : "unknown error";
-  if (debug) {
-    std::string detail(debug);
-    const size_t newline = detail.find_last_of('\n');
-    if (newline != std::string::npos) detail = detail.substr(newline + 1);
-    if (!detail.empty()) text += " (" + detail + ")";
-  }
-  if (err) g_error_free(err);
-  g_free(debug);
-  return text;
-}
 
 /// Every element of `bin` and the bins in it.
 std::vector<GstElement*> elements_of(GstElement* top) {
@@ -95,20 +56,6 @@ std::string factory_name(GstElement* element) {
   GstElementFactory* factory = gst_element_get_factory(element);
   const char* name = factory ? gst_plugin_feature_get_name(GST_PLUGIN_FEATURE(factory)) : nullptr;
   return name ? name : "";
-}
-
-GstElement* parse(const std::string& description, std::string& error) {
-  GError* err = nullptr;
-  GstElement* element =
-      gst_parse_launch_full(description.c_str(), nullptr, GST_PARSE_FLAG_FATAL_ERRORS, &err);
-  if (err) {
-    error = quoted(description) + " does not parse: " + err->message;
-    g_error_free(err);
-    if (element) gst_object_unref(element);
-    return nullptr;
-  }
-  if (!element) error = quoted(description) + " does not parse";
-  return element;
 }
 
 }  // namespace
@@ -247,7 +194,7 @@ std::unique_ptr<GstCapture> GstCapture::open(const CaptureOptions& options, std:
   // with it (a description ending in caps, "v4l2src ! video/x-raw,width=640").
   std::string description = options.pipeline;
   std::string parse_error;
-  GstElement* top = parse(description, parse_error);
+  GstElement* top = parse_pipeline(description, parse_error);
   std::vector<GstElement*> sinks;
   const auto find_sinks = [&] {
     sinks.clear();
@@ -259,7 +206,7 @@ std::unique_ptr<GstCapture> GstCapture::open(const CaptureOptions& options, std:
   if (sinks.empty()) {
     if (top) gst_object_unref(top);
     std::string ignored;
-    top = parse(description + kSinkSuffix, ignored);
+    top = parse_pipeline(description + kSinkSuffix, ignored);
     if (!top) {
       error = parse_error.empty() ? ignored : parse_error;
       return nullptr;
