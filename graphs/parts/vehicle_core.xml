@@ -63,8 +63,8 @@
   <connect from="ptu.state" to="ptu_control.ptu"/>
   <connect from="ptu_control.command" to="ptu.command" delay="true"/>
   <connect from="to_body.pose" to="gate.in" queue="4"/>
-  <connect from="autopilot.imu" to="nav.gyro" queue="16"/>
-  <connect from="autopilot.imu" to="nav.accel" queue="16"/>
+  <connect from="autopilot.imu" to="nav.gyro" queue="64"/>
+  <connect from="autopilot.imu" to="nav.accel" queue="64"/>
   <connect from="gate.out" to="nav.vision" queue="8"/>
   <connect from="nav.state" to="control.nav"/>
   <connect from="control.status" to="gate.status" delay="true"/>

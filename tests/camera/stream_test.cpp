@@ -27,7 +27,11 @@ using namespace std::chrono_literals;
 
 constexpr int kWidth = 384, kHeight = 288, kFrames = 40;
 constexpr int kGreyTolerance = 2;  // the 4:2:0 round trip's rounding [grey levels]
-constexpr int kStep = 5;  // frame k's ramp starts at 16 + kStep k: told apart despite the rounding
+// Frame k's ramp starts at 16 + kStep k: told apart despite the rounding.
+constexpr int kStep = 5;
+// 50 Hz; frame kLateFrame pushed kLateNs late; the receiver plays kLeadNs before the first.
+constexpr int64_t kPeriodNs = 20'000'000, kLateNs = 30'000'000, kLeadNs = 200'000'000;
+constexpr int kLateFrame = 20;
 
 int free_udp_port() {
   const int fd = socket(AF_INET, SOCK_DGRAM, 0);
@@ -63,18 +67,28 @@ TEST(GstPublisher, FramesCrossTheRtpStreamOnLoopbackWhole) {
   auto capture = camera::GstCapture::open(
       {.pipeline = camera::rtp_raw_receiver(port, kWidth, kHeight), .queue_frames = 64}, error);
   ASSERT_TRUE(capture) << error;
-  ASSERT_TRUE(capture->play(error)) << error;
   auto publisher = camera::GstPublisher::open(
       {.pipeline = camera::rtp_raw_sender(port), .width = kWidth, .height = kHeight}, error);
   ASSERT_TRUE(publisher) << error;
 
-  std::vector<int64_t> pushed_at;
-  for (int k = 0; k < kFrames; ++k) {
-    pushed_at.push_back(monotonic_ns());
-    ASSERT_TRUE(publisher->push(frame(k), error)) << error;
-    std::this_thread::sleep_for(20ms);
-  }
-  std::vector<double> latency_ms;
+  // Frame k is taken at t0 + k·20 ms and pushed then, but for one pushed 30 ms
+  // late (its world's thread preempted), which arrives as late.
+  // A live receiver plays once frames come: they are pushed from another thread.
+  const int64_t t0 = monotonic_ns() + kLeadNs;
+  const auto taken = [&](int k) { return t0 + k * kPeriodNs; };
+  std::string push_error;
+  std::thread pusher([&] {
+    for (int k = 0; k < kFrames; ++k) {
+      const int64_t push_at = taken(k) + (k == kLateFrame ? kLateNs : 0);
+      while (monotonic_ns() < push_at) std::this_thread::sleep_for(1ms);
+      if (!publisher->push(frame(k), taken(k), push_error)) return;
+    }
+  });
+  const bool playing = capture->play(error);
+  pusher.join();
+  ASSERT_TRUE(playing) << error;
+  ASSERT_TRUE(push_error.empty()) << push_error;
+  std::vector<double> delay_ms(kFrames, NAN);
   int matched = 0;
   while (auto f = capture->queue().pop_wait(1s)) {
     ASSERT_EQ(f->width, kWidth);
@@ -88,15 +102,22 @@ TEST(GstPublisher, FramesCrossTheRtpStreamOnLoopbackWhole) {
       worst = std::max(worst, std::abs(int{f->pixels[i]} - int{sent[i]}));
     EXPECT_LE(worst, kGreyTolerance) << "frame " << k;
     ++matched;
-    if (f->clock_ns > 0)
-      latency_ms.push_back((f->clock_ns - pushed_at[static_cast<size_t>(k)]) * 1e-6);
+    ASSERT_GT(f->clock_ns, 0);
+    delay_ms[static_cast<size_t>(k)] = (f->clock_ns - taken(k)) * 1e-6;
   }
   // Loopback loses nothing at this rate with the receiver's buffer.
   EXPECT_GE(matched, kFrames - 1);
-  ASSERT_FALSE(latency_ms.empty());
-  std::sort(latency_ms.begin(), latency_ms.end());
-  std::printf("push to arrival, %zu frames: p50 %.2f ms, max %.2f ms\n", latency_ms.size(),
-              latency_ms[latency_ms.size() / 2], latency_ms.back());
+  // Each frame is stamped at its arrival: the one pushed late arrives late by as much.
+  std::vector<double> on_time;
+  for (int k = 0; k < kFrames; ++k)
+    if (k != kLateFrame && std::isfinite(delay_ms[k])) on_time.push_back(delay_ms[k]);
+  ASSERT_FALSE(on_time.empty());
+  std::sort(on_time.begin(), on_time.end());
+  const double median = on_time[on_time.size() / 2];
+  if (std::isfinite(delay_ms[kLateFrame]))
+    EXPECT_GT(delay_ms[kLateFrame], median + 0.5 * kLateNs * 1e-6);
+  std::printf("taken to stamped at the receiver, %zu frames: p50 %.2f ms, max %.2f ms\n",
+              on_time.size(), median, on_time.back());
 }
 
 TEST(GstPublisher, AFrameOfAnotherSizeIsRefused) {
@@ -104,8 +125,8 @@ TEST(GstPublisher, AFrameOfAnotherSizeIsRefused) {
   auto publisher =
       camera::GstPublisher::open({.pipeline = "fakesink", .width = 8, .height = 4}, error);
   ASSERT_TRUE(publisher) << error;
-  EXPECT_TRUE(publisher->push(std::vector<uint8_t>(32, 7), error)) << error;
-  EXPECT_FALSE(publisher->push(std::vector<uint8_t>(31, 7), error));
+  EXPECT_TRUE(publisher->push(std::vector<uint8_t>(32, 7), 0, error)) << error;
+  EXPECT_FALSE(publisher->push(std::vector<uint8_t>(31, 7), 1, error));
   EXPECT_NE(error.find("31 bytes"), std::string::npos) << error;
   EXPECT_EQ(publisher->pushed(), 1u);
 }

@@ -17,9 +17,13 @@
 
 namespace {
 
-// Close in, low and facing the pad: a landing of seconds. The vehicle's taps stay off
-// (DDS costs start time and nothing here watches them).
-const std::string kCloseIn = " --set world.position_n=-3,0,-3 --dds off --timeout 150";
+// Close in, low and facing the pad, the approach at that height and the sink quicker: 22 s
+// of flight (the sim clock's all-in-one landing from there takes as long). The vehicle's
+// taps stay off (DDS costs start time and nothing here watches them).
+const std::string kCloseIn =
+    " --set world.position_n=-3,0,-3 --vehicle-set control.h_d1_m=3 --vehicle-set "
+    "control.touchdown_vz_mps=0.5"
+    " --dds off --timeout 120";
 constexpr double kSuccessRadiusM = 0.5;
 
 std::string hil() {

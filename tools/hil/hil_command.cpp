@@ -49,6 +49,11 @@ using Clock = std::chrono::steady_clock;
 constexpr double kStopWaitS = 5;      // a process asked to stop gets this long before SIGKILL
 constexpr double kDefaultStartS = 2;  // the vehicle's head start: plugins, DDS, links open
 constexpr auto kPoll = std::chrono::milliseconds(20);
+// The stream's frames are stamped at their arrival in the vehicle: later than their
+// exposure by the world's render and push (p50 2.9 ms) and the stream (p50 1.8 ms),
+// measured (docs/vehicle.md). Set as the vehicle camera's stamp offset, as a real
+// camera's is (docs/camera-capture.md); --vehicle-set camera.stamp_offset_ms overrides it.
+constexpr double kStreamStampOffsetMs = -5;
 
 volatile sig_atomic_t g_stop_signal = 0;
 void on_signal(int signal) {
@@ -183,7 +188,8 @@ std::vector<std::string> vehicle_args(const Options& o, const Ports& p, const st
       "--set",    "ptu.serial=",
       "--set",    "ptu.bind=" + at(p.gimbal_vehicle),
       "--set",    "ptu.remote=" + at(p.gimbal_world),
-      "--set",    "camera.pipeline=" + camera::rtp_raw_receiver(p.video, kWidth, kHeight)};
+      "--set",    "camera.pipeline=" + camera::rtp_raw_receiver(p.video, kWidth, kHeight),
+      "--set",    "camera.stamp_offset_ms=" + alight::short_number(kStreamStampOffsetMs)};
   if (!o.dds.empty()) a.insert(a.end(), {"--dds", o.dds});
   for (const std::string& s : o.vehicle_sets) a.insert(a.end(), {"--set", s});
   return a;
@@ -303,6 +309,8 @@ int rehearse(const Options& o) {
     }
   }
 
+  // Ended before the world started: the vehicle could not start, or a signal came.
+  if (ended_by.empty()) ended_by = g_stop_signal ? "signal" : "vehicle ended";
   const nlohmann::json w = read_json(world_report), v = read_json(vehicle_report);
   nlohmann::json out;
   out["landing"] = merged_landing(w, v);

@@ -554,7 +554,7 @@ class StreamStage final : public alight::Stage {
                                         error);
         if (!publisher_) return alight::Status::error(error);
       }
-      if (!publisher_->push(image->pixels, error)) {
+      if (!publisher_->push(image->pixels, image->header.stamp.ns, error)) {
         ++refused_;
         return alight::Status::error(error);
       }

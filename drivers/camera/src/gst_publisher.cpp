@@ -4,11 +4,12 @@
 
 #include <gst/app/gstappsrc.h>
 
+#include <algorithm>
+#include <optional>
+
 namespace camera {
 namespace {
 
-/// How long the pipeline may take to start playing [ns].
-constexpr GstClockTime kStartWait = 5 * GST_SECOND;
 /// GstAppLeakyType's "downstream": the oldest queued buffer is dropped.
 constexpr int kLeakDownstream = 2;
 
@@ -23,13 +24,16 @@ std::string rtp_raw_sender(int port) {
 std::string rtp_raw_receiver(int port, int width, int height) {
   // A receive buffer of several frames (166 kB each at 384x288), so that a burst
   // of a frame's packets is not dropped while the capture thread is busy.
+  // Each frame is stamped at its arrival (udpsrc's timestamps): a frame sent late
+  // arrives with a late stamp (docs/vehicle.md).
   const std::string w = std::to_string(width), h = std::to_string(height);
   return "udpsrc address=127.0.0.1 port=" + std::to_string(port) +
          " buffer-size=4194304 "
          "caps=\"application/x-rtp,media=video,clock-rate=90000,encoding-name=RAW,"
          "sampling=YCbCr-4:2:0,depth=(string)8,width=(string)" +
          w + ",height=(string)" + h +
-         ",colorimetry=(string)BT601-5,payload=(int)96\" ! rtpvrawdepay ! videoconvert ! "
+         ",colorimetry=(string)BT601-5,payload=(int)96\" ! "
+         "rtpvrawdepay ! videoconvert ! "
          "video/x-raw,format=GRAY8 ! "
          "appsink name=sink";
 }
@@ -40,6 +44,33 @@ struct GstPublisher::Impl {
   GstBus* bus = nullptr;
   std::string description, failure;
   size_t frame_bytes = 0;
+  // The first frame's stamp and running time: later frames are presented as far
+  // after it as their stamps say.
+  std::optional<int64_t> first_stamp_ns;
+  GstClockTime first_running = 0, last_pts = 0;
+
+  /// The pipeline's running time now [ns].
+  GstClockTime running_time() const {
+    GstClock* clock = gst_element_get_clock(pipeline);
+    if (!clock) return 0;
+    const GstClockTime now = gst_clock_get_time(clock);
+    gst_object_unref(clock);
+    const GstClockTime base = gst_element_get_base_time(pipeline);
+    return now > base ? now - base : 0;
+  }
+
+  /// The presentation time of a frame stamped `stamp_ns`, never before the last one's.
+  GstClockTime pts_of(int64_t stamp_ns) {
+    if (!first_stamp_ns) {
+      first_stamp_ns = stamp_ns;
+      first_running = running_time();
+      return last_pts = first_running;
+    }
+    const int64_t since = stamp_ns - *first_stamp_ns;
+    const GstClockTime pts =
+        since > 0 ? first_running + static_cast<GstClockTime>(since) : first_running;
+    return last_pts = std::max(pts, last_pts + 1);
+  }
 
   ~Impl() {
     if (pipeline) {
@@ -75,8 +106,8 @@ struct GstPublisher::Impl {
     GstCaps* caps = gst_caps_from_string(caps_text.c_str());
     gst_app_src_set_caps(source, caps);
     gst_caps_unref(caps);
-    // A live source stamped with the running time at each push; it never blocks the
-    // graph: a full queue drops its oldest frame.
+    // A live source (stamped by push()); it never blocks the graph: a full queue
+    // drops its oldest frame.
     g_object_set(source, "format", GST_FORMAT_TIME, "is-live", TRUE, "do-timestamp", TRUE, "block",
                  FALSE, "max-buffers", static_cast<guint64>(o.queue_frames), "leaky-type",
                  kLeakDownstream, nullptr);
@@ -101,14 +132,8 @@ struct GstPublisher::Impl {
           quoted(description) + " does not play: " + (why.empty() ? "state change failed" : why);
       return false;
     }
-    if (change == GST_STATE_CHANGE_ASYNC) {
-      GstState state = GST_STATE_NULL;
-      if (gst_element_get_state(pipeline, &state, nullptr, kStartWait) ==
-          GST_STATE_CHANGE_FAILURE) {
-        error = quoted(description) + " does not play: " + bus_error(0);
-        return false;
-      }
-    }
+    // Nothing waits for the pipeline to preroll: a live source's sink completes
+    // its state change with the first frame; a later failure is on the bus.
     return true;
   }
 };
@@ -139,7 +164,7 @@ std::unique_ptr<GstPublisher> GstPublisher::open(const PublishOptions& options,
 
 GstPublisher::~GstPublisher() = default;
 
-bool GstPublisher::push(std::span<const uint8_t> pixels, std::string& error) {
+bool GstPublisher::push(std::span<const uint8_t> pixels, int64_t stamp_ns, std::string& error) {
   Impl& d = *impl_;
   if (d.failure.empty()) d.failure = d.bus_error(0);
   if (!d.failure.empty()) {
@@ -154,6 +179,7 @@ bool GstPublisher::push(std::span<const uint8_t> pixels, std::string& error) {
   GstBuffer* buffer = gst_buffer_new_allocate(nullptr, pixels.size(), nullptr);
   gst_buffer_fill(buffer, 0, pixels.data(), pixels.size());
   GST_BUFFER_OFFSET(buffer) = pushed_;
+  GST_BUFFER_PTS(buffer) = d.pts_of(stamp_ns);
   if (gst_app_src_push_buffer(d.source, buffer) != GST_FLOW_OK) {  // takes the buffer
     error = quoted(d.description) + " does not take frames (flushing or at its end)";
     return false;

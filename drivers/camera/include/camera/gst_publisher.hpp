@@ -38,11 +38,13 @@ class GstPublisher {
   GstPublisher(const GstPublisher&) = delete;
   GstPublisher& operator=(const GstPublisher&) = delete;
 
-  /// One grey frame, rows packed (width × height bytes), stamped with the
-  /// pipeline's running time as it is pushed. Never waits. False with `error`
-  /// for a frame of another size or a pipeline that has failed (the first
-  /// error GStreamer posted, named once).
-  bool push(std::span<const uint8_t> pixels, std::string& error);
+  /// One grey frame, rows packed (width × height bytes), taken at `stamp_ns`
+  /// (any clock): presented at the pipeline's running time of the first frame's
+  /// push plus the time since the first frame's stamp, so that the stream's
+  /// timestamps (an RTP stream's) space the frames as they were taken, not as
+  /// they were pushed. Never waits. False with `error` for a frame of another
+  /// size or a pipeline that has failed (the first error GStreamer posted).
+  bool push(std::span<const uint8_t> pixels, int64_t stamp_ns, std::string& error);
   uint64_t pushed() const { return pushed_; }
 
  private:
