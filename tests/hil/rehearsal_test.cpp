@@ -88,6 +88,25 @@ TEST(HilRehearsal, AVehicleThatCannotStartEndsTheRehearsalAtOnce) {
   expect_no_process_left(report);
 }
 
+TEST(HilRehearsal, ASignalStopsBothProcessesWithTheirReports) {
+  mavlink::TemporaryFolder dir;
+  const std::string report_path = dir.path + "/report.json";
+  // From sim_landing.xml's start: a flight of a minute, stopped after a few seconds of it.
+  const testutil::CommandResult r = testutil::run_command(
+      "sh -c '" + hil() + " --dds off --report " + report_path + " --log-dir " + dir.path +
+      "/logs & pid=$!; sleep 6; kill -TERM $pid; wait $pid'");
+  const nlohmann::json report = read_json(report_path);
+  ASSERT_TRUE(report.is_object()) << r.out << r.err;
+  EXPECT_EQ(report["hil"].value("ended_by", ""), "signal");
+  // Each stopped cleanly (SIGINT: its stages stopped, its report written).
+  EXPECT_EQ(report["hil"]["world_exit"], 0);
+  EXPECT_EQ(report["hil"]["vehicle_exit"], 0);
+  EXPECT_TRUE(report["world"].is_object());
+  EXPECT_TRUE(report["vehicle"].is_object());
+  EXPECT_FALSE(report["landing"].value("success", true));
+  expect_no_process_left(report);
+}
+
 TEST(HilRehearsal, BadOptionsAreRefusedByName) {
   EXPECT_EQ(testutil::unexpected_refusals({{hil() + " --timeout nan", "--timeout"},
                                            {hil() + " --timeout -1", "--timeout"},
