@@ -519,8 +519,7 @@ class VideoReplayStage final : public FrameSourceStage {
 /// drops its oldest frames.
 /// Inputs:  image (Image, each).
 /// Graph:   <stage name="video" type="camera.stream" trigger="image">
-///            <param name="pipeline" value="videoconvert ! rtpvrawpay ! udpsink host=127.0.0.1
-///            port=5600"/>
+///            <param name="pipeline" value="videoconvert ! rtpvrawpay ! udpsink port=5600"/>
 ///          </stage>
 class StreamStage final : public alight::Stage {
  public:
