@@ -42,15 +42,34 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 # One layout for the build tree and an install prefix: executables in bin/,
-# libalight.so in lib/, plugins in lib/alight/plugins/. `alight` finds its
-# plugins as <exe>/../lib/alight/plugins in both, with no environment variable.
-set(CMAKE_INSTALL_LIBDIR lib)
+# libalight.so in the library folder, plugins in <libdir>/alight/plugins/.
+# The library folder is Debian's multiarch one (lib/x86_64-linux-gnu, also on
+# ld.so's path under /usr/local) for any prefix, as Debian's own packages pass
+# it; -DCMAKE_INSTALL_LIBDIR=... chooses another. `alight` finds its plugins
+# at a path relative to its own executable that is fixed at build time from
+# these folders (ALIGHT_PLUGIN_DIR_FROM_BIN), the same in the build tree and in
+# an install, with no environment variable.
+if(NOT DEFINED CMAKE_INSTALL_LIBDIR AND CMAKE_LIBRARY_ARCHITECTURE)
+  set(CMAKE_INSTALL_LIBDIR lib/${CMAKE_LIBRARY_ARCHITECTURE} CACHE PATH "Object code libraries (LIBDIR)")
+endif()
 include(GNUInstallDirs)
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
-set(ALIGHT_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/alight/plugins)
+foreach(dir BINDIR LIBDIR)
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_${dir}}")
+    message(FATAL_ERROR "CMAKE_INSTALL_${dir} ${CMAKE_INSTALL_${dir}}: give a folder relative to the prefix "
+                        "(the build tree has the install's layout, and alight finds its plugins relative to itself)")
+  endif()
+endforeach()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
 set(ALIGHT_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/alight/plugins)
-set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set(ALIGHT_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/${ALIGHT_PLUGIN_INSTALL_DIR})
+file(RELATIVE_PATH ALIGHT_PLUGIN_DIR_FROM_BIN ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR} ${ALIGHT_PLUGIN_OUTPUT_DIR})
+file(RELATIVE_PATH ALIGHT_LIBDIR_FROM_BIN ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}
+     ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${ALIGHT_LIBDIR_FROM_BIN}")
+# Everything installed is the runtime package's unless it says otherwise
+# (COMPONENT dev: headers, CMake package, pkg-config file; cmake/AlightPackage.cmake).
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)
 
 find_package(Threads REQUIRED)
 find_package(tinyxml2 REQUIRED)
@@ -107,3 +126,5 @@ if(ALIGHT_BUILD_TESTS OR ALIGHT_BUILD_BENCHMARKS)
 endif()
 
 install(DIRECTORY graphs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/alight/graphs)
+
+include(AlightPackage)

@@ -12,11 +12,21 @@
 #   (dependencies first, #include lines removed), as an MCAP "omgidl" schema needs; nullptr
 #   for an unknown name.
 
-find_program(ALIGHT_FASTDDSGEN fastddsgen REQUIRED)
+#
+# Used in the alight tree and, installed with the SDK, by a plugin's own build
+# (find_package(alight): docs/writing-a-stage.md).
+
+find_program(ALIGHT_FASTDDSGEN fastddsgen)
 set(ALIGHT_IDL_SCRIPT ${CMAKE_CURRENT_LIST_DIR}/idl_schema.cmake)
 
 function(alight_add_idl target)
   cmake_parse_arguments(A "" "ROOT" "PACKAGES;INCLUDE_ROOTS;LINK" ${ARGN})
+  if(NOT ALIGHT_FASTDDSGEN)
+    message(FATAL_ERROR "alight_add_idl(${target}): fastddsgen not found (Debian: apt-get install fastddsgen)")
+  endif()
+  if(NOT TARGET fastcdr)
+    find_package(fastcdr REQUIRED)
+  endif()
   set(gen ${CMAKE_CURRENT_BINARY_DIR}/idl_gen)
   set(sources "")
   set(include_flags -I ${A_ROOT})

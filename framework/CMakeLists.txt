@@ -48,9 +48,31 @@ target_include_directories(alight_framework PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(alight_framework PUBLIC Threads::Threads
                       PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json alight_dds_common ${CMAKE_DL_LIBS})
-install(TARGETS alight_framework LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/alight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${ALIGHT_GENERATED_INCLUDE_DIR}/alight/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/alight)
+set_source_files_properties(src/plugin_registry.cpp PROPERTIES
+  COMPILE_DEFINITIONS ALIGHT_PLUGIN_DIR_FROM_BIN="${ALIGHT_PLUGIN_DIR_FROM_BIN}")
+# The SDK (cmake/AlightPackage.cmake): alight::framework, its headers in the dev component.
+target_compile_features(alight_framework PUBLIC cxx_std_20)
+set_target_properties(alight_framework PROPERTIES EXPORT_NAME framework)
+install(TARGETS alight_framework EXPORT alightTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime NAMELINK_COMPONENT dev)
+install(DIRECTORY include/alight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
+install(FILES ${ALIGHT_GENERATED_INCLUDE_DIR}/alight/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/alight
+        COMPONENT dev)
+# The public headers that need more than the framework, each an interface target
+# that brings what it includes: alight/tap_cdr.hpp (Fast CDR, a tap codec's
+# serialiser), alight/cli_checks.hpp (CLI11, a command module's options).
+add_library(alight_tap_cdr INTERFACE)
+target_link_libraries(alight_tap_cdr INTERFACE alight_framework fastcdr)
+add_library(alight_cli INTERFACE)
+target_link_libraries(alight_cli INTERFACE alight_framework CLI11::CLI11)
+foreach(part tap_cdr cli)
+  add_library(alight::${part} ALIAS alight_${part})
+  set_target_properties(alight_${part} PROPERTIES EXPORT_NAME ${part})
+endforeach()
+install(TARGETS alight_tap_cdr EXPORT alightTapCdrTargets)
+install(TARGETS alight_cli EXPORT alightCliTargets)
+# The framework's IDL packages, for a plugin's own IDL that includes them (alight_add_idl INCLUDE_ROOTS).
+install(DIRECTORY msg/ DESTINATION ${CMAKE_INSTALL_DATADIR}/alight/idl COMPONENT dev)
 
 # Internal headers, for the command line and the tests.
 add_library(alight_framework_internal INTERFACE)

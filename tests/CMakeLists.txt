@@ -55,17 +55,12 @@ if(ALIGHT_BUILD_TESTS)
   add_dependencies(framework_tests alight alight_plugin_testkit alight_plugin_testkit_codecs alight_plugin_tutorial
                    alight_plugin_bad_abi alight_plugin_no_descriptor alight_plugin_duplicate alight_plugin_missing_symbol)
   gtest_discover_tests(framework_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS framework TIMEOUT 120)
-
-  # Needs the whole build installed: label `install`, run by the release suite only.
-  add_test(NAME Install.ExternalPluginBuildsAndRuns
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/framework/external_plugin_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Install.ExternalPluginBuildsAndRuns PROPERTIES LABELS install TIMEOUT 300)
 endif()
 
 # The landing system's suites, one folder an area (added as they exist).
 if(ALIGHT_BUILD_TESTS)
   foreach(area common sim sim_camera vision vision_render vision_set nav control dds landing mavlink gimbal replay
-               version ground cyclone camera)
+               version ground cyclone camera package)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
       add_subdirectory(${area})
     endif()

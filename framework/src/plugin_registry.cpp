@@ -240,7 +240,9 @@ std::string PluginRegistry::builtin_dir() {
   std::error_code ec;
   fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (ec) return {};
-  return (exe.parent_path().parent_path() / "lib" / "alight" / "plugins").string();
+  // ALIGHT_PLUGIN_DIR_FROM_BIN: set by CMake from GNUInstallDirs (e.g.
+  // "../lib/x86_64-linux-gnu/alight/plugins"), the same in the build tree and an install.
+  return (exe.parent_path() / ALIGHT_PLUGIN_DIR_FROM_BIN).lexically_normal().string();
 }
 
 std::vector<std::string> PluginRegistry::default_dirs() {

@@ -57,7 +57,8 @@ class PluginRegistry {
   const std::vector<TapCodecEntry>& codecs() const { return codecs_; }
   const std::deque<LoadedPlugin>& plugins() const { return plugins_; }
 
-  /// The plugin folder of this installation or build tree: `<exe>/../lib/alight/plugins`.
+  /// The plugin folder of this installation or build tree: `<exe>/../<libdir>/alight/plugins`,
+  /// <libdir> as the build was configured (lib/x86_64-linux-gnu on Debian).
   static std::string builtin_dir();
   /// Folders from ALIGHT_PLUGIN_PATH (colon-separated), then the built-in folder.
   static std::vector<std::string> default_dirs();
