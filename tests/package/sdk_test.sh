@@ -25,7 +25,7 @@ rm -rf "$work/myplugin/build"
 cmake -S "$work/myplugin" -B "$work/myplugin/build" -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
 grep -qx "alight_DIR:PATH=$prefix/$libdir/cmake/alight" "$work/myplugin/build/CMakeCache.txt" \
   || fail "myplugin found an alight other than the one installed in $prefix"
-cmake --build "$work/myplugin/build" >/dev/null
+cmake --build "$work/myplugin/build" -j 2 >/dev/null
 out="$("$prefix/bin/alight" run "$work/myplugin/mine.xml" --report "$work/report.json")"
 echo "$out"
 grep -q "check: 500 samples, RMS error 0.0000 V (pass)" <<<"$out" || fail "mine.xml's checker did not pass"
@@ -38,7 +38,7 @@ check_plugins "$prefix/bin/alight" "$prefix/$libdir/alight/plugins"
 # Every component, alight_add_idl on IDL that includes the installed framework IDL.
 cmake -S "$source/tests/package/consumer" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$prefix" \
       -DREQUEST_VERSION="${version%.*}" >/dev/null
-cmake --build "$work/consumer" >/dev/null
+cmake --build "$work/consumer" -j 2 >/dev/null
 "$work/consumer/consumer" --value 2.5
 if "$work/consumer/consumer" --value 11 2>/dev/null; then fail "consumer took --value 11, outside (0, 10]"; fi
 # Before 1.0.0 the next minor version is another API (SameMinorVersion).
@@ -47,6 +47,12 @@ if cmake -S "$source/tests/package/consumer" -B "$work/consumer_next" -DCMAKE_PR
          -DREQUEST_VERSION="$major.$((minor + 1))" >/dev/null 2>&1; then
   fail "find_package(alight $major.$((minor + 1))) accepted version $version"
 fi
+
+if err="$(cmake -S "$source/tests/package/consumer" -B "$work/consumer_bad" -DCMAKE_PREFIX_PATH="$prefix" \
+               -DREQUEST_COMPONENTS=tap_cdr\;plot 2>&1 >/dev/null)"; then
+  fail "find_package(alight COMPONENTS plot) succeeded"
+fi
+grep -q 'alight has no component "plot"' <<<"$err" || fail "an unknown component is not named: $err"
 
 # pkg-config alone: a program that names the library's version.
 export PKG_CONFIG_PATH="$prefix/$libdir/pkgconfig"
