@@ -2,6 +2,8 @@
 # the onboard taps and the ground tool share (dds/).
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 alight_add_idl(alight_framework_idl ROOT ${CMAKE_CURRENT_SOURCE_DIR}/msg
                PACKAGES builtin_interfaces std_msgs diagnostic_msgs alight_msgs)
 set(ALIGHT_FRAMEWORK_MSG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/msg CACHE INTERNAL "")
@@ -25,6 +27,8 @@ configure_file(version.hpp.in ${ALIGHT_GENERATED_INCLUDE_DIR}/alight/version.hpp
 
 add_library(alight_framework SHARED
   src/dds_taps.cpp
+  src/recorder.cpp
+  src/replay.cpp
   src/checks.cpp
   src/describe.cpp
   src/engine.cpp
@@ -33,6 +37,7 @@ add_library(alight_framework SHARED
   src/graph.cpp
   src/graph_builder.cpp
   src/graph_file.cpp
+  src/mcap.cpp
   src/message_pool.cpp
   src/monitor.cpp
   src/param.cpp
@@ -47,7 +52,7 @@ target_include_directories(alight_framework PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${ALIGHT_GENERATED_INCLUDE_DIR}>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(alight_framework PUBLIC Threads::Threads
-                      PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json alight_dds_common ${CMAKE_DL_LIBS})
+                      PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json alight_dds_common PkgConfig::ZSTD ${CMAKE_DL_LIBS})
 install(TARGETS alight_framework LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/alight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${ALIGHT_GENERATED_INCLUDE_DIR}/alight/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/alight)
@@ -59,6 +64,6 @@ target_link_libraries(alight_framework_internal INTERFACE alight_framework)
 
 add_dependencies(alight_framework alight_dds_profiles)
 
-add_executable(alight apps/alight_main.cpp apps/plugins_command.cpp)
+add_executable(alight apps/alight_main.cpp apps/plugins_command.cpp apps/record_commands.cpp)
 target_link_libraries(alight PRIVATE alight_framework_internal CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS alight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -3,7 +3,7 @@
 
 #include "foxglove.hpp"
 #include "ground.hpp"
-#include "mcap.hpp"
+#include <alight/mcap.hpp>
 #include "ros2.hpp"
 
 #include "alight_msgs/msg/TypeSchema.h"
@@ -42,6 +42,7 @@ namespace {
 
 using namespace alight::ground;
 namespace fdds = eprosima::fastdds::dds;
+namespace mcap = alight::mcap;
 using Clock = std::chrono::steady_clock;
 
 std::atomic<bool> g_stop{false};

@@ -64,7 +64,7 @@ endif()
 
 # The landing system's suites, one folder an area (added as they exist).
 if(ALIGHT_BUILD_TESTS)
-  foreach(area common sim sim_camera vision vision_render vision_set nav control dds landing mavlink gimbal replay
+  foreach(area common sim sim_camera vision vision_render vision_set nav control dds landing mavlink gimbal replay recording
                version ground cyclone camera)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
       add_subdirectory(${area})

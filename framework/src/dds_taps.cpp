@@ -181,10 +181,7 @@ struct DdsTaps::Impl {
     publish_schemas();
 
     // Attach last, when nothing can fail any more: the stages see the taps from the first run.
-    for (Tap& t : taps) {
-      t.channel->next = t.config->output->tap;
-      t.config->output->tap = t.channel.get();
-    }
+    for (Tap& t : taps) attach_channel(t.config->output->tap, t.channel.get());
     size_t n = engine.stages.size();
     last_runs.assign(n, 0), last_misses.assign(n, 0), last_overruns.assign(n, 0), last_drops.assign(n, 0),
         last_errors.assign(n, 0);
@@ -192,7 +189,7 @@ struct DdsTaps::Impl {
   }
 
   void close() {
-    for (Tap& t : taps) t.config->output->tap = nullptr;
+    for (Tap& t : taps) detach_channel(t.config->output->tap, t.channel.get());
     if (participant) dds::delete_participant(participant);
     participant = nullptr;
   }
@@ -421,7 +418,7 @@ void DdsTaps::stop() {
   impl_->stopped = true;
   impl_->stopping.store(true, std::memory_order_release);
   impl_->thread.join();
-  for (auto& t : impl_->taps) t.config->output->tap = nullptr;
+  for (auto& t : impl_->taps) detach_channel(t.config->output->tap, t.channel.get());
 }
 
 void DdsTaps::event(const Event& e, const std::string& line) {

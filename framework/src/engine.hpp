@@ -9,6 +9,7 @@
 #include <alight/runtime.hpp>
 
 #include <alight/plugin.hpp>
+#include <alight/record.hpp>
 #include <alight/stage.hpp>
 #include <alight/tap.hpp>
 
@@ -122,8 +123,9 @@ class OutputPortImpl final : public OutputPort {
   std::vector<Connection*> connections;
   bool tapped = false;
   std::vector<ArmedFault*> drop_faults;  // --fault drop:STAGE.PORT
-  TapChannel* tap = nullptr;  // while DDS taps publish: the first tap of this port
+  TapChannel* tap = nullptr;  // while DDS taps publish or a recorder records: the first of this port's
   uint64_t seq = 0;
+  bool replayed = false;  // sent by a replay (alight replay): headers come from the recording
 };
 
 class StageSpecImplCore final : public StageSpecImpl {
@@ -214,6 +216,7 @@ struct StageRuntime {
   std::vector<ArmedFault*> run_faults;  // --fault stall|throw|delay:STAGE
   int64_t fault_delay_ns = 0;           // this run's outputs arrive this much later (an injected delay, sim)
   int thread = 0;
+  bool replayed = false;  // stands in for a stage of a recording (alight replay): no Stage, never run
   int rank = 0;          // topological order over undelayed connections
   uint32_t origin_id = 0;  // nonzero when a path starts here
   std::vector<PathRuntime*> paths_ending_here;
@@ -279,12 +282,48 @@ struct TapConfig {
   Location where;
 };
 
+/// One recorded output port and its lossless codec.
+struct RecordPort {
+  std::string port;  // "stage.port"
+  OutputPortImpl* output = nullptr;
+  const alight_record_codec* codec = nullptr;
+  std::string codec_plugin;
+  bool source = false;  // its stage is a source: a replay stands in for it by default
+  const alight_tap_codec* view = nullptr;  // its tap codec: a CDR copy for Foxglove, when views are on
+};
+
+/// The graph's onboard recording (<record>, alight run --record; docs/recording.md).
+struct RecordConfig {
+  std::string path;  // the first file; empty: no recording
+  std::vector<RecordPort> ports;
+  std::string compression = "zstd";  // zstd | none
+  double max_mb = 0;     // a new file after this many MB (0: no limit)
+  double max_s = 0;      // a new file after this many seconds of run time (0: no limit)
+  double flush_s = 1;    // the open chunk goes to the file at least this often [s]: what a kill may lose
+  size_t queue = 512;    // hand-off ring a port [messages]
+  size_t chunk_kb = 1024;
+  bool views = true;     // also write each port that has a tap codec as its ROS type (CDR), for Foxglove
+  Location where;
+};
+
 /// The graph's DDS settings (docs/ground.md); the command line overrides them.
 struct DdsConfig {
   std::string mode = "auto";  // auto (on when the graph has taps) | on | off
   int domain = 0;
   std::string profile;        // "", "loopback" or a Fast DDS XML profiles file (resolved path)
   double timing_hz = 1.0;     // rate of the timing statistics topic
+};
+
+/// The messages of a replay, in the order of their delivery (replay.cpp).
+class ReplayFeed {
+ public:
+  virtual ~ReplayFeed() = default;
+  /// The next message's delivery time [ns of the run's clock] and the stage it stands in
+  /// for; false after the last.
+  virtual bool peek(int64_t& t_ns, StageRuntime*& stage) const = 0;
+  /// Sends the next message on its port. Returns the problem (a message that does not
+  /// decode), or nothing.
+  virtual std::optional<std::string> send_next() = 0;
 };
 
 /// A loaded, validated graph.
@@ -305,10 +344,12 @@ class Engine {
   std::vector<ThreadConfig> threads;  // [0] is the default thread "main"
   std::vector<TapConfig> taps;
   DdsConfig dds;
+  RecordConfig record;
   std::vector<std::unique_ptr<ArmedFault>> faults;  // injected (alight run --fault)
   ArmedFault* freeze = nullptr;                      // the `step` fault, when one is armed
 
   Scheduler* scheduler = nullptr;
+  ReplayFeed* replay = nullptr;  // during a replay
   RunControl control;
   Time start_time;  // clock time of the first release
 

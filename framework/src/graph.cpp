@@ -6,6 +6,8 @@
 #include "dds_taps.hpp"
 #include "graph_builder.hpp"
 #include "monitor_output.hpp"
+#include "recorder.hpp"
+#include "replay.hpp"
 #include "schedulers.hpp"
 
 #include <nlohmann/json.hpp>
@@ -13,6 +15,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstring>
 #include <fstream>
@@ -194,6 +197,27 @@ RunResult Graph::run(const RunOptions& options) {
     }
   }
 
+  std::unique_ptr<detail::ReplayFeed> replay;
+  const bool has_replayed = std::any_of(e.stages.begin(), e.stages.end(), [](auto& s) { return s->replayed; });
+  if (has_replayed != static_cast<bool>(options.replay)) {
+    result.exit_code = kExitInvalid;
+    result.stop_reason = "a graph loaded to replay runs with its recording (RunOptions::replay), and only then";
+    return result;
+  }
+  if (options.replay) {
+    if (clock != ClockKind::kSim) {
+      result.exit_code = kExitInvalid;
+      result.stop_reason = "a replay runs under the sim clock";
+      return result;
+    }
+    replay = detail::make_replay_feed(e, *options.replay, result.stop_reason);
+    if (!replay) {
+      result.exit_code = kExitInvalid;
+      return result;
+    }
+  }
+  e.replay = replay.get();
+
   std::unique_ptr<detail::SimScheduler> sim;
   std::unique_ptr<detail::RealtimeScheduler> rt;
   if (clock == ClockKind::kSim) {
@@ -208,9 +232,21 @@ RunResult Graph::run(const RunOptions& options) {
                    std::strerror(errno));
   }
 
+  std::unique_ptr<detail::Recorder> recorder;
+  if (!e.record.path.empty()) {
+    recorder = std::make_unique<detail::Recorder>(e, clock);
+    if (!recorder->error().empty()) {
+      e.scheduler = nullptr;
+      result.exit_code = kExitInvalid;
+      result.stop_reason = recorder->error();
+      return result;
+    }
+  }
+
   // Start every stage; report every one that fails, then run nothing.
   std::vector<std::string> start_errors;
   for (auto& s : e.stages) {
+    if (s->replayed) continue;  // a replay stands in for it
     std::string where = s->where.file + ":" + std::to_string(s->where.line) + ": stage '" + s->name + "': ";
     try {
       Status st = s->stage->start(s->ctx);
@@ -253,10 +289,15 @@ RunResult Graph::run(const RunOptions& options) {
     if (!taps->active()) {
       std::fprintf(stderr, "alight: warning: DDS taps off: %s; the graph runs without them\n", taps->warning().c_str());
     } else {
-      log.on_event = [t = taps.get()](const detail::Event& ev, const std::string& line) { t->event(ev, line); };
       taps->start();
     }
   }
+  if (recorder) recorder->start();
+  if (taps || recorder)
+    log.on_event = [t = taps.get(), r = recorder.get()](const detail::Event& ev, const std::string& line) {
+      if (t) t->event(ev, line);
+      if (r) r->event(ev, line);
+    };
 
   log.write_start(clock_name(clock));
   Time started, ended;
@@ -298,6 +339,7 @@ RunResult Graph::run(const RunOptions& options) {
                  log.path().c_str(), static_cast<unsigned long long>(LogWriter::kLinesPerKind),
                  static_cast<unsigned long long>(log.suppressed()));
   if (taps) taps->stop();
+  if (recorder) recorder->stop();
   log.on_event = nullptr;
 
   ReportCollector collector;
@@ -305,7 +347,12 @@ RunResult Graph::run(const RunOptions& options) {
     collector.add_json("dds", taps->report_json());
     collector.add_text(taps->summary_text());
   }
+  if (recorder) {
+    collector.add_json("recording", recorder->report_json());
+    collector.add_text(recorder->summary_text());
+  }
   for (auto& s : e.stages) {
+    if (!s->stage) continue;
     try {
       s->stage->report(collector);
     } catch (const std::exception& ex) {
@@ -332,6 +379,7 @@ RunResult Graph::run(const RunOptions& options) {
     }
   }
   e.scheduler = nullptr;
+  e.replay = nullptr;
   return result;
 }
 

@@ -97,6 +97,7 @@ class Builder {
       if (e.tag == "path") path(e);
     for (const XmlElement& e : doc_.elements)
       if (e.tag == "tap") tap(e);
+    record();
     if (problems_.size() != problems_before) return nullptr;
     rank_stages();
     return std::move(engine_);
@@ -301,6 +302,7 @@ class Builder {
       problem(e, ctx + "declared twice (first at " + existing->where.file + ":" + std::to_string(existing->where.line) + ")");
       return;
     }
+    if (replayed_stage(e, name, type)) return;
     auto entry = find_type(type);
     if (!entry) {
       std::vector<std::string> known;
@@ -337,6 +339,44 @@ class Builder {
     params(e, st, ctx);
     timing(e, st, ctx);
     engine_->stages.push_back(std::move(s));
+  }
+
+  /// A stage whose outputs a replay supplies: not created, its outputs as the recording
+  /// has them, its inputs, parameters and timing gone with it.
+  bool replayed_stage(const XmlElement& e, const std::string& name, const std::string& type) {
+    std::vector<std::pair<std::string, std::string>> outputs;  // port name, message type
+    for (const auto& [port, message_type] : options_.replayed_ports)
+      if (port.size() > name.size() && port.compare(0, name.size(), name) == 0 && port[name.size()] == '.')
+        outputs.emplace_back(port.substr(name.size() + 1), message_type);
+    if (outputs.empty()) return false;
+    auto s = std::make_unique<StageRuntime>(engine_.get(), static_cast<int>(engine_->stages.size()), name);
+    s->type = type;
+    s->where = {e.file, e.line};
+    s->base_dir = e.dir;
+    s->replayed = true;
+    for (const auto& [port, message_type] : outputs) {
+      auto codec = find_record_codec(message_type);
+      if (!codec) {
+        problem(e, "stage '" + name + "': the recording's port '" + name + "." + port + "' carries '" + message_type +
+                       "', which no loaded plugin has a record codec for");
+        continue;
+      }
+      const alight_record_codec& c = *codec->codec;
+      TypeInfo info{c.message_type, c.message_size, c.message_align, c.envelope_size, c.envelope_align};
+      s->spec.add_output_impl(port, info)->replayed = true;
+    }
+    engine_->stages.push_back(std::move(s));
+    return true;
+  }
+
+  std::optional<RecordCodecEntry> find_record_codec(const std::string& type) {
+    PluginRegistry& registry = PluginRegistry::instance();
+    if (auto c = registry.find_record_codec(type)) return c;
+    if (!scanned_) {
+      scanned_ = true;
+      registry.load_all(dirs_, scan_errors_);
+    }
+    return registry.find_record_codec(type);
   }
 
   void params(const XmlElement& e, StageRuntime& st, const std::string& ctx) {
@@ -436,7 +476,7 @@ class Builder {
         if (!failed_stages_.count(sname)) report("no stage '" + sname + "'" + suggest(sname, stage_names(), "stages"));
         continue;
       }
-      set_param(*st, pname, value, report);
+      if (!st->replayed) set_param(*st, pname, value, report);  // a replayed stage has no parameters
     }
   }
 
@@ -473,6 +513,11 @@ class Builder {
 
   OutputPortImpl* output_port(const XmlElement& e, const Endpoint& ep, const std::string& ctx) {
     if (OutputPortImpl* out = ep.stage->spec.find_output(ep.port)) return out;
+    if (ep.stage->replayed) {
+      problem(e, ctx + "stage '" + ep.stage->name + "' is replayed, and the recording has no '" + ep.stage->name + "." +
+                     ep.port + "' (record it too, or leave the stage out of the replay)");
+      return nullptr;
+    }
     if (ep.stage->spec.find_input(ep.port))
       problem(e, ctx + "'" + ep.stage->name + "." + ep.port + "' is an input; this end must name an output");
     else
@@ -504,6 +549,7 @@ class Builder {
     }
     bool delayed = number<bool>(e, "delay", ctx).value_or(false);
     if (!a || !b) return;
+    if (b->stage->replayed) return;  // the replayed stage's inputs went with it
     OutputPortImpl* out = output_port(e, *a, ctx);
     InputPortImpl* in = b->stage->spec.find_input(b->port);
     if (!in) {
@@ -766,6 +812,103 @@ class Builder {
     t.codec_plugin = codec->plugin->name;
     t.output->tapped = true;
     engine_->taps.push_back(std::move(t));
+  }
+
+  // ---- recording ------------------------------------------------------------------------
+
+  void record() {
+    const XmlElement* element = nullptr;
+    for (const XmlElement& e : doc_.elements) {
+      if (e.tag != "record") continue;
+      if (element) problem(e, "record: the graph has a <record> already (line " + std::to_string(element->line) + ")");
+      else element = &e;
+    }
+    if (!element && options_.record_file.empty()) {
+      if (!options_.record_ports.empty())
+        problems_.push_back(Problem{"", 0, "--record-ports: give the file with --record FILE (the graph has no <record>)"});
+      return;
+    }
+    XmlElement at;
+    at.file = element ? element->file : "";
+    at.line = element ? element->line : 0;
+    RecordConfig& r = engine_->record;
+    r.where = {at.file, at.line};
+    std::vector<std::string> ports = options_.record_ports;
+    bool sources = true;
+    if (element) record_attributes(*element, ports, sources);
+    if (!options_.record_file.empty()) r.path = options_.record_file;
+    if (r.path.empty()) problem(at, "record: give the file (path=\"...\" or alight run --record FILE)");
+    if (sources)
+      for (auto& st : engine_->stages)
+        if (is_source(*st))
+          for (auto& out : st->spec.outputs) ports.push_back(st->name + "." + out->name);
+    for (const std::string& port : ports) record_port(at, port);
+    if (r.ports.empty())
+      problem(at, "record: nothing to record (the graph has no source stages; name ports with ports=\"stage.port ...\")");
+  }
+
+  void record_attributes(const XmlElement& e, std::vector<std::string>& ports, bool& sources) {
+    RecordConfig& r = engine_->record;
+    const std::string ctx = "record: ";
+    if (const std::string* p = e.attr("path")) {
+      fs::path f = *p;
+      if (f.is_relative()) f = fs::path(e.dir) / f;
+      r.path = f.lexically_normal().string();
+    }
+    if (const std::string* list = e.attr("ports")) {
+      std::string word;
+      for (char c : *list + " ")
+        if (c == ' ' || c == ',' || c == '\t' || c == '\n') {
+          if (!word.empty()) ports.push_back(word), word.clear();
+        } else {
+          word += c;
+        }
+    }
+    if (auto b = number<bool>(e, "sources", ctx)) sources = *b;
+    if (auto b = number<bool>(e, "views", ctx)) r.views = *b;
+    if (auto c = choice<std::string_view>(e, "compression", ctx, {{"zstd", "zstd"}, {"none", ""}})) r.compression = *c;
+    if (auto v = bounded(e, "max_mb", ctx, Bounds::above(0, 1e6))) r.max_mb = *v;
+    if (auto v = bounded(e, "max_s", ctx, kSeconds)) r.max_s = *v;
+    if (auto v = bounded(e, "flush_s", ctx, Bounds::closed(0.01, 3600))) r.flush_s = *v;
+    if (auto q = number<int64_t>(e, "queue", ctx)) {
+      if (*q < 1 || *q > 65536) problem(e, ctx + "attribute queue: " + std::to_string(*q) + " is out of range [1, 65536]");
+      else r.queue = static_cast<size_t>(*q);
+    }
+  }
+
+  /// A source: every input unconnected or fed back through a delayed connection (a
+  /// driver takes commands, never a measurement of the same instant).
+  static bool is_source(const StageRuntime& st) {
+    for (auto& in : st.spec.inputs)
+      if (in->connection && !in->connection->delayed) return false;
+    return !st.spec.outputs.empty();
+  }
+
+  void record_port(const XmlElement& at, const std::string& port) {
+    RecordConfig& r = engine_->record;
+    const std::string ctx = "record " + port + ": ";
+    for (const RecordPort& p : r.ports)
+      if (p.port == port) return;  // named and a source's: recorded once
+    auto ep = endpoint(at, port, ctx);
+    if (!ep) return;
+    OutputPortImpl* out = output_port(at, *ep, ctx);
+    if (!out) return;
+    auto codec = find_record_codec(out->type_name);
+    if (!codec) {
+      problem(at, ctx + "no record codec for message type '" + out->type_name +
+                      "': a plugin must provide one (ALIGHT_PLUGIN_RECORD_CODECS, alight/record.hpp)");
+      return;
+    }
+    if (codec->codec->message_size != out->type.size) {
+      problem(at, ctx + "the record codec for '" + out->type_name + "' (plugin " + codec->plugin->name + ") is for a " +
+                      std::to_string(codec->codec->message_size) + "-byte type, the port's is " +
+                      std::to_string(out->type.size) + " bytes: rebuild the plugins");
+      return;
+    }
+    RecordPort p{port, out, codec->codec, codec->plugin->name, is_source(*out->stage)};
+    if (r.views)
+      if (auto view = find_codec(out->type_name); view && view->codec->message_size == out->type.size) p.view = view->codec;
+    r.ports.push_back(std::move(p));
   }
 
   const GraphDoc& doc_;

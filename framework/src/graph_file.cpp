@@ -41,6 +41,7 @@ const std::vector<ElementSchema>& schema() {
       {"connect", {"from", "to"}, {"queue", "full", "delay"}},
       {"path", {"name", "from", "to"}, {"budget_ms"}},
       {"tap", {"port", "topic"}, {"rate_hz", "qos", "deadline_ms", "queue"}},
+      {"record", {}, {"path", "ports", "sources", "compression", "max_mb", "max_s", "flush_s", "queue", "views"}},
   };
   return s;
 }

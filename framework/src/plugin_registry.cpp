@@ -106,7 +106,11 @@ std::optional<std::string> PluginRegistry::load_file(const std::string& path) {
   auto entry = reinterpret_cast<Entry>(dlsym(handle, ALIGHT_PLUGIN_SYMBOL));
   using CodecsEntry = const alight_tap_codec_table* (*)();
   auto codecs_entry = reinterpret_cast<CodecsEntry>(dlsym(handle, ALIGHT_TAP_CODECS_SYMBOL));
-  if (!entry && codecs_entry) return load_codecs_only(canonical, path, codecs_entry());
+  using RecordsEntry = const alight_record_codec_table* (*)();
+  auto records_entry = reinterpret_cast<RecordsEntry>(dlsym(handle, ALIGHT_RECORD_CODECS_SYMBOL));
+  const alight_record_codec_table* records = records_entry ? records_entry() : nullptr;
+  if (!entry && (codecs_entry || records_entry))
+    return load_codecs_only(canonical, path, codecs_entry ? codecs_entry() : nullptr, records);
   if (!entry) {
     return "'" + path + "' is not an alight plugin (it does not export " ALIGHT_PLUGIN_SYMBOL
            "; use ALIGHT_PLUGIN in one of its sources)";
@@ -147,7 +151,9 @@ std::optional<std::string> PluginRegistry::load_file(const std::string& path) {
   }
   const alight_tap_codec_table* codecs = codecs_entry ? codecs_entry() : nullptr;
   if (auto err = check_codecs(path, codecs)) return err;
+  if (auto err = check_record_codecs(path, records)) return err;
   plugins_.push_back(LoadedPlugin{canonical, plugin_name, d->version ? d->version : "", d});
+  add_record_codecs(records);
   for (size_t i = 0; i < d->stage_count; ++i) types_.push_back(StageTypeEntry{&d->stages[i], &plugins_.back()});
   for (size_t i = 0; commands && i < commands->count; ++i)
     commands_.push_back(CommandEntry{&commands->commands[i], &plugins_.back()});
@@ -174,11 +180,44 @@ std::optional<std::string> PluginRegistry::check_codecs(const std::string& path,
 }
 
 std::optional<std::string> PluginRegistry::load_codecs_only(const std::string& canonical, const std::string& path,
-                                                            const alight_tap_codec_table* t) {
-  if (!t) return "'" + path + "' is not an alight plugin (its tap codec table is empty)";
+                                                            const alight_tap_codec_table* t,
+                                                            const alight_record_codec_table* records) {
+  if (!t && !records) return "'" + path + "' is not an alight plugin (its codec tables are empty)";
   if (auto err = check_codecs(path, t)) return err;
-  plugins_.push_back(LoadedPlugin{canonical, t->plugin ? t->plugin : "?", "", nullptr});
-  for (size_t i = 0; i < t->count; ++i) codecs_.push_back(TapCodecEntry{&t->codecs[i], &plugins_.back()});
+  if (auto err = check_record_codecs(path, records)) return err;
+  const char* name = t && t->plugin ? t->plugin : records && records->plugin ? records->plugin : "?";
+  plugins_.push_back(LoadedPlugin{canonical, name, "", nullptr});
+  for (size_t i = 0; t && i < t->count; ++i) codecs_.push_back(TapCodecEntry{&t->codecs[i], &plugins_.back()});
+  add_record_codecs(records);
+  return std::nullopt;
+}
+
+std::optional<std::string> PluginRegistry::check_record_codecs(const std::string& path,
+                                                               const alight_record_codec_table* t) const {
+  if (!t) return std::nullopt;
+  if (t->abi_version != ALIGHT_ABI_VERSION)
+    return "plugin '" + path + "': its record codecs were built for alight ABI " + std::to_string(t->abi_version);
+  for (size_t i = 0; i < t->count; ++i) {
+    const alight_record_codec& c = t->codecs[i];
+    if (!c.message_type || !*c.message_type || !c.layout || !c.encode || !c.decode || !c.send)
+      return "plugin '" + path + "': record codec " + std::to_string(i) + " is incomplete";
+    for (size_t j = 0; j < i; ++j)
+      if (std::string_view(c.message_type) == t->codecs[j].message_type)
+        return "plugin '" + path + "' has two record codecs for message type '" + c.message_type + "'";
+    if (auto existing = find_record_codec(c.message_type))
+      return "plugin '" + path + "' has a record codec for message type '" + c.message_type +
+             "', already provided by plugin '" + existing->plugin->name + "' (" + existing->plugin->path + ")";
+  }
+  return std::nullopt;
+}
+
+void PluginRegistry::add_record_codecs(const alight_record_codec_table* t) {
+  for (size_t i = 0; t && i < t->count; ++i) record_codecs_.push_back(RecordCodecEntry{&t->codecs[i], &plugins_.back()});
+}
+
+std::optional<RecordCodecEntry> PluginRegistry::find_record_codec(std::string_view message_type) const {
+  for (const RecordCodecEntry& c : record_codecs_)
+    if (message_type == c.codec->message_type) return c;
   return std::nullopt;
 }
 

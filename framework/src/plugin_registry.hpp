@@ -3,6 +3,7 @@
 // life of the process: their stages' code lives there.
 
 #include <alight/plugin.hpp>
+#include <alight/record.hpp>
 #include <alight/tap.hpp>
 
 #include <deque>
@@ -26,6 +27,11 @@ struct CommandEntry {
 
 struct TapCodecEntry {
   const alight_tap_codec* codec = nullptr;
+  const LoadedPlugin* plugin = nullptr;
+};
+
+struct RecordCodecEntry {
+  const alight_record_codec* codec = nullptr;
   const LoadedPlugin* plugin = nullptr;
 };
 
@@ -55,6 +61,8 @@ class PluginRegistry {
   /// The tap codec for message type `message_type` (its kType), if a loaded plugin has one.
   std::optional<TapCodecEntry> find_codec(std::string_view message_type) const;
   const std::vector<TapCodecEntry>& codecs() const { return codecs_; }
+  /// The record codec (lossless, alight/record.hpp) for `message_type`, if a loaded plugin has one.
+  std::optional<RecordCodecEntry> find_record_codec(std::string_view message_type) const;
   const std::deque<LoadedPlugin>& plugins() const { return plugins_; }
 
   /// The plugin folder of this installation or build tree: `<exe>/../lib/alight/plugins`.
@@ -65,12 +73,16 @@ class PluginRegistry {
  private:
   PluginRegistry() = default;
   std::optional<std::string> check_codecs(const std::string& path, const alight_tap_codec_table* table) const;
+  std::optional<std::string> check_record_codecs(const std::string& path, const alight_record_codec_table* table) const;
   std::optional<std::string> load_codecs_only(const std::string& canonical, const std::string& path,
-                                              const alight_tap_codec_table* table);
+                                              const alight_tap_codec_table* table,
+                                              const alight_record_codec_table* records);
+  void add_record_codecs(const alight_record_codec_table* table);
   std::deque<LoadedPlugin> plugins_;  // stable addresses: entries point back here
   std::vector<StageTypeEntry> types_;
   std::vector<CommandEntry> commands_;
   std::vector<TapCodecEntry> codecs_;
+  std::vector<RecordCodecEntry> record_codecs_;
 };
 
 }  // namespace alight::detail

@@ -130,10 +130,12 @@ OutputPortImpl::OutputPortImpl(StageRuntime* s, std::string n, TypeInfo t, int i
 void OutputPortImpl::publish_impl(EnvelopeBase* e) {
   StageRuntime& s = *stage;
   Header& h = *e->header;
-  h.seq = ++seq;
-  if (h.stamp.ns == 0) h.stamp = s.release;
-  h.origins = s.run_origins;
-  if (s.origin_id) merge_origin(h.origins, Origin{s.origin_id, h.stamp.ns});
+  if (!replayed) {  // a replayed message keeps the header it had in flight
+    h.seq = ++seq;
+    if (h.stamp.ns == 0) h.stamp = s.release;
+    h.origins = s.run_origins;
+    if (s.origin_id) merge_origin(h.origins, Origin{s.origin_id, h.stamp.ns});
+  }
   if (!s.engine->scheduler) {
     // Sent outside a run (e.g. from the constructor): nobody can have it yet.
     e->release();
@@ -144,7 +146,10 @@ void OutputPortImpl::publish_impl(EnvelopeBase* e) {
       e->release();  // lost on the way: no reader and no tap sees it (its seq is skipped)
       return;
     }
-  for (TapChannel* t = tap; t; t = t->next) t->offer(e);
+  if (tap) {
+    const int64_t sent = s.engine->scheduler->now().ns;
+    for (TapChannel* t = tap; t; t = t->next) t->offer(e, sent);
+  }
   s.engine->scheduler->deliver(*this, e);
 }
 

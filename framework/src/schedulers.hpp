@@ -31,7 +31,7 @@ class SimScheduler final : public Scheduler {
   void run(std::optional<Duration> duration, LogWriter& log);
 
  private:
-  enum class Kind : uint8_t { kRelease, kTrigger, kComplete, kDeliver };
+  enum class Kind : uint8_t { kRelease, kTrigger, kComplete, kDeliver, kReplay };
   struct Event {
     int64_t t;
     uint32_t phase;
@@ -59,6 +59,8 @@ class SimScheduler final : public Scheduler {
   void start_run(StageRuntime& s, Time release);
   void finish_run(StageRuntime& s);
   void deliver_now(OutputPortImpl& out, EnvelopeBase* e);
+  /// Schedules the replay's next message, if there is one.
+  void next_replay();
 
   Engine& engine_;
   Executor executor_;

@@ -1,6 +1,6 @@
 #pragma once
-// The hand-off of a tapped port's messages from the stage that sends them to the
-// publishing thread: a bounded single-producer single-consumer ring of envelope
+// The hand-off of a tapped or recorded port's messages from the stage that sends them
+// to the publishing (or recording) thread: a bounded single-producer single-consumer ring of envelope
 // references, allocated before the run. On the stage's thread, offer() costs a
 // decimation check, one reference count and one ring slot: no allocation, no lock,
 // no system call. A full ring drops the message and counts it (in sim runs, where
@@ -23,7 +23,7 @@ class TapChannel {
     size_t cap = 2;
     while (cap < capacity) cap *= 2;
     mask_ = cap - 1;
-    slots_.reset(new EnvelopeBase*[cap]);
+    slots_.reset(new Slot[cap]);
   }
   ~TapChannel() {
     while (EnvelopeBase* e = take()) e->release();
@@ -31,8 +31,9 @@ class TapChannel {
   TapChannel(const TapChannel&) = delete;
   TapChannel& operator=(const TapChannel&) = delete;
 
-  /// Stage thread: hands `e` (its header complete) to the publisher, keeping a reference.
-  void offer(EnvelopeBase* e) {
+  /// Stage thread: hands `e` (its header complete), sent at clock time `sent_ns`, to
+  /// the publisher, keeping a reference.
+  void offer(EnvelopeBase* e, int64_t sent_ns) {
     if (period_ns_ > 0) {
       const int64_t t = e->header->stamp.ns;
       // A little tolerance, so that stamps a hair early (realtime release jitter)
@@ -53,18 +54,20 @@ class TapChannel {
       std::this_thread::sleep_for(std::chrono::microseconds(50));
     }
     e->retain();
-    slots_[w & mask_] = e;
+    slots_[w & mask_] = Slot{e, sent_ns};
     write_.store(w + 1, std::memory_order_release);
     bump(queued);
   }
 
-  /// Publishing thread: the oldest message (its reference passes to the caller), or nullptr.
-  EnvelopeBase* take() {
+  /// Publishing thread: the oldest message (its reference passes to the caller), or
+  /// nullptr; `sent_ns`, when given, receives the time it was sent.
+  EnvelopeBase* take(int64_t* sent_ns = nullptr) {
     uint64_t r = read_.load(std::memory_order_relaxed);
     if (r == write_.load(std::memory_order_acquire)) return nullptr;
-    EnvelopeBase* e = slots_[r & mask_];
+    const Slot slot = slots_[r & mask_];
     read_.store(r + 1, std::memory_order_release);
-    return e;
+    if (sent_ns) *sent_ns = slot.sent_ns;
+    return slot.envelope;
   }
 
   /// No more waiting for room (the publisher is going away).
@@ -78,10 +81,29 @@ class TapChannel {
   const bool wait_;
   int64_t next_due_ns_ = INT64_MIN;  // stage's
   size_t mask_ = 0;
-  std::unique_ptr<EnvelopeBase*[]> slots_;
+  struct Slot {
+    EnvelopeBase* envelope = nullptr;
+    int64_t sent_ns = 0;
+  };
+  std::unique_ptr<Slot[]> slots_;
   std::atomic<bool> closed_{false};
   alignas(64) std::atomic<uint64_t> write_{0};
   alignas(64) std::atomic<uint64_t> read_{0};
 };
+
+/// Links `c` into a port's chain of channels (before the stages run).
+inline void attach_channel(TapChannel*& head, TapChannel* c) {
+  c->next = head;
+  head = c;
+}
+
+/// Unlinks `c` from a port's chain (after the stages stopped), leaving the others.
+inline void detach_channel(TapChannel*& head, TapChannel* c) {
+  for (TapChannel** p = &head; *p; p = &(*p)->next)
+    if (*p == c) {
+      *p = c->next;
+      return;
+    }
+}
 
 }  // namespace alight::detail

@@ -3,7 +3,9 @@
 // plugin on its search path.
 
 #include "landing_codecs.hpp"
+#include "landing_record.hpp"
 
+#include <alight/record.hpp>
 #include <alight/tap_cdr.hpp>
 
 namespace {
@@ -31,3 +33,11 @@ ALIGHT_PLUGIN_TAP_CODECS(
     LANDING_CODEC(landing::LandingStatus, landing_msgs::msg::LandingStatus, "landing_msgs::msg::LandingStatus"),
     LANDING_CODEC(landing::PadDetection, landing_msgs::msg::PadDetection, "landing_msgs::msg::PadDetection"),
     LANDING_CODEC(landing::VehicleTruth, landing_msgs::msg::VehicleTruth, "landing_msgs::msg::VehicleTruth"))
+
+// The lossless codecs of the same messages, for flight recordings (alight/record.hpp).
+ALIGHT_PLUGIN_RECORD_CODECS("landing_taps", ALIGHT_RECORD_CODEC(landing::Image), ALIGHT_RECORD_CODEC(landing::ImuSample),
+                            ALIGHT_RECORD_CODEC(landing::VehicleTruth), ALIGHT_RECORD_CODEC(landing::PtuState),
+                            ALIGHT_RECORD_CODEC(landing::PtuCommand), ALIGHT_RECORD_CODEC(landing::ExposureCommand),
+                            ALIGHT_RECORD_CODEC(landing::ControlCommand), ALIGHT_RECORD_CODEC(landing::PadDetection),
+                            ALIGHT_RECORD_CODEC(landing::VisionPose), ALIGHT_RECORD_CODEC(landing::NavState),
+                            ALIGHT_RECORD_CODEC(landing::LandingStatus))

@@ -4,6 +4,7 @@
 #include "sample.hpp"
 
 #include <alight/alight.hpp>
+#include <alight/record.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -175,3 +176,15 @@ ALIGHT_PLUGIN("tutorial", "1.0",
               ALIGHT_STAGE(tutorial::NoisySource, "tutorial.noisy_source", "A sine wave with seeded Gaussian noise"),
               ALIGHT_STAGE(tutorial::Lowpass, "tutorial.lowpass", "First-order low-pass filter"),
               ALIGHT_STAGE(tutorial::Checker, "tutorial.checker", "RMS error of a signal against the truth"))
+
+namespace tutorial {
+
+template <class Io>
+void record_fields(Io& io, Sample& m) {
+  io(m.value, "value");
+}
+
+}  // namespace tutorial
+
+// Samples in flight recordings (alight/record.hpp).
+ALIGHT_PLUGIN_RECORD_CODECS("tutorial", ALIGHT_RECORD_CODEC(tutorial::Sample))

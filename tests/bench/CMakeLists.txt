@@ -6,6 +6,13 @@ target_compile_definitions(bench_framework PRIVATE ${ALIGHT_TEST_DEFINITIONS})
 target_link_libraries(bench_framework PRIVATE alight_framework nlohmann_json::nlohmann_json benchmark::benchmark)
 add_dependencies(bench_framework alight_plugin_testkit)
 
+# bench_recording: the onboard recorder's cost and the replay's speed (docs/recording.md).
+add_executable(bench_recording bench_recording.cpp)
+target_compile_definitions(bench_recording PRIVATE ${ALIGHT_TEST_DEFINITIONS})
+target_link_libraries(bench_recording PRIVATE alight_framework nlohmann_json::nlohmann_json benchmark::benchmark)
+add_dependencies(bench_recording alight_plugin_landing_taps alight_plugin_sim alight_plugin_nav alight_plugin_control
+                 alight_plugin_sim_camera alight_plugin_vision alight_plugin_exposure alight_plugin_ptu)
+
 # The simulated world (drivers/sim): world step, wind, IMU, PTU, closed loop.
 if(TARGET alight_sim_models)
   add_executable(sim_bench sim_bench.cpp)

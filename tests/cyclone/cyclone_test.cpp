@@ -9,7 +9,7 @@
 
 #include "idl.hpp"
 #include "landing_codecs.hpp"
-#include "mcap.hpp"
+#include <alight/mcap.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -106,8 +106,8 @@ TEST(CycloneDds, ItsImuWriterIsRecordedByTheGroundAndDecodesWithThePublishedIdl)
       " --count " + std::to_string(kCount) + " --rate-hz 50; p=$?; wait $!; g=$?; "
       "echo \"cyclone_publisher: $p, alight-ground: $g\" >&2; [ $p -eq 0 ] && [ $g -eq 0 ])");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  ground::mcap::Contents c;
-  ASSERT_FALSE(ground::mcap::read(dir + "/cyclone.mcap", c));
+  alight::mcap::Contents c;
+  ASSERT_FALSE(alight::mcap::read(dir + "/cyclone.mcap", c));
   uint16_t channel = 0;
   for (const auto& [id, ch] : c.channels)
     if (ch.topic == "rt/cyclone/imu") {
@@ -120,7 +120,7 @@ TEST(CycloneDds, ItsImuWriterIsRecordedByTheGroundAndDecodesWithThePublishedIdl)
   ground::IdlSchema idl;
   ASSERT_FALSE(idl.parse(landing_schema("sensor_msgs::msg::Imu")));
   int decoded = 0;
-  for (const ground::mcap::Message& m : c.messages) {
+  for (const alight::mcap::Message& m : c.messages) {
     if (m.channel_id != channel) continue;
     ASSERT_GE(m.data.size(), 4u);
     EXPECT_EQ(m.data.substr(0, 2), std::string("\x00\x01", 2)) << "XCDR1, little-endian (CDR_LE)";

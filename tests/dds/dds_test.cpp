@@ -5,7 +5,7 @@
 
 #include "idl.hpp"
 #include "landing_codecs.hpp"
-#include "mcap.hpp"
+#include <alight/mcap.hpp>
 #include "plugin_registry.hpp"
 
 #include <alight/tap_cdr.hpp>
@@ -234,8 +234,8 @@ TEST(DdsTaps, RecordThenReplayReproducesTheSampleCountsAndNodeReadsBothFiles) {
         << t;
   }
   // And our own reader agrees with Node's.
-  alight::ground::mcap::Contents c;
-  ASSERT_FALSE(alight::ground::mcap::read(dir + "/flight.mcap", c));
+  alight::mcap::Contents c;
+  ASSERT_FALSE(alight::mcap::read(dir + "/flight.mcap", c));
   EXPECT_EQ(static_cast<int>(c.messages.size()), a["messages"].get<int>());
 }
 
@@ -426,7 +426,7 @@ json decode(const std::string& schema, const std::string& bytes) {
 
 // ---- Bad recordings: bounded, said, and never a replay that sleeps for ever -------------
 
-namespace mcap = alight::ground::mcap;
+namespace mcap = alight::mcap;
 
 /// An MCAP record: opcode, little-endian length, content.
 std::string record(uint8_t op, const std::string& content) {
@@ -722,14 +722,14 @@ TEST(LandingCodecs, EveryModeReachesTheTapByItsName) {
 TEST(LandingCodecs, EveryLandingTypeDecodesInNodeFromAnMcapFile) {
   std::string dir = testutil::temp_dir();
   alight_tap_context ctx{0, "g", "t"};
-  alight::ground::mcap::Writer w;
+  alight::mcap::Writer w;
   ASSERT_FALSE(w.open(dir + "/landing.mcap"));
   auto add = [&](const std::string& topic, const std::string& schema, const std::string& bytes) {
     ASSERT_FALSE(bytes.empty()) << topic;
     uint16_t s = w.add_schema(schema, "omgidl", landing_schema(schema));
     uint16_t c = w.add_channel(s, topic, "cdr", {});
     for (uint32_t i = 0; i < 3; ++i) {
-      alight::ground::mcap::Message m;
+      alight::mcap::Message m;
       m.channel_id = c;
       m.sequence = i;
       m.log_time = m.publish_time = 1000 + i;

@@ -6,7 +6,7 @@
 
 #include "../framework/test_util.hpp"
 
-#include "mcap.hpp"
+#include <alight/mcap.hpp>
 
 #include <alight/version.hpp>
 
@@ -161,7 +161,7 @@ TEST(GroundRecord, Ros2ProfileFollowsTheRegistryAndRos2ReadersDecodeEveryMessage
 }
 
 TEST(GroundReplay, ABagWithRos2NamesAndNoDdsTypesReplaysUnderRos2TypeNames) {
-  namespace mcap = alight::ground::mcap;
+  namespace mcap = alight::mcap;
   const std::string dir = testutil::temp_dir();
   // As ROS 2's recorder writes a bag: ros2 profile, ros2msg schemas, no alight metadata.
   mcap::Writer w;

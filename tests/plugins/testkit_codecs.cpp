@@ -5,6 +5,7 @@
 
 #include "testkit_msgs/msg/Count.h"
 
+#include <alight/record.hpp>
 #include <alight/tap_cdr.hpp>
 
 const char* testkit_schema(std::string_view name);
@@ -25,3 +26,15 @@ ALIGHT_PLUGIN_TAP_CODECS("testkit_codecs",
                          ALIGHT_TAP_CODEC(testkit::Count, "testkit_msgs::msg::Count",
                                           testkit_schema("testkit_msgs::msg::Count"),
                                           (&alight::cdr_codec<testkit::Count, testkit_msgs::msg::Count, &to_dds>)))
+
+namespace testkit {
+
+template <class Io>
+void record_fields(Io& io, Count& m) {
+  io(m.n, "n"), io(m.payload, "payload");
+}
+
+}  // namespace testkit
+
+// testkit.Value has none: the tests of record validation need a type without one.
+ALIGHT_PLUGIN_RECORD_CODECS("testkit_codecs", ALIGHT_RECORD_CODEC(testkit::Count))

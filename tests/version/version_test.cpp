@@ -4,7 +4,7 @@
 
 #include "../framework/test_util.hpp"
 
-#include "mcap.hpp"
+#include <alight/mcap.hpp>
 
 #include <alight/plugin.hpp>
 #include <alight/version.hpp>
@@ -52,7 +52,7 @@ TEST(Version, TheRunReportNamesTheAlightThatWroteIt) {
 }
 
 TEST(Version, McapFilesNameTheirWriterWithItsVersion) {
-  namespace mcap = alight::ground::mcap;
+  namespace mcap = alight::mcap;
   const std::string file = testutil::temp_dir() + "/v.mcap";
   mcap::Writer w;
   ASSERT_FALSE(w.open(file));

@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace alight {
@@ -42,6 +43,39 @@ struct LoadOptions {
   std::vector<std::string> plugin_dirs;
   /// Whether ALIGHT_PLUGIN_PATH and the built-in folder are searched too.
   bool default_plugin_dirs = true;
+  /// Onboard recording (docs/recording.md): the file (overrides the graph's <record path>),
+  /// and ports recorded besides the graph's ("stage.port").
+  std::string record_file;
+  std::vector<std::string> record_ports;
+  /// Replay: output ports ("stage.port") whose messages come from a recording, with
+  /// their message types. Their stages are not created; a replay source stands in.
+  std::vector<std::pair<std::string, std::string>> replayed_ports;
+};
+
+/// A flight recording opened for replay (alight replay; docs/recording.md): the
+/// recorded ports' messages, which stand in for their stages in a sim run.
+class Recording {
+ public:
+  /// Reads `files`: one recording, in order when it rolled over into several. Returns
+  /// nullptr with the problem (naming the file) in `error`.
+  static std::shared_ptr<const Recording> open(const std::vector<std::string>& files, std::string& error);
+  ~Recording();
+  /// The recorded ports ("stage.port") of `stages`, with their message types, in
+  /// recording order: LoadOptions::replayed_ports of a graph that replays them. No
+  /// stages: those that were sources of the recorded graph (drivers).
+  std::vector<std::pair<std::string, std::string>> ports(const std::vector<std::string>& stages = {}) const;
+  /// Notes on the files (one cut short by a killed run, read up to its last chunk).
+  const std::vector<std::string>& warnings() const;
+  /// How long the recorded run ran [s of its clock]; up to its last message when the
+  /// file does not say (a killed run).
+  double duration_s() const;
+
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  Recording();
+  std::unique_ptr<Impl> impl_;
 };
 
 struct RunOptions {
@@ -60,6 +94,9 @@ struct RunOptions {
   std::optional<int> dds_domain;      // DDS domain id, 0..232 (default: the graph's, else 0)
   std::string dds_profile;            // "loopback" or a Fast DDS XML profiles file (default: the graph's, else
                                       // FASTRTPS_DEFAULT_PROFILES_FILE when set, else loopback)
+  /// Replay (sim clock only): the recording whose ports the graph was loaded to replay
+  /// (LoadOptions::replayed_ports); their messages arrive when they did in flight.
+  std::shared_ptr<const Recording> replay;
 };
 
 /// Exit codes of a run, as `alight run` returns them.

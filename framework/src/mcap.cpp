@@ -1,4 +1,4 @@
-#include "mcap.hpp"
+#include <alight/mcap.hpp>
 
 #include <alight/checks.hpp>
 #include <alight/version.hpp>
@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string_view>
 
-namespace alight::ground::mcap {
+namespace alight::mcap {
 
 namespace {
 
@@ -19,7 +19,7 @@ constexpr size_t kMagicSize = 8;
 
 enum Op : uint8_t {
   kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05, kChunk = 0x06,
-  kMessageIndex = 0x07, kChunkIndex = 0x08, kStatistics = 0x0B, kSummaryOffset = 0x0E, kDataEnd = 0x0F,
+  kMessageIndex = 0x07, kChunkIndex = 0x08, kStatistics = 0x0B, kMetadata = 0x0C, kSummaryOffset = 0x0E, kDataEnd = 0x0F,
 };
 
 void u8(std::string& s, uint8_t v) { s.push_back(static_cast<char>(v)); }
@@ -45,15 +45,18 @@ std::string schema_record(const Schema& s) {
   str(c, s.data);
   return record(kSchema, c);
 }
+std::string string_map(const std::map<std::string, std::string>& values) {
+  std::string map;
+  for (auto& [k, v] : values) str(map, k), str(map, v);
+  return map;
+}
 std::string channel_record(const Channel& ch) {
   std::string c;
   le<uint16_t>(c, ch.id);
   le<uint16_t>(c, ch.schema_id);
   str(c, ch.topic);
   str(c, ch.message_encoding);
-  std::string map;
-  for (auto& [k, v] : ch.metadata) str(map, k), str(map, v);
-  str(c, map);
+  str(c, string_map(ch.metadata));
   return record(kChannel, c);
 }
 
@@ -84,12 +87,30 @@ Writer::~Writer() {
 
 void Writer::put(const std::string& bytes) {
   if (!file_ || failed_) return;
-  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) failed_ = true;
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) fail();
   offset_ += bytes.size();
 }
 
+void Writer::fail() {
+  if (!failed_) error_ = "cannot write '" + path_ + "': " + std::strerror(errno);
+  failed_ = true;
+}
+
+void Writer::flush() {
+  flush_chunk();
+  if (file_ && !failed_ && std::fflush(file_) != 0) fail();
+}
+
+void Writer::add_metadata(const std::string& name, const std::map<std::string, std::string>& values) {
+  std::string c;
+  str(c, name);
+  str(c, string_map(values));
+  put(record(kMetadata, c));
+  ++metadata_count_;
+}
+
 std::optional<std::string> Writer::open(const std::string& path, const std::string& compression,
-                                       const std::string& profile, size_t chunk_size) {
+                                       const std::string& profile, size_t chunk_size, const std::string& library) {
   if (compression != "" && compression != "zstd") return "unknown compression '" + compression + "' (zstd or none)";
   file_ = std::fopen(path.c_str(), "wb");
   if (!file_) return "cannot write '" + path + "': " + std::strerror(errno);
@@ -99,7 +120,7 @@ std::optional<std::string> Writer::open(const std::string& path, const std::stri
   put(std::string(kMagic, kMagicSize));
   std::string h;
   str(h, profile);
-  str(h, "alight-ground " ALIGHT_VERSION);
+  str(h, library);
   put(record(kHeader, h));
   return std::nullopt;
 }
@@ -158,7 +179,7 @@ void Writer::flush_chunk() {
   if (compression_ == "zstd") {
     records.resize(ZSTD_compressBound(chunk_.size()));
     size_t n = ZSTD_compress(records.data(), records.size(), chunk_.data(), chunk_.size(), 3);
-    if (ZSTD_isError(n)) failed_ = true, n = 0;
+    if (ZSTD_isError(n)) failed_ = true, error_ = "zstd cannot compress a chunk", n = 0;
     records.resize(n);
   } else {
     records = chunk_;
@@ -205,6 +226,8 @@ void Writer::flush_chunk() {
   chunk_index_.clear();
   std::fill(schema_in_chunk_.begin(), schema_in_chunk_.end(), false);
   std::fill(channel_in_chunk_.begin(), channel_in_chunk_.end(), false);
+  // A whole chunk and its indexes leave the process's buffers: a kill loses at most the open chunk.
+  if (file_ && !failed_ && std::fflush(file_) != 0) fail();
 }
 
 std::optional<std::string> Writer::close() {
@@ -233,7 +256,7 @@ std::optional<std::string> Writer::close() {
   le<uint16_t>(st, static_cast<uint16_t>(schemas_.size()));
   le<uint32_t>(st, static_cast<uint32_t>(channels_.size()));
   le<uint32_t>(st, 0);  // attachments
-  le<uint32_t>(st, 0);  // metadata
+  le<uint32_t>(st, metadata_count_);
   le<uint32_t>(st, chunk_count_);
   le<uint64_t>(st, message_count_ ? start_ : 0);
   le<uint64_t>(st, message_count_ ? end_ : 0);
@@ -267,7 +290,7 @@ std::optional<std::string> Writer::close() {
   bool ok = !failed_ && std::fflush(file_) == 0;
   ok = std::fclose(file_) == 0 && ok;
   file_ = nullptr;
-  if (!ok) return "cannot write '" + path_ + "' (disk full?)";
+  if (!ok) return error_.empty() ? "cannot write '" + path_ + "' (disk full?)" : error_;
   return std::nullopt;
 }
 
@@ -305,6 +328,16 @@ class Cursor {
   size_t n_;
   size_t pos_ = 0;
 };
+
+std::map<std::string, std::string> read_string_map(const std::string& map) {
+  std::map<std::string, std::string> values;
+  Cursor m(map.data(), map.size());
+  while (m.left(4)) {
+    std::string k = m.string();
+    values[k] = m.string();
+  }
+  return values;
+}
 
 /// What parse_records() saw of the file's structure.
 struct Seen {
@@ -344,12 +377,7 @@ Seen parse_records(std::string_view data, Contents& out, bool in_chunk, uint64_t
         ch.schema_id = r.get<uint16_t>();
         ch.topic = r.string();
         ch.message_encoding = r.string();
-        std::string map = r.string();
-        Cursor m(map.data(), map.size());
-        while (m.left(4)) {
-          std::string k = m.string();
-          ch.metadata[k] = m.string();
-        }
+        ch.metadata = read_string_map(r.string());
         out.channels[ch.id] = ch;
         break;
       }
@@ -398,6 +426,11 @@ Seen parse_records(std::string_view data, Contents& out, bool in_chunk, uint64_t
         parse_records(plain, out, true, decompressed);
         break;
       }
+      case kMetadata: {
+        const std::string name = r.string();
+        out.metadata[name] = read_string_map(r.string());
+        break;
+      }
       case kDataEnd:  // the summary repeats what the data section said
         seen.data_end = true;
         seen.end = c.pos();
@@ -440,4 +473,4 @@ std::optional<std::string> parse(std::string_view data, const std::string& path,
   return std::nullopt;
 }
 
-}  // namespace alight::ground::mcap
+}  // namespace alight::mcap
