@@ -1,9 +1,9 @@
 // alight-ground: watch, record and replay a flight from a ground laptop (docs/ground.md).
 // Needs no graph: it learns the topics and their schemas from the domain.
 
+#include <alight/mcap.hpp>
 #include "foxglove.hpp"
 #include "ground.hpp"
-#include <alight/mcap.hpp>
 #include "ros2.hpp"
 
 #include "alight_msgs/msg/TypeSchema.h"

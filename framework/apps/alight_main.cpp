@@ -17,7 +17,8 @@
 
 namespace alight::app {
 int plugins_command(const std::vector<std::string>& dirs, bool json, const std::vector<std::string>& types);
-int diff_command(const std::string& file_a, const std::string& file_b, const std::string& json_file);
+int diff_command(const std::string& file_a, const std::string& file_b,
+                 const std::string& json_file);
 int recover_command(const std::string& in, const std::string& out);
 }
 
@@ -56,7 +57,8 @@ int main(int argc, char** argv) {
   // Subcommands that plugins provide are dispatched before CLI11 sees them.
   if (argc >= 2 && argv[1][0] != '-') {
     std::string cmd = argv[1];
-    if (cmd != "run" && cmd != "validate" && cmd != "plugins" && cmd != "replay" && cmd != "diff" && cmd != "recover") {
+    if (cmd != "run" && cmd != "validate" && cmd != "plugins" && cmd != "replay" && cmd != "diff" &&
+        cmd != "recover") {
       std::vector<std::string> errors;
       PluginRegistry::instance().load_all(PluginRegistry::default_dirs(), errors);
       if (auto c = PluginRegistry::instance().find_command(cmd)) {
@@ -115,40 +117,53 @@ int main(int argc, char** argv) {
   std::string record_file;
   std::vector<std::string> record_ports;
   run->add_option("--record", record_file,
-                  "Record the sources' outputs (and the graph's <record> ports) into FILE, MCAP (docs/recording.md)");
-  run->add_option("--record-ports", record_ports, "Record these output ports too: stage.port (repeatable)");
+                  "Record the sources' outputs (and the graph's <record> ports) into FILE, MCAP "
+                  "(docs/recording.md)");
+  run->add_option("--record-ports", record_ports,
+                  "Record these output ports too: stage.port (repeatable)");
   run->footer(kExitCodes);
 
   // alight replay
-  auto* replay = app.add_subcommand(
-      "replay", "Run a graph on a flight recording: the recorded ports stand in for their stages (sim clock)");
+  auto* replay = app.add_subcommand("replay",
+                                    "Run a graph on a flight recording: the recorded ports stand "
+                                    "in for their stages (sim clock)");
   std::vector<std::string> replay_files;
-  replay->add_option("files", replay_files, "FLIGHT.mcap (and the files it rolled over to, in order), then GRAPH.xml")
+  replay
+      ->add_option("files", replay_files,
+                   "FLIGHT.mcap (and the files it rolled over to, in order), then GRAPH.xml")
       ->required()
       ->expected(2, -1);
   replay->add_option("--set", sets, "Override a parameter: stage.param=value (repeatable)");
   replay->add_option("--report", report, "Write the JSON report to FILE");
-  replay->add_option("--duration", duration, "Seconds to run (default: as long as the recorded run)")
+  replay
+      ->add_option("--duration", duration, "Seconds to run (default: as long as the recorded run)")
       ->check(alight::within(alight::Bounds::above(0, alight::kMaxSeconds)));
-  replay->add_option("--seed", seed, "Seed for every stage's random numbers (default: the graph's, else 1)");
+  replay->add_option("--seed", seed,
+                     "Seed for every stage's random numbers (default: the graph's, else 1)");
   replay->add_option("--plugin-dir", plugin_dirs, "Also look for plugins in DIR (repeatable)");
-  replay->add_option("--record", record_file, "Record the replay into FILE (the replayed ports and --record-ports)");
-  replay->add_option("--record-ports", record_ports, "Record these output ports too: stage.port (repeatable)");
+  replay->add_option("--record", record_file,
+                     "Record the replay into FILE (its source stages, the replaced ones among "
+                     "them, and --record-ports)");
+  replay->add_option("--record-ports", record_ports,
+                     "Record these output ports too: stage.port (repeatable)");
   replay->add_flag("-q,--quiet", quiet, "No summary table on stdout");
   std::vector<std::string> replace;
   replay->add_option("--replace", replace,
-                     "A stage the recording stands in for (repeatable; default: the recorded graph's source stages)");
+                     "A stage the recording stands in for (repeatable; default: the recorded "
+                     "graph's source stages)");
   replay->footer(kExitCodes);
 
   // alight diff
-  auto* diff = app.add_subcommand("diff", "Compare two flight recordings topic by topic; exit 0 when identical, 1 when not");
+  auto* diff = app.add_subcommand(
+      "diff", "Compare two flight recordings topic by topic; exit 0 when identical, 1 when not");
   std::string diff_a, diff_b, diff_json;
   diff->add_option("a", diff_a, "A.mcap")->required();
   diff->add_option("b", diff_b, "B.mcap")->required();
   diff->add_option("--json", diff_json, "Also write the comparison as JSON to FILE");
 
   // alight recover
-  auto* recover = app.add_subcommand("recover", "Rewrite a recording cut short (a killed run) as a whole MCAP file");
+  auto* recover = app.add_subcommand(
+      "recover", "Rewrite a recording cut short (a killed run) as a whole MCAP file");
   std::string recover_in, recover_out;
   recover->add_option("in", recover_in, "the cut file")->required();
   recover->add_option("out", recover_out, "the whole file to write")->required();
@@ -223,17 +238,21 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "alight replay: %s\n", error.c_str());
       return alight::kExitInvalid;
     }
-    for (const std::string& w : recording->warnings()) std::fprintf(stderr, "alight replay: note: %s\n", w.c_str());
+    for (const std::string& w : recording->warnings())
+      std::fprintf(stderr, "alight replay: note: %s\n", w.c_str());
     load.replayed_ports = recording->ports(replace);
     for (const std::string& stage : replace)
       if (recording->ports({stage}).empty()) {
-        std::fprintf(stderr, "alight replay: --replace %s: the recording has no port of stage '%s'\n", stage.c_str(),
-                     stage.c_str());
+        std::fprintf(stderr,
+                     "alight replay: --replace %s: the recording has no port of stage '%s'\n",
+                     stage.c_str(), stage.c_str());
         return alight::kExitUsage;
       }
     if (load.replayed_ports.empty()) {
-      std::fprintf(stderr, "alight replay: the recording has no source stage's ports; name the stages it stands in "
-                           "for with --replace STAGE\n");
+      std::fprintf(
+          stderr,
+          "alight replay: the recording has no source stage's ports; name the stages it stands in "
+          "for with --replace STAGE\n");
       return alight::kExitUsage;
     }
     alight::RunOptions options;

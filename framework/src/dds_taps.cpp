@@ -44,14 +44,6 @@ namespace {
 
 constexpr size_t kMaxSample = 64u << 20;  // a codec asking for more is broken [bytes]
 
-
-int64_t realtime_minus_monotonic() {
-  timespec rt, mono;
-  clock_gettime(CLOCK_MONOTONIC, &mono);
-  clock_gettime(CLOCK_REALTIME, &rt);
-  return (static_cast<int64_t>(rt.tv_sec) - mono.tv_sec) * 1'000'000'000 + (rt.tv_nsec - mono.tv_nsec);
-}
-
 std::string fmt(double v, int decimals = 3) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);

@@ -123,7 +123,8 @@ class OutputPortImpl final : public OutputPort {
   std::vector<Connection*> connections;
   bool tapped = false;
   std::vector<ArmedFault*> drop_faults;  // --fault drop:STAGE.PORT
-  TapChannel* tap = nullptr;  // while DDS taps publish or a recorder records: the first of this port's
+  TapChannel* tap =
+      nullptr;  // while DDS taps publish or a recorder records: the first of this port's
   uint64_t seq = 0;
   bool replayed = false;  // sent by a replay (alight replay): headers come from the recording
 };
@@ -216,7 +217,8 @@ struct StageRuntime {
   std::vector<ArmedFault*> run_faults;  // --fault stall|throw|delay:STAGE
   int64_t fault_delay_ns = 0;           // this run's outputs arrive this much later (an injected delay, sim)
   int thread = 0;
-  bool replayed = false;  // stands in for a stage of a recording (alight replay): no Stage, never run
+  bool replayed =
+      false;  // stands in for a stage of a recording (alight replay): no Stage, never run
   int rank = 0;          // topological order over undelayed connections
   uint32_t origin_id = 0;  // nonzero when a path starts here
   std::vector<PathRuntime*> paths_ending_here;
@@ -289,7 +291,8 @@ struct RecordPort {
   const alight_record_codec* codec = nullptr;
   std::string codec_plugin;
   bool source = false;  // its stage is a source: a replay stands in for it by default
-  const alight_tap_codec* view = nullptr;  // its tap codec: a CDR copy for Foxglove, when views are on
+  const alight_tap_codec* view =
+      nullptr;  // its tap codec: a CDR copy for Foxglove, when views are on
 };
 
 /// The graph's onboard recording (<record>, alight run --record; docs/recording.md).
@@ -297,12 +300,14 @@ struct RecordConfig {
   std::string path;  // the first file; empty: no recording
   std::vector<RecordPort> ports;
   std::string compression = "zstd";  // zstd | none
-  double max_mb = 0;     // a new file after this many MB (0: no limit)
-  double max_s = 0;      // a new file after this many seconds of run time (0: no limit)
-  double flush_s = 1;    // the open chunk goes to the file at least this often [s]: what a kill may lose
-  size_t queue = 512;    // hand-off ring a port [messages]
+  double max_mb = 0;                 // a new file after this many MB (0: no limit)
+  double max_s = 0;                  // a new file after this many seconds of run time (0: no limit)
+  double flush_s =
+      1;  // the open chunk goes to the file at least this often [s]: what a kill may lose
+  size_t queue = 512;  // hand-off ring a port [messages]
   size_t chunk_kb = 1024;
-  bool views = true;     // also write each port that has a tap codec as its ROS type (CDR), for Foxglove
+  bool views =
+      true;  // also write each port that has a tap codec as its ROS type (CDR), for Foxglove
   Location where;
 };
 

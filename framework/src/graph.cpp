@@ -198,10 +198,12 @@ RunResult Graph::run(const RunOptions& options) {
   }
 
   std::unique_ptr<detail::ReplayFeed> replay;
-  const bool has_replayed = std::any_of(e.stages.begin(), e.stages.end(), [](auto& s) { return s->replayed; });
+  const bool has_replayed =
+      std::any_of(e.stages.begin(), e.stages.end(), [](auto& s) { return s->replayed; });
   if (has_replayed != static_cast<bool>(options.replay)) {
     result.exit_code = kExitInvalid;
-    result.stop_reason = "a graph loaded to replay runs with its recording (RunOptions::replay), and only then";
+    result.stop_reason =
+        "a graph loaded to replay runs with its recording (RunOptions::replay), and only then";
     return result;
   }
   if (options.replay) {
@@ -294,7 +296,8 @@ RunResult Graph::run(const RunOptions& options) {
   }
   if (recorder) recorder->start();
   if (taps || recorder)
-    log.on_event = [t = taps.get(), r = recorder.get()](const detail::Event& ev, const std::string& line) {
+    log.on_event = [t = taps.get(), r = recorder.get()](const detail::Event& ev,
+                                                        const std::string& line) {
       if (t) t->event(ev, line);
       if (r) r->event(ev, line);
     };
@@ -339,7 +342,7 @@ RunResult Graph::run(const RunOptions& options) {
                  log.path().c_str(), static_cast<unsigned long long>(LogWriter::kLinesPerKind),
                  static_cast<unsigned long long>(log.suppressed()));
   if (taps) taps->stop();
-  if (recorder) recorder->stop();
+  if (recorder) recorder->stop(started, ended);
   log.on_event = nullptr;
 
   ReportCollector collector;

@@ -280,14 +280,19 @@ class Builder {
     return registry.find(type);
   }
 
-  std::optional<TapCodecEntry> find_codec(const std::string& type) {
-    PluginRegistry& registry = PluginRegistry::instance();
-    if (auto c = registry.find_codec(type)) return c;
+  /// What `find` finds in the loaded plugins, else after loading every plugin on the path once.
+  template <class Find>
+  auto find_loading_all(Find&& find) {
+    if (auto c = find(PluginRegistry::instance())) return c;
     if (!scanned_) {
       scanned_ = true;
-      registry.load_all(dirs_, scan_errors_);
+      PluginRegistry::instance().load_all(dirs_, scan_errors_);
     }
-    return registry.find_codec(type);
+    return find(PluginRegistry::instance());
+  }
+
+  std::optional<TapCodecEntry> find_codec(const std::string& type) {
+    return find_loading_all([&](PluginRegistry& r) { return r.find_codec(type); });
   }
 
   void stage(const XmlElement& e) {
@@ -346,10 +351,12 @@ class Builder {
   bool replayed_stage(const XmlElement& e, const std::string& name, const std::string& type) {
     std::vector<std::pair<std::string, std::string>> outputs;  // port name, message type
     for (const auto& [port, message_type] : options_.replayed_ports)
-      if (port.size() > name.size() && port.compare(0, name.size(), name) == 0 && port[name.size()] == '.')
+      if (port.size() > name.size() && port.compare(0, name.size(), name) == 0 &&
+          port[name.size()] == '.')
         outputs.emplace_back(port.substr(name.size() + 1), message_type);
     if (outputs.empty()) return false;
-    auto s = std::make_unique<StageRuntime>(engine_.get(), static_cast<int>(engine_->stages.size()), name);
+    auto s = std::make_unique<StageRuntime>(engine_.get(), static_cast<int>(engine_->stages.size()),
+                                            name);
     s->type = type;
     s->where = {e.file, e.line};
     s->base_dir = e.dir;
@@ -357,12 +364,14 @@ class Builder {
     for (const auto& [port, message_type] : outputs) {
       auto codec = find_record_codec(message_type);
       if (!codec) {
-        problem(e, "stage '" + name + "': the recording's port '" + name + "." + port + "' carries '" + message_type +
+        problem(e, "stage '" + name + "': the recording's port '" + name + "." + port +
+                       "' carries '" + message_type +
                        "', which no loaded plugin has a record codec for");
         continue;
       }
       const alight_record_codec& c = *codec->codec;
-      TypeInfo info{c.message_type, c.message_size, c.message_align, c.envelope_size, c.envelope_align};
+      TypeInfo info{c.message_type, c.message_size, c.message_align, c.envelope_size,
+                    c.envelope_align};
       s->spec.add_output_impl(port, info)->replayed = true;
     }
     engine_->stages.push_back(std::move(s));
@@ -370,13 +379,7 @@ class Builder {
   }
 
   std::optional<RecordCodecEntry> find_record_codec(const std::string& type) {
-    PluginRegistry& registry = PluginRegistry::instance();
-    if (auto c = registry.find_record_codec(type)) return c;
-    if (!scanned_) {
-      scanned_ = true;
-      registry.load_all(dirs_, scan_errors_);
-    }
-    return registry.find_record_codec(type);
+    return find_loading_all([&](PluginRegistry& r) { return r.find_record_codec(type); });
   }
 
   void params(const XmlElement& e, StageRuntime& st, const std::string& ctx) {
@@ -476,7 +479,8 @@ class Builder {
         if (!failed_stages_.count(sname)) report("no stage '" + sname + "'" + suggest(sname, stage_names(), "stages"));
         continue;
       }
-      if (!st->replayed) set_param(*st, pname, value, report);  // a replayed stage has no parameters
+      if (!st->replayed)
+        set_param(*st, pname, value, report);  // a replayed stage has no parameters
     }
   }
 
@@ -514,8 +518,9 @@ class Builder {
   OutputPortImpl* output_port(const XmlElement& e, const Endpoint& ep, const std::string& ctx) {
     if (OutputPortImpl* out = ep.stage->spec.find_output(ep.port)) return out;
     if (ep.stage->replayed) {
-      problem(e, ctx + "stage '" + ep.stage->name + "' is replayed, and the recording has no '" + ep.stage->name + "." +
-                     ep.port + "' (record it too, or leave the stage out of the replay)");
+      problem(e, ctx + "stage '" + ep.stage->name + "' is replayed, and the recording has no '" +
+                     ep.stage->name + "." + ep.port +
+                     "' (record it too, or leave the stage out of the replay)");
       return nullptr;
     }
     if (ep.stage->spec.find_input(ep.port))
@@ -820,12 +825,16 @@ class Builder {
     const XmlElement* element = nullptr;
     for (const XmlElement& e : doc_.elements) {
       if (e.tag != "record") continue;
-      if (element) problem(e, "record: the graph has a <record> already (line " + std::to_string(element->line) + ")");
-      else element = &e;
+      if (element)
+        problem(e, "record: the graph has a <record> already (line " +
+                       std::to_string(element->line) + ")");
+      else
+        element = &e;
     }
     if (!element && options_.record_file.empty()) {
       if (!options_.record_ports.empty())
-        problems_.push_back(Problem{"", 0, "--record-ports: give the file with --record FILE (the graph has no <record>)"});
+        problems_.push_back(Problem{
+            "", 0, "--record-ports: give the file with --record FILE (the graph has no <record>)"});
       return;
     }
     XmlElement at;
@@ -837,14 +846,17 @@ class Builder {
     bool sources = true;
     if (element) record_attributes(*element, ports, sources);
     if (!options_.record_file.empty()) r.path = options_.record_file;
-    if (r.path.empty()) problem(at, "record: give the file (path=\"...\" or alight run --record FILE)");
+    if (r.path.empty())
+      problem(at, "record: give the file (path=\"...\" or alight run --record FILE)");
     if (sources)
       for (auto& st : engine_->stages)
         if (is_source(*st))
           for (auto& out : st->spec.outputs) ports.push_back(st->name + "." + out->name);
     for (const std::string& port : ports) record_port(at, port);
     if (r.ports.empty())
-      problem(at, "record: nothing to record (the graph has no source stages; name ports with ports=\"stage.port ...\")");
+      problem(at,
+              "record: nothing to record (the graph has no source stages; name ports with "
+              "ports=\"stage.port ...\")");
   }
 
   void record_attributes(const XmlElement& e, std::vector<std::string>& ports, bool& sources) {
@@ -866,13 +878,16 @@ class Builder {
     }
     if (auto b = number<bool>(e, "sources", ctx)) sources = *b;
     if (auto b = number<bool>(e, "views", ctx)) r.views = *b;
-    if (auto c = choice<std::string_view>(e, "compression", ctx, {{"zstd", "zstd"}, {"none", ""}})) r.compression = *c;
+    if (auto c = choice<std::string_view>(e, "compression", ctx, {{"zstd", "zstd"}, {"none", ""}}))
+      r.compression = *c;
     if (auto v = bounded(e, "max_mb", ctx, Bounds::above(0, 1e6))) r.max_mb = *v;
     if (auto v = bounded(e, "max_s", ctx, kSeconds)) r.max_s = *v;
     if (auto v = bounded(e, "flush_s", ctx, Bounds::closed(0.01, 3600))) r.flush_s = *v;
     if (auto q = number<int64_t>(e, "queue", ctx)) {
-      if (*q < 1 || *q > 65536) problem(e, ctx + "attribute queue: " + std::to_string(*q) + " is out of range [1, 65536]");
-      else r.queue = static_cast<size_t>(*q);
+      if (*q < 1 || *q > 65536)
+        problem(e, ctx + "attribute queue: " + std::to_string(*q) + " is out of range [1, 65536]");
+      else
+        r.queue = static_cast<size_t>(*q);
     }
   }
 
@@ -895,19 +910,23 @@ class Builder {
     if (!out) return;
     auto codec = find_record_codec(out->type_name);
     if (!codec) {
-      problem(at, ctx + "no record codec for message type '" + out->type_name +
-                      "': a plugin must provide one (ALIGHT_PLUGIN_RECORD_CODECS, alight/record.hpp)");
+      problem(at,
+              ctx + "no record codec for message type '" + out->type_name +
+                  "': a plugin must provide one (ALIGHT_PLUGIN_RECORD_CODECS, alight/record.hpp)");
       return;
     }
     if (codec->codec->message_size != out->type.size) {
-      problem(at, ctx + "the record codec for '" + out->type_name + "' (plugin " + codec->plugin->name + ") is for a " +
+      problem(at, ctx + "the record codec for '" + out->type_name + "' (plugin " +
+                      codec->plugin->name + ") is for a " +
                       std::to_string(codec->codec->message_size) + "-byte type, the port's is " +
                       std::to_string(out->type.size) + " bytes: rebuild the plugins");
       return;
     }
     RecordPort p{port, out, codec->codec, codec->plugin->name, is_source(*out->stage)};
     if (r.views)
-      if (auto view = find_codec(out->type_name); view && view->codec->message_size == out->type.size) p.view = view->codec;
+      if (auto view = find_codec(out->type_name);
+          view && view->codec->message_size == out->type.size)
+        p.view = view->codec;
     r.ports.push_back(std::move(p));
   }
 

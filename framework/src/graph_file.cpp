@@ -36,12 +36,14 @@ const std::vector<ElementSchema>& schema() {
       {"thread", {"name"}, {"priority", "cpu", "spin_us"}},
       {"stage",
        {"name", "type"},
-       {"rate_hz", "offset_ms", "trigger", "deadline_ms", "on_miss", "on_error", "on_fault", "thread",
-        "sim_exec_ms", "sim_latency_ms"}},
+       {"rate_hz", "offset_ms", "trigger", "deadline_ms", "on_miss", "on_error", "on_fault",
+        "thread", "sim_exec_ms", "sim_latency_ms"}},
       {"connect", {"from", "to"}, {"queue", "full", "delay"}},
       {"path", {"name", "from", "to"}, {"budget_ms"}},
       {"tap", {"port", "topic"}, {"rate_hz", "qos", "deadline_ms", "queue"}},
-      {"record", {}, {"path", "ports", "sources", "compression", "max_mb", "max_s", "flush_s", "queue", "views"}},
+      {"record",
+       {},
+       {"path", "ports", "sources", "compression", "max_mb", "max_s", "flush_s", "queue", "views"}},
   };
   return s;
 }

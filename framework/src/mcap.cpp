@@ -18,14 +18,27 @@ constexpr char kMagic[] = "\x89MCAP0\r\n";
 constexpr size_t kMagicSize = 8;
 
 enum Op : uint8_t {
-  kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05, kChunk = 0x06,
-  kMessageIndex = 0x07, kChunkIndex = 0x08, kStatistics = 0x0B, kMetadata = 0x0C, kSummaryOffset = 0x0E, kDataEnd = 0x0F,
+  kHeader = 0x01,
+  kFooter = 0x02,
+  kSchema = 0x03,
+  kChannel = 0x04,
+  kMessage = 0x05,
+  kChunk = 0x06,
+  kMessageIndex = 0x07,
+  kChunkIndex = 0x08,
+  kStatistics = 0x0B,
+  kMetadata = 0x0C,
+  kSummaryOffset = 0x0E,
+  kDataEnd = 0x0F,
 };
 
-void u8(std::string& s, uint8_t v) { s.push_back(static_cast<char>(v)); }
+void u8(std::string& s, uint8_t v) {
+  s.push_back(static_cast<char>(v));
+}
 template <class T>
 void le(std::string& s, T v) {
-  for (size_t i = 0; i < sizeof(T); ++i) s.push_back(static_cast<char>((static_cast<uint64_t>(v) >> (8 * i)) & 0xff));
+  for (size_t i = 0; i < sizeof(T); ++i)
+    s.push_back(static_cast<char>((static_cast<uint64_t>(v) >> (8 * i)) & 0xff));
 }
 void str(std::string& s, const std::string& v) {
   le<uint32_t>(s, static_cast<uint32_t>(v.size()));
@@ -101,7 +114,8 @@ void Writer::flush() {
   if (file_ && !failed_ && std::fflush(file_) != 0) fail();
 }
 
-void Writer::add_metadata(const std::string& name, const std::map<std::string, std::string>& values) {
+void Writer::add_metadata(const std::string& name,
+                          const std::map<std::string, std::string>& values) {
   std::string c;
   str(c, name);
   str(c, string_map(values));
@@ -110,8 +124,10 @@ void Writer::add_metadata(const std::string& name, const std::map<std::string, s
 }
 
 std::optional<std::string> Writer::open(const std::string& path, const std::string& compression,
-                                       const std::string& profile, size_t chunk_size, const std::string& library) {
-  if (compression != "" && compression != "zstd") return "unknown compression '" + compression + "' (zstd or none)";
+                                        const std::string& profile, size_t chunk_size,
+                                        const std::string& library) {
+  if (compression != "" && compression != "zstd")
+    return "unknown compression '" + compression + "' (zstd or none)";
   file_ = std::fopen(path.c_str(), "wb");
   if (!file_) return "cannot write '" + path + "': " + std::strerror(errno);
   path_ = path;
@@ -125,14 +141,16 @@ std::optional<std::string> Writer::open(const std::string& path, const std::stri
   return std::nullopt;
 }
 
-uint16_t Writer::add_schema(const std::string& name, const std::string& encoding, const std::string& data) {
+uint16_t Writer::add_schema(const std::string& name, const std::string& encoding,
+                            const std::string& data) {
   Schema s{static_cast<uint16_t>(schemas_.size() + 1), name, encoding, data};
   schemas_.push_back(s);
   schema_in_chunk_.push_back(false);
   return s.id;
 }
 
-uint16_t Writer::add_channel(uint16_t schema_id, const std::string& topic, const std::string& encoding,
+uint16_t Writer::add_channel(uint16_t schema_id, const std::string& topic,
+                             const std::string& encoding,
                              const std::map<std::string, std::string>& metadata) {
   Channel c{static_cast<uint16_t>(channels_.size() + 1), schema_id, topic, encoding, metadata};
   channels_.push_back(c);
@@ -152,7 +170,8 @@ void Writer::write(const Message& m) {
     chunk_ += channel_record(ch);
     channel_in_chunk_[ch.id - 1] = true;
   }
-  if (chunk_index_.empty() || chunk_.size() == 0) chunk_start_ = m.log_time, chunk_end_ = m.log_time;
+  if (chunk_index_.empty() || chunk_.size() == 0)
+    chunk_start_ = m.log_time, chunk_end_ = m.log_time;
   chunk_index_[m.channel_id].emplace_back(m.log_time, chunk_.size());
   std::string c;
   le<uint16_t>(c, m.channel_id);
@@ -306,7 +325,8 @@ class Cursor {
   T get() {
     need(sizeof(T));
     uint64_t v = 0;
-    for (size_t i = 0; i < sizeof(T); ++i) v |= static_cast<uint64_t>(static_cast<unsigned char>(p_[pos_ + i])) << (8 * i);
+    for (size_t i = 0; i < sizeof(T); ++i)
+      v |= static_cast<uint64_t>(static_cast<unsigned char>(p_[pos_ + i])) << (8 * i);
     pos_ += sizeof(T);
     return static_cast<T>(v);
   }
@@ -401,28 +421,34 @@ Seen parse_records(std::string_view data, Contents& out, bool in_chunk, uint64_t
         std::string records = r.bytes(r.get<uint64_t>());
         std::string plain;
         if (compression.empty()) {
-          if (size != records.size()) throw std::runtime_error("an uncompressed chunk's sizes differ");
+          if (size != records.size())
+            throw std::runtime_error("an uncompressed chunk's sizes differ");
           plain = std::move(records);
         } else if (compression == "zstd") {
           if (size > kMaxChunkBytes)
-            throw std::runtime_error("a chunk declares " + std::to_string(size) + " bytes decompressed, more than the " +
+            throw std::runtime_error("a chunk declares " + std::to_string(size) +
+                                     " bytes decompressed, more than the " +
                                      std::to_string(kMaxChunkBytes) + " a chunk may hold");
-          const unsigned long long framed = ZSTD_getFrameContentSize(records.data(), records.size());
+          const unsigned long long framed =
+              ZSTD_getFrameContentSize(records.data(), records.size());
           if (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != size)
-            throw std::runtime_error("a zstd chunk declares " + std::to_string(size) + " bytes, its data " +
-                                     (framed == ZSTD_CONTENTSIZE_ERROR ? std::string("is not zstd")
-                                                                       : "holds " + std::to_string(framed)));
+            throw std::runtime_error(
+                "a zstd chunk declares " + std::to_string(size) + " bytes, its data " +
+                (framed == ZSTD_CONTENTSIZE_ERROR ? std::string("is not zstd")
+                                                  : "holds " + std::to_string(framed)));
           if (size > kMaxDecompressedBytes - decompressed)
-            throw std::runtime_error("its chunks decompress to more than " + std::to_string(kMaxDecompressedBytes) +
-                                     " bytes in all");
+            throw std::runtime_error("its chunks decompress to more than " +
+                                     std::to_string(kMaxDecompressedBytes) + " bytes in all");
           decompressed += size;
           plain.resize(size);
           size_t n = ZSTD_decompress(plain.data(), plain.size(), records.data(), records.size());
-          if (ZSTD_isError(n) || n != size) throw std::runtime_error("a zstd chunk does not decompress");
+          if (ZSTD_isError(n) || n != size)
+            throw std::runtime_error("a zstd chunk does not decompress");
         } else {
           throw std::runtime_error("chunk compression '" + compression + "' is not supported");
         }
-        if (crc && crc32(plain.data(), plain.size()) != crc) throw std::runtime_error("a chunk's CRC does not match");
+        if (crc && crc32(plain.data(), plain.size()) != crc)
+          throw std::runtime_error("a chunk's CRC does not match");
         parse_records(plain, out, true, decompressed);
         break;
       }
@@ -435,7 +461,8 @@ Seen parse_records(std::string_view data, Contents& out, bool in_chunk, uint64_t
         seen.data_end = true;
         seen.end = c.pos();
         return seen;
-      default: break;  // indexes, statistics, attachments, metadata: not needed to read
+      default:
+        break;  // indexes, statistics, attachments, metadata: not needed to read
     }
     seen.end = c.pos();
   }
@@ -453,7 +480,8 @@ std::optional<std::string> read(const std::string& path, Contents& out) {
 
 std::optional<std::string> parse(std::string_view data, const std::string& path, Contents& out) {
   const std::string_view magic(kMagic, kMagicSize);
-  if (data.size() > kMaxFileBytes) return "'" + path + "' is larger than " + std::to_string(kMaxFileBytes) + " bytes";
+  if (data.size() > kMaxFileBytes)
+    return "'" + path + "' is larger than " + std::to_string(kMaxFileBytes) + " bytes";
   if (data.substr(0, kMagicSize) != magic) return "'" + path + "' is not an MCAP file";
   Seen seen;
   uint64_t decompressed = 0;
@@ -463,13 +491,16 @@ std::optional<std::string> parse(std::string_view data, const std::string& path,
     return "'" + path + "': " + e.what();
   }
   // A recorder that died leaves a file without its end: say so, keep what it holds.
-  const bool ends_with_magic = data.size() >= 2 * kMagicSize && data.substr(data.size() - kMagicSize) == magic;
+  const bool ends_with_magic =
+      data.size() >= 2 * kMagicSize && data.substr(data.size() - kMagicSize) == magic;
   const std::string cut = "'" + path + "' is cut short (a recording that did not finish?): ";
   if (!seen.data_end)
     out.warnings.push_back(cut + "it ends after byte " + std::to_string(kMagicSize + seen.end) +
-                           " without its data end record; " + std::to_string(out.messages.size()) + " messages read");
+                           " without its data end record; " + std::to_string(out.messages.size()) +
+                           " messages read");
   else if (!ends_with_magic)
-    out.warnings.push_back(cut + "its data is whole but the summary and footer after it are missing");
+    out.warnings.push_back(cut +
+                           "its data is whole but the summary and footer after it are missing");
   return std::nullopt;
 }
 

@@ -179,43 +179,51 @@ std::optional<std::string> PluginRegistry::check_codecs(const std::string& path,
   return std::nullopt;
 }
 
-std::optional<std::string> PluginRegistry::load_codecs_only(const std::string& canonical, const std::string& path,
-                                                            const alight_tap_codec_table* t,
-                                                            const alight_record_codec_table* records) {
+std::optional<std::string> PluginRegistry::load_codecs_only(
+    const std::string& canonical, const std::string& path, const alight_tap_codec_table* t,
+    const alight_record_codec_table* records) {
   if (!t && !records) return "'" + path + "' is not an alight plugin (its codec tables are empty)";
   if (auto err = check_codecs(path, t)) return err;
   if (auto err = check_record_codecs(path, records)) return err;
-  const char* name = t && t->plugin ? t->plugin : records && records->plugin ? records->plugin : "?";
+  const char* name = t && t->plugin               ? t->plugin
+                     : records && records->plugin ? records->plugin
+                                                  : "?";
   plugins_.push_back(LoadedPlugin{canonical, name, "", nullptr});
-  for (size_t i = 0; t && i < t->count; ++i) codecs_.push_back(TapCodecEntry{&t->codecs[i], &plugins_.back()});
+  for (size_t i = 0; t && i < t->count; ++i)
+    codecs_.push_back(TapCodecEntry{&t->codecs[i], &plugins_.back()});
   add_record_codecs(records);
   return std::nullopt;
 }
 
-std::optional<std::string> PluginRegistry::check_record_codecs(const std::string& path,
-                                                               const alight_record_codec_table* t) const {
+std::optional<std::string> PluginRegistry::check_record_codecs(
+    const std::string& path, const alight_record_codec_table* t) const {
   if (!t) return std::nullopt;
   if (t->abi_version != ALIGHT_ABI_VERSION)
-    return "plugin '" + path + "': its record codecs were built for alight ABI " + std::to_string(t->abi_version);
+    return "plugin '" + path + "': its record codecs were built for alight ABI " +
+           std::to_string(t->abi_version);
   for (size_t i = 0; i < t->count; ++i) {
     const alight_record_codec& c = t->codecs[i];
     if (!c.message_type || !*c.message_type || !c.layout || !c.encode || !c.decode || !c.send)
       return "plugin '" + path + "': record codec " + std::to_string(i) + " is incomplete";
     for (size_t j = 0; j < i; ++j)
       if (std::string_view(c.message_type) == t->codecs[j].message_type)
-        return "plugin '" + path + "' has two record codecs for message type '" + c.message_type + "'";
+        return "plugin '" + path + "' has two record codecs for message type '" + c.message_type +
+               "'";
     if (auto existing = find_record_codec(c.message_type))
       return "plugin '" + path + "' has a record codec for message type '" + c.message_type +
-             "', already provided by plugin '" + existing->plugin->name + "' (" + existing->plugin->path + ")";
+             "', already provided by plugin '" + existing->plugin->name + "' (" +
+             existing->plugin->path + ")";
   }
   return std::nullopt;
 }
 
 void PluginRegistry::add_record_codecs(const alight_record_codec_table* t) {
-  for (size_t i = 0; t && i < t->count; ++i) record_codecs_.push_back(RecordCodecEntry{&t->codecs[i], &plugins_.back()});
+  for (size_t i = 0; t && i < t->count; ++i)
+    record_codecs_.push_back(RecordCodecEntry{&t->codecs[i], &plugins_.back()});
 }
 
-std::optional<RecordCodecEntry> PluginRegistry::find_record_codec(std::string_view message_type) const {
+std::optional<RecordCodecEntry> PluginRegistry::find_record_codec(
+    std::string_view message_type) const {
   for (const RecordCodecEntry& c : record_codecs_)
     if (message_type == c.codec->message_type) return c;
   return std::nullopt;

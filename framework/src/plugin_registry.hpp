@@ -73,7 +73,8 @@ class PluginRegistry {
  private:
   PluginRegistry() = default;
   std::optional<std::string> check_codecs(const std::string& path, const alight_tap_codec_table* table) const;
-  std::optional<std::string> check_record_codecs(const std::string& path, const alight_record_codec_table* table) const;
+  std::optional<std::string> check_record_codecs(const std::string& path,
+                                                 const alight_record_codec_table* table) const;
   std::optional<std::string> load_codecs_only(const std::string& canonical, const std::string& path,
                                               const alight_tap_codec_table* table,
                                               const alight_record_codec_table* records);

@@ -28,16 +28,10 @@ namespace alight::detail {
 namespace {
 
 constexpr size_t kMaxMessage = 256u << 20;  // a codec asking for more is broken [bytes]
-constexpr size_t kMaxPendingEvents = 4096;   // timing events waiting for the writer
-constexpr int kDrainBatch = 256;             // messages a port between other duties
+constexpr size_t kMaxPendingEvents = 4096;  // timing events waiting for the writer
+constexpr int kDrainBatch = 256;            // messages a port between other duties
 constexpr const char* kEventsTopic = "alight/events";
-
-int64_t realtime_minus_monotonic() {
-  timespec rt, mono;
-  clock_gettime(CLOCK_MONOTONIC, &mono);
-  clock_gettime(CLOCK_REALTIME, &rt);
-  return (static_cast<int64_t>(rt.tv_sec) - mono.tv_sec) * 1'000'000'000 + (rt.tv_nsec - mono.tv_nsec);
-}
+constexpr int kNice = 10;  // of the recorder's thread in realtime runs, as the DDS taps'
 
 double thread_cpu_seconds() {
   timespec t;
@@ -50,7 +44,8 @@ double thread_cpu_seconds() {
 std::string rolled_file_name(const std::string& first, int index) {
   if (index <= 1) return first;
   std::filesystem::path p(first);
-  std::filesystem::path name = p.stem().string() + "-" + std::to_string(index) + p.extension().string();
+  std::filesystem::path name =
+      p.stem().string() + "-" + std::to_string(index) + p.extension().string();
   return (p.parent_path() / name).string();
 }
 
@@ -58,10 +53,11 @@ struct Recorder::Impl {
   struct Port {
     const RecordPort* config = nullptr;
     std::unique_ptr<TapChannel> channel;
-    size_t value_offset = 0;   // of the message in its envelope
-    int64_t delivery_ns = 0;   // sim: from the send to its readers (the stage's sim_exec and sim_latency)
-    uint16_t channel_id = 0;   // the same in every file: channels are added in port order
-    uint16_t view_id = 0;      // of its Foxglove view (0: none)
+    size_t value_offset = 0;  // of the message in its envelope
+    int64_t delivery_ns =
+        0;  // sim: from the send to its readers (the stage's sim_exec and sim_latency)
+    uint16_t channel_id = 0;  // the same in every file: channels are added in port order
+    uint16_t view_id = 0;     // of its Foxglove view (0: none)
     alight_tap_context view_context{};
     uint64_t written = 0, failed = 0, lost = 0;  // the thread's
   };
@@ -82,6 +78,7 @@ struct Recorder::Impl {
   double cpu_s = 0;
 
   std::thread thread;
+  Time run_started, run_ended;  // set before `stopping`
   std::atomic<bool> stopping{false};
   bool started = false, finished = false;
   std::mutex events_mutex;
@@ -89,13 +86,17 @@ struct Recorder::Impl {
   std::vector<unsigned char> buffer;
 
   Impl(Engine& e, ClockKind c)
-      : engine(e), config(e.record), clock(c), stamp_offset_ns(c == ClockKind::kRealtime ? realtime_minus_monotonic() : 0) {
+      : engine(e),
+        config(e.record),
+        clock(c),
+        stamp_offset_ns(c == ClockKind::kRealtime ? realtime_minus_monotonic() : 0) {
     for (const RecordPort& p : config.ports) {
       Port port;
       port.config = &p;
       const size_t align = p.output->type.align;
       port.value_offset = (sizeof(EnvelopeBase) + align - 1) / align * align;
-      if (clock == ClockKind::kSim) port.delivery_ns = p.output->stage->sim_exec.count() + p.output->stage->sim_latency.count();
+      if (clock == ClockKind::kSim)
+        port.delivery_ns = p.output->stage->sim_exec.count() + p.output->stage->sim_latency.count();
       port.channel = std::make_unique<TapChannel>(config.queue, 0, clock == ClockKind::kSim);
       ports.push_back(std::move(port));
     }
@@ -115,7 +116,8 @@ struct Recorder::Impl {
   std::optional<std::string> open_file(int index) {
     const std::string path = rolled_file_name(config.path, index);
     writer = std::make_unique<mcap::Writer>();
-    if (auto err = writer->open(path, config.compression, "", config.chunk_kb * 1024, "alight " ALIGHT_VERSION))
+    if (auto err = writer->open(path, config.compression, "", config.chunk_kb * 1024,
+                                "alight " ALIGHT_VERSION))
       return "recording: " + *err;
     files.push_back(path);
     writer->add_metadata(kRunMetadata, run_metadata(index));
@@ -125,25 +127,27 @@ struct Recorder::Impl {
       auto [it, added] = schemas.emplace(c.message_type, 0);
       if (added) it->second = writer->add_schema(c.message_type, kLayoutEncoding, c.layout);
       p.channel_id = writer->add_channel(it->second, p.config->port, kRecordEncoding,
-                                        {{"type", c.message_type},
-                                         {"plugin", p.config->codec_plugin},
-                                         {"stage", p.config->output->stage->name},
-                                         {"stage_type", p.config->output->stage->type},
-                                         {"source", p.config->source ? "true" : "false"}});
+                                         {{"type", c.message_type},
+                                          {"plugin", p.config->codec_plugin},
+                                          {"stage", p.config->output->stage->name},
+                                          {"stage_type", p.config->output->stage->type},
+                                          {"source", p.config->source ? "true" : "false"}});
     }
     for (Port& p : ports) {
       const alight_tap_codec* v = p.config->view;
       if (!v) continue;
-      // The tap codec's ROS type under the topic ROS would give it: Foxglove shows an Image as an image.
+      // The tap codec's ROS type under the topic ROS would give it: Foxglove shows an Image as an
+      // image.
       auto [it, added] = schemas.emplace(v->schema_name, 0);
       if (added) it->second = writer->add_schema(v->schema_name, "omgidl", v->schema_idl);
       std::string topic = "/" + p.config->port;
       std::replace(topic.begin(), topic.end(), '.', '/');
       p.view_id = writer->add_channel(it->second, topic, "cdr", {{"view_of", p.config->port}});
-      p.view_context = alight_tap_context{stamp_offset_ns, engine.name.c_str(), p.config->port.c_str()};
+      p.view_context =
+          alight_tap_context{stamp_offset_ns, engine.name.c_str(), p.config->port.c_str()};
     }
-    const uint16_t events_schema =
-        writer->add_schema("alight.TimingEvent", "jsonschema", R"({"type":"object","description":"docs/runtime.md"})");
+    const uint16_t events_schema = writer->add_schema(
+        "alight.TimingEvent", "jsonschema", R"({"type":"object","description":"docs/runtime.md"})");
     events_channel = writer->add_channel(events_schema, kEventsTopic, "json", {});
     return std::nullopt;
   }
@@ -158,7 +162,8 @@ struct Recorder::Impl {
 
   void end_recording(const std::string& why) {
     if (!stopped.empty()) return;
-    stopped = why + "; the recording stopped after " + std::to_string(messages) + " messages, the run goes on";
+    stopped = why + "; the recording stopped after " + std::to_string(messages) +
+              " messages, the run goes on";
     std::fprintf(stderr, "alight: warning: %s\n", stopped.c_str());
     close_file();  // what it can still write; the file reads up to its last whole chunk
   }
@@ -173,8 +178,10 @@ struct Recorder::Impl {
 
   void roll_if_due(int64_t sent_ns) {
     if (file_start_ns == INT64_MIN) file_start_ns = sent_ns;
-    const bool by_size = config.max_mb > 0 && writer->bytes() + writer->pending_bytes() >= config.max_mb * 1e6;
-    const bool by_time = config.max_s > 0 && sent_ns - file_start_ns >= static_cast<int64_t>(config.max_s * 1e9);
+    const bool by_size =
+        config.max_mb > 0 && writer->bytes() + writer->pending_bytes() >= config.max_mb * 1e6;
+    const bool by_time =
+        config.max_s > 0 && sent_ns - file_start_ns >= static_cast<int64_t>(config.max_s * 1e9);
     if (!by_size && !by_time) return;
     if (auto err = close_file()) {
       end_recording("recording: " + *err);
@@ -268,8 +275,10 @@ struct Recorder::Impl {
 
   void run() {
     pthread_setname_np(pthread_self(), "al:record");
-    // Below every stage thread: the recorder never takes a CPU from a stage.
-    setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
+    // Below every stage thread in realtime: the recorder never takes a CPU from a stage. In sim
+    // the stages wait for it when its rings are full: it runs as they do.
+    if (clock == ClockKind::kRealtime)
+      setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kNice);
     const auto flush_period = std::chrono::nanoseconds(static_cast<int64_t>(config.flush_s * 1e9));
     auto next_flush = std::chrono::steady_clock::now() + flush_period;
     while (!stopping.load(std::memory_order_acquire)) {
@@ -288,19 +297,25 @@ struct Recorder::Impl {
     write_events();
     if (stopped.empty()) {
       // Where the run ended, for a replay's duration (a killed run's file has no such record).
-      const int64_t end = engine.scheduler ? engine.scheduler->now().ns : engine.start_time.ns;
-      writer->add_metadata(kEndMetadata, {{"end_time_ns", std::to_string(end)}});
+      writer->add_metadata(kEndMetadata, {{"start_time_ns", std::to_string(run_started.ns)},
+                                          {"end_time_ns", std::to_string(run_ended.ns)}});
       if (auto err = close_file()) end_recording("recording: " + *err);
     }
     cpu_s = thread_cpu_seconds();
   }
 };
 
-Recorder::Recorder(Engine& engine, ClockKind clock) : impl_(std::make_unique<Impl>(engine, clock)) { impl_->open(); }
+Recorder::Recorder(Engine& engine, ClockKind clock) : impl_(std::make_unique<Impl>(engine, clock)) {
+  impl_->open();
+}
 
-Recorder::~Recorder() { stop(); }
+Recorder::~Recorder() {
+  stop(impl_->engine.start_time, impl_->engine.start_time);
+}
 
-const std::string& Recorder::error() const { return impl_->error; }
+const std::string& Recorder::error() const {
+  return impl_->error;
+}
 
 void Recorder::start() {
   if (!impl_->error.empty() || impl_->started) return;
@@ -309,8 +324,9 @@ void Recorder::start() {
   impl_->thread = std::thread([this] { impl_->run(); });
 }
 
-void Recorder::stop() {
+void Recorder::stop(Time started, Time ended) {
   if (!impl_->started || impl_->finished) return;
+  impl_->run_started = started, impl_->run_ended = ended;
   impl_->stopping.store(true, std::memory_order_release);
   impl_->thread.join();
   impl_->finished = true;
@@ -319,8 +335,10 @@ void Recorder::stop() {
 
 void Recorder::event(const Event& e, const std::string& line) {
   std::lock_guard<std::mutex> lock(impl_->events_mutex);
-  if (impl_->pending_events.size() < kMaxPendingEvents) impl_->pending_events.emplace_back(event_time(e), line);
-  else ++impl_->events_lost;
+  if (impl_->pending_events.size() < kMaxPendingEvents)
+    impl_->pending_events.emplace_back(event_time(e), line);
+  else
+    ++impl_->events_lost;
 }
 
 std::string Recorder::report_json() const {
@@ -350,19 +368,21 @@ std::string Recorder::report_json() const {
 std::string Recorder::summary_text() const {
   const Impl& r = *impl_;
   char line[256];
-  std::snprintf(line, sizeof line, "Recording %s (%zu file%s, %.2f MB, %" PRIu64 " messages, %" PRIu64
+  std::snprintf(line, sizeof line,
+                "Recording %s (%zu file%s, %.2f MB, %" PRIu64 " messages, %" PRIu64
                 " timing events; recorder thread CPU %.3f s):",
-                r.config.path.c_str(), r.files.size(), r.files.size() == 1 ? "" : "s", r.bytes_closed * 1e-6, r.messages,
-                r.events_written, r.cpu_s);
+                r.config.path.c_str(), r.files.size(), r.files.size() == 1 ? "" : "s",
+                r.bytes_closed * 1e-6, r.messages, r.events_written, r.cpu_s);
   std::string s = line;
   size_t w = 4;
   for (auto& p : r.ports) w = std::max(w, p.config->port.size());
-  std::snprintf(line, sizeof line, "\n  %-*s %10s %10s %8s %8s", static_cast<int>(w), "port", "written", "dropped",
-                "failed", "lost");
+  std::snprintf(line, sizeof line, "\n  %-*s %10s %10s %8s %8s", static_cast<int>(w), "port",
+                "written", "dropped", "failed", "lost");
   s += line;
   for (auto& p : r.ports) {
-    std::snprintf(line, sizeof line, "\n  %-*s %10" PRIu64 " %10" PRIu64 " %8" PRIu64 " %8" PRIu64, static_cast<int>(w),
-                  p.config->port.c_str(), p.written, p.channel->dropped.load(), p.failed, p.lost);
+    std::snprintf(line, sizeof line, "\n  %-*s %10" PRIu64 " %10" PRIu64 " %8" PRIu64 " %8" PRIu64,
+                  static_cast<int>(w), p.config->port.c_str(), p.written, p.channel->dropped.load(),
+                  p.failed, p.lost);
     s += line;
   }
   if (!r.stopped.empty()) s += "\n  " + r.stopped;

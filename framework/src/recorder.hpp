@@ -16,7 +16,8 @@ namespace alight::detail {
 
 /// Metadata record of every recording: what a replay needs to place its messages.
 inline constexpr const char* kRunMetadata = "alight.run";
-/// Metadata record at the end of the last file: where the run ended.
+/// Metadata record at the end of the last file: where the run started and ended (the
+/// start in alight.run is the clock before the stages started).
 inline constexpr const char* kEndMetadata = "alight.end";
 /// Message encoding of the recorded channels, and schema encoding of their layouts.
 inline constexpr const char* kRecordEncoding = "alight.record.v1";
@@ -33,8 +34,9 @@ class Recorder {
   const std::string& error() const;
   /// Attaches to the ports and starts the writing thread (after Engine::start_time is set).
   void start();
-  /// After the stages stopped: writes what is left, closes the file, detaches.
-  void stop();
+  /// After the stages stopped: writes what is left and where the run `started` (its
+  /// first release) and `ended`, closes the file, detaches.
+  void stop(Time started, Time ended);
   /// A timing event and its log line, from LogWriter::drain: written to the file's
   /// "alight/events" channel (JSON).
   void event(const Event& e, const std::string& line);

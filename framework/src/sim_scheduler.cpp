@@ -40,7 +40,8 @@ void SimScheduler::run(std::optional<Duration> duration, LogWriter& log) {
   set_now(Time{0});
   engine_.start_time = now_;
   for (auto& s : engine_.stages)
-    if (!s->trigger && !s->replayed) push(Kind::kRelease, s->offset.count(), 0, *s, s->offset.count());
+    if (!s->trigger && !s->replayed)
+      push(Kind::kRelease, s->offset.count(), 0, *s, s->offset.count());
   next_replay();
   const int64_t end = duration ? duration->count() : INT64_MAX;
   uint64_t handled = 0;
@@ -91,7 +92,8 @@ void SimScheduler::run(std::optional<Duration> duration, LogWriter& log) {
         deliver_now(*ev.out, ev.envelope);
         break;
       case Kind::kReplay:
-        if (auto problem = engine_.replay->send_next()) engine_.control.request_stop(*problem, kExitStageFailed);
+        if (auto problem = engine_.replay->send_next())
+          engine_.control.request_stop(*problem, kExitStageFailed);
         next_replay();
         break;
     }
@@ -103,7 +105,8 @@ void SimScheduler::run(std::optional<Duration> duration, LogWriter& log) {
 void SimScheduler::next_replay() {
   int64_t t = 0;
   StageRuntime* stage = nullptr;
-  if (engine_.replay && engine_.replay->peek(t, stage)) push(Kind::kReplay, std::max(t, now_.ns), 0, *stage);
+  if (engine_.replay && engine_.replay->peek(t, stage))
+    push(Kind::kReplay, std::max(t, now_.ns), 0, *stage);
 }
 
 void SimScheduler::start_run(StageRuntime& s, Time release) {

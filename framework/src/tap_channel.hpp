@@ -1,12 +1,14 @@
 #pragma once
 // The hand-off of a tapped or recorded port's messages from the stage that sends them
-// to the publishing (or recording) thread: a bounded single-producer single-consumer ring of envelope
-// references, allocated before the run. On the stage's thread, offer() costs a
-// decimation check, one reference count and one ring slot: no allocation, no lock,
-// no system call. A full ring drops the message and counts it (in sim runs, where
-// no deadline is real, it waits for room instead, so that a recording is complete).
+// to the publishing (or recording) thread: a bounded single-producer single-consumer ring of
+// envelope references, allocated before the run. On the stage's thread, offer() costs a decimation
+// check, one reference count and one ring slot: no allocation, no lock, no system call. A full ring
+// drops the message and counts it (in sim runs, where no deadline is real, it waits for room
+// instead, so that a recording is complete).
 
 #include "engine.hpp"
+
+#include <time.h>
 
 #include <atomic>
 #include <memory>
@@ -90,6 +92,15 @@ class TapChannel {
   alignas(64) std::atomic<uint64_t> write_{0};
   alignas(64) std::atomic<uint64_t> read_{0};
 };
+
+/// CLOCK_REALTIME minus CLOCK_MONOTONIC [ns]: added to a realtime run's stamps, the wall clock.
+inline int64_t realtime_minus_monotonic() {
+  timespec rt, mono;
+  clock_gettime(CLOCK_MONOTONIC, &mono);
+  clock_gettime(CLOCK_REALTIME, &rt);
+  return (static_cast<int64_t>(rt.tv_sec) - mono.tv_sec) * 1'000'000'000 +
+         (rt.tv_nsec - mono.tv_nsec);
+}
 
 /// Links `c` into a port's chain of channels (before the stages run).
 inline void attach_channel(TapChannel*& head, TapChannel* c) {

@@ -16,14 +16,16 @@ void record_fields(Io& io, Image& m) {
 
 template <class Io>
 void record_fields(Io& io, ImuSample& m) {
-  io(m.has_gyro, "has_gyro"), io(m.has_accel, "has_accel"), io(m.gyro_b, "gyro_b"), io(m.accel_b, "accel_b");
+  io(m.has_gyro, "has_gyro"), io(m.has_accel, "has_accel"), io(m.gyro_b, "gyro_b"),
+      io(m.accel_b, "accel_b");
 }
 
 template <class Io>
 void record_fields(Io& io, VehicleTruth& m) {
   io(m.p_n, "p_n"), io(m.v_n, "v_n"), io(m.q_n_b.coeffs(), "q_n_b"), io(m.omega_b, "omega_b");
   io(m.accel_n, "accel_n"), io(m.specific_force_b, "specific_force_b"), io(m.wind_n, "wind_n");
-  io(m.on_ground, "on_ground"), io(m.contact_force_n, "contact_force_n"), io(m.throttle, "throttle");
+  io(m.on_ground, "on_ground"), io(m.contact_force_n, "contact_force_n"),
+      io(m.throttle, "throttle");
   io(m.engine_on, "engine_on");
 }
 
@@ -51,9 +53,12 @@ void record_fields(Io& io, ControlCommand& m) {
 
 template <class Io>
 void record_fields(Io& io, PadDetection& m) {
-  io(m.found, "found"), io(m.triplet, "triplet"), io(m.ellipses, "ellipses"), io(m.rvec_c_p, "rvec_c_p");
-  io(m.t_c_p, "t_c_p"), io(m.covariance, "covariance"), io(m.rms_px, "rms_px"), io(m.center_px, "center_px");
-  io(m.background, "background"), io(m.threshold, "threshold"), io(m.shutter_s, "shutter_s"), io(m.gain, "gain");
+  io(m.found, "found"), io(m.triplet, "triplet"), io(m.ellipses, "ellipses"),
+      io(m.rvec_c_p, "rvec_c_p");
+  io(m.t_c_p, "t_c_p"), io(m.covariance, "covariance"), io(m.rms_px, "rms_px"),
+      io(m.center_px, "center_px");
+  io(m.background, "background"), io(m.threshold, "threshold"), io(m.shutter_s, "shutter_s"),
+      io(m.gain, "gain");
 }
 
 template <class Io>
@@ -65,8 +70,10 @@ void record_fields(Io& io, VisionPose& m) {
 template <class Io>
 void record_fields(Io& io, NavState& m) {
   io(m.valid, "valid"), io(m.p_n, "p_n"), io(m.v_n, "v_n"), io(m.q_n_b.coeffs(), "q_n_b");
-  io(m.accel_bias_b, "accel_bias_b"), io(m.cov_p, "cov_p"), io(m.cov_v, "cov_v"), io(m.cov_att, "cov_att");
-  io(m.blackout_s, "blackout_s"), io(m.nis, "nis"), io(m.updates, "updates"), io(m.rejected, "rejected");
+  io(m.accel_bias_b, "accel_bias_b"), io(m.cov_p, "cov_p"), io(m.cov_v, "cov_v"),
+      io(m.cov_att, "cov_att");
+  io(m.blackout_s, "blackout_s"), io(m.nis, "nis"), io(m.updates, "updates"),
+      io(m.rejected, "rejected");
 }
 
 template <class Io>

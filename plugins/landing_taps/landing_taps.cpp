@@ -35,9 +35,10 @@ ALIGHT_PLUGIN_TAP_CODECS(
     LANDING_CODEC(landing::VehicleTruth, landing_msgs::msg::VehicleTruth, "landing_msgs::msg::VehicleTruth"))
 
 // The lossless codecs of the same messages, for flight recordings (alight/record.hpp).
-ALIGHT_PLUGIN_RECORD_CODECS("landing_taps", ALIGHT_RECORD_CODEC(landing::Image), ALIGHT_RECORD_CODEC(landing::ImuSample),
-                            ALIGHT_RECORD_CODEC(landing::VehicleTruth), ALIGHT_RECORD_CODEC(landing::PtuState),
-                            ALIGHT_RECORD_CODEC(landing::PtuCommand), ALIGHT_RECORD_CODEC(landing::ExposureCommand),
-                            ALIGHT_RECORD_CODEC(landing::ControlCommand), ALIGHT_RECORD_CODEC(landing::PadDetection),
-                            ALIGHT_RECORD_CODEC(landing::VisionPose), ALIGHT_RECORD_CODEC(landing::NavState),
-                            ALIGHT_RECORD_CODEC(landing::LandingStatus))
+ALIGHT_PLUGIN_RECORD_CODECS(
+    "landing_taps", ALIGHT_RECORD_CODEC(landing::Image), ALIGHT_RECORD_CODEC(landing::ImuSample),
+    ALIGHT_RECORD_CODEC(landing::VehicleTruth), ALIGHT_RECORD_CODEC(landing::PtuState),
+    ALIGHT_RECORD_CODEC(landing::PtuCommand), ALIGHT_RECORD_CODEC(landing::ExposureCommand),
+    ALIGHT_RECORD_CODEC(landing::ControlCommand), ALIGHT_RECORD_CODEC(landing::PadDetection),
+    ALIGHT_RECORD_CODEC(landing::VisionPose), ALIGHT_RECORD_CODEC(landing::NavState),
+    ALIGHT_RECORD_CODEC(landing::LandingStatus))

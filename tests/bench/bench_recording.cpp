@@ -23,7 +23,9 @@ constexpr double kFlightSeconds = 15.0;
 constexpr const char* kLanding = ALIGHT_SOURCE_DIR "/graphs/sim_landing.xml";
 const std::vector<std::string> kSensors = {"camera.image", "gyro.imu", "accel.imu", "ptu.state"};
 
-std::string recording_file() { return (std::filesystem::temp_directory_path() / "bench_recording.mcap").string(); }
+std::string recording_file() {
+  return (std::filesystem::temp_directory_path() / "bench_recording.mcap").string();
+}
 
 alight::LoadOptions options() {
   alight::LoadOptions o;
@@ -56,8 +58,10 @@ void BM_LandingRealtime(benchmark::State& state) {
   if (record) load.record_file = recording_file(), load.record_ports = kSensors;
   nlohmann::json report;
   for (auto _ : state)
-    report = run(load, {.clock = alight::ClockKind::kRealtime, .duration_s = kFlightSeconds,
-                        .realtime_priorities = false, .dds = false});
+    report = run(load, {.clock = alight::ClockKind::kRealtime,
+                        .duration_s = kFlightSeconds,
+                        .realtime_priorities = false,
+                        .dds = false});
   state.counters["deadline_misses"] = static_cast<double>(deadline_misses(report));
   if (!record) return;
   const auto& r = report["recording"];
@@ -82,7 +86,10 @@ void BM_LandingReplay(benchmark::State& state) {
   double wall_s = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    run(load, {.clock = alight::ClockKind::kSim, .duration_s = recording->duration_s(), .dds = false, .replay = recording});
+    run(load, {.clock = alight::ClockKind::kSim,
+               .duration_s = recording->duration_s(),
+               .dds = false,
+               .replay = recording});
     wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   state.counters["times_real_time"] = recording->duration_s() / wall_s;

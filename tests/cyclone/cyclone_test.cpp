@@ -7,9 +7,9 @@
 
 #include "../framework/test_util.hpp"
 
+#include <alight/mcap.hpp>
 #include "idl.hpp"
 #include "landing_codecs.hpp"
-#include <alight/mcap.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -3,9 +3,9 @@
 
 #include "../framework/test_util.hpp"
 
+#include <alight/mcap.hpp>
 #include "idl.hpp"
 #include "landing_codecs.hpp"
-#include <alight/mcap.hpp>
 #include "plugin_registry.hpp"
 
 #include <alight/tap_cdr.hpp>

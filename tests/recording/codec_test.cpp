@@ -30,8 +30,10 @@ struct Filler {
       f = rng() & 1;
     } else if constexpr (std::is_floating_point_v<F>) {
       const uint64_t pick = rng() % 8;
-      f = pick == 0 ? std::numeric_limits<F>::quiet_NaN() : pick == 1 ? -std::numeric_limits<F>::infinity()
-                                                                      : static_cast<F>(std::ldexp(double(rng() % 1000000) - 5e5, int(rng() % 40) - 20));
+      f = pick == 0 ? std::numeric_limits<F>::quiet_NaN()
+          : pick == 1
+              ? -std::numeric_limits<F>::infinity()
+              : static_cast<F>(std::ldexp(double(rng() % 1000000) - 5e5, int(rng() % 40) - 20));
     } else if constexpr (std::is_enum_v<F>) {
       f = static_cast<F>(rng() % 8);
     } else {
@@ -78,8 +80,10 @@ class LandingCodecs : public ::testing::Test {
   static void SetUpTestSuite() {
     handle_ = dlopen(ALIGHT_PLUGIN_DIR "/landing_taps.so", RTLD_NOW | RTLD_LOCAL);
     ASSERT_NE(handle_, nullptr) << dlerror();
-    auto records = reinterpret_cast<const alight_record_codec_table* (*)()>(dlsym(handle_, ALIGHT_RECORD_CODECS_SYMBOL));
-    auto taps = reinterpret_cast<const alight_tap_codec_table* (*)()>(dlsym(handle_, ALIGHT_TAP_CODECS_SYMBOL));
+    auto records = reinterpret_cast<const alight_record_codec_table* (*)()>(
+        dlsym(handle_, ALIGHT_RECORD_CODECS_SYMBOL));
+    auto taps = reinterpret_cast<const alight_tap_codec_table* (*)()>(
+        dlsym(handle_, ALIGHT_TAP_CODECS_SYMBOL));
     ASSERT_TRUE(records && taps);
     records_ = records();
     taps_ = taps();
@@ -95,14 +99,18 @@ class LandingCodecs : public ::testing::Test {
     const alight_record_codec* c = find(T::kType);
     ASSERT_NE(c, nullptr) << T::kType;
     EXPECT_EQ(c->message_size, sizeof(T));
-    EXPECT_STREQ(c->layout, alight::record::layout<T>()) << "the plugin and this test were built from other headers";
+    EXPECT_STREQ(c->layout, alight::record::layout<T>())
+        << "the plugin and this test were built from other headers";
     for (int trial = 0; trial < 20; ++trial) {
       const T original = random_message<T>(rng);
       const std::string bytes = encoded(*c, &original);
       ASSERT_GT(bytes.size(), 0u);
       T back{};
-      ASSERT_TRUE(c->decode(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), &back)) << T::kType;
-      EXPECT_EQ(encoded(*c, &back), bytes) << T::kType << ": decoding and encoding again changed a bit";
+      ASSERT_TRUE(
+          c->decode(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), &back))
+          << T::kType;
+      EXPECT_EQ(encoded(*c, &back), bytes)
+          << T::kType << ": decoding and encoding again changed a bit";
       EXPECT_EQ(back.header.stamp.ns, original.header.stamp.ns);
       EXPECT_EQ(back.header.seq, original.header.seq);
       for (int i = 0; i < alight::kMaxOrigins; ++i) {
@@ -111,8 +119,10 @@ class LandingCodecs : public ::testing::Test {
       }
       // One more byte, or one less, is not a message.
       std::string longer = bytes + '\0';
-      EXPECT_FALSE(c->decode(reinterpret_cast<const unsigned char*>(longer.data()), longer.size(), &back));
-      EXPECT_FALSE(c->decode(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size() - 1, &back));
+      EXPECT_FALSE(
+          c->decode(reinterpret_cast<const unsigned char*>(longer.data()), longer.size(), &back));
+      EXPECT_FALSE(
+          c->decode(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size() - 1, &back));
     }
   }
 
@@ -128,16 +138,18 @@ const alight_tap_codec_table* LandingCodecs::taps_ = nullptr;
 TEST_F(LandingCodecs, EveryMessageTypeWithATapCodecHasARecordCodec) {
   std::set<std::string> recorded;
   for (size_t i = 0; i < records_->count; ++i) recorded.insert(records_->codecs[i].message_type);
-  for (size_t i = 0; i < taps_->count; ++i) EXPECT_TRUE(recorded.count(taps_->codecs[i].message_type)) << taps_->codecs[i].message_type;
+  for (size_t i = 0; i < taps_->count; ++i)
+    EXPECT_TRUE(recorded.count(taps_->codecs[i].message_type)) << taps_->codecs[i].message_type;
   EXPECT_EQ(records_->count, 11u) << "every type of landing/messages.hpp";
 }
 
 TEST_F(LandingCodecs, EveryMessageRoundTripsBitForBit) {
   std::mt19937_64 rng(19);
   std::apply([&](auto... type) { (round_trip<decltype(type)>(rng), ...); },
-             std::tuple<landing::Image, landing::ImuSample, landing::VehicleTruth, landing::PtuState,
-                        landing::PtuCommand, landing::ExposureCommand, landing::ControlCommand, landing::PadDetection,
-                        landing::VisionPose, landing::NavState, landing::LandingStatus>{});
+             std::tuple<landing::Image, landing::ImuSample, landing::VehicleTruth,
+                        landing::PtuState, landing::PtuCommand, landing::ExposureCommand,
+                        landing::ControlCommand, landing::PadDetection, landing::VisionPose,
+                        landing::NavState, landing::LandingStatus>{});
 }
 
 TEST_F(LandingCodecs, EveryPrefixOfAMessageIsRefused) {
@@ -147,7 +159,8 @@ TEST_F(LandingCodecs, EveryPrefixOfAMessageIsRefused) {
   const std::string bytes = encoded(*c, &m);
   landing::ImuSample back;
   for (size_t n = 0; n < bytes.size(); ++n)
-    EXPECT_FALSE(c->decode(reinterpret_cast<const unsigned char*>(bytes.data()), n, &back)) << n << " bytes";
+    EXPECT_FALSE(c->decode(reinterpret_cast<const unsigned char*>(bytes.data()), n, &back))
+        << n << " bytes";
 }
 
 TEST_F(LandingCodecs, AForgedPixelCountIsRefusedBeforeAnyAllocation) {
@@ -160,7 +173,8 @@ TEST_F(LandingCodecs, AForgedPixelCountIsRefusedBeforeAnyAllocation) {
   const uint64_t forged = uint64_t{1} << 60;
   bytes.replace(count_at, sizeof forged, reinterpret_cast<const char*>(&forged), sizeof forged);
   landing::Image back;
-  EXPECT_FALSE(c->decode(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), &back));
+  EXPECT_FALSE(
+      c->decode(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), &back));
   EXPECT_LT(back.pixels.capacity(), 1u << 20);
 }
 
@@ -175,9 +189,11 @@ TEST_F(LandingCodecs, ABoolByteOtherThanZeroOrOneIsRefused) {
 TEST_F(LandingCodecs, TheLayoutNamesEveryFieldWithItsType) {
   EXPECT_STREQ(find(landing::PtuState::kType)->layout,
                "header.v1; f64 pan_rad; f64 tilt_rad; f64 pan_rate_rad_s; f64 tilt_rate_rad_s");
-  EXPECT_STREQ(find(landing::Image::kType)->layout,
-               "header.v1; i32 width; i32 height; vec<u8> pixels; f64 shutter_s; f64 gain; u64 frame");
-  EXPECT_NE(std::string(find(landing::LandingStatus::kType)->layout).find("enum<i32> mode"), std::string::npos);
+  EXPECT_STREQ(
+      find(landing::Image::kType)->layout,
+      "header.v1; i32 width; i32 height; vec<u8> pixels; f64 shutter_s; f64 gain; u64 frame");
+  EXPECT_NE(std::string(find(landing::LandingStatus::kType)->layout).find("enum<i32> mode"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -60,8 +60,10 @@ class Writer {
                                   const std::string& library = kGroundLibrary);
   /// A metadata record (name and string pairs), written at once, outside any chunk.
   void add_metadata(const std::string& name, const std::map<std::string, std::string>& values);
-  uint16_t add_schema(const std::string& name, const std::string& encoding, const std::string& data);
-  uint16_t add_channel(uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
+  uint16_t add_schema(const std::string& name, const std::string& encoding,
+                      const std::string& data);
+  uint16_t add_channel(uint16_t schema_id, const std::string& topic,
+                       const std::string& message_encoding,
                        const std::map<std::string, std::string>& metadata);
   void write(const Message& m);
   /// Ends the open chunk now and hands the file's bytes to the system: what was
@@ -73,7 +75,8 @@ class Writer {
   /// Bytes written to the file so far, and in the open chunk (not yet written).
   uint64_t bytes() const { return offset_; }
   size_t pending_bytes() const { return chunk_.size(); }
-  /// Flushes the last chunk, writes the summary and footer, closes. Returns the problem, or nothing.
+  /// Flushes the last chunk, writes the summary and footer, closes. Returns the problem, or
+  /// nothing.
   std::optional<std::string> close();
   uint64_t message_count() const { return message_count_; }
 
@@ -96,7 +99,8 @@ class Writer {
   // The open chunk.
   std::string chunk_;
   uint64_t chunk_start_ = 0, chunk_end_ = 0;
-  std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>> chunk_index_;  // channel -> (log_time, offset)
+  std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>>
+      chunk_index_;  // channel -> (log_time, offset)
   // For the summary.
   std::string chunk_indexes_;
   uint32_t chunk_count_ = 0;
@@ -127,7 +131,8 @@ inline constexpr uint64_t kMaxDecompressedBytes = uint64_t{2} << 30;  // all chu
 /// Reads every record of the regular file `path` (chunks decompressed and
 /// their CRCs checked). Returns the problem, with the path, or nothing.
 std::optional<std::string> read(const std::string& path, Contents& out);
-/// The same of a file's bytes `data` (at most kMaxFileBytes), named `path` in the problem and warnings.
+/// The same of a file's bytes `data` (at most kMaxFileBytes), named `path` in the problem and
+/// warnings.
 std::optional<std::string> parse(std::string_view data, const std::string& path, Contents& out);
 
 uint32_t crc32(const void* data, size_t size, uint32_t crc = 0);

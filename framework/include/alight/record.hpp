@@ -76,16 +76,21 @@ inline constexpr const char* kHeaderLayout = "header.v1";
 template <class F>
 concept FixedMatrix = requires(F f) {
   typename F::Scalar;
-  requires F::RowsAtCompileTime > 0 && F::ColsAtCompileTime > 0;
+  requires F::RowsAtCompileTime >
+  0 && F::ColsAtCompileTime > 0;
   f.data();
 };
 
 template <class F>
 constexpr const char* number_name() {
-  if constexpr (std::is_same_v<F, bool>) return "bool";
-  else if constexpr (std::is_floating_point_v<F>) return sizeof(F) == 4 ? "f32" : "f64";
-  else if constexpr (std::is_signed_v<F>) return sizeof(F) == 1 ? "i8" : sizeof(F) == 2 ? "i16" : sizeof(F) == 4 ? "i32" : "i64";
-  else return sizeof(F) == 1 ? "u8" : sizeof(F) == 2 ? "u16" : sizeof(F) == 4 ? "u32" : "u64";
+  if constexpr (std::is_same_v<F, bool>)
+    return "bool";
+  else if constexpr (std::is_floating_point_v<F>)
+    return sizeof(F) == 4 ? "f32" : "f64";
+  else if constexpr (std::is_signed_v<F>)
+    return sizeof(F) == 1 ? "i8" : sizeof(F) == 2 ? "i16" : sizeof(F) == 4 ? "i32" : "i64";
+  else
+    return sizeof(F) == 1 ? "u8" : sizeof(F) == 2 ? "u16" : sizeof(F) == 4 ? "u32" : "u64";
 }
 
 template <class F>
@@ -158,10 +163,12 @@ struct Describer {
     } else if constexpr (std::is_enum_v<F>) {
       out += std::string("enum<") + number_name<std::underlying_type_t<F>>() + ">";
     } else if constexpr (std::is_array_v<F>) {
-      out += std::string(number_name<std::remove_all_extents_t<F>>()) + "[" + std::to_string(std::extent_v<F>) + "]";
+      out += std::string(number_name<std::remove_all_extents_t<F>>()) + "[" +
+             std::to_string(std::extent_v<F>) + "]";
     } else if constexpr (FixedMatrix<F>) {
-      out += std::string(number_name<typename F::Scalar>()) + "[" + std::to_string(F::RowsAtCompileTime) + "x" +
-             std::to_string(F::ColsAtCompileTime) + "]";
+      out += std::string(number_name<typename F::Scalar>()) + "[" +
+             std::to_string(F::RowsAtCompileTime) + "x" + std::to_string(F::ColsAtCompileTime) +
+             "]";
     } else if constexpr (std::is_same_v<F, std::string>) {
       out += "str";
     } else {
@@ -238,20 +245,21 @@ bool send(const unsigned char* data, size_t size, int64_t shift_ns, void* port) 
 }  // namespace alight::record
 
 /// The record codec of CPP_TYPE, whose fields `record_fields(io, CPP_TYPE&)` lists.
-#define ALIGHT_RECORD_CODEC(CPP_TYPE)                                                                 \
-  alight_record_codec {                                                                               \
-    CPP_TYPE::kType.data(), sizeof(CPP_TYPE), alignof(CPP_TYPE), sizeof(::alight::detail::Envelope<CPP_TYPE>), \
-        alignof(::alight::detail::Envelope<CPP_TYPE>), ::alight::record::layout<CPP_TYPE>(),          \
-        &::alight::record::encode<CPP_TYPE>, &::alight::record::decode<CPP_TYPE>,                     \
-        &::alight::record::send<CPP_TYPE>                                                             \
+#define ALIGHT_RECORD_CODEC(CPP_TYPE)                                                        \
+  alight_record_codec {                                                                      \
+    CPP_TYPE::kType.data(), sizeof(CPP_TYPE), alignof(CPP_TYPE),                             \
+        sizeof(::alight::detail::Envelope<CPP_TYPE>),                                        \
+        alignof(::alight::detail::Envelope<CPP_TYPE>), ::alight::record::layout<CPP_TYPE>(), \
+        &::alight::record::encode<CPP_TYPE>, &::alight::record::decode<CPP_TYPE>,            \
+        &::alight::record::send<CPP_TYPE>                                                    \
   }
 
 /// The record codec table of a plugin (at most one a plugin).
-#define ALIGHT_PLUGIN_RECORD_CODECS(PLUGIN_NAME, ...)                                                 \
-  extern "C" __attribute__((visibility("default"))) const alight_record_codec_table*                  \
-  alight_plugin_record_codecs_v1() {                                                                  \
-    static const alight_record_codec kCodecs[] = {__VA_ARGS__};                                       \
-    static const alight_record_codec_table kTable{ALIGHT_ABI_VERSION, PLUGIN_NAME,                    \
-                                                  sizeof(kCodecs) / sizeof(kCodecs[0]), kCodecs};     \
-    return &kTable;                                                                                   \
+#define ALIGHT_PLUGIN_RECORD_CODECS(PLUGIN_NAME, ...)                                             \
+  extern "C" __attribute__((visibility("default"))) const alight_record_codec_table*              \
+  alight_plugin_record_codecs_v1() {                                                              \
+    static const alight_record_codec kCodecs[] = {__VA_ARGS__};                                   \
+    static const alight_record_codec_table kTable{ALIGHT_ABI_VERSION, PLUGIN_NAME,                \
+                                                  sizeof(kCodecs) / sizeof(kCodecs[0]), kCodecs}; \
+    return &kTable;                                                                               \
   }

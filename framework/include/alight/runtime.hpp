@@ -58,12 +58,14 @@ class Recording {
  public:
   /// Reads `files`: one recording, in order when it rolled over into several. Returns
   /// nullptr with the problem (naming the file) in `error`.
-  static std::shared_ptr<const Recording> open(const std::vector<std::string>& files, std::string& error);
+  static std::shared_ptr<const Recording> open(const std::vector<std::string>& files,
+                                               std::string& error);
   ~Recording();
   /// The recorded ports ("stage.port") of `stages`, with their message types, in
   /// recording order: LoadOptions::replayed_ports of a graph that replays them. No
   /// stages: those that were sources of the recorded graph (drivers).
-  std::vector<std::pair<std::string, std::string>> ports(const std::vector<std::string>& stages = {}) const;
+  std::vector<std::pair<std::string, std::string>> ports(
+      const std::vector<std::string>& stages = {}) const;
   /// Notes on the files (one cut short by a killed run, read up to its last chunk).
   const std::vector<std::string>& warnings() const;
   /// How long the recorded run ran [s of its clock]; up to its last message when the
