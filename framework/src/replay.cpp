@@ -55,8 +55,9 @@ std::optional<std::string> read_file_into(const std::string& file, Recording::Im
     auto schema = c.schemas.find(ch.schema_id);
     if (schema == c.schemas.end() || schema->second.encoding != detail::kLayoutEncoding)
       return "'" + file + "': channel '" + ch.topic + "' has no layout schema";
+    const std::string& topic = ch.topic;  // a structured binding, which clang 14 cannot capture
     auto same = std::find_if(r.channels.begin(), r.channels.end(),
-                             [&](auto& k) { return k.port == ch.topic; });
+                             [&](auto& k) { return k.port == topic; });
     if (same == r.channels.end()) {
       const auto source = ch.metadata.find("source");
       r.channels.push_back({ch.topic, schema->second.name, schema->second.data,
