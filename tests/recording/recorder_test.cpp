@@ -213,6 +213,28 @@ TEST(Recorder, FilesRollOverBySizeEachReadableAloneAndReplayedTogether) {
   EXPECT_EQ(rolled_messages(dir + "/again.mcap"), 4000u) << "every rolled file replayed once";
 }
 
+TEST(Recorder, TheTimingEventsAreInTheFileAsJson) {
+  const std::string dir = testutil::temp_dir();
+  alight::RunOptions o;
+  o.duration_s = 1.0;
+  // Every run of `slow` lasts 2 ms of sim time against a deadline of 1 ms: 100 misses.
+  testutil::run(testutil::graph(R"(
+      <stage name="src" type="testkit.counter" rate_hz="100"/>
+      <stage name="slow" type="testkit.relay" trigger="in" deadline_ms="1" sim_exec_ms="2"/>
+      <connect from="src.out" to="slow.in" queue="4"/>
+      <record path=")" + dir + R"(/events.mcap"/>)"),
+                o);
+  mcap::Contents c;
+  ASSERT_FALSE(mcap::read(dir + "/events.mcap", c));
+  const auto events = on_topic(c, "alight/events");
+  size_t misses = 0;
+  for (const mcap::Message* m : events) {
+    const json e = json::parse(m->data);
+    misses += e.value("event", "") == "deadline_miss" && e.value("stage", "") == "slow";
+  }
+  EXPECT_EQ(misses, 100u) << events.size() << " events";
+}
+
 TEST(Recorder, GraphProblemsAreNamedBeforeTheRun) {
   std::vector<alight::Problem> problems;
   EXPECT_FALSE(testutil::load(testutil::graph(R"(
