@@ -302,12 +302,13 @@ struct RecordConfig {
   std::string compression = "zstd";  // zstd | none
   double max_mb = 0;                 // a new file after this many MB (0: no limit)
   double max_s = 0;                  // a new file after this many seconds of run time (0: no limit)
-  double flush_s =
-      1;  // the open chunk goes to the file at least this often [s]: what a kill may lose
+  // The open chunk goes to the file at least this often [s]: what a kill may lose.
+  double flush_s = 1;
   size_t queue = 512;  // hand-off ring a port [messages]
   size_t chunk_kb = 1024;
-  bool views =
-      true;  // also write each port that has a tap codec as its ROS type (CDR), for Foxglove
+  // Also write each port that has a tap codec as its ROS type (CDR), for Foxglove.
+  bool views = true;
+  int nice = 10;  // of the recorder's thread in realtime runs: below the stages' threads
   Location where;
 };
 

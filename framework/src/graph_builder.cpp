@@ -878,6 +878,12 @@ class Builder {
     }
     if (auto b = number<bool>(e, "sources", ctx)) sources = *b;
     if (auto b = number<bool>(e, "views", ctx)) r.views = *b;
+    if (auto n = number<int64_t>(e, "nice", ctx)) {
+      if (*n < 0 || *n > 19)
+        problem(e, ctx + "attribute nice: " + std::to_string(*n) + " is out of range [0, 19]");
+      else
+        r.nice = static_cast<int>(*n);
+    }
     if (auto c = choice<std::string_view>(e, "compression", ctx, {{"zstd", "zstd"}, {"none", ""}}))
       r.compression = *c;
     if (auto v = bounded(e, "max_mb", ctx, Bounds::above(0, 1e6))) r.max_mb = *v;

@@ -43,7 +43,8 @@ const std::vector<ElementSchema>& schema() {
       {"tap", {"port", "topic"}, {"rate_hz", "qos", "deadline_ms", "queue"}},
       {"record",
        {},
-       {"path", "ports", "sources", "compression", "max_mb", "max_s", "flush_s", "queue", "views"}},
+       {"path", "ports", "sources", "compression", "max_mb", "max_s", "flush_s", "queue", "views",
+        "nice"}},
   };
   return s;
 }

@@ -31,7 +31,6 @@ constexpr size_t kMaxMessage = 256u << 20;  // a codec asking for more is broken
 constexpr size_t kMaxPendingEvents = 4096;  // timing events waiting for the writer
 constexpr int kDrainBatch = 256;            // messages a port between other duties
 constexpr const char* kEventsTopic = "alight/events";
-constexpr int kNice = 10;  // of the recorder's thread in realtime runs, as the DDS taps'
 
 double thread_cpu_seconds() {
   timespec t;
@@ -278,7 +277,7 @@ struct Recorder::Impl {
     // Below every stage thread in realtime: the recorder never takes a CPU from a stage. In sim
     // the stages wait for it when its rings are full: it runs as they do.
     if (clock == ClockKind::kRealtime)
-      setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kNice);
+      setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), config.nice);
     const auto flush_period = std::chrono::nanoseconds(static_cast<int64_t>(config.flush_s * 1e9));
     auto next_flush = std::chrono::steady_clock::now() + flush_period;
     while (!stopping.load(std::memory_order_acquire)) {

@@ -253,11 +253,12 @@ TEST(Recorder, GraphProblemsAreNamedBeforeTheRun) {
   problems.clear();
   EXPECT_FALSE(testutil::load(testutil::graph(R"(
       <stage name="c" type="testkit.counter" rate_hz="10"/>
-      <record path="x.mcap" sources="false" max_mb="-1"/>)"),
+      <record path="x.mcap" sources="false" max_mb="-1" nice="20"/>)"),
                               problems));
   all.clear();
   for (const auto& p : problems) all += p.str() + "\n";
   EXPECT_NE(all.find("max_mb"), std::string::npos) << all;
+  EXPECT_NE(all.find("attribute nice: 20 is out of range [0, 19]"), std::string::npos) << all;
   EXPECT_NE(all.find("nothing to record"), std::string::npos) << all;
 
   const auto r =
