@@ -44,14 +44,6 @@ namespace {
 
 constexpr size_t kMaxSample = 64u << 20;  // a codec asking for more is broken [bytes]
 
-
-int64_t realtime_minus_monotonic() {
-  timespec rt, mono;
-  clock_gettime(CLOCK_MONOTONIC, &mono);
-  clock_gettime(CLOCK_REALTIME, &rt);
-  return (static_cast<int64_t>(rt.tv_sec) - mono.tv_sec) * 1'000'000'000 + (rt.tv_nsec - mono.tv_nsec);
-}
-
 std::string fmt(double v, int decimals = 3) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
@@ -181,10 +173,7 @@ struct DdsTaps::Impl {
     publish_schemas();
 
     // Attach last, when nothing can fail any more: the stages see the taps from the first run.
-    for (Tap& t : taps) {
-      t.channel->next = t.config->output->tap;
-      t.config->output->tap = t.channel.get();
-    }
+    for (Tap& t : taps) attach_channel(t.config->output->tap, t.channel.get());
     size_t n = engine.stages.size();
     last_runs.assign(n, 0), last_misses.assign(n, 0), last_overruns.assign(n, 0), last_drops.assign(n, 0),
         last_errors.assign(n, 0);
@@ -192,7 +181,7 @@ struct DdsTaps::Impl {
   }
 
   void close() {
-    for (Tap& t : taps) t.config->output->tap = nullptr;
+    for (Tap& t : taps) detach_channel(t.config->output->tap, t.channel.get());
     if (participant) dds::delete_participant(participant);
     participant = nullptr;
   }
@@ -421,7 +410,7 @@ void DdsTaps::stop() {
   impl_->stopped = true;
   impl_->stopping.store(true, std::memory_order_release);
   impl_->thread.join();
-  for (auto& t : impl_->taps) t.config->output->tap = nullptr;
+  for (auto& t : impl_->taps) detach_channel(t.config->output->tap, t.channel.get());
 }
 
 void DdsTaps::event(const Event& e, const std::string& line) {
