@@ -45,6 +45,7 @@ add_library(alight_framework SHARED
   src/ports.cpp
   src/realtime_scheduler.cpp
   src/sim_scheduler.cpp
+  src/stage_harness.cpp
 )
 add_library(alight::framework ALIAS alight_framework)
 set_target_properties(alight_framework PROPERTIES OUTPUT_NAME alight VERSION ${PROJECT_VERSION} SOVERSION 0)

@@ -16,7 +16,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-MODES = ["READY", "AIM", "APPROACH", "ALIGN", "DESCEND", "TOUCH_DOWN", "SHUT_OFF", "ABORT", "FAILED"]
+# The modes are named in history.csv as the controller names them; each gets the
+# next colour in the order the landing first enters it.
 MODE_COLOURS = ["#eeeeee", "#dde8f5", "#c6dbef", "#fdd0a2", "#c7e9c0", "#a1d99b", "#fcbba1", "#ef3b2c", "#777777"]
 
 
@@ -35,20 +36,26 @@ def column(rows, key):
     return out
 
 
-def shade_modes(ax, t, modes):
+def mode_colours(modes):
+    colours = {}
+    for m in modes:
+        if m and m not in colours:
+            colours[m] = MODE_COLOURS[len(colours) % len(MODE_COLOURS)]
+    return colours
+
+
+def shade_modes(ax, t, modes, colours):
     start = 0
     for i in range(1, len(t) + 1):
         if i == len(t) or modes[i] != modes[start]:
-            m = int(modes[start])
-            if 0 <= m < len(MODES):
-                ax.axvspan(t[start], t[i - 1], color=MODE_COLOURS[m], alpha=0.6, lw=0)
+            if modes[start] in colours:
+                ax.axvspan(t[start], t[i - 1], color=colours[modes[start]], alpha=0.6, lw=0)
             start = i
 
 
-def mode_legend(ax, modes):
-    seen = sorted({int(m) for m in modes if 0 <= int(m) < len(MODES)})
-    handles = [plt.Rectangle((0, 0), 1, 1, color=MODE_COLOURS[m], alpha=0.6) for m in seen]
-    ax.legend(handles, [MODES[m] for m in seen], loc="upper right", fontsize=7, ncol=2)
+def mode_legend(ax, colours):
+    handles = [plt.Rectangle((0, 0), 1, 1, color=c, alpha=0.6) for c in colours.values()]
+    ax.legend(handles, list(colours), loc="upper right", fontsize=7, ncol=2)
 
 
 def scatter(folder):
@@ -87,7 +94,8 @@ def history(folder):
         return
     rows = read_csv(path)
     t = column(rows, "t_s")
-    modes = column(rows, "mode")
+    modes = [r.get("mode", "") for r in rows]
+    colours = mode_colours(modes)
     h_true = [-x for x in column(rows, "true_d")]
     h_nav = [-x if v == 1 else math.nan for x, v in zip(column(rows, "nav_d"), column(rows, "nav_valid"))]
     dist_true = [math.hypot(a, b) for a, b in zip(column(rows, "true_n"), column(rows, "true_e"))]
@@ -96,12 +104,12 @@ def history(folder):
     yaw = column(rows, "true_yaw_deg")
     fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
     for ax in axes:
-        shade_modes(ax, t, modes)
+        shade_modes(ax, t, modes, colours)
     axes[0].plot(t, h_true, "k", lw=1.2, label="true")
     axes[0].plot(t, h_nav, "C3--", lw=1, label="filter")
     axes[0].set_ylabel("height [m]")
     axes[0].legend(loc="center right", fontsize=8)
-    mode_legend(axes[0], modes)
+    mode_legend(axes[0], colours)
     axes[1].plot(t, dist_true, "k", lw=1.2)
     axes[1].set_ylabel("distance to pad [m]")
     axes[2].plot(t, vz, "C0", lw=1, label="vertical (up)")

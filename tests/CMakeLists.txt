@@ -47,6 +47,7 @@ if(ALIGHT_BUILD_TESTS)
     framework/plugin_loader_test.cpp
     framework/realtime_test.cpp
     framework/sim_test.cpp
+    framework/stage_harness_test.cpp
     framework/test_util.cpp
   )
   target_compile_definitions(framework_tests PRIVATE ${ALIGHT_TEST_DEFINITIONS})

@@ -89,6 +89,7 @@ class Builder {
     for (const XmlElement& e : doc_.elements)
       if (e.tag == "stage") stage(e);
     command_line_sets();
+    validate_stages();
     for (const XmlElement& e : doc_.elements)
       if (e.tag == "connect") connection(e);
     check_inputs();
@@ -481,6 +482,23 @@ class Builder {
       }
       if (!st->replayed)
         set_param(*st, pname, value, report);  // a replayed stage has no parameters
+    }
+  }
+
+  /// Each stage's own check of its parameters against each other, once all are set.
+  void validate_stages() {
+    for (const auto& st : engine_->stages) {
+      if (st->replayed) continue;  // no stage object: a replay stands in for it
+      const std::string ctx = "stage '" + st->name + "': ";
+      std::string message;
+      try {
+        const Status s = st->stage->validate();
+        if (!s.is_ok()) message = s.message();
+      } catch (const std::exception& ex) {
+        message = std::string("validate() threw: ") + ex.what();
+      }
+      if (!message.empty())
+        problems_.push_back(Problem{st->where.file, st->where.line, ctx + message});
     }
   }
 

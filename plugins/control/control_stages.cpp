@@ -24,51 +24,79 @@ using landing::kDeg;
 class LandingStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
-    const ControllerOptions d;  // the library's defaults are the stage's
     nav_in_ = spec.input<landing::NavState>("nav").doc("the navigation filter's estimate");
     command_out_ = spec.output<landing::ControlCommand>("command").doc("inner-loop commands");
     status_out_ = spec.output<landing::LandingStatus>("status").doc("mode and target");
-    touchdown_ = spec.param<std::vector<double>>("touchdown_ne_m", std::vector<double>{0, 0}).size(2).unit("m").doc("P_TD north, east of the pad centre");
-    h_d1_ = spec.param<double>("h_d1_m", d.h_d1).range(1, 50).unit("m").doc("approach height h_D1");
-    h_d2_ = spec.param<double>("h_d2_m", d.h_d2).range(0.2, 10).unit("m").doc("descend height h_D2");
-    gear_ = spec.param<double>("gear_height_m", d.gear_height).range(0, 5).unit("m").doc("body origin above the bottom of the skids");
-    wind_from_ = spec.param<double>("wind_from_deg", 0.0).range(-360, 360).unit("deg").doc("reported wind direction (from)");
-    wind_kmh_ = spec.param<double>("wind_kmh", 0.0).range(0, 200).unit("km/h").doc("reported wind speed");
-    sun_az_ = spec.param<double>("sun_azimuth_deg", d.sun_azimuth_deg).range(-360, 360).unit("deg").doc("sun azimuth");
-    sun_el_ = spec.param<double>("sun_elevation_deg", d.sun_elevation_deg).range(-90, 90).unit("deg").doc("sun elevation");
-    find_timeout_ = spec.param<double>("find_timeout_s", d.find_timeout_s).at_least(0).unit("s").doc("give up if the pad is not found");
-    max_retries_ = spec.param<int>("max_retries", d.max_retries).range(0, 100).doc("approaches after an abort");
-    approach_speed_ = spec.param<double>("approach_speed_mps", d.approach_speed).range(0.05, 5).unit("m/s").doc("V_HOR in APPROACH");
-    touchdown_vz_ = spec.param<double>("touchdown_vz_mps", d.touchdown_vz).range(0.05, 2).unit("m/s").doc("sink rate in DESCEND and TOUCH_DOWN");
-    shutoff_height_ = spec.param<double>("shutoff_height_m", d.shutoff_height).range(0, 2).unit("m").doc("TOUCH_DOWN → SHUT_OFF below this skid height");
-    pause_max_ = spec.param<double>("touchdown_pause_max_s", d.touchdown_pause_max_s).range(0, 120).unit("s").doc("TOUCH_DOWN may pause its sink in gusts this long in all (0: never)");
-    touchdown_gain_ = spec.param<double>("touchdown_gain_factor", d.touchdown_gain_factor).range(0.5, 10).doc("velocity gains × this in TOUCH_DOWN and SHUT_OFF");
-    throttle_ramp_ = spec.param<double>("throttle_ramp_s", d.throttle_ramp_s).range(0.05, 30).unit("s").doc("throttle from 1 to 0 in SHUT_OFF");
-    nav_timeout_ = spec.param<double>("nav_timeout_s", 0.2).range(0, 60).unit("s").doc(
-        "with no estimate newer than this, command nothing (the autopilot's failsafe then holds) rather than steer "
-        "by an old one (0: never)");
+    ControllerOptions& o = options_;  // the library's defaults are the stage's
+    spec.param("touchdown_ne_m", &touchdown_ne_)
+        .size(2)
+        .unit("m")
+        .doc("P_TD north, east of the pad centre");
+    spec.param("h_d1_m", &o.h_d1).range(1, 50).unit("m").doc("approach height h_D1");
+    spec.param("h_d2_m", &o.h_d2).range(0.2, 10).unit("m").doc("descend height h_D2");
+    spec.param("gear_height_m", &o.gear_height)
+        .range(0, 5)
+        .unit("m")
+        .doc("body origin above the bottom of the skids");
+    spec.param("wind_from_deg", &o.wind_from_deg)
+        .range(-360, 360)
+        .unit("deg")
+        .doc("reported wind direction (from)");
+    spec.param("wind_kmh", &o.wind_kmh).range(0, 200).unit("km/h").doc("reported wind speed");
+    spec.param("sun_azimuth_deg", &o.sun_azimuth_deg)
+        .range(-360, 360)
+        .unit("deg")
+        .doc("sun azimuth");
+    spec.param("sun_elevation_deg", &o.sun_elevation_deg)
+        .range(-90, 90)
+        .unit("deg")
+        .doc("sun elevation");
+    spec.param("find_timeout_s", &o.find_timeout_s)
+        .at_least(0)
+        .unit("s")
+        .doc("give up if the pad is not found");
+    spec.param("max_retries", &o.max_retries).range(0, 100).doc("approaches after an abort");
+    spec.param("approach_speed_mps", &o.approach_speed)
+        .range(0.05, 5)
+        .unit("m/s")
+        .doc("V_HOR in APPROACH");
+    spec.param("touchdown_vz_mps", &o.touchdown_vz)
+        .range(0.05, 2)
+        .unit("m/s")
+        .doc("sink rate in DESCEND and TOUCH_DOWN");
+    spec.param("shutoff_height_m", &o.shutoff_height)
+        .range(0, 2)
+        .unit("m")
+        .doc("TOUCH_DOWN → SHUT_OFF below this skid height");
+    spec.param("touchdown_pause_max_s", &o.touchdown_pause_max_s)
+        .range(0, 120)
+        .unit("s")
+        .doc("TOUCH_DOWN may pause its sink in gusts this long in all (0: never)");
+    spec.param("touchdown_gain_factor", &o.touchdown_gain_factor)
+        .range(0.5, 10)
+        .doc("velocity gains × this in TOUCH_DOWN and SHUT_OFF");
+    spec.param("throttle_ramp_s", &o.throttle_ramp_s)
+        .range(0.05, 30)
+        .unit("s")
+        .doc("throttle from 1 to 0 in SHUT_OFF");
+    spec.param("nav_timeout_s", &nav_timeout_s_)
+        .range(0, 60)
+        .unit("s")
+        .doc(
+            "with no estimate newer than this, command nothing (the autopilot's failsafe then "
+            "holds) rather than steer "
+            "by an old one (0: never)");
+  }
+
+  alight::Status validate() const override {
+    if (options_.h_d2 >= options_.h_d1) return alight::Status::error("h_d2_m must be below h_d1_m");
+    return alight::Status::ok();
   }
 
   alight::Status start(alight::Context& ctx) override {
-    ControllerOptions o;
-    o.touchdown_ne = {(*touchdown_)[0], (*touchdown_)[1]};
-    o.h_d1 = *h_d1_;
-    o.h_d2 = *h_d2_;
-    if (o.h_d2 >= o.h_d1) return alight::Status::error("h_d2_m must be below h_d1_m");
-    o.gear_height = *gear_;
-    o.wind_from_deg = *wind_from_;
-    o.wind_kmh = *wind_kmh_;
-    o.sun_azimuth_deg = *sun_az_;
-    o.sun_elevation_deg = *sun_el_;
-    o.find_timeout_s = *find_timeout_;
-    o.max_retries = *max_retries_;
-    o.approach_speed = *approach_speed_;
-    o.descend_vz = *touchdown_vz_;
-    o.touchdown_vz = *touchdown_vz_;
-    o.shutoff_height = *shutoff_height_;
-    o.throttle_ramp_s = *throttle_ramp_;
-    o.touchdown_pause_max_s = *pause_max_;
-    o.touchdown_gain_factor = *touchdown_gain_;
+    ControllerOptions o = options_;
+    o.touchdown_ne = {touchdown_ne_[0], touchdown_ne_[1]};
+    o.descend_vz = o.touchdown_vz;
     controller_.emplace(o);
     name_ = ctx.stage_name();
     return alight::Status::ok();
@@ -79,7 +107,8 @@ class LandingStage final : public alight::Stage {
     in.t = ctx.release_time().seconds();
     const landing::NavState* n = nav_in_.latest();
     if (n) seen_nav_ = true;
-    if (seen_nav_ && *nav_timeout_ > 0 && (!n || in.t - n->header.stamp.seconds() > *nav_timeout_)) {
+    if (seen_nav_ && nav_timeout_s_ > 0 &&
+        (!n || in.t - n->header.stamp.seconds() > nav_timeout_s_)) {
       // The estimate has stopped: steering by it would fly blind. Say so once a silence.
       if (!nav_silent_) ctx.warn("navigation silent: no commands until it speaks again");
       nav_silent_ = true;
@@ -136,10 +165,9 @@ class LandingStage final : public alight::Stage {
   alight::Input<landing::NavState> nav_in_;
   alight::Output<landing::ControlCommand> command_out_;
   alight::Output<landing::LandingStatus> status_out_;
-  alight::Param<std::vector<double>> touchdown_;
-  alight::Param<double> h_d1_, h_d2_, gear_, wind_from_, wind_kmh_, sun_az_, sun_el_, find_timeout_, approach_speed_,
-      touchdown_vz_, shutoff_height_, throttle_ramp_, pause_max_, touchdown_gain_, nav_timeout_;
-  alight::Param<int> max_retries_;
+  ControllerOptions options_;
+  std::vector<double> touchdown_ne_{0, 0};
+  double nav_timeout_s_ = 0.2;
   std::optional<LandingController> controller_;
   std::string name_;
   bool seen_nav_ = false, nav_silent_ = false;
@@ -156,10 +184,16 @@ class LandingReportStage final : public alight::Stage {
   void declare(alight::StageSpec& spec) override {
     truth_in_ = spec.input<landing::VehicleTruth>("truth").doc("ground truth, every step");
     status_in_ = spec.input<landing::LandingStatus>("status").doc("the controller's mode");
-    touchdown_ = spec.param<std::vector<double>>("touchdown_ne_m", std::vector<double>{0, 0}).size(2).unit("m").doc("target touch-down point");
-    settle_ = spec.param<double>("settle_s", 1.0).at_least(0).unit("s").doc("at rest this long after shut-off ends the run");
-    max_error_ = spec.param<double>("success_radius_m", 0.5).at_least(0).unit("m").doc("success: touch-down within this of the target");
-    finish_ = spec.param<bool>("finish_run", true).doc("end the run when the landing is over");
+    spec.param("touchdown_ne_m", &touchdown_).size(2).unit("m").doc("target touch-down point");
+    spec.param("settle_s", &settle_)
+        .at_least(0)
+        .unit("s")
+        .doc("at rest this long after shut-off ends the run");
+    spec.param("success_radius_m", &max_error_)
+        .at_least(0)
+        .unit("m")
+        .doc("success: touch-down within this of the target");
+    spec.param("finish_run", &finish_).doc("end the run when the landing is over");
   }
 
   alight::Status process(alight::Context& ctx) override {
@@ -179,8 +213,8 @@ class LandingReportStage final : public alight::Stage {
       else if (rest_since_ < 0) rest_since_ = t->header.stamp.seconds();
       last_ = *t;
     }
-    if (*finish_ && touchdown_truth_ && shut_off_ && rest_since_ >= 0 &&
-        ctx.release_time().seconds() - rest_since_ >= *settle_)
+    if (finish_ && touchdown_truth_ && shut_off_ && rest_since_ >= 0 &&
+        ctx.release_time().seconds() - rest_since_ >= settle_)
       return alight::Status::finished("landed");
     return alight::Status::ok();
   }
@@ -191,7 +225,7 @@ class LandingReportStage final : public alight::Stage {
     nlohmann::json j;
     j["modes"] = modes;
     j["wind_kmh"] = wind_n_ ? wind_sum_ / wind_n_ * 3.6 : 0.0;
-    const Eigen::Vector2d target((*touchdown_)[0], (*touchdown_)[1]);
+    const Eigen::Vector2d target(touchdown_[0], touchdown_[1]);
     j["target_ne_m"] = {target.x(), target.y()};
     std::string text = "landing: no touch-down";
     bool success = false;
@@ -201,7 +235,7 @@ class LandingReportStage final : public alight::Stage {
       const double heading = landing::euler_from_q(t.q_n_b).yaw;
       double heading_error = landing::wrap_angle(heading - target_heading_) / kDeg;
       const double vhor = t.v_n.head<2>().norm();
-      success = shut_off_ && error <= *max_error_ && std::abs(t.v_n.z()) < 1.0;
+      success = shut_off_ && error <= max_error_ && std::abs(t.v_n.z()) < 1.0;
       j["touchdown_t_s"] = t.header.stamp.seconds();
       j["touchdown_ne_m"] = {t.p_n.x(), t.p_n.y()};
       j["touchdown_error_m"] = error;
@@ -239,9 +273,10 @@ class LandingReportStage final : public alight::Stage {
  private:
   alight::Input<landing::VehicleTruth> truth_in_;
   alight::Input<landing::LandingStatus> status_in_;
-  alight::Param<std::vector<double>> touchdown_;
-  alight::Param<double> settle_, max_error_;
-  alight::Param<bool> finish_;
+  std::vector<double> touchdown_{0, 0};
+  double settle_ = 1.0;
+  double max_error_ = 0.5;
+  bool finish_ = true;
   std::vector<std::pair<Mode, double>> modes_;
   std::optional<landing::VehicleTruth> touchdown_truth_, last_;
   bool airborne_ = false, shut_off_ = false;
@@ -261,11 +296,11 @@ class FlightRecorderStage final : public alight::Stage {
     status_in_ = spec.input<landing::LandingStatus>("status").optional();
     command_in_ = spec.input<landing::ControlCommand>("command").optional();
     vision_in_ = spec.input<landing::VisionPose>("vision").optional();
-    file_ = spec.param<std::string>("file", "").doc("CSV file to write (empty: record nothing)");
+    spec.param("file", &file_).doc("CSV file to write (empty: record nothing)");
   }
   alight::Status start(alight::Context& ctx) override {
-    if (file_->empty()) return alight::Status::ok();
-    const std::string path = ctx.resolve_path(*file_);
+    if (file_.empty()) return alight::Status::ok();
+    const std::string path = ctx.resolve_path(file_);
     out_ = std::fopen(path.c_str(), "w");
     if (!out_) return alight::Status::error("cannot write '" + path + "'");
     std::fprintf(out_,
@@ -290,13 +325,13 @@ class FlightRecorderStage final : public alight::Stage {
     const landing::Euler te = landing::euler_from_q(tt.q_n_b), ne = landing::euler_from_q(nn.q_n_b);
     std::fprintf(out_,
                  "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,"
-                 "%.4f,%.3f,%.4f,%.3f,%d,"
+                 "%.4f,%.3f,%.4f,%.3f,%s,"
                  "%.3f,%.3f,%.3f,%.4f,%.3f,%d,%.4f,%.4f,%.4f\n",
                  ctx.release_time().seconds(), tt.p_n.x(), tt.p_n.y(), tt.p_n.z(), tt.v_n.x(),
                  tt.v_n.y(), tt.v_n.z(), te.roll / kDeg, te.pitch / kDeg, te.yaw / kDeg,
                  tt.on_ground ? 1 : 0, nn.valid ? 1 : 0, nn.p_n.x(), nn.p_n.y(), nn.p_n.z(),
                  nn.v_n.x(), nn.v_n.y(), nn.v_n.z(), ne.yaw / kDeg, std::sqrt(nn.cov_p(2, 2)),
-                 nn.blackout_s, s ? static_cast<int>(s->mode) : -1, cc.pitch_rad / kDeg,
+                 nn.blackout_s, s ? landing::to_string(s->mode) : "", cc.pitch_rad / kDeg,
                  cc.roll_rad / kDeg, cc.yaw_rate_rad_s / kDeg, cc.vz_mps, cc.throttle,
                  vision ? 1 : 0, vp.x(), vp.y(), vp.z());
     if (++lines_ % 20 == 0) std::fflush(out_);
@@ -316,7 +351,7 @@ class FlightRecorderStage final : public alight::Stage {
   alight::Input<landing::LandingStatus> status_in_;
   alight::Input<landing::ControlCommand> command_in_;
   alight::Input<landing::VisionPose> vision_in_;
-  alight::Param<std::string> file_;
+  std::string file_;
   FILE* out_ = nullptr;
   uint64_t lines_ = 0;
 };
@@ -332,19 +367,22 @@ class VisionGateStage final : public alight::Stage {
     in_ = spec.input<landing::VisionPose>("in");
     status_in_ = spec.input<landing::LandingStatus>("status").optional().doc("for a black-out tied to a mode");
     out_ = spec.output<landing::VisionPose>("out");
-    from_ = spec.param<double>("blackout_from_s", -1.0).unit("s").doc("start of the black-out in clock time (negative: none)");
-    mode_ = spec.param<std::string>("mode", "").one_of({"", "AIM", "APPROACH", "ALIGN", "DESCEND", "TOUCH_DOWN"})
-                .doc("or: start the black-out after entering this mode");
-    after_ = spec.param<double>("after_s", 0.0).at_least(0).unit("s").doc("... this long after entering it");
-    for_ = spec.param<double>("blackout_s", 0.0).at_least(0).unit("s").doc("length of the black-out");
+    spec.param("blackout_from_s", &from_)
+        .unit("s")
+        .doc("start of the black-out in clock time (negative: none)");
+    spec.param("mode", &mode_)
+        .one_of({"", "AIM", "APPROACH", "ALIGN", "DESCEND", "TOUCH_DOWN"})
+        .doc("or: start the black-out after entering this mode");
+    spec.param("after_s", &after_).at_least(0).unit("s").doc("... this long after entering it");
+    spec.param("blackout_s", &for_).at_least(0).unit("s").doc("length of the black-out");
   }
   alight::Status process(alight::Context&) override {
-    if (const landing::LandingStatus* st = status_in_.latest(); st && !mode_->empty() && start_ < 0)
-      if (*mode_ == landing::to_string(st->mode)) start_ = st->header.stamp.seconds() + *after_;
-    const double from = mode_->empty() ? *from_ : start_;
+    if (const landing::LandingStatus* st = status_in_.latest(); st && !mode_.empty() && start_ < 0)
+      if (mode_ == landing::to_string(st->mode)) start_ = st->header.stamp.seconds() + after_;
+    const double from = mode_.empty() ? from_ : start_;
     while (alight::Ref<landing::VisionPose> v = in_.pop()) {
       const double t = v->header.stamp.seconds();
-      if (from >= 0 && t >= from && t < from + *for_) {
+      if (from >= 0 && t >= from && t < from + for_) {
         ++dropped_;
         continue;
       }
@@ -357,8 +395,10 @@ class VisionGateStage final : public alight::Stage {
   alight::Input<landing::VisionPose> in_;
   alight::Input<landing::LandingStatus> status_in_;
   alight::Output<landing::VisionPose> out_;
-  alight::Param<double> from_, after_, for_;
-  alight::Param<std::string> mode_;
+  double from_ = -1.0;
+  double after_ = 0.0;
+  double for_ = 0.0;
+  std::string mode_;
   double start_ = -1;
   uint64_t dropped_ = 0;
 };

@@ -21,43 +21,30 @@ class ExposureControl final : public alight::Stage {
                      .doc("background level and the image's exposure");
     command_ = spec.output<landing::ExposureCommand>("command").doc(
         "shutter and gain for the next frames");
-    const ExposureOptions d;
-    target_ = spec.param<double>("target", d.target)
-                  .range(1, 254)
-                  .doc("background level aimed at [grey levels]");
-    low_ = spec.param<double>("low", d.low).range(1, 254).doc("dead band: no change from here …");
-    high_ = spec.param<double>("high", d.high).range(1, 254).doc("… to here [grey levels]");
-    k_ = spec.param<double>("k", d.k).range(0.01, 1).doc(
-        "fraction of the log error corrected per frame");
-    max_step_ = spec.param<double>("max_step", d.max_step)
-                    .range(1.01, 100)
-                    .doc("largest exposure change per frame [factor]");
-    min_shutter_ = spec.param<double>("min_shutter_s", d.min_shutter_s)
-                       .range(1e-7, 1)
-                       .unit("s")
-                       .doc("shortest shutter");
-    max_shutter_ = spec.param<double>("max_shutter_s", d.max_shutter_s)
-                       .range(1e-7, 1)
-                       .unit("s")
-                       .doc("longest shutter (motion blur)");
-    min_gain_ = spec.param<double>("min_gain", d.min_gain).range(0.01, 1000).doc("least gain");
-    max_gain_ = spec.param<double>("max_gain", d.max_gain).range(0.01, 1000).doc("largest gain");
+    ExposureOptions& o = options_;  // the library's defaults are the stage's
+    spec.param("target", &o.target).range(1, 254).doc("background level aimed at [grey levels]");
+    spec.param("low", &o.low).range(1, 254).doc("dead band: no change from here …");
+    spec.param("high", &o.high).range(1, 254).doc("… to here [grey levels]");
+    spec.param("k", &o.k).range(0.01, 1).doc("fraction of the log error corrected per frame");
+    spec.param("max_step", &o.max_step)
+        .range(1.01, 100)
+        .doc("largest exposure change per frame [factor]");
+    spec.param("min_shutter_s", &o.min_shutter_s).range(1e-7, 1).unit("s").doc("shortest shutter");
+    spec.param("max_shutter_s", &o.max_shutter_s)
+        .range(1e-7, 1)
+        .unit("s")
+        .doc("longest shutter (motion blur)");
+    spec.param("min_gain", &o.min_gain).range(0.01, 1000).doc("least gain");
+    spec.param("max_gain", &o.max_gain).range(0.01, 1000).doc("largest gain");
+  }
+
+  alight::Status validate() const override {
+    if (auto problem = options_.validate()) return alight::Status::error(*problem);
+    return alight::Status::ok();
   }
 
   alight::Status start(alight::Context&) override {
-    ExposureOptions o;
-    o.target = *target_;
-    o.low = *low_;
-    o.high = *high_;
-    o.k = *k_;
-    o.max_step = *max_step_;
-    o.min_shutter_s = *min_shutter_;
-    o.max_shutter_s = *max_shutter_;
-    o.min_gain = *min_gain_;
-    o.max_gain = *max_gain_;
-    if (auto problem = o.validate())
-      return alight::Status::error(std::string("exposure options: ") + *problem);
-    controller_ = ExposureController(o);
+    controller_ = ExposureController(options_);
     return alight::Status::ok();
   }
 
@@ -83,8 +70,7 @@ class ExposureControl final : public alight::Stage {
  private:
   alight::Input<landing::PadDetection> detection_;
   alight::Output<landing::ExposureCommand> command_;
-  alight::Param<double> target_, low_, high_, k_, max_step_, min_shutter_, max_shutter_, min_gain_,
-      max_gain_;
+  ExposureOptions options_;
   ExposureController controller_;
 };
 

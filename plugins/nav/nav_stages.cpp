@@ -24,63 +24,106 @@ namespace nav {
 class FilterStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
-    const EskfOptions d;  // the library's defaults are the stage's
     gyro_in_ = spec.input<landing::ImuSample>("gyro").doc("gyro samples (connect with a queue)");
     accel_in_ = spec.input<landing::ImuSample>("accel").doc("accelerometer samples (connect with a queue)");
     vision_in_ = spec.input<landing::VisionPose>("vision").optional().doc("vision poses (connect with a queue)");
     state_out_ = spec.output<landing::NavState>("state").doc("the estimate, each run");
 
-    gyro_rate_ = spec.param<double>("gyro_rate_hz", 200.0).range(1, 1e5).unit("Hz").doc("gyro sample rate (prefilter design)");
-    accel_rate_ = spec.param<double>("accel_rate_hz", 66.0).range(1, 1e5).unit("Hz").doc("accelerometer sample rate (prefilter design)");
-    gyro_spike_ = spec.param<double>("gyro_spike_deg_s", 15.0).range(0, 1e5).unit("deg/s").doc(
-        "a gyro sample this far from the median of the last five is a spike, replaced by the median; set it above "
-        "the vibration's level (0: keep every sample)");
-    accel_spike_ = spec.param<double>("accel_spike_mps2", 5.0).range(0, 1e5).unit("m/s²").doc(
-        "the same for the accelerometer");
-    prefilter_ = spec.param<double>("prefilter_hz", 25.0).range(0, 1e4).unit("Hz").doc("prefilter cutoff (0: none)");
-    accel_noise_ = spec.param<double>("accel_noise", d.accel_noise).at_least(1e-6).unit("m/s²/√Hz").doc("specific-force noise density");
-    gyro_noise_ = spec.param<double>("gyro_noise", d.gyro_noise).at_least(1e-8).unit("rad/s/√Hz").doc("gyro noise density incl. unmodelled bias");
-    bias_sigma_ = spec.param<double>("accel_bias_sigma", d.accel_bias_sigma).at_least(1e-6).unit("m/s²").doc("accelerometer bias σ");
-    bias_tau_ = spec.param<double>("accel_bias_tau_s", d.accel_bias_tau_s).at_least(1).unit("s").doc("bias correlation time 1/β");
-    gate_ = spec.param<std::string>("gate", "both").one_of({"paper", "chi2", "both"}).doc("consistency check of each fix");
-    delta_max_ = spec.param<double>("delta_max_m", d.delta_max_m).at_least(0.01).unit("m").doc("Δ_max of the paper's check");
-    chi2_ = spec.param<double>("chi2_position", d.chi2_position).at_least(0.1).doc("χ² gate, 3 dof (16.27: 99.9 %, 7.81: 95 %)");
-    chi2_pose_ = spec.param<double>("chi2_pose", d.chi2_pose).at_least(0.1).doc("χ² gate with attitude, 6 dof (22.46: 99.9 %)");
-    t_lim1_ = spec.param<double>("t_lim1_s", d.t_lim1_s).at_least(0).unit("s").doc("black-out after which fixes pass unchecked");
-    t_lim2_ = spec.param<double>("t_lim2_s", d.t_lim2_s).at_least(0).unit("s").doc("black-out after which the filter re-initialises");
-    fuse_attitude_ = spec.param<bool>("fuse_attitude", d.fuse_attitude).doc("also fuse the vision attitude (beyond the paper)");
-    delay_comp_ = spec.param<bool>("delay_compensation", d.delay_compensation).doc("fuse each fix at its exposure time");
-    earth_rate_ = spec.param<bool>("earth_rate", d.ins.earth_rate).doc("include the Earth-rate terms of equation 4");
-    latitude_ = spec.param<double>("latitude_deg", d.ins.latitude_deg).range(-90, 90).unit("deg").doc("for Earth rate and gravity");
+    InputOptions& in = input_;
+    spec.param("gyro_rate_hz", &in.gyro_rate_hz)
+        .range(1, 1e5)
+        .unit("Hz")
+        .doc("gyro sample rate (prefilter design)");
+    spec.param("accel_rate_hz", &in.accel_rate_hz)
+        .range(1, 1e5)
+        .unit("Hz")
+        .doc("accelerometer sample rate (prefilter design)");
+    spec.param("gyro_spike_deg_s", &in.gyro_spike_deg_s)
+        .range(0, 1e5)
+        .unit("deg/s")
+        .doc(
+            "a gyro sample this far from the median of the last five is a spike, replaced by the "
+            "median; set it above "
+            "the vibration's level (0: keep every sample)");
+    spec.param("accel_spike_mps2", &in.accel_spike_mps2)
+        .range(0, 1e5)
+        .unit("m/s²")
+        .doc("the same for the accelerometer");
+    spec.param("prefilter_hz", &in.prefilter_hz)
+        .range(0, 1e4)
+        .unit("Hz")
+        .doc("prefilter cutoff (0: none)");
+    EskfOptions& o = options_;  // the library's defaults are the stage's
+    spec.param("accel_noise", &o.accel_noise)
+        .at_least(1e-6)
+        .unit("m/s²/√Hz")
+        .doc("specific-force noise density");
+    spec.param("gyro_noise", &o.gyro_noise)
+        .at_least(1e-8)
+        .unit("rad/s/√Hz")
+        .doc("gyro noise density incl. unmodelled bias");
+    spec.param("accel_bias_sigma", &o.accel_bias_sigma)
+        .at_least(1e-6)
+        .unit("m/s²")
+        .doc("accelerometer bias σ");
+    spec.param("accel_bias_tau_s", &o.accel_bias_tau_s)
+        .at_least(1)
+        .unit("s")
+        .doc("bias correlation time 1/β");
+    spec.param("gate", &gate_)
+        .one_of({"paper", "chi2", "both"})
+        .doc("consistency check of each fix");
+    spec.param("delta_max_m", &o.delta_max_m)
+        .at_least(0.01)
+        .unit("m")
+        .doc("Δ_max of the paper's check");
+    spec.param("chi2_position", &o.chi2_position)
+        .at_least(0.1)
+        .doc("χ² gate, 3 dof (16.27: 99.9 %, 7.81: 95 %)");
+    spec.param("chi2_pose", &o.chi2_pose)
+        .at_least(0.1)
+        .doc("χ² gate with attitude, 6 dof (22.46: 99.9 %)");
+    spec.param("t_lim1_s", &o.t_lim1_s)
+        .at_least(0)
+        .unit("s")
+        .doc("black-out after which fixes pass unchecked");
+    spec.param("t_lim2_s", &o.t_lim2_s)
+        .at_least(0)
+        .unit("s")
+        .doc("black-out after which the filter re-initialises");
+    spec.param("fuse_attitude", &o.fuse_attitude)
+        .doc("also fuse the vision attitude (beyond the paper)");
+    spec.param("delay_compensation", &o.delay_compensation)
+        .doc("fuse each fix at its exposure time");
+    spec.param("earth_rate", &o.ins.earth_rate).doc("include the Earth-rate terms of equation 4");
+    spec.param("latitude_deg", &o.ins.latitude_deg)
+        .range(-90, 90)
+        .unit("deg")
+        .doc("for Earth rate and gravity");
+  }
+
+  alight::Status validate() const override {
+    if (options_.t_lim2_s < options_.t_lim1_s)
+      return alight::Status::error("t_lim2_s must not be shorter than t_lim1_s");
+    const InputOptions& in = input_;
+    for (auto [rate, name] :
+         {std::pair{in.gyro_rate_hz, "gyro_rate_hz"}, std::pair{in.accel_rate_hz, "accel_rate_hz"}})
+      if (in.prefilter_hz > 0 && in.prefilter_hz >= rate / 2)
+        return alight::Status::error(std::string("prefilter_hz must be below half of ") + name);
+    return alight::Status::ok();
   }
 
   alight::Status start(alight::Context& ctx) override {
-    if (*t_lim2_ < *t_lim1_) return alight::Status::error("t_lim2_s must not be shorter than t_lim1_s");
-    for (auto [rate, name] : {std::pair{*gyro_rate_, "gyro_rate_hz"}, std::pair{*accel_rate_, "accel_rate_hz"}})
-      if (*prefilter_ > 0 && *prefilter_ >= rate / 2)
-        return alight::Status::error(std::string("prefilter_hz must be below half of ") + name);
-    EskfOptions o;
-    o.ins.earth_rate = *earth_rate_;
-    o.ins.latitude_deg = *latitude_;
-    o.accel_noise = *accel_noise_;
-    o.gyro_noise = *gyro_noise_;
-    o.accel_bias_sigma = *bias_sigma_;
-    o.accel_bias_tau_s = *bias_tau_;
-    o.gate = *gate_ == "paper" ? Gate::kPaper : *gate_ == "chi2" ? Gate::kChiSquare : Gate::kBoth;
-    o.delta_max_m = *delta_max_;
-    o.chi2_position = *chi2_;
-    o.chi2_pose = *chi2_pose_;
-    o.t_lim1_s = *t_lim1_;
-    o.t_lim2_s = *t_lim2_;
-    o.fuse_attitude = *fuse_attitude_;
-    o.delay_compensation = *delay_comp_;
+    EskfOptions o = options_;
+    o.gate = gate_ == "paper" ? Gate::kPaper : gate_ == "chi2" ? Gate::kChiSquare : Gate::kBoth;
     filter_.emplace(o);
-    if (*prefilter_ > 0) {
-      gyro_filter_.emplace(*prefilter_, *gyro_rate_);
-      accel_filter_.emplace(*prefilter_, *accel_rate_);
+    const InputOptions& in = input_;
+    if (in.prefilter_hz > 0) {
+      gyro_filter_.emplace(in.prefilter_hz, in.gyro_rate_hz);
+      accel_filter_.emplace(in.prefilter_hz, in.accel_rate_hz);
     }
-    if (*gyro_spike_ > 0) gyro_spikes_.emplace(*gyro_spike_ * landing::kDeg);
-    if (*accel_spike_ > 0) accel_spikes_.emplace(*accel_spike_);
+    if (in.gyro_spike_deg_s > 0) gyro_spikes_.emplace(in.gyro_spike_deg_s * landing::kDeg);
+    if (in.accel_spike_mps2 > 0) accel_spikes_.emplace(in.accel_spike_mps2);
     name_ = ctx.stage_name();
     return alight::Status::ok();
   }
@@ -165,10 +208,16 @@ class FilterStage final : public alight::Stage {
   alight::Input<landing::ImuSample> gyro_in_, accel_in_;
   alight::Input<landing::VisionPose> vision_in_;
   alight::Output<landing::NavState> state_out_;
-  alight::Param<double> gyro_rate_, accel_rate_, gyro_spike_, accel_spike_, prefilter_, accel_noise_, gyro_noise_, bias_sigma_, bias_tau_,
-      delta_max_, chi2_, chi2_pose_, t_lim1_, t_lim2_, latitude_;
-  alight::Param<std::string> gate_;
-  alight::Param<bool> fuse_attitude_, delay_comp_, earth_rate_;
+  /// What becomes of the IMU samples before the filter sees them.
+  struct InputOptions {
+    double gyro_rate_hz = 200.0,
+           accel_rate_hz = 66.0;     ///< sample rates, for the prefilter's design [Hz]
+    double gyro_spike_deg_s = 15.0;  ///< spike rejection (0: none) [deg/s]
+    double accel_spike_mps2 = 5.0;   ///< [m/s²]
+    double prefilter_hz = 25.0;      ///< prefilter cutoff (0: none) [Hz]
+  } input_;
+  EskfOptions options_;
+  std::string gate_ = "both";
 
   std::optional<Eskf> filter_;
   std::optional<Butterworth2> gyro_filter_, accel_filter_;

@@ -29,72 +29,64 @@ class PtuControl final : public alight::Stage {
         spec.input<landing::PadDetection>("detection").doc("pad centre in pixels, when found");
     ptu_ = spec.input<landing::PtuState>("ptu").doc("measured pan/tilt angles (queue)");
     command_ = spec.output<landing::PtuCommand>("command").doc("where to point");
-    camera_file_ =
-        spec.param<std::string>("camera_file", "").doc("camera calibration (OpenCV YAML); empty: the default camera");
-    const PtuOptions d;
-    gain_ = spec.param<double>("gain", d.gain)
-                .range(0.01, 1)
-                .doc("fraction of the pointing error corrected per image");
-    min_pan_ = spec.param<double>("min_pan", d.min_pan)
-                   .range(-std::numbers::pi, std::numbers::pi)
-                   .unit("rad")
-                   .doc("pan limit");
-    max_pan_ = spec.param<double>("max_pan", d.max_pan)
-                   .range(-std::numbers::pi, std::numbers::pi)
-                   .unit("rad")
-                   .doc("pan limit");
-    min_tilt_ = spec.param<double>("min_tilt", d.min_tilt)
-                    .range(-std::numbers::pi, std::numbers::pi)
-                    .unit("rad")
-                    .doc("tilt limit");
-    max_tilt_ = spec.param<double>("max_tilt", d.max_tilt)
-                    .range(-std::numbers::pi, std::numbers::pi)
-                    .unit("rad")
-                    .doc("tilt limit");
-    hold_ = spec.param<double>("hold_s", d.hold_s)
-                .range(0, 1e6)
-                .unit("s")
-                .doc("hold after losing the pad, then search");
-    search_tilt_ = spec.param<double>("search_tilt", d.search_tilt)
-                       .range(-std::numbers::pi, std::numbers::pi)
-                       .unit("rad")
-                       .doc("tilt while searching");
-    search_amplitude_ = spec.param<double>("search_amplitude", d.search_amplitude)
-                            .range(0, std::numbers::pi)
-                            .unit("rad")
-                            .doc("pan sweep about the last pan");
-    search_rate_ = spec.param<double>("search_rate", d.search_rate)
-                       .range(0, 10)
-                       .unit("rad/s")
-                       .doc("speed of the sweep");
-    nadir_zone_ = spec.param<double>("nadir_zone", d.nadir_zone)
-                      .range(0, 1.5)
-                      .unit("rad")
-                      .doc("within this of the nadir the pan holds and the tilt alone follows");
-    max_extrapolation_ = spec.param<double>("max_extrapolation_s", 0.1)
-                             .range(0, 10)
-                             .unit("s")
-                             .doc("use the newest PTU angles and rates this far beyond them");
+    spec.param("camera_file", &camera_file_)
+        .doc("camera calibration (OpenCV YAML); empty: the default camera");
+    PtuOptions& o = options_;  // the library's defaults are the stage's
+    spec.param("gain", &o.gain)
+        .range(0.01, 1)
+        .doc("fraction of the pointing error corrected per image");
+    spec.param("min_pan", &o.min_pan)
+        .range(-std::numbers::pi, std::numbers::pi)
+        .unit("rad")
+        .doc("pan limit");
+    spec.param("max_pan", &o.max_pan)
+        .range(-std::numbers::pi, std::numbers::pi)
+        .unit("rad")
+        .doc("pan limit");
+    spec.param("min_tilt", &o.min_tilt)
+        .range(-std::numbers::pi, std::numbers::pi)
+        .unit("rad")
+        .doc("tilt limit");
+    spec.param("max_tilt", &o.max_tilt)
+        .range(-std::numbers::pi, std::numbers::pi)
+        .unit("rad")
+        .doc("tilt limit");
+    spec.param("hold_s", &o.hold_s)
+        .range(0, 1e6)
+        .unit("s")
+        .doc("hold after losing the pad, then search");
+    spec.param("search_tilt", &o.search_tilt)
+        .range(-std::numbers::pi, std::numbers::pi)
+        .unit("rad")
+        .doc("tilt while searching");
+    spec.param("search_amplitude", &o.search_amplitude)
+        .range(0, std::numbers::pi)
+        .unit("rad")
+        .doc("pan sweep about the last pan");
+    spec.param("search_rate", &o.search_rate).range(0, 10).unit("rad/s").doc("speed of the sweep");
+    spec.param("nadir_zone", &o.nadir_zone)
+        .range(0, 1.5)
+        .unit("rad")
+        .doc("within this of the nadir the pan holds and the tilt alone follows");
+    spec.param("max_extrapolation_s", &max_extrapolation_s_)
+        .range(0, 10)
+        .unit("s")
+        .doc("use the newest PTU angles and rates this far beyond them");
+  }
+
+  alight::Status validate() const override {
+    if (auto problem = options_.validate()) return alight::Status::error(*problem);
+    return alight::Status::ok();
   }
 
   alight::Status start(alight::Context& ctx) override {
     std::string error;
-    auto cam = landing::CameraModel::load(camera_file_->empty() ? landing::CameraModel::default_path() : ctx.resolve_path(*camera_file_), error);
+    auto cam =
+        landing::CameraModel::load(camera_file_.empty() ? landing::CameraModel::default_path()
+                                                        : ctx.resolve_path(camera_file_),
+                                   error);
     if (!cam) return alight::Status::error(error);
-    PtuOptions o;
-    o.gain = *gain_;
-    o.min_pan = *min_pan_;
-    o.max_pan = *max_pan_;
-    o.min_tilt = *min_tilt_;
-    o.max_tilt = *max_tilt_;
-    o.hold_s = *hold_;
-    o.search_tilt = *search_tilt_;
-    o.search_amplitude = *search_amplitude_;
-    o.search_rate = *search_rate_;
-    o.nadir_zone = *nadir_zone_;
-    if (auto problem = o.validate())
-      return alight::Status::error(std::string("ptu options: ") + *problem);
-    controller_.emplace(*cam, o);
+    controller_.emplace(*cam, options_);
     return alight::Status::ok();
   }
 
@@ -115,7 +107,7 @@ class PtuControl final : public alight::Stage {
     const landing::PadDetection& d = detection_.get();
     const double t = d.header.stamp.seconds();
     samples_.assign(history_.begin(), history_.end());
-    const auto at = landing::vision::ptu_angles_at(samples_, t, *max_extrapolation_);
+    const auto at = landing::vision::ptu_angles_at(samples_, t, max_extrapolation_s_);
     const PanTilt current{history_.back().pan, history_.back().tilt};
     PanTilt next;
     if (d.found && at)
@@ -139,9 +131,9 @@ class PtuControl final : public alight::Stage {
   alight::Input<landing::PadDetection> detection_;
   alight::Input<landing::PtuState> ptu_;
   alight::Output<landing::PtuCommand> command_;
-  alight::Param<std::string> camera_file_;
-  alight::Param<double> gain_, min_pan_, max_pan_, min_tilt_, max_tilt_, hold_, search_tilt_,
-      search_amplitude_, search_rate_, nadir_zone_, max_extrapolation_;
+  std::string camera_file_;
+  PtuOptions options_;
+  double max_extrapolation_s_ = 0.1;
   std::optional<PtuController> controller_;
   std::deque<landing::vision::PtuSample> history_;
   uint64_t bad_ptu_ = 0, bad_ptu_reported_ = 0;

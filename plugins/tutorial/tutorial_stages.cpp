@@ -26,19 +26,22 @@ class NoisySource final : public alight::Stage {
   void declare(alight::StageSpec& spec) override {
     signal_ = spec.output<Sample>("signal").doc("sine plus noise");
     truth_ = spec.output<Sample>("truth").doc("the sine without noise");
-    amplitude_ = spec.param<double>("amplitude", 1.0).range(0, 1e6).unit("V").doc("peak amplitude");
-    frequency_ = spec.param<double>("frequency_hz", 0.5).range(0, 1e6).unit("Hz").doc("sine frequency");
-    noise_std_ = spec.param<double>("noise_std", 0.2).range(0, 1e6).unit("V").doc("standard deviation of the noise");
+    spec.param("amplitude", &amplitude_).range(0, 1e6).unit("V").doc("peak amplitude");
+    spec.param("frequency_hz", &frequency_).range(0, 1e6).unit("Hz").doc("sine frequency");
+    spec.param("noise_std", &noise_std_)
+        .range(0, 1e6)
+        .unit("V")
+        .doc("standard deviation of the noise");
   }
 
   alight::Status process(alight::Context& ctx) override {
     const alight::Time t = ctx.release_time();
-    const double clean = *amplitude_ * std::sin(2.0 * std::numbers::pi * *frequency_ * t.seconds());
+    const double clean = amplitude_ * std::sin(2.0 * std::numbers::pi * frequency_ * t.seconds());
     Sample truth;
     truth.header.stamp = t;
     truth.value = clean;
     Sample noisy = truth;
-    noisy.value += *noise_std_ * noise_(ctx.rng());
+    noisy.value += noise_std_ * noise_(ctx.rng());
     signal_.send(std::move(noisy));
     truth_.send(std::move(truth));
     return alight::Status::ok();
@@ -46,7 +49,9 @@ class NoisySource final : public alight::Stage {
 
  private:
   alight::Output<Sample> signal_, truth_;
-  alight::Param<double> amplitude_, frequency_, noise_std_;
+  double amplitude_ = 1.0;
+  double frequency_ = 0.5;
+  double noise_std_ = 0.2;
   std::normal_distribution<double> noise_{0.0, 1.0};
 };
 
@@ -58,11 +63,11 @@ class Lowpass final : public alight::Stage {
   void declare(alight::StageSpec& spec) override {
     in_ = spec.input<Sample>("in").doc("signal");
     out_ = spec.output<Sample>("out").doc("filtered signal");
-    cutoff_ = spec.param<double>("cutoff_hz", 5.0).range(1e-6, 1e9).unit("Hz").doc("-3 dB frequency");
+    spec.param("cutoff_hz", &cutoff_).range(1e-6, 1e9).unit("Hz").doc("-3 dB frequency");
   }
 
   alight::Status start(alight::Context&) override {
-    filter_.emplace(*cutoff_);
+    filter_.emplace(cutoff_);
     return alight::Status::ok();
   }
 
@@ -81,7 +86,7 @@ class Lowpass final : public alight::Stage {
  private:
   alight::Input<Sample> in_;
   alight::Output<Sample> out_;
-  alight::Param<double> cutoff_;
+  double cutoff_ = 5.0;
   std::optional<LowpassFilter> filter_;
   std::optional<alight::Time> last_;
 };
@@ -95,15 +100,20 @@ class Checker final : public alight::Stage {
   void declare(alight::StageSpec& spec) override {
     measured_ = spec.input<Sample>("measured").doc("the signal to check");
     truth_ = spec.input<Sample>("truth").doc("the true signal");
-    max_rms_ = spec.param<double>("max_rms", 0.0).at_least(0).unit("V").doc("fail the check above this RMS error (0: no limit)");
-    stop_after_ = spec.param<int>("stop_after", 0).at_least(0).doc("finish the run after this many samples (0: never)");
-    record_ = spec.param<std::string>("record_file", "").doc("write every compared sample to this CSV file");
+    spec.param("max_rms", &max_rms_)
+        .at_least(0)
+        .unit("V")
+        .doc("fail the check above this RMS error (0: no limit)");
+    spec.param("stop_after", &stop_after_)
+        .at_least(0)
+        .doc("finish the run after this many samples (0: never)");
+    spec.param("record_file", &record_).doc("write every compared sample to this CSV file");
   }
 
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
-    if (!record_->empty()) {
-      std::string path = ctx.resolve_path(*record_);
+    if (!record_.empty()) {
+      std::string path = ctx.resolve_path(record_);
       file_.reset(std::fopen(path.c_str(), "w"));
       if (!file_) return alight::Status::error("cannot write record_file '" + path + "'");
       std::fprintf(file_.get(), "seq,stamp_ns,measured,truth\n");
@@ -131,7 +141,7 @@ class Checker final : public alight::Stage {
         std::fprintf(file_.get(), "%llu,%lld,%a,%a\n", static_cast<unsigned long long>(m->header.seq),
                      static_cast<long long>(m->header.stamp.ns), m->value, truth->value);
     }
-    if (*stop_after_ > 0 && samples_ >= static_cast<uint64_t>(*stop_after_))
+    if (stop_after_ > 0 && samples_ >= static_cast<uint64_t>(stop_after_))
       return alight::Status::finished(std::to_string(samples_) + " samples checked");
     return alight::Status::ok();
   }
@@ -142,16 +152,17 @@ class Checker final : public alight::Stage {
 
   void report(alight::Report& r) const override {
     const double rms = samples_ ? std::sqrt(sum_sq_ / static_cast<double>(samples_)) : 0.0;
-    const bool pass = samples_ > 0 && (*max_rms_ == 0 || rms <= *max_rms_);
+    const bool pass = samples_ > 0 && (max_rms_ == 0 || rms <= max_rms_);
     const nlohmann::ordered_json json{{"samples", samples_},
                                       {"unmatched", unmatched_},
                                       {"rms_error", rms},
-                                      {"max_rms", *max_rms_},
+                                      {"max_rms", max_rms_},
                                       {"pass", pass}};
     r.add_json(name_, json.dump());  // the report gains "<stage name>": {...}
     char text[160];
     std::snprintf(text, sizeof text, "%s: %llu samples, RMS error %.4f V%s", name_.c_str(),
-                  static_cast<unsigned long long>(samples_), rms, *max_rms_ > 0 ? (pass ? " (pass)" : " (FAIL: above max_rms)") : "");
+                  static_cast<unsigned long long>(samples_), rms,
+                  max_rms_ > 0 ? (pass ? " (pass)" : " (FAIL: above max_rms)") : "");
     r.add_text(text);
   }
 
@@ -160,9 +171,9 @@ class Checker final : public alight::Stage {
     void operator()(FILE* f) const { std::fclose(f); }
   };
   alight::Input<Sample> measured_, truth_;
-  alight::Param<double> max_rms_;
-  alight::Param<int> stop_after_;
-  alight::Param<std::string> record_;
+  double max_rms_ = 0.0;
+  int stop_after_ = 0;
+  std::string record_;
   std::deque<alight::Ref<Sample>> truths_;
   std::unique_ptr<FILE, FileCloser> file_;
   uint64_t samples_ = 0, unmatched_ = 0;

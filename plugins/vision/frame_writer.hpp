@@ -23,9 +23,10 @@ class FrameWriter final : public alight::Stage {
 
  private:
   alight::Input<Image> image_;
-  alight::Param<std::string> dir_;
-  alight::Param<int> every_, max_frames_;
-  alight::Param<double> from_s_, to_s_;
+  std::string dir_ = "frames";
+  int every_ = 1;
+  int max_frames_ = 1000;
+  double from_s_ = -1e9, to_s_ = 1e9;
   std::string name_;
   uint64_t seen_ = 0, written_ = 0;
 };

@@ -47,66 +47,61 @@ class Detector final : public alight::Stage {
     image_ = spec.input<Image>("image").doc("8-bit grey frames");
     detection_ = spec.output<PadDetection>("detection")
                      .doc("found, triplet, pose of the pad in the camera, levels");
-    const DetectorOptions d;
-    camera_file_ = spec.param<std::string>("camera_file", "")
-                       .doc("camera calibration (OpenCV YAML); empty: the default camera");
-    pad_file_ =
-        spec.param<std::string>("pad_file", "").doc("pad file; empty: the project's default pad");
-    mode_ = spec.param<std::string>("mode", "full")
-                .one_of({"paper", "full"})
-                .doc(
-                    "paper: 3 ellipses, 12 residuals (eq. 3); full: every matched circle, shapes, "
-                    "Huber loss");
-    edge_strength_ = spec.param<double>("min_edge_strength", d.contours.min_edge_strength)
-                         .range(1, 255)
-                         .doc("least contrast across a contour [grey levels]");
-    fixed_threshold_ =
-        spec.param<double>("fixed_threshold", 0.0)
-            .range(0, 255)
-            .doc("binarise at this level always; 0: from the pad's intensities [grey levels]");
-    threshold_ratio_ =
-        spec.param<double>("search_threshold_ratio", d.surface.threshold_ratio)
-            .range(0.05, 0.95)
-            .doc("threshold as a fraction of the brightest surface before the pad is found");
-    min_length_ = spec.param<int>("min_contour_length", static_cast<int>(d.contours.min_length))
-                      .range(4, 100000)
-                      .doc("shortest contour kept [cracks]");
-    max_length_ = spec.param<int>("max_contour_length", static_cast<int>(d.contours.max_length))
-                      .range(4, 10000000)
-                      .doc("longest contour kept [cracks]");
-    huber_ = spec.param<double>("huber", d.huber)
-                 .range(0, 100)
-                 .doc("Huber loss scale in full mode [σ]; 0: none");
-    hold_frames_ = spec.param<int>("hold_frames", d.hold_frames)
-                       .range(0, 100000)
-                       .doc("keep the pattern's threshold this many frames after losing the pad");
-    window_margin_ = spec.param<double>("window_margin", d.window_margin)
-                         .range(0, 100)
-                         .doc("search a frame first around the last frame's pad, this fraction of "
-                              "its size beyond it on every side; 0: the whole frame always");
+    DetectorOptions& o = options_;  // the library's defaults are the stage's
+    spec.param("camera_file", &camera_file_)
+        .doc("camera calibration (OpenCV YAML); empty: the default camera");
+    spec.param("pad_file", &pad_file_).doc("pad file; empty: the project's default pad");
+    spec.param("mode", &mode_)
+        .one_of({"paper", "full"})
+        .doc(
+            "paper: 3 ellipses, 12 residuals (eq. 3); full: every matched circle, shapes, Huber "
+            "loss");
+    spec.param("min_edge_strength", &o.contours.min_edge_strength)
+        .range(1, 255)
+        .doc("least contrast across a contour [grey levels]");
+    spec.param("fixed_threshold", &o.fixed_threshold)
+        .range(0, 255)
+        .doc("binarise at this level always; 0: from the pad's intensities [grey levels]");
+    spec.param("search_threshold_ratio", &o.surface.threshold_ratio)
+        .range(0.05, 0.95)
+        .doc("threshold as a fraction of the brightest surface before the pad is found");
+    spec.param("min_contour_length", &min_length_)
+        .range(4, 100000)
+        .doc("shortest contour kept [cracks]");
+    spec.param("max_contour_length", &max_length_)
+        .range(4, 10000000)
+        .doc("longest contour kept [cracks]");
+    spec.param("huber", &o.huber).range(0, 100).doc("Huber loss scale in full mode [σ]; 0: none");
+    spec.param("hold_frames", &o.hold_frames)
+        .range(0, 100000)
+        .doc("keep the pattern's threshold this many frames after losing the pad");
+    spec.param("window_margin", &o.window_margin)
+        .range(0, 100)
+        .doc(
+            "search a frame first around the last frame's pad, this fraction of its size beyond it "
+            "on every "
+            "side; 0: the whole frame always");
+  }
+
+  alight::Status validate() const override {
+    if (min_length_ > max_length_)
+      return alight::Status::error("min_contour_length exceeds max_contour_length");
+    return alight::Status::ok();
   }
 
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
     std::string error;
-    auto cam = CameraModel::load(camera_file_->empty() ? CameraModel::default_path() : ctx.resolve_path(*camera_file_), error);
+    auto cam = CameraModel::load(
+        camera_file_.empty() ? CameraModel::default_path() : ctx.resolve_path(camera_file_), error);
     if (!cam) return alight::Status::error(error);
-    const std::string pad_path =
-        pad_file_->empty() ? Pad::default_path() : ctx.resolve_path(*pad_file_);
-    auto pad = Pad::load(pad_path, error);
+    auto pad =
+        Pad::load(pad_file_.empty() ? Pad::default_path() : ctx.resolve_path(pad_file_), error);
     if (!pad) return alight::Status::error(error);
-    DetectorOptions o;
-    o.mode = *mode_ == "paper" ? DetectorMode::kPaper : DetectorMode::kFull;
-    o.contours.min_edge_strength = *edge_strength_;
-    o.contours.min_length = static_cast<uint32_t>(*min_length_);
-    o.contours.max_length = static_cast<uint32_t>(*max_length_);
-    if (o.contours.min_length > o.contours.max_length)
-      return alight::Status::error("min_contour_length exceeds max_contour_length");
-    o.fixed_threshold = *fixed_threshold_;
-    o.surface.threshold_ratio = *threshold_ratio_;
-    o.huber = *huber_;
-    o.hold_frames = *hold_frames_;
-    o.window_margin = *window_margin_;
+    DetectorOptions o = options_;
+    o.mode = mode_ == "paper" ? DetectorMode::kPaper : DetectorMode::kFull;
+    o.contours.min_length = static_cast<uint32_t>(min_length_);
+    o.contours.max_length = static_cast<uint32_t>(max_length_);
     detector_.emplace(*cam, *pad, o);
     return alight::Status::ok();
   }
@@ -167,9 +162,11 @@ class Detector final : public alight::Stage {
  private:
   alight::Input<Image> image_;
   alight::Output<PadDetection> detection_;
-  alight::Param<std::string> camera_file_, pad_file_, mode_;
-  alight::Param<double> edge_strength_, fixed_threshold_, threshold_ratio_, huber_, window_margin_;
-  alight::Param<int> min_length_, max_length_, hold_frames_;
+  DetectorOptions options_;
+  std::string camera_file_, pad_file_, mode_ = "full";
+  int min_length_ =
+      static_cast<int>(options_.contours.min_length);  // an int parameter for a uint32_t
+  int max_length_ = static_cast<int>(options_.contours.max_length);
   std::optional<PadDetector> detector_;
   std::string name_;
   uint64_t frames_ = 0, found_ = 0, windowed_ = 0;  // frames, with the pad, found in the window
@@ -193,19 +190,19 @@ class ToBody final : public alight::Stage {
     ptu_ = spec.input<PtuState>("ptu").doc("measured pan/tilt angles (queue)");
     pose_ =
         spec.output<VisionPose>("pose").doc("body position and attitude in n, with covariances");
-    offset_ = spec.param<std::vector<double>>("camera_offset_m", std::vector<double>{0.3, 0.0, 0.5})
-                  .size(3)
-                  .unit("m")
-                  .doc("camera (PTU centre) in the body frame, FRD");
-    ptu_sigma_ = spec.param<double>("ptu_sigma_rad", 5e-4)
-                     .range(0, 1)
-                     .unit("rad")
-                     .doc("noise of each PTU angle (1σ)");
-    max_extrapolation_ = spec.param<double>("max_extrapolation_s", 0.05)
-                             .range(0, 10)
-                             .unit("s")
-                             .doc("use the newest PTU angles and rates this far beyond them");
-    history_size_ = spec.param<int>("history", 256).range(2, 100000).doc("PTU samples kept");
+    spec.param("camera_offset_m", &offset_m_)
+        .size(3)
+        .unit("m")
+        .doc("camera (PTU centre) in the body frame, FRD");
+    spec.param("ptu_sigma_rad", &ptu_sigma_rad_)
+        .range(0, 1)
+        .unit("rad")
+        .doc("noise of each PTU angle (1σ)");
+    spec.param("max_extrapolation_s", &max_extrapolation_s_)
+        .range(0, 10)
+        .unit("s")
+        .doc("use the newest PTU angles and rates this far beyond them");
+    spec.param("history", &history_size_).range(2, 100000).doc("PTU samples kept");
   }
 
   alight::Status process(alight::Context&) override {
@@ -218,7 +215,7 @@ class ToBody final : public alight::Stage {
       if (!history_.empty() && s->header.stamp.seconds() <= history_.back().stamp_s) continue;  // out of order
       history_.push_back({s->header.stamp.seconds(), s->pan_rad, s->tilt_rad, s->pan_rate_rad_s,
                           s->tilt_rate_rad_s});
-      while (static_cast<int>(history_.size()) > *history_size_) history_.pop_front();
+      while (static_cast<int>(history_.size()) > history_size_) history_.pop_front();
     }
     const PadDetection& d = detection_.get();
     VisionPose out;
@@ -228,15 +225,16 @@ class ToBody final : public alight::Stage {
       return alight::Status::ok();
     }
     samples_.assign(history_.begin(), history_.end());
-    const auto at = ptu_angles_at(samples_, d.header.stamp.seconds(), *max_extrapolation_);
+    const auto at = ptu_angles_at(samples_, d.header.stamp.seconds(), max_extrapolation_s_);
     if (!at) {
       pose_.send(std::move(out));
       return alight::Status::error("no PTU angles around the exposure at " +
                                    std::to_string(d.header.stamp.seconds()) + " s (" +
                                    std::to_string(history_.size()) + " samples kept)");
     }
-    const Eigen::Vector3d offset((*offset_)[0], (*offset_)[1], (*offset_)[2]);
-    const VehiclePose v = vehicle_pose(d.rvec_c_p, d.t_c_p, d.covariance, *at, *ptu_sigma_, offset);
+    const Eigen::Vector3d offset(offset_m_[0], offset_m_[1], offset_m_[2]);
+    const VehiclePose v =
+        vehicle_pose(d.rvec_c_p, d.t_c_p, d.covariance, *at, ptu_sigma_rad_, offset);
     out.valid = v.p_n.allFinite() && v.cov_p.allFinite();
     out.p_n = v.p_n;
     out.q_n_b = v.q_n_b;
@@ -254,9 +252,10 @@ class ToBody final : public alight::Stage {
   alight::Input<PadDetection> detection_;
   alight::Input<PtuState> ptu_;
   alight::Output<VisionPose> pose_;
-  alight::Param<std::vector<double>> offset_;
-  alight::Param<double> ptu_sigma_, max_extrapolation_;
-  alight::Param<int> history_size_;
+  std::vector<double> offset_m_{0.3, 0.0, 0.5};
+  double ptu_sigma_rad_ = 5e-4;
+  double max_extrapolation_s_ = 0.05;
+  int history_size_ = 256;
   std::deque<PtuSample> history_;
   uint64_t bad_ptu_ = 0, bad_ptu_reported_ = 0;
   std::vector<PtuSample> samples_;

@@ -93,6 +93,31 @@ TEST(GraphValidation, CommandLineSetsAreChecked) {
   EXPECT_NE(all.find("--set garbage: expected stage.param=value"), std::string::npos) << all;
 }
 
+TEST(GraphValidation, BoundParametersSetTheirMembersAndAreCheckedTogether) {
+  const std::string xml = testutil::graph(R"(
+    <stage name="w" type="testkit.window" rate_hz="10"><param name="lo" value="5"/></stage>)");
+  std::vector<alight::Problem> problems;
+  EXPECT_FALSE(testutil::load(xml, problems));
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].message, "stage 'w': lo must be below hi");
+  EXPECT_EQ(problems[0].line, 3) << "at the stage's element";
+
+  problems.clear();
+  auto g = testutil::load(xml, problems, {"w.hi=7.5", "w.label=abc"});
+  ASSERT_TRUE(g) << (problems.empty() ? "" : problems[0].str());
+  auto r = g->run({.duration_s = 0.5, .print_summary = false, .handle_signals = false});
+  const auto w = nlohmann::json::parse(r.report_json)["w"];
+  EXPECT_EQ(w["lo"], 5.0) << "the graph's value reached the member";
+  EXPECT_EQ(w["hi"], 7.5) << "and --set's";
+  EXPECT_EQ(w["label_size"], 3);
+
+  auto defaults =
+      testutil::run(testutil::graph(R"(<stage name="w" type="testkit.window" rate_hz="10"/>)"),
+                    {.duration_s = 0.5});
+  EXPECT_EQ(defaults["w"]["lo"], -1.0) << "the member's initial value is the default";
+  EXPECT_EQ(defaults["w"]["hi"], 1.0);
+}
+
 TEST(GraphValidation, CommandLineSetOverridesTheGraphFile) {
   auto report = testutil::run(testutil::graph(R"(
     <stage name="c" type="testkit.counter" rate_hz="10"><param name="stop_after" value="100"/></stage>

@@ -60,4 +60,22 @@ TEST(Param, ChecksRangesChoicesAndSizes) {
   EXPECT_TRUE(bad.check_default());
 }
 
+TEST(Param, ABoundParameterDefaultsToItsMemberAndWritesIt) {
+  struct {
+    double gain = 0.25;
+    std::vector<double> xyz{1, 2, 3};
+  } options;
+  ParamSlot<double> d("gain", ParamSlot<double>::BindTo{&options.gain});
+  d.max = 1;
+  EXPECT_EQ(d.default_string(), "0.25");
+  EXPECT_FALSE(d.set("0.5"));
+  EXPECT_DOUBLE_EQ(options.gain, 0.5);
+  EXPECT_TRUE(d.set("2"));
+  EXPECT_DOUBLE_EQ(options.gain, 0.5) << "a refused value leaves the member";
+
+  ParamSlot<std::vector<double>> v("xyz", ParamSlot<std::vector<double>>::BindTo{&options.xyz});
+  EXPECT_FALSE(v.set("4, 5"));
+  EXPECT_EQ(options.xyz, (std::vector<double>{4, 5}));
+}
+
 }  // namespace

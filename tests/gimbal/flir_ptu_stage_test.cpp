@@ -276,9 +276,11 @@ TEST(FlirPtu, RefusalsAndBadParametersAreClearErrors) {
             std::string::npos);
   StandInPtu ptu;
   EXPECT_NE(start_error("<param name=\"serial\" value=\"" + ptu.device +
-                        "\"/><param name=\"tilt_min_deg\" value=\"50\"/><param name=\"tilt_max_deg\" value=\"10\"/>")
-                .find("start failed: tilt_min_deg must be below tilt_max_deg"),
-            std::string::npos);
+                        "\"/><param name=\"tilt_min_deg\" value=\"50\"/><param "
+                        "name=\"tilt_max_deg\" value=\"10\"/>")
+                .find("stage 'ptu': tilt_min_deg must be below tilt_max_deg"),
+            std::string::npos)
+      << "refused when the graph loads, before the unit is opened";
   // Out of a parameter's range: refused when the graph loads.
   const std::string problems = start_error("<param name=\"serial\" value=\"x\"/><param name=\"reply_timeout_ms\" value=\"1\"/>");
   EXPECT_NE(problems.find("reply_timeout_ms"), std::string::npos) << problems;

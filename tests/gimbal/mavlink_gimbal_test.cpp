@@ -113,9 +113,12 @@ TEST(MavlinkGimbal, ASilentGimbalIsAStageError) {
 TEST(MavlinkGimbal, BadParametersAreClearErrors) {
   const auto start_error = [](const std::string& params) { return failed_start("gimbal.mavlink", params); };
   const std::string bind = "<param name=\"bind\" value=\"127.0.0.1:" + std::to_string(free_port()) + "\"/>";
-  EXPECT_NE(start_error(bind + "<param name=\"pan_min_deg\" value=\"10\"/><param name=\"pan_max_deg\" value=\"0\"/>")
-                .find("stage 'ptu': start failed: pan_min_deg must be below pan_max_deg"),
-            std::string::npos);
+  EXPECT_NE(
+      start_error(
+          bind +
+          "<param name=\"pan_min_deg\" value=\"10\"/><param name=\"pan_max_deg\" value=\"0\"/>")
+          .find("stage 'ptu': pan_min_deg must be below pan_max_deg"),
+      std::string::npos);
   EXPECT_NE(start_error("<param name=\"bind\" value=\"localhost\"/>").find("start failed: bind: not an IPv4 host:port"),
             std::string::npos);
   EXPECT_NE(start_error(bind + "<param name=\"timeout_s\" value=\"0\"/>").find("timeout_s"), std::string::npos);

@@ -963,11 +963,21 @@ TEST(MavlinkCommand, NamesEveryCommonMessageAndUnknownIdsByNumber) {
   // SYS_STATUS and GIMBAL_DEVICE_ATTITUDE_STATUS (no structs of alight's: the
   // generated dialect's), and a message of id 12345 that no dialect here has.
   const uint16_t port = free_port();
-  const std::string command = std::string(ALIGHT_BIN) + " mavlink --bind 127.0.0.1:" + std::to_string(port) +
-                              " --seconds 1.5 --json 2>/dev/null";
+  const std::string said = testing::TempDir() + "alight-mavlink-" + std::to_string(port) + ".err";
+  const std::string command = std::string(ALIGHT_BIN) +
+                              " mavlink --bind 127.0.0.1:" + std::to_string(port) +
+                              " --seconds 1.5 --json 2>" + said;
   FILE* out = popen(command.c_str(), "r");
   ASSERT_TRUE(out);
-  usleep(500'000);  // listening, most likely (a sanitised build starts slowly: what it missed is not counted)
+  // Sent once it says it listens (its 1.5 s run from there): a loaded or
+  // sanitised machine may take seconds to start it.
+  const auto said_so_far = [&said] {
+    std::ifstream in(said);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  for (int i = 0; i < 3000 && said_so_far().find("listening on") == std::string::npos; ++i)
+    usleep(10'000);
+  ASSERT_NE(said_so_far().find("listening on"), std::string::npos) << said_so_far();
   std::string error;
   UdpLink sender;
   ASSERT_TRUE(sender.open(*parse_endpoint("127.0.0.1:0"), parse_endpoint("127.0.0.1:" + std::to_string(port)), error));

@@ -190,6 +190,48 @@ class Params final : public alight::Stage {
   alight::Param<std::vector<double>> v_;
 };
 
+/// Parameters bound to the members they set, with a check between them.
+class Window final : public alight::Stage {
+ public:
+  void declare(alight::StageSpec& spec) override {
+    out_ = spec.output<Count>("out");
+    spec.param("lo", &options_.lo).range(-100, 100).doc("lower bound");
+    spec.param("hi", &options_.hi).range(-100, 100).doc("upper bound, above lo");
+    spec.param("label", &options_.label).doc("a name");
+  }
+  alight::Status validate() const override {
+    if (options_.lo >= options_.hi) return alight::Status::error("lo must be below hi");
+    return alight::Status::ok();
+  }
+  alight::Status process(alight::Context&) override {
+    Count c;
+    c.payload[0] = options_.lo;
+    c.payload[1] = options_.hi;
+    c.payload[2] = static_cast<double>(options_.label.size());
+    out_.send(std::move(c));
+    return alight::Status::ok();
+  }
+  alight::Status start(alight::Context& ctx) override {
+    name_ = ctx.stage_name();
+    return alight::Status::ok();
+  }
+  void report(alight::Report& r) const override {
+    char json[160];
+    std::snprintf(json, sizeof json, R"({"lo":%g,"hi":%g,"label_size":%zu})", options_.lo,
+                  options_.hi, options_.label.size());
+    r.add_json(name_, json);
+  }
+
+ private:
+  std::string name_;
+  struct Options {
+    double lo = -1;
+    double hi = 1;
+    std::string label = "window";
+  } options_;
+  alight::Output<Count> out_;
+};
+
 /// Declares badly: two ports of one name, a default outside its range.
 class BadDeclare final : public alight::Stage {
  public:
@@ -215,4 +257,5 @@ ALIGHT_PLUGIN("testkit", "1.0",
               ALIGHT_STAGE(testkit::ValueSource, "testkit.value_source", "source of another type"),
               ALIGHT_STAGE(testkit::ValueSink, "testkit.value_sink", "sink of another type"),
               ALIGHT_STAGE(testkit::Params, "testkit.params", "one parameter of each type"),
+              ALIGHT_STAGE(testkit::Window, "testkit.window", "bound parameters, checked together"),
               ALIGHT_STAGE(testkit::BadDeclare, "testkit.bad_declare", "declares badly"))

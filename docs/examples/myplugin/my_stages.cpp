@@ -18,13 +18,13 @@ class Scale final : public alight::Stage {
   void declare(alight::StageSpec& spec) override {
     in_ = spec.input<Sample>("in").doc("signal");
     out_ = spec.output<Sample>("out").doc("signal times gain");
-    gain_ = spec.param<double>("gain", 2.0).range(-10, 10).unit("1").doc("factor");
+    spec.param("gain", &gain_).range(-10, 10).unit("1").doc("factor");
   }
 
   alight::Status process(alight::Context&) override {
     while (alight::Ref<Sample> s = in_.pop()) {
       Sample y = *s;
-      y.value *= *gain_;
+      y.value *= gain_;
       out_.send(std::move(y));
     }
     return alight::Status::ok();
@@ -33,7 +33,7 @@ class Scale final : public alight::Stage {
  private:
   alight::Input<Sample> in_;
   alight::Output<Sample> out_;
-  alight::Param<double> gain_;
+  double gain_ = 2.0;  // the default; the graph's value is written here before start()
 };
 
 ALIGHT_PLUGIN("myplugin", "1.0", ALIGHT_STAGE(Scale, "myplugin.scale", "Scales a signal"))

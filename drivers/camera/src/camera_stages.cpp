@@ -59,42 +59,42 @@ class FrameSourceStage : public alight::Stage {
   /// `shutter_ms`: the shutter parameter's default; `until`: when the shutter
   /// and gain parameters stop applying ("": never).
   void declare_source(alight::StageSpec& spec, double shutter_ms, const std::string& until) {
-    shutter_ms_ = spec.param<double>("shutter_ms", shutter_ms)
-                      .range(0, 1000)
-                      .unit("ms")
-                      .doc("exposure time the frames carry" + until + "; 0: unknown");
-    gain_ = spec.param<double>("gain", 1.0).range(0.001, 1000).doc("gain the frames carry" + until);
+    shutter_ms_ = shutter_ms;
+    spec.param("shutter_ms", &shutter_ms_)
+        .range(0, 1000)
+        .unit("ms")
+        .doc("exposure time the frames carry" + until + "; 0: unknown");
+    spec.param("gain", &gain_).range(0.001, 1000).doc("gain the frames carry" + until);
     image_ = spec.output<landing::Image>("image").doc(
         "8-bit grey frame, stamped with its time on the graph's clock");
-    camera_file_ = spec.param<std::string>("camera_file", "")
-                       .doc(
-                           "calibration the frames belong to, OpenCV YAML; frames of another size "
-                           "are refused; empty: "
-                           "<prefix>/share/alight/cameras/default_384x288.yaml");
-    queue_frames_ =
-        spec.param<int64_t>("queue_frames", int64_t{4})
-            .range(1, 64)
-            .doc("frames held between the capture thread and the graph (oldest dropped when full)");
-    timeout_s_ = spec.param<double>("timeout_s", 1.0)
-                     .range(0.01, 3600)
-                     .unit("s")
-                     .doc("no frame for this long: a stage error each run while it lasts");
-    start_timeout_s_ = spec.param<double>("start_timeout_s", 5.0)
-                           .range(0.1, 600)
-                           .unit("s")
-                           .doc("the longest the pipeline may take to start");
-    late_ms_ = spec.param<double>("late_ms", 100.0)
-                   .range(0.1, 1e5)
-                   .unit("ms")
-                   .doc("a frame sent later than this after its stamp counts as late (realtime)");
+    spec.param("camera_file", &camera_file_)
+        .doc(
+            "calibration the frames belong to, OpenCV YAML; frames of another size "
+            "are refused; empty: "
+            "<prefix>/share/alight/cameras/default_384x288.yaml");
+    spec.param("queue_frames", &queue_frames_)
+        .range(1, 64)
+        .doc("frames held between the capture thread and the graph (oldest dropped when full)");
+    spec.param("timeout_s", &timeout_s_)
+        .range(0.01, 3600)
+        .unit("s")
+        .doc("no frame for this long: a stage error each run while it lasts");
+    spec.param("start_timeout_s", &start_timeout_s_)
+        .range(0.1, 600)
+        .unit("s")
+        .doc("the longest the pipeline may take to start");
+    spec.param("late_ms", &late_ms_)
+        .range(0.1, 1e5)
+        .unit("ms")
+        .doc("a frame sent later than this after its stamp counts as late (realtime)");
   }
 
   /// Opens and plays the pipeline; reads the camera file first.
   alight::Status start_source(alight::Context& ctx, CaptureOptions options) {
     name_ = ctx.stage_name();
     lockstep_ = ctx.clock() == alight::ClockKind::kSim;
-    const std::string path = camera_file_->empty() ? landing::CameraModel::default_path()
-                                                   : ctx.resolve_path(*camera_file_);
+    const std::string path = camera_file_.empty() ? landing::CameraModel::default_path()
+                                                  : ctx.resolve_path(camera_file_);
     std::string error;
     auto model = landing::CameraModel::load(path, error);
     if (!model) return alight::Status::error("camera_file: " + error);
@@ -102,9 +102,9 @@ class FrameSourceStage : public alight::Stage {
     width_ = model->width();
     height_ = model->height();
 
-    options.queue_frames = static_cast<size_t>(*queue_frames_);
+    options.queue_frames = static_cast<size_t>(queue_frames_);
     options.lockstep = lockstep_;
-    options.start_timeout_s = *start_timeout_s_;
+    options.start_timeout_s = start_timeout_s_;
     capture_ = GstCapture::open(options, error);
     if (!capture_) return alight::Status::error(error);
     if (auto size = capture_->negotiated_size();
@@ -173,8 +173,8 @@ class FrameSourceStage : public alight::Stage {
     image.shutter_s = shutter_param_s();
     image.gain = gain_param();
   }
-  double shutter_param_s() const { return *shutter_ms_ * 1e-3; }
-  double gain_param() const { return *gain_; }
+  double shutter_param_s() const { return shutter_ms_ * 1e-3; }
+  double gain_param() const { return gain_; }
 
   const std::string& stage_name() const { return name_; }
   const GstCapture* capture() const { return capture_.get(); }
@@ -187,12 +187,12 @@ class FrameSourceStage : public alight::Stage {
 
   alight::Status next_in_lockstep(alight::Context& ctx) {
     const auto wait = std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::chrono::duration<double>(*timeout_s_));
+        std::chrono::duration<double>(timeout_s_));
     if (std::optional<CapturedFrame> frame = capture_->queue().pop_wait(wait))
       return take(ctx, std::move(*frame));
     // The end may have been reached while waiting; a frame queued before it still counts.
     if (capture_->ended() && capture_->queue().size() == 0) return at_end(ctx);
-    return no_frame(ctx, *timeout_s_);
+    return no_frame(ctx, timeout_s_);
   }
 
   alight::Status queued_frames(alight::Context& ctx) {
@@ -209,7 +209,7 @@ class FrameSourceStage : public alight::Stage {
     if (any) return alight::Status::ok();
     if (ended && at_end_finishes()) return at_end(ctx);
     const double silent_s = alight::seconds(ctx.now() - last_frame_);
-    if (silent_s > *timeout_s_) return no_frame(ctx, silent_s);
+    if (silent_s > timeout_s_) return no_frame(ctx, silent_s);
     return alight::Status::ok();
   }
 
@@ -220,7 +220,7 @@ class FrameSourceStage : public alight::Stage {
   alight::Status no_frame(alight::Context&, double silent_s) {
     ++counts_.timeouts;
     char text[96];
-    std::snprintf(text, sizeof text, "no frame for %.3g s (timeout_s %g)", silent_s, *timeout_s_);
+    std::snprintf(text, sizeof text, "no frame for %.3g s (timeout_s %g)", silent_s, timeout_s_);
     std::string message = text;
     if (capture_->ended()) message += ": the pipeline reached the end of its stream";
     if (!capture_->last_error().empty())
@@ -248,7 +248,7 @@ class FrameSourceStage : public alight::Stage {
     landing::Image image;
     image.header.stamp = stamp(ctx, frame);
     if (image.header.stamp.ns == 0) image.header.stamp.ns = -1;  // 0 is "unset" to send()
-    if (!lockstep_ && alight::seconds(ctx.now() - image.header.stamp) * 1e3 > *late_ms_)
+    if (!lockstep_ && alight::seconds(ctx.now() - image.header.stamp) * 1e3 > late_ms_)
       ++counts_.late;
     image.width = frame.width;
     image.height = frame.height;
@@ -301,9 +301,13 @@ class FrameSourceStage : public alight::Stage {
   }
 
   alight::Output<landing::Image> image_;
-  alight::Param<std::string> camera_file_;
-  alight::Param<int64_t> queue_frames_;
-  alight::Param<double> timeout_s_, start_timeout_s_, late_ms_, shutter_ms_, gain_;
+  std::string camera_file_;
+  int64_t queue_frames_ = 4;
+  double timeout_s_ = 1.0;
+  double start_timeout_s_ = 5.0;
+  double late_ms_ = 100.0;
+  double shutter_ms_ = 0;
+  double gain_ = 1.0;
 
   std::string name_, camera_path_;
   int width_ = 0, height_ = 0;
@@ -341,28 +345,24 @@ class GstreamerStage final : public FrameSourceStage {
     exposure_ = spec.input<landing::ExposureCommand>("exposure")
                     .optional()
                     .doc("shutter and gain for the camera (a V4L2 device's controls)");
-    pipeline_ =
-        spec.param<std::string>("pipeline", "")
-            .doc(
-                "GStreamer pipeline (gst-launch-1.0 syntax) ending in an appsink; without one, "
-                "' ! videoconvert ! video/x-raw,format=GRAY8 ! appsink name=sink' is appended");
-    stamp_offset_ms_ =
-        spec.param<double>("stamp_offset_ms", 0.0)
-            .range(-1000, 1000)
-            .unit("ms")
-            .doc(
-                "added to every stamp: where the source's timestamps are not the exposure's start");
-    unity_gain_ =
-        spec.param<double>("v4l2_unity_gain", 0.0)
-            .range(0, 1e6)
-            .doc("the device's V4L2_CID_GAIN value for a gain of 1; 0: the control's default");
+    spec.param("pipeline", &pipeline_)
+        .doc(
+            "GStreamer pipeline (gst-launch-1.0 syntax) ending in an appsink; without one, "
+            "' ! videoconvert ! video/x-raw,format=GRAY8 ! appsink name=sink' is appended");
+    spec.param("stamp_offset_ms", &stamp_offset_ms_)
+        .range(-1000, 1000)
+        .unit("ms")
+        .doc("added to every stamp: where the source's timestamps are not the exposure's start");
+    spec.param("v4l2_unity_gain", &unity_gain_)
+        .range(0, 1e6)
+        .doc("the device's V4L2_CID_GAIN value for a gain of 1; 0: the control's default");
   }
 
   alight::Status start(alight::Context& ctx) override {
-    if (pipeline_->empty()) return alight::Status::error("pipeline: no pipeline given");
+    if (pipeline_.empty()) return alight::Status::error("pipeline: no pipeline given");
     shutter_s_ = shutter_param_s();
     gain_factor_ = gain_param();
-    alight::Status status = start_source(ctx, {.pipeline = *pipeline_});
+    alight::Status status = start_source(ctx, {.pipeline = pipeline_});
     if (!status.is_ok()) return status;
     if (exposure_.connected()) open_controls();
     return alight::Status::ok();
@@ -400,7 +400,7 @@ class GstreamerStage final : public FrameSourceStage {
     return frame.offset != CapturedFrame::kNoOffset ? frame.offset : frame.index;
   }
   int64_t stamp_correction_ns() const override {
-    return std::llround((shutter_s_ / 2 + *stamp_offset_ms_ * 1e-3) * 1e9);
+    return std::llround((shutter_s_ / 2 + stamp_offset_ms_ * 1e-3) * 1e9);
   }
   void exposure_of(landing::Image& image) const override {
     image.shutter_s = shutter_s_;
@@ -421,7 +421,7 @@ class GstreamerStage final : public FrameSourceStage {
           return controls_->set_shutter(shutter_s, error);
         },
         [this](double gain, std::string& error) {
-          return controls_->set_gain(gain, *unity_gain_, error);
+          return controls_->set_gain(gain, unity_gain_, error);
         });
   }
 
@@ -449,8 +449,9 @@ class GstreamerStage final : public FrameSourceStage {
   }
 
   alight::Input<landing::ExposureCommand> exposure_;
-  alight::Param<std::string> pipeline_;
-  alight::Param<double> stamp_offset_ms_, unity_gain_;
+  std::string pipeline_;
+  double stamp_offset_ms_ = 0.0;
+  double unity_gain_ = 0.0;
 
   std::unique_ptr<V4l2Controls> controls_;
   std::unique_ptr<ExposureWriter> writer_;  // after controls_: gone before them
@@ -477,19 +478,19 @@ class VideoReplayStage final : public FrameSourceStage {
  public:
   void declare(alight::StageSpec& spec) override {
     declare_source(spec, 4.0, "");
-    file_ = spec.param<std::string>("file", "")
-                .doc(
-                    "video file, any container and codec GStreamer decodes; relative to the graph "
-                    "file");
-    loop_ = spec.param<bool>("loop", false).doc("play the file again after its end");
+    spec.param("file", &file_)
+        .doc(
+            "video file, any container and codec GStreamer decodes; relative to the graph "
+            "file");
+    spec.param("loop", &loop_).doc("play the file again after its end");
   }
 
   alight::Status start(alight::Context& ctx) override {
-    if (file_->empty()) return alight::Status::error("file: no video file given");
-    const std::string path = ctx.resolve_path(*file_);
+    if (file_.empty()) return alight::Status::error("file: no video file given");
+    const std::string path = ctx.resolve_path(file_);
     if (std::optional<std::string> problem = alight::regular_file_problem(path))
       return alight::Status::error("file '" + path + "': " + *problem);
-    return start_source(ctx, {.pipeline = file_pipeline(path), .loop = *loop_});
+    return start_source(ctx, {.pipeline = file_pipeline(path), .loop = loop_});
   }
 
   alight::Status process(alight::Context& ctx) override { return process_source(ctx); }
@@ -506,8 +507,8 @@ class VideoReplayStage final : public FrameSourceStage {
   uint64_t frame_number(const CapturedFrame& frame) const override { return frame.index; }
   int64_t stamp_correction_ns() const override { return 0; }
 
-  alight::Param<std::string> file_;
-  alight::Param<bool> loop_;
+  std::string file_;
+  bool loop_ = false;
 };
 
 /// A graph's frames out through a GStreamer pipeline that begins with an
@@ -525,20 +526,17 @@ class StreamStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
     image_ = spec.input<landing::Image>("image").doc("the frames to send out");
-    pipeline_ = spec.param<std::string>("pipeline", "")
-                    .doc(
-                        "GStreamer pipeline (gst-launch-1.0 syntax) beginning with 'appsrc "
-                        "name=src', which is put in front "
-                        "where there is none; it gets 8-bit grey frames");
-    rate_ = spec.param<double>("rate_hz", 20.0)
-                .range(0.1, 1000)
-                .unit("Hz")
-                .doc("the frames' nominal rate");
+    spec.param("pipeline", &pipeline_)
+        .doc(
+            "GStreamer pipeline (gst-launch-1.0 syntax) beginning with 'appsrc "
+            "name=src', which is put in front "
+            "where there is none; it gets 8-bit grey frames");
+    spec.param("rate_hz", &rate_).range(0.1, 1000).unit("Hz").doc("the frames' nominal rate");
   }
 
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
-    if (pipeline_->empty()) return alight::Status::error("pipeline: no pipeline given");
+    if (pipeline_.empty()) return alight::Status::error("pipeline: no pipeline given");
     return alight::Status::ok();
   }
 
@@ -546,10 +544,10 @@ class StreamStage final : public alight::Stage {
     while (alight::Ref<landing::Image> image = image_.pop()) {
       std::string error;
       if (!publisher_) {
-        publisher_ = GstPublisher::open({.pipeline = *pipeline_,
+        publisher_ = GstPublisher::open({.pipeline = pipeline_,
                                          .width = image->width,
                                          .height = image->height,
-                                         .rate_hz = *rate_},
+                                         .rate_hz = rate_},
                                         error);
         if (!publisher_) return alight::Status::error(error);
       }
@@ -575,8 +573,8 @@ class StreamStage final : public alight::Stage {
 
  private:
   alight::Input<landing::Image> image_;
-  alight::Param<std::string> pipeline_;
-  alight::Param<double> rate_;
+  std::string pipeline_;
+  double rate_ = 20.0;
   std::string name_;
   std::unique_ptr<GstPublisher> publisher_;
   uint64_t refused_ = 0, pushed_at_stop_ = 0;

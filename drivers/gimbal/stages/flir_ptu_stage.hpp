@@ -47,36 +47,53 @@ class FlirPtuStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
     ports_.declare(spec, "the unit's positions as angles, and rates");
-    serial_ = spec.param<std::string>("serial", "").doc("the unit's serial device, e.g. /dev/ttyUSB0 (required)");
-    baud_ = spec.param<int>("baud", 9600).range(9600, 4000000).unit("bit/s").doc(
-        "the serial line's rate (the units' factory setting: 9600)");
-    flow_control_ = spec.param<bool>("flow_control", false).doc("RTS/CTS on the serial line");
-    reply_timeout_ = spec.param<double>("reply_timeout_ms", 500).range(10, 10000).unit("ms").doc(
-        "a request unanswered this long is a stage error (at start: the start fails)");
-    pan_speed_ = spec.param<double>("pan_speed_deg_s", 0).range(0, 1000).unit("deg/s").doc(
-        "the pan speed to set (PS); 0: leave the unit's");
-    tilt_speed_ = spec.param<double>("tilt_speed_deg_s", 0).range(0, 1000).unit("deg/s").doc(
-        "the tilt speed to set (TS); 0: leave the unit's");
-    mount_ = spec.param<std::string>("mount", "upright")
-                 .one_of({"upright", "inverted"})
-                 .doc("upright: the unit's positive pan is to the left and positive tilt up (its "
-                      "manuals'); inverted: hung upside down under the vehicle (both reversed)");
-    tilt_offset_ = spec.param<double>("tilt_offset_deg", 0).range(-180, 180).unit("deg").doc(
-        "the tilt of the unit's tilt position 0 (down positive)");
+    spec.param("serial", &serial_).doc("the unit's serial device, e.g. /dev/ttyUSB0 (required)");
+    spec.param("baud", &baud_)
+        .range(9600, 4000000)
+        .unit("bit/s")
+        .doc("the serial line's rate (the units' factory setting: 9600)");
+    spec.param("flow_control", &flow_control_).doc("RTS/CTS on the serial line");
+    spec.param("reply_timeout_ms", &reply_timeout_)
+        .range(10, 10000)
+        .unit("ms")
+        .doc("a request unanswered this long is a stage error (at start: the start fails)");
+    spec.param("pan_speed_deg_s", &pan_speed_)
+        .range(0, 1000)
+        .unit("deg/s")
+        .doc("the pan speed to set (PS); 0: leave the unit's");
+    spec.param("tilt_speed_deg_s", &tilt_speed_)
+        .range(0, 1000)
+        .unit("deg/s")
+        .doc("the tilt speed to set (TS); 0: leave the unit's");
+    spec.param("mount", &mount_)
+        .one_of({"upright", "inverted"})
+        .doc(
+            "upright: the unit's positive pan is to the left and positive tilt up (its "
+            "manuals'); inverted: hung upside down under the vehicle (both reversed)");
+    spec.param("tilt_offset_deg", &tilt_offset_)
+        .range(-180, 180)
+        .unit("deg")
+        .doc("the tilt of the unit's tilt position 0 (down positive)");
+  }
+
+  alight::Status validate() const override {
+    if (const auto problem = ports_.problem()) return alight::Status::error(*problem);
+    return alight::Status::ok();
   }
 
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
-    if (serial_->empty()) return alight::Status::error("serial: the unit's serial device is required");
-    if (const auto problem = ports_.problem()) return alight::Status::error(*problem);
-    const std::string device = ctx.resolve_path(*serial_);
+    if (serial_.empty())
+      return alight::Status::error("serial: the unit's serial device is required");
+    const std::string device = ctx.resolve_path(serial_);
     std::string error;
-    if (!line_.open(device, *baud_, *flow_control_, error)) return alight::Status::error("serial: " + error);
-    where_ = device + " at " + std::to_string(*baud_) + " bit/s";
+    if (!line_.open(device, baud_, flow_control_, error))
+      return alight::Status::error("serial: " + error);
+    where_ = device + " at " + std::to_string(baud_) + " bit/s";
     // The unit's settings, one request at a time.
     for (const char* setup : {"ED", "FT"})
       if (!request(ptu_query(setup), error)) return alight::Status::error(error);
-    const int sign = *mount_ == "upright" ? -1 : 1;
+    const int sign = mount_ == "upright" ? -1 : 1;
     for (auto [axis, letter] : {std::pair{&pan_, 'P'}, std::pair{&tilt_, 'T'}}) {
       axis->sign = sign;
       const std::string l(1, letter);
@@ -93,8 +110,9 @@ class FlirPtuStage final : public alight::Stage {
       axis->min_position = std::lround(*lo);
       axis->max_position = std::lround(*hi);
     }
-    tilt_.offset_rad = *tilt_offset_ * landing::kDeg;
-    for (auto [speed, axis, letters] : {std::tuple{*pan_speed_, &pan_, "PS"}, std::tuple{*tilt_speed_, &tilt_, "TS"}})
+    tilt_.offset_rad = tilt_offset_ * landing::kDeg;
+    for (auto [speed, axis, letters] :
+         {std::tuple{pan_speed_, &pan_, "PS"}, std::tuple{tilt_speed_, &tilt_, "TS"}})
       if (speed > 0 && !request(ptu_command(letters, std::lround(speed * landing::kDeg /
                                                                  axis->rad_per_position)),
                                 error))
@@ -105,13 +123,15 @@ class FlirPtuStage final : public alight::Stage {
   alight::Status process(alight::Context& ctx) override {
     std::string error;
     alight::Status status = read_replies(ctx);
-    if (!pending_.empty() && alight::seconds(ctx.now() - pending_.front().sent) * 1e3 >= *reply_timeout_) {
+    if (!pending_.empty() &&
+        alight::seconds(ctx.now() - pending_.front().sent) * 1e3 >= reply_timeout_) {
       ++timeouts_;
       const std::string what = pending_.front().text;
       pending_.clear();
       have_pan_ = false;
-      return alight::Status::error("no reply to '" + what + "' within " + alight::short_number(*reply_timeout_) +
-                                   " ms (is the unit on " + where_ + " and powered?)");
+      return alight::Status::error("no reply to '" + what + "' within " +
+                                   alight::short_number(reply_timeout_) + " ms (is the unit on " +
+                                   where_ + " and powered?)");
     }
     if (const auto c = ports_.next_command(status)) send_command(ctx, *c);
     // One position query pair in flight at a time.
@@ -144,7 +164,7 @@ class FlirPtuStage final : public alight::Stage {
       error = "cannot write '" + text + "' to " + where_ + (error.empty() ? "" : ": " + error);
       return std::nullopt;
     }
-    const int64_t deadline = mavlink::monotonic_ns() + static_cast<int64_t>(*reply_timeout_ * 1e6);
+    const int64_t deadline = mavlink::monotonic_ns() + static_cast<int64_t>(reply_timeout_ * 1e6);
     std::array<uint8_t, 256> bytes;
     std::string line;
     while (mavlink::monotonic_ns() < deadline) {
@@ -160,8 +180,8 @@ class FlirPtuStage final : public alight::Stage {
         }
       if (n == 0) usleep(1000);
     }
-    error = "no reply to '" + text + "' within " + alight::short_number(*reply_timeout_) + " ms: is the unit on " +
-            where_ + " and powered?";
+    error = "no reply to '" + text + "' within " + alight::short_number(reply_timeout_) +
+            " ms: is the unit on " + where_ + " and powered?";
     return std::nullopt;
   }
   std::optional<double> request_number(const std::string& letters, std::string& error) {
@@ -263,10 +283,14 @@ class FlirPtuStage final : public alight::Stage {
   static constexpr int kMaxReads = 16;
 
   PanTiltPorts ports_;
-  alight::Param<std::string> serial_, mount_;
-  alight::Param<int> baud_;
-  alight::Param<bool> flow_control_;
-  alight::Param<double> reply_timeout_, pan_speed_, tilt_speed_, tilt_offset_;
+  std::string serial_;
+  std::string mount_ = "upright";
+  int baud_ = 9600;
+  bool flow_control_ = false;
+  double reply_timeout_ = 500;
+  double pan_speed_ = 0;
+  double tilt_speed_ = 0;
+  double tilt_offset_ = 0;
 
   std::string name_, where_;
   mavlink::SerialLink line_;

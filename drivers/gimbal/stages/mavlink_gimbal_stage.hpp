@@ -43,23 +43,31 @@ class MavlinkGimbalStage final : public alight::Stage {
   void declare(alight::StageSpec& spec) override {
     ports_.declare(spec, "the gimbal's angles and rates as it reports them");
     link_.declare(spec, "127.0.0.1:14600", "the gimbal");
-    system_ = spec.param<int>("system_id", 1).range(1, 255).doc("our MAVLink system id (the vehicle's)");
-    component_ = spec.param<int>("component_id", mavlink::kComponentOnboardComputer)
-                     .range(1, 255)
-                     .doc("our MAVLink component id (the gimbal's manager)");
-    gimbal_system_ = spec.param<int>("gimbal_system", 1).range(1, 255).doc("the gimbal device's system id");
-    gimbal_component_ = spec.param<int>("gimbal_component", mavlink::kComponentGimbal)
-                            .range(1, 255)
-                            .doc("the gimbal device's component id (MAV_COMP_ID_GIMBAL: 154)");
-    timeout_ = spec.param<double>("timeout_s", 1.0).range(0.05, 60).unit("s").doc(
-        "a gimbal silent this long is a stage error");
-    heartbeat_hz_ = spec.param<double>("heartbeat_hz", 1.0).range(0, 50).unit("Hz").doc(
-        "our HEARTBEAT's rate; 0: none");
+    spec.param("system_id", &system_).range(1, 255).doc("our MAVLink system id (the vehicle's)");
+    spec.param("component_id", &component_)
+        .range(1, 255)
+        .doc("our MAVLink component id (the gimbal's manager)");
+    spec.param("gimbal_system", &gimbal_system_).range(1, 255).doc("the gimbal device's system id");
+    spec.param("gimbal_component", &gimbal_component_)
+        .range(1, 255)
+        .doc("the gimbal device's component id (MAV_COMP_ID_GIMBAL: 154)");
+    spec.param("timeout_s", &timeout_)
+        .range(0.05, 60)
+        .unit("s")
+        .doc("a gimbal silent this long is a stage error");
+    spec.param("heartbeat_hz", &heartbeat_hz_)
+        .range(0, 50)
+        .unit("Hz")
+        .doc("our HEARTBEAT's rate; 0: none");
+  }
+
+  alight::Status validate() const override {
+    if (const auto problem = ports_.problem()) return alight::Status::error(*problem);
+    return alight::Status::ok();
   }
 
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
-    if (const auto problem = ports_.problem()) return alight::Status::error(*problem);
     std::string error;
     link_open_ = mavlink::open_link(link_.options(ctx), error);
     if (!link_open_) return alight::Status::error(error);
@@ -76,7 +84,8 @@ class MavlinkGimbalStage final : public alight::Stage {
     const alight::Time now = ctx.now();
     alight::Status status = alight::Status::ok();
     if (const auto c = ports_.next_command(status)) send_command(ctx, *c);
-    if (*heartbeat_hz_ > 0 && (heartbeats_ == 0 || alight::seconds(now - last_heartbeat_) >= 1.0 / *heartbeat_hz_)) {
+    if (heartbeat_hz_ > 0 &&
+        (heartbeats_ == 0 || alight::seconds(now - last_heartbeat_) >= 1.0 / heartbeat_hz_)) {
       mavlink::Heartbeat h;
       h.type = mavlink::kTypeOnboardController;
       h.autopilot = mavlink::kAutopilotInvalid;
@@ -86,12 +95,13 @@ class MavlinkGimbalStage final : public alight::Stage {
         last_heartbeat_ = now;
       }
     }
-    if (alight::seconds(now - heard_at_) >= *timeout_) {
+    if (alight::seconds(now - heard_at_) >= timeout_) {
       heard_at_ = now;  // said again after another timeout_s of silence
       ++timeouts_;
-      return alight::Status::error("no GIMBAL_DEVICE_ATTITUDE_STATUS from system " + std::to_string(*gimbal_system_) +
-                                   " component " + std::to_string(*gimbal_component_) + " for " +
-                                   alight::short_number(*timeout_) + " s (is the gimbal on the link, its MAVLink on?)");
+      return alight::Status::error(
+          "no GIMBAL_DEVICE_ATTITUDE_STATUS from system " + std::to_string(gimbal_system_) +
+          " component " + std::to_string(gimbal_component_) + " for " +
+          alight::short_number(timeout_) + " s (is the gimbal on the link, its MAVLink on?)");
     }
     return status;
   }
@@ -110,7 +120,7 @@ class MavlinkGimbalStage final : public alight::Stage {
   static constexpr int kMaxReads = 64;
 
   void handle(alight::Context& ctx, int64_t arrival) {
-    if (frame_.system != *gimbal_system_ || frame_.component != *gimbal_component_) return;
+    if (frame_.system != gimbal_system_ || frame_.component != gimbal_component_) return;
     if (frame_.id == mavlink::Heartbeat::kDefinition.id) {
       ++gimbal_heartbeats_;
     } else if (frame_.id == mavlink::GimbalDeviceAttitudeStatus::kDefinition.id) {
@@ -141,8 +151,8 @@ class MavlinkGimbalStage final : public alight::Stage {
     m.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
     m.angular_velocity_x = m.angular_velocity_y = m.angular_velocity_z = NAN;  // the gimbal's own rates
     m.flags = mavlink::kGimbalYawInVehicleFrame;
-    m.target_system = static_cast<uint8_t>(*gimbal_system_);
-    m.target_component = static_cast<uint8_t>(*gimbal_component_);
+    m.target_system = static_cast<uint8_t>(gimbal_system_);
+    m.target_component = static_cast<uint8_t>(gimbal_component_);
     if (send(ctx, m))
       ++commands_;
     else
@@ -152,7 +162,8 @@ class MavlinkGimbalStage final : public alight::Stage {
   template <typename Message>
   bool send(alight::Context& ctx, const Message& m) {
     std::array<uint8_t, mavlink::kMaxFrame> bytes;
-    const size_t n = mavlink::encode(m, seq_, static_cast<uint8_t>(*system_), static_cast<uint8_t>(*component_), bytes);
+    const size_t n = mavlink::encode(m, seq_, static_cast<uint8_t>(system_),
+                                     static_cast<uint8_t>(component_), bytes);
     std::string error;
     if (!link_open_->send(std::span<const uint8_t>(bytes.data(), n), error)) {
       if (!error.empty() && send_errors_++ == 0) ctx.warn(error + " (told once)");
@@ -164,8 +175,12 @@ class MavlinkGimbalStage final : public alight::Stage {
 
   PanTiltPorts ports_;
   mavlink::LinkParams link_;
-  alight::Param<int> system_, component_, gimbal_system_, gimbal_component_;
-  alight::Param<double> timeout_, heartbeat_hz_;
+  int system_ = 1;
+  int component_ = mavlink::kComponentOnboardComputer;
+  int gimbal_system_ = 1;
+  int gimbal_component_ = mavlink::kComponentGimbal;
+  double timeout_ = 1.0;
+  double heartbeat_hz_ = 1.0;
 
   std::string name_;
   std::unique_ptr<mavlink::Transport> link_open_;

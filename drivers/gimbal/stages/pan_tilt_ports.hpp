@@ -20,23 +20,27 @@ namespace gimbal {
 struct PanTiltPorts {
   alight::Input<landing::PtuCommand> command;
   alight::Output<landing::PtuState> state;
-  alight::Param<double> pan_min, pan_max, tilt_min, tilt_max;  // [deg]
+  double pan_min = -180, pan_max = 180, tilt_min = -15, tilt_max = 96;  // [deg]
   uint64_t bad_commands = 0, clamped = 0;  ///< clamped: counted by the stage
 
   void declare(alight::StageSpec& spec, const std::string& state_doc) {
     command = spec.input<landing::PtuCommand>("command").optional().doc("where to point");
     state = spec.output<landing::PtuState>("state").doc(state_doc);
-    pan_min = spec.param<double>("pan_min_deg", -180).range(-360, 360).unit("deg").doc("pan commanded at least");
-    pan_max = spec.param<double>("pan_max_deg", 180).range(-360, 360).unit("deg").doc("pan commanded at most");
-    tilt_min = spec.param<double>("tilt_min_deg", -15).range(-180, 180).unit("deg").doc(
-        "tilt commanded at least (up)");
-    tilt_max = spec.param<double>("tilt_max_deg", 96).range(-180, 180).unit("deg").doc(
-        "tilt commanded at most (down)");
+    spec.param("pan_min_deg", &pan_min).range(-360, 360).unit("deg").doc("pan commanded at least");
+    spec.param("pan_max_deg", &pan_max).range(-360, 360).unit("deg").doc("pan commanded at most");
+    spec.param("tilt_min_deg", &tilt_min)
+        .range(-180, 180)
+        .unit("deg")
+        .doc("tilt commanded at least (up)");
+    spec.param("tilt_max_deg", &tilt_max)
+        .range(-180, 180)
+        .unit("deg")
+        .doc("tilt commanded at most (down)");
   }
   /// What is wrong with the range, if anything (for start()).
   std::optional<std::string> problem() const {
-    if (!(*pan_min < *pan_max)) return "pan_min_deg must be below pan_max_deg";
-    if (!(*tilt_min < *tilt_max)) return "tilt_min_deg must be below tilt_max_deg";
+    if (!(pan_min < pan_max)) return "pan_min_deg must be below pan_max_deg";
+    if (!(tilt_min < tilt_max)) return "tilt_min_deg must be below tilt_max_deg";
     return std::nullopt;
   }
 
@@ -56,9 +60,8 @@ struct PanTiltPorts {
                                      "); not sent");
       return std::nullopt;
     }
-    PanTilt held{std::clamp(c.pan_rad, *pan_min * landing::kDeg, *pan_max * landing::kDeg),
-                 std::clamp(c.tilt_rad, *tilt_min * landing::kDeg, *tilt_max * landing::kDeg),
-                 false};
+    PanTilt held{std::clamp(c.pan_rad, pan_min * landing::kDeg, pan_max * landing::kDeg),
+                 std::clamp(c.tilt_rad, tilt_min * landing::kDeg, tilt_max * landing::kDeg), false};
     held.clamped = held.pan != c.pan_rad || held.tilt != c.tilt_rad;
     return held;
   }

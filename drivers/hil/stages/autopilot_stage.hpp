@@ -36,7 +36,6 @@ namespace hil {
 class AutopilotStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
-    const GuidedOptions d;
     truth_ = spec.input<landing::VehicleTruth>("truth").doc("the simulated vehicle");
     gyro_ = spec.input<landing::ImuSample>("gyro").doc("gyro samples: one HIGHRES_IMU each");
     accel_ = spec.input<landing::ImuSample>("accel").doc(
@@ -45,45 +44,40 @@ class AutopilotStage final : public alight::Stage {
         "the attitude targets flown, for sim.world");
     status_ = spec.output<landing::LandingStatus>("status").doc("touched_down once disarmed");
     endpoint_.declare(spec, "127.0.0.1:14550", "the vehicle's mavlink.link", 1);
-    pose_hz_ = spec.param<double>("pose_hz", 50)
-                   .range(1, 1000)
-                   .unit("Hz")
-                   .doc("ATTITUDE and LOCAL_POSITION_NED rate");
-    heartbeat_hz_ =
-        spec.param<double>("heartbeat_hz", 1).range(0.1, 50).unit("Hz").doc("HEARTBEAT rate");
-    timesync_hz_ = spec.param<double>("timesync_hz", 10)
-                       .range(0, 100)
-                       .unit("Hz")
-                       .doc("TIMESYNC request rate; 0: none");
-    boot_age_ =
-        spec.param<double>("boot_age_s", 3600)
-            .range(0, 1e6)
-            .unit("s")
-            .doc("how long the autopilot has been up at the graph's time 0 (its time_boot_ms)");
-    climb_max_ = spec.param<double>("climb_rate_max_mps", d.climb_rate_max)
-                     .range(0.01, 50)
-                     .unit("m/s")
-                     .doc("climb rate of thrust 1 (WPNAV_SPEED_UP)");
-    descent_max_ = spec.param<double>("descent_rate_max_mps", d.descent_rate_max)
-                       .range(0.01, 50)
-                       .unit("m/s")
-                       .doc("descent rate of thrust 0 (WPNAV_SPEED_DN)");
-    yaw_gain_ = spec.param<double>("yaw_gain", d.yaw_gain)
-                    .range(0.01, 100)
-                    .unit("1/s")
-                    .doc("heading error to yaw rate");
-    target_timeout_ = spec.param<double>("target_timeout_s", d.target_timeout_s)
-                          .range(0.01, 60)
-                          .unit("s")
-                          .doc("an attitude target older than this is not flown (GUID_TIMEOUT)");
+    spec.param("pose_hz", &pose_hz_)
+        .range(1, 1000)
+        .unit("Hz")
+        .doc("ATTITUDE and LOCAL_POSITION_NED rate");
+    spec.param("heartbeat_hz", &heartbeat_hz_).range(0.1, 50).unit("Hz").doc("HEARTBEAT rate");
+    spec.param("timesync_hz", &timesync_hz_)
+        .range(0, 100)
+        .unit("Hz")
+        .doc("TIMESYNC request rate; 0: none");
+    spec.param("boot_age_s", &boot_age_)
+        .range(0, 1e6)
+        .unit("s")
+        .doc("how long the autopilot has been up at the graph's time 0 (its time_boot_ms)");
+    spec.param("climb_rate_max_mps", &options_.climb_rate_max)
+        .range(0.01, 50)
+        .unit("m/s")
+        .doc("climb rate of thrust 1 (WPNAV_SPEED_UP)");
+    spec.param("descent_rate_max_mps", &options_.descent_rate_max)
+        .range(0.01, 50)
+        .unit("m/s")
+        .doc("descent rate of thrust 0 (WPNAV_SPEED_DN)");
+    spec.param("yaw_gain", &options_.yaw_gain)
+        .range(0.01, 100)
+        .unit("1/s")
+        .doc("heading error to yaw rate");
+    spec.param("target_timeout_s", &options_.target_timeout_s)
+        .range(0.01, 60)
+        .unit("s")
+        .doc("an attitude target older than this is not flown (GUID_TIMEOUT)");
   }
 
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
-    autopilot_.emplace(GuidedOptions{.climb_rate_max = *climb_max_,
-                                     .descent_rate_max = *descent_max_,
-                                     .yaw_gain = *yaw_gain_,
-                                     .target_timeout_s = *target_timeout_});
+    autopilot_.emplace(options_);
     return endpoint_.open(ctx);
   }
 
@@ -97,9 +91,9 @@ class AutopilotStage final : public alight::Stage {
     if (!truth) return alight::Status::ok();
     if (!origin_) origin_ = truth->p_n;
     const alight::Time now = ctx.now();
-    if (due(now, last_pose_, *pose_hz_)) send_pose(ctx, *truth);
-    if (due(now, last_heartbeat_, *heartbeat_hz_)) send_heartbeat(ctx);
-    if (*timesync_hz_ > 0 && due(now, last_timesync_, *timesync_hz_)) {
+    if (due(now, last_pose_, pose_hz_)) send_pose(ctx, *truth);
+    if (due(now, last_heartbeat_, heartbeat_hz_)) send_heartbeat(ctx);
+    if (timesync_hz_ > 0 && due(now, last_timesync_, timesync_hz_)) {
       mavlink::Timesync request;
       request.ts1 = now.ns;
       endpoint_.send(ctx, request);
@@ -184,7 +178,7 @@ class AutopilotStage final : public alight::Stage {
     while (alight::Ref<landing::ImuSample> g = gyro_.pop()) {
       mavlink::HighresImu m;
       m.time_usec = static_cast<uint64_t>(
-          (g->header.stamp.ns + static_cast<int64_t>(*boot_age_ * 1e9)) / 1000);
+          (g->header.stamp.ns + static_cast<int64_t>(boot_age_ * 1e9)) / 1000);
       m.gyro = {static_cast<float>(g->gyro_b.x()), static_cast<float>(g->gyro_b.y()),
                 static_cast<float>(g->gyro_b.z())};
       m.fields_updated = mavlink::HighresImu::kGyro;
@@ -199,7 +193,7 @@ class AutopilotStage final : public alight::Stage {
   }
 
   void send_pose(alight::Context& ctx, const landing::VehicleTruth& t) {
-    const uint32_t ms = boot_ms(t.header.stamp, *boot_age_);
+    const uint32_t ms = boot_ms(t.header.stamp, boot_age_);
     const landing::Euler e = landing::euler_from_q(t.q_n_b);
     const Eigen::Vector3d w = t.omega_b, p = t.p_n - *origin_;
     mavlink::Attitude a;
@@ -237,8 +231,9 @@ class AutopilotStage final : public alight::Stage {
   alight::Output<landing::ControlCommand> command_;
   alight::Output<landing::LandingStatus> status_;
   Endpoint endpoint_;
-  alight::Param<double> pose_hz_, heartbeat_hz_, timesync_hz_, boot_age_, climb_max_, descent_max_,
-      yaw_gain_, target_timeout_;
+  GuidedOptions options_;
+  double pose_hz_ = 50, heartbeat_hz_ = 1, timesync_hz_ = 10;
+  double boot_age_ = 3600;
 
   std::string name_;
   std::optional<GuidedAutopilot> autopilot_;

@@ -23,10 +23,9 @@ class Endpoint {
   void declare(alight::StageSpec& spec, const std::string& default_bind, const std::string& peer,
                int default_component) {
     link_params_.declare(spec, default_bind, peer);
-    system_ = spec.param<int>("system_id", 1).range(1, 255).doc("our MAVLink system id");
-    component_ = spec.param<int>("component_id", default_component)
-                     .range(1, 255)
-                     .doc("our MAVLink component id");
+    spec.param("system_id", &system_).range(1, 255).doc("our MAVLink system id");
+    component_ = default_component;
+    spec.param("component_id", &component_).range(1, 255).doc("our MAVLink component id");
   }
 
   alight::Status open(alight::Context& ctx) {
@@ -51,8 +50,8 @@ class Endpoint {
   template <typename Message>
   bool send(alight::Context& ctx, const Message& m) {
     std::array<uint8_t, mavlink::kMaxFrame> bytes;
-    const size_t n = mavlink::encode(m, seq_, static_cast<uint8_t>(*system_),
-                                     static_cast<uint8_t>(*component_), bytes);
+    const size_t n = mavlink::encode(m, seq_, static_cast<uint8_t>(system_),
+                                     static_cast<uint8_t>(component_), bytes);
     std::string error;
     if (!link_->send(std::span<const uint8_t>(bytes.data(), n), error)) {
       if (!error.empty() && send_errors_++ == 0) ctx.warn(error + " (told once)");
@@ -64,7 +63,7 @@ class Endpoint {
     return true;
   }
 
-  uint8_t system() const { return static_cast<uint8_t>(*system_); }
+  uint8_t system() const { return static_cast<uint8_t>(system_); }
   const mavlink::Parser::Counts& counts() const { return parser_.counts(); }
   uint64_t sent() const { return sent_; }
   uint64_t unsent() const { return unsent_; }
@@ -74,7 +73,8 @@ class Endpoint {
   static constexpr int kMaxReads = 64;
 
   mavlink::LinkParams link_params_;
-  alight::Param<int> system_, component_;
+  int system_ = 1;
+  int component_ = 0;
   std::unique_ptr<mavlink::Transport> link_;
   mavlink::Registry registry_ = mavlink::common_messages();
   mavlink::Parser parser_{registry_};

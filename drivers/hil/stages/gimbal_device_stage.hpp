@@ -37,13 +37,11 @@ class GimbalDeviceStage final : public alight::Stage {
         "where the vehicle's gimbal manager points it");
     endpoint_.declare(spec, "127.0.0.1:14551", "the vehicle's gimbal.mavlink",
                       mavlink::kComponentGimbal);
-    heartbeat_hz_ =
-        spec.param<double>("heartbeat_hz", 1).range(0.1, 50).unit("Hz").doc("HEARTBEAT rate");
-    boot_age_ =
-        spec.param<double>("boot_age_s", 600)
-            .range(0, 1e6)
-            .unit("s")
-            .doc("how long the gimbal has been up at the graph's time 0 (its time_boot_ms)");
+    spec.param("heartbeat_hz", &heartbeat_hz_).range(0.1, 50).unit("Hz").doc("HEARTBEAT rate");
+    spec.param("boot_age_s", &boot_age_)
+        .range(0, 1e6)
+        .unit("s")
+        .doc("how long the gimbal has been up at the graph's time 0 (its time_boot_ms)");
   }
 
   alight::Status start(alight::Context& ctx) override {
@@ -57,7 +55,7 @@ class GimbalDeviceStage final : public alight::Stage {
         !s.is_ok())
       return s;
     const alight::Time now = ctx.now();
-    if (!last_heartbeat_ || alight::seconds(now - *last_heartbeat_) >= 1.0 / *heartbeat_hz_) {
+    if (!last_heartbeat_ || alight::seconds(now - *last_heartbeat_) >= 1.0 / heartbeat_hz_) {
       mavlink::Heartbeat h;
       h.type = kTypeGimbal;
       h.autopilot = mavlink::kAutopilotInvalid;
@@ -111,7 +109,7 @@ class GimbalDeviceStage final : public alight::Stage {
     const Eigen::Quaterniond q = gimbal::gimbal_attitude(s.pan_rad, s.tilt_rad);
     const double pitch_rate = -s.tilt_rate_rad_s;
     mavlink::GimbalDeviceAttitudeStatus m;
-    m.time_boot_ms = boot_ms(s.header.stamp, *boot_age_);
+    m.time_boot_ms = boot_ms(s.header.stamp, boot_age_);
     m.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()),
            static_cast<float>(q.z())};
     m.angular_velocity_x = static_cast<float>(-std::sin(s.pan_rad) * pitch_rate);
@@ -126,7 +124,8 @@ class GimbalDeviceStage final : public alight::Stage {
   alight::Input<landing::PtuState> state_;
   alight::Output<landing::PtuCommand> command_;
   Endpoint endpoint_;
-  alight::Param<double> heartbeat_hz_, boot_age_;
+  double heartbeat_hz_ = 1;
+  double boot_age_ = 600;
   std::string name_;
   std::optional<alight::Time> last_heartbeat_;
   uint64_t statuses_ = 0, commands_ = 0, bad_commands_ = 0;

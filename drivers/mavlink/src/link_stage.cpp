@@ -73,55 +73,59 @@ class LinkStage final : public alight::Stage {
     imu_ = spec.output<landing::ImuSample>("imu").doc(
         "the autopilot's HIGHRES_IMU, body FRD, stamped with its measurement time");
     link_params_.declare(spec, "127.0.0.1:14540", "the autopilot");
-    system_ = spec.param<int>("system_id", 1).range(1, 255).doc(
-        "our MAVLink system id (the vehicle's, as the autopilot's)");
-    component_ = spec.param<int>("component_id", kComponentOnboardComputer)
-                     .range(1, 255)
-                     .doc("our MAVLink component id");
-    autopilot_ = spec.param<int>("autopilot_system", 0)
-                     .range(0, 255)
-                     .doc("read messages of this system only; 0: any");
-    imu_index_ = spec.param<int>("imu", 0).range(-1, 255).doc(
-        "which of the autopilot's IMUs (HIGHRES_IMU id); -1: any");
-    target_frame_ = spec.param<std::string>("target_frame", "body_frd")
-                        .one_of({"body_frd", "local_ned"})
-                        .doc("LANDING_TARGET's frame: body_frd (ArduPilot) or local_ned (PX4: "
-                             "the autopilot's own frame, from its ATTITUDE and LOCAL_POSITION_NED)");
-    climb_max_ = spec.param<double>("climb_rate_max_mps", 2.5)
-                     .range(0.01, 50)
-                     .unit("m/s")
-                     .doc("the climb rate of thrust 1 (ArduPilot: WPNAV_SPEED_UP)");
-    descent_max_ = spec.param<double>("descent_rate_max_mps", 1.5)
-                       .range(0.01, 50)
-                       .unit("m/s")
-                       .doc("the descent rate of thrust 0 (ArduPilot: WPNAV_SPEED_DN)");
-    yaw_lead_ = spec.param<double>("yaw_lead_max_deg", 20.0)
-                    .range(0, 180)
-                    .unit("deg")
-                    .doc("how far the commanded heading may run ahead of the autopilot's");
-    stamps_ = spec.param<std::string>("stamps", "autopilot")
-                  .one_of({"autopilot", "arrival"})
-                  .doc("the autopilot's samples stamped with its own times mapped to the graph's clock "
-                       "(by the least delayed message), or with their arrival");
-    signing_key_file_ = spec.param<std::string>("signing_key_file", "").doc(
-        "a file with the link's 32-byte secret key in hex: every frame sent is signed, every "
-        "frame received must be; empty: no signing");
-    signing_passphrase_file_ = spec.param<std::string>("signing_passphrase_file", "").doc(
-        "instead of signing_key_file: a file with the passphrase a ground station set the key "
-        "with (the key is its SHA-256, as MAVProxy and QGroundControl make it)");
-    accept_unsigned_ = spec.param<bool>("accept_unsigned", false)
-                           .doc("with a signing key, read unsigned frames too");
-    heartbeat_hz_ = spec.param<double>("heartbeat_hz", 1.0)
-                        .range(0, 50)
-                        .unit("Hz")
-                        .doc("our HEARTBEAT's rate; 0: none");
+    spec.param("system_id", &system_)
+        .range(1, 255)
+        .doc("our MAVLink system id (the vehicle's, as the autopilot's)");
+    spec.param("component_id", &component_).range(1, 255).doc("our MAVLink component id");
+    spec.param("autopilot_system", &autopilot_)
+        .range(0, 255)
+        .doc("read messages of this system only; 0: any");
+    spec.param("imu", &imu_index_)
+        .range(-1, 255)
+        .doc("which of the autopilot's IMUs (HIGHRES_IMU id); -1: any");
+    spec.param("target_frame", &target_frame_)
+        .one_of({"body_frd", "local_ned"})
+        .doc(
+            "LANDING_TARGET's frame: body_frd (ArduPilot) or local_ned (PX4: "
+            "the autopilot's own frame, from its ATTITUDE and LOCAL_POSITION_NED)");
+    spec.param("climb_rate_max_mps", &climb_max_)
+        .range(0.01, 50)
+        .unit("m/s")
+        .doc("the climb rate of thrust 1 (ArduPilot: WPNAV_SPEED_UP)");
+    spec.param("descent_rate_max_mps", &descent_max_)
+        .range(0.01, 50)
+        .unit("m/s")
+        .doc("the descent rate of thrust 0 (ArduPilot: WPNAV_SPEED_DN)");
+    spec.param("yaw_lead_max_deg", &yaw_lead_)
+        .range(0, 180)
+        .unit("deg")
+        .doc("how far the commanded heading may run ahead of the autopilot's");
+    spec.param("stamps", &stamps_)
+        .one_of({"autopilot", "arrival"})
+        .doc(
+            "the autopilot's samples stamped with its own times mapped to the graph's clock "
+            "(by the least delayed message), or with their arrival");
+    spec.param("signing_key_file", &signing_key_file_)
+        .doc(
+            "a file with the link's 32-byte secret key in hex: every frame sent is signed, every "
+            "frame received must be; empty: no signing");
+    spec.param("signing_passphrase_file", &signing_passphrase_file_)
+        .doc(
+            "instead of signing_key_file: a file with the passphrase a ground station set the key "
+            "with (the key is its SHA-256, as MAVProxy and QGroundControl make it)");
+    spec.param("accept_unsigned", &accept_unsigned_)
+        .doc("with a signing key, read unsigned frames too");
+    spec.param("heartbeat_hz", &heartbeat_hz_)
+        .range(0, 50)
+        .unit("Hz")
+        .doc("our HEARTBEAT's rate; 0: none");
   }
 
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
     if (alight::Status s = start_signing(ctx); !s.is_ok()) return s;
-    local_ned_ = *target_frame_ == "local_ned";
-    autopilot_stamps_ = *stamps_ == "autopilot";
+    local_ned_ = target_frame_ == "local_ned";
+    autopilot_stamps_ = stamps_ == "autopilot";
     std::string error;
     link_ = open_link(link_params_.options(ctx), error);
     if (!link_) return alight::Status::error(error);
@@ -142,8 +146,8 @@ class LinkStage final : public alight::Stage {
       save_timestamp(ctx);
       last_timestamp_save_ = now;
     }
-    if (*heartbeat_hz_ > 0 &&
-        (heartbeats_ == 0 || alight::seconds(now - last_heartbeat_) >= 1.0 / *heartbeat_hz_)) {
+    if (heartbeat_hz_ > 0 &&
+        (heartbeats_ == 0 || alight::seconds(now - last_heartbeat_) >= 1.0 / heartbeat_hz_)) {
       Heartbeat h;
       h.type = kTypeOnboardController;
       h.autopilot = kAutopilotInvalid;
@@ -226,12 +230,14 @@ class LinkStage final : public alight::Stage {
   /// (a missing or unreadable file is told and the clock used); the file is
   /// written at once, so that a place it cannot be kept is a start error.
   alight::Status start_signing(alight::Context& ctx) {
-    const bool by_key = !signing_key_file_->empty(), by_passphrase = !signing_passphrase_file_->empty();
+    const bool by_key = !signing_key_file_.empty(),
+               by_passphrase = !signing_passphrase_file_.empty();
     if (!by_key && !by_passphrase) return alight::Status::ok();
     if (by_key && by_passphrase)
       return alight::Status::error("signing_key_file and signing_passphrase_file: give one of them");
     const std::string option = by_key ? "signing_key_file" : "signing_passphrase_file";
-    const std::string path = ctx.resolve_path(by_key ? *signing_key_file_ : *signing_passphrase_file_);
+    const std::string path =
+        ctx.resolve_path(by_key ? signing_key_file_ : signing_passphrase_file_);
     std::string reason;
     const std::optional<std::string> text = alight::read_file(path, kMaxKeyFileBytes, reason);
     if (!text) return alight::Status::error(option + " '" + path + "': " + reason);
@@ -269,11 +275,11 @@ class LinkStage final : public alight::Stage {
 
   /// The frame just parsed (frame_), arrived at `arrival` on the graph's clock [ns].
   void handle(alight::Context& ctx, int64_t arrival) {
-    if (*autopilot_ != 0 && frame_.system != *autopilot_) return;
-    if (frame_.system == *system_ && frame_.component == *component_) return;  // our own echo
+    if (autopilot_ != 0 && frame_.system != autopilot_) return;
+    if (frame_.system == system_ && frame_.component == component_) return;  // our own echo
     if (verifier_) {
       if (!frame_.signed_frame) {
-        if (!*accept_unsigned_) return void(++unsigned_dropped_);
+        if (!accept_unsigned_) return void(++unsigned_dropped_);
       } else {
         switch (verifier_->check(frame_, realtime_ns(), signer_->last())) {
           case Verifier::Verdict::kGood:
@@ -302,7 +308,7 @@ class LinkStage final : public alight::Stage {
       track_.add_position(stamp(boot_clock_, boot_ns(m.time_boot_ms), arrival), p);
     } else if (frame_.id == HighresImu::kDefinition.id) {
       const HighresImu m = HighresImu::unpack(payload);
-      if (*imu_index_ >= 0 && m.imu != *imu_index_) return;
+      if (imu_index_ >= 0 && m.imu != imu_index_) return;
       landing::ImuSample s;
       s.header.stamp.ns = stamp(imu_clock_, usec_ns(m.time_usec), arrival);
       s.has_accel = (m.fields_updated & HighresImu::kAccel) == HighresImu::kAccel;
@@ -325,7 +331,7 @@ class LinkStage final : public alight::Stage {
   /// offset between its clock and ours from the round trip.
   void answer_timesync(alight::Context& ctx, const Timesync& request) {
     if (request.tc1 != 0) return;  // an answer, to someone's request
-    if (request.target_system != 0 && request.target_system != *system_) return;
+    if (request.target_system != 0 && request.target_system != system_) return;
     Timesync answer;
     answer.tc1 = monotonic_ns();
     answer.ts1 = request.ts1;
@@ -384,7 +390,7 @@ class LinkStage final : public alight::Stage {
     } else {
       *heading_ += c.yaw_rate_rad_s * std::clamp(t - last_command_s_, 0.0, 1.0);
       const double lead = landing::wrap_angle(*heading_ - *autopilot_yaw_);
-      const double most = *yaw_lead_ * landing::kDeg;
+      const double most = yaw_lead_ * landing::kDeg;
       *heading_ = *autopilot_yaw_ + std::clamp(lead, -most, most);
     }
     last_command_s_ = t;
@@ -396,9 +402,9 @@ class LinkStage final : public alight::Stage {
     // vz is positive down: descending below 0.5, climbing above.
     const double climb = -c.vz_mps;
     m.thrust = static_cast<float>(
-        std::clamp(0.5 + 0.5 * climb / (climb > 0 ? *climb_max_ : *descent_max_), 0.0, 1.0));
+        std::clamp(0.5 + 0.5 * climb / (climb > 0 ? climb_max_ : descent_max_), 0.0, 1.0));
     m.type_mask = SetAttitudeTarget::kIgnoreBodyRates;
-    m.target_system = static_cast<uint8_t>(*autopilot_ != 0 ? *autopilot_ : autopilot_id_);
+    m.target_system = static_cast<uint8_t>(autopilot_ != 0 ? autopilot_ : autopilot_id_);
     m.target_component = 1;  // MAV_COMP_ID_AUTOPILOT1
     return m;
   }
@@ -409,8 +415,8 @@ class LinkStage final : public alight::Stage {
   template <typename Message>
   bool send(alight::Context& ctx, const Message& m) {
     std::array<uint8_t, kMaxFrame> bytes;
-    size_t n = encode(m, seq_, static_cast<uint8_t>(*system_), static_cast<uint8_t>(*component_),
-                      bytes);
+    size_t n =
+        encode(m, seq_, static_cast<uint8_t>(system_), static_cast<uint8_t>(component_), bytes);
     if (signer_) n = signer_->sign(bytes, n, Message::kDefinition, realtime_ns());
     std::string error;
     if (!link_->send(std::span<const uint8_t>(bytes.data(), n), error)) {
@@ -425,10 +431,19 @@ class LinkStage final : public alight::Stage {
   alight::Input<landing::ControlCommand> command_;
   alight::Output<landing::ImuSample> imu_;
   LinkParams link_params_;
-  alight::Param<std::string> target_frame_, stamps_, signing_key_file_, signing_passphrase_file_;
-  alight::Param<int> system_, component_, autopilot_, imu_index_;
-  alight::Param<bool> accept_unsigned_;
-  alight::Param<double> heartbeat_hz_, climb_max_, descent_max_, yaw_lead_;
+  std::string target_frame_ = "body_frd";
+  std::string stamps_ = "autopilot";
+  std::string signing_key_file_;
+  std::string signing_passphrase_file_;
+  int system_ = 1;
+  int component_ = kComponentOnboardComputer;
+  int autopilot_ = 0;
+  int imu_index_ = 0;
+  bool accept_unsigned_ = false;
+  double heartbeat_hz_ = 1.0;
+  double climb_max_ = 2.5;
+  double descent_max_ = 1.5;
+  double yaw_lead_ = 20.0;
 
   std::string name_;
   std::unique_ptr<Transport> link_;

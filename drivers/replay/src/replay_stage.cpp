@@ -51,21 +51,23 @@ class ImagesStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
     image_ = spec.output<landing::Image>("image").doc("the next file's frame, grey");
-    dir_ = spec.param<std::string>("dir", "").doc(
-        "folder of image files (PNG, PGM, JPEG, BMP, TIFF), played in name order; relative to the "
-        "graph file");
-    loop_ = spec.param<bool>("loop", false).doc("play the folder again after its last file");
-    shutter_ms_ = spec.param<double>("shutter_ms", 4.0)
-                      .range(0.001, 1000)
-                      .unit("ms")
-                      .doc("exposure time the frames carry");
-    gain_ = spec.param<double>("gain", 1.0).range(0.001, 1000).doc("gain the frames carry");
+    spec.param("dir", &dir_)
+        .doc(
+            "folder of image files (PNG, PGM, JPEG, BMP, TIFF), played in name order; relative to "
+            "the "
+            "graph file");
+    spec.param("loop", &loop_).doc("play the folder again after its last file");
+    spec.param("shutter_ms", &shutter_ms_)
+        .range(0.001, 1000)
+        .unit("ms")
+        .doc("exposure time the frames carry");
+    spec.param("gain", &gain_).range(0.001, 1000).doc("gain the frames carry");
   }
 
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
-    if (dir_->empty()) return alight::Status::error("dir: no folder given");
-    const fs::path dir = ctx.resolve_path(*dir_);
+    if (dir_.empty()) return alight::Status::error("dir: no folder given");
+    const fs::path dir = ctx.resolve_path(dir_);
     std::error_code ec;
     fs::directory_iterator it(dir, ec);
     if (ec) return alight::Status::error("dir '" + dir.string() + "': " + ec.message());
@@ -78,7 +80,7 @@ class ImagesStage final : public alight::Stage {
 
   alight::Status process(alight::Context& ctx) override {
     if (next_ == files_.size()) {
-      if (!*loop_) return alight::Status::finished("replayed " + std::to_string(sent_) + " frames");
+      if (!loop_) return alight::Status::finished("replayed " + std::to_string(sent_) + " frames");
       next_ = 0;
     }
     const fs::path& file = files_[next_++];
@@ -101,8 +103,8 @@ class ImagesStage final : public alight::Stage {
     image.pixels.resize(static_cast<size_t>(width_) * height_);
     for (int y = 0; y < height_; ++y)
       std::copy_n(grey.ptr<uint8_t>(y), width_, image.pixels.data() + static_cast<size_t>(y) * width_);
-    image.shutter_s = *shutter_ms_ * 1e-3;
-    image.gain = *gain_;
+    image.shutter_s = shutter_ms_ * 1e-3;
+    image.gain = gain_;
     const long long number = frame_number(file.filename().string());
     image.frame = number >= 0 ? static_cast<uint64_t>(number) : sent_;
     image_.send(std::move(image));
@@ -123,9 +125,10 @@ class ImagesStage final : public alight::Stage {
 
  private:
   alight::Output<landing::Image> image_;
-  alight::Param<std::string> dir_;
-  alight::Param<bool> loop_;
-  alight::Param<double> shutter_ms_, gain_;
+  std::string dir_;
+  bool loop_ = false;
+  double shutter_ms_ = 4.0;
+  double gain_ = 1.0;
 
   std::string name_;
   std::vector<fs::path> files_;

@@ -30,72 +30,50 @@ namespace sim {
 class HoverStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
-    const HoverParams kDefaults;
     truth_ = spec.input<landing::VehicleTruth>("truth").doc("the true state (this stage cheats)");
     command_ = spec.output<landing::ControlCommand>("command").doc(
         "inner-loop command holding the target");
     ptu_command_ =
         spec.output<landing::PtuCommand>("ptu_command").doc("pan/tilt towards point_at_n");
-    target_ = spec.param<std::vector<double>>(
-                      "target_n",
-                      {kDefaults.target_n.x(), kDefaults.target_n.y(), kDefaults.target_n.z()})
-                  .size(3)
-                  .range(-1e5, 1e5)
-                  .unit("m")
-                  .doc("position to hold, NED from the pad centre");
-    heading_ =
-        spec.param<double>("heading_deg", 0.0).range(-360, 360).unit("deg").doc("heading to hold");
-    kp_ = spec.param<double>("kp", kDefaults.kp)
-              .range(0, 100)
-              .unit("1/s²")
-              .doc("horizontal position gain");
-    kd_ = spec.param<double>("kd", kDefaults.kd)
-              .range(0, 100)
-              .unit("1/s")
-              .doc("horizontal velocity gain");
-    ki_ = spec.param<double>("ki", kDefaults.ki)
-              .range(0, 100)
-              .unit("1/s³")
-              .doc("horizontal integral gain");
-    kz_ = spec.param<double>("kz", kDefaults.kz)
-              .range(0, 100)
-              .unit("1/s")
-              .doc("vertical position gain");
-    kiz_ = spec.param<double>("kiz", kDefaults.kiz)
-               .range(0, 100)
-               .unit("1/s²")
-               .doc("vertical integral gain");
-    k_heading_ = spec.param<double>("k_heading", kDefaults.k_heading)
-                     .range(0, 100)
-                     .unit("1/s")
-                     .doc("heading gain");
-    max_tilt_ = spec.param<double>("max_tilt_deg", rad_to_deg(kDefaults.max_tilt))
-                    .range(0.5, 45)
-                    .unit("deg")
-                    .doc("pitch and roll command limit");
-    point_at_ = spec.param<std::vector<double>>("point_at_n", {0.0, 0.0, 0.0})
-                    .size(3)
-                    .range(-1e5, 1e5)
-                    .unit("m")
-                    .doc("where ptu_command points the camera, NED");
-    settle_ = spec.param<double>("settle_s", 5.0)
-                  .range(0, 1e6)
-                  .unit("s")
-                  .doc("hold errors are counted after this time");
+    spec.param("target_n", &target_)
+        .size(3)
+        .range(-1e5, 1e5)
+        .unit("m")
+        .doc("position to hold, NED from the pad centre");
+    spec.param("heading_deg", &heading_).range(-360, 360).unit("deg").doc("heading to hold");
+    spec.param("kp", &kp_).range(0, 100).unit("1/s²").doc("horizontal position gain");
+    spec.param("kd", &kd_).range(0, 100).unit("1/s").doc("horizontal velocity gain");
+    spec.param("ki", &ki_).range(0, 100).unit("1/s³").doc("horizontal integral gain");
+    spec.param("kz", &kz_).range(0, 100).unit("1/s").doc("vertical position gain");
+    spec.param("kiz", &kiz_).range(0, 100).unit("1/s²").doc("vertical integral gain");
+    spec.param("k_heading", &k_heading_).range(0, 100).unit("1/s").doc("heading gain");
+    spec.param("max_tilt_deg", &max_tilt_)
+        .range(0.5, 45)
+        .unit("deg")
+        .doc("pitch and roll command limit");
+    spec.param("point_at_n", &point_at_)
+        .size(3)
+        .range(-1e5, 1e5)
+        .unit("m")
+        .doc("where ptu_command points the camera, NED");
+    spec.param("settle_s", &settle_)
+        .range(0, 1e6)
+        .unit("s")
+        .doc("hold errors are counted after this time");
   }
 
   alight::Status start(alight::Context& ctx) override {
     name_ = std::string(ctx.stage_name());
     HoverParams p;
-    p.target_n = Eigen::Vector3d((*target_)[0], (*target_)[1], (*target_)[2]);
-    p.target_heading = deg_to_rad(*heading_);
-    p.kp = *kp_;
-    p.kd = *kd_;
-    p.ki = *ki_;
-    p.kz = *kz_;
-    p.kiz = *kiz_;
-    p.k_heading = *k_heading_;
-    p.max_tilt = deg_to_rad(*max_tilt_);
+    p.target_n = Eigen::Vector3d(target_[0], target_[1], target_[2]);
+    p.target_heading = deg_to_rad(heading_);
+    p.kp = kp_;
+    p.kd = kd_;
+    p.ki = ki_;
+    p.kz = kz_;
+    p.kiz = kiz_;
+    p.k_heading = k_heading_;
+    p.max_tilt = deg_to_rad(max_tilt_);
     controller_.emplace(p);
     return alight::Status::ok();
   }
@@ -121,13 +99,12 @@ class HoverStage final : public alight::Stage {
 
     if (ptu_command_.connected()) {
       landing::PtuCommand pc;
-      point_at(truth->p_n, truth->q_n_b,
-               Eigen::Vector3d((*point_at_)[0], (*point_at_)[1], (*point_at_)[2]), pc.pan_rad,
-               pc.tilt_rad);
+      point_at(truth->p_n, truth->q_n_b, Eigen::Vector3d(point_at_[0], point_at_[1], point_at_[2]),
+               pc.pan_rad, pc.tilt_rad);
       ptu_command_.send(std::move(pc));
     }
 
-    if (now.seconds() >= *settle_) {
+    if (now.seconds() >= settle_) {
       const Eigen::Vector3d e = truth->p_n - controller_->params().target_n;
       const double h = e.head<2>().norm(), v = std::abs(e.z());
       sum_h_ += h * h;
@@ -152,16 +129,27 @@ class HoverStage final : public alight::Stage {
     std::snprintf(text, sizeof text,
                   "%s (uses truth): hold error after %.0f s: horizontal RMS %.3f m (max %.3f), "
                   "vertical RMS %.3f m (max %.3f)",
-                  name_.c_str(), *settle_, rms_h, max_h_, rms_v, max_v_);
+                  name_.c_str(), settle_, rms_h, max_h_, rms_v, max_v_);
     r.add_text(text);
   }
 
  private:
+  static inline const HoverParams kDefaults{};
   alight::Input<landing::VehicleTruth> truth_;
   alight::Output<landing::ControlCommand> command_;
   alight::Output<landing::PtuCommand> ptu_command_;
-  alight::Param<std::vector<double>> target_, point_at_;
-  alight::Param<double> heading_, kp_, kd_, ki_, kz_, kiz_, k_heading_, max_tilt_, settle_;
+  std::vector<double> target_{kDefaults.target_n.x(), kDefaults.target_n.y(),
+                              kDefaults.target_n.z()};
+  std::vector<double> point_at_ = {0.0, 0.0, 0.0};
+  double heading_ = 0.0;
+  double kp_ = kDefaults.kp;
+  double kd_ = kDefaults.kd;
+  double ki_ = kDefaults.ki;
+  double kz_ = kDefaults.kz;
+  double kiz_ = kDefaults.kiz;
+  double k_heading_ = kDefaults.k_heading;
+  double max_tilt_ = rad_to_deg(kDefaults.max_tilt);
+  double settle_ = 5.0;
 
   std::string name_;
   std::optional<HoverController> controller_;

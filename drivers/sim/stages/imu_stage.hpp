@@ -37,94 +37,93 @@ class ImuStage final : public alight::Stage {
     using namespace tactical;
     truth_ = spec.input<landing::VehicleTruth>("truth").doc("true angular rate and specific force");
     imu_ = spec.output<landing::ImuSample>("imu").doc("one measurement of the triad a run");
-    sensor_ = spec.param<std::string>("sensor", "gyro")
-                  .one_of({"gyro", "accel"})
-                  .doc("which triad this stage is");
+    spec.param("sensor", &sensor_).one_of({"gyro", "accel"}).doc("which triad this stage is");
 
-    gyro_arw_ = spec.param<double>("gyro_arw_deg_rth", kGyroArw)
-                    .range(0, 1e3)
-                    .unit("deg/√h")
-                    .doc("gyro angle random walk (white noise)");
-    gyro_bias_ = spec.param<double>("gyro_bias_deg_h", kGyroBias)
-                     .range(0, 1e5)
-                     .unit("deg/h")
-                     .doc("gyro turn-on bias, 1σ per axis");
-    gyro_bias_rw_ = spec.param<double>("gyro_bias_rw_deg_h_rth", kGyroBiasRw)
-                        .range(0, 1e5)
-                        .unit("deg/h/√h")
-                        .doc("gyro bias random walk (bias instability)");
-    gyro_scale_ = spec.param<double>("gyro_scale_ppm", kGyroScale)
-                      .range(0, 1e5)
-                      .unit("ppm")
-                      .doc("gyro scale-factor error, 1σ");
-    gyro_misalign_ = spec.param<double>("gyro_misalign_mrad", kGyroMisalign)
-                         .range(0, 100)
-                         .unit("mrad")
-                         .doc("gyro axis misalignment, 1σ");
-    gyro_resolution_ = spec.param<double>("gyro_resolution_deg_s", kGyroResolution)
-                           .range(0, 10)
-                           .unit("deg/s")
-                           .doc("gyro output step (0: none)");
-    gyro_range_ = spec.param<double>("gyro_range_deg_s", kGyroRange)
-                      .range(0, 1e4)
-                      .unit("deg/s")
-                      .doc("gyro measuring range (0: unlimited)");
-    earth_rate_ = spec.param<bool>("earth_rate", false)
-                      .doc("gyros also sense the Earth's rotation at latitude_deg");
-    latitude_ = spec.param<double>("latitude_deg", 58.4)
-                    .range(-90, 90)
-                    .unit("deg")
-                    .doc("latitude for earth_rate (Linköping)");
+    spec.param("gyro_arw_deg_rth", &gyro_arw_)
+        .range(0, 1e3)
+        .unit("deg/√h")
+        .doc("gyro angle random walk (white noise)");
+    spec.param("gyro_bias_deg_h", &gyro_bias_)
+        .range(0, 1e5)
+        .unit("deg/h")
+        .doc("gyro turn-on bias, 1σ per axis");
+    spec.param("gyro_bias_rw_deg_h_rth", &gyro_bias_rw_)
+        .range(0, 1e5)
+        .unit("deg/h/√h")
+        .doc("gyro bias random walk (bias instability)");
+    spec.param("gyro_scale_ppm", &gyro_scale_)
+        .range(0, 1e5)
+        .unit("ppm")
+        .doc("gyro scale-factor error, 1σ");
+    spec.param("gyro_misalign_mrad", &gyro_misalign_)
+        .range(0, 100)
+        .unit("mrad")
+        .doc("gyro axis misalignment, 1σ");
+    spec.param("gyro_resolution_deg_s", &gyro_resolution_)
+        .range(0, 10)
+        .unit("deg/s")
+        .doc("gyro output step (0: none)");
+    spec.param("gyro_range_deg_s", &gyro_range_)
+        .range(0, 1e4)
+        .unit("deg/s")
+        .doc("gyro measuring range (0: unlimited)");
+    spec.param("earth_rate", &earth_rate_)
+        .doc("gyros also sense the Earth's rotation at latitude_deg");
+    spec.param("latitude_deg", &latitude_)
+        .range(-90, 90)
+        .unit("deg")
+        .doc("latitude for earth_rate (Linköping)");
 
-    accel_vrw_ = spec.param<double>("accel_vrw_mps_rth", kAccelVrw)
-                     .range(0, 1e3)
-                     .unit("m/s/√h")
-                     .doc("accelerometer velocity random walk (white noise)");
-    accel_bias_ = spec.param<double>("accel_bias_mg", kAccelBias)
-                      .range(0, 1e4)
-                      .unit("mg")
-                      .doc("accelerometer turn-on bias, 1σ per axis");
-    accel_bias_rw_ = spec.param<double>("accel_bias_rw_mg_rth", kAccelBiasRw)
-                         .range(0, 1e4)
-                         .unit("mg/√h")
-                         .doc("accelerometer bias random walk (bias instability)");
-    accel_scale_ = spec.param<double>("accel_scale_ppm", kAccelScale)
-                       .range(0, 1e5)
-                       .unit("ppm")
-                       .doc("accelerometer scale-factor error, 1σ");
-    accel_misalign_ = spec.param<double>("accel_misalign_mrad", kAccelMisalign)
-                          .range(0, 100)
-                          .unit("mrad")
-                          .doc("accelerometer axis misalignment, 1σ");
-    accel_resolution_ = spec.param<double>("accel_resolution_mg", kAccelResolution)
-                            .range(0, 1e3)
-                            .unit("mg")
-                            .doc("accelerometer output step (0: none)");
-    accel_range_ = spec.param<double>("accel_range_g", kAccelRange)
-                       .range(0, 1e3)
-                       .unit("g")
-                       .doc("accelerometer measuring range (0: unlimited)");
+    spec.param("accel_vrw_mps_rth", &accel_vrw_)
+        .range(0, 1e3)
+        .unit("m/s/√h")
+        .doc("accelerometer velocity random walk (white noise)");
+    spec.param("accel_bias_mg", &accel_bias_)
+        .range(0, 1e4)
+        .unit("mg")
+        .doc("accelerometer turn-on bias, 1σ per axis");
+    spec.param("accel_bias_rw_mg_rth", &accel_bias_rw_)
+        .range(0, 1e4)
+        .unit("mg/√h")
+        .doc("accelerometer bias random walk (bias instability)");
+    spec.param("accel_scale_ppm", &accel_scale_)
+        .range(0, 1e5)
+        .unit("ppm")
+        .doc("accelerometer scale-factor error, 1σ");
+    spec.param("accel_misalign_mrad", &accel_misalign_)
+        .range(0, 100)
+        .unit("mrad")
+        .doc("accelerometer axis misalignment, 1σ");
+    spec.param("accel_resolution_mg", &accel_resolution_)
+        .range(0, 1e3)
+        .unit("mg")
+        .doc("accelerometer output step (0: none)");
+    spec.param("accel_range_g", &accel_range_)
+        .range(0, 1e3)
+        .unit("g")
+        .doc("accelerometer measuring range (0: unlimited)");
     // Faults of a real sensor, off by default (docs/faults.md).
-    spike_probability_ = spec.param<double>("spike_probability", 0.0)
-                             .range(0, 1)
-                             .doc("a fault: the chance that a sample has a spike on one axis");
-    spike_size_ = spec.param<double>("spike_size", 0.0)
-                      .range(0, 1e6)
-                      .unit("deg/s or m/s2")
-                      .doc("a spike's size, in the sensor's unit (gyro: deg/s, accelerometer: m/s2), either sign");
-    nan_probability_ = spec.param<double>("nan_probability", 0.0)
-                           .range(0, 1)
-                           .doc("a fault: the chance that a sample has NaN on one axis");
+    spec.param("spike_probability", &spike_probability_)
+        .range(0, 1)
+        .doc("a fault: the chance that a sample has a spike on one axis");
+    spec.param("spike_size", &spike_size_)
+        .range(0, 1e6)
+        .unit("deg/s or m/s2")
+        .doc(
+            "a spike's size, in the sensor's unit (gyro: deg/s, accelerometer: m/s2), either sign");
+    spec.param("nan_probability", &nan_probability_)
+        .range(0, 1)
+        .doc("a fault: the chance that a sample has NaN on one axis");
   }
 
   alight::Status start(alight::Context& ctx) override {
     using namespace tactical;
-    gyro_ = *sensor_ == "gyro";
+    gyro_ = sensor_ == "gyro";
     name_ = ctx.stage_name();
     // A parameter of the other triad has no effect here: say so rather than ignore it.
     std::string unused;
-    auto check = [&](const alight::Param<double>& p, double def, const char* name) {
-      if (*p != def) unused += std::string(unused.empty() ? "" : ", ") + name;
+    auto check = [&](double p, double def, const char* name) {
+      if (p != def) unused += std::string(unused.empty() ? "" : ", ") + name;
     };
     if (gyro_) {
       check(accel_vrw_, kAccelVrw, "accel_vrw_mps_rth");
@@ -142,23 +141,23 @@ class ImuStage final : public alight::Stage {
       check(gyro_misalign_, kGyroMisalign, "gyro_misalign_mrad");
       check(gyro_resolution_, kGyroResolution, "gyro_resolution_deg_s");
       check(gyro_range_, kGyroRange, "gyro_range_deg_s");
-      if (*earth_rate_) unused += std::string(unused.empty() ? "" : ", ") + "earth_rate";
+      if (earth_rate_) unused += std::string(unused.empty() ? "" : ", ") + "earth_rate";
     }
     if (!unused.empty())
-      return alight::Status::error("sensor is '" + *sensor_ +
+      return alight::Status::error("sensor is '" + sensor_ +
                                    "', so these parameters have no effect: " + unused);
 
     ImuErrorParams p;
     if (gyro_) {
-      p = gyro_errors(*gyro_arw_, *gyro_bias_, *gyro_bias_rw_, *gyro_scale_, *gyro_misalign_,
-                      *gyro_resolution_, *gyro_range_);
-      const double lat = deg_to_rad(*latitude_);
+      p = gyro_errors(gyro_arw_, gyro_bias_, gyro_bias_rw_, gyro_scale_, gyro_misalign_,
+                      gyro_resolution_, gyro_range_);
+      const double lat = deg_to_rad(latitude_);
       earth_rate_n_ =
-          *earth_rate_ ? Eigen::Vector3d(kEarthRate * std::cos(lat), 0, -kEarthRate * std::sin(lat))
-                       : Eigen::Vector3d::Zero();
+          earth_rate_ ? Eigen::Vector3d(kEarthRate * std::cos(lat), 0, -kEarthRate * std::sin(lat))
+                      : Eigen::Vector3d::Zero();
     } else {
-      p = accel_errors(*accel_vrw_, *accel_bias_, *accel_bias_rw_, *accel_scale_, *accel_misalign_,
-                       *accel_resolution_, *accel_range_);
+      p = accel_errors(accel_vrw_, accel_bias_, accel_bias_rw_, accel_scale_, accel_misalign_,
+                       accel_resolution_, accel_range_);
     }
     model_.emplace(p, ctx.seed());
     faults_.seed(ctx.seed() ^ 0x676c69746368ull);  // their own draws: the noise is the same with or without
@@ -203,15 +202,15 @@ class ImuStage final : public alight::Stage {
  private:
   /// The injected faults of one sample: a spike or a NaN on a random axis.
   void glitch(Eigen::Vector3d& value) {
-    if (*spike_probability_ == 0 && *nan_probability_ == 0) return;
+    if (spike_probability_ == 0 && nan_probability_ == 0) return;
     std::uniform_real_distribution<double> u(0, 1);
     const int axis = static_cast<int>(faults_() % 3);
-    if (u(faults_) < *spike_probability_) {
-      const double size = gyro_ ? deg_to_rad(*spike_size_) : *spike_size_;
+    if (u(faults_) < spike_probability_) {
+      const double size = gyro_ ? deg_to_rad(spike_size_) : spike_size_;
       value[axis] += u(faults_) < 0.5 ? -size : size;
       ++spikes_;
     }
-    if (u(faults_) < *nan_probability_) {
+    if (u(faults_) < nan_probability_) {
       value[axis] = std::numeric_limits<double>::quiet_NaN();
       ++nans_;
     }
@@ -219,18 +218,31 @@ class ImuStage final : public alight::Stage {
 
   alight::Input<landing::VehicleTruth> truth_;
   alight::Output<landing::ImuSample> imu_;
-  alight::Param<std::string> sensor_;
-  alight::Param<double> gyro_arw_, gyro_bias_, gyro_bias_rw_, gyro_scale_, gyro_misalign_,
-      gyro_resolution_, gyro_range_, latitude_;
-  alight::Param<double> accel_vrw_, accel_bias_, accel_bias_rw_, accel_scale_, accel_misalign_,
-      accel_resolution_, accel_range_;
-  alight::Param<bool> earth_rate_;
+  std::string sensor_ = "gyro";
+  double gyro_arw_ = tactical::kGyroArw;
+  double gyro_bias_ = tactical::kGyroBias;
+  double gyro_bias_rw_ = tactical::kGyroBiasRw;
+  double gyro_scale_ = tactical::kGyroScale;
+  double gyro_misalign_ = tactical::kGyroMisalign;
+  double gyro_resolution_ = tactical::kGyroResolution;
+  double gyro_range_ = tactical::kGyroRange;
+  double latitude_ = 58.4;
+  double accel_vrw_ = tactical::kAccelVrw;
+  double accel_bias_ = tactical::kAccelBias;
+  double accel_bias_rw_ = tactical::kAccelBiasRw;
+  double accel_scale_ = tactical::kAccelScale;
+  double accel_misalign_ = tactical::kAccelMisalign;
+  double accel_resolution_ = tactical::kAccelResolution;
+  double accel_range_ = tactical::kAccelRange;
+  bool earth_rate_ = false;
 
   bool gyro_ = true;
   Eigen::Vector3d earth_rate_n_ = Eigen::Vector3d::Zero();
   std::optional<ImuSensorModel> model_;
   std::optional<alight::Time> last_;
-  alight::Param<double> spike_probability_, spike_size_, nan_probability_;
+  double spike_probability_ = 0.0;
+  double spike_size_ = 0.0;
+  double nan_probability_ = 0.0;
   std::mt19937_64 faults_;
   uint64_t spikes_ = 0, nans_ = 0;
   std::string name_;

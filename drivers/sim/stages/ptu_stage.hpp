@@ -26,66 +26,49 @@ namespace sim {
 class PtuStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
-    const PtuParams kDefaults;
     command_ = spec.input<landing::PtuCommand>("command").optional().doc("where to point");
     state_ = spec.output<landing::PtuState>("state").doc("measured angles and rates");
-    pan_min_ = spec.param<double>("pan_min_deg", rad_to_deg(kDefaults.pan_min))
-                   .range(-360, 360)
-                   .unit("deg")
-                   .doc("pan mechanical limit");
-    pan_max_ = spec.param<double>("pan_max_deg", rad_to_deg(kDefaults.pan_max))
-                   .range(-360, 360)
-                   .unit("deg")
-                   .doc("pan mechanical limit");
-    tilt_min_ = spec.param<double>("tilt_min_deg", rad_to_deg(kDefaults.tilt_min))
-                    .range(-180, 180)
-                    .unit("deg")
-                    .doc("tilt mechanical limit (up)");
-    tilt_max_ = spec.param<double>("tilt_max_deg", rad_to_deg(kDefaults.tilt_max))
-                    .range(-180, 180)
-                    .unit("deg")
-                    .doc("tilt mechanical limit (down)");
-    max_rate_ = spec.param<double>("max_rate_deg_s", rad_to_deg(kDefaults.max_rate))
-                    .range(0.1, 1e4)
-                    .unit("deg/s")
-                    .doc("axis rate limit");
-    max_accel_ = spec.param<double>("max_accel_deg_s2", rad_to_deg(kDefaults.max_accel))
-                     .range(1, 1e6)
-                     .unit("deg/s²")
-                     .doc("axis acceleration limit");
-    resolution_ = spec.param<double>("resolution_deg", rad_to_deg(kDefaults.resolution))
-                      .range(1e-6, 10)
-                      .unit("deg")
-                      .doc("one motor step");
-    latency_ = spec.param<double>("latency_ms", kDefaults.latency * 1e3)
-                   .range(0, 1000)
-                   .unit("ms")
-                   .doc("command to start of motion");
-    initial_pan_ =
-        spec.param<double>("initial_pan_deg", 0.0).range(-360, 360).unit("deg").doc("pan at start");
-    initial_tilt_ = spec.param<double>("initial_tilt_deg", 30.0)
-                        .range(-180, 180)
-                        .unit("deg")
-                        .doc("tilt at start");
-    substep_ = spec.param<double>("substep_ms", kDefaults.substep * 1e3)
-                   .range(0.01, 100)
-                   .unit("ms")
-                   .doc("integration step of the motion");
+    spec.param("pan_min_deg", &pan_min_).range(-360, 360).unit("deg").doc("pan mechanical limit");
+    spec.param("pan_max_deg", &pan_max_).range(-360, 360).unit("deg").doc("pan mechanical limit");
+    spec.param("tilt_min_deg", &tilt_min_)
+        .range(-180, 180)
+        .unit("deg")
+        .doc("tilt mechanical limit (up)");
+    spec.param("tilt_max_deg", &tilt_max_)
+        .range(-180, 180)
+        .unit("deg")
+        .doc("tilt mechanical limit (down)");
+    spec.param("max_rate_deg_s", &max_rate_).range(0.1, 1e4).unit("deg/s").doc("axis rate limit");
+    spec.param("max_accel_deg_s2", &max_accel_)
+        .range(1, 1e6)
+        .unit("deg/s²")
+        .doc("axis acceleration limit");
+    spec.param("resolution_deg", &resolution_).range(1e-6, 10).unit("deg").doc("one motor step");
+    spec.param("latency_ms", &latency_).range(0, 1000).unit("ms").doc("command to start of motion");
+    spec.param("initial_pan_deg", &initial_pan_).range(-360, 360).unit("deg").doc("pan at start");
+    spec.param("initial_tilt_deg", &initial_tilt_)
+        .range(-180, 180)
+        .unit("deg")
+        .doc("tilt at start");
+    spec.param("substep_ms", &substep_)
+        .range(0.01, 100)
+        .unit("ms")
+        .doc("integration step of the motion");
   }
 
   alight::Status start(alight::Context&) override {
     PtuParams p;
-    p.pan_min = deg_to_rad(*pan_min_);
-    p.pan_max = deg_to_rad(*pan_max_);
-    p.tilt_min = deg_to_rad(*tilt_min_);
-    p.tilt_max = deg_to_rad(*tilt_max_);
-    p.max_rate = deg_to_rad(*max_rate_);
-    p.max_accel = deg_to_rad(*max_accel_);
-    p.resolution = deg_to_rad(*resolution_);
-    p.latency = *latency_ * 1e-3;
-    p.substep = *substep_ * 1e-3;
+    p.pan_min = deg_to_rad(pan_min_);
+    p.pan_max = deg_to_rad(pan_max_);
+    p.tilt_min = deg_to_rad(tilt_min_);
+    p.tilt_max = deg_to_rad(tilt_max_);
+    p.max_rate = deg_to_rad(max_rate_);
+    p.max_accel = deg_to_rad(max_accel_);
+    p.resolution = deg_to_rad(resolution_);
+    p.latency = latency_ * 1e-3;
+    p.substep = substep_ * 1e-3;
     try {
-      ptu_.emplace(p, deg_to_rad(*initial_pan_), deg_to_rad(*initial_tilt_));
+      ptu_.emplace(p, deg_to_rad(initial_pan_), deg_to_rad(initial_tilt_));
     } catch (const std::exception& e) {
       return alight::Status::error(e.what());
     }
@@ -115,10 +98,20 @@ class PtuStage final : public alight::Stage {
   }
 
  private:
+  static inline const PtuParams kDefaults{};
   alight::Input<landing::PtuCommand> command_;
   alight::Output<landing::PtuState> state_;
-  alight::Param<double> pan_min_, pan_max_, tilt_min_, tilt_max_, max_rate_, max_accel_,
-      resolution_, latency_, initial_pan_, initial_tilt_, substep_;
+  double pan_min_ = rad_to_deg(kDefaults.pan_min);
+  double pan_max_ = rad_to_deg(kDefaults.pan_max);
+  double tilt_min_ = rad_to_deg(kDefaults.tilt_min);
+  double tilt_max_ = rad_to_deg(kDefaults.tilt_max);
+  double max_rate_ = rad_to_deg(kDefaults.max_rate);
+  double max_accel_ = rad_to_deg(kDefaults.max_accel);
+  double resolution_ = rad_to_deg(kDefaults.resolution);
+  double latency_ = kDefaults.latency * 1e3;
+  double initial_pan_ = 0.0;
+  double initial_tilt_ = 30.0;
+  double substep_ = kDefaults.substep * 1e3;
   std::optional<PtuModel> ptu_;
 };
 

@@ -25,20 +25,26 @@ class VisionPoseStage final : public alight::Stage {
   void declare(alight::StageSpec& spec) override {
     truth_ = spec.input<landing::VehicleTruth>("truth").doc("the true state (this stage cheats)");
     pose_ = spec.output<landing::VisionPose>("pose").doc("noisy pose, as vision would measure it");
-    sigma0_ = spec.param<double>("sigma_m", 0.005).at_least(0).unit("m").doc("position noise σ at the pad");
-    sigma_per_m_ = spec.param<double>("sigma_per_m", 0.002).at_least(0).unit("m/m").doc("growth of σ with distance");
-    sigma_att_ = spec.param<double>("sigma_att_deg", 0.3).at_least(0).unit("deg").doc("attitude noise σ");
-    max_range_ = spec.param<double>("max_range_m", 30.0).at_least(0).unit("m").doc("blind beyond this distance");
-    min_height_ = spec.param<double>("min_height_m", 1.2).at_least(0).unit("m").doc("blind below this height of the body origin (the paper's last 50 cm)");
+    spec.param("sigma_m", &sigma0_).at_least(0).unit("m").doc("position noise σ at the pad");
+    spec.param("sigma_per_m", &sigma_per_m_)
+        .at_least(0)
+        .unit("m/m")
+        .doc("growth of σ with distance");
+    spec.param("sigma_att_deg", &sigma_att_).at_least(0).unit("deg").doc("attitude noise σ");
+    spec.param("max_range_m", &max_range_).at_least(0).unit("m").doc("blind beyond this distance");
+    spec.param("min_height_m", &min_height_)
+        .at_least(0)
+        .unit("m")
+        .doc("blind below this height of the body origin (the paper's last 50 cm)");
   }
 
   alight::Status process(alight::Context& ctx) override {
     const landing::VehicleTruth* t = truth_.latest();
     if (!t) return alight::Status::ok();
     const double range = t->p_n.norm(), height = -t->p_n.z();
-    if (range > *max_range_ || height < *min_height_) return alight::Status::ok();
-    const double sigma = *sigma0_ + *sigma_per_m_ * range;
-    const double sigma_att = *sigma_att_ * landing::kDeg;
+    if (range > max_range_ || height < min_height_) return alight::Status::ok();
+    const double sigma = sigma0_ + sigma_per_m_ * range;
+    const double sigma_att = sigma_att_ * landing::kDeg;
     landing::VisionPose p;
     p.header.stamp = t->header.stamp;
     p.valid = true;
@@ -54,7 +60,11 @@ class VisionPoseStage final : public alight::Stage {
  private:
   alight::Input<landing::VehicleTruth> truth_;
   alight::Output<landing::VisionPose> pose_;
-  alight::Param<double> sigma0_, sigma_per_m_, sigma_att_, max_range_, min_height_;
+  double sigma0_ = 0.005;
+  double sigma_per_m_ = 0.002;
+  double sigma_att_ = 0.3;
+  double max_range_ = 30.0;
+  double min_height_ = 1.2;
   std::normal_distribution<double> n_{0.0, 1.0};
 };
 

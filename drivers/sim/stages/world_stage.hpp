@@ -31,160 +31,151 @@ namespace sim {
 class WorldStage final : public alight::Stage {
  public:
   void declare(alight::StageSpec& spec) override {
-    const VehicleParams kDefaults;
-    const InnerLoopParams& kInner = kDefaults.inner;
-    const WindParams kWind;
     command_ = spec.input<landing::ControlCommand>("command").optional().doc(
         "inner-loop command (pitch, roll, yaw rate, vertical speed, throttle, engine); hover trim "
         "until the first");
     truth_ = spec.output<landing::VehicleTruth>("truth").doc(
         "true state of the vehicle and the wind at it");
 
-    position_ = spec.param<std::vector<double>>("position_n", {-15.0, 0.0, -8.0})
-                    .size(3)
-                    .range(-1e5, 1e5)
-                    .unit("m")
-                    .doc(
-                        "initial position of the centre of mass, NED from the pad centre (z "
-                        "ignored on the ground)");
-    heading_ = spec.param<double>("heading_deg", 0.0)
-                   .range(-360, 360)
-                   .unit("deg")
-                   .doc("initial heading, clockwise from north");
-    on_ground_ = spec.param<bool>("on_ground", false)
-                     .doc("start at rest on the ground (ground idle) instead of hovering");
+    spec.param("position_n", &position_)
+        .size(3)
+        .range(-1e5, 1e5)
+        .unit("m")
+        .doc(
+            "initial position of the centre of mass, NED from the pad centre (z "
+            "ignored on the ground)");
+    spec.param("heading_deg", &heading_)
+        .range(-360, 360)
+        .unit("deg")
+        .doc("initial heading, clockwise from north");
+    spec.param("on_ground", &on_ground_)
+        .doc("start at rest on the ground (ground idle) instead of hovering");
 
-    mass_ = spec.param<double>("mass_kg", kDefaults.mass)
-                .range(10, 1000)
-                .unit("kg")
-                .doc("take-off mass");
-    thrust_ratio_ = spec.param<double>("max_thrust_ratio", kDefaults.max_thrust_ratio)
-                        .range(0, 5)
-                        .doc("full-throttle thrust over the weight");
-    drag_area_ = spec.param<std::vector<double>>("drag_area_m2",
-                                                 {kDefaults.drag_area.x(), kDefaults.drag_area.y(),
-                                                  kDefaults.drag_area.z()})
-                     .size(3)
-                     .range(0, 100)
-                     .unit("m²")
-                     .doc("C_D·A along body x, y, z (drag relative to the air)");
-    attitude_wn_ = spec.param<double>("attitude_wn_rad_s", kInner.attitude_natural_frequency)
-                       .range(0.1, 50)
-                       .unit("rad/s")
-                       .doc("natural frequency of the pitch and roll responses");
-    attitude_zeta_ = spec.param<double>("attitude_damping", kInner.attitude_damping)
-                         .range(0.05, 5)
-                         .doc("damping ratio of the pitch and roll responses");
-    yaw_tau_ = spec.param<double>("yaw_rate_tau_s", kInner.yaw_rate_time_constant)
-                   .range(0.01, 10)
-                   .unit("s")
-                   .doc("time constant of the yaw-rate response");
-    vz_tau_ = spec.param<double>("vz_tau_s", kInner.vertical_speed_time_constant)
-                  .range(0.01, 10)
-                  .unit("s")
-                  .doc("time constant of the vertical-speed response");
-    command_timeout_ = spec.param<double>("command_timeout_s", 1.0)
-                           .range(0, 60)
-                           .unit("s")
-                           .doc("the autopilot's failsafe: airborne without a new command for this long, it holds "
-                                "its position (as PX4 holds on losing offboard control, from its own navigation); "
-                                "a new command takes over again (0: never)");
-    max_tilt_ = spec.param<double>("max_tilt_deg", rad_to_deg(kInner.max_tilt_command))
-                    .range(1, 60)
-                    .unit("deg")
-                    .doc("limit of commanded pitch and roll");
-    max_tilt_rate_ = spec.param<double>("max_tilt_rate_deg_s", rad_to_deg(kInner.max_tilt_rate))
-                         .range(1, 500)
-                         .unit("deg/s")
-                         .doc("limit of pitch and roll rates");
-    max_yaw_rate_ = spec.param<double>("max_yaw_rate_deg_s", rad_to_deg(kInner.max_yaw_rate))
-                        .range(1, 500)
-                        .unit("deg/s")
-                        .doc("limit of the commanded yaw rate");
-    max_climb_ = spec.param<double>("max_climb_mps", kInner.max_climb_speed)
-                     .range(0.1, 20)
-                     .unit("m/s")
-                     .doc("limit of the commanded climb speed");
-    max_sink_ = spec.param<double>("max_sink_mps", kInner.max_sink_speed)
-                    .range(0.1, 20)
-                    .unit("m/s")
-                    .doc("limit of the commanded sink speed");
+    spec.param("mass_kg", &mass_).range(10, 1000).unit("kg").doc("take-off mass");
+    spec.param("max_thrust_ratio", &thrust_ratio_)
+        .range(0, 5)
+        .doc("full-throttle thrust over the weight");
+    spec.param("drag_area_m2", &drag_area_)
+        .size(3)
+        .range(0, 100)
+        .unit("m²")
+        .doc("C_D·A along body x, y, z (drag relative to the air)");
+    spec.param("attitude_wn_rad_s", &attitude_wn_)
+        .range(0.1, 50)
+        .unit("rad/s")
+        .doc("natural frequency of the pitch and roll responses");
+    spec.param("attitude_damping", &attitude_zeta_)
+        .range(0.05, 5)
+        .doc("damping ratio of the pitch and roll responses");
+    spec.param("yaw_rate_tau_s", &yaw_tau_)
+        .range(0.01, 10)
+        .unit("s")
+        .doc("time constant of the yaw-rate response");
+    spec.param("vz_tau_s", &vz_tau_)
+        .range(0.01, 10)
+        .unit("s")
+        .doc("time constant of the vertical-speed response");
+    spec.param("command_timeout_s", &command_timeout_)
+        .range(0, 60)
+        .unit("s")
+        .doc(
+            "the autopilot's failsafe: airborne without a new command for this long, it holds "
+            "its position (as PX4 holds on losing offboard control, from its own navigation); "
+            "a new command takes over again (0: never)");
+    spec.param("max_tilt_deg", &max_tilt_)
+        .range(1, 60)
+        .unit("deg")
+        .doc("limit of commanded pitch and roll");
+    spec.param("max_tilt_rate_deg_s", &max_tilt_rate_)
+        .range(1, 500)
+        .unit("deg/s")
+        .doc("limit of pitch and roll rates");
+    spec.param("max_yaw_rate_deg_s", &max_yaw_rate_)
+        .range(1, 500)
+        .unit("deg/s")
+        .doc("limit of the commanded yaw rate");
+    spec.param("max_climb_mps", &max_climb_)
+        .range(0.1, 20)
+        .unit("m/s")
+        .doc("limit of the commanded climb speed");
+    spec.param("max_sink_mps", &max_sink_)
+        .range(0.1, 20)
+        .unit("m/s")
+        .doc("limit of the commanded sink speed");
 
-    wind_mean_ =
-        spec.param<double>("wind_mean_kmh", 0.0).range(0, 150).unit("km/h").doc("mean wind speed");
-    wind_from_ = spec.param<double>("wind_from_deg", 0.0)
-                     .range(-360, 360)
-                     .unit("deg")
-                     .doc("direction the wind blows from, clockwise from north (meteorological)");
-    gust_ = spec.param<double>("gust_kmh", 0.0)
-                .range(0, 200)
-                .unit("km/h")
-                .doc(
-                    "peak wind speed in gusts (1-cos gusts along the mean wind; not above the "
-                    "mean: none)");
-    gust_duration_ = spec.param<double>("gust_duration_s", kWind.gust_duration)
-                         .range(0.1, 600)
-                         .unit("s")
-                         .doc("length of one gust");
-    gust_interval_ = spec.param<double>("gust_interval_s", kWind.gust_interval)
-                         .range(0.1, 1e5)
-                         .unit("s")
-                         .doc("mean gap between gusts");
-    turbulence_ = spec.param<double>("turbulence_kmh", 0.0)
-                      .range(0, 150)
-                      .unit("km/h")
-                      .doc(
-                          "W20 of the Dryden low-altitude turbulence (sigma_w = 0.1 W20); 0: none; "
-                          "= wind_mean_kmh: standard");
+    spec.param("wind_mean_kmh", &wind_mean_).range(0, 150).unit("km/h").doc("mean wind speed");
+    spec.param("wind_from_deg", &wind_from_)
+        .range(-360, 360)
+        .unit("deg")
+        .doc("direction the wind blows from, clockwise from north (meteorological)");
+    spec.param("gust_kmh", &gust_)
+        .range(0, 200)
+        .unit("km/h")
+        .doc(
+            "peak wind speed in gusts (1-cos gusts along the mean wind; not above the "
+            "mean: none)");
+    spec.param("gust_duration_s", &gust_duration_)
+        .range(0.1, 600)
+        .unit("s")
+        .doc("length of one gust");
+    spec.param("gust_interval_s", &gust_interval_)
+        .range(0.1, 1e5)
+        .unit("s")
+        .doc("mean gap between gusts");
+    spec.param("turbulence_kmh", &turbulence_)
+        .range(0, 150)
+        .unit("km/h")
+        .doc(
+            "W20 of the Dryden low-altitude turbulence (sigma_w = 0.1 W20); 0: none; "
+            "= wind_mean_kmh: standard");
 
-    max_substep_ = spec.param<double>("max_substep_ms", kDefaults.max_substep * 1e3)
-                       .range(0.01, 100)
-                       .unit("ms")
-                       .doc("longest integration substep in the air");
-    contact_substep_ = spec.param<double>("contact_substep_ms", kDefaults.contact_substep * 1e3)
-                           .range(0.01, 10)
-                           .unit("ms")
-                           .doc("longest integration substep near the ground");
-    record_ = spec.param<std::string>("record_file", "")
-                  .doc("write the truth of every run to this CSV file");
+    spec.param("max_substep_ms", &max_substep_)
+        .range(0.01, 100)
+        .unit("ms")
+        .doc("longest integration substep in the air");
+    spec.param("contact_substep_ms", &contact_substep_)
+        .range(0.01, 10)
+        .unit("ms")
+        .doc("longest integration substep near the ground");
+    spec.param("record_file", &record_).doc("write the truth of every run to this CSV file");
   }
 
   alight::Status start(alight::Context& ctx) override {
     name_ = std::string(ctx.stage_name());
     VehicleParams p;
-    p.mass = *mass_;
-    p.max_thrust_ratio = *thrust_ratio_;
-    p.drag_area = Eigen::Vector3d((*drag_area_)[0], (*drag_area_)[1], (*drag_area_)[2]);
-    p.inner.attitude_natural_frequency = *attitude_wn_;
-    p.inner.attitude_damping = *attitude_zeta_;
-    p.inner.yaw_rate_time_constant = *yaw_tau_;
-    p.inner.vertical_speed_time_constant = *vz_tau_;
-    p.inner.max_tilt_command = deg_to_rad(*max_tilt_);
-    p.inner.max_tilt_rate = deg_to_rad(*max_tilt_rate_);
-    p.inner.max_yaw_rate = deg_to_rad(*max_yaw_rate_);
-    p.inner.max_climb_speed = *max_climb_;
-    p.inner.max_sink_speed = *max_sink_;
-    p.max_substep = *max_substep_ * 1e-3;
-    p.contact_substep = *contact_substep_ * 1e-3;
+    p.mass = mass_;
+    p.max_thrust_ratio = thrust_ratio_;
+    p.drag_area = Eigen::Vector3d(drag_area_[0], drag_area_[1], drag_area_[2]);
+    p.inner.attitude_natural_frequency = attitude_wn_;
+    p.inner.attitude_damping = attitude_zeta_;
+    p.inner.yaw_rate_time_constant = yaw_tau_;
+    p.inner.vertical_speed_time_constant = vz_tau_;
+    p.inner.max_tilt_command = deg_to_rad(max_tilt_);
+    p.inner.max_tilt_rate = deg_to_rad(max_tilt_rate_);
+    p.inner.max_yaw_rate = deg_to_rad(max_yaw_rate_);
+    p.inner.max_climb_speed = max_climb_;
+    p.inner.max_sink_speed = max_sink_;
+    p.max_substep = max_substep_ * 1e-3;
+    p.contact_substep = contact_substep_ * 1e-3;
     // The inertia scales with the mass (same shape as the 95 kg RMAX).
     p.inertia *= p.mass / 95.0;
 
     WindParams w;
-    w.mean_speed = kmh_to_mps(*wind_mean_);
-    w.from_direction = deg_to_rad(*wind_from_);
-    w.gust_peak_speed = kmh_to_mps(*gust_);
-    w.gust_duration = *gust_duration_;
-    w.gust_interval = *gust_interval_;
-    w.turbulence_w20 = kmh_to_mps(*turbulence_);
+    w.mean_speed = kmh_to_mps(wind_mean_);
+    w.from_direction = deg_to_rad(wind_from_);
+    w.gust_peak_speed = kmh_to_mps(gust_);
+    w.gust_duration = gust_duration_;
+    w.gust_interval = gust_interval_;
+    w.turbulence_w20 = kmh_to_mps(turbulence_);
     try {
       vehicle_.emplace(p);
       wind_.emplace(w, ctx.seed());
     } catch (const std::exception& e) {
       return alight::Status::error(e.what());
     }
-    const auto& pos = *position_;
-    const double heading = deg_to_rad(*heading_);
-    if (*on_ground_) {
+    const auto& pos = position_;
+    const double heading = deg_to_rad(heading_);
+    if (on_ground_) {
       vehicle_->reset_on_ground(pos[0], pos[1], heading);
       command_value_.throttle = 0;  // ground idle until told otherwise
       was_on_ground_ = true;
@@ -196,8 +187,8 @@ class WorldStage final : public alight::Stage {
       vehicle_->reset_airborne(Eigen::Vector3d(pos[0], pos[1], pos[2]), heading);
     }
     vehicle_->evaluate(command_value_, wind_->wind_n());
-    if (!record_->empty()) {
-      const std::string path = ctx.resolve_path(*record_);
+    if (!record_.empty()) {
+      const std::string path = ctx.resolve_path(record_);
       file_.reset(std::fopen(path.c_str(), "w"));
       if (!file_) return alight::Status::error("cannot write record_file '" + path + "'");
       std::fprintf(
@@ -259,6 +250,9 @@ class WorldStage final : public alight::Stage {
   }
 
  private:
+  static inline const VehicleParams kDefaults{};
+  static inline const InnerLoopParams& kInner = kDefaults.inner;
+  static inline const WindParams kWind{};
   alight::Status take_command(const landing::ControlCommand& c) {
     const bool finite = std::isfinite(c.pitch_rad) && std::isfinite(c.roll_rad) &&
                         std::isfinite(c.yaw_rate_rad_s) && std::isfinite(c.vz_mps) &&
@@ -278,8 +272,9 @@ class WorldStage final : public alight::Stage {
   /// The autopilot's answer to a silent companion computer: hold where it is.
   void failsafe(alight::Time now, double dt) {
     // Silent since the last command, or since the start when none came yet.
-    const bool silent = *command_timeout_ > 0 && command_.connected() && first_run_ &&
-                        alight::seconds(now - last_command_.value_or(*first_run_)) > *command_timeout_;
+    const bool silent =
+        command_timeout_ > 0 && command_.connected() && first_run_ &&
+        alight::seconds(now - last_command_.value_or(*first_run_)) > command_timeout_;
     if (!silent || !command_value_.engine_on || vehicle_->outputs().on_ground) return;
     const VehicleState& s = vehicle_->state();
     if (!hold_) {
@@ -337,19 +332,37 @@ class WorldStage final : public alight::Stage {
   };
   alight::Input<landing::ControlCommand> command_;
   alight::Output<landing::VehicleTruth> truth_;
-  alight::Param<std::vector<double>> position_, drag_area_;
-  alight::Param<double> heading_, mass_, thrust_ratio_, attitude_wn_, attitude_zeta_, yaw_tau_,
-      vz_tau_, max_tilt_, max_tilt_rate_, max_yaw_rate_, max_climb_, max_sink_, wind_mean_,
-      wind_from_, gust_, gust_duration_, gust_interval_, turbulence_, max_substep_,
-      contact_substep_;
-  alight::Param<bool> on_ground_;
-  alight::Param<std::string> record_;
+  std::vector<double> drag_area_{kDefaults.drag_area.x(), kDefaults.drag_area.y(),
+                                 kDefaults.drag_area.z()};
+  std::vector<double> position_ = {-15.0, 0.0, -8.0};
+  double gust_duration_ = kWind.gust_duration;
+  double gust_interval_ = kWind.gust_interval;
+  double heading_ = 0.0;
+  double mass_ = kDefaults.mass;
+  double thrust_ratio_ = kDefaults.max_thrust_ratio;
+  double attitude_wn_ = kInner.attitude_natural_frequency;
+  double attitude_zeta_ = kInner.attitude_damping;
+  double yaw_tau_ = kInner.yaw_rate_time_constant;
+  double vz_tau_ = kInner.vertical_speed_time_constant;
+  double max_tilt_ = rad_to_deg(kInner.max_tilt_command);
+  double max_tilt_rate_ = rad_to_deg(kInner.max_tilt_rate);
+  double max_yaw_rate_ = rad_to_deg(kInner.max_yaw_rate);
+  double max_climb_ = kInner.max_climb_speed;
+  double max_sink_ = kInner.max_sink_speed;
+  double wind_mean_ = 0.0;
+  double wind_from_ = 0.0;
+  double gust_ = 0.0;
+  double turbulence_ = 0.0;
+  double max_substep_ = kDefaults.max_substep * 1e3;
+  double contact_substep_ = kDefaults.contact_substep * 1e3;
+  bool on_ground_ = false;
+  std::string record_;
 
   std::optional<VehicleModel> vehicle_;
   std::optional<WindModel> wind_;
   VehicleCommand command_value_;
   std::optional<alight::Time> last_;
-  alight::Param<double> command_timeout_;
+  double command_timeout_ = 1.0;
   std::optional<alight::Time> last_command_, first_run_;
   std::optional<HoverController> hold_;  // while the failsafe holds
   uint64_t failsafes_ = 0;

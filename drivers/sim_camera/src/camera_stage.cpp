@@ -56,133 +56,130 @@ class CameraStage final : public alight::Stage {
         spec.input<landing::ExposureCommand>("exposure").optional().doc("shutter and gain to use");
     image_ = spec.output<landing::Image>("image").doc(
         "8-bit grey frame, stamped with the middle of its exposure");
-    camera_file_ = spec.param<std::string>("camera_file", "")
-                       .doc(
-                           "calibration, OpenCV YAML; empty: "
-                           "<prefix>/share/alight/cameras/default_384x288.yaml");
-    pad_file_ = spec.param<std::string>("pad_file", "")
-                    .doc("pad file; empty: the default pad (pads/witas5.xml)");
-    mount_ = spec.param<std::vector<double>>("mount_offset_m", std::vector<double>{0.3, 0.0, 0.5})
-                 .size(3)
-                 .range(-20, 20)
-                 .unit("m")
-                 .doc("camera centre in the body frame (FRD: forward, right, down)");
-    ground_ = spec.param<std::string>("ground", "grass")
-                  .one_of({"grass", "snow", "concrete"})
-                  .doc("ground texture around the pad");
-    sun_azimuth_ = spec.param<double>("sun_azimuth_deg", 135.0)
-                       .range(-360, 360)
-                       .unit("deg")
-                       .doc("direction towards the sun, clockwise from north");
-    sun_elevation_ = spec.param<double>("sun_elevation_deg", 45.0)
-                         .range(0, 90)
-                         .unit("deg")
-                         .doc("sun above the horizon");
-    sun_irradiance_ = spec.param<double>("sun_irradiance_w_m2", 1000.0)
-                          .range(0, 1e5)
-                          .unit("W/m^2")
-                          .doc("direct sunlight on a surface facing the sun");
-    sky_irradiance_ = spec.param<double>("sky_irradiance_w_m2", 100.0)
-                          .range(0, 1e5)
-                          .unit("W/m^2")
-                          .doc("diffuse skylight on the ground");
-    ground_seed_ = spec.param<int64_t>("ground_seed", int64_t{0})
-                       .at_least(0)
-                       .doc("seed of the ground texture; 0: derived from the run's seed");
-    shadow_ = spec.param<bool>("shadow", true)
-                  .doc("cast the helicopter's shadow on the ground and the pad");
-    shutter_ms_ = spec.param<double>("shutter_ms", 4.0)
-                      .range(0.001, 1000)
-                      .unit("ms")
-                      .doc("shutter time until an exposure command arrives");
-    gain_ = spec.param<double>("gain", 1.0)
-                .range(0.001, 1000)
-                .doc("iris/gain factor until an exposure command arrives");
-    response_ = spec.param<double>("response", 50.0)
-                    .range(1e-9, 1e12)
-                    .unit("DN/(W/m^2*s)")
-                    .doc("radiometric constant: grey level per E*rho and second at gain 1");
-    noise_ = spec.param<bool>("noise", true).doc("photon (shot) noise and read noise");
-    full_well_ = spec.param<double>("full_well_e", 10000.0)
-                     .range(255, 1e9)
-                     .unit("e-")
-                     .doc("electrons at 255 DN");
-    read_noise_ =
-        spec.param<double>("read_noise_e", 15.0).range(0, 1e6).unit("e-").doc("read noise, rms");
-    blur_samples_ = spec.param<int>("blur_max_samples", 8)
-                        .range(1, 64)
-                        .doc("sub-exposures at most for motion blur (1: no blur)");
-    blur_px_ = spec.param<double>("blur_px_per_sample", 1.0)
-                   .range(0.05, 1000)
-                   .unit("px")
-                   .doc("one sub-exposure per this much image motion during the exposure");
-    streak_tolerance_ =
-        spec.param<double>("blur_streak_tolerance_px", 0.5)
-            .range(0, 1000)
-            .unit("px")
-            .doc("motion blur as one streaked frame when the image moves alike within this; "
-                 "0: sub-exposures always");
-    defocus_ = spec.param<double>("defocus_px", 0.0)
-                   .range(0, 20)
-                   .unit("px")
-                   .doc("defocus: σ of a Gaussian blur of the scene light; 0: sharp");
-    vignetting_ = spec.param<double>("vignetting", 0.0)
-                      .range(0, 0.9)
-                      .doc("light lost at the farthest image corner (radial falloff); 0: none");
-    gamma_ = spec.param<double>("gamma", 1.0)
-                 .range(0.2, 5)
-                 .doc("output gamma: levels 255 (DN/255)^(1/gamma) (2.2: video); 1: linear");
-    jpeg_quality_ = spec.param<int>("jpeg_quality", 0)
-                        .range(0, 100)
-                        .doc("each frame through JPEG at this quality; 0: not compressed");
-    freeze_ = spec.param<std::vector<double>>("freeze_s", std::vector<double>{0, 0})
-                  .size(2)
-                  .range(0, 1e9)
-                  .unit("s")
-                  .doc("a fault: from the first time for the second's length, every frame repeats the last one's "
-                       "pixels with a new stamp and frame number, as a hung image pipeline re-delivers its last "
-                       "buffer (0, 0: never)");
-    white_ = spec.param<double>("white_reflectance", 0.8).range(0, 1).doc("the pad's white");
-    black_ = spec.param<double>("black_reflectance", 0.05).range(0, 1).doc("the discs' black");
+    spec.param("camera_file", &camera_file_)
+        .doc(
+            "calibration, OpenCV YAML; empty: "
+            "<prefix>/share/alight/cameras/default_384x288.yaml");
+    spec.param("pad_file", &pad_file_).doc("pad file; empty: the default pad (pads/witas5.xml)");
+    spec.param("mount_offset_m", &mount_)
+        .size(3)
+        .range(-20, 20)
+        .unit("m")
+        .doc("camera centre in the body frame (FRD: forward, right, down)");
+    spec.param("ground", &ground_)
+        .one_of({"grass", "snow", "concrete"})
+        .doc("ground texture around the pad");
+    spec.param("sun_azimuth_deg", &sun_azimuth_)
+        .range(-360, 360)
+        .unit("deg")
+        .doc("direction towards the sun, clockwise from north");
+    spec.param("sun_elevation_deg", &sun_elevation_)
+        .range(0, 90)
+        .unit("deg")
+        .doc("sun above the horizon");
+    spec.param("sun_irradiance_w_m2", &sun_irradiance_)
+        .range(0, 1e5)
+        .unit("W/m^2")
+        .doc("direct sunlight on a surface facing the sun");
+    spec.param("sky_irradiance_w_m2", &sky_irradiance_)
+        .range(0, 1e5)
+        .unit("W/m^2")
+        .doc("diffuse skylight on the ground");
+    spec.param("ground_seed", &ground_seed_)
+        .at_least(0)
+        .doc("seed of the ground texture; 0: derived from the run's seed");
+    spec.param("shadow", &shadow_).doc("cast the helicopter's shadow on the ground and the pad");
+    spec.param("shutter_ms", &shutter_ms_)
+        .range(0.001, 1000)
+        .unit("ms")
+        .doc("shutter time until an exposure command arrives");
+    spec.param("gain", &gain_)
+        .range(0.001, 1000)
+        .doc("iris/gain factor until an exposure command arrives");
+    spec.param("response", &response_)
+        .range(1e-9, 1e12)
+        .unit("DN/(W/m^2*s)")
+        .doc("radiometric constant: grey level per E*rho and second at gain 1");
+    spec.param("noise", &noise_).doc("photon (shot) noise and read noise");
+    spec.param("full_well_e", &full_well_).range(255, 1e9).unit("e-").doc("electrons at 255 DN");
+    spec.param("read_noise_e", &read_noise_).range(0, 1e6).unit("e-").doc("read noise, rms");
+    spec.param("blur_max_samples", &blur_samples_)
+        .range(1, 64)
+        .doc("sub-exposures at most for motion blur (1: no blur)");
+    spec.param("blur_px_per_sample", &blur_px_)
+        .range(0.05, 1000)
+        .unit("px")
+        .doc("one sub-exposure per this much image motion during the exposure");
+    spec.param("blur_streak_tolerance_px", &streak_tolerance_)
+        .range(0, 1000)
+        .unit("px")
+        .doc(
+            "motion blur as one streaked frame when the image moves alike within this; "
+            "0: sub-exposures always");
+    spec.param("defocus_px", &defocus_)
+        .range(0, 20)
+        .unit("px")
+        .doc("defocus: σ of a Gaussian blur of the scene light; 0: sharp");
+    spec.param("vignetting", &vignetting_)
+        .range(0, 0.9)
+        .doc("light lost at the farthest image corner (radial falloff); 0: none");
+    spec.param("gamma", &gamma_)
+        .range(0.2, 5)
+        .doc("output gamma: levels 255 (DN/255)^(1/gamma) (2.2: video); 1: linear");
+    spec.param("jpeg_quality", &jpeg_quality_)
+        .range(0, 100)
+        .doc("each frame through JPEG at this quality; 0: not compressed");
+    spec.param("freeze_s", &freeze_)
+        .size(2)
+        .range(0, 1e9)
+        .unit("s")
+        .doc(
+            "a fault: from the first time for the second's length, every frame repeats the last "
+            "one's "
+            "pixels with a new stamp and frame number, as a hung image pipeline re-delivers its "
+            "last "
+            "buffer (0, 0: never)");
+    spec.param("white_reflectance", &white_).range(0, 1).doc("the pad's white");
+    spec.param("black_reflectance", &black_).range(0, 1).doc("the discs' black");
   }
 
   alight::Status start(alight::Context& ctx) override {
     name_ = ctx.stage_name();
-    const std::string camera_path =
-        camera_file_->empty() ? landing::CameraModel::default_path() : ctx.resolve_path(*camera_file_);
+    const std::string camera_path = camera_file_.empty() ? landing::CameraModel::default_path()
+                                                         : ctx.resolve_path(camera_file_);
     const std::string pad_path =
-        pad_file_->empty() ? landing::Pad::default_path() : ctx.resolve_path(*pad_file_);
+        pad_file_.empty() ? landing::Pad::default_path() : ctx.resolve_path(pad_file_);
     std::string error;
     auto camera = landing::CameraModel::load(camera_path, error);
     if (!camera) return alight::Status::error("camera_file: " + error);
     auto pad = landing::Pad::load(pad_path, error);
     if (!pad) return alight::Status::error("pad_file: " + error);
-    sensor_.response = *response_;
-    sensor_.full_well_e = *full_well_;
-    sensor_.read_noise_e = *read_noise_;
-    sensor_.noise = *noise_;
+    sensor_.response = response_;
+    sensor_.full_well_e = full_well_;
+    sensor_.read_noise_e = read_noise_;
+    sensor_.noise = noise_;
     if (auto problem = sensor_.check()) return alight::Status::error(*problem);
-    if (*black_ >= *white_)
+    if (black_ >= white_)
       return alight::Status::error("black_reflectance must be below white_reflectance");
-    effects_ = ImageEffects{*defocus_, *vignetting_, *gamma_, *jpeg_quality_};
+    effects_ = ImageEffects{defocus_, vignetting_, gamma_, jpeg_quality_};
     if (auto problem = effects_.check()) return alight::Status::error(*problem);
 
     Scene scene;
-    scene.ground = *parse_ground(*ground_);
-    scene.ground_seed = *ground_seed_ > 0 ? static_cast<uint64_t>(*ground_seed_)
-                                          : hash64(ctx.seed(), 0x67726f756e64ull);
-    scene.white_reflectance = *white_;
-    scene.black_reflectance = *black_;
-    scene.lighting.sun_azimuth = *sun_azimuth_ * landing::kDeg;
-    scene.lighting.sun_elevation = *sun_elevation_ * landing::kDeg;
-    scene.lighting.sun_irradiance = *sun_irradiance_;
-    scene.lighting.sky_irradiance = *sky_irradiance_;
+    scene.ground = *parse_ground(ground_);
+    scene.ground_seed = ground_seed_ > 0 ? static_cast<uint64_t>(ground_seed_)
+                                         : hash64(ctx.seed(), 0x67726f756e64ull);
+    scene.white_reflectance = white_;
+    scene.black_reflectance = black_;
+    scene.lighting.sun_azimuth = sun_azimuth_ * landing::kDeg;
+    scene.lighting.sun_elevation = sun_elevation_ * landing::kDeg;
+    scene.lighting.sun_irradiance = sun_irradiance_;
+    scene.lighting.sky_irradiance = sky_irradiance_;
     renderer_ = std::make_unique<PadRenderer>(*camera, *pad, scene);
     if (const int bad = RayTable::for_camera(*camera)->invalid_pixels())
       ctx.warn(camera_path + ": the lens model cannot be inverted at " + std::to_string(bad) +
                " pixels; they stay black");
     radiance_.assign(static_cast<size_t>(camera->width()) * camera->height(), 0.0f);
-    mount_b_ = Eigen::Vector3d((*mount_)[0], (*mount_)[1], (*mount_)[2]);
+    mount_b_ = Eigen::Vector3d(mount_[0], mount_[1], mount_[2]);
     silhouette_ = Silhouette::helicopter();
     return alight::Status::ok();
   }
@@ -198,7 +195,7 @@ class CameraStage final : public alight::Stage {
     if (ptu && !(std::isfinite(ptu->pan_rad) && std::isfinite(ptu->tilt_rad) &&
                  std::isfinite(ptu->pan_rate_rad_s) && std::isfinite(ptu->tilt_rate_rad_s)))
       return alight::Status::error("PTU state is not finite");
-    Exposure exposure{*shutter_ms_ * 1e-3, *gain_};
+    Exposure exposure{shutter_ms_ * 1e-3, gain_};
     if (const landing::ExposureCommand* cmd =
             exposure_.connected() ? exposure_.latest() : nullptr) {
       if (!(std::isfinite(cmd->shutter_s) && cmd->shutter_s > 0 && std::isfinite(cmd->gain) &&
@@ -235,11 +232,11 @@ class CameraStage final : public alight::Stage {
       return camera_pose_from_vehicle(p_n, q_n_b, pan, tilt, mount_b_);
     };
     const ExposurePlan plan = plan_exposure(
-        pose_at, renderer_->camera(), BlurOptions{*blur_samples_, *blur_px_, *streak_tolerance_});
+        pose_at, renderer_->camera(), BlurOptions{blur_samples_, blur_px_, streak_tolerance_});
     const std::vector<CameraPose>& poses = plan.poses;
 
     std::optional<ShadowCaster> caster;
-    if (*shadow_ && *sun_elevation_ > 0 && *sun_irradiance_ > 0) {
+    if (shadow_ && sun_elevation_ > 0 && sun_irradiance_ > 0) {
       Eigen::Vector3d p_n;
       Eigen::Quaterniond q_n_b;
       vehicle_at(t_open + 0.5 * exposure.shutter_s, p_n, q_n_b);
@@ -269,7 +266,7 @@ class CameraStage final : public alight::Stage {
     image.shutter_s = exposure.shutter_s;
     image.gain = exposure.gain;
     image.frame = frame_++;
-    if ((*freeze_)[1] > 0) {
+    if (freeze_[1] > 0) {
       last_pixels_ = image.pixels;
       last_exposure_ = exposure;
     }
@@ -292,7 +289,7 @@ class CameraStage final : public alight::Stage {
 
  private:
   bool frozen(alight::Time t) const {
-    const double from = (*freeze_)[0], length = (*freeze_)[1];
+    const double from = freeze_[0], length = freeze_[1];
     return length > 0 && t.seconds() >= from && t.seconds() < from + length;
   }
 
@@ -316,14 +313,32 @@ class CameraStage final : public alight::Stage {
   alight::Input<landing::PtuState> ptu_;
   alight::Input<landing::ExposureCommand> exposure_;
   alight::Output<landing::Image> image_;
-  alight::Param<std::string> camera_file_, pad_file_, ground_;
-  alight::Param<std::vector<double>> mount_, freeze_;
-  alight::Param<double> sun_azimuth_, sun_elevation_, sun_irradiance_, sky_irradiance_, shutter_ms_,
-      gain_, response_, full_well_, read_noise_, blur_px_, streak_tolerance_, white_, black_,
-      defocus_, vignetting_, gamma_;
-  alight::Param<bool> shadow_, noise_;
-  alight::Param<int> blur_samples_, jpeg_quality_;
-  alight::Param<int64_t> ground_seed_;
+  std::string camera_file_;
+  std::string pad_file_;
+  std::string ground_ = "grass";
+  std::vector<double> mount_{0.3, 0.0, 0.5};
+  std::vector<double> freeze_{0, 0};
+  double sun_azimuth_ = 135.0;
+  double sun_elevation_ = 45.0;
+  double sun_irradiance_ = 1000.0;
+  double sky_irradiance_ = 100.0;
+  double shutter_ms_ = 4.0;
+  double gain_ = 1.0;
+  double response_ = 50.0;
+  double full_well_ = 10000.0;
+  double read_noise_ = 15.0;
+  double blur_px_ = 1.0;
+  double streak_tolerance_ = 0.5;
+  double white_ = 0.8;
+  double black_ = 0.05;
+  double defocus_ = 0.0;
+  double vignetting_ = 0.0;
+  double gamma_ = 1.0;
+  bool shadow_ = true;
+  bool noise_ = true;
+  int blur_samples_ = 8;
+  int jpeg_quality_ = 0;
+  int64_t ground_seed_ = 0;
 
   std::string name_;
   std::unique_ptr<PadRenderer> renderer_;

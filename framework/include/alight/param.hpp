@@ -3,6 +3,14 @@
 /// one-line doc; given values in the graph file (`<param name= value=>`) or on the
 /// command line (`--set stage.param=value`). Supported types: bool, int, int64_t,
 /// double, std::string, std::vector<double> (written "1.5, 2, 3").
+///
+/// A parameter is best bound to the member it sets, so that its name, range and
+/// doc are written once and nothing is copied in start():
+///
+///     spec.param("h_d1_m", &options_.h_d1).range(1, 50).unit("m").doc("approach height");
+///
+/// The member's value when declared is the default; the graph's value is written
+/// to it before validate() and start().
 
 #include <cstdint>
 #include <memory>
@@ -67,16 +75,32 @@ constexpr std::string_view param_type_name() {
   else return "double[]";
 }
 
+/// The types a parameter may have.
+template <class T>
+concept ParamType = std::is_same_v<T, bool> || std::is_same_v<T, int> ||
+    std::is_same_v<T, int64_t> || std::is_same_v<T, double> || std::is_same_v<T, std::string> ||
+    std::is_same_v<T, std::vector<double>>;
+
+/// A pointer to a member a parameter can be bound to.
+template <class P>
+concept BindablePointer = std::is_pointer_v<P> && ParamType<std::remove_pointer_t<P>>;
+
 template <class T>
 class ParamSlot final : public ParamBase {
-  static_assert(std::is_same_v<T, bool> || std::is_same_v<T, int> || std::is_same_v<T, int64_t> ||
-                    std::is_same_v<T, double> || std::is_same_v<T, std::string> ||
-                    std::is_same_v<T, std::vector<double>>,
+  static_assert(ParamType<T>,
                 "parameter types: bool, int, int64_t, double, std::string, std::vector<double>");
   using Scalar = std::conditional_t<std::is_same_v<T, std::vector<double>>, double, T>;
 
  public:
   ParamSlot(std::string_view n, T def) : value(def), default_value(std::move(def)) { name = n; }
+  /// A parameter bound to `*target`: its default is the target's value now, and
+  /// every value set is written there too. (A tag, not an overload on T*: a
+  /// default of `0` or `{}` must not become a null target.)
+  struct BindTo {
+    explicit BindTo(T* t) : target(t) {}
+    T* target;
+  };
+  ParamSlot(std::string_view n, BindTo b) : ParamSlot(n, *b.target) { bound = b.target; }
 
   std::string_view type_name() const override { return param_type_name<T>(); }
 
@@ -89,6 +113,7 @@ class ParamSlot final : public ParamBase {
     T v = static_cast<T>(parsed);
     if (auto err = check(v)) return err;
     value = std::move(v);
+    if (bound) *bound = value;
     return std::nullopt;
   }
   std::string value_string() const override { return format(value); }
@@ -125,6 +150,7 @@ class ParamSlot final : public ParamBase {
 
   T value;
   T default_value;
+  T* bound = nullptr;  ///< the stage's member this parameter sets, if any
   std::optional<Scalar> min, max;
   std::vector<Scalar> choices;
   std::optional<size_t> size;

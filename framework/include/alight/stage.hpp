@@ -8,18 +8,18 @@
 ///       void declare(alight::StageSpec& spec) override {
 ///         in_ = spec.input<Sample>("in").doc("signal");
 ///         out_ = spec.output<Sample>("out").doc("signal times gain");
-///         gain_ = spec.param<double>("gain", 2.0).range(-10, 10).doc("factor");
+///         spec.param("gain", &gain_).range(-10, 10).doc("factor");
 ///       }
 ///       alight::Status process(alight::Context&) override {
 ///         Sample s = in_.get();
-///         s.value *= *gain_;
+///         s.value *= gain_;
 ///         out_.send(std::move(s));
 ///         return alight::Status::ok();
 ///       }
 ///      private:
 ///       alight::Input<Sample> in_;
 ///       alight::Output<Sample> out_;
-///       alight::Param<double> gain_;
+///       double gain_ = 2.0;  // the default
 ///     };
 
 #include <alight/context.hpp>
@@ -101,13 +101,26 @@ class StageSpec {
   }
   /// Declares a parameter with its default. `const char*` defaults make strings.
   template <class T>
-  auto param(std::string_view name, T default_value) {
+  requires(!detail::BindablePointer<T>) auto param(std::string_view name, T default_value) {
     using V = std::conditional_t<std::is_convertible_v<T, std::string_view> && !std::is_same_v<T, bool>,
                                  std::string, T>;
     auto slot = std::make_unique<detail::ParamSlot<V>>(name, V(std::move(default_value)));
     auto* raw = slot.get();
     impl_->add_param(std::move(slot));
     return ParamDecl<V>(raw);
+  }
+  /// Declares a parameter bound to `*target` (a member of the stage, or of its
+  /// options): the member's value now is the default, and the graph's value is
+  /// written to it before validate(). The member must outlive the stage's runs.
+  /// (P is deduced from the argument, never given: `param<double>("x", 0)` is a
+  /// default of 0, not a null member.)
+  template <detail::BindablePointer P, class T = std::remove_pointer_t<P>>
+  ParamDecl<T> param(std::string_view name, P target) {
+    auto slot =
+        std::make_unique<detail::ParamSlot<T>>(name, typename detail::ParamSlot<T>::BindTo{target});
+    auto* raw = slot.get();
+    impl_->add_param(std::move(slot));
+    return ParamDecl<T>(raw);
   }
 
  private:
@@ -116,6 +129,7 @@ class StageSpec {
 
 /// Base class of every stage. The runtime calls, in order: declare() once when
 /// the stage is created (also by `alight plugins` and `alight validate`);
+/// validate() once the graph's parameters are set (also by `alight validate`);
 /// start() once before the first run, with parameters final; process() for each
 /// run; stop() once after the last; report() when the run's report is written.
 /// A stage never runs on two threads at once.
@@ -123,7 +137,11 @@ class Stage {
  public:
   virtual ~Stage() = default;
   virtual void declare(StageSpec& spec) = 0;
-  /// Opens files and devices, checks parameters against each other. An error
+  /// Checks the parameters against each other (each one's range is checked
+  /// already). An error here is a graph validation error naming the stage, so
+  /// `alight validate` finds it; it must not open files or devices.
+  virtual Status validate() const { return Status::ok(); }
+  /// Opens files and devices, checks what needs them. An error
   /// here stops the graph before its first tick, with the message reported.
   virtual Status start(Context&) { return Status::ok(); }
   virtual Status process(Context& ctx) = 0;

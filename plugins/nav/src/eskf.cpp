@@ -64,8 +64,10 @@ uint32_t transposed_blocks(uint32_t mask) {
 }  // namespace
 
 Eskf::Eskf(const EskfOptions& options)
-    : options_(options), ins_(options.ins), beta_(1.0 / options.accel_bias_tau_s),
-      history_(static_cast<size_t>(std::ceil(options.history_s * 100)) + 8) {}
+    : options_(options),
+      ins_(options.ins),
+      beta_(1.0 / options.accel_bias_tau_s),
+      history_(static_cast<size_t>(std::ceil(options.history_s * options.max_predict_hz)) + 8) {}
 
 double Eskf::time() const { return size_ ? at(size_ - 1).t : 0; }
 const InsState& Eskf::state() const { return at(size_ - 1).x; }
@@ -140,98 +142,140 @@ void Eskf::initialise(InsState& x, Matrix12& P, const VisionFix& fix) const {
   P.setZero();
   P.block<3, 3>(0, 0) = fix.cov_p + Eigen::Matrix3d::Identity() * options_.min_sigma_p * options_.min_sigma_p;
   P.block<3, 3>(3, 3).diagonal().setConstant(options_.init_sigma_v * options_.init_sigma_v);
-  const double sa = fix.q_n_b ? options_.init_sigma_att : 0.1;
+  const double sa = fix.q_n_b ? options_.init_sigma_att : options_.init_sigma_att_unknown;
   P.block<3, 3>(6, 6).diagonal().setConstant(sa * sa);
   P.block<3, 3>(9, 9).diagonal().setConstant(options_.init_sigma_bias * options_.init_sigma_bias);
 }
 
+/// The measurement of one fix against a state: rows of H, innovation y, noise
+/// R and innovation covariance S (three rows, or six with attitude), sized at
+/// run time and stored in place (no allocation).
+struct Eskf::Innovation {
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 12, 0, 6, 12>;
+  using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+  bool with_attitude = false;
+  Rows H;
+  Vector y;
+  Square R, S;
+  Eigen::LLT<Square> llt;
+};
+
+bool Eskf::fix_is_finite(const VisionFix& fix) {
+  return std::isfinite(fix.t) && fix.p_n.allFinite() && fix.cov_p.allFinite() &&
+         (!fix.q_n_b || (fix.q_n_b->coeffs().allFinite() && fix.cov_att.allFinite()));
+}
+
 Eskf::Outcome Eskf::update(const VisionFix& fix) {
-  if (!std::isfinite(fix.t) || !fix.p_n.allFinite() || !fix.cov_p.allFinite() ||
-      (fix.q_n_b && (!fix.q_n_b->coeffs().allFinite() || !fix.cov_att.allFinite())))
-    return Outcome::kInvalid;
+  if (!fix_is_finite(fix)) return Outcome::kInvalid;
   if (!size_) return Outcome::kNoImu;
   const double t_m = options_.delay_compensation ? std::min(fix.t, time()) : time();
   if (t_m < at(0).t) return Outcome::kTooOld;
 
-  // The state at the fix's time: the last step at or before it, propagated the
-  // rest of the way with the IMU values of the step that spans it.
-  size_t k = size_ - 1;
-  while (k > 0 && at(k).t > t_m) --k;
-  InsState x = at(k).x;
-  Matrix12 P = at(k).P;
-  const bool inside = k + 1 < size_;
-  if (inside && valid_) propagate(x, P, at(k + 1).gyro, at(k + 1).accel, t_m - at(k).t);
-
-  Outcome outcome;
+  StateAt s = state_at(t_m);
+  Outcome outcome = Outcome::kInitialised;
   if (!valid_) {
-    initialise(x, P, fix);
+    initialise(s.x, s.P, fix);
     valid_ = true;
-    outcome = Outcome::kInitialised;
   } else {
-    const bool with_attitude = options_.fuse_attitude && fix.q_n_b.has_value();
-    const int m = with_attitude ? 6 : 3;
-    // Three or six rows: sized at run time, stored in place (no allocation).
-    using Rows = Eigen::Matrix<double, Eigen::Dynamic, 12, 0, 6, 12>;
-    using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
-    Rows H = Rows::Zero(m, 12);
-    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> y(m);
-    Square R = Square::Zero(m, m);
-    H.block<3, 3>(0, 0).setIdentity();
-    y.head<3>() = fix.p_n - x.r;
-    R.block<3, 3>(0, 0) = fix.cov_p + Eigen::Matrix3d::Identity() * options_.min_sigma_p * options_.min_sigma_p;
-    if (with_attitude) {
-      H.block<3, 3>(3, 6).setIdentity();
-      y.tail<3>() = small_rotation(*fix.q_n_b * x.q.conjugate());
-      R.block<3, 3>(3, 3) = fix.cov_att + Eigen::Matrix3d::Identity() * options_.min_sigma_att * options_.min_sigma_att;
-    }
-    const Square S = H * P * H.transpose() + R;
-    Eigen::LLT<Square> llt(S);
-    if (llt.info() != Eigen::Success) return Outcome::kInvalid;
-    last_nis_ = y.dot(llt.solve(y));
-    const double nis_position = y.head<3>().dot(S.block<3, 3>(0, 0).llt().solve(y.head<3>()));
-    const double blackout = t_m - last_update_t_;
-    bool consistent = true;
-    if (blackout < options_.t_lim1_s) {
-      const bool paper_ok = y.head<3>().norm() < options_.delta_max_m;
-      const bool chi2_ok = with_attitude ? last_nis_ < options_.chi2_pose : nis_position < options_.chi2_position;
-      consistent = options_.gate == Gate::kPaper ? paper_ok
-                   : options_.gate == Gate::kChiSquare ? chi2_ok
-                                                       : paper_ok && chi2_ok;
-    }
-    if (!consistent) {
+    Innovation in;
+    if (!innovate(fix, s.x, s.P, in)) return Outcome::kInvalid;
+    if (!consistent(in, t_m - last_update_t_)) {
       ++rejected_;
       return Outcome::kRejected;
     }
-    const Eigen::Matrix<double, 12, Eigen::Dynamic, 0, 12, 6> K =
-        P * H.transpose() * llt.solve(Square::Identity(m, m));
-    const Vector12 dx = K * y;
-    const Matrix12 IKH = Matrix12::Identity() - K * H;
-    P = IKH * P * IKH.transpose() + K * R * K.transpose();  // Joseph form
-    // Feedback: correct the INS and reset the error state to zero.
-    x.r += dx.segment<3>(0);
-    x.v += dx.segment<3>(3);
-    x.q = (rotation_vector_to_quaternion(dx.segment<3>(6)) * x.q).normalized();
-    x.accel_bias += dx.segment<3>(9);
+    correct(in, s.x, s.P);
     ++accepted_;
     outcome = Outcome::kAccepted;
   }
   last_update_t_ = t_m;
-
-  // Re-propagate from the fix's time to now with the kept IMU values.
-  if (inside) {
-    propagate(x, P, at(k + 1).gyro, at(k + 1).accel, at(k + 1).t - t_m);
-    at(k + 1).x = x;
-    at(k + 1).P = P;
-    for (size_t j = k + 2; j < size_; ++j) {
-      propagate(x, P, at(j).gyro, at(j).accel, at(j).dt);
-      at(j).x = x;
-      at(j).P = P;
-    }
-  } else {
-    at(k).x = x;
-    at(k).P = P;
-  }
+  repropagate(s, t_m);
   return outcome;
+}
+
+Eskf::StateAt Eskf::state_at(double t_m) const {
+  // The last step at or before the fix's time, propagated the rest of the way
+  // with the IMU values of the step that spans it.
+  StateAt s;
+  s.k = size_ - 1;
+  while (s.k > 0 && at(s.k).t > t_m) --s.k;
+  s.x = at(s.k).x;
+  s.P = at(s.k).P;
+  s.inside = s.k + 1 < size_;
+  if (s.inside && valid_) propagate(s.x, s.P, at(s.k + 1).gyro, at(s.k + 1).accel, t_m - at(s.k).t);
+  return s;
+}
+
+bool Eskf::innovate(const VisionFix& fix, const InsState& x, const Matrix12& P, Innovation& in) {
+  in.with_attitude = options_.fuse_attitude && fix.q_n_b.has_value();
+  const int m = in.with_attitude ? 6 : 3;
+  in.H = Innovation::Rows::Zero(m, 12);
+  in.y.resize(m);
+  in.R = Innovation::Square::Zero(m, m);
+  in.H.block<3, 3>(0, 0).setIdentity();
+  in.y.head<3>() = fix.p_n - x.r;
+  in.R.block<3, 3>(0, 0) =
+      fix.cov_p + Eigen::Matrix3d::Identity() * options_.min_sigma_p * options_.min_sigma_p;
+  if (in.with_attitude) {
+    in.H.block<3, 3>(3, 6).setIdentity();
+    in.y.tail<3>() = small_rotation(*fix.q_n_b * x.q.conjugate());
+    in.R.block<3, 3>(3, 3) =
+        fix.cov_att + Eigen::Matrix3d::Identity() * options_.min_sigma_att * options_.min_sigma_att;
+  }
+  in.S = in.H * P * in.H.transpose() + in.R;
+  in.llt.compute(in.S);
+  if (in.llt.info() != Eigen::Success) return false;
+  last_nis_ = in.y.dot(in.llt.solve(in.y));
+  return true;
+}
+
+bool Eskf::consistent(const Innovation& in, double blackout) const {
+  // After a black-out longer than T_lim1 every fix passes (the paper).
+  if (blackout >= options_.t_lim1_s) return true;
+  const bool paper_ok = in.y.head<3>().norm() < options_.delta_max_m;
+  const double nis_position =
+      in.y.head<3>().dot(in.S.block<3, 3>(0, 0).llt().solve(in.y.head<3>()));
+  const bool chi2_ok =
+      in.with_attitude ? last_nis_ < options_.chi2_pose : nis_position < options_.chi2_position;
+  switch (options_.gate) {
+    case Gate::kPaper:
+      return paper_ok;
+    case Gate::kChiSquare:
+      return chi2_ok;
+    case Gate::kBoth:
+      break;
+  }
+  return paper_ok && chi2_ok;
+}
+
+void Eskf::correct(const Innovation& in, InsState& x, Matrix12& P) const {
+  const Eigen::Matrix<double, 12, Eigen::Dynamic, 0, 12, 6> K =
+      P * in.H.transpose() * in.llt.solve(Innovation::Square::Identity(in.y.size(), in.y.size()));
+  const Vector12 dx = K * in.y;
+  const Matrix12 IKH = Matrix12::Identity() - K * in.H;
+  P = IKH * P * IKH.transpose() + K * in.R * K.transpose();  // Joseph form
+  // Feedback: correct the INS and reset the error state to zero.
+  x.r += dx.segment<3>(0);
+  x.v += dx.segment<3>(3);
+  x.q = (rotation_vector_to_quaternion(dx.segment<3>(6)) * x.q).normalized();
+  x.accel_bias += dx.segment<3>(9);
+}
+
+void Eskf::repropagate(StateAt& s, double t_m) {
+  // From the fix's time to now with the kept IMU values.
+  if (!s.inside) {
+    at(s.k).x = s.x;
+    at(s.k).P = s.P;
+    return;
+  }
+  propagate(s.x, s.P, at(s.k + 1).gyro, at(s.k + 1).accel, at(s.k + 1).t - t_m);
+  at(s.k + 1).x = s.x;
+  at(s.k + 1).P = s.P;
+  for (size_t j = s.k + 2; j < size_; ++j) {
+    propagate(s.x, s.P, at(j).gyro, at(j).accel, at(j).dt);
+    at(j).x = s.x;
+    at(j).P = s.P;
+  }
 }
 
 }  // namespace nav

@@ -17,29 +17,33 @@
 namespace mavlink {
 
 struct LinkParams {
-  alight::Param<std::string> bind, remote, serial;
-  alight::Param<int> baud;
-  alight::Param<bool> flow_control;
+  std::string bind, remote, serial;
+  int baud = 57600;
+  bool flow_control = false;
 
   /// `peer`: what is at the other end ("the autopilot", "the gimbal").
   void declare(alight::StageSpec& spec, const std::string& default_bind, const std::string& peer) {
-    bind = spec.param<std::string>("bind", default_bind).doc("local address to receive on, host:port (IPv4)");
-    remote = spec.param<std::string>("remote", "").doc(
-        peer + "'s address, host:port; empty: whoever sends to us first (nothing is sent before)");
-    serial = spec.param<std::string>("serial", "").doc(
-        "serial device to " + peer + " (e.g. /dev/ttyAMA0); empty: UDP (bind, remote)");
-    baud = spec.param<int>("baud", 57600).range(9600, 4000000).unit("bit/s").doc(
-        "the serial line's rate (a standard one)");
-    flow_control = spec.param<bool>("flow_control", false).doc("RTS/CTS on the serial line");
+    bind = default_bind;
+    spec.param("bind", &bind).doc("local address to receive on, host:port (IPv4)");
+    spec.param("remote", &remote)
+        .doc(peer +
+             "'s address, host:port; empty: whoever sends to us first (nothing is sent before)");
+    spec.param("serial", &serial)
+        .doc("serial device to " + peer + " (e.g. /dev/ttyAMA0); empty: UDP (bind, remote)");
+    spec.param("baud", &baud)
+        .range(9600, 4000000)
+        .unit("bit/s")
+        .doc("the serial line's rate (a standard one)");
+    spec.param("flow_control", &flow_control).doc("RTS/CTS on the serial line");
   }
   /// The link they name (the serial device's path resolved as the graph's files are).
   LinkOptions options(alight::Context& ctx) const {
     LinkOptions o;
-    if (!serial->empty()) o.serial = ctx.resolve_path(*serial);
-    o.baud = *baud;
-    o.flow_control = *flow_control;
-    o.bind = *bind;
-    o.remote = *remote;
+    if (!serial.empty()) o.serial = ctx.resolve_path(serial);
+    o.baud = baud;
+    o.flow_control = flow_control;
+    o.bind = bind;
+    o.remote = remote;
     return o;
   }
 };

@@ -92,6 +92,8 @@ struct ControllerOptions {
   int max_retries = 2;
   double find_timeout_s = 60;       ///< READY this long without a valid filter: FAILED
   double touchdown_detect_s = 0.3;  ///< still on the ground this long: engine off
+  double still_vz = 0.05;           ///< "still" in SHUT_OFF: sinking slower than this [m/s] …
+  double still_height = 0.15;       ///< … with the skids lower than this [m]
   /// TOUCH_DOWN pauses its sink while the horizontal speed exceeds this [m/s] …
   double touchdown_pause_vhor = 0.08;
   double touchdown_pause_offset = 0.10;  ///< … or the offset from P_TD this [m] …
@@ -145,6 +147,27 @@ class LandingController {
   double height(const NavInput& nav) const { return -nav.p.z() - options_.gear_height; }
 
  private:
+  /// What every mode's step uses.
+  struct Step {
+    const NavInput* nav = nullptr;
+    double dt = 0;    ///< since the last step [s]
+    double h = 0;     ///< height of the skids [m]
+    double vhor = 0;  ///< horizontal speed [m/s]
+  };
+  // One step in each mode (figure 5): the command, and the transition out.
+  Command ready(const Step& st);
+  Command aim(const Step& st);
+  Command approach(const Step& st);
+  Command align(const Step& st);
+  Command descend(const Step& st);
+  Command touch_down(const Step& st);
+  Command shut_off(const Step& st);
+  Command abort_and_climb(const Step& st);
+  /// P_TD: the touch-down point (NED, the body origin when the skids rest on the pad).
+  Eigen::Vector3d touchdown_point() const;
+  /// Above P_TD with the skids `height` up.
+  Eigen::Vector3d above_touchdown(double height) const;
+
   void enter(Mode m, double t);
   Command outer_loop(const NavInput& nav, const Eigen::Vector3d& target, const Eigen::Vector2d& v_ref_ne,
                      double vz_min, double vz_max, double gain_factor, double dt);

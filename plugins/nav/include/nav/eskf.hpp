@@ -56,7 +56,8 @@ struct EskfOptions {
   double accel_bias_sigma = 0.1;    ///< steady-state σ of the bias process [m/s²]
   double accel_bias_tau_s = 600;    ///< its correlation time 1/β [s]
   double init_sigma_v = 0.5;        ///< [m/s]
-  double init_sigma_att = 0.03;     ///< [rad], when the fix has no attitude: 0.1
+  double init_sigma_att = 0.03;     ///< [rad]
+  double init_sigma_att_unknown = 0.1;  ///< … when the first fix has no attitude [rad]
   double init_sigma_bias = 0.1;     ///< [m/s²]
   double min_sigma_p = 0.003;       ///< floor on a fix's position σ [m]
   double min_sigma_att = 0.002;     ///< floor on a fix's attitude σ [rad]
@@ -69,6 +70,7 @@ struct EskfOptions {
   bool fuse_attitude = true;
   bool delay_compensation = true;   ///< fuse at the fix's time (else at the latest step)
   double history_s = 1.5;           ///< how late a fix may arrive [s]
+  double max_predict_hz = 100;  ///< the history has room for history_s at this predict() rate [Hz]
 };
 
 class Eskf {
@@ -117,6 +119,22 @@ class Eskf {
   const Step& at(size_t i) const { return history_[(head_ + i) % history_.size()]; }
   void propagate(InsState& x, Matrix12& P, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, double dt) const;
   void initialise(InsState& x, Matrix12& P, const VisionFix& fix) const;
+
+  // The steps of update(): the state at the fix's time, the innovation, the
+  // gate, the correction, and the re-propagation to now.
+  struct Innovation;
+  struct StateAt {
+    size_t k = 0;         ///< the last kept step at or before the fix
+    bool inside = false;  ///< a later step exists (the fix is not at the newest one)
+    InsState x;
+    Matrix12 P;
+  };
+  static bool fix_is_finite(const VisionFix& fix);
+  StateAt state_at(double t_m) const;
+  bool innovate(const VisionFix& fix, const InsState& x, const Matrix12& P, Innovation& in);
+  bool consistent(const Innovation& in, double blackout) const;
+  void correct(const Innovation& in, InsState& x, Matrix12& P) const;
+  void repropagate(StateAt& s, double t_m);
 
   EskfOptions options_;
   Ins ins_;
