@@ -161,16 +161,8 @@ class MavlinkGimbalStage final : public alight::Stage {
 
   template <typename Message>
   bool send(alight::Context& ctx, const Message& m) {
-    std::array<uint8_t, mavlink::kMaxFrame> bytes;
-    const size_t n = mavlink::encode(m, seq_, static_cast<uint8_t>(system_),
-                                     static_cast<uint8_t>(component_), bytes);
-    std::string error;
-    if (!link_open_->send(std::span<const uint8_t>(bytes.data(), n), error)) {
-      if (!error.empty() && send_errors_++ == 0) ctx.warn(error + " (told once)");
-      return false;
-    }
-    ++seq_;
-    return true;
+    return mavlink::send_message(ctx, *link_open_, m, static_cast<uint8_t>(system_),
+                                 static_cast<uint8_t>(component_), seq_, send_errors_);
   }
 
   PanTiltPorts ports_;

@@ -49,18 +49,11 @@ class Endpoint {
   /// Framed and sent; false when there is no peer yet or the send failed (told once).
   template <typename Message>
   bool send(alight::Context& ctx, const Message& m) {
-    std::array<uint8_t, mavlink::kMaxFrame> bytes;
-    const size_t n = mavlink::encode(m, seq_, static_cast<uint8_t>(system_),
-                                     static_cast<uint8_t>(component_), bytes);
-    std::string error;
-    if (!link_->send(std::span<const uint8_t>(bytes.data(), n), error)) {
-      if (!error.empty() && send_errors_++ == 0) ctx.warn(error + " (told once)");
-      ++unsent_;
-      return false;
-    }
-    ++seq_;
-    ++sent_;
-    return true;
+    const bool sent = mavlink::send_message(ctx, *link_, m, static_cast<uint8_t>(system_),
+                                            static_cast<uint8_t>(component_), seq_, send_errors_);
+    if (sent) ++sent_;
+    else ++unsent_;
+    return sent;
   }
 
   uint8_t system() const { return static_cast<uint8_t>(system_); }

@@ -8,6 +8,7 @@
 #include <alight/alight.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <initializer_list>
 #include <span>
@@ -47,6 +48,24 @@ struct LinkParams {
     return o;
   }
 };
+
+/// Frames `m` from `system`/`component` with sequence number `seq` and sends
+/// it on `link`. True when sent (`seq` then rises); false when there is no peer
+/// yet or the send failed: every failure counted in `send_errors`, the first
+/// told as a warning (a link that drops a frame must not stop the graph).
+template <typename Message>
+bool send_message(alight::Context& ctx, Transport& link, const Message& m, uint8_t system, uint8_t component,
+                  uint8_t& seq, uint64_t& send_errors) {
+  std::array<uint8_t, kMaxFrame> bytes;
+  const size_t n = encode(m, seq, system, component, bytes);
+  std::string error;
+  if (!link.send(std::span<const uint8_t>(bytes.data(), n), error)) {
+    if (!error.empty() && send_errors++ == 0) ctx.warn(error + " (told once)");
+    return false;
+  }
+  ++seq;
+  return true;
+}
 
 /// Every frame waiting on `link`, in at most `max_reads` reads a run (so that
 /// a flood cannot hold the stage), each handed to `handle(arrival)` with its
